@@ -67,7 +67,7 @@ class HomeostaticConfig:
     desired_upper: list[float] = field(default_factory=lambda: _six([0.6, 0.6, 0.65, 0.65, 0.65, 0.65]))
     kappa: float = 0.5
     lam: float = -0.5
-    nu: int = 4
+    nu: int = 5  # standing by earns +1 only when all six motivations are in range
     # simulated user: probability of positive / negative feedback for each action while present
     user_positive: list[float] = field(default_factory=lambda: [0.0, 0.0, 0.1, 0.4, 0.2, 0.3, 0.0])
     user_negative: list[float] = field(default_factory=lambda: [0.0, 0.0, 0.05, 0.1, 0.2, 0.05, 0.0])

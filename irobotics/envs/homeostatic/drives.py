@@ -92,7 +92,9 @@ class RobotState:
 
 def motivations(drives: np.ndarray, stimuli: np.ndarray, p: Params) -> np.ndarray:
     """Table II: m = clip(d + W st, 0, 1) for ``(N, 6)`` drives and ``(N, 3)`` stimuli."""
-    return np.clip(drives + stimuli @ p.weights, 0.0, 1.0)
+    # an explicit sum, not BLAS: the result must not depend on the batch size (batched == single)
+    offset = stimuli[:, 0:1] * p.weights[0] + stimuli[:, 1:2] * p.weights[1] + stimuli[:, 2:3] * p.weights[2]
+    return np.clip(drives + offset, 0.0, 1.0)
 
 
 def observation(state: RobotState, p: Params) -> np.ndarray:

@@ -15,7 +15,8 @@ POSITIVE, NEGATIVE = "positive", "negative"
 
 def mood_value(drives: np.ndarray, encouraged: np.ndarray, emotion: np.ndarray, weights, mu: float, epsilon: float) -> np.ndarray:
     """The mood value ``v`` of eq. (4) over leading batch dims; ``drives`` is ``(..., 6)``."""
-    return np.asarray(drives) @ np.asarray(weights, dtype=float) - mu * np.asarray(encouraged, float) + epsilon * np.asarray(emotion, float)
+    # elementwise sum rather than BLAS, so a batch gives bit-identical values to single robots
+    return (np.asarray(drives) * np.asarray(weights, dtype=float)).sum(-1) - mu * np.asarray(encouraged, float) + epsilon * np.asarray(emotion, float)
 
 
 def is_positive(v: np.ndarray | float, eta: float = 0.44) -> np.ndarray:

@@ -1,0 +1,3 @@
+name: tensorboard
+enabled: true
+log_every: 1000

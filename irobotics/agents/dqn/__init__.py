@@ -1,0 +1,1 @@
+"""Dueling double DQN (torchrl) for the homeostatic robot, and its baselines."""

@@ -1,0 +1,104 @@
+"""Baselines for the homeostatic robot: greedy dominant motivation, random, and SB3's DQN.
+
+Greedy (Lin et al. 2012 / Yang et al. 2014 as described by Wu et al.): the dominant motivation is
+the one that exceeds the upper bound of its desired range the most; act on it, otherwise stand by.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from irobotics.checkpoint import Checkpoint
+from irobotics.envs.homeostatic.config import ACTION_TARGET, STAND_BY, HomeostaticConfig
+
+# motivation index -> the action that serves it
+ACTION_FOR_MOTIVATION = np.array([ACTION_TARGET.index(i) for i in range(6)])
+
+
+class GreedyPolicy:
+    """Act on the motivation that exceeds its desired upper bound the most; stand by otherwise."""
+
+    def __init__(self, config: HomeostaticConfig):
+        self.upper = np.asarray(config.desired_upper, dtype=np.float32)
+
+    def act(self, obs: Any):
+        o = np.asarray(obs, dtype=np.float32)
+        excess = o[..., :6] - self.upper
+        a = np.where(excess.max(-1) > 0, ACTION_FOR_MOTIVATION[excess.argmax(-1)], STAND_BY)
+        return int(a) if a.ndim == 0 else a.astype(np.int64)
+
+
+class RandomPolicy:
+    """Uniformly random actions from a seeded generator."""
+
+    def __init__(self, seed: int = 0, n_actions: int = 7):
+        self.rng = np.random.default_rng(seed)
+        self.n_actions = n_actions
+
+    def act(self, obs: Any):
+        o = np.asarray(obs)
+        if o.ndim == 1:
+            return int(self.rng.integers(self.n_actions))
+        return self.rng.integers(self.n_actions, size=o.shape[0]).astype(np.int64)
+
+
+class SB3DQNPolicy:
+    """An SB3 DQN Q-network rebuilt from safetensors weights (no SB3 zip, so nothing is unpickled)."""
+
+    kind = "homeostatic_sb3_dqn"
+
+    def __init__(self, q_net, config: dict | None = None, meta: dict | None = None):
+        self.q_net = q_net.eval()
+        self.config = config or {}
+        self.meta = meta or {}
+
+    @staticmethod
+    def build_q_net(net_arch: list[int]):
+        import torch
+        from stable_baselines3.dqn.policies import DQNPolicy
+
+        from irobotics.envs.homeostatic.env import ACTION_SPACE, OBSERVATION_SPACE
+
+        policy = DQNPolicy(OBSERVATION_SPACE, ACTION_SPACE, lr_schedule=lambda _: 0.0, net_arch=list(net_arch))
+        return policy.q_net.to(torch.device("cpu"))
+
+    def act(self, obs: Any):
+        import torch
+
+        from irobotics.agents.dqn.policy import OBS_DIM, as_batch
+
+        x, single = as_batch(obs, OBS_DIM)
+        with torch.no_grad():
+            a = self.q_net(x).argmax(-1).numpy().astype(np.int64)
+        return int(a[0]) if single else a
+
+    @classmethod
+    def from_checkpoint(cls, ckpt: Checkpoint) -> "SB3DQNPolicy":
+        net_arch = (ckpt.config.get("agent") or {}).get("net_arch")
+        if net_arch is None:
+            raise ValueError("config.yaml lacks agent.net_arch")
+        q_net = cls.build_q_net(list(net_arch))
+        q_net.load_state_dict(ckpt.tensors, strict=True)
+        return cls(q_net, ckpt.config, ckpt.meta)
+
+
+def train_sb3_dqn(env_config: HomeostaticConfig, agent, seed: int, progress: bool = True, tb_dir: str | None = None):
+    """Train SB3's DQN on the single-robot env; return ``(SB3DQNPolicy, episode rewards)``."""
+    from stable_baselines3 import DQN
+    from stable_baselines3.common.monitor import Monitor
+
+    from irobotics.envs.homeostatic.env import HomeostaticEnv
+
+    env = Monitor(HomeostaticEnv(env_config))
+    env.reset(seed=seed)
+    model = DQN(
+        "MlpPolicy", env, learning_rate=agent.lr, buffer_size=agent.buffer_size, learning_starts=agent.learning_starts,
+        batch_size=agent.batch_size, gamma=agent.gamma, train_freq=agent.train_freq, gradient_steps=agent.gradient_steps,
+        target_update_interval=agent.target_update_interval, exploration_fraction=agent.exploration_fraction,
+        exploration_final_eps=agent.exploration_final_eps, policy_kwargs={"net_arch": list(agent.net_arch)},
+        seed=seed, verbose=0, device="cpu", tensorboard_log=tb_dir,
+    )
+    model.learn(total_timesteps=agent.total_timesteps, progress_bar=False)
+    return SB3DQNPolicy(model.q_net), list(env.get_episode_rewards())

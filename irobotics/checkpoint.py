@@ -1,0 +1,252 @@
+"""Checkpoints: ``model.safetensors`` (weights only), ``config.yaml``, ``meta.json``.
+
+* Writes are atomic: everything goes to a sibling temporary folder, which then replaces the target
+  with ``os.replace`` (a reader sees the old checkpoint or the new one, never half of one).
+* ``meta.json`` records the format version, the loader ``kind``, experiment, step, metrics, package
+  versions, git commit and the SHA-256 of every file; loading verifies them, so a truncated or
+  tampered file fails with :class:`CheckpointError` naming the file.
+* Loading never unpickles: safetensors for tensors, ``yaml.safe_load`` and ``json`` for the rest.
+
+``irobotics.load_checkpoint(path)`` looks up ``meta["kind"]`` in :data:`LOADERS` and returns the
+ready object (a policy, a classifier, a translator...).
+"""
+
+from __future__ import annotations
+
+import datetime as _dt
+import hashlib
+import importlib
+import json
+import os
+import shutil
+import subprocess
+import tempfile
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Mapping
+
+import torch
+import yaml
+
+from irobotics.errors import CheckpointError
+
+FORMAT = "irobotics-checkpoint"
+FORMAT_VERSION = 1
+WEIGHTS, CONFIG, META = "model.safetensors", "config.yaml", "meta.json"
+
+# kind -> "module:attribute" of a class with ``from_checkpoint(Checkpoint)``; imported lazily.
+LOADERS: dict[str, str] = {
+    "homeostatic_ddqn": "irobotics.agents.dqn.policy:DuelingDQNPolicy",
+    "homeostatic_sb3_dqn": "irobotics.agents.dqn.baselines:SB3DQNPolicy",
+}
+
+
+@dataclass
+class Checkpoint:
+    """The validated contents of a checkpoint directory."""
+
+    path: Path
+    tensors: dict[str, torch.Tensor]
+    config: dict[str, Any]
+    meta: dict[str, Any] = field(default_factory=dict)
+
+    @property
+    def kind(self) -> str:
+        return self.meta["kind"]
+
+
+def sha256_file(path: Path) -> str:
+    h = hashlib.sha256()
+    with open(path, "rb") as f:
+        for chunk in iter(lambda: f.read(1 << 20), b""):
+            h.update(chunk)
+    return h.hexdigest()
+
+
+def package_versions() -> dict[str, str]:
+    from importlib.metadata import PackageNotFoundError, version
+
+    out = {}
+    for name in ("irobotics", "torch", "torchrl", "tensordict", "stable-baselines3", "gymnasium", "numpy",
+                 "mujoco", "hydra-core", "safetensors", "lerobot"):
+        try:
+            out[name] = version(name)
+        except PackageNotFoundError:
+            pass
+    return out
+
+
+def git_commit() -> str | None:
+    try:
+        root = Path(__file__).resolve().parent.parent
+        out = subprocess.run(["git", "rev-parse", "HEAD"], cwd=root, capture_output=True, text=True, timeout=5)
+        return out.stdout.strip() or None
+    except (OSError, subprocess.SubprocessError):
+        return None
+
+
+def _atomic_replace_dir(tmp: Path, target: Path) -> None:
+    """Swap ``tmp`` into ``target``; an existing ``target`` is moved aside first, then deleted."""
+    old = None
+    if target.exists():
+        old = target.with_name(f".{target.name}.old-{os.getpid()}")
+        if old.exists():
+            shutil.rmtree(old)
+        os.replace(target, old)
+    os.replace(tmp, target)
+    if old is not None:
+        shutil.rmtree(old, ignore_errors=True)
+
+
+def write_dir_atomically(target: Path, files: Mapping[str, bytes | Path | callable]) -> None:
+    """Write a directory of files all at once. Values: bytes, or a callable ``f(path)`` that writes."""
+    target = Path(target)
+    target.parent.mkdir(parents=True, exist_ok=True)
+    tmp = Path(tempfile.mkdtemp(prefix=f".{target.name}.tmp-", dir=target.parent))
+    try:
+        for name, content in files.items():
+            dest = tmp / name
+            if isinstance(content, bytes):
+                dest.write_bytes(content)
+            else:
+                content(dest)
+            with open(dest, "rb") as f:
+                os.fsync(f.fileno())
+        _atomic_replace_dir(tmp, target)
+    except BaseException:
+        shutil.rmtree(tmp, ignore_errors=True)
+        raise
+
+
+def save_checkpoint(
+    directory: str | Path,
+    tensors: Mapping[str, torch.Tensor],
+    config: Mapping[str, Any],
+    *,
+    kind: str,
+    experiment: str,
+    step: int,
+    metrics: Mapping[str, Any] | None = None,
+    extra_meta: Mapping[str, Any] | None = None,
+) -> Path:
+    """Save weights + config + meta atomically into ``directory``; return it."""
+    from safetensors.torch import save_file
+
+    if kind not in LOADERS:
+        raise CheckpointError(f"unknown checkpoint kind {kind!r}; known: {sorted(LOADERS)}")
+    directory = Path(directory)
+    flat = {k: v.detach().cpu().contiguous() for k, v in tensors.items()}
+    cfg_bytes = yaml.safe_dump(_plain(config), sort_keys=False).encode()
+
+    def write_weights(path: Path) -> None:
+        save_file(flat, str(path), metadata={"format": FORMAT, "kind": kind})
+
+    def write_meta(path: Path) -> None:
+        meta = {
+            "format": FORMAT,
+            "format_version": FORMAT_VERSION,
+            "kind": kind,
+            "experiment": experiment,
+            "step": int(step),
+            "metrics": _plain(metrics or {}),
+            "versions": package_versions(),
+            "git_commit": git_commit(),
+            "created": _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds"),
+            "sha256": {WEIGHTS: sha256_file(path.parent / WEIGHTS), CONFIG: hashlib.sha256(cfg_bytes).hexdigest()},
+            **_plain(extra_meta or {}),
+        }
+        path.write_text(json.dumps(meta, indent=2) + "\n")
+
+    write_dir_atomically(directory, {WEIGHTS: write_weights, CONFIG: cfg_bytes, META: write_meta})
+    return directory
+
+
+def resolve_checkpoint_dir(path: str | Path) -> Path:
+    """Accept a checkpoint folder, a run folder holding ``checkpoint/``, or a file inside a checkpoint."""
+    p = Path(path).expanduser()
+    if p.is_file() and p.name in (WEIGHTS, CONFIG, META):
+        p = p.parent
+    if p.is_dir() and not (p / META).exists() and (p / "checkpoint" / META).exists():
+        p = p / "checkpoint"
+    if not p.exists():
+        raise CheckpointError(f"checkpoint not found: {p}")
+    if not p.is_dir():
+        raise CheckpointError(f"not a checkpoint directory (expected {WEIGHTS}, {CONFIG}, {META}): {p}")
+    return p
+
+
+def read_checkpoint(path: str | Path) -> Checkpoint:
+    """Read and verify a checkpoint directory without building anything from it."""
+    from safetensors.torch import load_file
+
+    d = resolve_checkpoint_dir(path)
+    for name in (META, WEIGHTS, CONFIG):
+        if not (d / name).is_file():
+            raise CheckpointError(f"checkpoint {d} is incomplete: {name} is missing")
+    try:
+        meta = json.loads((d / META).read_text())
+    except (json.JSONDecodeError, UnicodeDecodeError) as exc:
+        raise CheckpointError(f"{d / META} is not valid JSON (truncated or corrupt): {exc}") from exc
+    if not isinstance(meta, dict) or meta.get("format") != FORMAT:
+        raise CheckpointError(f"{d / META} is not an irobotics checkpoint (format={meta.get('format') if isinstance(meta, dict) else None!r})")
+    if int(meta.get("format_version", -1)) > FORMAT_VERSION:
+        raise CheckpointError(f"{d} has format_version {meta.get('format_version')}, newer than this irobotics ({FORMAT_VERSION})")
+    for name in (WEIGHTS, CONFIG):
+        expected = meta.get("sha256", {}).get(name)
+        if expected is None:
+            raise CheckpointError(f"{d / META} lacks the SHA-256 of {name}")
+        actual = sha256_file(d / name)
+        if actual != expected:
+            raise CheckpointError(f"{d / name} does not match its SHA-256 in meta.json (truncated or modified): "
+                                  f"expected {expected[:12]}..., got {actual[:12]}...")
+    try:
+        tensors = load_file(str(d / WEIGHTS))
+    except Exception as exc:  # safetensors raises its own error types
+        raise CheckpointError(f"{d / WEIGHTS} cannot be read as safetensors: {exc}") from exc
+    try:
+        config = yaml.safe_load((d / CONFIG).read_text()) or {}
+    except yaml.YAMLError as exc:
+        raise CheckpointError(f"{d / CONFIG} is not valid YAML: {exc}") from exc
+    return Checkpoint(d, tensors, config, meta)
+
+
+def load_checkpoint(path: str | Path) -> Any:
+    """Return the ready object stored at ``path`` (see :data:`LOADERS`); no Hydra needed."""
+    ckpt = read_checkpoint(path)
+    kind = ckpt.meta.get("kind")
+    if kind not in LOADERS:
+        raise CheckpointError(f"{ckpt.path}: unknown checkpoint kind {kind!r}; known: {sorted(LOADERS)}")
+    module, attr = LOADERS[kind].split(":")
+    cls = getattr(importlib.import_module(module), attr)
+    try:
+        return cls.from_checkpoint(ckpt)
+    except CheckpointError:
+        raise
+    except (KeyError, RuntimeError, ValueError, TypeError) as exc:
+        raise CheckpointError(f"{ckpt.path}: weights or config do not fit a {kind} model: {exc}") from exc
+
+
+def _plain(obj: Any) -> Any:
+    """Convert OmegaConf nodes, dataclasses, numpy and torch scalars into YAML/JSON-safe values."""
+    import dataclasses
+
+    import numpy as np
+    from omegaconf import DictConfig, ListConfig, OmegaConf
+
+    if isinstance(obj, (DictConfig, ListConfig)):
+        return OmegaConf.to_container(obj, resolve=True)
+    if dataclasses.is_dataclass(obj) and not isinstance(obj, type):
+        return _plain(dataclasses.asdict(obj))
+    if isinstance(obj, Mapping):
+        return {str(k): _plain(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [_plain(v) for v in obj]
+    if isinstance(obj, (np.generic,)):
+        return obj.item()
+    if isinstance(obj, np.ndarray):
+        return obj.tolist()
+    if isinstance(obj, torch.Tensor):
+        return obj.tolist()
+    if isinstance(obj, Path):
+        return str(obj)
+    return obj

@@ -1,0 +1,56 @@
+"""What ``train.py`` and ``eval.py`` do once Hydra has composed the config."""
+
+from __future__ import annotations
+
+import random
+import sys
+from pathlib import Path
+
+import numpy as np
+from omegaconf import DictConfig, OmegaConf
+
+from irobotics.config import RunConfig, validate
+from irobotics.errors import CheckpointError, ConfigError, DataError
+from irobotics.run import Run
+
+
+def seed_everything(seed: int) -> None:
+    import torch
+
+    random.seed(seed)
+    np.random.seed(seed % (1 << 32))
+    torch.manual_seed(seed)
+
+
+def output_dir() -> Path:
+    from hydra.core.hydra_config import HydraConfig
+
+    return Path(HydraConfig.get().runtime.output_dir)
+
+
+def main(cfg: DictConfig, mode: str) -> dict:
+    """Validate, build the run directory, dispatch to the task; clean one-line errors for bad input."""
+    from irobotics.tasks import get_task
+
+    try:
+        typed: RunConfig = validate(cfg)
+        task = get_task(typed.task)
+    except ConfigError as exc:
+        print(f"config error: {exc}", file=sys.stderr)
+        sys.exit(2)
+    import torch
+
+    torch.set_num_threads(typed.num_threads)
+    seed_everything(typed.seed)
+    run = Run(output_dir(), OmegaConf.to_container(cfg, resolve=True), tensorboard=typed.logger.enabled and typed.logger.name == "tensorboard")
+    try:
+        metrics = task.train(typed, run) if mode == "train" else task.evaluate(typed, run)
+    except (ConfigError, CheckpointError, DataError) as exc:
+        print(f"{type(exc).__name__}: {exc}", file=sys.stderr)
+        sys.exit(2)
+    finally:
+        run.close()
+    print(f"run directory: {run.dir}")
+    if (run.dir / "report.md").exists():
+        print(f"report: {run.dir / 'report.md'}")
+    return metrics

@@ -1,0 +1,128 @@
+"""Structured configs (dataclasses) registered with Hydra's ConfigStore.
+
+Every YAML in ``configs/<group>/`` extends one schema here through its defaults list, so a wrong key
+or a wrong type fails while Hydra composes the config; :func:`validate` then builds the dataclasses
+(``OmegaConf.to_object``), whose ``__post_init__`` checks values (ranges, signs) and raises
+:class:`irobotics.errors.ConfigError` naming the field. Both happen before any work starts.
+
+Systems add their schemas with :func:`register_schema`; ``train.py``/``eval.py`` call
+:func:`register_all` once before composing.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any, Optional
+
+from omegaconf import MISSING, DictConfig, OmegaConf
+
+from irobotics.errors import ConfigError, check
+
+
+@dataclass
+class PathsConfig:
+    run_root: str = "runs"  # runs go to <run_root>/<experiment>/<date_time>/
+    checkpoints: str = "checkpoints"  # published checkpoints, <checkpoints>/<experiment>/
+
+
+@dataclass
+class LoggerConfig:
+    name: str = "tensorboard"
+    enabled: bool = True
+    log_every: int = 1000  # environment steps (or optimisation steps) between scalar writes
+
+    def __post_init__(self) -> None:
+        check(self.name in ("tensorboard", "none"), "logger.name", f"must be 'tensorboard' or 'none', got {self.name!r}")
+        check(self.log_every >= 1, "logger.log_every", f"must be >= 1, got {self.log_every}")
+
+
+@dataclass
+class EvalConfig:
+    episodes: int = 100
+    seeds: list[int] = field(default_factory=list)  # one per episode; empty -> seed_base + range(episodes)
+    seed_base: int = 1_000_000  # evaluation seeds never overlap training seeds (< 1e6 by convention)
+    baselines: list[str] = field(default_factory=list)
+    baseline_checkpoints: dict[str, str] = field(default_factory=dict)  # e.g. {sb3_dqn: checkpoints/...}
+    plot_episode: int = 0  # which evaluation episode the time-series figure shows
+
+    def __post_init__(self) -> None:
+        check(self.episodes >= 1, "eval.episodes", f"must be >= 1, got {self.episodes}")
+        check(not self.seeds or len(self.seeds) == self.episodes, "eval.seeds",
+              f"needs one seed per episode ({self.episodes}), got {len(self.seeds)}")
+        check(0 <= self.plot_episode < self.episodes, "eval.plot_episode", f"must be in [0, {self.episodes}), got {self.plot_episode}")
+
+    def episode_seeds(self) -> list[int]:
+        return list(self.seeds) if self.seeds else [self.seed_base + i for i in range(self.episodes)]
+
+
+@dataclass
+class RunConfig:
+    """The root of every train / eval config."""
+
+    experiment: str = MISSING  # names the run folder and the published checkpoint folder
+    task: str = MISSING  # key of irobotics.tasks.TASKS: which train / evaluate functions run
+    seed: int = 0
+    resume: Optional[str] = None  # a run directory (or its checkpoint/) whose training continues
+    checkpoint: Optional[str] = None  # eval: the checkpoint to evaluate (published one by default)
+    device: str = "cpu"
+    num_threads: int = 2  # torch intra-op threads
+    progress: bool = True  # progress bars
+    paths: PathsConfig = field(default_factory=PathsConfig)
+    logger: LoggerConfig = field(default_factory=LoggerConfig)
+    eval: EvalConfig = field(default_factory=EvalConfig)
+    env: Any = None
+    agent: Any = None
+    dataset: Any = None
+
+    def __post_init__(self) -> None:
+        check(self.num_threads >= 1, "num_threads", f"must be >= 1, got {self.num_threads}")
+        check(self.device in ("cpu", "cuda", "auto") or self.device.startswith("cuda:"), "device",
+              f"must be cpu, cuda, cuda:N or auto, got {self.device!r}")
+
+
+_SCHEMAS: dict[tuple[str, str], type] = {}
+
+
+def register_schema(group: str, name: str, node: type) -> None:
+    """Declare ``node`` as the schema ``<name>_schema`` of config group ``group`` (env, agent, dataset)."""
+    _SCHEMAS[(group, name)] = node
+
+
+def register_all() -> None:
+    """Store every schema in Hydra's ConfigStore (idempotent) and register the resolvers."""
+    from hydra.core.config_store import ConfigStore
+
+    import irobotics.schemas  # noqa: F401  (each system registers its schemas on import)
+
+    cs = ConfigStore.instance()
+    cs.store(name="run_schema", node=RunConfig)
+    for (group, name), node in _SCHEMAS.items():
+        cs.store(group=group, name=f"{name}_schema", node=node)
+    if not OmegaConf.has_resolver("run_dir"):
+        OmegaConf.register_new_resolver("run_dir", _run_dir)
+
+
+def _run_dir(resume: Optional[str], default: str) -> str:
+    """Hydra's run dir: the resumed run's own folder when ``resume`` is given, else ``default``."""
+    if resume in (None, "", "None", "null"):
+        return default
+    from irobotics.run import resolve_run_dir
+
+    return str(resolve_run_dir(resume))
+
+
+def validate(cfg: DictConfig) -> RunConfig:
+    """Build the dataclasses (running every ``__post_init__`` check); return the typed config."""
+    try:
+        obj = OmegaConf.to_object(cfg)
+    except ConfigError:
+        raise
+    except Exception as exc:  # omegaconf's ValidationError and friends name the key already
+        raise ConfigError(str(exc)) from exc
+    if not isinstance(obj, RunConfig):
+        raise ConfigError("the root config must extend run_schema")
+    for group in ("env", "agent"):
+        node = getattr(obj, group)
+        if isinstance(node, dict):
+            raise ConfigError(f"{group}: the YAML for this group must extend a schema (defaults: [<name>_schema])")
+    return obj

@@ -1,0 +1,173 @@
+"""A run directory and its artefacts.
+
+``runs/<experiment>/<date_time>/`` holds ``config.yaml`` (resolved), ``tb/`` (TensorBoard),
+``checkpoint/`` (see :mod:`irobotics.checkpoint`), ``train_state/`` (what ``resume=`` needs besides
+the weights: optimiser, replay buffer, RNG, counters), ``metrics.json``, ``report.md`` and PNG plots.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+from typing import Any, Iterable, Mapping, Sequence
+
+import torch
+import yaml
+
+from irobotics.checkpoint import _plain, write_dir_atomically
+from irobotics.errors import CheckpointError
+
+STATE_TENSORS, STATE_JSON = "state.safetensors", "state.json"
+
+
+def resolve_run_dir(path: str | Path) -> Path:
+    """A run folder from itself or from its ``checkpoint/`` / ``train_state/`` subfolder."""
+    p = Path(path).expanduser()
+    if p.name in ("checkpoint", "train_state"):
+        p = p.parent
+    if not p.is_dir():
+        raise CheckpointError(f"resume: run directory not found: {p}")
+    if not (p / "train_state" / STATE_JSON).exists():
+        raise CheckpointError(f"resume: {p} has no train_state/ to resume from (was it started with this version?)")
+    return p
+
+
+def split_state(obj: Any, prefix: str = "") -> tuple[dict[str, torch.Tensor], Any]:
+    """Split a nested structure into (tensors, JSON skeleton with ``{"__tensor__": key}`` leaves)."""
+    tensors: dict[str, torch.Tensor] = {}
+
+    def walk(o: Any, key: str) -> Any:
+        if isinstance(o, torch.Tensor):
+            tensors[key] = o.detach().cpu().contiguous()
+            return {"__tensor__": key}
+        if isinstance(o, Mapping):
+            return {"__dict__": [[walk(k, f"{key}.k{i}") if isinstance(k, torch.Tensor) else k, walk(v, f"{key}.{i}")]
+                                 for i, (k, v) in enumerate(o.items())]}
+        if isinstance(o, (list, tuple)):
+            return {"__list__": [walk(v, f"{key}.{i}") for i, v in enumerate(o)], "tuple": isinstance(o, tuple)}
+        return _plain(o)
+
+    return tensors, walk(obj, prefix or "s")
+
+
+def join_state(tensors: Mapping[str, torch.Tensor], skeleton: Any) -> Any:
+    """Inverse of :func:`split_state`."""
+
+    def walk(o: Any) -> Any:
+        if isinstance(o, dict):
+            if "__tensor__" in o:
+                return tensors[o["__tensor__"]]
+            if "__dict__" in o:
+                return {k: walk(v) for k, v in o["__dict__"]}
+            if "__list__" in o:
+                items = [walk(v) for v in o["__list__"]]
+                return tuple(items) if o.get("tuple") else items
+            return {k: walk(v) for k, v in o.items()}
+        return o
+
+    return walk(skeleton)
+
+
+class Run:
+    """Artefact writer for one train or eval run."""
+
+    def __init__(self, directory: str | Path, config: Mapping[str, Any] | None = None, *, tensorboard: bool = True):
+        self.dir = Path(directory)
+        self.dir.mkdir(parents=True, exist_ok=True)
+        self.checkpoint_dir = self.dir / "checkpoint"
+        self.state_dir = self.dir / "train_state"
+        self.config = _plain(config or {})
+        self._tensorboard = tensorboard
+        self._writer = None
+        if config is not None:
+            (self.dir / "config.yaml").write_text(yaml.safe_dump(self.config, sort_keys=False))
+
+    # -- logging -------------------------------------------------------------------------------
+    def scalar(self, tag: str, value: float, step: int) -> None:
+        if not self._tensorboard:
+            return
+        if self._writer is None:
+            from torch.utils.tensorboard import SummaryWriter
+
+            self._writer = SummaryWriter(log_dir=str(self.dir / "tb"))
+        self._writer.add_scalar(tag, float(value), int(step))
+
+    def close(self) -> None:
+        if self._writer is not None:
+            self._writer.close()
+            self._writer = None
+
+    # -- metrics and report --------------------------------------------------------------------
+    def write_metrics(self, metrics: Mapping[str, Any], name: str = "metrics.json") -> Path:
+        path = self.dir / name
+        tmp = path.with_suffix(".json.tmp")
+        tmp.write_text(json.dumps(_plain(metrics), indent=2, default=float) + "\n")
+        tmp.replace(path)
+        return path
+
+    def write_report(self, markdown: str, name: str = "report.md") -> Path:
+        path = self.dir / name
+        path.write_text(markdown)
+        return path
+
+    # -- resumable training state --------------------------------------------------------------
+    def save_train_state(self, state: Mapping[str, Any]) -> None:
+        from safetensors.torch import save_file
+
+        tensors, skeleton = split_state(dict(state))
+        write_dir_atomically(self.state_dir, {
+            STATE_TENSORS: lambda p: save_file(tensors, str(p)),
+            STATE_JSON: json.dumps(skeleton).encode(),
+        })
+
+    def load_train_state(self) -> dict[str, Any] | None:
+        from safetensors.torch import load_file
+
+        if not (self.state_dir / STATE_JSON).exists():
+            return None
+        try:
+            skeleton = json.loads((self.state_dir / STATE_JSON).read_text())
+            tensors = load_file(str(self.state_dir / STATE_TENSORS))
+        except Exception as exc:
+            raise CheckpointError(f"resume: {self.state_dir} is corrupt: {exc}") from exc
+        return join_state(tensors, skeleton)
+
+
+# -- report helpers ----------------------------------------------------------------------------
+def markdown_table(header: Sequence[str], rows: Iterable[Sequence[Any]]) -> str:
+    def fmt(v: Any) -> str:
+        if isinstance(v, float):
+            if math.isnan(v):
+                return "n/a"
+            return f"{v:.4f}" if abs(v) < 10 else f"{v:.2f}"
+        return str(v)
+
+    lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+    lines += ["| " + " | ".join(fmt(v) for v in row) + " |" for row in rows]
+    return "\n".join(lines)
+
+
+def line_plot(path: Path, x: Sequence[float], series: Mapping[str, Sequence[float]], *, title: str, xlabel: str,
+              ylabel: str, hlines: Mapping[str, float] | None = None) -> Path:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(7, 3.6), dpi=110)
+    for label, ys in series.items():
+        ax.plot(x[: len(ys)], ys, label=label, linewidth=1.3)
+    for label, y in (hlines or {}).items():
+        ax.axhline(y, linestyle="--", linewidth=1, color="grey")
+        ax.text(x[0] if len(x) else 0, y, f" {label}", va="bottom", fontsize=8, color="grey")
+    ax.set_title(title)
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
+    ax.grid(alpha=0.3)
+    if len(series) > 1:
+        ax.legend(fontsize=8, loc="best")
+    fig.tight_layout()
+    fig.savefig(path)
+    plt.close(fig)
+    return path

@@ -1,0 +1,22 @@
+"""Task registry: ``cfg.task`` names a module with ``train(cfg, run)`` and ``evaluate(cfg, run)``.
+
+Both take the validated :class:`irobotics.config.RunConfig` and an :class:`irobotics.run.Run`,
+write their artefacts through it and return the metrics dict.
+"""
+
+from __future__ import annotations
+
+import importlib
+from types import ModuleType
+
+from irobotics.errors import ConfigError
+
+TASKS: dict[str, str] = {
+    "homeostatic": "irobotics.tasks.homeostatic",
+}
+
+
+def get_task(name: str) -> ModuleType:
+    if name not in TASKS:
+        raise ConfigError(f"task: unknown task {name!r}; known: {sorted(TASKS)}")
+    return importlib.import_module(TASKS[name])

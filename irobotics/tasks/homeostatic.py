@@ -1,0 +1,177 @@
+"""Homeostatic robot task: train the Dueling DQN (or SB3's DQN), evaluate against the baselines."""
+
+from __future__ import annotations
+
+from dataclasses import asdict
+from pathlib import Path
+
+import numpy as np
+
+from irobotics.agents.dqn.baselines import GreedyPolicy, RandomPolicy, SB3DQNPolicy, train_sb3_dqn
+from irobotics.agents.dqn.config import DuelingDQNConfig, SB3DQNConfig
+from irobotics.checkpoint import load_checkpoint, read_checkpoint, save_checkpoint
+from irobotics.config import RunConfig
+from irobotics.envs.homeostatic.config import ACTIONS, DRIVES, HomeostaticConfig
+from irobotics.envs.homeostatic.rollout import rollout
+from irobotics.errors import CheckpointError, ConfigError
+from irobotics.run import Run, line_plot, markdown_table
+
+PAPER = {"rsr": 0.9994, "rsr_lin": 0.90, "rsr_yang": 0.98, "test_reward": 770.19, "train_reward": 650}
+TARGET_RSR = 0.9995
+
+
+def _checkpoint_config(cfg: RunConfig) -> dict:
+    return {"experiment": cfg.experiment, "seed": cfg.seed, "env": asdict(cfg.env), "agent": asdict(cfg.agent)}
+
+
+# -- train -------------------------------------------------------------------------------------
+def train(cfg: RunConfig, run: Run) -> dict:
+    if not isinstance(cfg.env, HomeostaticConfig):
+        raise ConfigError("env: the homeostatic task needs env=homeostatic (or another personality of it)")
+    if isinstance(cfg.agent, DuelingDQNConfig):
+        training = _train_ddqn(cfg, run)
+    elif isinstance(cfg.agent, SB3DQNConfig):
+        training = _train_sb3(cfg, run)
+    else:
+        raise ConfigError(f"agent: the homeostatic task trains ddqn or sb3_dqn, got {type(cfg.agent).__name__}")
+    return evaluate(cfg, run, checkpoint=run.checkpoint_dir, training=training)
+
+
+def _train_ddqn(cfg: RunConfig, run: Run) -> dict:
+    from irobotics.agents.dqn.train import DuelingDQNTrainer
+
+    trainer = DuelingDQNTrainer(cfg.env, cfg.agent, cfg.seed)
+    if cfg.resume:
+        state = run.load_train_state()
+        if state is None:
+            raise CheckpointError(f"resume: nothing to resume in {run.dir}")
+        trainer.load_state_dict(state)
+        print(f"resumed from {run.state_dir} at frame {trainer.frames}")
+
+    def save(tr: DuelingDQNTrainer) -> None:
+        # checkpoint/ first (the best-so-far policy), then train_state/: a kill between the two
+        # resumes from the previous state and simply redoes the work.
+        best = tr.best_state if tr.best_state is not None else tr.network.state_dict()
+        save_checkpoint(run.checkpoint_dir, best, _checkpoint_config(cfg), kind="homeostatic_ddqn",
+                        experiment=cfg.experiment, step=tr.frames, metrics={"dev": tr.result.best_dev},
+                        extra_meta={"training": _training_summary(tr.result.episode_rewards, tr.result.episode_rsr, tr.result.dev_history)})
+        run.save_train_state(tr.state_dict())
+
+    result = trainer.run(log=run.scalar, on_checkpoint=save, progress=cfg.progress)
+    return _training_summary(result.episode_rewards, result.episode_rsr, result.dev_history)
+
+
+def _train_sb3(cfg: RunConfig, run: Run) -> dict:
+    if cfg.resume:
+        raise ConfigError("resume: the SB3 DQN baseline does not resume; rerun it (about 4 minutes)")
+    policy, rewards = train_sb3_dqn(cfg.env, cfg.agent, cfg.seed, tb_dir=str(run.dir / "tb") if cfg.logger.enabled else None)
+    dev = rollout(policy.act, cfg.env, [500_000 + i for i in range(16)], trace_episode=None)
+    summary = _training_summary(rewards, [], [{"frames": cfg.agent.total_timesteps, "rsr": dev["rsr"], "mean_reward": dev["mean_reward"]}])
+    save_checkpoint(run.checkpoint_dir, policy.q_net.state_dict(), _checkpoint_config(cfg), kind="homeostatic_sb3_dqn",
+                    experiment=cfg.experiment, step=cfg.agent.total_timesteps, metrics={"dev": summary["dev_history"][-1]},
+                    extra_meta={"training": summary})
+    return summary
+
+
+def _training_summary(rewards, rsr, dev_history) -> dict:
+    return {"episode_rewards": [float(r) for r in rewards], "episode_rsr": [float(r) for r in rsr], "dev_history": list(dev_history)}
+
+
+# -- evaluate ----------------------------------------------------------------------------------
+def _policies(cfg: RunConfig, checkpoint: Path | str | None) -> tuple[dict, list[str]]:
+    """The evaluated policy first, then the baselines of ``eval.baselines``; plus notes on skipped ones."""
+    path = Path(checkpoint) if checkpoint is not None else Path(cfg.checkpoint or Path(cfg.paths.checkpoints) / cfg.experiment)
+    main = load_checkpoint(path)
+    name = "ddqn" if main.__class__.__name__ == "DuelingDQNPolicy" else "sb3_dqn"
+    policies, notes = {name: main.act}, []
+    for base in cfg.eval.baselines:
+        if base == name:
+            continue
+        if base == "greedy":
+            policies["greedy"] = GreedyPolicy(cfg.env).act
+        elif base == "random":
+            policies["random"] = RandomPolicy(cfg.seed).act
+        elif base == "sb3_dqn":
+            p = cfg.eval.baseline_checkpoints.get("sb3_dqn")
+            if p and Path(p).exists():
+                policies["sb3_dqn"] = load_checkpoint(p).act
+            else:
+                notes.append(f"sb3_dqn skipped: no checkpoint at {p!r} (train it: python train.py experiment=homeostatic_sb3_dqn)")
+        else:
+            raise ConfigError(f"eval.baselines: unknown baseline {base!r}; known: greedy, random, sb3_dqn")
+    return policies, notes
+
+
+def evaluate(cfg: RunConfig, run: Run, checkpoint: Path | str | None = None, training: dict | None = None) -> dict:
+    policies, notes = _policies(cfg, checkpoint)
+    seeds = cfg.eval.episode_seeds()
+    results = {name: rollout(act, cfg.env, seeds, trace_episode=cfg.eval.plot_episode) for name, act in policies.items()}
+    if training is None:
+        ckpt_path = Path(checkpoint) if checkpoint is not None else Path(cfg.checkpoint or Path(cfg.paths.checkpoints) / cfg.experiment)
+        training = read_checkpoint(ckpt_path).meta.get("training")
+    metrics = {
+        "experiment": cfg.experiment,
+        "episodes": len(seeds),
+        "seeds": [seeds[0], seeds[-1]],
+        "rsr": {k: r["rsr"] for k, r in results.items()},
+        "mean_reward": {k: r["mean_reward"] for k, r in results.items()},
+        "min_episode_rsr": {k: float(r["episode_rsr"].min()) for k, r in results.items()},
+        "action_freq": {k: r["action_freq"] for k, r in results.items()},
+        "positive_mood_share": {k: r["positive_mood_share"] for k, r in results.items()},
+        "paper": PAPER,
+    }
+    main = next(iter(results))
+    metrics["targets"] = {
+        f"{main}_rsr_ge_{TARGET_RSR}": metrics["rsr"][main] >= TARGET_RSR,
+        **({f"{main}_rsr_gt_greedy": metrics["rsr"][main] > metrics["rsr"]["greedy"]} if "greedy" in results else {}),
+        **({"random_rsr_lt_0.9": metrics["rsr"]["random"] < 0.9} if "random" in results else {}),
+    }
+    run.write_metrics(metrics)
+    run.write_report(_report(cfg, run, results, metrics, training, notes))
+    return metrics
+
+
+def _report(cfg: RunConfig, run: Run, results: dict, metrics: dict, training: dict | None, notes: list[str]) -> str:
+    main = next(iter(results))
+    lines = [f"# {cfg.experiment}: homeostatic social robot", "",
+             f"{metrics['episodes']} evaluation episodes of {cfg.env.episode_steps} steps, seeds "
+             f"{metrics['seeds'][0]}..{metrics['seeds'][1]} (never used in training or model selection).", ""]
+    rows = [[name, r["rsr"], float(r["episode_rsr"].min()), r["mean_reward"], r["positive_mood_share"]] for name, r in results.items()]
+    rows += [["paper: Wu et al. (DDQN)", PAPER["rsr"], float("nan"), PAPER["test_reward"], float("nan")],
+             ["paper: Yang et al. [17]", PAPER["rsr_yang"], float("nan"), float("nan"), float("nan")],
+             ["paper: Lin et al. [16]", PAPER["rsr_lin"], float("nan"), float("nan"), float("nan")]]
+    lines += ["## Robot Secure Rate (eq. 5) and reward", "",
+              markdown_table(["policy", "RSR", "worst episode RSR", "mean episode reward", "positive mood share"], rows), "",
+              "Rewards are not directly comparable with the paper's 770.19: the paper gives neither its drive dynamics "
+              "nor its episode length, kappa, lambda or nu, and the reward scale depends on all of them (here "
+              f"kappa={cfg.env.kappa}, lambda={cfg.env.lam}, nu={cfg.env.nu}, {cfg.env.episode_steps} steps). "
+              "RSR is comparable in definition (share of steps with every drive < 0.9), not in environment.", ""]
+    lines += ["## Targets", "", markdown_table(["target", "met"], [[k, "yes" if v else "NO"] for k, v in metrics["targets"].items()]), ""]
+    lines += ["## Action frequencies", "",
+              markdown_table(["policy", *ACTIONS], [[n, *[r["action_freq"][a] for a in ACTIONS]] for n, r in results.items()]), ""]
+    if training and training.get("episode_rewards"):
+        rewards = np.asarray(training["episode_rewards"])
+        k = 30
+        n = len(rewards) // k
+        if n >= 1:
+            avg = rewards[: n * k].reshape(n, k).mean(1)
+            line_plot(run.dir / "training_reward.png", np.arange(1, n + 1) * k, {"episode reward (mean of 30)": avg},
+                      title="Training reward, averaged every 30 episodes (cf. paper Fig. 8)", xlabel="episode", ylabel="reward")
+            lines += ["## Training", "", f"{len(rewards)} training episodes (all robots, exploration on).", "",
+                      "![training reward](training_reward.png)", ""]
+        if training.get("dev_history"):
+            lines += [markdown_table(["frames", "dev RSR", "dev mean reward"],
+                                     [[d["frames"], d["rsr"], d["mean_reward"]] for d in training["dev_history"]]), ""]
+    tr = results[main]["trace"]
+    if tr is not None:
+        t = np.arange(1, len(tr["mood_value"]) + 1)
+        line_plot(run.dir / "episode_drives.png", t, {d: tr["drives"][:, i] for i, d in enumerate(DRIVES)},
+                  title=f"{main}: drives in evaluation episode {cfg.eval.plot_episode}", xlabel="step", ylabel="drive",
+                  hlines={"insecure (0.9)": 0.9})
+        line_plot(run.dir / "episode_mood.png", t, {"mood value v (eq. 4)": tr["mood_value"]},
+                  title=f"{main}: mood in evaluation episode {cfg.eval.plot_episode} (cf. paper Fig. 9)", xlabel="step",
+                  ylabel="v", hlines={f"eta = {cfg.env.mood_eta}": cfg.env.mood_eta})
+        lines += ["## One evaluation episode (cf. paper Fig. 9)", "", "![drives](episode_drives.png)", "", "![mood](episode_mood.png)", ""]
+    if notes:
+        lines += ["## Notes", "", *[f"- {n}" for n in notes], ""]
+    return "\n".join(lines)

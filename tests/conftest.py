@@ -1,0 +1,37 @@
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parent.parent
+os.environ.setdefault("MUJOCO_GL", "osmesa")
+
+# A training budget that finishes in seconds on 2 cores.
+TINY_DDQN = [
+    "agent.total_frames=3200", "agent.num_envs=8", "agent.learning_starts=800", "agent.batch_size=64",
+    "agent.buffer_size=5000", "agent.dev_every=1600", "agent.checkpoint_every=800", "agent.dev_episodes=4",
+    "env.episode_steps=100", "eval.episodes=4", "progress=false", "num_threads=1",
+]
+
+
+def run_cli(script: str, *args: str, cwd: Path = ROOT, check: bool = True, timeout: int = 300) -> subprocess.CompletedProcess:
+    env = dict(os.environ, PYTHONWARNINGS="ignore", HYDRA_FULL_ERROR="0")
+    proc = subprocess.run([sys.executable, str(ROOT / script), *args], cwd=cwd, capture_output=True, text=True,
+                          timeout=timeout, env=env)
+    if check and proc.returncode != 0:
+        raise AssertionError(f"{script} {' '.join(args)} failed ({proc.returncode}):\n{proc.stdout[-3000:]}\n{proc.stderr[-3000:]}")
+    return proc
+
+
+@pytest.fixture
+def cli():
+    return run_cli
+
+
+def run_dir_of(proc: subprocess.CompletedProcess) -> Path:
+    for line in proc.stdout.splitlines():
+        if line.startswith("run directory: "):
+            return Path(line.split(": ", 1)[1].strip())
+    raise AssertionError(f"no run directory printed:\n{proc.stdout[-2000:]}")
