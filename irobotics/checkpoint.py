@@ -38,6 +38,7 @@ WEIGHTS, CONFIG, META = "model.safetensors", "config.yaml", "meta.json"
 LOADERS: dict[str, str] = {
     "homeostatic_ddqn": "irobotics.agents.dqn.policy:DuelingDQNPolicy",
     "homeostatic_sb3_dqn": "irobotics.agents.dqn.baselines:SB3DQNPolicy",
+    "fss_cnn": "irobotics.agents.fss_cnn.online:FSSCNNClassifier",
 }
 
 

@@ -1,9 +1,19 @@
 """Every system's config schemas, registered with :func:`irobotics.config.register_schema`."""
 
 from irobotics.agents.dqn.config import DuelingDQNConfig, SB3DQNConfig
+from irobotics.agents.fss_cnn.config import DigitsDataConfig, FSSCNNConfig, TerrainDataConfig
 from irobotics.config import register_schema
 from irobotics.envs.homeostatic.config import HomeostaticConfig
 
 register_schema("env", "homeostatic", HomeostaticConfig)
 register_schema("agent", "ddqn", DuelingDQNConfig)
 register_schema("agent", "sb3_dqn", SB3DQNConfig)
+register_schema("agent", "fss_cnn", FSSCNNConfig)
+register_schema("dataset", "digits", DigitsDataConfig)
+register_schema("dataset", "terrain", TerrainDataConfig)
+
+from irobotics.envs.arm.config import ArmForceConfig, ArmSurfaceConfig, ArmTeachingConfig  # noqa: E402
+
+register_schema("env", "arm_force", ArmForceConfig)
+register_schema("env", "arm_surface", ArmSurfaceConfig)
+register_schema("env", "arm_teaching", ArmTeachingConfig)

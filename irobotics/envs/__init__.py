@@ -8,6 +8,10 @@ _ENVS = {
         vector_entry_point="irobotics.envs.homeostatic.env:HomeostaticVectorEnv",
         disable_env_checker=True,  # the test suite runs gymnasium's and SB3's checkers explicitly
     ),
+    "irobotics/TerrainPatrol-v0": dict(entry_point="irobotics.envs.terrain.env:TerrainPatrolEnv", disable_env_checker=True),
+    "irobotics/ArmForceRegulation-v0": dict(entry_point="irobotics.envs.arm.envs:ArmForceRegulationEnv", disable_env_checker=True),
+    "irobotics/ArmSurfaceTracking-v0": dict(entry_point="irobotics.envs.arm.envs:ArmSurfaceTrackingEnv", disable_env_checker=True),
+    "irobotics/ArmCompliantTeaching-v0": dict(entry_point="irobotics.envs.arm.envs:ArmCompliantTeachingEnv", disable_env_checker=True),
 }
 
 for _env_id, _spec in _ENVS.items():

@@ -13,6 +13,8 @@ from irobotics.errors import ConfigError
 
 TASKS: dict[str, str] = {
     "homeostatic": "irobotics.tasks.homeostatic",
+    "arm": "irobotics.tasks.arm",
+    "fss_cnn": "irobotics.tasks.fss_cnn",
 }
 
 

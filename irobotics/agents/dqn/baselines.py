@@ -84,6 +84,25 @@ class SB3DQNPolicy:
         return cls(q_net, ckpt.config, ckpt.meta)
 
 
+def _TqdmCallback(total: int, enabled: bool):
+    """A tqdm progress bar for SB3's ``learn`` (SB3's own bar needs ``rich``)."""
+    from stable_baselines3.common.callbacks import BaseCallback
+    from tqdm.auto import tqdm
+
+    class Callback(BaseCallback):
+        def _on_training_start(self) -> None:
+            self.bar = tqdm(total=total, desc="sb3_dqn", unit="step", disable=not enabled, mininterval=2)
+
+        def _on_step(self) -> bool:
+            self.bar.update(1)
+            return True
+
+        def _on_training_end(self) -> None:
+            self.bar.close()
+
+    return Callback()
+
+
 def train_sb3_dqn(env_config: HomeostaticConfig, agent, seed: int, progress: bool = True, tb_dir: str | None = None):
     """Train SB3's DQN on the single-robot env; return ``(SB3DQNPolicy, episode rewards)``."""
     from stable_baselines3 import DQN
@@ -100,5 +119,5 @@ def train_sb3_dqn(env_config: HomeostaticConfig, agent, seed: int, progress: boo
         exploration_final_eps=agent.exploration_final_eps, policy_kwargs={"net_arch": list(agent.net_arch)},
         seed=seed, verbose=0, device="cpu", tensorboard_log=tb_dir,
     )
-    model.learn(total_timesteps=agent.total_timesteps, progress_bar=False)
+    model.learn(total_timesteps=agent.total_timesteps, callback=_TqdmCallback(agent.total_timesteps, progress))
     return SB3DQNPolicy(model.q_net), list(env.get_episode_rewards())

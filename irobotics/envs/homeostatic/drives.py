@@ -57,6 +57,11 @@ class Params:
     mood_weights: np.ndarray
     target: np.ndarray
     cfg: HomeostaticConfig
+    offsets: np.ndarray = None  # (8, 6): W st for every binary stimulus vector, indexed 4*SOver + 2*SHum + SEnc
+
+    def __post_init__(self) -> None:
+        codes = np.array([[(c >> 2) & 1, (c >> 1) & 1, c & 1] for c in range(8)], dtype=np.float64)
+        self.offsets = codes[:, 0:1] * self.weights[0] + codes[:, 1:2] * self.weights[1] + codes[:, 2:3] * self.weights[2]
 
     @classmethod
     def from_config(cls, cfg: HomeostaticConfig) -> "Params":
@@ -91,10 +96,11 @@ class RobotState:
 
 
 def motivations(drives: np.ndarray, stimuli: np.ndarray, p: Params) -> np.ndarray:
-    """Table II: m = clip(d + W st, 0, 1) for ``(N, 6)`` drives and ``(N, 3)`` stimuli."""
-    # an explicit sum, not BLAS: the result must not depend on the batch size (batched == single)
-    offset = stimuli[:, 0:1] * p.weights[0] + stimuli[:, 1:2] * p.weights[1] + stimuli[:, 2:3] * p.weights[2]
-    return np.clip(drives + offset, 0.0, 1.0)
+    """Table II: m = clip(d + W st, 0, 1) for ``(N, 6)`` drives and ``(N, 3)`` binary stimuli."""
+    # W st takes only 8 values (binary stimuli): look them up, which is fast and, unlike a BLAS
+    # product, bit-identical whatever the batch size (batched == single).
+    code = (stimuli[:, 0] * 4 + stimuli[:, 1] * 2 + stimuli[:, 2]).astype(np.intp)
+    return np.clip(drives + p.offsets[code], 0.0, 1.0)
 
 
 def observation(state: RobotState, p: Params) -> np.ndarray:

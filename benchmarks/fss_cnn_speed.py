@@ -1,0 +1,88 @@
+"""FSS-CNN speed: one online update (``learn``) and batched prediction, on the published checkpoints.
+
+    python benchmarks/fss_cnn_speed.py [--out benchmarks/results/fss_cnn_speed.json] [--updates 200]
+
+For each published checkpoint (terrain, digits; a fresh 300-digit classifier if none is published)
+the script times ``learn(pattern, label)`` on new patterns one at a time (the steady state after the
+SOS's lower stages stopped growing; every update is timed, whether it recognized the pattern or
+trained) and ``predict`` on 10,000 patterns in one batch. Targets (issue 5): one update <= 5 ms,
+prediction >= 10,000 patterns/s.
+"""
+
+from __future__ import annotations
+
+import argparse
+import copy
+import json
+import os
+import platform
+import time
+from pathlib import Path
+
+import numpy as np
+import torch
+
+import irobotics
+from irobotics.agents.fss_cnn import FSSCNNClassifier
+
+
+def bench(clf, stream_x, stream_y, pred_x, updates: int) -> dict:
+    clf = copy.deepcopy(clf)
+    times, trained = [], 0
+    for i in range(updates):
+        t = time.perf_counter()
+        r = clf.learn(stream_x[i], int(stream_y[i]))
+        times.append(time.perf_counter() - t)
+        trained += r["trained"]
+    clf.predict(pred_x[:100])  # warm-up
+    reps = []
+    for _ in range(3):
+        t = time.perf_counter()
+        clf.predict(pred_x)
+        reps.append(time.perf_counter() - t)
+    ms = np.array(times) * 1000
+    return {"clusters": list(clf.n_clusters), "updates": updates, "updates_that_trained": int(trained),
+            "update_ms_median": float(np.median(ms)), "update_ms_p95": float(np.percentile(ms, 95)),
+            "update_ms_mean": float(ms.mean()), "update_ms_max": float(ms.max()),
+            "predict_patterns_per_s": float(len(pred_x) / min(reps))}
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--out", default="benchmarks/results/fss_cnn_speed.json")
+    ap.add_argument("--updates", type=int, default=200)
+    ap.add_argument("--threads", type=int, default=2)
+    args = ap.parse_args()
+    torch.set_num_threads(args.threads)
+    from irobotics.datasets.mnist import load_vendored
+    from irobotics.envs.terrain.laser_patterns import generate
+
+    rows = {}
+    d = load_vendored()
+    stream = np.random.default_rng(7).permutation(6000)[5000: 5000 + args.updates]
+    pred = np.concatenate([d["test_x"]] * 5)
+    if Path("checkpoints/fss_cnn_digits").exists():
+        digits = irobotics.load_checkpoint("checkpoints/fss_cnn_digits")
+    else:
+        digits = FSSCNNClassifier([str(i) for i in range(10)], {"center": False}, seed=0)
+        digits.fit_online(d["train_x"][:300], d["train_y"][:300])
+    rows["digits"] = bench(digits, d["train_x"][stream], d["train_y"][stream], pred, args.updates)
+    tx, ty = generate(args.updates, 4242)
+    px, _ = generate(10_000, 4343)
+    if Path("checkpoints/fss_cnn_terrain").exists():
+        rows["terrain"] = bench(irobotics.load_checkpoint("checkpoints/fss_cnn_terrain"), tx, ty, px, args.updates)
+    worst_update = max(r["update_ms_median"] for r in rows.values())
+    worst_pred = min(r["predict_patterns_per_s"] for r in rows.values())
+    result = {"results": rows,
+              "targets": {"update_median_le_5ms": worst_update <= 5.0, "predict_ge_10000_per_s": worst_pred >= 10_000},
+              "machine": {"cpus": os.cpu_count(), "torch_threads": args.threads, "processor": platform.processor() or platform.machine(),
+                          "python": platform.python_version(), "torch": torch.__version__}}
+    for k, r in rows.items():
+        print(f"{k:8s} clusters {r['clusters']}: update median {r['update_ms_median']:.2f} ms (p95 {r['update_ms_p95']:.2f}, "
+              f"max {r['update_ms_max']:.2f}), predict {r['predict_patterns_per_s']:,.0f} patterns/s")
+    Path(args.out).parent.mkdir(parents=True, exist_ok=True)
+    Path(args.out).write_text(json.dumps(result, indent=2) + "\n")
+
+
+if __name__ == "__main__":
+    main()

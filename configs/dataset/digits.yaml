@@ -1,0 +1,5 @@
+# Simulation 2: vendored MNIST (data/mnist/), 19x19 binary. Score other IDX files with
+# dataset.test_images=PATH dataset.test_labels=PATH. Fields: irobotics/agents/fss_cnn/config.py
+defaults:
+  - digits_schema
+  - _self_

@@ -1,0 +1,106 @@
+"""Baselines of the FSS-CNN learning curves; each sees exactly the patterns the FSS-CNN was shown.
+
+* :class:`NearestNeighbour`: 1-NN on the binary pixels (Hamming distance, ties to the earliest pattern).
+* :class:`HammingClusterer`: the SOS's Hamming/MAXNET clusterer alone, on raw pixels (ART1-like):
+  one labelled :class:`irobotics.agents.fss_cnn.sos.Stage` with the top-stage vigilance, the same
+  recall/training loop as the FSS-CNN (a pattern trains only when not recognized), recall by eq.
+  (2)-(3) scores and MAXNET.
+* :func:`train_small_cnn`: a small CNN trained from scratch (conv 16 - pool - conv 32 - pool - linear),
+  Adam, ``steps`` mini-batches of the presented patterns.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import torch
+import torch.nn as nn
+
+from irobotics.agents.fss_cnn.sos import EPSILON, Stage, hamming_scores, match_score, maxnet
+
+
+class NearestNeighbour:
+    def __init__(self, x: np.ndarray, y: np.ndarray):
+        self.x = np.asarray(x, bool).reshape(len(x), -1)
+        self.y = np.asarray(y, np.int64)
+
+    def predict(self, x: np.ndarray, batch: int = 512) -> np.ndarray:
+        t = torch.from_numpy(self.x.astype(np.float32))
+        out = []
+        for i in range(0, len(x), batch):
+            q = torch.from_numpy(np.asarray(x[i: i + batch], np.float32).reshape(-1, self.x.shape[1]))
+            # HD = |q| + |t| - 2 q.t
+            hd = q.sum(1, keepdim=True) + t.sum(1)[None] - 2 * q @ t.T
+            out.append(self.y[hd.argmin(1).numpy()])
+        return np.concatenate(out) if out else np.zeros(0, np.int64)
+
+
+class HammingClusterer:
+    """Labelled Hamming/MAXNET clusters on pixels (no CNN)."""
+
+    def __init__(self, n_classes: int, vigilance: float = 0.9, seed: int = 0, **stage_kw):
+        self.n_classes = n_classes
+        self.stage = Stage(361, vigilance, labelled=True, rng=np.random.default_rng(seed), **stage_kw)
+        self.maxnet_eta_scale = stage_kw.get("maxnet_eta_scale", 0.9)
+
+    def _scores(self, x: np.ndarray) -> np.ndarray:
+        w = self.stage.weights[self.stage.active]
+        lab = self.stage.labels[self.stage.active]
+        s = hamming_scores(w, np.asarray(x, np.float64).reshape(len(x), -1), EPSILON)
+        c = np.zeros((len(x), self.n_classes))
+        for k in np.unique(lab):
+            c[:, k] = s[:, lab == k].max(1)
+        return c
+
+    def predict(self, x: np.ndarray) -> np.ndarray:
+        if self.stage.size == 0:
+            return np.full(len(x), -1, np.int64)
+        c = self._scores(x)
+        out = np.argmax(c, 1)
+        ok = c.max(1) > 0
+        if ok.any():
+            out[ok] = maxnet(c[ok], self.maxnet_eta_scale / c.shape[1], max_iter=1000)
+        return out
+
+    def learn(self, x: np.ndarray, y: int) -> None:
+        v = np.asarray(x, np.float64).reshape(-1)
+        if self.stage.size:
+            pred = int(self.predict(v[None])[0])
+            same = np.flatnonzero(self.stage.active & (self.stage.labels == y))
+            if pred == y and len(same) and match_score(v, self.stage.weights[same]).max() >= self.stage.vigilance:
+                return
+        self.stage.present(v, label=y)
+
+
+class SmallCNN(nn.Module):
+    def __init__(self, n_classes: int):
+        super().__init__()
+        self.body = nn.Sequential(nn.Conv2d(1, 16, 3, padding=1), nn.ReLU(), nn.MaxPool2d(2),
+                                  nn.Conv2d(16, 32, 3, padding=1), nn.ReLU(), nn.MaxPool2d(2),
+                                  nn.Flatten(), nn.Dropout(0.25), nn.Linear(32 * 4 * 4, n_classes))
+
+    def forward(self, x):
+        return self.body(x)
+
+
+def train_small_cnn(x: np.ndarray, y: np.ndarray, n_classes: int, seed: int, steps: int = 300, lr: float = 3e-3,
+                    batch: int = 64) -> SmallCNN:
+    g = torch.Generator().manual_seed(seed)
+    torch.manual_seed(seed)
+    net = SmallCNN(n_classes)
+    opt = torch.optim.Adam(net.parameters(), lr=lr, weight_decay=1e-4)
+    xt = torch.from_numpy(np.asarray(x, np.float32))[:, None]
+    yt = torch.from_numpy(np.asarray(y, np.int64))
+    net.train()
+    for _ in range(steps):
+        idx = torch.randint(0, len(xt), (min(batch, len(xt)),), generator=g)
+        loss = nn.functional.cross_entropy(net(xt[idx]), yt[idx])
+        opt.zero_grad()
+        loss.backward()
+        opt.step()
+    net.eval()
+    return net
+
+
+def predict_small_cnn(net: SmallCNN, x: np.ndarray) -> np.ndarray:
+    with torch.no_grad():
+        return net(torch.from_numpy(np.asarray(x, np.float32))[:, None]).argmax(1).numpy()

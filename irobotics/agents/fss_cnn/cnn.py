@@ -1,0 +1,159 @@
+"""The CNN of the FSS-CNN: S-cell / C-cell stages whose planes are the SOS's clustered features
+(Hwang and Hwang 2019, Section II, last paragraphs, and Section III, "Another part of FSS-CNN").
+
+* Stage 1: S1 has one plane per stage-1 cluster (seed-cell-sized ``k x k`` features of the input);
+  C1 max-pools 3x3 with stride 2 (19x19 -> 10x10).
+* Stage 2: S2 has one plane per stage-2 cluster (``3 x 3 x K1`` windows of the C1 planes); C2 max-pools
+  3x3 with stride 2 (10x10 -> 5x5).
+* Stage 3 (top): one S3 cell per stage-3 cluster (a labelled prototype of the whole C2 response) and
+  one C3 cell per class, the maximum of its S3 cells; MAXNET (eq. of Section II) picks the answer.
+
+S-cell response (Fukushima's neocognitron form): ``s = max(0, cos(w, patch) - theta) / (1 - theta)``,
+where ``cos`` is the cosine between the plane's kernel and the input patch under it (the patch norm
+plays the role of the inhibitory V-cell), and ``theta`` is the S-cell threshold of the stage.
+
+"Trained with the SOS as teacher": each S-plane's kernel is its clustered feature, presented to the
+plane's seed cell; with one-shot reinforcement the seed cell's input weights become the feature (the
+limit of the neocognitron's supervised reinforcement rule), and the shared weights copy it to the
+whole plane. The planes therefore grow exactly as the SOS adds clusters; a pruned cluster's plane
+outputs zero (its kernel is zeroed), so plane indices stay stable.
+
+The decomposition of Step 4 (seed-cell-sized windows around the pattern's pixels, each centred by the
+geometric-mean method) lives here too (:func:`decompose_input`, :func:`decompose_c1`) because it reads
+the same maps the S-cells do.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import torch
+import torch.nn.functional as F
+
+from irobotics.agents.fss_cnn.sos import geometric_mean_center, shift_zero
+
+SIZE = 19
+
+
+def center_patterns(x: np.ndarray) -> np.ndarray:
+    """Geometric-mean centring of whole (N, 19, 19) patterns (integer shift of the on-pixel centroid to (9, 9))."""
+    x = np.asarray(x, bool)
+    out = np.zeros_like(x)
+    n = x.reshape(len(x), -1).sum(1)
+    yy, xx = np.mgrid[0:SIZE, 0:SIZE]
+    with np.errstate(invalid="ignore", divide="ignore"):
+        cy = (x * yy).reshape(len(x), -1).sum(1) / n
+        cx = (x * xx).reshape(len(x), -1).sum(1) / n
+    for i in range(len(x)):
+        if n[i] == 0:
+            continue
+        out[i] = shift_zero(x[i], int(round((SIZE - 1) / 2 - cy[i])), int(round((SIZE - 1) / 2 - cx[i])))
+    return out
+
+
+def decompose_input(x: np.ndarray, k: int, min_pixels: int = 3) -> np.ndarray:
+    """Step 4 for stage 1: ``k x k`` windows around every other on-pixel of one (19, 19) pattern, each
+    recentred by its geometric mean; duplicates removed. Returns (F, k*k) float."""
+    r = k // 2
+    pad = np.pad(np.asarray(x, bool), r)
+    ys, xs = np.nonzero(x)
+    keep = ((ys + xs) % 2) == 0
+    feats = []
+    for y, xx in zip(ys[keep], xs[keep]):
+        win = pad[y: y + k, xx: xx + k]
+        if win.sum() < min_pixels:
+            continue
+        feats.append(geometric_mean_center(win).reshape(-1))
+    if not feats:
+        return np.zeros((0, k * k))
+    return np.unique(np.asarray(feats, np.float64), axis=0)
+
+
+def decompose_c1(c1: np.ndarray, k: int = 3, min_activity: float = 0.05) -> np.ndarray:
+    """Step 4 for stage 2: ``k x k x K1`` windows of the C1 planes (K1, H, W) at the local maxima of the
+    summed activity (the windows are thus centred on their feature). Returns (F, K1*k*k)."""
+    c1 = torch.as_tensor(c1, dtype=torch.float64)
+    tot = c1.sum(0, keepdim=True)[None]
+    peaks = (tot == F.max_pool2d(tot, 3, 1, 1)) & (tot > min_activity * max(float(tot.max()), 1e-12))
+    r = k // 2
+    pad = F.pad(c1, (r, r, r, r))
+    out = [pad[:, y: y + k, x: x + k].reshape(-1).numpy() for y, x in torch.nonzero(peaks[0, 0]).tolist()]
+    if not out:
+        return np.zeros((0, c1.shape[0] * k * k))
+    return np.asarray(out)
+
+
+def s_cells(x: torch.Tensor, kernels: torch.Tensor, theta: float) -> torch.Tensor:
+    """S-cell planes: thresholded cosine between each kernel (P, C, k, k) and the input patches (B, C, H, W)."""
+    k = kernels.shape[-1]
+    num = F.conv2d(x, kernels, padding=k // 2)
+    patch_norm = torch.sqrt(F.conv2d(x * x, torch.ones(1, x.shape[1], k, k, dtype=x.dtype), padding=k // 2))
+    knorm = kernels.flatten(1).norm(dim=1).clamp_min(1e-12)[None, :, None, None]
+    cos = num / (patch_norm * knorm + 1e-9)
+    return torch.clamp(cos - theta, min=0.0) / (1.0 - theta)
+
+
+def c_cells(s: torch.Tensor) -> torch.Tensor:
+    """C-cell planes: 3x3 max pooling with stride 2."""
+    return F.max_pool2d(s, 3, 2, 1)
+
+
+class FSSNet:
+    """The S/C-cell stages as plain tensors (no autograd: the SOS is the only teacher)."""
+
+    def __init__(self, seed_cell: int = 5, window2: int = 3, theta1: float = 0.7, theta2: float = 0.5, c2_weight: float = 0.5,
+                 global_weight: float = 0.0, c1_weight: float = 1.0):
+        self.seed_cell, self.window2, self.theta1, self.theta2 = seed_cell, window2, theta1, theta2
+        self.c1_weight, self.c2_weight, self.global_weight = c1_weight, c2_weight, global_weight
+        self.k1 = torch.zeros(0, 1, seed_cell, seed_cell, dtype=torch.float32)
+        self.k2 = torch.zeros(0, 0, window2, window2, dtype=torch.float32)
+
+    def set_kernels(self, w1: np.ndarray, active1: np.ndarray, w2: np.ndarray, active2: np.ndarray) -> None:
+        """Planes from the stage-1 and stage-2 clusters (inactive, i.e. pruned, clusters give zero planes)."""
+        k = self.seed_cell
+        w1 = np.asarray(w1, np.float32).reshape(-1, 1, k, k) * np.asarray(active1, np.float32)[:, None, None, None]
+        p1 = w1.shape[0]
+        w2 = np.asarray(w2, np.float32).reshape(-1, p1, self.window2, self.window2) if len(w2) else np.zeros((0, p1, self.window2, self.window2), np.float32)
+        w2 = w2 * np.asarray(active2, np.float32)[:, None, None, None]
+        self.k1, self.k2 = torch.from_numpy(np.ascontiguousarray(w1)), torch.from_numpy(np.ascontiguousarray(w2))
+
+    @property
+    def feature_dim(self) -> int:
+        return (int(self.k1.shape[0]) * 101 + int(self.k2.shape[0]) * 26)
+
+    def c1(self, x: np.ndarray | torch.Tensor) -> torch.Tensor:
+        x = torch.as_tensor(np.asarray(x, np.float32))[:, None]
+        if self.k1.shape[0] == 0:
+            return torch.zeros(x.shape[0], 0, 10, 10)
+        return c_cells(s_cells(x, self.k1, self.theta1))
+
+    def c2(self, c1: torch.Tensor) -> torch.Tensor:
+        if self.k2.shape[0] == 0 or c1.shape[1] == 0:
+            return torch.zeros(c1.shape[0], self.k2.shape[0], 5, 5)
+        return c_cells(s_cells(c1, self.k2, self.theta2))
+
+    def features(self, x: np.ndarray, batch: int = 4096) -> np.ndarray:
+        """What the top stage sees, each part of a pattern's vector scaled to its own norm: the C1
+        responses (K1*100, norm ``c1_weight``), the C2 responses (K2*25, norm ``c2_weight``) and the
+        C-cells of the whole retina, i.e. each S1 and S2 plane's maximum over all positions
+        (K1 + K2, norm ``global_weight``: which features are present, wherever they are)."""
+        def unit(v, w):
+            return w * v / v.norm(dim=1, keepdim=True).clamp_min(1e-9)
+
+        out = []
+        with torch.no_grad():
+            for i in range(0, len(x), batch):
+                xb = torch.as_tensor(np.asarray(x[i: i + batch], np.float32))[:, None]
+                if self.k1.shape[0] == 0:
+                    out.append(np.zeros((len(xb), self.feature_dim)))
+                    continue
+                s1 = s_cells(xb, self.k1, self.theta1)
+                c1 = c_cells(s1)
+                if self.k2.shape[0]:
+                    s2 = s_cells(c1, self.k2, self.theta2)
+                    c2, g2 = c_cells(s2).flatten(1), s2.amax((2, 3))
+                else:
+                    c2 = g2 = torch.zeros(len(xb), 0)
+                g = torch.cat([s1.amax((2, 3)), g2], 1)
+                out.append(torch.cat([unit(c1.flatten(1), self.c1_weight), unit(c2, self.c2_weight), unit(g, self.global_weight)], 1)
+                           .numpy().astype(np.float64))
+        return np.concatenate(out) if out else np.zeros((0, self.feature_dim))

@@ -1,0 +1,285 @@
+"""The FSS-CNN classifier and its online loop (Hwang and Hwang 2019, Section III, last paragraph, and
+Section IV-B): a recall phase, and a training phase entered when a presented pattern is not recognized.
+
+``learn(pattern, label)`` is one step of that loop:
+
+1. **Recall.** The pattern (centred by the geometric-mean method) goes through the CNN
+   (:mod:`irobotics.agents.fss_cnn.cnn`); the C3 cell of each class is the best match of its S3
+   cells (top-stage clusters), MAXNET picks the winning class. The pattern counts as *recognized*
+   when the winner has the given label and its match passes the top-stage vigilance V3 (the pattern
+   lies inside that cluster's sensitivity region).
+2. **Training phase** (only when not recognized). While the SOS is plastic (the first
+   ``plastic_patterns`` training-phase patterns), the pattern is decomposed into seed-cell-sized
+   features, each centred by the geometric-mean method, and clustered by SOS stage 1 (vigilance V1);
+   the S1 planes follow the clusters; the C1 response is decomposed and clustered by stage 2 (V2); the
+   S2 planes follow. Then the C2 response is clustered by the labelled top stage (V3, same-label
+   neurons only): it joins a cluster or activates a new neuron (Steps 5-7 of
+   :class:`irobotics.agents.fss_cnn.sos.Stage`, pruning included). When the lower stages changed,
+   every top-stage cluster is rebuilt from its stored member patterns, training the CNN "step by
+   step from the lower to the higher stage". Existing clusters are never dropped by a new class.
+
+Patterns must be (19, 19) or (N, 19, 19) arrays of booleans or of 0/1 values; labels must be one of
+``classes`` (by index or name); anything else raises ``ValueError`` naming the problem.
+``save``/``from_checkpoint`` go through :mod:`irobotics.checkpoint` (kind ``fss_cnn``): the clustered
+features of all three stages, their counters and deactivation parameters, and the stored training
+patterns with their cluster assignment are the checkpoint's tensors.
+"""
+
+from __future__ import annotations
+
+from dataclasses import asdict, fields
+from pathlib import Path
+from typing import Any, Sequence
+
+import numpy as np
+import torch
+
+from irobotics.agents.fss_cnn.cnn import SIZE, FSSNet, center_patterns, decompose_c1, decompose_input
+from irobotics.agents.fss_cnn.config import FSSCNNConfig
+from irobotics.agents.fss_cnn.sos import Stage, maxnet
+
+KIND = "fss_cnn"
+
+
+def check_patterns(patterns: Any) -> tuple[np.ndarray, bool]:
+    """(N, 19, 19) bool from a (19, 19) or (N, 19, 19) binary array; second value: it was a single pattern."""
+    a = np.asarray(patterns)
+    single = a.ndim == 2
+    if single:
+        a = a[None]
+    if a.ndim != 3 or a.shape[1:] != (SIZE, SIZE):
+        raise ValueError(f"patterns must have shape (19, 19) or (N, 19, 19), got {np.shape(patterns)}")
+    if a.dtype != bool:
+        if not (np.issubdtype(a.dtype, np.integer) or np.issubdtype(a.dtype, np.floating)):
+            raise ValueError(f"patterns must be boolean or 0/1 numbers, got dtype {a.dtype}")
+        bad = (a != 0) & (a != 1)
+        if bad.any():
+            raise ValueError(f"patterns must be binary (0/1): found value {a[bad].flat[0]!r}")
+        a = a.astype(bool)
+    return a, single
+
+
+def _make_config(config: FSSCNNConfig | dict | None) -> FSSCNNConfig:
+    if config is None:
+        return FSSCNNConfig()
+    if isinstance(config, FSSCNNConfig):
+        return config
+    known = {f.name for f in fields(FSSCNNConfig)}
+    unknown = sorted(set(config) - known)
+    if unknown:
+        raise ValueError(f"unknown fss_cnn option(s) {unknown}; known: {sorted(known)}")
+    return FSSCNNConfig(**dict(config))
+
+
+class FSSCNNClassifier:
+    """Online FSS-CNN: ``predict(patterns) -> labels`` and ``learn(pattern, label)``."""
+
+    def __init__(self, classes: Sequence[str | int], config: FSSCNNConfig | dict | None = None, seed: int = 0):
+        self.classes = [str(c) for c in classes]
+        if len(self.classes) < 2 or len(set(self.classes)) != len(self.classes):
+            raise ValueError(f"classes must be at least two distinct names, got {list(classes)}")
+        self.config = _make_config(config)
+        self.seed = int(seed)
+        c = self.config
+        self.rng = np.random.default_rng(self.seed)
+        kw = dict(epsilon=c.epsilon, maxnet_eta_scale=c.maxnet_eta_scale, prune_eta=c.prune_eta, prune_min=c.prune_min, rng=self.rng)
+        self.stage1 = Stage(c.seed_cell ** 2, c.vigilance[0], max_neurons=c.max_planes1, **kw)
+        self.stage2 = Stage(0, c.vigilance[1], max_neurons=c.max_planes2, **kw)
+        self.stage3 = Stage(0, c.vigilance[2], labelled=True, **kw)
+        self.net = FSSNet(c.seed_cell, c.window2, c.theta1, c.theta2, c.c2_weight, c.global_weight, c.c1_weight)
+        self.bank = np.zeros((0, SIZE, SIZE), bool)  # centred training-phase patterns (the top clusters' members)
+        self.assign = np.zeros(0, np.int64)  # top-stage neuron of each stored pattern
+        self.presented = 0  # patterns given to learn()
+        self.trained = 0  # of which entered the training phase
+        self._proto = None  # cache of normalized top-stage prototypes
+
+    # -- labels ----------------------------------------------------------------------------------
+    def label_index(self, label: Any) -> int:
+        if isinstance(label, (int, np.integer)) and not isinstance(label, bool):
+            if 0 <= int(label) < len(self.classes):
+                return int(label)
+        elif str(label) in self.classes:
+            return self.classes.index(str(label))
+        raise ValueError(f"label {label!r} is not one of the known classes {self.classes} (or their indices)")
+
+    @property
+    def n_clusters(self) -> tuple[int, int, int]:
+        return self.stage1.size, self.stage2.size, self.stage3.size
+
+    # -- recall ----------------------------------------------------------------------------------
+    def _prepare(self, x: np.ndarray) -> np.ndarray:
+        return center_patterns(x) if self.config.center else x
+
+    def _prototypes(self) -> tuple[np.ndarray, np.ndarray]:
+        if self._proto is None:
+            idx = np.flatnonzero(self.stage3.active)
+            w = self.stage3.weights[idx]
+            wc = w - w.mean(1, keepdims=True)
+            wc /= np.maximum(np.linalg.norm(wc, axis=1, keepdims=True), 1e-12)
+            self._proto = (wc.astype(np.float32), self.stage3.labels[idx])
+        return self._proto
+
+    def _class_scores(self, feats: np.ndarray) -> np.ndarray:
+        """C3 responses (N, C): per class, the best match (Pearson, clipped at 0) of its S3 cells."""
+        proto, labels = self._prototypes()
+        f = feats - feats.mean(1, keepdims=True)
+        f /= np.maximum(np.linalg.norm(f, axis=1, keepdims=True), 1e-12)
+        s = np.maximum(torch.from_numpy(f.astype(np.float32)) @ torch.from_numpy(proto).T, 0).numpy()
+        out = np.zeros((len(feats), len(self.classes)), np.float32)
+        for c in np.unique(labels):
+            out[:, c] = s[:, labels == c].max(1)
+        return out
+
+    def scores(self, patterns: Any) -> np.ndarray:
+        """C3 cell responses (N, C) in [0, 1]."""
+        x, _ = check_patterns(patterns)
+        if self.stage3.size == 0:
+            return np.zeros((len(x), len(self.classes)), np.float32)
+        return self._class_scores(self.net.features(self._prepare(x)))
+
+    def predict_proba(self, patterns: Any) -> np.ndarray:
+        """C3 responses normalized to sum 1 (uniform where no cell responds)."""
+        s = self.scores(patterns).astype(np.float64)
+        tot = s.sum(1, keepdims=True)
+        return np.where(tot > 0, s / np.where(tot > 0, tot, 1), 1.0 / s.shape[1])
+
+    def predict(self, patterns: Any) -> np.ndarray | int:
+        """Class indices (N,) (an int for one (19, 19) pattern); -1 before anything was learned."""
+        x, single = check_patterns(patterns)
+        if self.stage3.size == 0:
+            out = np.full(len(x), -1, np.int64)
+        else:
+            out = self._winners(self._class_scores(self.net.features(self._prepare(x))))
+        return int(out[0]) if single else out
+
+    def _winners(self, c3: np.ndarray) -> np.ndarray:
+        out = np.argmax(c3, 1).astype(np.int64)  # rows where no C3 cell responds at all
+        ok = c3.max(1) > 0
+        if ok.any():
+            out[ok] = maxnet(c3[ok], self.config.maxnet_eta_scale / c3.shape[1], max_iter=1000)
+        return out
+
+    # -- online learning -------------------------------------------------------------------------
+    def learn(self, pattern: Any, label: Any) -> dict[str, Any]:
+        """One step of the online loop. Returns what happened (recognized, trained, created, ...)."""
+        x, single = check_patterns(pattern)
+        if not single and len(x) != 1:
+            raise ValueError(f"learn() takes one pattern of shape (19, 19), got {np.shape(pattern)}")
+        y = self.label_index(label)
+        xc = self._prepare(x)
+        self.presented += 1
+        predicted, match = -1, 0.0
+        if self.stage3.size:
+            c3 = self._class_scores(self.net.features(xc))
+            predicted, match = int(self._winners(c3)[0]), float(c3[0].max())
+            if predicted == y and match >= self.stage3.vigilance:
+                return {"recognized": True, "trained": False, "predicted": predicted, "match": match, "created": False}
+        self.trained += 1
+        plastic = self.config.plastic_patterns < 0 or self.trained <= self.config.plastic_patterns
+        rebuilt = self._train_lower(xc[0]) if plastic else False
+        feat = self.net.features(xc)[0]
+        self.bank = np.concatenate([self.bank, xc])
+        if rebuilt or self.stage3.n != len(feat):
+            self._rebuild_top()
+        res = self.stage3.present(feat, label=y)
+        self.assign = np.append(self.assign, res.index)
+        if res.pruned is not None:
+            self.assign[self.assign == res.pruned] = res.index
+        self._proto = None
+        return {"recognized": False, "trained": True, "predicted": predicted, "match": match, "created": res.created,
+                "pruned": res.pruned, "clusters": self.n_clusters}
+
+    def _train_lower(self, x: np.ndarray) -> bool:
+        """SOS stages 1 and 2 learn from one centred pattern; the S1/S2 planes follow. True if anything changed."""
+        feats1 = decompose_input(x, self.config.seed_cell)
+        if len(feats1) == 0:
+            return False
+        for f in feats1:
+            self.stage1.present(f)
+        self._grow_stage2_inputs()
+        self._set_kernels()
+        c1 = self.net.c1(x[None])[0].numpy()
+        for f in decompose_c1(c1, self.config.window2):
+            self.stage2.present(f)
+        self._set_kernels()
+        return True
+
+    def _grow_stage2_inputs(self) -> None:
+        k2 = self.config.window2 ** 2
+        p1 = len(self.stage1.weights)
+        old = self.stage2.n // k2 if k2 else 0
+        if p1 > old:
+            w = self.stage2.weights.reshape(len(self.stage2.weights), old, k2)
+            self.stage2.weights = np.concatenate([w, np.zeros((len(w), p1 - old, k2))], 1).reshape(len(w), p1 * k2)
+            self.stage2.n = p1 * k2
+
+    def _set_kernels(self) -> None:
+        self.net.set_kernels(self.stage1.weights, self.stage1.active, self.stage2.weights, self.stage2.active)
+
+    def _rebuild_top(self) -> None:
+        """Recompute every top-stage cluster (the mean C2 response of its members) after the lower stages changed."""
+        feats = self.net.features(self.bank[: len(self.assign)])
+        n = len(self.stage3.weights)
+        w = np.zeros((n, feats.shape[1]))
+        if len(self.assign):
+            np.add.at(w, self.assign, feats)
+            cnt = np.bincount(self.assign, minlength=n)
+            w[cnt > 0] /= cnt[cnt > 0, None]
+        self.stage3.weights = w
+        self.stage3.n = feats.shape[1]
+        self._proto = None
+
+    def fit_online(self, patterns: Any, labels: Sequence[Any]) -> list[dict[str, Any]]:
+        """Present patterns one by one, in the given order (Section IV-B's random online presentation)."""
+        x, _ = check_patterns(patterns)
+        if len(labels) != len(x):
+            raise ValueError(f"{len(x)} patterns but {len(labels)} labels")
+        return [self.learn(x[i], labels[i]) for i in range(len(x))]
+
+    # -- persistence -----------------------------------------------------------------------------
+    def tensors(self) -> dict[str, torch.Tensor]:
+        out = {}
+        for name, st in (("stage1", self.stage1), ("stage2", self.stage2), ("stage3", self.stage3)):
+            for k, v in st.state().items():
+                v = np.asarray(v)
+                out[f"{name}.{k}"] = torch.from_numpy(np.ascontiguousarray(v.astype(np.uint8) if v.dtype == bool else v))
+        out["bank.patterns"] = torch.from_numpy(self.bank.astype(np.uint8))
+        out["bank.assign"] = torch.from_numpy(self.assign.astype(np.int64))
+        return out
+
+    def checkpoint_config(self) -> dict[str, Any]:
+        return {"classes": self.classes, "agent": asdict(self.config), "seed": self.seed,
+                "presented": self.presented, "trained": self.trained,
+                "stage_inputs": [self.stage1.n, self.stage2.n, self.stage3.n]}
+
+    def save(self, directory: str | Path, *, experiment: str = "fss_cnn", metrics: dict | None = None,
+             extra_meta: dict | None = None) -> Path:
+        from irobotics.checkpoint import save_checkpoint
+
+        return save_checkpoint(directory, self.tensors(), self.checkpoint_config(), kind=KIND, experiment=experiment,
+                               step=self.presented, metrics=metrics, extra_meta=extra_meta)
+
+    @classmethod
+    def from_checkpoint(cls, ckpt) -> "FSSCNNClassifier":
+        cfg = ckpt.config
+        obj = cls(cfg["classes"], cfg["agent"], seed=int(cfg.get("seed", 0)) + int(cfg.get("presented", 0)))
+        t = {k: v.numpy() for k, v in ckpt.tensors.items()}
+        for i, (name, st) in enumerate((("stage1", obj.stage1), ("stage2", obj.stage2), ("stage3", obj.stage3))):
+            st.n = int(cfg["stage_inputs"][i])
+            st.load_state({k: t[f"{name}.{k}"] for k in ("weights", "counts", "pr", "active", "labels")})
+        obj.bank = t["bank.patterns"].astype(bool).reshape(-1, SIZE, SIZE)
+        obj.assign = t["bank.assign"].astype(np.int64)
+        if len(obj.assign) != len(obj.bank) or (len(obj.assign) and obj.assign.max() >= len(obj.stage3.weights)):
+            raise ValueError("bank.assign does not fit the stored patterns and top-stage clusters")
+        obj.presented, obj.trained = int(cfg.get("presented", 0)), int(cfg.get("trained", 0))
+        obj._set_kernels()
+        return obj
+
+    @classmethod
+    def load(cls, path: str | Path) -> "FSSCNNClassifier":
+        from irobotics.checkpoint import load_checkpoint
+
+        obj = load_checkpoint(path)
+        if not isinstance(obj, cls):
+            raise ValueError(f"{path} holds a {type(obj).__name__}, not an FSS-CNN classifier")
+        return obj

@@ -1,0 +1,1 @@
+"""Vendored data sets (``data/``) and their loaders."""

@@ -1,0 +1,143 @@
+"""Configs of the three RA605 environments (Tsai et al., iRobotics 2(3), 2019, Sections V-VIII).
+
+Paper values: k_d = b_d = m_d = 100, K_P = 0.75, K_I = 0.01 (Section VII-B), 1 kHz control (Section II),
+target force 19.61 N (Section VIII-A), friction 0.3 N m (Section VII). Everything else (environment
+stiffness - the printed 0.5 N/m is implausible -, approach profile, joint-loop bandwidth, hand model,
+teaching gains) is a design choice of this project, documented in docs/arm.md.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from irobotics.errors import check
+
+
+@dataclass
+class ArmCommon:
+    dt: float = 0.001  # control and physics period (1 kHz, Section II)
+    decimation: int = 10  # control periods per env step (the action is held for decimation * dt)
+    # joint loops, eqs. (30)-(31)
+    wn: float = 60.0  # rad/s
+    zeta: float = 1.0
+    ki_ratio: float = 0.1  # K_I = ki_ratio * K_P * w_n (0: the paper's PD)
+    prefilter: bool = True
+    gravity_ff: bool = True
+    # impedance, eqs. (23)-(29)
+    m_d: float = 100.0
+    b_d: float = 100.0
+    k_d: float = 100.0
+    compliance: float = 0.0  # c_f (m/N) of F(D); 0 -> 1/k_d (physical impedance); 1.0 -> the literal text
+    K_p: float = 0.75
+    K_i: float = 0.01
+    action_scale: float = 0.002  # residual action -> metres (force / surface) or N m x 1000 (teaching)
+
+    def _check_common(self) -> None:
+        check(0 < self.dt <= 0.01, "env.dt", f"must be in (0, 0.01] s, got {self.dt}")
+        check(self.decimation >= 1, "env.decimation", f"must be >= 1, got {self.decimation}")
+        check(self.wn > 0 and self.zeta > 0, "env.wn/env.zeta", f"must be positive, got {self.wn}, {self.zeta}")
+        check(self.wn * self.dt < 0.3, "env.wn", f"w_n * dt = {self.wn * self.dt:.3f} is too large for a discrete loop (< 0.3)")
+        check(0 <= self.ki_ratio < 2 * self.zeta, "env.ki_ratio", f"must be in [0, 2 zeta) for stability, got {self.ki_ratio}")
+        for k in ("m_d", "b_d", "k_d"):
+            check(getattr(self, k) > 0, f"env.{k}", f"must be positive, got {getattr(self, k)}")
+        check(self.compliance >= 0, "env.compliance", f"must be >= 0 (0 = 1/k_d), got {self.compliance}")
+        check(self.K_p >= 0 and self.K_i >= 0, "env.K_p/env.K_i", f"must be >= 0, got {self.K_p}, {self.K_i}")
+        check(self.action_scale >= 0, "env.action_scale", f"must be >= 0, got {self.action_scale}")
+
+
+@dataclass
+class ArmForceConfig(ArmCommon):
+    name: str = "arm_force"
+    target_force: float = 19.61  # N (2 kgf)
+    cell_position: list[float] = field(default_factory=lambda: [0.45, 0.0, 0.25])  # top of the load cell (m)
+    cell_stiffness: float = 5000.0  # N/m
+    cell_damping: float = 200.0  # N s/m (a damped scale: keeps the contact mode of the 100 kg impedance damped)
+    start_height: float = 0.005  # probe tip above the cell at the start (m)
+    hold_before: float = 0.5  # s
+    press_time: float = 6.0  # s, minimum-jerk reference from start to the goal
+    hold_after: float = 4.0  # s
+    steady_window: float = 2.0  # s at the end averaged for the steady-state force
+
+    def __post_init__(self) -> None:
+        self._check_common()
+        check(self.target_force > 0, "env.target_force", f"must be positive, got {self.target_force}")
+        check(len(self.cell_position) == 3, "env.cell_position", f"needs x, y, z, got {self.cell_position}")
+        check(self.cell_stiffness > 0, "env.cell_stiffness", f"must be positive, got {self.cell_stiffness}")
+        check(self.cell_damping >= 0, "env.cell_damping", f"must be >= 0, got {self.cell_damping}")
+        check(self.start_height >= 0, "env.start_height", f"must be >= 0, got {self.start_height}")
+        check(self.press_time > 0 and self.hold_before >= 0 and self.hold_after > 0, "env.press_time/hold",
+              "press_time and hold_after must be positive, hold_before >= 0")
+        check(0 < self.steady_window <= self.hold_after, "env.steady_window",
+              f"must be in (0, hold_after={self.hold_after}], got {self.steady_window}")
+
+    @property
+    def duration(self) -> float:
+        return self.hold_before + self.press_time + self.hold_after
+
+
+@dataclass
+class ArmSurfaceConfig(ArmCommon):
+    name: str = "arm_surface"
+    target_force: float = 10.0  # N normal contact force while tracking
+    surface_position: list[float] = field(default_factory=lambda: [0.45, 0.0, 0.25])  # top centre (m)
+    surface_stiffness: float = 3000.0  # N/m
+    surface_damping: float = 50.0
+    surface_friction: float = 0.0  # 0: frictionless probe-surface contact
+    radius: float = 0.05  # m, circle of Fig. 7
+    period: float = 3.0  # s per lap (the paper simulates 3 s)
+    laps: int = 2
+    press_time: float = 6.0
+    settle_time: float = 1.0
+
+    def __post_init__(self) -> None:
+        self._check_common()
+        check(self.target_force > 0, "env.target_force", f"must be positive, got {self.target_force}")
+        check(len(self.surface_position) == 3, "env.surface_position", f"needs x, y, z, got {self.surface_position}")
+        check(self.surface_stiffness > 0, "env.surface_stiffness", f"must be positive, got {self.surface_stiffness}")
+        check(self.surface_friction >= 0, "env.surface_friction", f"must be >= 0, got {self.surface_friction}")
+        check(0 < self.radius <= 0.12, "env.radius", f"must be in (0, 0.12] m (surface size), got {self.radius}")
+        check(self.period > 0 and self.laps >= 1, "env.period/laps", "period must be positive and laps >= 1")
+        check(self.press_time > 0 and self.settle_time >= 0, "env.press_time", "must be positive")
+
+    @property
+    def duration(self) -> float:
+        return self.press_time + self.settle_time + self.laps * self.period
+
+
+@dataclass
+class ArmTeachingConfig(ArmCommon):
+    name: str = "arm_teaching"
+    hand_gain: float = 4.0  # K_h: joint torque per unit of J^T f_h
+    hand_stiffness: float = 150.0  # N/m, simulated hand pulling the probe towards its path point
+    hand_damping: float = 8.0  # N s/m
+    hand_speed: float = 0.05  # m/s along the path
+    path: list[list[float]] = field(default_factory=lambda: [[0.0, 0.0, 0.0], [0.0, 0.10, 0.0], [0.0, 0.10, 0.06],
+                                                             [-0.06, 0.10, 0.06]])  # offsets from the start TCP (m)
+    hold_time: float = 1.0  # hand holds at the end of the path
+    release_time: float = 2.0  # s after release over which drift is measured
+    virtual_damping: list[float] = field(default_factory=lambda: [6.0, 6.0, 3.0, 0.5, 0.5, 0.2])
+    friction_comp: bool = True
+    record_fps: int = 50  # LeRobot recording rate
+
+    def __post_init__(self) -> None:
+        self._check_common()
+        check(self.hand_gain > 0, "env.hand_gain", f"must be positive, got {self.hand_gain}")
+        check(self.hand_stiffness > 0 and self.hand_damping >= 0, "env.hand_stiffness/hand_damping", "must be positive / >= 0")
+        check(self.hand_speed > 0, "env.hand_speed", f"must be positive, got {self.hand_speed}")
+        check(len(self.path) >= 2 and all(len(p) == 3 for p in self.path), "env.path", "needs >= 2 points of 3 coordinates")
+        check(len(self.virtual_damping) == 6 and all(v >= 0 for v in self.virtual_damping), "env.virtual_damping",
+              "needs 6 non-negative values")
+        check(self.record_fps >= 1 and round(1.0 / (self.dt * self.record_fps)) * self.dt * self.record_fps > 0.999,
+              "env.record_fps", f"1/record_fps must be a multiple of dt, got {self.record_fps}")
+        check(self.hold_time >= 0 and self.release_time > 0, "env.hold_time/release_time", "must be >= 0 / positive")
+
+    @property
+    def path_length(self) -> float:
+        import numpy as np
+
+        p = np.asarray(self.path, float)
+        return float(np.linalg.norm(np.diff(p, axis=0), axis=1).sum())
+
+    @property
+    def duration(self) -> float:
+        return self.path_length / self.hand_speed + self.hold_time + self.release_time

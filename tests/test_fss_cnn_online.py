@@ -1,0 +1,140 @@
+"""FSS-CNN classifier: online learning, bad input, unknown classes, checkpoint round trip, the MNIST loader."""
+
+import gzip
+import shutil
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+import irobotics
+from irobotics.agents.fss_cnn import FSSCNNClassifier
+from irobotics.datasets import mnist
+from irobotics.envs.terrain.laser_patterns import CLASSES, generate, paper_set
+from irobotics.errors import CheckpointError, DataError
+
+
+@pytest.fixture(scope="module")
+def terrain():
+    x, y = generate(40, seed=3)
+    hx, hy = generate(300, seed=1_000_000)
+    return x, y, hx, hy
+
+
+@pytest.fixture(scope="module")
+def trained(terrain):
+    x, y, _, _ = terrain
+    clf = FSSCNNClassifier(CLASSES, {"theta1": 0.5}, seed=0)
+    clf.fit_online(x, y)
+    return clf
+
+
+def test_online_learning_improves_accuracy(terrain):
+    x, y, hx, hy = terrain
+    clf = FSSCNNClassifier(CLASSES, {"theta1": 0.5}, seed=0)
+    assert (clf.predict(hx) == -1).all()  # nothing learned yet
+    accs = []
+    for lo, hi in ((0, 4), (4, 40)):
+        clf.fit_online(x[lo:hi], y[lo:hi])
+        accs.append((clf.predict(hx) == hy).mean())
+    assert accs[1] > accs[0] + 0.04
+    assert accs[1] > 0.5  # well above the 0.25 of chance on four classes
+    # every pattern the network was trained on is recalled with its label (top clusters keep their members)
+    assert (clf.predict(clf.bank) == clf.stage3.labels[clf.assign]).mean() >= 0.9
+
+
+def test_recognized_patterns_do_not_train_and_unknown_classes_keep_old_clusters():
+    px, py = paper_set()
+    clf = FSSCNNClassifier(CLASSES, seed=0)
+    clf.learn(px[0], "corner")
+    r = clf.learn(px[0], "corner")
+    assert r["recognized"] and not r["trained"] and clf.trained == 1
+    before = clf.stage3.weights[clf.stage3.active].copy()
+    r = clf.learn(px[9], "clear")  # a class never seen: recall fails, training adds a cluster
+    assert r["trained"] and r["created"] and clf.stage3.size == 2
+    assert clf.predict(px[9]) == CLASSES.index("clear") and clf.predict(px[0]) == CLASSES.index("corner")
+    assert clf.stage3.labels[clf.stage3.active].tolist() == [0, 2] and len(before) == 1
+
+
+def test_bad_input_is_rejected_with_clear_errors(trained):
+    with pytest.raises(ValueError, match=r"shape \(19, 19\)"):
+        trained.predict(np.zeros((3, 20, 19), bool))
+    with pytest.raises(ValueError, match="binary"):
+        trained.predict(np.full((19, 19), 0.5))
+    with pytest.raises(ValueError, match="known classes"):
+        trained.learn(np.zeros((19, 19), bool), "cliff")
+    with pytest.raises(ValueError, match="known classes"):
+        trained.learn(np.zeros((19, 19), bool), 7)
+    with pytest.raises(ValueError, match="one pattern"):
+        trained.learn(np.zeros((2, 19, 19), bool), 0)
+    from irobotics.agents.fss_cnn.config import FSSCNNConfig
+    from irobotics.errors import ConfigError
+
+    with pytest.raises(ConfigError, match=r"vigilance\[1\]"):
+        FSSCNNConfig(vigilance=[0.1, 1.2, 0.9])
+    with pytest.raises(ConfigError, match="eta"):
+        FSSCNNConfig(maxnet_eta_scale=1.0)
+    with pytest.raises(ValueError, match="unknown fss_cnn option"):
+        FSSCNNClassifier(CLASSES, {"vigilence": [0.1, 0.4, 0.9]})
+
+
+def test_checkpoint_round_trip_in_a_fresh_process(trained, terrain, tmp_path):
+    _, _, hx, hy = terrain
+    path = trained.save(tmp_path / "ckpt", experiment="test")
+    np.save(tmp_path / "x.npy", hx)
+    code = ("import sys, numpy as np, irobotics; c = irobotics.load_checkpoint(sys.argv[1]); "
+            "np.save(sys.argv[3], c.predict(np.load(sys.argv[2]))); print(type(c).__name__, c.n_clusters)")
+    out = subprocess.run([sys.executable, "-c", code, str(path), str(tmp_path / "x.npy"), str(tmp_path / "p.npy")],
+                         capture_output=True, text=True, check=True)
+    np.testing.assert_array_equal(np.load(tmp_path / "p.npy"), trained.predict(hx))
+    assert out.stdout.split()[0] == "FSSCNNClassifier"
+    loaded = irobotics.load_checkpoint(path)
+    np.testing.assert_array_equal(loaded.stage1.weights, trained.stage1.weights)  # the clustered features are stored
+    np.testing.assert_array_equal(loaded.bank, trained.bank)
+    assert loaded.n_clusters == trained.n_clusters and loaded.classes == list(CLASSES)
+    # it keeps learning online after loading, without losing what it knew
+    r = loaded.learn(hx[0], int(hy[0]))
+    assert loaded.stage3.size >= trained.stage3.size - (1 if r.get("pruned") is not None else 0)
+    (path / "model.safetensors").write_bytes(b"garbage")
+    with pytest.raises(CheckpointError, match="SHA-256"):
+        irobotics.load_checkpoint(path)
+
+
+def test_vendored_mnist_split_and_patterns():
+    d = mnist.load_vendored()
+    assert d["train_x"].shape == (6000, 19, 19) and d["test_x"].shape == (2000, 19, 19)
+    assert d["train_x"].dtype == bool and set(np.unique(d["train_y"])) == set(range(10))
+    assert 0.05 < d["train_x"].mean() < 0.4
+
+
+def test_mnist_errors_on_missing_or_altered_files(tmp_path):
+    for name in (mnist.IMAGES, mnist.LABELS, "SHA256SUMS"):
+        shutil.copy(mnist.DATA_DIR / name, tmp_path / name)
+    mnist.verify_checksums(tmp_path)
+    raw = bytearray((tmp_path / mnist.LABELS).read_bytes())
+    raw[-1] ^= 1
+    (tmp_path / mnist.LABELS).write_bytes(bytes(raw))
+    with pytest.raises(DataError, match="SHA-256"):
+        mnist.load_vendored(tmp_path)
+    (tmp_path / mnist.IMAGES).unlink()
+    with pytest.raises(DataError, match="missing"):
+        mnist.verify_checksums(tmp_path)
+
+
+def test_any_idx_pair_plain_or_gz(tmp_path):
+    imgs = np.zeros((3, 28, 28), np.uint8); imgs[:, 10:18, 13:15] = 255
+    header = lambda magic, shape: bytes([0, 0, 8, magic]) + b"".join(int(s).to_bytes(4, "big") for s in shape)
+    (tmp_path / "i.idx").write_bytes(header(3, imgs.shape) + imgs.tobytes())
+    with gzip.open(tmp_path / "l.idx.gz", "wb") as f:
+        f.write(header(1, (3,)) + bytes([1, 7, 9]))
+    x, y = mnist.load_test_pair(tmp_path / "i.idx", tmp_path / "l.idx.gz")
+    assert x.shape == (3, 19, 19) and x.any() and list(y) == [1, 7, 9]
+    (tmp_path / "short.idx").write_bytes(header(3, (4, 28, 28)) + imgs.tobytes())
+    with pytest.raises(DataError, match="truncated"):
+        mnist.read_idx(tmp_path / "short.idx")
+    (tmp_path / "bad.idx").write_bytes(b"PK\x03\x04" + b"0" * 20)
+    with pytest.raises(DataError, match="magic"):
+        mnist.read_idx(tmp_path / "bad.idx")
+    with pytest.raises(DataError, match="not found"):
+        mnist.read_idx(tmp_path / "nope.idx")

@@ -1,0 +1,96 @@
+"""Training end to end: artefacts, determinism, resume after a kill (trainer level and CLI level)."""
+
+import json
+import signal
+import subprocess
+import sys
+import time
+
+import pytest
+import torch
+
+from irobotics.agents.dqn.config import DuelingDQNConfig
+from irobotics.agents.dqn.train import DuelingDQNTrainer
+from irobotics.envs.homeostatic.config import HomeostaticConfig
+from irobotics.run import Run
+
+from .conftest import ROOT, TINY_DDQN, run_dir_of
+
+ENV = HomeostaticConfig(episode_steps=50)
+AGENT = DuelingDQNConfig(total_frames=2400, num_envs=8, learning_starts=400, batch_size=32, buffer_size=3000,
+                         dev_every=800, checkpoint_every=800, dev_episodes=2, hidden=[32, 32], head_hidden=16)
+
+
+class Killed(Exception):
+    pass
+
+
+def test_resumed_training_equals_uninterrupted_training(tmp_path):
+    torch.set_num_threads(1)
+    full = DuelingDQNTrainer(ENV, AGENT, seed=3)
+    full.run(progress=False)
+
+    run = Run(tmp_path)
+
+    def save_then_die(trainer):
+        run.save_train_state(trainer.state_dict())
+        raise Killed
+
+    with pytest.raises(Killed):
+        DuelingDQNTrainer(ENV, AGENT, seed=3).run(on_checkpoint=save_then_die, progress=False)
+    resumed = DuelingDQNTrainer(ENV, AGENT, seed=3)
+    resumed.load_state_dict(run.load_train_state())
+    assert 800 <= resumed.frames < AGENT.total_frames
+    resumed.run(progress=False)
+    assert resumed.frames == full.frames
+    for (k, a), (_, b) in zip(full.network.state_dict().items(), resumed.network.state_dict().items()):
+        assert torch.equal(a, b), k
+    assert full.result.episode_rewards == resumed.result.episode_rewards
+
+
+def test_train_writes_every_artefact_and_same_seed_gives_same_metrics(cli, tmp_path):
+    runs = [run_dir_of(cli("train.py", *TINY_DDQN, f"paths.run_root={tmp_path / str(i)}", "seed=5")) for i in range(2)]
+    d = runs[0]
+    for name in ("config.yaml", "metrics.json", "report.md", "training_reward.png", "episode_drives.png",
+                 "episode_mood.png", "checkpoint/model.safetensors", "checkpoint/config.yaml", "checkpoint/meta.json",
+                 "train_state/state.json"):
+        assert (d / name).is_file(), name
+    assert any((d / "tb").iterdir()), "TensorBoard logs"
+    assert d.parent.name == "homeostatic_ddqn"
+    m0, m1 = (json.loads((r / "metrics.json").read_text()) for r in runs)
+    assert m0 == m1
+    assert set(m0["rsr"]) == {"ddqn", "greedy", "random", "sb3_dqn"}
+    meta = json.loads((d / "checkpoint" / "meta.json").read_text())
+    assert meta["step"] == 3200 and meta["experiment"] == "homeostatic_ddqn" and meta["git_commit"]
+
+
+def test_cli_resume_after_kill(tmp_path):
+    args = [a for a in TINY_DDQN if not a.startswith("agent.total_frames")] + ["agent.total_frames=40000", f"paths.run_root={tmp_path}"]
+    proc = subprocess.Popen([sys.executable, str(ROOT / "train.py"), *args], cwd=ROOT, stdout=subprocess.PIPE,
+                            stderr=subprocess.STDOUT, text=True)
+    deadline = time.time() + 240
+    state = None
+    while time.time() < deadline and proc.poll() is None:
+        found = list(tmp_path.glob("homeostatic_ddqn/*/train_state/state.json"))
+        if found:
+            state = found[0]
+            break
+        time.sleep(0.2)
+    assert state is not None, "no training state was written before the deadline"
+    proc.send_signal(signal.SIGKILL)
+    proc.wait()
+    run_dir = state.parent.parent
+    assert not (run_dir / "metrics.json").exists(), "killed before the end"
+    out = subprocess.run([sys.executable, str(ROOT / "train.py"), *args[:-2], "agent.total_frames=4800",
+                          f"resume={run_dir}"], cwd=ROOT, capture_output=True, text=True, timeout=300)
+    assert out.returncode == 0, out.stderr[-3000:]
+    assert "resumed from" in out.stdout
+    assert run_dir_of(out) == run_dir
+    meta = json.loads((run_dir / "checkpoint" / "meta.json").read_text())
+    assert meta["step"] == 4800
+
+
+def test_resume_of_a_folder_without_state_is_a_clear_error(cli, tmp_path):
+    proc = cli("train.py", *TINY_DDQN, f"resume={tmp_path}", check=False)
+    assert proc.returncode != 0
+    assert "train_state" in proc.stderr
