@@ -39,6 +39,7 @@ LOADERS: dict[str, str] = {
     "homeostatic_ddqn": "irobotics.agents.dqn.policy:DuelingDQNPolicy",
     "homeostatic_sb3_dqn": "irobotics.agents.dqn.baselines:SB3DQNPolicy",
     "fss_cnn": "irobotics.agents.fss_cnn.online:FSSCNNClassifier",
+    "omni_residual": "irobotics.agents.residual.policy:ResidualPolicy",
 }
 
 

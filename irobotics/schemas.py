@@ -17,3 +17,9 @@ from irobotics.envs.arm.config import ArmForceConfig, ArmSurfaceConfig, ArmTeach
 register_schema("env", "arm_force", ArmForceConfig)
 register_schema("env", "arm_surface", ArmSurfaceConfig)
 register_schema("env", "arm_teaching", ArmTeachingConfig)
+
+from irobotics.agents.residual.config import SACResidualConfig  # noqa: E402
+from irobotics.envs.omni.config import OmniConfig  # noqa: E402
+
+register_schema("env", "omni", OmniConfig)
+register_schema("agent", "sac_residual", SACResidualConfig)

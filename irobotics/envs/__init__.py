@@ -12,6 +12,7 @@ _ENVS = {
     "irobotics/ArmForceRegulation-v0": dict(entry_point="irobotics.envs.arm.envs:ArmForceRegulationEnv", disable_env_checker=True),
     "irobotics/ArmSurfaceTracking-v0": dict(entry_point="irobotics.envs.arm.envs:ArmSurfaceTrackingEnv", disable_env_checker=True),
     "irobotics/ArmCompliantTeaching-v0": dict(entry_point="irobotics.envs.arm.envs:ArmCompliantTeachingEnv", disable_env_checker=True),
+    "irobotics/OmniResidual-v0": dict(entry_point="irobotics.envs.omni.envs:OmniResidualEnv", disable_env_checker=True),
 }
 
 for _env_id, _spec in _ENVS.items():

@@ -15,6 +15,7 @@ TASKS: dict[str, str] = {
     "homeostatic": "irobotics.tasks.homeostatic",
     "arm": "irobotics.tasks.arm",
     "fss_cnn": "irobotics.tasks.fss_cnn",
+    "omni": "irobotics.tasks.omni",
 }
 
 

@@ -136,10 +136,11 @@ def _report(cfg: RunConfig, run: Run, results: dict, metrics: dict, training: di
     lines = [f"# {cfg.experiment}: homeostatic social robot", "",
              f"{metrics['episodes']} evaluation episodes of {cfg.env.episode_steps} steps, seeds "
              f"{metrics['seeds'][0]}..{metrics['seeds'][1]} (never used in training or model selection).", ""]
-    rows = [[name, r["rsr"], float(r["episode_rsr"].min()), r["mean_reward"], r["positive_mood_share"]] for name, r in results.items()]
-    rows += [["paper: Wu et al. (DDQN)", PAPER["rsr"], float("nan"), PAPER["test_reward"], float("nan")],
-             ["paper: Yang et al. [17]", PAPER["rsr_yang"], float("nan"), float("nan"), float("nan")],
-             ["paper: Lin et al. [16]", PAPER["rsr_lin"], float("nan"), float("nan"), float("nan")]]
+    rows = [[name, f"{r['rsr']:.5f}", f"{r['episode_rsr'].min():.3f}", r["mean_reward"], r["positive_mood_share"]]
+            for name, r in results.items()]
+    rows += [["paper: Wu et al. (DDQN)", f"{PAPER['rsr']:.4f}", "n/a", PAPER["test_reward"], "n/a"],
+             ["paper: Yang et al. [17]", f"{PAPER['rsr_yang']:.2f}", "n/a", "n/a", "n/a"],
+             ["paper: Lin et al. [16]", f"{PAPER['rsr_lin']:.2f}", "n/a", "n/a", "n/a"]]
     lines += ["## Robot Secure Rate (eq. 5) and reward", "",
               markdown_table(["policy", "RSR", "worst episode RSR", "mean episode reward", "positive mood share"], rows), "",
               "Rewards are not directly comparable with the paper's 770.19: the paper gives neither its drive dynamics "

@@ -12,15 +12,15 @@ class DuelingDQNConfig:
     """Wang et al. 2016 dueling head, van Hasselt et al. 2016 double-Q targets, soft target updates."""
 
     name: str = "ddqn"
-    total_frames: int = 600_000  # environment steps over all parallel robots
-    num_envs: int = 16
-    steps_per_iter: int = 4  # batched env steps between optimisation phases
-    updates_per_iter: int = 4
-    batch_size: int = 256
+    total_frames: int = 500_000  # environment steps over all parallel robots
+    num_envs: int = 32
+    steps_per_iter: int = 2  # batched env steps between optimisation phases
+    updates_per_iter: int = 1
+    batch_size: int = 1024
     buffer_size: int = 200_000
     learning_starts: int = 10_000
-    lr: float = 5e-4
-    gamma: float = 0.98
+    lr: float = 3e-4
+    gamma: float = 0.99
     hidden: list[int] = field(default_factory=lambda: [128, 128])  # shared feature MLP
     head_hidden: int = 128  # hidden width of the value and advantage streams
     eps_start: float = 1.0
@@ -30,8 +30,8 @@ class DuelingDQNConfig:
     loss_function: str = "smooth_l1"
     grad_clip: float = 10.0
     checkpoint_every: int = 50_000  # frames between resumable checkpoints
-    dev_every: int = 50_000  # frames between greedy evaluations on the dev seeds (model selection)
-    dev_episodes: int = 16
+    dev_every: int = 25_000  # frames between greedy evaluations on the dev seeds (model selection)
+    dev_episodes: int = 32
     dev_seed: int = 500_000  # dev seeds: dev_seed + i, disjoint from training (< 500000) and eval (>= 1e6)
 
     def __post_init__(self) -> None:
@@ -58,11 +58,11 @@ class SB3DQNConfig:
 
     name: str = "sb3_dqn"
     total_timesteps: int = 200_000
-    lr: float = 5e-4
+    lr: float = 3e-4
     buffer_size: int = 100_000
     learning_starts: int = 5_000
     batch_size: int = 64
-    gamma: float = 0.98
+    gamma: float = 0.99
     train_freq: int = 4
     gradient_steps: int = 1
     target_update_interval: int = 2_000

@@ -85,11 +85,10 @@ def decompose_c1(c1: np.ndarray, k: int = 3, min_activity: float = 0.05) -> np.n
 def s_cells(x: torch.Tensor, kernels: torch.Tensor, theta: float) -> torch.Tensor:
     """S-cell planes: thresholded cosine between each kernel (P, C, k, k) and the input patches (B, C, H, W)."""
     k = kernels.shape[-1]
-    num = F.conv2d(x, kernels, padding=k // 2)
-    patch_norm = torch.sqrt(F.conv2d(x * x, torch.ones(1, x.shape[1], k, k, dtype=x.dtype), padding=k // 2))
-    knorm = kernels.flatten(1).norm(dim=1).clamp_min(1e-12)[None, :, None, None]
-    cos = num / (patch_norm * knorm + 1e-9)
-    return torch.clamp(cos - theta, min=0.0) / (1.0 - theta)
+    knorm = kernels.flatten(1).norm(dim=1).clamp_min(1e-12)[:, None, None, None]
+    cos = F.conv2d(x, kernels / knorm, padding=k // 2)
+    patch_norm = torch.sqrt(F.conv2d(x * x, torch.ones(1, x.shape[1], k, k, dtype=x.dtype), padding=k // 2)).add_(1e-9)
+    return cos.div_(patch_norm).sub_(theta).clamp_(min=0.0).mul_(1.0 / (1.0 - theta))
 
 
 def c_cells(s: torch.Tensor) -> torch.Tensor:
@@ -118,7 +117,8 @@ class FSSNet:
 
     @property
     def feature_dim(self) -> int:
-        return (int(self.k1.shape[0]) * 101 + int(self.k2.shape[0]) * 26)
+        k1, k2 = int(self.k1.shape[0]), int(self.k2.shape[0])
+        return (k1 * 100 if self.c1_weight > 0 else 0) + (k2 * 25 if self.c2_weight > 0 else 0) + ((k1 + k2) if self.global_weight > 0 else 0)
 
     def c1(self, x: np.ndarray | torch.Tensor) -> torch.Tensor:
         x = torch.as_tensor(np.asarray(x, np.float32))[:, None]
@@ -135,7 +135,8 @@ class FSSNet:
         """What the top stage sees, each part of a pattern's vector scaled to its own norm: the C1
         responses (K1*100, norm ``c1_weight``), the C2 responses (K2*25, norm ``c2_weight``) and the
         C-cells of the whole retina, i.e. each S1 and S2 plane's maximum over all positions
-        (K1 + K2, norm ``global_weight``: which features are present, wherever they are)."""
+        (K1 + K2, norm ``global_weight``: which features are present, wherever they are). Parts of weight
+        0 are left out."""
         def unit(v, w):
             return w * v / v.norm(dim=1, keepdim=True).clamp_min(1e-9)
 
@@ -148,12 +149,12 @@ class FSSNet:
                     continue
                 s1 = s_cells(xb, self.k1, self.theta1)
                 c1 = c_cells(s1)
-                if self.k2.shape[0]:
+                if self.k2.shape[0] and (self.c2_weight > 0 or self.global_weight > 0):
                     s2 = s_cells(c1, self.k2, self.theta2)
                     c2, g2 = c_cells(s2).flatten(1), s2.amax((2, 3))
                 else:
                     c2 = g2 = torch.zeros(len(xb), 0)
                 g = torch.cat([s1.amax((2, 3)), g2], 1)
-                out.append(torch.cat([unit(c1.flatten(1), self.c1_weight), unit(c2, self.c2_weight), unit(g, self.global_weight)], 1)
-                           .numpy().astype(np.float64))
+                parts = [unit(v, w) for v, w in ((c1.flatten(1), self.c1_weight), (c2, self.c2_weight), (g, self.global_weight)) if w > 0]
+                out.append(torch.cat(parts, 1).numpy().astype(np.float64))
         return np.concatenate(out) if out else np.zeros((0, self.feature_dim))

@@ -21,8 +21,10 @@ Section IV-B): a recall phase, and a training phase entered when a presented pat
 Patterns must be (19, 19) or (N, 19, 19) arrays of booleans or of 0/1 values; labels must be one of
 ``classes`` (by index or name); anything else raises ``ValueError`` naming the problem.
 ``save``/``from_checkpoint`` go through :mod:`irobotics.checkpoint` (kind ``fss_cnn``): the clustered
-features of all three stages, their counters and deactivation parameters, and the stored training
-patterns with their cluster assignment are the checkpoint's tensors.
+features of stages 1 and 2 (the S1/S2 kernels), the counters, labels and deactivation parameters of
+all three stages, and the stored training patterns with their top-cluster assignment are the
+checkpoint's tensors; the top clusters' weights (the mean C2 response of their members) are rebuilt
+from those on loading, which keeps the checkpoint small.
 """
 
 from __future__ import annotations
@@ -91,7 +93,8 @@ class FSSCNNClassifier:
         self.assign = np.zeros(0, np.int64)  # top-stage neuron of each stored pattern
         self.presented = 0  # patterns given to learn()
         self.trained = 0  # of which entered the training phase
-        self._proto = None  # cache of normalized top-stage prototypes
+        self._proto = None  # set once the normalized top-stage prototypes (self._pn) are cached
+        self._pn = np.zeros((0, 0), np.float32)
 
     # -- labels ----------------------------------------------------------------------------------
     def label_index(self, label: Any) -> int:
@@ -110,14 +113,27 @@ class FSSCNNClassifier:
     def _prepare(self, x: np.ndarray) -> np.ndarray:
         return center_patterns(x) if self.config.center else x
 
+    @staticmethod
+    def _normalize(w: np.ndarray) -> np.ndarray:
+        wc = w - w.mean(1, keepdims=True)
+        return (wc / np.maximum(np.linalg.norm(wc, axis=1, keepdims=True), 1e-12)).astype(np.float32)
+
     def _prototypes(self) -> tuple[np.ndarray, np.ndarray]:
+        """Centred, unit-norm top-stage weights (S3 cells) of the active clusters, cached; rows of
+        the clusters a training step touched are refreshed by :meth:`_refresh_rows`."""
         if self._proto is None:
-            idx = np.flatnonzero(self.stage3.active)
-            w = self.stage3.weights[idx]
-            wc = w - w.mean(1, keepdims=True)
-            wc /= np.maximum(np.linalg.norm(wc, axis=1, keepdims=True), 1e-12)
-            self._proto = (wc.astype(np.float32), self.stage3.labels[idx])
-        return self._proto
+            self._pn = self._normalize(self.stage3.weights)
+            self._proto = True
+        idx = np.flatnonzero(self.stage3.active)
+        return self._pn[idx], self.stage3.labels[idx]
+
+    def _refresh_rows(self, rows: list[int]) -> None:
+        if self._proto is None:
+            return
+        n = len(self.stage3.weights)
+        if len(self._pn) < n:
+            self._pn = np.concatenate([self._pn, np.zeros((n - len(self._pn), self._pn.shape[1]), np.float32)])
+        self._pn[rows] = self._normalize(self.stage3.weights[rows])
 
     def _class_scores(self, feats: np.ndarray) -> np.ndarray:
         """C3 responses (N, C): per class, the best match (Pearson, clipped at 0) of its S3 cells."""
@@ -168,16 +184,18 @@ class FSSCNNClassifier:
         y = self.label_index(label)
         xc = self._prepare(x)
         self.presented += 1
-        predicted, match = -1, 0.0
+        predicted, match, feat = -1, 0.0, None
         if self.stage3.size:
-            c3 = self._class_scores(self.net.features(xc))
+            feat = self.net.features(xc)[0]
+            c3 = self._class_scores(feat[None])
             predicted, match = int(self._winners(c3)[0]), float(c3[0].max())
             if predicted == y and match >= self.stage3.vigilance:
                 return {"recognized": True, "trained": False, "predicted": predicted, "match": match, "created": False}
         self.trained += 1
         plastic = self.config.plastic_patterns < 0 or self.trained <= self.config.plastic_patterns
         rebuilt = self._train_lower(xc[0]) if plastic else False
-        feat = self.net.features(xc)[0]
+        if rebuilt or feat is None:
+            feat = self.net.features(xc)[0]
         self.bank = np.concatenate([self.bank, xc])
         if rebuilt or self.stage3.n != len(feat):
             self._rebuild_top()
@@ -185,7 +203,7 @@ class FSSCNNClassifier:
         self.assign = np.append(self.assign, res.index)
         if res.pruned is not None:
             self.assign[self.assign == res.pruned] = res.index
-        self._proto = None
+        self._refresh_rows([res.index])
         return {"recognized": False, "trained": True, "predicted": predicted, "match": match, "created": res.created,
                 "pruned": res.pruned, "clusters": self.n_clusters}
 
@@ -241,6 +259,8 @@ class FSSCNNClassifier:
         out = {}
         for name, st in (("stage1", self.stage1), ("stage2", self.stage2), ("stage3", self.stage3)):
             for k, v in st.state().items():
+                if name == "stage3" and k == "weights":
+                    continue  # the top clusters are the mean C2 responses of their stored members: rebuilt on load
                 v = np.asarray(v)
                 out[f"{name}.{k}"] = torch.from_numpy(np.ascontiguousarray(v.astype(np.uint8) if v.dtype == bool else v))
         out["bank.patterns"] = torch.from_numpy(self.bank.astype(np.uint8))
@@ -264,6 +284,7 @@ class FSSCNNClassifier:
         cfg = ckpt.config
         obj = cls(cfg["classes"], cfg["agent"], seed=int(cfg.get("seed", 0)) + int(cfg.get("presented", 0)))
         t = {k: v.numpy() for k, v in ckpt.tensors.items()}
+        t["stage3.weights"] = np.zeros((len(t["stage3.counts"]), int(cfg["stage_inputs"][2])))
         for i, (name, st) in enumerate((("stage1", obj.stage1), ("stage2", obj.stage2), ("stage3", obj.stage3))):
             st.n = int(cfg["stage_inputs"][i])
             st.load_state({k: t[f"{name}.{k}"] for k in ("weights", "counts", "pr", "active", "labels")})
@@ -273,6 +294,7 @@ class FSSCNNClassifier:
             raise ValueError("bank.assign does not fit the stored patterns and top-stage clusters")
         obj.presented, obj.trained = int(cfg.get("presented", 0)), int(cfg.get("trained", 0))
         obj._set_kernels()
+        obj._rebuild_top()
         return obj
 
     @classmethod

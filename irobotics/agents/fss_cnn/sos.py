@@ -187,12 +187,23 @@ class Stage:
         self.maxnet_eta_scale, self.prune_eta, self.prune_min = float(maxnet_eta_scale), float(prune_eta), float(prune_min)
         self.max_neurons, self.labelled = max_neurons, labelled
         self.rng = rng if rng is not None else np.random.default_rng(0)
-        self.weights = np.zeros((0, self.n))
+        self._w = np.zeros((0, self.n))  # capacity buffer; ``weights`` is its used part
+        self._used = 0
         self.counts = np.zeros(0, np.int64)
         self.pr = np.zeros(0)
         self.active = np.zeros(0, bool)
         self.labels = np.zeros(0, np.int64)
         self.version = 0  # bumped on every structural change (neuron created or pruned)
+
+    @property
+    def weights(self) -> np.ndarray:
+        return self._w[: self._used]
+
+    @weights.setter
+    def weights(self, w: np.ndarray) -> None:
+        w = np.array(w, np.float64)
+        self._w = w.reshape(len(w), w.shape[1] if w.ndim == 2 else self.n)
+        self._used = len(self._w)
 
     @property
     def size(self) -> int:
@@ -202,7 +213,12 @@ class Stage:
         return self.weights[self.active]
 
     def _new(self, p: np.ndarray, label: int) -> int:
-        self.weights = np.vstack([self.weights, p[None, :]])
+        if self._used == len(self._w):  # grow the buffer geometrically: O(1) amortized per new neuron
+            grown = np.zeros((max(8, 2 * len(self._w)), self.n))
+            grown[: self._used] = self._w[: self._used]
+            self._w = grown
+        self._w[self._used] = p
+        self._used += 1
         self.counts = np.append(self.counts, 1)
         self.pr = np.append(self.pr, 1.0)
         self.active = np.append(self.active, True)

@@ -31,7 +31,7 @@ class HomeostaticConfig:
     episode_steps: int = 1000  # the paper's "epoch"; truncation, never termination
     init_drive_max: float = 0.6  # drives start uniform in [0, init_drive_max]
     # --- drive dynamics (per step) -------------------------------------------------------------
-    growth: list[float] = field(default_factory=lambda: _six([0.012, 0.008, 0.011, 0.010, 0.012, 0.011]))
+    growth: list[float] = field(default_factory=lambda: _six([0.0096, 0.0064, 0.0088, 0.008, 0.0096, 0.0088]))
     growth_noise: float = 0.6  # growth is multiplied by U(1 - noise, 1 + noise)
     satisfy: list[float] = field(default_factory=lambda: _six([0.22, 0.20, 0.22, 0.22, 0.22, 0.22]))
     setup_efficacy: float = 0.3  # efficacy of the first step of a new activity (docking, approaching)
@@ -63,9 +63,9 @@ class HomeostaticConfig:
         ]
     )
     # --- reward eqs. (2)-(3) --------------------------------------------------------------------
-    desired_lower: list[float] = field(default_factory=lambda: _six([0.2] * 6))
+    desired_lower: list[float] = field(default_factory=lambda: _six([0.05] * 6))
     desired_upper: list[float] = field(default_factory=lambda: _six([0.6, 0.6, 0.65, 0.65, 0.65, 0.65]))
-    kappa: float = 0.5
+    kappa: float = 0.2  # small: acting (< kappa * 1.4) must never pay more than standing by secure (+1)
     lam: float = -0.5
     nu: int = 5  # standing by earns +1 only when all six motivations are in range
     # simulated user: probability of positive / negative feedback for each action while present

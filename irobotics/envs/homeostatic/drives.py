@@ -178,6 +178,7 @@ def step_robots(state: RobotState, action: np.ndarray, p: Params) -> dict[str, n
     v = mood_value(drives, st[:, 2], state.emotion, p.mood_weights, cfg.mood_mu, cfg.mood_epsilon)
     return {
         "obs": np.concatenate([m, st], axis=-1).astype(np.float32),
+        "stimuli": st,
         "reward": r_int + r_ext,
         "reward_internal": r_int,
         "reward_external": r_ext,

@@ -26,6 +26,8 @@ from gymnasium.vector.utils import batch_space
 
 from irobotics.envs.homeostatic.config import ACTIONS, HomeostaticConfig
 from irobotics.envs.homeostatic.drives import Params, RobotState, observation, reset_robots, step_robots
+from irobotics.envs.homeostatic.metrics import is_secure
+from irobotics.envs.homeostatic.mood import is_positive, mood_value
 from irobotics.rng import seed_to_key
 
 OBS_DIM = 9
@@ -61,11 +63,9 @@ def validate_actions(action: Any, n: int) -> np.ndarray:
     return arr
 
 
-def _infos(state: RobotState, out: dict[str, np.ndarray] | None, p: Params) -> dict[str, np.ndarray]:
-    from irobotics.envs.homeostatic.mood import is_positive, mood_value
-    from irobotics.envs.homeostatic.metrics import is_secure
-
-    st = state.stimuli(p)
+def robot_info(state: RobotState, out: dict[str, np.ndarray] | None, p: Params) -> dict[str, np.ndarray]:
+    """The ``info`` arrays of N robots, after a step (``out`` from ``step_robots``) or a reset (None)."""
+    st = state.stimuli(p) if out is None else out["stimuli"]
     v = out["mood_value"] if out is not None else mood_value(state.drives, st[:, 2], state.emotion, p.mood_weights,
                                                                 p.cfg.mood_mu, p.cfg.mood_epsilon)
     info = {
@@ -101,13 +101,13 @@ class HomeostaticEnv(gym.Env):
             self._state.key[:] = seed_to_key(seed)
             self._state.counter[:] = 0
         reset_robots(self._state, np.ones(1, bool), self.params)
-        info = {k: v[0] for k, v in _infos(self._state, None, self.params).items()}
+        info = {k: v[0] for k, v in robot_info(self._state, None, self.params).items()}
         return observation(self._state, self.params)[0], info
 
     def step(self, action):
         a = validate_actions(action, 1)
         out = step_robots(self._state, a, self.params)
-        info = {k: v[0] for k, v in _infos(self._state, out, self.params).items()}
+        info = {k: v[0] for k, v in robot_info(self._state, out, self.params).items()}
         return out["obs"][0], float(out["reward"][0]), False, bool(out["truncated"][0]), info
 
 
@@ -142,12 +142,12 @@ class HomeostaticVectorEnv(VectorEnv):
             self.state.key[:] = seed_to_key(seeds)
             self.state.counter[:] = 0
         reset_robots(self.state, np.ones(self.num_envs, bool), self.params)
-        return observation(self.state, self.params), _infos(self.state, None, self.params)
+        return observation(self.state, self.params), robot_info(self.state, None, self.params)
 
     def step(self, actions):
         a = validate_actions(actions, self.num_envs)
         out = step_robots(self.state, a, self.params)
-        info = _infos(self.state, out, self.params)
+        info = robot_info(self.state, out, self.params)
         obs, truncated = out["obs"], out["truncated"]
         if truncated.any():
             info["final_obs"], info["_final_obs"] = obs.copy(), truncated.copy()

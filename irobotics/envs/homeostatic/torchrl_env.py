@@ -15,7 +15,7 @@ from torchrl.envs import EnvBase
 
 from irobotics.envs.homeostatic.config import ACTIONS, HomeostaticConfig
 from irobotics.envs.homeostatic.drives import Params, RobotState, observation, reset_robots, step_robots
-from irobotics.envs.homeostatic.env import make_config, validate_actions
+from irobotics.envs.homeostatic.env import make_config, robot_info, validate_actions
 from irobotics.rng import seed_to_key
 
 
@@ -68,9 +68,7 @@ class HomeostaticTorchEnv(EnvBase):
         if tensordict is not None and "_reset" in tensordict.keys():
             mask = tensordict.get("_reset").reshape(-1).cpu().numpy().astype(bool)
         reset_robots(self.state, mask, self.params)
-        from irobotics.envs.homeostatic.env import _infos
-
-        info = _infos(self.state, None, self.params)
+        info = robot_info(self.state, None, self.params)
         none = np.zeros(self.num_envs, bool)
         return self._td(observation(self.state, self.params), info["secure"], info["mood_value"], none)
 

@@ -132,9 +132,9 @@ def render(scene: Scene, rng: np.random.Generator | None = None, *, shift: tuple
 
 # -- randomized scenes -----------------------------------------------------------------------------
 def random_scene(kind: int, rng: np.random.Generator) -> Scene:
-    base = Scene(kind=kind, distance=rng.uniform(0.75, 1.05), half_length=rng.uniform(0.38, 0.5),
-                 line_angle=45.0 + rng.uniform(-4, 4), laser_height=rng.uniform(0.1, 0.14),
-                 camera_height=rng.uniform(0.47, 0.53), pitch_jitter=rng.uniform(-2, 2))
+    # the laser, the camera and hence the line on flat floor are fixed to the robot: only the terrain
+    # (where the feature is, its size and yaw) and a little pitch from the robot's motion vary
+    base = Scene(kind=kind, pitch_jitter=rng.uniform(-1, 1))
     d = base.distance
     if kind == 1:
         return replace(base, x0=d + rng.uniform(-0.25, 0.05), rise=rng.uniform(0.1, 0.2), run=rng.uniform(0.2, 0.32),
@@ -148,7 +148,7 @@ def random_scene(kind: int, rng: np.random.Generator) -> Scene:
         jit = rng.uniform(-0.04, 0.04)
         return replace(base, ox=d + so * np.cos(a) - jit * np.sin(a), oy=so * np.sin(a) + jit * np.cos(a),
                        depth=rng.uniform(0.15, 0.35), width=rng.uniform(0.18, 0.35), height=rng.uniform(0.12, 0.35))
-    return replace(base, floor_tilt=rng.uniform(-3, 3))
+    return replace(base, floor_tilt=rng.uniform(-0.5, 0.5))
 
 
 @dataclass
@@ -183,11 +183,11 @@ def _corner(s: float, yaw: float, inner: bool = False, distance: float = 0.9) ->
 def paper_scenes() -> list[Scene]:
     """Patterns 1-5 corner, 6-9 stairs, 10 clear space, 11-12 obstacle (fixed geometry, no deformation)."""
     return [
-        _corner(0.0, 0.0),
-        _corner(0.15, 20.0),
-        _corner(-0.15, -20.0),
-        _corner(0.1, 10.0),
-        _corner(-0.05, -10.0),
+        _corner(-0.2, 0.0),
+        _corner(-0.05, 20.0),
+        _corner(0.1, -20.0),
+        _corner(0.25, 10.0),
+        _corner(-0.3, -15.0),
         Scene(1, x0=0.75, rise=0.15, run=0.25),
         Scene(1, x0=0.8, rise=0.12, run=0.3, yaw=8.0),
         Scene(1, x0=0.7, rise=0.18, run=0.22, yaw=-8.0),

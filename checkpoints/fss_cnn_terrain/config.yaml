@@ -1,0 +1,33 @@
+classes:
+- corner
+- stairs
+- clear
+- obstacle
+agent:
+  name: fss_cnn
+  epsilon: 0.5
+  vigilance:
+  - 0.6
+  - 0.4
+  - 0.9
+  maxnet_eta_scale: 0.9
+  prune_eta: 0.1
+  prune_min: 0.95
+  seed_cell: 5
+  window2: 3
+  theta1: 0.5
+  theta2: 0.5
+  c1_weight: 1.0
+  c2_weight: 0.0
+  global_weight: 0.0
+  max_planes1: 32
+  max_planes2: 96
+  plastic_patterns: 30
+  center: true
+seed: 50
+presented: 50
+trained: 33
+stage_inputs:
+- 25
+- 99
+- 1100

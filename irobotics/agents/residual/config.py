@@ -1,0 +1,47 @@
+"""Hyper-parameters of the SB3 SAC residual (and of the RL-alone policy trained with the same budget)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from irobotics.errors import check
+
+
+@dataclass
+class SACResidualConfig:
+    name: str = "sac_residual"
+    total_timesteps: int = 160_000  # transitions over all robots, per policy (residual and rl_only alike)
+    num_envs: int = 32  # robots stepped as one numpy batch
+    lr: float = 3e-4
+    buffer_size: int = 300_000
+    learning_starts: int = 10_000
+    batch_size: int = 256
+    gamma: float = 0.98
+    tau: float = 0.01
+    train_freq: int = 1  # vector steps between updates
+    gradient_steps: int = 4  # updates per vector step
+    ent_coef: str = "auto"
+    target_entropy: float = -3.0
+    net_arch: list[int] = field(default_factory=lambda: [128, 128])
+    train_rl_only: bool = True  # also train the RL policy alone (env.base=none) with the same budget
+    time_limit_min: float = 14.0  # wall-clock cap per policy (minutes); training stops early if reached
+
+    def __post_init__(self) -> None:
+        for k in ("total_timesteps", "num_envs", "buffer_size", "batch_size", "train_freq", "gradient_steps"):
+            check(getattr(self, k) >= 1, f"agent.{k}", f"must be >= 1, got {getattr(self, k)}")
+        check(self.learning_starts >= 0, "agent.learning_starts", f"must be >= 0, got {self.learning_starts}")
+        check(self.lr > 0, "agent.lr", f"must be > 0, got {self.lr}")
+        check(0 < self.gamma < 1, "agent.gamma", f"must be in (0, 1), got {self.gamma}")
+        check(0 < self.tau <= 1, "agent.tau", f"must be in (0, 1], got {self.tau}")
+        check(self.ent_coef == "auto" or self.ent_coef.startswith("auto_") or _is_float(self.ent_coef), "agent.ent_coef",
+              f"must be auto, auto_<init> or a number, got {self.ent_coef!r}")
+        check(len(self.net_arch) >= 1 and all(h >= 1 for h in self.net_arch), "agent.net_arch", f"needs positive widths, got {self.net_arch}")
+        check(self.time_limit_min > 0, "agent.time_limit_min", f"must be > 0, got {self.time_limit_min}")
+
+
+def _is_float(s: str) -> bool:
+    try:
+        float(s)
+        return True
+    except ValueError:
+        return False

@@ -1,0 +1,78 @@
+"""The SB3 SAC actor as a deterministic policy, rebuilt from safetensors weights (nothing unpickled).
+
+A checkpoint of kind ``omni_residual`` holds ``residual.*`` (the residual actor, env.base = smc) and,
+when trained, ``rl_only.*`` (the same SAC on env.base = none). ``irobotics.load_checkpoint`` returns the
+residual :class:`ResidualPolicy`; its ``rl_only`` attribute is the RL-alone policy (or None).
+``act(obs)``: obs (22,) -> action (3,) in [-1, 1], or (N, 22) -> (N, 3), the mean action tanh(mu(obs)).
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from irobotics.checkpoint import Checkpoint
+
+KIND = "omni_residual"
+
+
+def build_actor(net_arch: list[int]):
+    import torch
+    from stable_baselines3.sac.policies import SACPolicy
+
+    from irobotics.envs.omni.envs import ACTION_SPACE, OBSERVATION_SPACE
+
+    policy = SACPolicy(OBSERVATION_SPACE, ACTION_SPACE, lr_schedule=lambda _: 0.0, net_arch=list(net_arch))
+    return policy.actor.to(torch.device("cpu")).eval()
+
+
+class ResidualPolicy:
+    kind = KIND
+
+    def __init__(self, actor, mode: str = "residual", config: dict | None = None, meta: dict | None = None,
+                 rl_only: "ResidualPolicy | None" = None):
+        self.actor = actor.eval()
+        self.mode = mode  # residual: on top of the fuzzy SMC; rl_only: the whole u (env.base=none)
+        self.config = config or {}
+        self.meta = meta or {}
+        self.rl_only = rl_only
+
+    def act(self, obs: Any) -> np.ndarray:
+        import torch
+
+        from irobotics.envs.omni.sim import OBS_DIM
+
+        o = np.asarray(obs, dtype=np.float32)
+        single = o.ndim == 1
+        if o.shape[-1:] != (OBS_DIM,) or o.ndim > 2:
+            raise ValueError(f"obs: expected shape ({OBS_DIM},) or (N, {OBS_DIM}), got {o.shape}")
+        if not np.all(np.isfinite(o)):
+            raise ValueError("obs: contains NaN or inf")
+        with torch.no_grad():
+            a = self.actor(torch.as_tensor(o.reshape(-1, OBS_DIM)), deterministic=True).numpy()
+        a = np.clip(a, -1.0, 1.0)
+        return a[0] if single else a
+
+    def __call__(self, obs):
+        return self.act(obs)
+
+    def state_dict(self, prefix: str) -> dict:
+        return {f"{prefix}.{k}": v for k, v in self.actor.state_dict().items()}
+
+    @classmethod
+    def from_checkpoint(cls, ckpt: Checkpoint) -> "ResidualPolicy":
+        net_arch = (ckpt.config.get("agent") or {}).get("net_arch")
+        if net_arch is None:
+            raise ValueError("config.yaml lacks agent.net_arch")
+        policies = {}
+        for mode in ("residual", "rl_only"):
+            sd = {k[len(mode) + 1:]: v for k, v in ckpt.tensors.items() if k.startswith(mode + ".")}
+            if sd:
+                actor = build_actor(list(net_arch))
+                actor.load_state_dict(sd, strict=True)
+                policies[mode] = actor
+        if "residual" not in policies:
+            raise ValueError("checkpoint holds no residual.* weights")
+        rl = cls(policies["rl_only"], "rl_only", ckpt.config, ckpt.meta) if "rl_only" in policies else None
+        return cls(policies["residual"], "residual", ckpt.config, ckpt.meta, rl_only=rl)

@@ -1,0 +1,101 @@
+"""Config schema of the omni-directional mobile robot (Yu and Chen, iRobotics 2(3), 2019, Sections III-V).
+
+Paper values: Table II (I_w, I_v, r, c, m, L), three rules on phi_dot "about -1, 0, 1" (Section III-C),
+10 s scenarios and the regulation initial condition (0.2, 0.2, 0.1) (Section V). Everything else (the
+actuator limit, the input-constraint LMIs that make the decay rate finite, the SMC gains and boundary
+layer, the disturbance and mismatch ranges, the residual env) is a design choice documented in
+docs/omni.md and in the module docstrings.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Optional
+
+from irobotics.errors import check
+
+
+@dataclass
+class OmniConfig:
+    name: str = "omni"
+    # -- Table II (SI units) ------------------------------------------------------------------------
+    I_w: float = 0.02108  # wheel inertia, kg m^2
+    I_v: float = 11.25  # body yaw inertia, kg m^2
+    r: float = 0.0245  # wheel radius, m
+    c: float = 5.983e-6  # viscous friction, kg m^2 / s
+    m: float = 9.4  # mass, kg
+    L: float = 0.178  # radius of the ODMR, m
+    # -- simulation ----------------------------------------------------------------------------------
+    dt: float = 0.01  # fixed RK4 step = control period (zero-order hold), s
+    duration: float = 10.0  # s, both scenarios (Section V)
+    u_max: float = 5.0  # actuator limit per axis (|u_k| <= u_max, in the units of eq. 11), all controllers
+    # -- T-S model and PDC (eqs. 7-8, 12-26) --------------------------------------------------------
+    membership: str = "triangular"  # triangular | gaussian (normalised)
+    centres: list[float] = field(default_factory=lambda: [-1.0, 0.0, 1.0])  # phi_dot centres of the 3 rules
+    gaussian_sigma: float = 0.5
+    lmi_solver: str = "CLARABEL"  # CLARABEL | SCS
+    lmi_mu: float = 5.0  # input constraint ||u||_2 <= mu for ||e(0)|| <= lmi_phi0 (makes alpha finite)
+    lmi_phi0: float = 1.0
+    lmi_eps: float = 1e-6  # strictness margin of the LMIs
+    alpha_hi: float = 20.0  # bisection bracket for the decay rate
+    alpha_tol: float = 1e-3
+    design_alpha: Optional[float] = None  # None -> the largest feasible alpha found by bisection
+    # -- fuzzy SMC (eqs. 27-30) ---------------------------------------------------------------------
+    smc_K: list[float] = field(default_factory=lambda: [2.0, 2.0, 2.0])  # surface s = e_dot + K e
+    smc_eta: float = 1.0  # reaching gain
+    smc_boundary: float = 0.1  # boundary-layer width Phi of sat(s / Phi)
+    # -- scenarios (Section V) ----------------------------------------------------------------------
+    regulation_x0: list[float] = field(default_factory=lambda: [0.2, 0.2, 0.1])  # initial x_dot, y_dot, phi_dot
+    regulation_ref: list[float] = field(default_factory=lambda: [0.5, 0.5, 0.5])  # step reference
+    track_radius: float = 1.0  # circle radius / figure-eight half width, m
+    track_period: float = 10.0  # s per lap
+    track_phi_rate: float = 0.5  # rad/s (circle: constant; figure eight: amplitude of a sine)
+    # -- held-out / training conditions -------------------------------------------------------------
+    dist_step_max: float = 1.0  # |step force| per axis (acceleration units)
+    dist_sin_max: float = 1.0  # sine amplitude per axis
+    dist_freq: list[float] = field(default_factory=lambda: [0.1, 1.0])  # Hz
+    dist_coulomb_max: float = 0.3  # Coulomb friction level ("friction changes")
+    mismatch_m: float = 0.3  # m x U(1 - 0.3, 1 + 0.3)
+    mismatch_I_v: float = 0.3
+    mismatch_c: list[float] = field(default_factory=lambda: [0.1, 10.0])  # c x log-uniform
+    mismatch_r: float = 0.05
+    # -- residual env (irobotics/OmniResidual-v0) ---------------------------------------------------
+    base: str = "smc"  # smc | pdc | none (rl_only)
+    residual_scale: float = 1.0  # |residual_k| <= residual_scale (base=none: u_max)
+    decimation: int = 5  # control periods per env step (the residual is held)
+    reward_error: float = 100.0  # weight of int |e|^2 dt over the env step
+    reward_effort: float = 0.01  # weight of |a|^2 dt
+    reward_smooth: float = 0.1  # weight of |a - a_prev|^2
+    reward_tv: float = 1.5  # weight of the total variation of the applied u over the env step (chattering)
+    train_scenarios: list[str] = field(default_factory=lambda: ["regulation", "circle", "figure8"])
+
+    def __post_init__(self) -> None:
+        for k in ("I_w", "I_v", "r", "m", "L", "dt", "duration", "u_max", "lmi_mu", "lmi_phi0", "alpha_hi",
+                  "alpha_tol", "smc_eta", "smc_boundary", "track_radius", "track_period", "gaussian_sigma"):
+            v = getattr(self, k)
+            check(isinstance(v, (int, float)) and math.isfinite(v) and v > 0, f"env.{k}", f"must be positive, got {v}")
+        check(self.c >= 0, "env.c", f"must be >= 0, got {self.c}")
+        check(self.dt <= 0.05, "env.dt", f"must be <= 0.05 s for RK4 and the SMC, got {self.dt}")
+        check(self.membership in ("triangular", "gaussian"), "env.membership",
+              f"must be triangular or gaussian, got {self.membership!r}")
+        check(len(self.centres) == 3, "env.centres", f"needs 3 centres (three rules), got {self.centres}")
+        check(all(b > a for a, b in zip(self.centres, self.centres[1:])), "env.centres",
+              f"must be strictly increasing (sorted), got {self.centres}")
+        check(self.lmi_solver.upper() in ("CLARABEL", "SCS"), "env.lmi_solver", f"must be CLARABEL or SCS, got {self.lmi_solver}")
+        check(self.design_alpha is None or self.design_alpha >= 0, "env.design_alpha", f"must be >= 0, got {self.design_alpha}")
+        check(len(self.smc_K) == 3 and all(k > 0 for k in self.smc_K), "env.smc_K", f"needs 3 positive gains, got {self.smc_K}")
+        check(len(self.regulation_x0) == 3 and len(self.regulation_ref) == 3, "env.regulation_x0/ref", "need 3 values each")
+        check(self.base in ("smc", "pdc", "none"), "env.base", f"must be smc, pdc or none, got {self.base!r}")
+        check(self.residual_scale >= 0, "env.residual_scale", f"must be >= 0, got {self.residual_scale}")
+        check(self.decimation >= 1, "env.decimation", f"must be >= 1, got {self.decimation}")
+        check(len(self.dist_freq) == 2 and 0 < self.dist_freq[0] <= self.dist_freq[1], "env.dist_freq", f"needs 0 < lo <= hi, got {self.dist_freq}")
+        check(len(self.mismatch_c) == 2 and 0 < self.mismatch_c[0] <= self.mismatch_c[1], "env.mismatch_c", f"needs 0 < lo <= hi, got {self.mismatch_c}")
+        for k in ("mismatch_m", "mismatch_I_v", "mismatch_r"):
+            check(0 <= getattr(self, k) < 1, f"env.{k}", f"must be in [0, 1), got {getattr(self, k)}")
+        for k in ("dist_step_max", "dist_sin_max", "dist_coulomb_max", "reward_error", "reward_effort", "reward_smooth", "reward_tv"):
+            check(getattr(self, k) >= 0, f"env.{k}", f"must be >= 0, got {getattr(self, k)}")
+        check(bool(self.train_scenarios) and all(s in ("regulation", "circle", "figure8") for s in self.train_scenarios),
+              "env.train_scenarios", f"must be a non-empty subset of regulation, circle, figure8, got {self.train_scenarios}")
+        steps = self.duration / (self.dt * self.decimation)
+        check(abs(steps - round(steps)) < 1e-6, "env.decimation", "duration must be a whole number of env steps")

@@ -1,0 +1,117 @@
+"""``irobotics/OmniResidual-v0``: the fuzzy SMC (eqs. 27-30) acts, the agent adds a bounded residual to u.
+
+Action (3,) in [-1, 1]: u = sat_u_max(u_smc + ``residual_scale`` a) (``env.base=none``: u = u_max a, the RL
+policy alone; ``env.base=pdc``: the residual rides on the PDC). Observation (22,) float32 and reward: see
+:mod:`irobotics.envs.omni.sim`. Each episode draws a random training condition (plant mismatch,
+disturbance, reference among ``env.train_scenarios``) from the env's seeded generator; 10 s, 200 steps
+of 50 ms by default, truncated (never terminated). Bad actions (wrong shape, NaN, outside [-1, 1]):
+``ValueError``. :class:`OmniResidualVecEnv` is N such robots stepped as one numpy batch, an SB3 ``VecEnv``
+(all robots share the episode clock, so they reset together).
+"""
+
+from __future__ import annotations
+
+from dataclasses import asdict, replace
+
+import gymnasium
+import numpy as np
+from gymnasium import spaces
+
+from irobotics.envs.omni.config import OmniConfig
+from irobotics.envs.omni.scenarios import train_conditions
+from irobotics.envs.omni.sim import OBS_DIM, ClosedLoop
+
+OBSERVATION_SPACE = spaces.Box(-np.inf, np.inf, (OBS_DIM,), np.float32)
+ACTION_SPACE = spaces.Box(-1.0, 1.0, (3,), np.float32)
+
+
+def _config(config, kwargs) -> OmniConfig:
+    if config is None:
+        return OmniConfig(**kwargs)
+    return replace(config, **kwargs) if kwargs else config
+
+
+class OmniResidualEnv(gymnasium.Env):
+    metadata = {"render_modes": []}
+
+    def __init__(self, config: OmniConfig | None = None, **kwargs):
+        self.config = _config(config, kwargs)
+        self.loop = ClosedLoop(self.config)
+        self.observation_space = OBSERVATION_SPACE
+        self.action_space = ACTION_SPACE
+
+    def reset(self, *, seed=None, options=None):
+        super().reset(seed=seed)
+        obs = self.loop.reset(train_conditions(self.config, self.np_random, 1))
+        return obs[0], {"profile": self.loop.cond.profile[0]}
+
+    def step(self, action):
+        a = np.asarray(action, dtype=float)
+        if a.shape != (3,):
+            raise ValueError(f"action: expected shape (3,), got {a.shape}")
+        obs, rew = self.loop.step(a[None])
+        return obs[0], float(rew[0]), False, bool(self.loop.done), {}
+
+
+def make_vec_env(config: OmniConfig, num_envs: int, seed: int):
+    """An SB3 VecEnv of ``num_envs`` robots in one batch (imports SB3 lazily)."""
+    from stable_baselines3.common.vec_env import VecEnv
+
+    class OmniResidualVecEnv(VecEnv):
+        def __init__(self):
+            super().__init__(num_envs, OBSERVATION_SPACE, ACTION_SPACE)
+            self.config = config
+            self.loop = ClosedLoop(config)
+            self.rng = np.random.default_rng(seed)
+            self._actions = None
+            self._ep_ret = np.zeros(num_envs)
+
+        def reset(self):
+            self._ep_ret[:] = 0
+            return self.loop.reset(train_conditions(self.config, self.rng, self.num_envs))
+
+        def step_async(self, actions):
+            self._actions = np.asarray(actions, dtype=float)
+
+        def step_wait(self):
+            obs, rew = self.loop.step(np.clip(self._actions, -1.0, 1.0))
+            self._ep_ret += rew
+            done = self.loop.done
+            infos = [{} for _ in range(self.num_envs)]
+            if done:
+                for i in range(self.num_envs):
+                    infos[i] = {"terminal_observation": obs[i], "TimeLimit.truncated": True,
+                                "episode": {"r": float(self._ep_ret[i]), "l": self.loop.steps_per_episode}}
+                obs = self.reset()
+            return obs, rew.astype(np.float32), np.full(self.num_envs, done), infos
+
+        def close(self):
+            pass
+
+        def seed(self, seed=None):
+            if seed is not None:
+                self.rng = np.random.default_rng(seed)
+            return [seed] * self.num_envs
+
+        def get_attr(self, attr_name, indices=None):
+            return [getattr(self, attr_name)] * len(self._indices(indices))
+
+        def set_attr(self, attr_name, value, indices=None):
+            setattr(self, attr_name, value)
+
+        def env_method(self, method_name, *args, indices=None, **kwargs):
+            return [getattr(self, method_name)(*args, **kwargs)] * len(self._indices(indices))
+
+        def env_is_wrapped(self, wrapper_class, indices=None):
+            return [False] * len(self._indices(indices))
+
+        def _indices(self, indices):
+            if indices is None:
+                return range(self.num_envs)
+            return [indices] if isinstance(indices, int) else indices
+
+    return OmniResidualVecEnv()
+
+
+def config_dict(config: OmniConfig) -> dict:
+    return asdict(config)

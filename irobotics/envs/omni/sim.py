@@ -1,0 +1,183 @@
+"""Batched closed loop of the omni robot: plant (eqs. 9-11, RK4) + analytic controller + optional action.
+
+One :class:`ClosedLoop` runs N robots in lock-step. Each *env step* holds the action for ``decimation``
+control periods of ``dt``; in every period the base controller (``pdc``: eqs. 14-26, ``smc``: eqs.
+27-30, ``none``) computes u_base from the state, the action adds ``scale * a`` (``a`` in [-1, 1]^3;
+``scale`` = ``residual_scale``, or ``u_max`` when there is no base controller: the RL policy alone), u is
+saturated at +-u_max and held over one RK4 step. The same loop is the gymnasium env, the SB3 vector env
+and the evaluation of all four controllers (PDC and SMC are the zero action), so what is trained is
+what is scored.
+
+Observation (float32, 22 values; the issue's "error state, phi_dot, memberships, previous u", plus what
+a residual needs to see a disturbance and the reference):
+  [0:3]  e = y - r (velocity error) / 0.5        [3:6]  z = int (y - r) dt (pose error) / 0.5
+  [6:9]  apparent disturbance over the last env step, (v(t) - v(t - T) - int (A_nom(phi_dot) v + u) dt) / T / 2
+  [9]    phi_dot                                  [10:13] memberships h_1..h_3 (eq. 3)
+  [13:16] previous applied u / u_max              [16:19] previous action a
+  [19:22] r_dot (reference acceleration)
+Reward per env step: -(w_e int |r - y|^2 dt + w_u |a|^2 T + w_du |a - a_prev|^2 + w_tv TV(u)), T = decimation
+dt, TV(u) the total variation of the applied u over the step: summed over an episode the first term is
+w_e times the ISE of eq. (31) and the last w_tv times the chattering metric.
+"""
+
+from __future__ import annotations
+
+import functools
+import numpy as np
+
+from irobotics.envs.omni.plant import PlantParams, check_finite, rk4_step
+from irobotics.envs.omni.scenarios import Conditions
+from irobotics.envs.omni.smc import FuzzySMC
+from irobotics.envs.omni.ts_fuzzy import PDCController, design_from_config, memberships
+
+OBS_DIM = 22
+E_SCALE, Z_SCALE, D_SCALE = 0.5, 0.5, 2.0
+
+
+class _Key:
+    """Hashable view of the config fields the PDC design depends on."""
+
+    FIELDS = ("I_w", "I_v", "r", "c", "m", "L", "membership", "centres", "gaussian_sigma", "lmi_solver", "lmi_mu",
+              "lmi_phi0", "lmi_eps", "alpha_hi", "alpha_tol", "design_alpha")
+
+    def __init__(self, cfg):
+        self.cfg = cfg
+        self.vals = tuple(tuple(v) if isinstance(v, list) else v for v in (getattr(cfg, f) for f in self.FIELDS))
+
+    def __hash__(self):
+        return hash(self.vals)
+
+    def __eq__(self, other):
+        return self.vals == other.vals
+
+
+def pdc_design(cfg):
+    """The PDC design of ``cfg`` (bisection + gains), cached per plant/LMI settings."""
+    return _design_cache(_Key(cfg))
+
+
+@functools.lru_cache(maxsize=8)
+def _design_cache(key: _Key):
+    return design_from_config(key.cfg)
+
+
+class ClosedLoop:
+    def __init__(self, cfg, base: str | None = None, scale: float | None = None):
+        self.cfg = cfg
+        self.base_name = cfg.base if base is None else base
+        self.nominal = PlantParams.from_config(cfg)
+        self.a_nom = self.nominal.coefficients()
+        if self.base_name == "pdc":
+            self.base = PDCController(pdc_design(cfg), cfg.centres, cfg.membership, cfg.gaussian_sigma)
+        elif self.base_name == "smc":
+            self.base = FuzzySMC.from_config(cfg)
+        elif self.base_name == "none":
+            self.base = None
+        else:
+            raise ValueError(f"base controller must be pdc, smc or none, got {self.base_name!r}")
+        self.scale = (cfg.u_max if self.base_name == "none" else cfg.residual_scale) if scale is None else scale
+        self.dt, self.dec = cfg.dt, cfg.decimation
+        self.steps_per_episode = int(round(cfg.duration / (cfg.dt * cfg.decimation)))
+        self.record = False
+
+    # -- episode -----------------------------------------------------------------------------------
+    def reset(self, cond: Conditions, record: bool = False) -> np.ndarray:
+        self.cond = cond
+        n = cond.n
+        self.S = np.zeros((n, 9))
+        self.S[:, 3:6] = cond.x0
+        check_finite(self.S)
+        self.k = 0
+        self._cache = {}
+        self.a_prev = np.zeros((n, 3))
+        self.u_prev = np.zeros((n, 3))
+        self.dhat = np.zeros((n, 3))
+        self.record = record
+        self.trace = {k: [] for k in ("t", "v", "r", "u", "u_base", "p", "p_ref", "s")} if record else None
+        return self.obs()
+
+    @property
+    def n(self) -> int:
+        return self.S.shape[0]
+
+    @property
+    def t(self) -> float:
+        return self.k * self.dt
+
+    @property
+    def done(self) -> bool:
+        return self.k >= self.steps_per_episode * self.dec
+
+    def _nominal_rhs(self, v: np.ndarray, u: np.ndarray) -> np.ndarray:
+        a1, a2, a3 = self.a_nom
+        return np.stack([a1 * v[:, 0] - a2 * v[:, 2] * v[:, 1] + u[:, 0],
+                         a2 * v[:, 2] * v[:, 0] + a1 * v[:, 1] + u[:, 1], a3 * v[:, 2] + u[:, 2]], axis=1)
+
+    def check_action(self, a) -> np.ndarray:
+        a = np.asarray(a, dtype=float)
+        if a.shape != (self.n, 3):
+            raise ValueError(f"action: expected shape ({self.n}, 3), got {a.shape}")
+        if not np.all(np.isfinite(a)):
+            raise ValueError("action: contains NaN or inf")
+        if np.any(np.abs(a) > 1.0 + 1e-6):
+            raise ValueError(f"action: outside the action space [-1, 1]^3 (max |a| = {np.abs(a).max():.4g})")
+        return np.clip(a, -1.0, 1.0)
+
+    def step(self, a) -> tuple[np.ndarray, np.ndarray]:
+        """Advance one env step; returns (obs, reward)."""
+        if self.done:
+            raise RuntimeError("episode is over: call reset()")
+        a = self.check_action(a)
+        c, cond, dt = self.cfg, self.cond, self.dt
+        err = np.zeros(self.n)
+        v0 = self.S[:, 3:6].copy()
+        pred = np.zeros((self.n, 3))
+        tv = np.zeros(self.n)
+        u_last = self.u_prev if self.k > 0 else None
+        for _ in range(self.dec):
+            t = self.t
+            r = cond.ref.value(t)
+            ub = self.base(self.S, t, cond.ref) if self.base is not None else np.zeros((self.n, 3))
+            u = np.clip(ub + self.scale * a, -c.u_max, c.u_max)
+            v = self.S[:, 3:6]
+            err += ((r - v) ** 2).sum(1) * dt
+            pred += self._nominal_rhs(v, u) * dt
+            if u_last is not None:
+                tv += np.abs(u - u_last).sum(1)
+            u_last = u
+            if self.record:
+                tr = self.trace
+                tr["t"].append(t), tr["v"].append(v.copy()), tr["r"].append(r), tr["u"].append(u), tr["u_base"].append(ub)
+                tr["p"].append(self.S[:, 0:3].copy()), tr["p_ref"].append(cond.ref.integral(t))
+                tr["s"].append((v - r) + np.asarray(c.smc_K) * self.S[:, 6:9])
+            self.S = rk4_step(self.S, u, t, dt, cond.plant, cond.dist, cond.ref, self._cache)
+            self.k += 1
+        check_finite(self.S, "omni state")
+        T = dt * self.dec
+        self.dhat = (self.S[:, 3:6] - v0 - pred) / T
+        reward = -(c.reward_error * err + c.reward_effort * (a**2).sum(1) * T + c.reward_smooth * ((a - self.a_prev) ** 2).sum(1)
+                   + c.reward_tv * tv)
+        self.a_prev, self.u_prev = a, u
+        return self.obs(), reward
+
+    def obs(self) -> np.ndarray:
+        c, t = self.cfg, self.t
+        v, z = self.S[:, 3:6], self.S[:, 6:9]
+        r = self.cond.ref.value(t)
+        h = memberships(v[:, 2], c.centres, c.membership, c.gaussian_sigma)
+        o = np.concatenate([(v - r) / E_SCALE, z / Z_SCALE, self.dhat / D_SCALE, v[:, 2:3], h, self.u_prev / c.u_max,
+                            self.a_prev, self.cond.ref.derivative(t)], axis=1)
+        return o.astype(np.float32)
+
+    def traces(self) -> dict:
+        return {k: np.asarray(v) for k, v in self.trace.items()}
+
+
+def rollout(cfg, cond: Conditions, base: str, policy=None, scale: float | None = None) -> dict:
+    """Run a whole episode; ``policy(obs (N, 22)) -> (N, 3)`` or None (zero action). Returns the traces."""
+    loop = ClosedLoop(cfg, base=base, scale=scale)
+    obs = loop.reset(cond, record=True)
+    zero = np.zeros((cond.n, 3))
+    while not loop.done:
+        obs, _ = loop.step(zero if policy is None else np.asarray(policy(obs), dtype=float).reshape(cond.n, 3))
+    return loop.traces()

@@ -1,0 +1,303 @@
+"""Omni-directional robot task (Yu and Chen, iRobotics 2(3), 2019): PDC by LMIs, fuzzy SMC, SAC residual.
+
+``train``: the PDC design (bisection for alpha_max), then SB3 SAC twice with the same budget: the residual
+on top of the fuzzy SMC (env.base = smc) and the RL policy alone (env.base = none); both actors go into one
+checkpoint (kind ``omni_residual``), then ``evaluate`` runs on it.
+
+``evaluate``: the held-out conditions ``eval.seed_base + i``, i < ``eval.episodes`` (20 by default; the
+issue's ``eval.seed`` is ``eval.seed_base`` here), in both scenarios, for pdc, smc, smc_residual and rl_only
+(the last two need the checkpoint; without one only pdc and smc are scored). Writes ``metrics.json``
+(``ise.SCENARIO.CONTROLLER``, ``chattering.SCENARIO.CONTROLLER`` = means over the held-out conditions,
+``alpha_max``; plus energy/settling/nominal figures under the same naming), ``report.md`` and the
+figures of the paper's Figs. 5-13 on the nominal robot.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import asdict
+from pathlib import Path
+
+import numpy as np
+
+from irobotics.config import RunConfig
+from irobotics.envs.omni import metrics as M
+from irobotics.envs.omni.config import OmniConfig
+from irobotics.envs.omni.scenarios import SCENARIOS, eval_conditions
+from irobotics.envs.omni.sim import pdc_design, rollout
+from irobotics.errors import CheckpointError, ConfigError
+from irobotics.run import Run, markdown_table
+
+CONTROLLERS = ("pdc", "smc", "smc_residual", "rl_only")
+KIND = "omni_residual"
+
+
+def _check(cfg: RunConfig, need_agent: bool) -> None:
+    from irobotics.agents.residual.config import SACResidualConfig
+
+    if not isinstance(cfg.env, OmniConfig):
+        raise ConfigError("env: the omni task needs env=omni")
+    if need_agent and not isinstance(cfg.agent, SACResidualConfig):
+        raise ConfigError(f"agent: the omni task trains sac_residual, got {type(cfg.agent).__name__}")
+
+
+# -- train ---------------------------------------------------------------------------------------
+def train(cfg: RunConfig, run: Run) -> dict:
+    from irobotics.agents.residual.train import train_sac
+    from irobotics.checkpoint import save_checkpoint
+
+    _check(cfg, need_agent=True)
+    if cfg.resume:
+        raise ConfigError("resume: SB3 SAC training of the omni residual does not resume; rerun it")
+    design = pdc_design(cfg.env)
+    print(f"PDC: alpha_max = {design.alpha_max:.4f}")
+    t0 = time.perf_counter()
+    policies, summaries = {}, {}
+    modes = [("residual", "smc", cfg.seed)] + ([("rl_only", "none", cfg.seed + 1)] if cfg.agent.train_rl_only else [])
+    for mode, base, seed in modes:
+        pol, summ = train_sac(cfg.env, cfg.agent, seed, base=base, progress=cfg.progress, log=run.scalar)
+        policies[mode], summaries[mode] = pol, _compact(summ, cfg.agent.num_envs)
+        print(f"trained {mode}: {summ['timesteps']} steps in {summ['wall_s'] / 60:.1f} min")
+    training = {"wall_s_total": time.perf_counter() - t0, **summaries}
+    tensors = {}
+    for mode, pol in policies.items():
+        tensors.update(pol.state_dict(mode))
+    config = {"experiment": cfg.experiment, "seed": cfg.seed, "env": asdict(cfg.env), "agent": asdict(cfg.agent)}
+    save_checkpoint(run.checkpoint_dir, tensors, config, kind=KIND, experiment=cfg.experiment,
+                    step=sum(s["timesteps"] for s in summaries.values()), metrics={"alpha_max": design.alpha_max},
+                    extra_meta={"training": training})
+    return evaluate(cfg, run, checkpoint=run.checkpoint_dir, training=training)
+
+
+def _compact(summ: dict, num_envs: int) -> dict:
+    r = np.asarray(summ.pop("episode_returns"), dtype=float)
+    n = len(r) // num_envs
+    summ["batch_mean_returns"] = r[: n * num_envs].reshape(n, num_envs).mean(1).round(4).tolist() if n else []
+    return summ
+
+
+# -- evaluate ------------------------------------------------------------------------------------
+def _load(cfg: RunConfig, checkpoint) -> tuple[object | None, str, dict | None]:
+    from irobotics.checkpoint import load_checkpoint, read_checkpoint
+
+    path = Path(checkpoint) if checkpoint is not None else (
+        Path(cfg.checkpoint) if cfg.checkpoint not in (None, "", "none") else Path(cfg.paths.checkpoints) / cfg.experiment)
+    if cfg.checkpoint == "none" and checkpoint is None:
+        return None, "checkpoint=none: analytic controllers only", None
+    if not path.exists():
+        return None, f"no checkpoint at {path}: only pdc and smc are evaluated (train: python train.py experiment={cfg.experiment})", None
+    pol = load_checkpoint(path)
+    if getattr(pol, "kind", None) != KIND:
+        raise CheckpointError(f"{path}: not an {KIND} checkpoint")
+    return pol, str(path), read_checkpoint(path).meta.get("training")
+
+
+def _controllers(policy) -> dict:
+    out = {"pdc": ("pdc", None), "smc": ("smc", None)}
+    if policy is not None:
+        out["smc_residual"] = ("smc", policy.act)
+        if policy.rl_only is not None:
+            out["rl_only"] = ("none", policy.rl_only.act)
+    return out
+
+
+def evaluate(cfg: RunConfig, run: Run, checkpoint=None, training: dict | None = None) -> dict:
+    _check(cfg, need_agent=False)
+    env = cfg.env
+    design = pdc_design(env)
+    policy, source, meta_training = _load(cfg, checkpoint)
+    training = training or meta_training
+    ctrls = _controllers(policy)
+    seeds = cfg.eval.episode_seeds()
+    per: dict = {}
+    metrics: dict = {"experiment": cfg.experiment, "checkpoint": source, "conditions": len(seeds),
+                     "eval_seeds": [seeds[0], seeds[-1]], "alpha_max": design.alpha_max, "alpha_design": design.alpha}
+    for sc in SCENARIOS:
+        cond = eval_conditions(env, sc, seeds)
+        for name, (base, pol) in ctrls.items():
+            m = M.summarize(rollout(env, cond, base, policy=pol), env.dt)
+            per[(sc, name)] = m
+            metrics[f"ise.{sc}.{name}"] = float(m["ise"].mean())
+            metrics[f"chattering.{sc}.{name}"] = float(m["chattering"].mean())
+        for name in ctrls:
+            m = per[(sc, name)]
+            metrics[f"energy.{sc}.{name}"] = float(m["energy"].mean())
+            st = m["settling_time"]
+            metrics[f"settling_time.{sc}.{name}"] = float(np.nanmean(st)) if np.isfinite(st).any() else float("nan")
+            metrics[f"settled_share.{sc}.{name}"] = float(np.isfinite(st).mean())
+    for name in CONTROLLERS:  # keys always present: NaN when a controller could not run
+        for sc in SCENARIOS:
+            for k in ("ise", "chattering"):
+                metrics.setdefault(f"{k}.{sc}.{name}", float("nan"))
+    nominal = _nominal_runs(env, ctrls)
+    for (sc, name), tr in nominal.items():
+        metrics[f"ise_nominal.{sc}.{name}"] = float(M.ise(tr["r"] - tr["v"], env.dt).mean())
+    targets, ratios = _targets(metrics, per, ctrls)
+    metrics["targets"] = targets
+    metrics["lmi"] = _lmi_summary(design)
+    if training:
+        metrics["training_wall_min"] = float(training.get("wall_s_total", float("nan"))) / 60
+    run.write_metrics(metrics)
+    figs = _figures(run.dir, env, nominal, per, ctrls)
+    run.write_report(_report(cfg, metrics, per, ctrls, ratios, figs, source, training))
+    return metrics
+
+
+def _targets(metrics: dict, per: dict, ctrls: dict) -> tuple[dict, dict]:
+    t, ratios = {}, {}
+    for sc in SCENARIOS:
+        t[f"smc_ise_lt_pdc.{sc}"] = metrics[f"ise.{sc}.smc"] < metrics[f"ise.{sc}.pdc"]
+    if "smc_residual" in ctrls:
+        for sc in SCENARIOS:
+            r = per[(sc, "smc_residual")]["ise"] / per[(sc, "smc")]["ise"]
+            ratios[sc] = r
+            red = 1 - metrics[f"ise.{sc}.smc_residual"] / metrics[f"ise.{sc}.smc"]
+            metrics[f"ise_reduction.{sc}.smc_residual"] = float(red)
+            metrics[f"worst_condition_ratio.{sc}.smc_residual"] = float(r.max())
+            t[f"residual_ise_reduction_ge_30pct.{sc}"] = bool(red >= 0.30)
+            t[f"residual_no_condition_5pct_worse.{sc}"] = bool(r.max() <= 1.05)
+            t[f"residual_chattering_le_smc.{sc}"] = bool(metrics[f"chattering.{sc}.smc_residual"] <= metrics[f"chattering.{sc}.smc"])
+    return {k: bool(v) for k, v in t.items()}, ratios
+
+
+def _lmi_summary(design) -> dict:
+    v = design.verify()
+    return {"alpha_max": design.alpha_max, "alpha": design.alpha, "status": design.status, "mu": design.mu,
+            "phi0": design.phi0, "s": design.s, "F": [f.round(6).tolist() for f in design.F],
+            "G": [g.round(6).tolist() for g in design.G], "P": design.P.round(6).tolist(),
+            "verify": {k: v[k] for k in ("ok", "lmi_max_eig", "P_min_eig", "Q_min_eig", "vertex_max_real")},
+            "bisection": [[a, s] for a, s in design.history]}
+
+
+def _nominal_runs(env: OmniConfig, ctrls: dict) -> dict:
+    """The paper's setting (nominal robot, no disturbance): regulation, circle, figure eight."""
+    out = {}
+    for sc, seeds in (("regulation", [0]), ("tracking", [0, 1])):
+        cond = eval_conditions(env, sc, seeds, nominal_only=True)
+        for name, (base, pol) in ctrls.items():
+            out[(sc, name)] = rollout(env, cond, base, policy=pol)
+    return out
+
+
+# -- figures -------------------------------------------------------------------------------------
+LABEL = {"pdc": "T-S fuzzy PDC", "smc": "T-S fuzzy SMC", "smc_residual": "fuzzy SMC + SAC residual", "rl_only": "SAC alone"}
+
+
+def _figures(d: Path, env: OmniConfig, nominal: dict, per: dict, ctrls: dict) -> list[tuple[str, str]]:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    figs = []
+
+    def panels(fname, title, sc, key, robot, names, ylabels, ref=True):
+        fig, axs = plt.subplots(3, 1, figsize=(7, 6.5), dpi=110, sharex=True)
+        for k, ax in enumerate(axs):
+            for name in names:
+                tr = nominal[(sc, name)]
+                ax.plot(tr["t"], tr[key][:, robot, k], label=LABEL[name], lw=1.2)
+            if ref:
+                tr = nominal[(sc, names[0])]
+                ax.plot(tr["t"], tr["r"][:, robot, k], "k--", lw=1, label="reference")
+            ax.set_ylabel(ylabels[k])
+            ax.grid(alpha=0.3)
+        axs[0].legend(fontsize=7, loc="best")
+        axs[0].set_title(title)
+        axs[-1].set_xlabel("time (s)")
+        fig.tight_layout()
+        fig.savefig(d / fname)
+        plt.close(fig)
+        figs.append((fname, title))
+
+    names = list(ctrls)
+    vel = ["x_dot (m/s)", "y_dot (m/s)", "phi_dot (rad/s)"]
+    panels("fig05_regulation_velocity.png", "Path regulation: velocities (cf. Fig. 5)", "regulation", "v", 0, names, vel)
+    panels("fig06_08_regulation_u.png", "Path regulation: u1, u2, u3 (cf. Figs. 6-8)", "regulation", "u", 0, names,
+           ["u1", "u2", "u3"], ref=False)
+    panels("fig09_11_tracking_velocity.png", "Path tracking, figure eight: velocities (cf. Figs. 9-11)", "tracking", "v", 1,
+           names, vel)
+    panels("tracking_u.png", "Path tracking, figure eight: u", "tracking", "u", 1, names, ["u1", "u2", "u3"], ref=False)
+    fig, axs = plt.subplots(1, 2, figsize=(9, 4.3), dpi=110)
+    for robot, ax, nm in ((0, axs[0], "circle"), (1, axs[1], "figure eight")):
+        tr = nominal[("tracking", names[0])]
+        ax.plot(tr["p_ref"][:, robot, 0], tr["p_ref"][:, robot, 1], "k--", lw=1, label="reference")
+        for name in names:
+            tr = nominal[("tracking", name)]
+            ax.plot(tr["p"][:, robot, 0], tr["p"][:, robot, 1], lw=1.2, label=LABEL[name])
+        ax.set_aspect("equal")
+        ax.set_title(f"{nm} (cf. Fig. 12)")
+        ax.set_xlabel("x (m)")
+        ax.set_ylabel("y (m)")
+        ax.grid(alpha=0.3)
+    axs[0].legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(d / "fig12_path.png")
+    plt.close(fig)
+    figs.append(("fig12_path.png", "Path tracking: x-y paths (cf. Fig. 12)"))
+    fig, axs = plt.subplots(1, 2, figsize=(9, 3.6), dpi=110)
+    for ax, sc, robot in ((axs[0], "regulation", 0), (axs[1], "tracking", 1)):
+        for name in names:
+            tr = nominal[(sc, name)]
+            ax.plot(tr["t"], M.ise_curve(tr["r"] - tr["v"], env.dt)[:, robot], label=LABEL[name])
+        ax.set_yscale("log")
+        ax.set_title(f"ISE (31), {sc}{' (figure eight)' if sc == 'tracking' else ''} (cf. Fig. 13)")
+        ax.set_xlabel("time (s)")
+        ax.grid(alpha=0.3)
+    axs[0].legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(d / "fig13_ise.png")
+    plt.close(fig)
+    figs.append(("fig13_ise.png", "Integral square error (cf. Fig. 13)"))
+    fig, axs = plt.subplots(1, 2, figsize=(10, 3.6), dpi=110)
+    for ax, sc in zip(axs, SCENARIOS):
+        n = len(per[(sc, "smc")]["ise"])
+        w = 0.8 / len(names)
+        for j, name in enumerate(names):
+            ax.bar(np.arange(n) + j * w, per[(sc, name)]["ise"], w, label=LABEL[name])
+        ax.set_yscale("log")
+        ax.set_title(f"held-out conditions: ISE, {sc}")
+        ax.set_xlabel("condition")
+    axs[0].legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(d / "heldout_ise.png")
+    plt.close(fig)
+    figs.append(("heldout_ise.png", "ISE per held-out condition"))
+    return figs
+
+
+def _report(cfg, metrics, per, ctrls, ratios, figs, source, training) -> str:
+    env = cfg.env
+    L = [f"# {cfg.experiment}: omni-directional robot, T-S fuzzy PDC / fuzzy SMC / SAC residual", "",
+         f"Checkpoint: `{source}`. {metrics['conditions']} held-out conditions per scenario, seeds "
+         f"{metrics['eval_seeds'][0]}..{metrics['eval_seeds'][1]} (`eval.seed_base`), never used in training. "
+         f"Each: plant mismatch (m, I_v +-{env.mismatch_m:.0%}, c x {env.mismatch_c[0]}-{env.mismatch_c[1]}, r +-{env.mismatch_r:.0%}) "
+         f"and disturbance (step, sine, Coulomb friction); 10 s at dt = {env.dt} s, |u| <= {env.u_max}.", "",
+         f"PDC: decay-rate LMIs (7)-(8), largest feasible alpha = **{metrics['alpha_max']:.4f}** "
+         f"(input constraint mu = {env.lmi_mu}, phi0 = {env.lmi_phi0}); gains designed at alpha = {metrics['alpha_design']:.4f}; "
+         f"numerical check: {'passed' if metrics['lmi']['verify']['ok'] else 'FAILED'}. "
+         f"SMC: K = {env.smc_K}, eta = {env.smc_eta}, boundary layer Phi = {env.smc_boundary}.", ""]
+    rows = []
+    for sc in SCENARIOS:
+        for name in ctrls:
+            m = per[(sc, name)]
+            rows.append([sc, name, float(m["ise"].mean()), float(m["ise"].max()), metrics[f"ise_nominal.{sc}.{name}"],
+                         float(m["chattering"].mean()), float(m["energy"].mean()), metrics[f"settling_time.{sc}.{name}"],
+                         metrics[f"settled_share.{sc}.{name}"]])
+    L += ["## Held-out comparison (means over the conditions)", "",
+          markdown_table(["scenario", "controller", "ISE (31)", "worst ISE", "ISE nominal robot", "chattering (TV of u)",
+                          "energy int u'u", "settling time (s)", "settled share"], rows), ""]
+    if ratios:
+        L += ["## Residual vs fuzzy SMC", "", markdown_table(
+            ["scenario", "mean ISE reduction", "worst condition (residual / smc)", "chattering residual / smc"],
+            [[sc, metrics[f"ise_reduction.{sc}.smc_residual"], float(ratios[sc].max()),
+              metrics[f"chattering.{sc}.smc_residual"] / metrics[f"chattering.{sc}.smc"]] for sc in SCENARIOS]), ""]
+    L += ["## Targets", "", markdown_table(["target", "met"], [[k, "yes" if v else "NO"] for k, v in metrics["targets"].items()]), ""]
+    if training:
+        L += [f"Training wall time: {training.get('wall_s_total', float('nan')) / 60:.1f} min "
+              f"({', '.join(str(k) + ': ' + str(v.get('timesteps')) + ' steps' for k, v in training.items() if isinstance(v, dict))}).", ""]
+    L += ["## Figures (nominal robot, no disturbance: the paper's setting)", ""]
+    L += [f"![{t}]({f})\n" for f, t in figs]
+    L += ["The paper's figures are not in the text; its claims are qualitative: the fuzzy SMC responds faster, with less "
+          "control energy in regulation, and tracks with a smaller ISE than the PDC (Figs. 5-13).", ""]
+    return "\n".join(L)

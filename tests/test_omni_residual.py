@@ -1,0 +1,66 @@
+"""Residual policy checkpoint round trip (fresh process, no pickles) and the train/eval CLI end to end."""
+
+import json
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+import torch
+
+import irobotics
+from irobotics.agents.residual.policy import ResidualPolicy, build_actor
+from irobotics.checkpoint import save_checkpoint
+
+from .conftest import run_dir_of
+
+
+@pytest.fixture
+def saved(tmp_path):
+    torch.manual_seed(0)
+    res, rl = ResidualPolicy(build_actor([32, 32])), ResidualPolicy(build_actor([32, 32]), "rl_only")
+    tensors = {**res.state_dict("residual"), **rl.state_dict("rl_only")}
+    path = save_checkpoint(tmp_path / "ckpt", tensors, {"agent": {"net_arch": [32, 32]}}, kind="omni_residual",
+                           experiment="test", step=1)
+    return path, res, rl
+
+
+def test_round_trip_in_a_fresh_process(saved, tmp_path):
+    path, res, rl = saved
+    obs = np.random.default_rng(0).normal(size=(16, 22)).astype(np.float32)
+    np.save(tmp_path / "obs.npy", obs)
+    code = ("import sys, numpy as np, irobotics; p = irobotics.load_checkpoint(sys.argv[1]); o = np.load(sys.argv[2]); "
+            "np.save(sys.argv[3], p.act(o)); np.save(sys.argv[4], p.rl_only.act(o))")
+    subprocess.run([sys.executable, "-c", code, str(path), str(tmp_path / "obs.npy"), str(tmp_path / "a.npy"),
+                    str(tmp_path / "b.npy")], check=True, capture_output=True, text=True)
+    np.testing.assert_allclose(np.load(tmp_path / "a.npy"), res.act(obs), atol=1e-6)
+    np.testing.assert_allclose(np.load(tmp_path / "b.npy"), rl.act(obs), atol=1e-6)
+    assert not np.allclose(res.act(obs), rl.act(obs))  # two different networks
+
+
+def test_act_shapes_bounds_and_bad_obs(saved):
+    path, _, _ = saved
+    p = irobotics.load_checkpoint(path)
+    assert p.mode == "residual" and p.rl_only.mode == "rl_only"
+    a = p.act(np.full(22, 50.0, np.float32))
+    assert a.shape == (3,) and np.all(np.abs(a) <= 1.0)
+    assert p.act(np.zeros((5, 22))).shape == (5, 3)
+    with pytest.raises(ValueError, match=r"\(22,\)"):
+        p.act(np.zeros(21))
+    with pytest.raises(ValueError, match="NaN"):
+        p.act(np.full(22, np.nan))
+
+
+def test_train_and_eval_cli_tiny(cli, tmp_path):
+    args = ["experiment=omni_residual", f"paths.run_root={tmp_path}", "progress=false", "logger.enabled=false",
+            "env.duration=1.0", "env.alpha_tol=0.05", "agent.total_timesteps=320", "agent.learning_starts=160",
+            "agent.num_envs=16", "agent.batch_size=32", "agent.net_arch=[16,16]", "eval.episodes=2"]
+    run = run_dir_of(cli("train.py", *args, timeout=400))
+    m = json.loads((run / "metrics.json").read_text())
+    for sc in ("regulation", "tracking"):
+        for c in ("pdc", "smc", "smc_residual", "rl_only"):
+            assert np.isfinite(m[f"ise.{sc}.{c}"]) and np.isfinite(m[f"chattering.{sc}.{c}"])
+    assert m["alpha_max"] > 0 and (run / "fig12_path.png").exists()
+    ev = run_dir_of(cli("eval.py", *args[:-1], "eval.episodes=2", "eval.seed_base=2000000", f"checkpoint={run / 'checkpoint'}"))
+    m2 = json.loads((ev / "metrics.json").read_text())
+    assert m2["eval_seeds"] == [2000000, 2000001] and m2["ise.regulation.smc_residual"] != m["ise.regulation.smc_residual"]
