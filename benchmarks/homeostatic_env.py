@@ -40,7 +40,7 @@ def main() -> None:
     ap.add_argument("--out", default="benchmarks/results/homeostatic_env.json")
     args = ap.parse_args()
     rows = {}
-    for n in (1024, 4096, 16384):
+    for n in (4096, 16384, 65536):
         rows[f"batched_n{n}"] = throughput(HomeostaticVectorEnv(n), n, args.seconds)
     sync_n = 64
     sync = gymnasium.make_vec("irobotics/Homeostatic-v0", num_envs=sync_n, vectorization_mode="sync")

@@ -15,7 +15,8 @@ _M1 = np.uint64(0xBF58476D1CE4E5B9)
 _M2 = np.uint64(0x94D049BB133111EB)
 _STEP = np.uint64(0xD1B54A32D192ED03)  # odd multiplier separating step counters
 _S30, _S27, _S31, _S11 = (np.uint64(s) for s in (30, 27, 31, 11))
-_INV_2_53 = 1.0 / float(1 << 53)
+_INV_2_24 = np.float32(1.0 / float(1 << 24))
+_S40 = np.uint64(40)
 
 
 def mix64(x: np.ndarray) -> np.ndarray:
@@ -35,9 +36,12 @@ def seed_to_key(seed: int | np.ndarray) -> np.ndarray:
 
 
 def uniforms(keys: np.ndarray, counters: np.ndarray, n_slots: int) -> np.ndarray:
-    """Uniform [0, 1) draws of shape ``keys.shape + (n_slots,)`` for per-robot ``(key, counter)``."""
+    """Uniform [0, 1) draws of shape ``(n_slots, N)`` for per-robot ``(key, counter)`` of shape ``(N,)``.
+
+    Slot-major, so that each slot (one kind of random event) is a contiguous row.
+    """
     slots = np.arange(1, n_slots + 1, dtype=np.uint64) * _GOLDEN
     with np.errstate(over="ignore"):
         base = mix64(keys ^ (counters.astype(np.uint64) * _STEP))
-        bits = mix64(base[..., None] + slots)
-    return (bits >> _S11).astype(np.float64) * _INV_2_53
+        bits = mix64(base[None, :] + slots[:, None])
+    return (bits >> _S40).astype(np.float32) * _INV_2_24  # 24 random bits: exact in float32

@@ -152,3 +152,20 @@ def test_invalid_memberships_are_rejected():
         OmniConfig(centres=[1.0, 0.0, -1.0])
     with pytest.raises(ConfigError, match="env.m"):
         OmniConfig(m=-9.4)
+
+
+def test_phasor_cache_equals_direct_evaluation_over_an_episode():
+    from irobotics.envs.omni.config import OmniConfig
+    from irobotics.envs.omni.scenarios import train_conditions
+
+    cfg = OmniConfig()
+    cond = train_conditions(cfg, np.random.default_rng(5), 6)
+    S0 = np.zeros((6, 9))
+    S0[:, 3:6] = cond.x0
+    u = np.full((6, 3), 0.3)
+    Sa, Sb, cache = S0, S0, {}
+    for k in range(1000):
+        Sa = rk4_step(Sa, u, k * 0.01, 0.01, cond.plant, cond.dist, cond.ref)
+        Sb = rk4_step(Sb, u, k * 0.01, 0.01, cond.plant, cond.dist, cond.ref, cache)
+    np.testing.assert_allclose(Sb, Sa, atol=1e-9, rtol=0)
+    assert np.abs(Sa[:, 3:6]).max() > 0.5  # a non-trivial trajectory

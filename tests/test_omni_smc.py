@@ -40,8 +40,8 @@ def test_reaches_the_boundary_layer_in_finite_time_under_a_bounded_disturbance()
         first = t[np.argmax(inside)]
         assert inside.any() and first <= t_reach[k] + cfg.dt
         assert inside[t >= first].all()  # and stays there
-    # inside the layer s -> -Phi d / eta
-    np.testing.assert_allclose(s[-1], -cfg.smc_boundary * np.array([0.5, -0.5, 0.5]) / cfg.smc_eta, atol=1e-4)
+    # inside the layer s_dot = -eta s / Phi + d  ->  s = Phi d / eta
+    np.testing.assert_allclose(s[-1], cfg.smc_boundary * np.array([0.5, -0.5, 0.5]) / cfg.smc_eta, atol=1e-4)
 
 
 def test_nominal_regulation_converges_and_smc_beats_pdc_in_both_scenarios():

@@ -121,30 +121,37 @@ class FSSCNNClassifier:
     def _prototypes(self) -> tuple[np.ndarray, np.ndarray]:
         """Centred, unit-norm top-stage weights (S3 cells) of the active clusters, cached; rows of
         the clusters a training step touched are refreshed by :meth:`_refresh_rows`."""
+        n = len(self.stage3.weights)
         if self._proto is None:
             self._pn = self._normalize(self.stage3.weights)
             self._proto = True
-        idx = np.flatnonzero(self.stage3.active)
+        active = self.stage3.active
+        if active.all():  # the usual case: a view, no copy
+            return self._pn[:n], self.stage3.labels
+        idx = np.flatnonzero(active)
         return self._pn[idx], self.stage3.labels[idx]
 
     def _refresh_rows(self, rows: list[int]) -> None:
         if self._proto is None:
             return
         n = len(self.stage3.weights)
-        if len(self._pn) < n:
-            self._pn = np.concatenate([self._pn, np.zeros((n - len(self._pn), self._pn.shape[1]), np.float32)])
+        if len(self._pn) < n:  # grow geometrically: amortized O(1) copies per new cluster
+            grown = np.zeros((max(n, 2 * len(self._pn)), self._pn.shape[1]), np.float32)
+            grown[: len(self._pn)] = self._pn
+            self._pn = grown
         self._pn[rows] = self._normalize(self.stage3.weights[rows])
 
     def _class_scores(self, feats: np.ndarray) -> np.ndarray:
         """C3 responses (N, C): per class, the best match (Pearson, clipped at 0) of its S3 cells."""
         proto, labels = self._prototypes()
-        f = feats - feats.mean(1, keepdims=True)
-        f /= np.maximum(np.linalg.norm(f, axis=1, keepdims=True), 1e-12)
-        s = np.maximum(torch.from_numpy(f.astype(np.float32)) @ torch.from_numpy(proto).T, 0).numpy()
-        out = np.zeros((len(feats), len(self.classes)), np.float32)
-        for c in np.unique(labels):
-            out[:, c] = s[:, labels == c].max(1)
-        return out
+        f = torch.from_numpy(np.ascontiguousarray(feats, np.float32))
+        f = f - f.mean(1, keepdim=True)
+        f = f / f.norm(dim=1, keepdim=True).clamp_min(1e-12)
+        s = (f @ torch.from_numpy(proto).T).clamp_(min=0)
+        out = torch.zeros((len(feats), len(self.classes)))
+        lab = torch.from_numpy(np.asarray(labels, np.int64))
+        out.scatter_reduce_(1, lab[None].expand(len(feats), -1), s, reduce="amax", include_self=True)
+        return out.numpy()
 
     def scores(self, patterns: Any) -> np.ndarray:
         """C3 cell responses (N, C) in [0, 1]."""

@@ -16,7 +16,8 @@ drives and stimuli" (Table II). It gives no dynamics; this module's design, per 
 | motivation | m = clip(d + W st, 0, 1), W = ``stimulus_weights`` (6 x 3, Table II's pattern) |
 
 Random draws come from :mod:`irobotics.rng` (one key per robot), so a batch of N robots is exactly N
-single robots.
+single robots. State and arithmetic are float32 (observations are float32 anyway; half the memory
+traffic of float64); rewards are float64.
 """
 
 from __future__ import annotations
@@ -60,12 +61,12 @@ class Params:
     offsets: np.ndarray = None  # (8, 6): W st for every binary stimulus vector, indexed 4*SOver + 2*SHum + SEnc
 
     def __post_init__(self) -> None:
-        codes = np.array([[(c >> 2) & 1, (c >> 1) & 1, c & 1] for c in range(8)], dtype=np.float64)
+        codes = np.array([[(c >> 2) & 1, (c >> 1) & 1, c & 1] for c in range(8)], dtype=np.float32)
         self.offsets = codes[:, 0:1] * self.weights[0] + codes[:, 1:2] * self.weights[1] + codes[:, 2:3] * self.weights[2]
 
     @classmethod
     def from_config(cls, cfg: HomeostaticConfig) -> "Params":
-        f = lambda v: np.asarray(v, dtype=np.float64)  # noqa: E731
+        f = lambda v: np.asarray(v, dtype=np.float32)  # noqa: E731
         return cls(f(cfg.growth), f(cfg.satisfy), f(cfg.energy_cost), f(cfg.heat), f(cfg.stimulus_weights).T,
                    f(cfg.desired_lower), f(cfg.desired_upper), f(cfg.user_positive), f(cfg.user_negative),
                    f(cfg.mood_weights), np.asarray(ACTION_TARGET), cfg)
@@ -87,12 +88,13 @@ class RobotState:
 
     @classmethod
     def empty(cls, n: int) -> "RobotState":
-        return cls(np.zeros((n, 6)), np.zeros(n), np.zeros(n, bool), np.zeros(n, np.int64), np.zeros(n),
+        f32 = np.float32
+        return cls(np.zeros((n, 6), f32), np.zeros(n, f32), np.zeros(n, bool), np.zeros(n, np.int64), np.zeros(n, f32),
                    np.full(n, -1, np.int64), np.zeros(n, np.int64), np.zeros(n, np.uint64), np.zeros(n, np.uint64))
 
     def stimuli(self, p: Params) -> np.ndarray:
         """(N, 3) binary stimuli SOver, SHum, SEnc (eq. 1)."""
-        return np.stack([self.temperature > p.cfg.overheat_threshold, self.human, self.encourage_left > 0], axis=-1).astype(np.float64)
+        return np.stack([self.temperature > p.cfg.overheat_threshold, self.human, self.encourage_left > 0], axis=-1).astype(np.float32)
 
 
 def motivations(drives: np.ndarray, stimuli: np.ndarray, p: Params) -> np.ndarray:
@@ -100,7 +102,7 @@ def motivations(drives: np.ndarray, stimuli: np.ndarray, p: Params) -> np.ndarra
     # W st takes only 8 values (binary stimuli): look them up, which is fast and, unlike a BLAS
     # product, bit-identical whatever the batch size (batched == single).
     code = (stimuli[:, 0] * 4 + stimuli[:, 1] * 2 + stimuli[:, 2]).astype(np.intp)
-    return np.clip(drives + p.offsets[code], 0.0, 1.0)
+    return np.clip(drives + p.offsets[code], np.float32(0.0), np.float32(1.0))
 
 
 def observation(state: RobotState, p: Params) -> np.ndarray:
@@ -115,9 +117,9 @@ def reset_robots(state: RobotState, mask: np.ndarray, p: Params) -> None:
         return
     u = uniforms(state.key[mask], state.counter[mask], 8)
     state.counter[mask] += np.uint64(1)
-    state.drives[mask] = u[:, :6] * p.cfg.init_drive_max
-    state.temperature[mask] = u[:, 6] * 0.5
-    state.human[mask] = u[:, 7] < 0.5
+    state.drives[mask] = u[:6].T * np.float32(p.cfg.init_drive_max)
+    state.temperature[mask] = u[6] * np.float32(0.5)
+    state.human[mask] = u[7] < 0.5
     state.encourage_left[mask] = 0
     state.emotion[mask] = 0.0
     state.prev_action[mask] = -1
@@ -134,40 +136,41 @@ def step_robots(state: RobotState, action: np.ndarray, p: Params) -> dict[str, n
     m_prev = motivations(state.drives, state.stimuli(p), p)
 
     # exogenous human presence, then the effect of finding people
-    human = np.where(state.human, u[:, _LEAVE] >= cfg.human_leave, u[:, _ARRIVE] < cfg.human_arrive)
-    human |= (action == FINDING) & (u[:, _FIND] < cfg.find_success)
+    human = np.where(state.human, u[_LEAVE] >= cfg.human_leave, u[_ARRIVE] < cfg.human_arrive)
+    human |= (action == FINDING) & (u[_FIND] < cfg.find_success)
 
     # satisfaction of the targeted drive
     target = p.target[action]
-    efficacy = np.where(action == state.prev_action, 1.0, cfg.setup_efficacy)
-    efficacy = np.where(INTERACTIVE[action] & ~human, efficacy * cfg.no_human_factor, efficacy)
-    efficacy = np.where((action == FINDING) & ~human, 0.0, efficacy)
-    efficacy = np.where(target >= 0, efficacy, 0.0)
+    one, zero = np.float32(1.0), np.float32(0.0)
+    efficacy = np.where(action == state.prev_action, one, np.float32(cfg.setup_efficacy))
+    efficacy = np.where(INTERACTIVE[action] & ~human, efficacy * np.float32(cfg.no_human_factor), efficacy)
+    efficacy = np.where((action == FINDING) & ~human, zero, efficacy)
+    efficacy = np.where(target >= 0, efficacy, zero)
     idx = np.where(target >= 0, target, 0)
     drives = state.drives
     drives[rows, idx] -= p.satisfy[idx] * efficacy
     drives[:, 0] += p.energy_cost[action]
 
     # temperature and overheating
-    temp = state.temperature + p.heat[action] - cfg.cooling - np.where(action == RESTING, cfg.rest_cooling, 0.0)
-    state.temperature = np.clip(temp, 0.0, 1.0)
+    temp = state.temperature + p.heat[action] - np.float32(cfg.cooling) - np.where(action == RESTING, np.float32(cfg.rest_cooling), zero)
+    state.temperature = np.clip(temp, zero, one)
     overheated = state.temperature > cfg.overheat_threshold
 
     # encouragement and user feedback
-    encouraged_now = INTERACTIVE[action] & human & (u[:, _ENCOURAGE] < cfg.encourage_prob)
+    encouraged_now = INTERACTIVE[action] & human & (u[_ENCOURAGE] < cfg.encourage_prob)
     state.encourage_left = np.where(encouraged_now, cfg.encourage_steps, np.maximum(state.encourage_left - 1, 0))
-    r_ext = external_reward(u[:, _FEEDBACK], p.user_positive[action], p.user_negative[action], human & FEEDBACK[action])
+    r_ext = external_reward(u[_FEEDBACK], p.user_positive[action], p.user_negative[action], human & FEEDBACK[action])
 
     # growth of every drive
-    growth = p.growth * (1.0 + cfg.growth_noise * (2.0 * u[:, _GROWTH] - 1.0))
-    growth = np.where(SOCIAL_DRIVES & (state.encourage_left > 0)[:, None], growth * cfg.encourage_growth_factor, growth)
-    growth[:, 1] += np.where(overheated, cfg.overheat_growth, 0.0)
-    np.clip(drives + growth, 0.0, 1.0, out=drives)
+    growth = p.growth * (one + np.float32(cfg.growth_noise) * (np.float32(2.0) * u[_GROWTH].T - one))
+    growth = np.where(SOCIAL_DRIVES & (state.encourage_left > 0)[:, None], growth * np.float32(cfg.encourage_growth_factor), growth)
+    growth[:, 1] += np.where(overheated, np.float32(cfg.overheat_growth), zero)
+    np.clip(drives + growth, zero, one, out=drives)
 
     # the present human's emotion
-    new_emotion = np.floor(u[:, _EMO_VALUE] * 3.0) - 1.0
-    emotion = np.where(u[:, _EMO_CHANGE] < cfg.emotion_change, new_emotion, state.emotion)
-    state.emotion = np.where(human, emotion, 0.0)
+    new_emotion = np.floor(u[_EMO_VALUE] * np.float32(3.0)) - one
+    emotion = np.where(u[_EMO_CHANGE] < cfg.emotion_change, new_emotion, state.emotion)
+    state.emotion = np.where(human, emotion, zero)
     state.human = human
     state.prev_action = action.astype(np.int64)
     state.t += 1

@@ -9,7 +9,7 @@
 
 A *condition* is one robot's plant mismatch and disturbance (and, in training, a random reference):
 m, I_v x U(1 -+ 0.3), c x log-U(0.1, 10), r x U(1 -+ 0.05); per axis a step of U(-1, 1) x ``dist_step_max``
-at U(1, 8) s, a sine of amplitude U(0, ``dist_sin_max``), frequency U(``dist_freq``) Hz and random phase,
+at U(0.1, 0.8) x duration (1-8 s), a sine of amplitude U(0, ``dist_sin_max``), frequency U(``dist_freq``) Hz and random phase,
 and Coulomb friction U(0, ``dist_coulomb_max``). Condition i of a set seeded ``seed_base`` uses
 ``numpy.random.default_rng(seed_base + i)``; evaluation seeds start at 1,000,000 (``eval.seed_base``),
 training draws from ``default_rng(seed)`` with seed < 1e6, so the held-out conditions are never trained on.
@@ -83,7 +83,7 @@ def draw_mismatch(rng: np.random.Generator, cfg, nominal: PlantParams) -> PlantP
 def draw_disturbance(rng: np.random.Generator, cfg) -> Disturbance:
     d = Disturbance.zero(1)
     d.step[0] = rng.uniform(-1, 1, 3) * cfg.dist_step_max
-    d.t_step[0] = rng.uniform(1.0, min(8.0, 0.8 * cfg.duration))
+    d.t_step[0] = rng.uniform(0.1 * cfg.duration, 0.8 * cfg.duration)
     d.sine.amp[0, :, 0] = rng.uniform(0, 1, 3) * cfg.dist_sin_max
     d.sine.w[0, :, 0] = 2 * math.pi * rng.uniform(cfg.dist_freq[0], cfg.dist_freq[1], 3)
     d.sine.ph[0, :, 0] = rng.uniform(0, 2 * math.pi, 3)

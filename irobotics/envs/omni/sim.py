@@ -61,6 +61,21 @@ def _design_cache(key: _Key):
     return design_from_config(key.cfg)
 
 
+class _RefAt:
+    """r and r_dot at the current time, computed once per control period (the controllers' ``ref``)."""
+
+    __slots__ = ("r", "rd")
+
+    def __init__(self, r, rd):
+        self.r, self.rd = r, rd
+
+    def value(self, t):
+        return self.r
+
+    def derivative(self, t):
+        return self.rd
+
+
 class ClosedLoop:
     def __init__(self, cfg, base: str | None = None, scale: float | None = None):
         self.cfg = cfg
@@ -108,6 +123,13 @@ class ClosedLoop:
     def done(self) -> bool:
         return self.k >= self.steps_per_episode * self.dec
 
+    def _ref_at(self) -> _RefAt:
+        t, c = self.t, self._cache
+        if c.get("t") == t and c.get("sc_r") is not None:
+            sc = c["sc_r"]
+            return _RefAt(self.cond.ref.value_from(sc), self.cond.ref.derivative_from(sc))
+        return _RefAt(self.cond.ref.value(t), self.cond.ref.derivative(t))
+
     def _nominal_rhs(self, v: np.ndarray, u: np.ndarray) -> np.ndarray:
         a1, a2, a3 = self.a_nom
         return np.stack([a1 * v[:, 0] - a2 * v[:, 2] * v[:, 1] + u[:, 0],
@@ -136,8 +158,9 @@ class ClosedLoop:
         u_last = self.u_prev if self.k > 0 else None
         for _ in range(self.dec):
             t = self.t
-            r = cond.ref.value(t)
-            ub = self.base(self.S, t, cond.ref) if self.base is not None else np.zeros((self.n, 3))
+            ra = self._ref_at()
+            r = ra.r
+            ub = self.base(self.S, t, ra) if self.base is not None else np.zeros((self.n, 3))
             u = np.clip(ub + self.scale * a, -c.u_max, c.u_max)
             v = self.S[:, 3:6]
             err += ((r - v) ** 2).sum(1) * dt
@@ -163,10 +186,11 @@ class ClosedLoop:
     def obs(self) -> np.ndarray:
         c, t = self.cfg, self.t
         v, z = self.S[:, 3:6], self.S[:, 6:9]
-        r = self.cond.ref.value(t)
+        ra = self._ref_at()
+        r = ra.r
         h = memberships(v[:, 2], c.centres, c.membership, c.gaussian_sigma)
         o = np.concatenate([(v - r) / E_SCALE, z / Z_SCALE, self.dhat / D_SCALE, v[:, 2:3], h, self.u_prev / c.u_max,
-                            self.a_prev, self.cond.ref.derivative(t)], axis=1)
+                            self.a_prev, ra.rd], axis=1)
         return o.astype(np.float32)
 
     def traces(self) -> dict:

@@ -11,7 +11,7 @@ e_dot = y - r, the surface of (27) is s = e_dot + K e, and (28)/(30) give
     u_eq = (sum_i h_i B_i)^-1 [ -sum_i h_i A_i x + r_dot - K e_dot ]     (x_ddot_d of (30) = r_dot)
     u_re = -eta (sum_i h_i B_i)^-1 sat(s / Phi),
 
-so s_dot = -eta sat(s / Phi) - d on the nominal model: the surface is reached in finite time
+so s_dot = -eta sat(s / Phi) + d on the nominal model: the surface is reached in finite time
 (|s(0)| / (eta - |d|_max) at most) while |d| < eta, and inside the boundary layer |s| <= Phi the control
 is continuous (no chattering). sgn of (28) is replaced by sat with width Phi (a config value); Phi -> 0
 recovers (28). B_i = I. The sign of e (actual minus desired) is the one that makes (30) as printed stable.
