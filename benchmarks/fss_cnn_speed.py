@@ -5,7 +5,9 @@
 For each published checkpoint (terrain, digits; a fresh 300-digit classifier if none is published)
 the script times ``learn(pattern, label)`` on new patterns one at a time (the steady state after the
 SOS's lower stages stopped growing; every update is timed, whether it recognized the pattern or
-trained) and ``predict`` on 10,000 patterns in one batch. Targets (issue 5): one update <= 5 ms,
+trained; with one torch thread) and ``predict`` on 10,000 patterns in one batch (``--threads``).
+The machine's load average at start and end is recorded: on a shared 2-core machine it moves the
+figures by several times. Targets (issue 5): one update <= 5 ms,
 prediction >= 10,000 patterns/s.
 """
 
@@ -26,14 +28,16 @@ import irobotics
 from irobotics.agents.fss_cnn import FSSCNNClassifier
 
 
-def bench(clf, stream_x, stream_y, pred_x, updates: int) -> dict:
+def bench(clf, stream_x, stream_y, pred_x, updates: int, threads: int) -> dict:
     clf = copy.deepcopy(clf)
     times, trained = [], 0
+    torch.set_num_threads(1)  # one pattern at a time: intra-op threads only add scheduling overhead
     for i in range(updates):
         t = time.perf_counter()
         r = clf.learn(stream_x[i], int(stream_y[i]))
         times.append(time.perf_counter() - t)
         trained += r["trained"]
+    torch.set_num_threads(threads)
     clf.predict(pred_x[:100])  # warm-up
     reps = []
     for _ in range(3):
@@ -51,13 +55,14 @@ def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--out", default="benchmarks/results/fss_cnn_speed.json")
     ap.add_argument("--updates", type=int, default=200)
-    ap.add_argument("--threads", type=int, default=2)
+    ap.add_argument("--threads", type=int, default=2, help="torch threads for batched prediction (updates use 1)")
     args = ap.parse_args()
     torch.set_num_threads(args.threads)
     from irobotics.datasets.mnist import load_vendored
     from irobotics.envs.terrain.laser_patterns import generate
 
     rows = {}
+    load_start = os.getloadavg()
     d = load_vendored()
     stream = np.random.default_rng(7).permutation(6000)[5000: 5000 + args.updates]
     pred = np.concatenate([d["test_x"]] * 5)
@@ -66,17 +71,18 @@ def main() -> None:
     else:
         digits = FSSCNNClassifier([str(i) for i in range(10)], {"center": False}, seed=0)
         digits.fit_online(d["train_x"][:300], d["train_y"][:300])
-    rows["digits"] = bench(digits, d["train_x"][stream], d["train_y"][stream], pred, args.updates)
+    rows["digits"] = bench(digits, d["train_x"][stream], d["train_y"][stream], pred, args.updates, args.threads)
     tx, ty = generate(args.updates, 4242)
     px, _ = generate(10_000, 4343)
     if Path("checkpoints/fss_cnn_terrain").exists():
-        rows["terrain"] = bench(irobotics.load_checkpoint("checkpoints/fss_cnn_terrain"), tx, ty, px, args.updates)
+        rows["terrain"] = bench(irobotics.load_checkpoint("checkpoints/fss_cnn_terrain"), tx, ty, px, args.updates, args.threads)
     worst_update = max(r["update_ms_median"] for r in rows.values())
     worst_pred = min(r["predict_patterns_per_s"] for r in rows.values())
     result = {"results": rows,
               "targets": {"update_median_le_5ms": worst_update <= 5.0, "predict_ge_10000_per_s": worst_pred >= 10_000},
               "machine": {"cpus": os.cpu_count(), "torch_threads": args.threads, "processor": platform.processor() or platform.machine(),
-                          "python": platform.python_version(), "torch": torch.__version__}}
+                          "python": platform.python_version(), "torch": torch.__version__,
+                          "load_average_start_end": [load_start[0], os.getloadavg()[0]]}}
     for k, r in rows.items():
         print(f"{k:8s} clusters {r['clusters']}: update median {r['update_ms_median']:.2f} ms (p95 {r['update_ms_p95']:.2f}, "
               f"max {r['update_ms_max']:.2f}), predict {r['predict_patterns_per_s']:,.0f} patterns/s")

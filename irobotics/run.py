@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import json
 import math
+from collections import OrderedDict
 from pathlib import Path
 from typing import Any, Iterable, Mapping, Sequence
 
@@ -41,9 +42,17 @@ def split_state(obj: Any, prefix: str = "") -> tuple[dict[str, torch.Tensor], An
         if isinstance(o, torch.Tensor):
             tensors[key] = o.detach().cpu().contiguous()
             return {"__tensor__": key}
+        if isinstance(o, torch.Size):
+            return {"__size__": list(o)}
+        if isinstance(o, torch.device):
+            return {"__device__": str(o)}
         if isinstance(o, Mapping):
-            return {"__dict__": [[walk(k, f"{key}.k{i}") if isinstance(k, torch.Tensor) else k, walk(v, f"{key}.{i}")]
-                                 for i, (k, v) in enumerate(o.items())]}
+            out = {"__dict__": [[walk(k, f"{key}.k{i}") if isinstance(k, torch.Tensor) else k, walk(v, f"{key}.{i}")]
+                                for i, (k, v) in enumerate(o.items())],
+                   "ordered": isinstance(o, OrderedDict)}
+            if hasattr(o, "_metadata"):  # torch / tensordict state dicts carry their structure here
+                out["metadata"] = walk(dict(o._metadata), f"{key}.meta")
+            return out
         if isinstance(o, (list, tuple)):
             return {"__list__": [walk(v, f"{key}.{i}") for i, v in enumerate(o)], "tuple": isinstance(o, tuple)}
         return _plain(o)
@@ -58,8 +67,16 @@ def join_state(tensors: Mapping[str, torch.Tensor], skeleton: Any) -> Any:
         if isinstance(o, dict):
             if "__tensor__" in o:
                 return tensors[o["__tensor__"]]
+            if "__size__" in o:
+                return torch.Size(o["__size__"])
+            if "__device__" in o:
+                return torch.device(o["__device__"])
             if "__dict__" in o:
-                return {k: walk(v) for k, v in o["__dict__"]}
+                items = [(k, walk(v)) for k, v in o["__dict__"]]
+                out = OrderedDict(items) if o.get("ordered") else dict(items)
+                if "metadata" in o:
+                    out._metadata = OrderedDict(walk(o["metadata"]))
+                return out
             if "__list__" in o:
                 items = [walk(v) for v in o["__list__"]]
                 return tuple(items) if o.get("tuple") else items

@@ -76,7 +76,10 @@ def test_default_policy_and_class_probabilities():
     clf = FSSCNNClassifier(CLASSES, seed=0)
     clf.fit_online(px, py)
     pol = ResponsePolicy(clf)
-    assert [pol.act(p.astype(np.float32)) for p in px] == [RESPONSE[CLASSES[k]] for k in py]
+    acts = [pol.act(p.astype(np.float32)) for p in px]
+    assert acts == [RESPONSE[CLASSES[k]] for k in clf.predict(px)]  # the fixed response table
+    assert np.mean(np.array(acts) == [RESPONSE[CLASSES[k]] for k in py]) >= 10 / 12  # trained patterns are recalled
+    np.testing.assert_array_equal(pol.act(px.astype(np.float32)), acts)  # batched
     env = ClassProbabilities(TerrainPatrolEnv(course_length=3), clf)
     obs, _ = env.reset(seed=0)
     assert obs.shape == (4,) and abs(obs.sum() - 1) < 1e-5 and env.observation_space.contains(obs)

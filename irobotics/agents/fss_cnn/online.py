@@ -38,7 +38,7 @@ import torch
 
 from irobotics.agents.fss_cnn.cnn import SIZE, FSSNet, center_patterns, decompose_c1, decompose_input
 from irobotics.agents.fss_cnn.config import FSSCNNConfig
-from irobotics.agents.fss_cnn.sos import Stage, maxnet
+from irobotics.agents.fss_cnn.sos import Stage, match_score, maxnet
 
 KIND = "fss_cnn"
 
@@ -131,6 +131,14 @@ class FSSCNNClassifier:
         idx = np.flatnonzero(active)
         return self._pn[idx], self.stage3.labels[idx]
 
+    def _cached_match(self, p: np.ndarray, idx: np.ndarray) -> np.ndarray:
+        """``match_score(p, stage3.weights[idx])`` from the cached centred, unit-norm rows."""
+        pc = (p - p.mean()).astype(np.float32)
+        nrm = float(np.linalg.norm(pc))
+        if nrm <= 1e-12:
+            return match_score(p, self.stage3.weights[idx])
+        return np.maximum(self._pn[idx] @ (pc / nrm), 0.0).astype(np.float64)
+
     def _refresh_rows(self, rows: list[int]) -> None:
         if self._proto is None:
             return
@@ -206,7 +214,7 @@ class FSSCNNClassifier:
         self.bank = np.concatenate([self.bank, xc])
         if rebuilt or self.stage3.n != len(feat):
             self._rebuild_top()
-        res = self.stage3.present(feat, label=y)
+        res = self.stage3.present(feat, label=y, match_fn=self._cached_match if self._proto is not None else None)
         self.assign = np.append(self.assign, res.index)
         if res.pruned is not None:
             self.assign[self.assign == res.pruned] = res.index

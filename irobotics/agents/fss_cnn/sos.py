@@ -232,13 +232,17 @@ class Stage:
             mask &= self.labels == label
         return np.flatnonzero(mask)
 
-    def present(self, p: np.ndarray, label: int = -1, learn: bool = True) -> PresentResult:
-        """Steps 5-7 for one refined feature ``p`` (n,)."""
+    def present(self, p: np.ndarray, label: int = -1, learn: bool = True, match_fn=None) -> PresentResult:
+        """Steps 5-7 for one refined feature ``p`` (n,). ``match_fn(p, indices)`` may supply the match
+        scores from a cache (it must equal :func:`match_score` against those neurons)."""
         p = np.asarray(p, np.float64).reshape(-1)
         if p.shape[0] != self.n:
             raise ValueError(f"feature has {p.shape[0]} elements, this stage expects {self.n}")
         cand = self.candidates(label if self.labelled else None)
-        m = match_score(p, self.weights[cand]) if len(cand) else np.zeros(0)
+        if not len(cand):
+            m = np.zeros(0)
+        else:
+            m = match_fn(p, cand) if match_fn is not None else match_score(p, self.weights[cand])
         passing = cand[m >= self.vigilance]
         full = self.max_neurons is not None and self.size >= self.max_neurons
         if len(passing) == 0 and not (full and len(cand)):

@@ -118,6 +118,14 @@ class BatchPlant:
         return BatchPlant(*(getattr(self, f.name)[idx] for f in fields(self)))
 
 
+def _jsum(x: np.ndarray) -> np.ndarray:
+    """Sum over the (short) last axis by slices: much faster than ``x.sum(-1)`` for 1-2 harmonics."""
+    out = x[..., 0].copy()
+    for j in range(1, x.shape[-1]):
+        out += x[..., j]
+    return out
+
+
 @dataclass
 class SumOfSines:
     """Per-robot, per-axis signal c0 + sum_j amp_j sin(w_j t + ph_j) (N,3) and its derivative.
@@ -165,10 +173,10 @@ class SumOfSines:
         return sn * ch + cs * sh, cs * ch - sn * sh
 
     def value_from(self, sc) -> np.ndarray:
-        return self.c0 + (self.amp * sc[0]).sum(-1)
+        return self.c0 + _jsum(self.amp * sc[0])
 
     def derivative_from(self, sc) -> np.ndarray:
-        return (self.amp * self.w * sc[1]).sum(-1)
+        return _jsum(self.amp * self.w * sc[1])
 
 
 @dataclass

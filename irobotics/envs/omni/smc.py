@@ -54,7 +54,9 @@ class FuzzySMC:
     def __call__(self, S: np.ndarray, t: float, ref) -> np.ndarray:
         x, z = S[:, 3:6], S[:, 6:9]
         h = memberships(x[:, 2], self.centres, self.kind, self.sigma)
-        Ax = np.einsum("ni,ijk,nk->nj", h, self.A, x)  # sum_i h_i A_i x
+        Ah = h @ self.A.reshape(3, 9)  # sum_i h_i A_i, (N, 9)
+        Ax = np.stack([Ah[:, 3 * j] * x[:, 0] + Ah[:, 3 * j + 1] * x[:, 1] + Ah[:, 3 * j + 2] * x[:, 2]
+                       for j in range(3)], axis=1)
         edot = x - ref.value(t)
         s = edot + self.K * z
         # sum_i h_i B_i = I

@@ -280,5 +280,9 @@ class PDCController:
         v, z = S[:, 3:6], S[:, 6:9]
         h = memberships(v[:, 2], self.centres, self.kind, self.sigma)  # (N, 3)
         e = np.concatenate([v, -z], axis=1)  # [x, eta]
-        Kh = np.einsum("ni,ijk->njk", h, self.K)
-        return -np.einsum("njk,nk->nj", Kh, e)
+        Kh = h @ self.K.reshape(3, 18)  # sum_i h_i K_i, (N, 18)
+        u = np.zeros((len(e), 3))
+        for j in range(3):
+            for k in range(6):
+                u[:, j] -= Kh[:, 6 * j + k] * e[:, k]
+        return u
