@@ -118,18 +118,14 @@ class FSSCNNClassifier:
         wc = w - w.mean(1, keepdims=True)
         return (wc / np.maximum(np.linalg.norm(wc, axis=1, keepdims=True), 1e-12)).astype(np.float32)
 
-    def _prototypes(self) -> tuple[np.ndarray, np.ndarray]:
-        """Centred, unit-norm top-stage weights (S3 cells) of the active clusters, cached; rows of
-        the clusters a training step touched are refreshed by :meth:`_refresh_rows`."""
+    def _prototypes(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Centred, unit-norm top-stage weights (S3 cells) of all clusters (a view of the cache), their
+        labels and the active mask; rows a training step touched are refreshed by :meth:`_refresh_rows`."""
         n = len(self.stage3.weights)
         if self._proto is None:
             self._pn = self._normalize(self.stage3.weights)
             self._proto = True
-        active = self.stage3.active
-        if active.all():  # the usual case: a view, no copy
-            return self._pn[:n], self.stage3.labels
-        idx = np.flatnonzero(active)
-        return self._pn[idx], self.stage3.labels[idx]
+        return self._pn[:n], self.stage3.labels, self.stage3.active
 
     def _cached_match(self, p: np.ndarray, idx: np.ndarray) -> np.ndarray:
         """``match_score(p, stage3.weights[idx])`` from the cached centred, unit-norm rows."""
@@ -151,11 +147,13 @@ class FSSCNNClassifier:
 
     def _class_scores(self, feats: np.ndarray) -> np.ndarray:
         """C3 responses (N, C): per class, the best match (Pearson, clipped at 0) of its S3 cells."""
-        proto, labels = self._prototypes()
+        proto, labels, active = self._prototypes()
         f = torch.from_numpy(np.ascontiguousarray(feats, np.float32))
         f = f - f.mean(1, keepdim=True)
         f = f / f.norm(dim=1, keepdim=True).clamp_min(1e-12)
         s = (f @ torch.from_numpy(proto).T).clamp_(min=0)
+        if not active.all():  # deactivated (pruned) clusters do not respond
+            s[:, torch.from_numpy(~active)] = 0
         out = torch.zeros((len(feats), len(self.classes)))
         lab = torch.from_numpy(np.asarray(labels, np.int64))
         out.scatter_reduce_(1, lab[None].expand(len(feats), -1), s, reduce="amax", include_self=True)
