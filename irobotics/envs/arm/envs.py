@@ -144,6 +144,18 @@ class _ImpedanceEnv(_ArmEnv):
         c = self.config
         return c.target_force * (self.ctrl.filter.c_f + 1.0 / K_e)
 
+    def _start_episode(self, tcp0, contact_z: float, stiffness: float) -> np.ndarray:
+        """Controllers at ``tcp0``, goal depth from the contact stiffness, arm at rest: the first observation."""
+        self._setup_controllers(tcp0)
+        self.z_goal = contact_z - self._target_depth(stiffness)
+        self._reset_arm(self.q0)
+        self.q_d = self.q0.copy()
+        self.pid.reset(self.q0)
+        self.step_count, self.t = 0, 0.0
+        self.trace = {}
+        q, qd, _ = self._state()
+        return self._obs(q, qd, np.zeros(3), np.zeros(3), 0.0)
+
     def _setup_controllers(self, tcp0) -> None:
         c = self.config
         self.ctrl = PIImpedanceController(self.params, m_d=c.m_d, b_d=c.b_d, k_d=c.k_d, K_p=c.K_p, K_i=c.K_i,
@@ -189,15 +201,7 @@ class ArmForceRegulationEnv(_ImpedanceEnv):
         tip = 0.0  # the TCP is the lowest point of the probe-tip sphere (tool_length below the flange)
         self.z_start = c.cell_position[2] + tip + c.start_height
         tcp0 = np.array([c.cell_position[0], c.cell_position[1], self.z_start])
-        self._setup_controllers(tcp0)
-        self.z_goal = c.cell_position[2] + tip - self._target_depth(c.cell_stiffness)
-        self._reset_arm(self.q0)
-        self.q_d = self.q0.copy()
-        self.pid.reset(self.q0)
-        self.step_count, self.t = 0, 0.0
-        self.trace = {}
-        q, qd, T = self._state()
-        return self._obs(q, qd, np.zeros(3), np.zeros(3), 0.0), {"load_cell_N": 0.0}
+        return self._start_episode(tcp0, c.cell_position[2] + tip, c.cell_stiffness), {"load_cell_N": 0.0}
 
     def step(self, action):
         a = self._check_action(action)
@@ -250,15 +254,7 @@ class ArmSurfaceTrackingEnv(_ImpedanceEnv):
         tip = 0.0  # the TCP is the lowest point of the probe tip
         self.z_start = c.surface_position[2] + tip + 0.005
         tcp0 = np.array([c.surface_position[0] + c.radius, c.surface_position[1], self.z_start])
-        self._setup_controllers(tcp0)
-        self.z_goal = c.surface_position[2] + tip - self._target_depth(c.surface_stiffness)
-        self._reset_arm(self.q0)
-        self.q_d = self.q0.copy()
-        self.pid.reset(self.q0)
-        self.step_count, self.t = 0, 0.0
-        self.trace = {}
-        q, qd, T = self._state()
-        return self._obs(q, qd, np.zeros(3), np.zeros(3), 0.0), {"surface_N": 0.0}
+        return self._start_episode(tcp0, c.surface_position[2] + tip, c.surface_stiffness), {"surface_N": 0.0}
 
     def step(self, action):
         a = self._check_action(action)
