@@ -40,6 +40,7 @@ class LoggerConfig:
 class EvalConfig:
     episodes: int = 100
     seeds: list[int] = field(default_factory=list)  # one per episode; empty -> seed_base + range(episodes)
+    seed: Optional[int] = None  # the evaluation seed; when set it replaces seed_base
     seed_base: int = 1_000_000  # evaluation seeds never overlap training seeds (< 1e6 by convention)
     baselines: list[str] = field(default_factory=list)
     baseline_checkpoints: dict[str, str] = field(default_factory=dict)  # e.g. {sb3_dqn: checkpoints/...}
@@ -51,8 +52,12 @@ class EvalConfig:
               f"needs one seed per episode ({self.episodes}), got {len(self.seeds)}")
         check(0 <= self.plot_episode < self.episodes, "eval.plot_episode", f"must be in [0, {self.episodes}), got {self.plot_episode}")
 
+    def base_seed(self) -> int:
+        """``eval.seed`` when given, else ``eval.seed_base``: where held-out episodes / conditions / data start."""
+        return int(self.seed) if self.seed is not None else int(self.seed_base)
+
     def episode_seeds(self) -> list[int]:
-        return list(self.seeds) if self.seeds else [self.seed_base + i for i in range(self.episodes)]
+        return list(self.seeds) if self.seeds else [self.base_seed() + i for i in range(self.episodes)]
 
 
 @dataclass
@@ -72,7 +77,7 @@ class RunConfig:
     eval: EvalConfig = field(default_factory=EvalConfig)
     env: Any = None
     agent: Any = None
-    dataset: Any = None
+    data: Any = None  # the `dataset` group, placed at `data` (override fields as data.FIELD=...)
 
     def __post_init__(self) -> None:
         check(self.num_threads >= 1, "num_threads", f"must be >= 1, got {self.num_threads}")

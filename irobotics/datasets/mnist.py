@@ -7,7 +7,7 @@
   ``data/mnist/SHA256SUMS``, and returns the fixed split: images 0..5999 are the training pool,
   6000..7999 the held-out test set (``TRAIN_POOL``, ``HELD_OUT``).
 * :func:`load_pair` reads any IDX image/label pair (e.g. the 2,000 MNIST test images that are not
-  vendored) for ``dataset.test_images=PATH dataset.test_labels=PATH``.
+  vendored) for ``data.test_images=PATH data.test_labels=PATH``.
 * :func:`to_patterns` turns 28x28 uint8 digits into the 19x19 binary patterns of the paper: crop the
   central 26x26 (MNIST digits sit in a 20x20 box centred by mass in the 28x28 frame; a 24x24 crop clipped strokes), resize with
   OpenCV ``INTER_AREA`` (pixel-area averaging) and binarize at ``threshold`` (0.4 of full intensity).

@@ -4,10 +4,10 @@
 ``evaluate``); ``evaluate`` writes ``metrics.json`` and ``report.md`` with the figures:
 
 * terrain: Simulation 1 (clustered features after 4, 8, 12 paper patterns, Fig. 4; C3 responses to
-  the four test patterns, Fig. 5), the learning curve on ``dataset.held_out`` randomized patterns
-  generated from ``eval.seed_base`` after each budget, ``dataset.seeds`` training seeds;
+  the four test patterns, Fig. 5), the learning curve on ``data.held_out`` randomized patterns
+  generated from ``eval.seed_base`` after each budget, ``data.seeds`` training seeds;
   ``metrics["terrain"]["acc_at_N"]`` (means over seeds).
-* digits: the online learning curve over ``dataset.budgets`` for ``dataset.seeds`` presentation
+* digits: the online learning curve over ``data.budgets`` for ``data.seeds`` presentation
   orders of the vendored training pool, against 1-NN, the Hamming/MAXNET clusterer and a small CNN
   given the same patterns; ``metrics["digits"][MODEL]["acc_at_N"]`` (means over seeds).
 """
@@ -36,14 +36,14 @@ BASELINES = ("nearest_neighbour", "hamming_maxnet", "small_cnn")
 def _check(cfg: RunConfig):
     if not isinstance(cfg.agent, FSSCNNConfig):
         raise ConfigError("agent: the fss_cnn task needs agent=fss_cnn")
-    if not isinstance(cfg.dataset, (DigitsDataConfig, TerrainDataConfig)):
+    if not isinstance(cfg.data, (DigitsDataConfig, TerrainDataConfig)):
         raise ConfigError("dataset: the fss_cnn task needs dataset=digits or dataset=terrain")
-    return cfg.dataset
+    return cfg.data
 
 
 def _eval_seed(cfg: RunConfig) -> int:
     """The held-out seed: ``eval.seed`` if the run config has one, else ``eval.seed_base``."""
-    return int(getattr(cfg.eval, "seed", None) or cfg.eval.seed_base)
+    return cfg.eval.base_seed()
 
 
 def _deformation(d: TerrainDataConfig):
@@ -56,7 +56,7 @@ def _deformation(d: TerrainDataConfig):
 def digits_data(cfg: RunConfig) -> dict[str, np.ndarray]:
     from irobotics.datasets.mnist import load_test_pair, load_vendored
 
-    d: DigitsDataConfig = cfg.dataset
+    d: DigitsDataConfig = cfg.data
     data = load_vendored(threshold=d.threshold)
     extra = getattr(cfg, "data", None)  # an optional root ``data`` node (data.test_images / data.test_labels)
     images = d.test_images or (getattr(extra, "test_images", None) if extra is not None else None)
@@ -72,13 +72,13 @@ def digits_data(cfg: RunConfig) -> dict[str, np.ndarray]:
 def terrain_train_patterns(cfg: RunConfig, seed: int, n: int) -> tuple[np.ndarray, np.ndarray]:
     from irobotics.envs.terrain.laser_patterns import generate
 
-    return generate(n, seed, _deformation(cfg.dataset))
+    return generate(n, seed, _deformation(cfg.data))
 
 
 def terrain_held_out(cfg: RunConfig) -> tuple[np.ndarray, np.ndarray]:
     from irobotics.envs.terrain.laser_patterns import generate
 
-    return generate(cfg.dataset.held_out, _eval_seed(cfg), _deformation(cfg.dataset))
+    return generate(cfg.data.held_out, _eval_seed(cfg), _deformation(cfg.data))
 
 
 # -- train -----------------------------------------------------------------------------------------
@@ -153,7 +153,7 @@ def _curve_plot(path: Path, budgets, series: dict[str, tuple[np.ndarray, np.ndar
 
 
 def _evaluate_digits(cfg: RunConfig, run: Run, clf, path: Path) -> dict:
-    d: DigitsDataConfig = cfg.dataset
+    d: DigitsDataConfig = cfg.data
     data = digits_data(cfg)
     tx, ty = data["test_x"], data["test_y"]
     models = ("fss_cnn",) + BASELINES
@@ -203,7 +203,7 @@ def _evaluate_digits(cfg: RunConfig, run: Run, clf, path: Path) -> dict:
 
 
 def _digits_report(cfg: RunConfig, m: dict, models) -> str:
-    d = cfg.dataset
+    d = cfg.data
     rows = [[name] + [f"{m['digits'][name][f'acc_at_{b}']:.4f} +- {m['digits'][name][f'std_at_{b}']:.4f}" for b in d.budgets] for name in models]
     margin = [["FSS-CNN minus best baseline"] + [f"{m['margin_over_best_baseline'][f'at_{b}']:+.4f}" for b in d.budgets]]
     fss20, fss30 = m["digits"]["fss_cnn"].get("acc_at_20"), m["digits"]["fss_cnn"].get("acc_at_30")
@@ -237,7 +237,7 @@ def _digits_report(cfg: RunConfig, m: dict, models) -> str:
 def _evaluate_terrain(cfg: RunConfig, run: Run, clf, path: Path) -> dict:
     from irobotics.envs.terrain.laser_patterns import CLASSES, paper_set, test_set
 
-    d: TerrainDataConfig = cfg.dataset
+    d: TerrainDataConfig = cfg.data
     hx, hy = terrain_held_out(cfg)
     curves = {b: [] for b in d.budgets}
     nn_curves = {b: [] for b in d.budgets}
@@ -324,13 +324,13 @@ def _sim1_figures(out: Path, px, py, snaps, tx, ty, responses, classes, k) -> No
 
 
 def _terrain_report(cfg: RunConfig, m: dict) -> str:
-    d = cfg.dataset
+    d = cfg.data
     rows = [["FSS-CNN"] + [f"{m['terrain'][f'acc_at_{b}']:.4f} +- {m['terrain'][f'std_at_{b}']:.4f}" for b in d.budgets],
             ["1-NN on pixels (same patterns)"] + [f"{m['terrain_nearest_neighbour'][f'acc_at_{b}']:.4f} +- {m['terrain_nearest_neighbour'][f'std_at_{b}']:.4f}" for b in d.budgets]]
     s1 = m["simulation1"]
     lines = [f"# {cfg.experiment}: FSS-CNN terrain detection", "",
              f"Held-out set: {m['held_out']} randomized, deformed laser-line patterns generated from seed {m['held_out_seed']} "
-             f"(eval.seed_base); training patterns from seeds {cfg.seed}..{cfg.seed + d.seeds - 1}.", "",
+             f"(eval.seed / eval.seed_base); training patterns from seeds {cfg.seed}..{cfg.seed + d.seeds - 1}.", "",
              "## Learning curve (mean +- std over seeds)", "",
              markdown_table(["model"] + [f"N={b}" for b in d.budgets], rows), "",
              "![terrain learning curve](terrain_learning_curve.png)", "",

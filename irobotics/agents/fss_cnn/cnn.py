@@ -5,8 +5,11 @@
   C1 max-pools 3x3 with stride 2 (19x19 -> 10x10).
 * Stage 2: S2 has one plane per stage-2 cluster (``3 x 3 x K1`` windows of the C1 planes); C2 max-pools
   3x3 with stride 2 (10x10 -> 5x5).
-* Stage 3 (top): one S3 cell per stage-3 cluster (a labelled prototype of the whole C2 response) and
-  one C3 cell per class, the maximum of its S3 cells; MAXNET (eq. of Section II) picks the answer.
+* Stage 3 (top): one S3 cell per stage-3 cluster (a labelled prototype of the network's response to
+  the whole pattern: the C1 planes, optionally the C2 planes and each plane's maximum over the whole
+  retina, see :meth:`FSSNet.features`) and one C3 cell per class, the maximum of its S3 cells;
+  MAXNET (Section II) picks the answer. S3 responses are the match score of
+  :func:`irobotics.agents.fss_cnn.sos.match_score` (centred cosine, clipped at 0).
 
 S-cell response (Fukushima's neocognitron form): ``s = max(0, cos(w, patch) - theta) / (1 - theta)``,
 where ``cos`` is the cosine between the plane's kernel and the input patch under it (the patch norm

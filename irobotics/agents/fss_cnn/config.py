@@ -64,14 +64,14 @@ class DigitsDataConfig:
     cnn_steps: int = 300  # Adam steps of the small-CNN baseline per budget
 
     def __post_init__(self) -> None:
-        check(0.0 < self.threshold < 1.0, "dataset.threshold", f"must be in (0, 1), got {self.threshold}")
-        check((self.test_images is None) == (self.test_labels is None), "dataset.test_images",
-              "give both dataset.test_images and dataset.test_labels, or neither")
+        check(0.0 < self.threshold < 1.0, "data.threshold", f"must be in (0, 1), got {self.threshold}")
+        check((self.test_images is None) == (self.test_labels is None), "data.test_images",
+              "give both data.test_images and data.test_labels, or neither")
         check(len(self.budgets) >= 1 and all(0 < b <= 6000 for b in self.budgets) and list(self.budgets) == sorted(self.budgets),
-              "dataset.budgets", f"must be increasing, each in 1..6000 (the training pool), got {list(self.budgets)}")
-        check(self.seeds >= 1, "dataset.seeds", f"must be >= 1, got {self.seeds}")
-        check(1 <= self.train_patterns <= 6000, "dataset.train_patterns", f"must be in 1..6000, got {self.train_patterns}")
-        check(self.cnn_steps >= 1, "dataset.cnn_steps", f"must be >= 1, got {self.cnn_steps}")
+              "data.budgets", f"must be increasing, each in 1..6000 (the training pool), got {list(self.budgets)}")
+        check(self.seeds >= 1, "data.seeds", f"must be >= 1, got {self.seeds}")
+        check(1 <= self.train_patterns <= 6000, "data.train_patterns", f"must be in 1..6000, got {self.train_patterns}")
+        check(self.cnn_steps >= 1, "data.cnn_steps", f"must be >= 1, got {self.cnn_steps}")
 
 
 @dataclass
@@ -90,12 +90,12 @@ class TerrainDataConfig:
     spurious: int = 1
 
     def __post_init__(self) -> None:
-        check(self.held_out >= 1, "dataset.held_out", f"must be >= 1, got {self.held_out}")
+        check(self.held_out >= 1, "data.held_out", f"must be >= 1, got {self.held_out}")
         check(len(self.budgets) >= 1 and all(b > 0 for b in self.budgets) and list(self.budgets) == sorted(self.budgets),
-              "dataset.budgets", f"must be increasing and positive, got {list(self.budgets)}")
-        check(self.seeds >= 1, "dataset.seeds", f"must be >= 1, got {self.seeds}")
-        check(self.train_patterns >= 12, "dataset.train_patterns", f"must be >= 12 (the paper set), got {self.train_patterns}")
-        check(0 <= self.max_shift <= 4, "dataset.max_shift", f"must be in 0..4, got {self.max_shift}")
-        check(0 < self.scale_min <= self.scale_max, "dataset.scale_min", f"need 0 < scale_min <= scale_max, got {self.scale_min}, {self.scale_max}")
-        check(0.0 <= self.drop < 1.0, "dataset.drop", f"must be in [0, 1), got {self.drop}")
-        check(self.spurious >= 0, "dataset.spurious", f"must be >= 0, got {self.spurious}")
+              "data.budgets", f"must be increasing and positive, got {list(self.budgets)}")
+        check(self.seeds >= 1, "data.seeds", f"must be >= 1, got {self.seeds}")
+        check(self.train_patterns >= 12, "data.train_patterns", f"must be >= 12 (the paper set), got {self.train_patterns}")
+        check(0 <= self.max_shift <= 4, "data.max_shift", f"must be in 0..4, got {self.max_shift}")
+        check(0 < self.scale_min <= self.scale_max, "data.scale_min", f"need 0 < scale_min <= scale_max, got {self.scale_min}, {self.scale_max}")
+        check(0.0 <= self.drop < 1.0, "data.drop", f"must be in [0, 1), got {self.drop}")
+        check(self.spurious >= 0, "data.spurious", f"must be >= 0, got {self.spurious}")

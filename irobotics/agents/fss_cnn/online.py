@@ -12,8 +12,8 @@ Section IV-B): a recall phase, and a training phase entered when a presented pat
    ``plastic_patterns`` training-phase patterns), the pattern is decomposed into seed-cell-sized
    features, each centred by the geometric-mean method, and clustered by SOS stage 1 (vigilance V1);
    the S1 planes follow the clusters; the C1 response is decomposed and clustered by stage 2 (V2); the
-   S2 planes follow. Then the C2 response is clustered by the labelled top stage (V3, same-label
-   neurons only): it joins a cluster or activates a new neuron (Steps 5-7 of
+   S2 planes follow. Then the network's response (:meth:`FSSNet.features`) is clustered by the
+   labelled top stage (V3, same-label neurons only): it joins a cluster or activates a new neuron (Steps 5-7 of
    :class:`irobotics.agents.fss_cnn.sos.Stage`, pruning included). When the lower stages changed,
    every top-stage cluster is rebuilt from its stored member patterns, training the CNN "step by
    step from the lower to the higher stage". Existing clusters are never dropped by a new class.
