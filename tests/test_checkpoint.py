@@ -30,12 +30,12 @@ def test_round_trip_in_a_fresh_process_gives_the_same_actions(saved, tmp_path):
     obs = np.random.default_rng(0).random((64, 9)).astype(np.float32)
     np.save(tmp_path / "obs.npy", obs)
     code = ("import sys, numpy as np, irobotics; p = irobotics.load_checkpoint(sys.argv[1]); "
-            "np.save(sys.argv[3], p.act(np.load(sys.argv[2]))); print(p.act(np.load(sys.argv[2])[0]))")
+            "np.save(sys.argv[3], p.act(np.load(sys.argv[2]))); assert 'hydra' not in sys.modules, 'Hydra was imported'; "
+            "print(p.act(np.load(sys.argv[2])[0]))")
     out = subprocess.run([sys.executable, "-c", code, str(path), str(tmp_path / "obs.npy"), str(tmp_path / "a.npy")],
                          capture_output=True, text=True, check=True)
     np.testing.assert_array_equal(np.load(tmp_path / "a.npy"), policy.act(obs))
     assert int(out.stdout.strip().splitlines()[-1]) == policy.act(obs[0])
-    assert "hydra" not in out.stderr.lower()
 
 
 def test_single_and_batched_act(saved):
