@@ -17,11 +17,11 @@
 from __future__ import annotations
 
 import gzip
-import hashlib
 from pathlib import Path
 
 import numpy as np
 
+from irobotics.checkpoint import sha256_file
 from irobotics.errors import DataError
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -32,14 +32,6 @@ TRAIN_POOL = slice(0, 6000)
 HELD_OUT = slice(6000, 8000)
 SIZE = 19
 _DTYPES = {0x08: np.uint8, 0x09: np.int8, 0x0B: ">i2", 0x0C: ">i4", 0x0D: ">f4", 0x0E: ">f8"}
-
-
-def _sha256(path: Path) -> str:
-    h = hashlib.sha256()
-    with open(path, "rb") as f:
-        for chunk in iter(lambda: f.read(1 << 20), b""):
-            h.update(chunk)
-    return h.hexdigest()
 
 
 def verify_checksums(directory: str | Path = DATA_DIR) -> None:
@@ -55,7 +47,7 @@ def verify_checksums(directory: str | Path = DATA_DIR) -> None:
         path = directory / name.strip().lstrip("*")
         if not path.is_file():
             raise DataError(f"{path} is missing (listed in {sums}); restore it from the repository")
-        actual = _sha256(path)
+        actual = sha256_file(path)
         if actual != expected:
             raise DataError(f"{path} does not match its SHA-256 in {sums} (altered or truncated): "
                             f"expected {expected[:12]}..., got {actual[:12]}...")
