@@ -125,3 +125,13 @@ def test_published_checkpoints_load():
     for name in ("homeostatic_ddqn", "homeostatic_sb3_dqn"):
         policy = irobotics.load_checkpoint(ROOT / "checkpoints" / name)
         assert policy.act(np.full(9, 0.5, np.float32)) in range(7)
+
+
+def test_every_published_checkpoint_verifies_and_builds():
+    from .conftest import ROOT
+
+    published = sorted(p for p in (ROOT / "checkpoints").iterdir() if (p / "meta.json").exists())
+    assert len(published) >= 5
+    for path in published:
+        obj = irobotics.load_checkpoint(path)
+        assert obj is not None and read_checkpoint(path).meta["experiment"] == path.name, path

@@ -61,6 +61,6 @@ def test_train_and_eval_cli_tiny(cli, tmp_path):
         for c in ("pdc", "smc", "smc_residual", "rl_only"):
             assert np.isfinite(m[f"ise.{sc}.{c}"]) and np.isfinite(m[f"chattering.{sc}.{c}"])
     assert m["alpha_max"] > 0 and (run / "fig12_path.png").exists()
-    ev = run_dir_of(cli("eval.py", *args[:-1], "eval.episodes=2", "eval.seed_base=2000000", f"checkpoint={run / 'checkpoint'}"))
+    ev = run_dir_of(cli("eval.py", *args[:-1], "eval.episodes=2", "eval.seed=2000000", f"checkpoint={run / 'checkpoint'}"))
     m2 = json.loads((ev / "metrics.json").read_text())
     assert m2["eval_seeds"] == [2000000, 2000001] and m2["ise.regulation.smc_residual"] != m["ise.regulation.smc_residual"]

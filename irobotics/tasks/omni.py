@@ -4,8 +4,8 @@
 on top of the fuzzy SMC (env.base = smc) and the RL policy alone (env.base = none); both actors go into one
 checkpoint (kind ``omni_residual``), then ``evaluate`` runs on it.
 
-``evaluate``: the held-out conditions ``eval.seed_base + i``, i < ``eval.episodes`` (20 by default; the
-issue's ``eval.seed`` is ``eval.seed_base`` here), in both scenarios, for pdc, smc, smc_residual and rl_only
+``evaluate``: the held-out conditions ``S + i``, i < ``eval.episodes`` (20 by default; ``eval.seed``, or
+``eval.seed_base`` when it is unset, is S), in both scenarios, for pdc, smc, smc_residual and rl_only
 (the last two need the checkpoint; without one only pdc and smc are scored). Writes ``metrics.json``
 (``ise.SCENARIO.CONTROLLER``, ``chattering.SCENARIO.CONTROLLER`` = means over the held-out conditions,
 ``alpha_max``; plus energy/settling/nominal figures under the same naming), ``report.md`` and the
@@ -270,7 +270,7 @@ def _report(cfg, metrics, per, ctrls, ratios, figs, source, training) -> str:
     env = cfg.env
     L = [f"# {cfg.experiment}: omni-directional robot, T-S fuzzy PDC / fuzzy SMC / SAC residual", "",
          f"Checkpoint: `{source}`. {metrics['conditions']} held-out conditions per scenario, seeds "
-         f"{metrics['eval_seeds'][0]}..{metrics['eval_seeds'][1]} (`eval.seed_base`), never used in training. "
+         f"{metrics['eval_seeds'][0]}..{metrics['eval_seeds'][1]} (`eval.seed` / `eval.seed_base`), never used in training. "
          f"Each: plant mismatch (m, I_v +-{env.mismatch_m:.0%}, c x {env.mismatch_c[0]}-{env.mismatch_c[1]}, r +-{env.mismatch_r:.0%}) "
          f"and disturbance (step, sine, Coulomb friction); 10 s at dt = {env.dt} s, |u| <= {env.u_max}.", "",
          f"PDC: decay-rate LMIs (7)-(8), largest feasible alpha = **{metrics['alpha_max']:.4f}** "
