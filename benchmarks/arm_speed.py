@@ -25,6 +25,8 @@ import numpy as np
 
 from irobotics.envs.arm import ra605 as A
 
+from _common import write_result  # benchmarks/ is on sys.path when a script runs
+
 
 def best_rate(fn, n: int, repeats: int) -> float:
     fn()  # warm-up (thread pool, caches)
@@ -114,9 +116,7 @@ def main() -> None:
         "id_ge_1.6e6_configs_per_s": res["id_configs_per_s"] >= 1.6e6,
         "id_ge_2x_pinocchio": res["id_speedup_vs_pinocchio"] >= 2.0,
     }
-    out = Path(args.out)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    out.write_text(json.dumps(res, indent=2) + "\n")
+    write_result(args.out, res)
     print(json.dumps(res, indent=2))
 
 

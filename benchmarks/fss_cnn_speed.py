@@ -15,7 +15,6 @@ from __future__ import annotations
 
 import argparse
 import copy
-import json
 import os
 import platform
 import time
@@ -26,6 +25,8 @@ import torch
 
 import irobotics
 from irobotics.agents.fss_cnn import FSSCNNClassifier
+
+from _common import write_result  # benchmarks/ is on sys.path when a script runs
 
 
 def bench(clf, stream_x, stream_y, pred_x, updates: int, threads: int) -> dict:
@@ -86,8 +87,7 @@ def main() -> None:
     for k, r in rows.items():
         print(f"{k:8s} clusters {r['clusters']}: update median {r['update_ms_median']:.2f} ms (p95 {r['update_ms_p95']:.2f}, "
               f"max {r['update_ms_max']:.2f}), predict {r['predict_patterns_per_s']:,.0f} patterns/s")
-    Path(args.out).parent.mkdir(parents=True, exist_ok=True)
-    Path(args.out).write_text(json.dumps(result, indent=2) + "\n")
+    write_result(args.out, result)
 
 
 if __name__ == "__main__":

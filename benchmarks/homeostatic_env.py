@@ -10,17 +10,17 @@ robot-steps/s of the batched env over robot-steps/s of SyncVectorEnv. Targets (i
 from __future__ import annotations
 
 import argparse
-import json
 import os
 import platform
 import time
-from pathlib import Path
 
 import gymnasium
 import numpy as np
 
 import irobotics.envs  # noqa: F401
 from irobotics.envs.homeostatic.env import HomeostaticVectorEnv
+
+from _common import write_result  # benchmarks/ is on sys.path when a script runs
 
 
 def throughput(env, n: int, seconds: float) -> float:
@@ -58,8 +58,7 @@ def main() -> None:
     for k, v in rows.items():
         print(f"{k:28s} {v:14,.0f} robot-steps/s")
     print(f"ratio best batched / SyncVectorEnv: {ratio:.1f}x")
-    Path(args.out).parent.mkdir(parents=True, exist_ok=True)
-    Path(args.out).write_text(json.dumps(result, indent=2) + "\n")
+    write_result(args.out, result)
 
 
 if __name__ == "__main__":

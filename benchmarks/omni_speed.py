@@ -19,7 +19,6 @@ import argparse
 import json
 import platform
 import time
-from pathlib import Path
 
 import numpy as np
 
@@ -27,6 +26,8 @@ from irobotics.envs.omni.config import OmniConfig
 from irobotics.envs.omni.plant import rk4_step
 from irobotics.envs.omni.scenarios import train_conditions
 from irobotics.envs.omni.sim import ClosedLoop, pdc_design
+
+from _common import write_result  # benchmarks/ is on sys.path when a script runs
 
 TARGET = 1_000_000
 
@@ -81,9 +82,7 @@ def main() -> None:
     res["pdc_closed_loop_robot_steps_per_s"] = bench(closed("pdc"), args.steps, args.robots, args.repeats)
     res["targets"] = {"plant_ge_1e6_robot_steps_per_s": res["plant_robot_steps_per_s"] >= TARGET,
                       "smc_closed_loop_ge_1e6_robot_steps_per_s": res["smc_closed_loop_robot_steps_per_s"] >= TARGET}
-    out = Path(args.out)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    out.write_text(json.dumps(res, indent=2) + "\n")
+    write_result(args.out, res)
     print(json.dumps(res, indent=2))
 
 

@@ -32,6 +32,15 @@ CONTROLLERS = ("pdc", "smc", "smc_residual", "rl_only")
 KIND = "omni_residual"
 
 
+def _save(fig, directory, name: str, caption: str, figs: list) -> None:
+    """Save a report figure as ``directory/name`` and list it with its caption."""
+    import matplotlib.pyplot as plt
+
+    fig.tight_layout()
+    fig.savefig(directory / name)
+    plt.close(fig)
+    figs.append((name, caption))
+
 def _check(cfg: RunConfig, need_agent: bool) -> None:
     from irobotics.agents.residual.config import SACResidualConfig
 
@@ -205,10 +214,7 @@ def _figures(d: Path, env: OmniConfig, nominal: dict, per: dict, ctrls: dict) ->
         axs[0].legend(fontsize=7, loc="best")
         axs[0].set_title(title)
         axs[-1].set_xlabel("time (s)")
-        fig.tight_layout()
-        fig.savefig(d / fname)
-        plt.close(fig)
-        figs.append((fname, title))
+        _save(fig, d, fname, title, figs)
 
     names = list(ctrls)
     vel = ["x_dot (m/s)", "y_dot (m/s)", "phi_dot (rad/s)"]
@@ -231,10 +237,7 @@ def _figures(d: Path, env: OmniConfig, nominal: dict, per: dict, ctrls: dict) ->
         ax.set_ylabel("y (m)")
         ax.grid(alpha=0.3)
     axs[0].legend(fontsize=7)
-    fig.tight_layout()
-    fig.savefig(d / "fig12_path.png")
-    plt.close(fig)
-    figs.append(("fig12_path.png", "Path tracking: x-y paths (cf. Fig. 12)"))
+    _save(fig, d, "fig12_path.png", "Path tracking: x-y paths (cf. Fig. 12)", figs)
     fig, axs = plt.subplots(1, 2, figsize=(9, 3.6), dpi=110)
     for ax, sc, robot in ((axs[0], "regulation", 0), (axs[1], "tracking", 1)):
         for name in names:
@@ -245,10 +248,7 @@ def _figures(d: Path, env: OmniConfig, nominal: dict, per: dict, ctrls: dict) ->
         ax.set_xlabel("time (s)")
         ax.grid(alpha=0.3)
     axs[0].legend(fontsize=7)
-    fig.tight_layout()
-    fig.savefig(d / "fig13_ise.png")
-    plt.close(fig)
-    figs.append(("fig13_ise.png", "Integral square error (cf. Fig. 13)"))
+    _save(fig, d, "fig13_ise.png", "Integral square error (cf. Fig. 13)", figs)
     fig, axs = plt.subplots(1, 2, figsize=(10, 3.6), dpi=110)
     for ax, sc in zip(axs, SCENARIOS):
         n = len(per[(sc, "smc")]["ise"])
@@ -259,10 +259,7 @@ def _figures(d: Path, env: OmniConfig, nominal: dict, per: dict, ctrls: dict) ->
         ax.set_title(f"held-out conditions: ISE, {sc}")
         ax.set_xlabel("condition")
     axs[0].legend(fontsize=7)
-    fig.tight_layout()
-    fig.savefig(d / "heldout_ise.png")
-    plt.close(fig)
-    figs.append(("heldout_ise.png", "ISE per held-out condition"))
+    _save(fig, d, "heldout_ise.png", "ISE per held-out condition", figs)
     return figs
 
 

@@ -47,8 +47,6 @@ class RandomPolicy:
 class SB3DQNPolicy:
     """An SB3 DQN Q-network rebuilt from safetensors weights (no SB3 zip, so nothing is unpickled)."""
 
-    kind = "homeostatic_sb3_dqn"
-
     def __init__(self, q_net, config: dict | None = None, meta: dict | None = None):
         self.q_net = q_net.eval()
         self.config = config or {}

@@ -44,8 +44,6 @@ def as_batch(obs: Any, obs_dim: int) -> tuple[torch.Tensor, bool]:
 class DuelingDQNPolicy:
     """Greedy policy of a trained Dueling DQN: ``act(obs) -> action`` (int, or (N,) int64 array)."""
 
-    kind = "homeostatic_ddqn"
-
     def __init__(self, network: nn.Module, config: dict | None = None, meta: dict | None = None):
         self.network = network.eval()
         self.config = config or {}

@@ -15,7 +15,7 @@ chatting, standing by. Reward: eq. (2) + eq. (3). Episodes never terminate; they
 
 from __future__ import annotations
 
-from dataclasses import asdict, fields, replace
+from dataclasses import fields, replace
 from typing import Any
 
 import gymnasium as gym
@@ -154,6 +154,3 @@ class HomeostaticVectorEnv(VectorEnv):
             reset_robots(self.state, truncated, self.params)
             obs = np.where(truncated[:, None], observation(self.state, self.params), obs)
         return obs, out["reward"], np.zeros(self.num_envs, bool), truncated, info
-
-    def config_dict(self) -> dict:
-        return asdict(self.config)
