@@ -21,7 +21,7 @@ from pathlib import Path
 
 import numpy as np
 
-from irobotics.checkpoint import sha256_file
+from irobotics.datasets.checksums import verify_sha256sums
 from irobotics.errors import DataError
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -35,22 +35,8 @@ _DTYPES = {0x08: np.uint8, 0x09: np.int8, 0x0B: ">i2", 0x0C: ">i4", 0x0D: ">f4",
 
 
 def verify_checksums(directory: str | Path = DATA_DIR) -> None:
-    """Check every file listed in ``directory/SHA256SUMS``; ``DataError`` names a missing or altered one."""
-    directory = Path(directory)
-    sums = directory / "SHA256SUMS"
-    if not sums.is_file():
-        raise DataError(f"{sums} is missing: the vendored MNIST copy is incomplete (see data/mnist/README.md)")
-    for line in sums.read_text().splitlines():
-        if not line.strip():
-            continue
-        expected, name = line.split(maxsplit=1)
-        path = directory / name.strip().lstrip("*")
-        if not path.is_file():
-            raise DataError(f"{path} is missing (listed in {sums}); restore it from the repository")
-        actual = sha256_file(path)
-        if actual != expected:
-            raise DataError(f"{path} does not match its SHA-256 in {sums} (altered or truncated): "
-                            f"expected {expected[:12]}..., got {actual[:12]}...")
+    """Check the vendored MNIST copy against ``directory/SHA256SUMS`` (see :mod:`irobotics.datasets.checksums`)."""
+    verify_sha256sums(directory, what="MNIST")
 
 
 def read_idx(path: str | Path) -> np.ndarray:
