@@ -18,12 +18,16 @@ def test_paper_set_has_the_twelve_patterns_of_simulation_1():
 
 
 def test_geometry_flat_floor_gives_a_straight_line_and_terrain_bends_it():
-    clear = render(Scene(2))
+    clear = render(Scene(2, thickness=1))
     rows, cols = np.nonzero(clear)
     fit = np.polyfit(cols, rows, 1)
     assert np.abs(np.polyval(fit, cols) - rows).max() <= 1.0  # one straight line (to pixel rounding)
-    for scene in (Scene(3, height=0.3), Scene(1, rise=0.2), Scene(0)):
+    assert abs(np.degrees(np.arctan(fit[0]))) > 10  # a diagonal across the image, not a row
+    for scene in (Scene(3, height=0.15, thickness=1), Scene(1, rise=0.12, thickness=1), Scene(0, thickness=1)):
         assert (render(scene) != clear).sum() >= 4
+    # the default line is 2 pixels wide: the thin line dilated by a 2x2 square
+    thick = render(Scene(2))
+    assert (thick >= clear).all() and thick.sum() > 1.5 * clear.sum()
 
 
 def test_generator_is_seeded_and_balanced():

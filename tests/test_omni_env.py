@@ -72,3 +72,35 @@ def test_vec_env_batches_robots_and_reports_truncation():
     assert rew.shape == (8,) and np.all(rew <= 0)
     # memberships in the observation form a partition of unity
     np.testing.assert_allclose(obs[:, 10:13].sum(1), 1.0, atol=1e-6)
+
+
+def test_increment_mode_rate_limits_the_residual_level():
+    """env.residual_mode=increment: the action moves the level by residual_rate at most, the level stays in
+    [-1, 1], and u_total - u_smc equals residual_scale * level (to the input saturation)."""
+    cfg = OmniConfig(**SHORT, residual_mode="increment", residual_rate=0.1, residual_scale=0.5)
+    env = OmniResidualEnv(cfg)
+    env.reset(seed=2)
+    env.loop.record = True
+    env.loop.trace = {k: [] for k in ("t", "v", "r", "u", "u_base", "p", "p_ref", "s")}
+    levels = [np.zeros(3)]
+    for a in [np.ones(3)] * 12 + [-np.ones(3)] * 3 + [np.zeros(3)] * 5:
+        obs, *_ = env.step(a.astype(np.float32))
+        levels.append(obs[16:19].astype(float))  # the observation carries the applied level
+    levels = np.array(levels)
+    steps = np.abs(np.diff(levels, axis=0))
+    assert steps.max() <= 0.1 + 1e-6 and np.abs(levels).max() <= 1.0 + 1e-6
+    np.testing.assert_allclose(levels[10], 1.0, atol=1e-6)  # saturates after 10 steps of +1
+    np.testing.assert_allclose(levels[15], 0.7, atol=1e-6)  # then three steps of -1
+    np.testing.assert_allclose(levels[15:], 0.7, atol=1e-6)  # a zero action holds the level
+    tr = env.loop.traces()
+    held = np.repeat(levels[1:], cfg.decimation, axis=0)  # (T, 3): the level held over each env step
+    u, ub = tr["u"][:, 0], tr["u_base"][:, 0]  # robot 0
+    unsat = np.all(np.abs(u) < cfg.u_max - 1e-9, axis=1)
+    assert unsat.sum() > 50
+    np.testing.assert_allclose((u - ub)[unsat], 0.5 * held[unsat], atol=1e-6)
+    # the RL policy alone (base=none) acts directly in either mode
+    from irobotics.envs.omni.sim import ClosedLoop
+
+    assert not ClosedLoop(cfg, base="none").incremental and ClosedLoop(cfg).incremental
+    with pytest.raises(Exception, match="residual_mode"):
+        OmniConfig(residual_mode="delta")

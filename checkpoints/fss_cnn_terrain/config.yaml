@@ -24,10 +24,10 @@ agent:
   max_planes2: 96
   plastic_patterns: 30
   center: true
-seed: 50
+seed: 0
 presented: 50
-trained: 33
+trained: 20
 stage_inputs:
 - 25
-- 99
-- 1100
+- 252
+- 2800

@@ -63,6 +63,11 @@ class OmniConfig:
     # -- residual env (irobotics/OmniResidual-v0) ---------------------------------------------------
     base: str = "smc"  # smc | pdc | none (rl_only)
     residual_scale: float = 1.0  # |residual_k| <= residual_scale (base=none: u_max)
+    # absolute: the action is the residual level; increment: the action moves the residual level by at most
+    # residual_rate (of its range) per env step, a rate-limited residual with a bounded total variation
+    # (base=none, the RL policy alone, always acts directly)
+    residual_mode: str = "absolute"
+    residual_rate: float = 0.1
     decimation: int = 5  # control periods per env step (the residual is held)
     reward_error: float = 100.0  # weight of int |e|^2 dt over the env step
     reward_effort: float = 0.01  # weight of |a|^2 dt
@@ -88,6 +93,9 @@ class OmniConfig:
         check(len(self.regulation_x0) == 3 and len(self.regulation_ref) == 3, "env.regulation_x0/ref", "need 3 values each")
         check(self.base in ("smc", "pdc", "none"), "env.base", f"must be smc, pdc or none, got {self.base!r}")
         check(self.residual_scale >= 0, "env.residual_scale", f"must be >= 0, got {self.residual_scale}")
+        check(self.residual_mode in ("absolute", "increment"), "env.residual_mode",
+              f"must be absolute or increment, got {self.residual_mode!r}")
+        check(0 < self.residual_rate <= 2, "env.residual_rate", f"must be in (0, 2], got {self.residual_rate}")
         check(self.decimation >= 1, "env.decimation", f"must be >= 1, got {self.decimation}")
         check(len(self.dist_freq) == 2 and 0 < self.dist_freq[0] <= self.dist_freq[1], "env.dist_freq", f"needs 0 < lo <= hi, got {self.dist_freq}")
         check(len(self.mismatch_c) == 2 and 0 < self.mismatch_c[0] <= self.mismatch_c[1], "env.mismatch_c", f"needs 0 < lo <= hi, got {self.mismatch_c}")

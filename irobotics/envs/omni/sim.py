@@ -4,7 +4,9 @@ One :class:`ClosedLoop` runs N robots in lock-step. Each *env step* holds the ac
 control periods of ``dt``; in every period the base controller (``pdc``: eqs. 14-26, ``smc``: eqs.
 27-30, ``none``) computes u_base from the state, the action adds ``scale * a`` (``a`` in [-1, 1]^3;
 ``scale`` = ``residual_scale``, or ``u_max`` when there is no base controller: the RL policy alone), u is
-saturated at +-u_max and held over one RK4 step. The same loop is the gymnasium env, the SB3 vector env
+saturated at +-u_max and held over one RK4 step. With ``env.residual_mode=increment`` (residual only)
+the action moves the residual level instead, ``a_level <- clip(a_level + residual_rate * a, -1, 1)``: a
+rate-limited residual whose total variation per step is at most ``residual_rate * scale`` per axis. The same loop is the gymnasium env, the SB3 vector env
 and the evaluation of all four controllers (PDC and SMC are the zero action), so what is trained is
 what is scored.
 
@@ -91,6 +93,7 @@ class ClosedLoop:
         else:
             raise ValueError(f"base controller must be pdc, smc or none, got {self.base_name!r}")
         self.scale = (cfg.u_max if self.base_name == "none" else cfg.residual_scale) if scale is None else scale
+        self.incremental = cfg.residual_mode == "increment" and self.base_name != "none"
         self.dt, self.dec = cfg.dt, cfg.decimation
         self.steps_per_episode = int(round(cfg.duration / (cfg.dt * cfg.decimation)))
         self.record = False
@@ -150,6 +153,8 @@ class ClosedLoop:
         if self.done:
             raise RuntimeError("episode is over: call reset()")
         a = self.check_action(a)
+        if self.incremental:  # the action moves the residual level (rate-limited residual)
+            a = np.clip(self.a_prev + self.cfg.residual_rate * a, -1.0, 1.0)
         c, cond, dt = self.cfg, self.cond, self.dt
         err = np.zeros(self.n)
         v0 = self.S[:, 3:6].copy()

@@ -3,16 +3,23 @@
 Set-up (the paper gives only "an LED pointer projects a straight line on the terrain by an angle of
 45 degrees", a front CCD camera and 19x19 binary images; the numbers below are this project's):
 
-* Robot frame: x forward, y left, z up, metres. A line laser at ``(0, 0, laser_height)`` spreads a
-  sheet of light; on flat floor the sheet draws a straight segment at 45 degrees to the driving
-  direction, centred ``distance`` ahead (the "45 degrees" of the paper, read as the line's angle in
-  plan: it makes stairs, walls and obstacles bend the line in distinct ways).
+* Robot frame: x forward, y left, z up, metres. An LED line laser on a mast at ``(0, 0, laser_height)``
+  (0.9 m) spreads a sheet of light; on flat floor the sheet draws a straight segment at 45 degrees to
+  the driving direction, centred ``distance`` (0.6 m) ahead (the "45 degrees" of the paper, read as the
+  line's angle in plan: it makes stairs, walls and obstacles bend the line in distinct ways).
 * The sheet is sampled by ``RAYS`` rays from the emitter towards the points of that floor segment;
   each ray is cast against an analytic height field ``h(x, y)`` (floor 0; stairs; wall slabs 2 m
   high; a box obstacle) by marching and taking the first sample below the surface.
-* A pinhole camera at ``(0, 0, camera_height)``, pitched down to look at the line's centre, with a
-  40 degree field of view, projects the lit points that it can see (a second march checks that the
-  camera's line of sight is not blocked) onto a 19x19 grid: a pixel is on when a lit point falls in it.
+* A pinhole camera at the front of the robot, ``(camera_x, 0, camera_height)`` (0.3 m, below the
+  laser: the vertical baseline is what turns a raised surface into a displaced, bent line), pitched
+  down to look at the line's centre, with a 45 degree field of view, projects the lit points that it
+  can see (a second march checks that the camera's line of sight is not blocked) onto a 19x19 grid;
+  the binarized line is ``thickness`` (2) pixels wide.
+* Randomized scenes keep the feature on the middle part of the line (the terrain straight ahead): the
+  first stair riser crosses the near half, the wall corner and the box sit within the middle
+  fifth-to-half. An earlier geometry (laser 0.12 m, camera 0.5 m) made all four classes look alike:
+  a 1-NN on pixels scored 47 % and the FSS-CNN 54 % after 30 patterns; this one gives 80 % and 96 %
+  on a dev set (seed 777, not the evaluation seeds).
 * Deformations: random shift of the whole image (pixels), scale (focal length), dropped on-pixels
   and spurious off-pixels.
 
@@ -26,6 +33,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field, replace
 
+import cv2
 import numpy as np
 
 CLASSES = ("corner", "stairs", "clear", "obstacle")
@@ -38,28 +46,30 @@ WALL_HEIGHT = 2.0
 @dataclass
 class Scene:
     kind: int  # index into CLASSES
-    distance: float = 0.9  # line centre ahead of the robot (m)
-    half_length: float = 0.45  # half length of the floor segment (m)
+    distance: float = 0.6  # line centre ahead of the robot (m)
+    half_length: float = 0.4  # half length of the floor segment (m)
     line_angle: float = 45.0  # degrees between the line and the driving direction
-    laser_height: float = 0.12
-    camera_height: float = 0.5
+    laser_height: float = 0.9  # the LED pointer sits on a mast and looks down at the floor ahead
+    camera_height: float = 0.3  # the CCD camera at the front of the robot, below the laser
+    camera_x: float = 0.0  # camera position along x (negative: behind the laser)
     pitch_jitter: float = 0.0  # degrees added to the camera pitch
-    fov: float = 40.0
+    fov: float = 45.0
+    thickness: int = 2  # line width in pixels after binarization
     # stairs: first riser at ``x0``, rise and run, yaw of the step edges (degrees)
-    x0: float = 0.8
-    rise: float = 0.15
-    run: float = 0.25
+    x0: float = 0.5
+    rise: float = 0.12
+    run: float = 0.16
     yaw: float = 0.0
     # corner: corner point (cx, cy), yaw of the walls, inner (two walls) or outer (one slab's edge)
-    cx: float = 1.0
+    cx: float = 0.6
     cy: float = 0.0
     inner: bool = False
     # obstacle box: centre (ox, oy), size (depth, width, height)
-    ox: float = 0.9
+    ox: float = 0.6
     oy: float = 0.0
-    depth: float = 0.25
-    width: float = 0.25
-    height: float = 0.2
+    depth: float = 0.18
+    width: float = 0.2
+    height: float = 0.15
     floor_tilt: float = 0.0  # degrees, about the y axis (clear space)
     extra: dict = field(default_factory=dict)
 
@@ -103,12 +113,12 @@ def render(scene: Scene, rng: np.random.Generator | None = None, *, shift: tuple
     emitter = np.array([0.0, 0.0, scene.laser_height])
     pts, hit = _first_hit(emitter, floor_pts + (floor_pts - emitter) * 0.5, scene, 1.0)  # rays go past the floor
     pts = pts[hit]
-    cam = np.array([0.0, 0.0, scene.camera_height])
+    cam = np.array([scene.camera_x, 0.0, scene.camera_height])
     # visibility: the camera's line of sight must stay above the terrain until just before the point
     toward = cam + (pts - cam) * 0.97
     _, blocked = _first_hit(cam, toward, scene, 1.0) if len(pts) else (None, np.zeros(0, bool))
     pts = pts[~blocked]
-    beta = np.arctan2(scene.camera_height, scene.distance) + np.radians(scene.pitch_jitter)
+    beta = np.arctan2(scene.camera_height, scene.distance - scene.camera_x) + np.radians(scene.pitch_jitter)
     fwd = np.array([np.cos(beta), 0.0, -np.sin(beta)])
     up = np.array([np.sin(beta), 0.0, np.cos(beta)])
     right = np.array([0.0, -1.0, 0.0])
@@ -122,6 +132,8 @@ def render(scene: Scene, rng: np.random.Generator | None = None, *, shift: tuple
     r, c = np.round(row).astype(int), np.round(col).astype(int)
     inside = (r >= 0) & (r < SIZE) & (c >= 0) & (c < SIZE)
     img[r[inside], c[inside]] = True
+    if scene.thickness > 1:  # the binarized laser line is several pixels wide on the CCD
+        img = cv2.dilate(img.astype(np.uint8), np.ones((scene.thickness, scene.thickness), np.uint8)).astype(bool)
     if rng is not None and drop > 0:
         on = np.flatnonzero(img)
         img.flat[on[rng.random(len(on)) < drop]] = False
@@ -131,23 +143,23 @@ def render(scene: Scene, rng: np.random.Generator | None = None, *, shift: tuple
 
 
 # -- randomized scenes -----------------------------------------------------------------------------
-def random_scene(kind: int, rng: np.random.Generator) -> Scene:
+def random_scene(kind: int, rng: np.random.Generator, base: Scene | None = None) -> Scene:
     # the laser, the camera and hence the line on flat floor are fixed to the robot: only the terrain
     # (where the feature is, its size and yaw) and a little pitch from the robot's motion vary
-    base = Scene(kind=kind, pitch_jitter=rng.uniform(-1, 1))
-    d = base.distance
-    if kind == 1:
-        return replace(base, x0=d + rng.uniform(-0.25, 0.05), rise=rng.uniform(0.1, 0.2), run=rng.uniform(0.2, 0.32),
-                       yaw=rng.uniform(-12, 12))
-    a = np.radians(base.line_angle)
-    if kind == 0:  # the corner point lies on the line, so the wall always bends it there
-        sc = rng.uniform(-0.5, 0.5) * base.half_length  # outer corners: an inner one would wall in the robot's own side
-        return replace(base, cx=d + sc * np.cos(a), cy=sc * np.sin(a), yaw=rng.uniform(-25, 25))
-    if kind == 3:  # the box stands on the line (its centre within 4 cm of it)
-        so = rng.uniform(-0.55, 0.55) * base.half_length
-        jit = rng.uniform(-0.04, 0.04)
+    base = replace(base or Scene(kind), kind=kind, pitch_jitter=rng.uniform(-1, 1))
+    d, a, hl = base.distance, np.radians(base.line_angle), base.half_length
+    along = hl * np.cos(a)  # x extent of half the line on flat floor
+    if kind == 1:  # the first riser crosses the near half of the line, so the line meets >= 2 steps
+        return replace(base, x0=d + rng.uniform(-0.6, -0.2) * along, rise=rng.uniform(0.08, 0.15),
+                       run=rng.uniform(0.12, 0.2), yaw=rng.uniform(-10, 10))
+    if kind == 0:  # the corner point lies on the middle of the line, so the wall always bends it there
+        sc = rng.uniform(-0.2, 0.3) * hl  # outer corners: an inner one would wall in the robot's own side
+        return replace(base, cx=d + sc * np.cos(a), cy=sc * np.sin(a), yaw=rng.uniform(-20, 20))
+    if kind == 3:  # the box stands on the middle of the line (its centre within 3 cm of it)
+        so = rng.uniform(-0.2, 0.2) * hl
+        jit = rng.uniform(-0.03, 0.03)
         return replace(base, ox=d + so * np.cos(a) - jit * np.sin(a), oy=so * np.sin(a) + jit * np.cos(a),
-                       depth=rng.uniform(0.15, 0.35), width=rng.uniform(0.18, 0.35), height=rng.uniform(0.12, 0.35))
+                       depth=rng.uniform(0.12, 0.25), width=rng.uniform(0.12, 0.25), height=rng.uniform(0.1, 0.2))
     return replace(base, floor_tilt=rng.uniform(-0.5, 0.5))
 
 
@@ -159,7 +171,8 @@ class Deformation:
     spurious: int = 1  # at most this many spurious pixels
 
 
-def generate(n: int, seed: int, deformation: Deformation | None = None, classes: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
+def generate(n: int, seed: int, deformation: Deformation | None = None, classes: np.ndarray | None = None,
+             base: Scene | None = None) -> tuple[np.ndarray, np.ndarray]:
     """``n`` randomized patterns (n, 19, 19) bool and labels (n,), classes balanced in random order
     (or the given ``classes``); the same seed gives the same patterns."""
     rng = np.random.default_rng(seed)
@@ -168,33 +181,34 @@ def generate(n: int, seed: int, deformation: Deformation | None = None, classes:
         classes = rng.permutation(np.arange(n) % len(CLASSES))
     x = np.zeros((n, SIZE, SIZE), bool)
     for i, k in enumerate(classes):
-        sc = random_scene(int(k), rng)
+        sc = random_scene(int(k), rng, base)
         x[i] = render(sc, rng, shift=tuple(rng.integers(-dfm.max_shift, dfm.max_shift + 1, 2)),
                       scale=rng.uniform(*dfm.scale), drop=dfm.drop, spurious=int(rng.integers(0, dfm.spurious + 1)))
     return x, np.asarray(classes, np.int64)
 
 
 # -- the fixed sets of Simulation 1 -----------------------------------------------------------------
-def _corner(s: float, yaw: float, inner: bool = False, distance: float = 0.9) -> Scene:
+def _corner(s: float, yaw: float, distance: float = 0.6) -> Scene:
     a = np.radians(45.0)
-    return Scene(0, distance=distance, cx=distance + s * np.cos(a), cy=s * np.sin(a), yaw=yaw, inner=inner)
+    return Scene(0, distance=distance, cx=distance + s * np.cos(a), cy=s * np.sin(a), yaw=yaw)
 
 
 def paper_scenes() -> list[Scene]:
-    """Patterns 1-5 corner, 6-9 stairs, 10 clear space, 11-12 obstacle (fixed geometry, no deformation)."""
+    """Patterns 1-5 corner, 6-9 stairs, 10 clear space, 11-12 obstacle (fixed geometry, no deformation),
+    inside the ranges of :func:`random_scene`."""
     return [
-        _corner(-0.2, 0.0),
-        _corner(-0.05, 20.0),
-        _corner(0.1, -20.0),
-        _corner(0.25, 10.0),
-        _corner(-0.3, -15.0),
-        Scene(1, x0=0.75, rise=0.15, run=0.25),
-        Scene(1, x0=0.8, rise=0.12, run=0.3, yaw=8.0),
-        Scene(1, x0=0.7, rise=0.18, run=0.22, yaw=-8.0),
-        Scene(1, x0=0.85, rise=0.1, run=0.28),
+        _corner(-0.06, 0.0),
+        _corner(0.0, 15.0),
+        _corner(0.06, -15.0),
+        _corner(0.1, 8.0),
+        _corner(-0.03, -8.0),
+        Scene(1, x0=0.48, rise=0.12, run=0.16),
+        Scene(1, x0=0.5, rise=0.1, run=0.18, yaw=6.0),
+        Scene(1, x0=0.45, rise=0.14, run=0.14, yaw=-6.0),
+        Scene(1, x0=0.52, rise=0.09, run=0.2),
         Scene(2),
-        Scene(3, ox=0.9, oy=0.0, depth=0.25, width=0.3, height=0.2),
-        Scene(3, ox=0.85, oy=0.15, depth=0.2, width=0.25, height=0.3),
+        Scene(3, ox=0.6, oy=0.0, depth=0.18, width=0.2, height=0.15),
+        Scene(3, ox=0.56, oy=-0.04, depth=0.14, width=0.16, height=0.18),
     ]
 
 
