@@ -164,7 +164,7 @@ class FSSCNNClassifier:
         x, _ = check_patterns(patterns)
         if self.stage3.size == 0:
             return np.zeros((len(x), len(self.classes)), np.float32)
-        return self._class_scores(self.net.features(self._prepare(x)))
+        return self._class_scores(self.net.features(self._prepare(x), dtype=np.float32))
 
     def predict_proba(self, patterns: Any) -> np.ndarray:
         """C3 responses normalized to sum 1 (uniform where no cell responds)."""
@@ -178,7 +178,7 @@ class FSSCNNClassifier:
         if self.stage3.size == 0:
             out = np.full(len(x), -1, np.int64)
         else:
-            out = self._winners(self._class_scores(self.net.features(self._prepare(x))))
+            out = self._winners(self._class_scores(self.net.features(self._prepare(x), dtype=np.float32)))
         return int(out[0]) if single else out
 
     def _winners(self, c3: np.ndarray) -> np.ndarray:
