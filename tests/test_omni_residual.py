@@ -64,3 +64,37 @@ def test_train_and_eval_cli_tiny(cli, tmp_path):
     ev = run_dir_of(cli("eval.py", *args[:-1], "eval.episodes=2", "eval.seed=2000000", f"checkpoint={run / 'checkpoint'}"))
     m2 = json.loads((ev / "metrics.json").read_text())
     assert m2["eval_seeds"] == [2000000, 2000001] and m2["ise.regulation.smc_residual"] != m["ise.regulation.smc_residual"]
+
+
+def test_sac_training_resumes_from_its_snapshot(tmp_path):
+    """A run stopped after its first snapshot continues from it: same weights at the resume point, the
+    replay buffer kept, only the remaining transitions trained; a corrupt snapshot is a clear error."""
+    from dataclasses import replace
+
+    from irobotics.agents.residual.config import SACResidualConfig
+    from irobotics.agents.residual.train import train_sac
+    from irobotics.agents.sb3_resume import load_snapshot
+    from irobotics.envs.omni.config import OmniConfig
+    from irobotics.envs.omni.envs import make_vec_env
+    from irobotics.errors import CheckpointError
+    from stable_baselines3 import SAC
+
+    env = OmniConfig(duration=1.0, alpha_tol=0.05)
+    agent = SACResidualConfig(total_timesteps=192, learning_starts=64, num_envs=16, batch_size=32, net_arch=[16, 16],
+                              save_every=96)
+    state = tmp_path / "state"
+    first, s1 = train_sac(env, replace(agent, total_timesteps=96), 0, progress=False, state_dir=state)
+    assert s1["resumed_at"] == 0 and s1["timesteps"] == 96
+    snap, progress = load_snapshot(SAC, state, make_vec_env(env, 16, 0))
+    assert progress["timesteps"] == 96 and snap.replay_buffer.size() == 96 // 16
+    for a, b in zip(snap.actor.parameters(), first.actor.parameters()):
+        torch.testing.assert_close(a, b)
+    _, s2 = train_sac(env, agent, 0, progress=False, state_dir=state)  # the "killed" run, rerun on its state
+    assert s2["resumed_at"] == 96 and s2["timesteps"] == 192
+    snap2, _ = load_snapshot(SAC, state, make_vec_env(env, 16, 0))
+    assert snap2.replay_buffer.size() == 192 // 16  # the old transitions are still in the buffer
+    _, s3 = train_sac(env, agent, 0, progress=False, state_dir=state)  # finished: nothing left to train
+    assert s3["resumed_at"] == 192 and s3["timesteps"] == 192
+    (state / "model.zip").write_bytes(b"not a zip")
+    with pytest.raises(CheckpointError, match="corrupt"):
+        train_sac(env, agent, 0, progress=False, state_dir=state)

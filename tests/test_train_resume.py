@@ -94,3 +94,24 @@ def test_resume_of_a_folder_without_state_is_a_clear_error(cli, tmp_path):
     proc = cli("train.py", *TINY_DDQN, f"resume={tmp_path}", check=False)
     assert proc.returncode != 0
     assert "train_state" in proc.stderr
+
+
+def test_sb3_dqn_snapshots_change_nothing_and_resume(tmp_path):
+    """SB3 baseline: a run with snapshots equals one without (bitwise), and a rerun on its state
+    directory continues from the saved step count with the earlier episode rewards kept."""
+    from dataclasses import replace
+
+    from irobotics.agents.dqn.baselines import train_sb3_dqn
+    from irobotics.agents.dqn.config import SB3DQNConfig
+
+    agent = SB3DQNConfig(total_timesteps=300, learning_starts=100, buffer_size=1000, batch_size=16,
+                         target_update_interval=50, net_arch=[16], save_every=100)
+    plain, r_plain = train_sb3_dqn(ENV, agent, 0, progress=False)
+    snap, r_snap = train_sb3_dqn(ENV, agent, 0, progress=False, state_dir=tmp_path / "s")
+    for a, b in zip(plain.q_net.parameters(), snap.q_net.parameters()):
+        assert torch.equal(a, b)
+    assert r_plain == r_snap and len(r_plain) == 6  # 300 steps of 50-step episodes
+    longer, r_longer = train_sb3_dqn(ENV, replace(agent, total_timesteps=400), 0, progress=False, state_dir=tmp_path / "s")
+    progress = json.loads((tmp_path / "s" / "progress.json").read_text())
+    assert progress["timesteps"] == 400 and r_longer[:6] == r_plain and len(r_longer) == 8
+    assert not all(torch.equal(a, b) for a, b in zip(plain.q_net.parameters(), longer.q_net.parameters()))

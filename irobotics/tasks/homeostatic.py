@@ -62,9 +62,11 @@ def _train_ddqn(cfg: RunConfig, run: Run) -> dict:
 
 
 def _train_sb3(cfg: RunConfig, run: Run) -> dict:
-    if cfg.resume:
-        raise ConfigError("resume: the SB3 DQN baseline does not resume; rerun it (about 4 minutes)")
-    policy, rewards = train_sb3_dqn(cfg.env, cfg.agent, cfg.seed, progress=cfg.progress, tb_dir=str(run.dir / "tb") if cfg.logger.enabled else None)
+    state = run.state_dir / "sb3_dqn"
+    if cfg.resume and not state.exists():
+        raise CheckpointError(f"resume: nothing to resume in {run.dir} (no {run.state_dir.name}/sb3_dqn/)")
+    policy, rewards = train_sb3_dqn(cfg.env, cfg.agent, cfg.seed, progress=cfg.progress,
+                                    tb_dir=str(run.dir / "tb") if cfg.logger.enabled else None, state_dir=state)
     dev = rollout(policy.act, cfg.env, [500_000 + i for i in range(16)], trace_episode=None)
     summary = _training_summary(rewards, [], [{"frames": cfg.agent.total_timesteps, "rsr": dev["rsr"], "mean_reward": dev["mean_reward"]}])
     save_checkpoint(run.checkpoint_dir, policy.q_net.state_dict(), _checkpoint_config(cfg), kind="homeostatic_sb3_dqn",

@@ -56,15 +56,18 @@ def train(cfg: RunConfig, run: Run) -> dict:
     from irobotics.checkpoint import save_checkpoint
 
     _check(cfg, need_agent=True)
-    if cfg.resume:
-        raise ConfigError("resume: SB3 SAC training of the omni residual does not resume; rerun it")
+    if cfg.resume and not run.state_dir.exists():
+        raise CheckpointError(f"resume: nothing to resume in {run.dir} (no {run.state_dir.name}/)")
     design = pdc_design(cfg.env)
     print(f"PDC: alpha_max = {design.alpha_max:.4f}")
     t0 = time.perf_counter()
     policies, summaries = {}, {}
     modes = [("residual", "smc", cfg.seed)] + ([("rl_only", "none", cfg.seed + 1)] if cfg.agent.train_rl_only else [])
     for mode, base, seed in modes:
-        pol, summ = train_sac(cfg.env, cfg.agent, seed, base=base, progress=cfg.progress, log=run.scalar)
+        pol, summ = train_sac(cfg.env, cfg.agent, seed, base=base, progress=cfg.progress, log=run.scalar,
+                              state_dir=run.state_dir / mode)
+        if summ["resumed_at"]:
+            print(f"{mode}: resumed from {run.state_dir / mode} at {summ['resumed_at']} steps")
         policies[mode], summaries[mode] = pol, _compact(summ, cfg.agent.num_envs)
         print(f"trained {mode}: {summ['timesteps']} steps in {summ['wall_s'] / 60:.1f} min")
     training = {"wall_s_total": time.perf_counter() - t0, **summaries}

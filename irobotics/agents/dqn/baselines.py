@@ -83,39 +83,56 @@ class SB3DQNPolicy:
 
 
 def _TqdmCallback(total: int, enabled: bool):
-    """A tqdm progress bar for SB3's ``learn`` (SB3's own bar needs ``rich``)."""
+    """A tqdm progress bar for SB3's ``learn`` (SB3's own bar needs ``rich``); one bar over resumable chunks."""
     from stable_baselines3.common.callbacks import BaseCallback
     from tqdm.auto import tqdm
 
     class Callback(BaseCallback):
+        bar = None
+
         def _on_training_start(self) -> None:
-            self.bar = tqdm(total=total, desc="sb3_dqn", unit="step", disable=not enabled, mininterval=2)
+            if self.bar is None:
+                self.bar = tqdm(total=total, initial=self.model.num_timesteps, desc="sb3_dqn", unit="step",
+                                disable=not enabled, mininterval=2)
 
         def _on_step(self) -> bool:
             self.bar.update(1)
+            if self.model.num_timesteps >= total:
+                self.bar.close()
             return True
-
-        def _on_training_end(self) -> None:
-            self.bar.close()
 
     return Callback()
 
 
-def train_sb3_dqn(env_config: HomeostaticConfig, agent, seed: int, progress: bool = True, tb_dir: str | None = None):
-    """Train SB3's DQN on the single-robot env; return ``(SB3DQNPolicy, episode rewards)``."""
+def train_sb3_dqn(env_config: HomeostaticConfig, agent, seed: int, progress: bool = True, tb_dir: str | None = None,
+                  state_dir=None):
+    """Train SB3's DQN on the single-robot env; return ``(SB3DQNPolicy, episode rewards)``. With a
+    ``state_dir`` the run snapshots every ``agent.save_every`` steps and resumes from there
+    (:func:`irobotics.agents.sb3_resume.learn_resumable`)."""
     from stable_baselines3 import DQN
     from stable_baselines3.common.monitor import Monitor
 
+    from irobotics.agents.sb3_resume import learn_resumable
     from irobotics.envs.homeostatic.env import HomeostaticEnv
 
     env = Monitor(HomeostaticEnv(env_config))
     env.reset(seed=seed)
-    model = DQN(
-        "MlpPolicy", env, learning_rate=agent.lr, buffer_size=agent.buffer_size, learning_starts=agent.learning_starts,
-        batch_size=agent.batch_size, gamma=agent.gamma, train_freq=agent.train_freq, gradient_steps=agent.gradient_steps,
-        target_update_interval=agent.target_update_interval, exploration_fraction=agent.exploration_fraction,
-        exploration_final_eps=agent.exploration_final_eps, policy_kwargs={"net_arch": list(agent.net_arch)},
-        seed=seed, verbose=0, device="cpu", tensorboard_log=tb_dir,
-    )
-    model.learn(total_timesteps=agent.total_timesteps, callback=_TqdmCallback(agent.total_timesteps, progress))
-    return SB3DQNPolicy(model.q_net), list(env.get_episode_rewards())
+    earlier: list[float] = []  # episode rewards of the runs before a resume
+
+    def make_model():
+        return DQN(
+            "MlpPolicy", env, learning_rate=agent.lr, buffer_size=agent.buffer_size, learning_starts=agent.learning_starts,
+            batch_size=agent.batch_size, gamma=agent.gamma, train_freq=agent.train_freq, gradient_steps=agent.gradient_steps,
+            target_update_interval=agent.target_update_interval, exploration_fraction=agent.exploration_fraction,
+            exploration_final_eps=agent.exploration_final_eps, policy_kwargs={"net_arch": list(agent.net_arch)},
+            seed=seed, verbose=0, device="cpu", tensorboard_log=tb_dir,
+        )
+
+    def rewards() -> list[float]:
+        return earlier + [float(r) for r in env.get_episode_rewards()]
+
+    model, _ = learn_resumable(make_model, DQN, env, agent.total_timesteps, state_dir,
+                               callback=_TqdmCallback(agent.total_timesteps, progress), save_every=agent.save_every,
+                               extra_state=lambda: {"episode_rewards": rewards()},
+                               on_resume=lambda extra: earlier.extend(extra.get("episode_rewards", [])))
+    return SB3DQNPolicy(model.q_net), rewards()

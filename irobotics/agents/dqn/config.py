@@ -69,10 +69,11 @@ class SB3DQNConfig:
     exploration_fraction: float = 0.3
     exploration_final_eps: float = 0.02
     net_arch: list[int] = field(default_factory=lambda: [128, 128])
+    save_every: int = 50_000  # steps between resumable snapshots (model + replay buffer) in train_state/
 
     def __post_init__(self) -> None:
         for key in ("total_timesteps", "buffer_size", "batch_size", "train_freq", "gradient_steps",
-                    "target_update_interval"):
+                    "target_update_interval", "save_every"):
             check(getattr(self, key) >= 1, f"agent.{key}", f"must be >= 1, got {getattr(self, key)}")
         check(self.lr > 0, "agent.lr", f"must be > 0, got {self.lr}")
         check(0 < self.gamma < 1, "agent.gamma", f"must be in (0, 1), got {self.gamma}")

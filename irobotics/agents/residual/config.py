@@ -25,6 +25,7 @@ class SACResidualConfig:
     net_arch: list[int] = field(default_factory=lambda: [128, 128])
     train_rl_only: bool = True  # also train the RL policy alone (env.base=none) with the same budget
     time_limit_min: float = 14.0  # wall-clock cap per policy (minutes); training stops early if reached
+    save_every: int = 40_000  # transitions between resumable snapshots (model + replay buffer) in train_state/
 
     def __post_init__(self) -> None:
         for k in ("total_timesteps", "num_envs", "buffer_size", "batch_size", "train_freq", "gradient_steps"):
@@ -37,6 +38,7 @@ class SACResidualConfig:
               f"must be auto, auto_<init> or a number, got {self.ent_coef!r}")
         check(len(self.net_arch) >= 1 and all(h >= 1 for h in self.net_arch), "agent.net_arch", f"needs positive widths, got {self.net_arch}")
         check(self.time_limit_min > 0, "agent.time_limit_min", f"must be > 0, got {self.time_limit_min}")
+        check(self.save_every >= 1, "agent.save_every", f"must be >= 1, got {self.save_every}")
 
 
 def _is_float(s: str) -> bool:
