@@ -40,6 +40,10 @@ LOADERS: dict[str, str] = {
     "homeostatic_sb3_dqn": "irobotics.agents.dqn.baselines:SB3DQNPolicy",
     "fss_cnn": "irobotics.agents.fss_cnn.online:FSSCNNClassifier",
     "omni_residual": "irobotics.agents.residual.policy:ResidualPolicy",
+    "style_judge": "irobotics.agents.style_transfer.textcnn:StyleJudge",
+    "style_lm": "irobotics.agents.style_transfer.lm:LanguageModel",
+    "style_transfer": "irobotics.agents.style_transfer.translator:StyleTranslator",
+    "vqg": "irobotics.agents.vqg.generator:QuestionGenerator",
 }
 
 

@@ -23,3 +23,15 @@ from irobotics.envs.omni.config import OmniConfig  # noqa: E402
 
 register_schema("env", "omni", OmniConfig)
 register_schema("agent", "sac_residual", SACResidualConfig)
+
+from irobotics.agents.style_transfer.config import CrossAlignedConfig, MaskInfillConfig, StyleEvaluatorsConfig, YelpDataConfig  # noqa: E402
+
+register_schema("dataset", "yelp", YelpDataConfig)
+register_schema("agent", "style_evaluators", StyleEvaluatorsConfig)
+register_schema("agent", "cross_aligned", CrossAlignedConfig)
+register_schema("agent", "mask_infill", MaskInfillConfig)
+
+from irobotics.agents.vqg.config import VQGConfig, VQGScenesConfig  # noqa: E402
+
+register_schema("agent", "vqg", VQGConfig)
+register_schema("dataset", "vqg_scenes", VQGScenesConfig)

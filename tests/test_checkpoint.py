@@ -130,8 +130,10 @@ def test_published_checkpoints_load():
 def test_every_published_checkpoint_verifies_and_builds():
     from .conftest import ROOT
 
-    published = sorted(p for p in (ROOT / "checkpoints").iterdir() if (p / "meta.json").exists())
+    # checkpoints/EXPERIMENT/ holds one checkpoint, or several in named sub-folders (checkpoints/EXPERIMENT/PART/)
+    published = sorted((p, p.name) for p in (ROOT / "checkpoints").iterdir() if (p / "meta.json").exists())
+    published += sorted((p, p.parent.name) for p in (ROOT / "checkpoints").glob("*/*") if (p / "meta.json").exists())
     assert len(published) >= 5
-    for path in published:
+    for path, experiment in published:
         obj = irobotics.load_checkpoint(path)
-        assert obj is not None and read_checkpoint(path).meta["experiment"] == path.name, path
+        assert obj is not None and read_checkpoint(path).meta["experiment"] == experiment, path

@@ -16,6 +16,8 @@ TASKS: dict[str, str] = {
     "arm": "irobotics.tasks.arm",
     "fss_cnn": "irobotics.tasks.fss_cnn",
     "omni": "irobotics.tasks.omni",
+    "style_transfer": "irobotics.tasks.style_transfer",
+    "vqg": "irobotics.tasks.vqg",
 }
 
 

@@ -1,0 +1,133 @@
+agent:
+  name: vqg
+  enc_blocks:
+  - - 16
+  - - 32
+  - - 64
+    - 64
+  - - 128
+    - 128
+  fc1: 512
+  feature: 512
+  pretrain_epochs: 0.0
+  pretrain_batch: 64
+  pretrain_lr: 0.003
+  embed: 64
+  hidden: 256
+  latent: false
+  latent_vars: 4
+  latent_classes: 10
+  tau_start: 1.0
+  tau_end: 0.5
+  kl_weight: 1.0
+  free_bits: 1.0
+  hard_z: false
+  ez_canonical: true
+  word_dropout: 0.3
+  kl_warmup: 0.2
+  use_d1: false
+  use_d2: false
+  lambda_d1: 0.02
+  lambda_d2: 0.02
+  adv_start: 0.7
+  soft_tau: 0.5
+  straight_through: true
+  d_filters: 64
+  d_hidden: 128
+  steps: 3500
+  batch: 64
+  lr: 0.001
+  d_lr: 0.0005
+  grad_clip: 5.0
+  max_len: 12
+  encoder_init: runs/vqg/2026-12-14_20-07-43
+  decode: sample
+  temperature: 0.5
+  min_logprob: -0.5
+  gen_seed: 0
+  n_samples: 100
+  state_every_s: 180.0
+  log_every: 100
+  monitor_images: 100
+words:
+- '?'
+- a
+- an
+- apple
+- apples
+- are
+- banana
+- bananas
+- beside
+- bicycle
+- bicycles
+- black
+- blue
+- bottle
+- bottles
+- bus
+- buses
+- cake
+- cakes
+- can
+- car
+- cars
+- cat
+- cats
+- chair
+- chairs
+- color
+- cup
+- cups
+- dining
+- do
+- food
+- green
+- here
+- how
+- in
+- is
+- kind
+- lamp
+- lamps
+- left
+- living
+- many
+- next
+- of
+- 'on'
+- orange
+- people
+- person
+- picture
+- pizza
+- pizzas
+- place
+- purple
+- red
+- room
+- see
+- so
+- sofa
+- sofas
+- street
+- table
+- taken
+- the
+- there
+- this
+- to
+- tree
+- trees
+- truck
+- trucks
+- tv
+- tvs
+- was
+- what
+- where
+- white
+- why
+- yellow
+- you
+image_size: 64

@@ -1,0 +1,9 @@
+# @package _global_
+# Table IV ablation: the paper's model without the style auto-encoder ("Ours (W/O style auto-encoder)").
+defaults:
+  - /experiment/style_transfer_paper
+  - _self_
+
+experiment: style_transfer_no_style_ae
+agent:
+  style_autoencoder: false

@@ -1,0 +1,2 @@
+"""Text style transfer (Wu et al. 2019, Sections II-B, III-C, IV-B): the paper's cross-aligned model with a
+style auto-encoder, a mask-and-infill model, and the TextCNN / language-model evaluators."""

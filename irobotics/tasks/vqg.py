@@ -1,0 +1,314 @@
+"""Visual question generation task (Wu et al. 2019, Sections II-C, III-D, IV-C): experiments ``vqg``
+(the Gumbel-softmax CVAE with D1 and D2), ``vqg_no_d2`` and ``vqg_no_latent`` (ablations).
+
+``train`` generates the scene splits (:mod:`irobotics.datasets.scenes`), pretrains and freezes E_I on
+the scene-graph attributes (or reuses the E_I of ``agent.encoder_init``), trains E_z / G / D1 / D2
+(:mod:`irobotics.agents.vqg.train`), picks the decoding on the validation split, saves the checkpoint
+and runs ``evaluate``. ``evaluate`` generates ``agent.n_samples`` questions per test image (the test
+split of ``data.seed``, or a fresh one from ``data.test_seed``; noise seed ``eval.seed`` /
+``eval.seed_base``) and writes ``metrics.json`` (``dm``, ``ri``, ``rs``, ``distinct_per_image``, BLEU,
+generation time) and ``report.md`` with the paper's human-judged figures beside the measured ones,
+the checkpoints of ``eval.baseline_checkpoints`` (the ablations) scored on the same scenes, and the
+example figure (paper Fig. 10).
+"""
+
+from __future__ import annotations
+
+import time
+from pathlib import Path
+
+import numpy as np
+import torch
+
+from irobotics.agents.vqg.config import VQGConfig, VQGScenesConfig
+from irobotics.agents.vqg.generator import QuestionGenerator
+from irobotics.agents.vqg.metrics import frame_true, score_images
+from irobotics.checkpoint import load_checkpoint, read_checkpoint
+from irobotics.config import RunConfig
+from irobotics.errors import ConfigError
+from irobotics.run import Run, line_plot, markdown_table
+
+PAPER = {"dm": 0.879, "ri": 0.917, "rs": 0.996, "distinct_per_image": 15.7}
+TARGETS = {"dm": 0.90, "ri": 0.95, "rs": 0.99, "distinct_per_image": 16.0}
+GEN_SECONDS_TARGET = 0.5
+
+
+def _check(cfg: RunConfig) -> tuple[VQGConfig, VQGScenesConfig]:
+    if not isinstance(cfg.agent, VQGConfig):
+        raise ConfigError("agent: the vqg task needs agent=vqg")
+    if not isinstance(cfg.data, VQGScenesConfig):
+        raise ConfigError("dataset: the vqg task needs dataset=vqg_scenes")
+    return cfg.agent, cfg.data
+
+
+def split(d: VQGScenesConfig, name: str) -> dict:
+    from irobotics.datasets.scenes import make_split, split_seed
+
+    n = {"train": d.train_size, "val": d.val_size, "test": d.test_size}[name]
+    seed = split_seed(name, d.seed, d.test_seed if name == "test" else None)
+    out = make_split(n, seed, d.image_size, q_min=d.q_min, q_max=d.q_max)
+    out["seed"] = seed
+    return out
+
+
+def targets_met(m: dict) -> dict[str, bool]:
+    return {f"{k}_ge_{v:g}": bool(m[k] >= v) for k, v in TARGETS.items()}
+
+
+# -- train -----------------------------------------------------------------------------------------
+def _init_encoder(model: QuestionGenerator, trainer, path: str) -> None:
+    """Load E_I's conv blocks and fc1 (and, from a run's train state, the attribute head and its
+    validation accuracy) from another run, instead of pretraining."""
+    p = Path(path)
+    if (p / "train_state" / "state.json").exists() and not (p / "checkpoint" / "meta.json").exists():
+        # a run still training (or killed) after its E_I pretraining: take E_I from its train state
+        st = Run(p, tensorboard=False).load_train_state()
+        t = {f"encoder.{k}": v for k, v in st["modules"]["encoder"].items()}
+        if "attribute_accuracy" not in st.get("info", {}):
+            raise ConfigError(f"agent.encoder_init: {path} has not finished its E_I pretraining yet")
+        trainer.head.load_state_dict(st["modules"]["head"])
+        trainer.info["attribute_accuracy"] = dict(st["info"]["attribute_accuracy"])
+        trainer.info["encoder_pretrain_seconds"] = float(st["elapsed"]["pretrain"])
+    else:
+        t = read_checkpoint(p).tensors  # a checkpoint folder or a run folder holding checkpoint/
+    sd = {k[len("encoder."):]: v for k, v in t.items() if k.startswith("encoder.features.") or k.startswith("encoder.fc1.")}
+    if not sd:
+        raise ConfigError(f"agent.encoder_init: {path} holds no E_I weights (encoder.features.*, encoder.fc1.*)")
+    missing = model.encoder.load_state_dict(sd, strict=False)
+    if any(not k.startswith("fc.") for k in missing.missing_keys):
+        raise ConfigError(f"agent.encoder_init: {path} does not fit agent.enc_blocks / agent.fc1: missing {missing.missing_keys}")
+
+
+@torch.no_grad()
+def _fc1(model: QuestionGenerator, images: np.ndarray, batch: int = 500) -> torch.Tensor:
+    return torch.cat([model.encoder.fc1_features(torch.from_numpy(images[i:i + batch])) for i in range(0, len(images), batch)])
+
+
+def _score(model: QuestionGenerator, data: dict, n: int, seed: int, limit: int | None = None) -> dict:
+    k = len(data["images"]) if limit is None else min(limit, len(data["images"]))
+    gen = model.generate_batch(data["images"][:k], n, seed)
+    return score_images(gen, data["graphs"][:k], data["questions"][:k])
+
+
+def _select_decode(model: QuestionGenerator, val: dict, n: int, limit: int = 200) -> tuple[list, dict]:
+    """Score each candidate decoding on validation images; keep the one meeting most targets."""
+    c = model.cfg
+    modes = [("greedy", 1.0), ("sample", 0.5), ("sample", 0.8)] if c.latent else [("sample", 0.5), ("sample", 0.8), ("sample", 1.0)]
+    cands = [(mode, temp, lp) for mode, temp in modes for lp in (None, -0.5, -0.3, -0.2, -0.1)]
+    rows, best, best_key = [], None, None
+    for mode, temp, lp in cands:
+        c.decode, c.temperature, c.min_logprob = mode, temp, lp
+        s = _score(model, val, n, seed=12345, limit=limit)
+        met = sum(targets_met(s).values())
+        key = (met, s["dm"] + s["ri"] + s["rs"] + min(1.0, s["distinct_per_image"] / TARGETS["distinct_per_image"]))
+        rows.append({"decode": mode, "temperature": temp, "min_logprob": lp,
+                     **{k: s[k] for k in ("dm", "ri", "rs", "distinct_per_image", "bleu")}, "targets_met": met})
+        if best_key is None or key > best_key:
+            best, best_key = (mode, temp, lp), key
+    c.decode, c.temperature, c.min_logprob = best
+    return rows, {"decode": best[0], "temperature": best[1], "min_logprob": best[2]}
+
+
+def train(cfg: RunConfig, run: Run) -> dict:
+    from irobotics.agents.vqg.train import Trainer, attribute_accuracy, encode_questions
+    from irobotics.datasets.questions import vocabulary
+
+    a, d = _check(cfg)
+    t_start = time.time()
+    tr_data, val = split(d, "train"), split(d, "val")
+    print(f"data: {len(tr_data['images'])} train / {len(val['images'])} val scenes generated in {time.time() - t_start:.1f} s", flush=True)
+    model = QuestionGenerator(a, vocabulary(), d.image_size)
+    trainer = Trainer(model, cfg.seed)
+    state = run.load_train_state()
+    if state is not None:
+        trainer.load(state)
+        print(f"resumed: pretraining step {trainer.pre_step}, VQG step {trainer.step}", flush=True)
+
+    def save() -> None:
+        run.save_train_state(trainer.state())
+
+    if a.encoder_init and "encoder_init" not in trainer.info:
+        _init_encoder(model, trainer, a.encoder_init)  # then agent.pretrain_epochs more epochs (0: none)
+        trainer.info["encoder_init"] = a.encoder_init
+        if a.pretrain_epochs > 0:
+            trainer.info.pop("attribute_accuracy", None)  # measured again after the extra epochs
+        elif "attribute_accuracy" not in trainer.info:
+            trainer.info["attribute_accuracy"] = {}  # from a checkpoint: no attribute head to measure with
+    trainer.pretrain(tr_data["images"], tr_data["graphs"], save, progress=cfg.progress)
+    if "attribute_accuracy" not in trainer.info:
+        trainer.info["attribute_accuracy"] = attribute_accuracy(model.encoder, trainer.head, val["images"], val["graphs"])
+        print("E_I attribute accuracy on val:", {k: round(v, 4) for k, v in trainer.info["attribute_accuracy"].items()}, flush=True)
+    for p in list(model.encoder.features.parameters()) + list(model.encoder.fc1.parameters()):
+        p.requires_grad_(False)
+    fc1 = _fc1(model, tr_data["images"])
+    img, toks, lens, ez_toks, ez_lens = encode_questions(model.vocab, tr_data["questions"], a.max_len,
+                                                         tr_data["frames"] if a.ez_canonical else None)
+    monitor = (lambda: {k: v for k, v in _score(model, val, a.n_samples, 12345, a.monitor_images).items()
+                        if k in ("dm", "ri", "rs", "distinct_per_image", "parsed")}) if a.monitor_images else None
+    trainer.train_vqg(fc1, img, toks, lens, save, monitor, progress=cfg.progress, ez_toks=ez_toks, ez_lens=ez_lens)
+    model.eval()
+    rows, chosen = _select_decode(model, val, a.n_samples)
+    trainer.info["decode_selection"] = rows
+    trainer.info["decode"] = chosen
+    print("decode selection on val:", rows, "->", chosen, flush=True)
+    info = {"pretrain_seconds": trainer.elapsed["pretrain"], "vqg_seconds": trainer.elapsed["vqg"],
+            "train_wall_seconds_this_process": time.time() - t_start, "num_threads": cfg.num_threads,
+            "steps": trainer.step, "pretrain_steps": trainer.pre_step, **trainer.info}
+    model.save(run.checkpoint_dir, experiment=cfg.experiment, step=trainer.step, metrics={}, extra_meta={"training": info})
+    vqg_rows = [h for h in trainer.history if h["phase"] == "vqg"]
+    if vqg_rows:
+        line_plot(run.dir / "training_loss.png", [h["step"] for h in vqg_rows],
+                  {"reconstruction CE": [h.get("rec", np.nan) for h in vqg_rows], "KL(q || uniform)": [h.get("kl", np.nan) for h in vqg_rows]},
+                  title=f"{cfg.experiment}: E_z / G losses", xlabel="step", ylabel="loss")
+    run.write_metrics({"training": info, "history": trainer.history}, name="train_metrics.json")
+    print(f"trained: pretraining {info['pretrain_seconds']:.0f} s, VQG {info['vqg_seconds']:.0f} s; checkpoint {run.checkpoint_dir}", flush=True)
+    return evaluate(cfg, run, checkpoint=run.checkpoint_dir)
+
+
+# -- evaluate --------------------------------------------------------------------------------------
+def _ckpt_path(cfg: RunConfig, checkpoint) -> Path:
+    return Path(checkpoint) if checkpoint is not None else Path(cfg.checkpoint or Path(cfg.paths.checkpoints) / cfg.experiment)
+
+
+def _timing(model: QuestionGenerator, images: np.ndarray, n: int, reps: int = 30) -> dict:
+    torch_threads = torch.get_num_threads()
+    model.generate(images[0], n)  # warm-up
+    ts = []
+    for i in range(min(reps, len(images))):
+        t = time.perf_counter()
+        model.generate(images[i], n)
+        ts.append(time.perf_counter() - t)
+    return {"gen_seconds_per_image_median": float(np.median(ts)), "gen_seconds_per_image_max": float(np.max(ts)),
+            "images_timed": len(ts), "n": n, "torch_threads": torch_threads}
+
+
+def evaluate(cfg: RunConfig, run: Run, checkpoint=None) -> dict:
+    a, d = _check(cfg)
+    path = _ckpt_path(cfg, checkpoint)
+    model = load_checkpoint(path)
+    if not isinstance(model, QuestionGenerator):
+        raise ConfigError(f"checkpoint: {path} is not a vqg checkpoint")
+    n, seed = a.n_samples, cfg.eval.base_seed()
+    test = split(d, "test")
+    gen = model.generate_batch(test["images"], n, seed)
+    m = score_images(gen, test["graphs"], test["questions"])
+    gt = score_images(test["questions"], test["graphs"], test["questions"])
+    m.update(_timing(model, test["images"], n))
+    meta = read_checkpoint(path).meta
+    result = {"experiment": cfg.experiment, "checkpoint": str(path), "test_seed": test["seed"], "test_images": len(test["images"]),
+              "noise_seed": seed, "n_samples": n, "decode": model.cfg.decode, "temperature": model.cfg.temperature,
+              "min_logprob": model.cfg.min_logprob,
+              **{k: m[k] for k in ("dm", "ri", "rs", "distinct_per_image")}, "measured": m,
+              "ground_truth_questions": {k: gt[k] for k in ("dm", "ri", "rs", "parsed", "distinct_per_image")},
+              "paper_human_judged": PAPER, "targets": {**targets_met(m), f"gen_le_{GEN_SECONDS_TARGET}s": m["gen_seconds_per_image_median"] <= GEN_SECONDS_TARGET},
+              "training": meta.get("training", {})}
+    ablations = {}
+    missing = {}
+    for name, p in cfg.eval.baseline_checkpoints.items():
+        if not Path(p).exists():
+            missing[name] = str(p)
+            print(f"ablation {name}: no checkpoint at {p} (train it with: python train.py experiment={name}); skipped", flush=True)
+            continue
+        other = load_checkpoint(p)
+        s = score_images(other.generate_batch(test["images"], n, seed), test["graphs"], test["questions"])
+        ablations[name] = {"checkpoint": str(p), "decode": other.cfg.decode, "temperature": other.cfg.temperature,
+                           "min_logprob": other.cfg.min_logprob,
+                           **{k: s[k] for k in ("dm", "ri", "rs", "distinct_per_image", "distinct_meanings_per_image", "parsed", "bleu", "oracle_bleu")},
+                           "training": read_checkpoint(p).meta.get("training", {})}
+    result["ablations"] = ablations
+    result["ablations_missing"] = missing
+    if d.real_images:
+        from irobotics.datasets.scenes import load_vqg_folder
+
+        real = load_vqg_folder(d.real_images, d.real_annotations, d.image_size)
+        rg = model.generate_batch(real["images"], n, seed)
+        from irobotics.agents.vqg.metrics import bleu_scores
+
+        result["real_data"] = {"images": len(real["ids"]), "distinct_per_image": float(np.mean([len(q) for q in rg])),
+                               **bleu_scores(rg, real["questions"])}
+    k = min(d.examples, len(test["images"]))
+    if k:
+        _examples_figure(run.dir / "examples.png", test, gen, k)
+    run.write_metrics(result)
+    run.write_report(_report(cfg, result, k))
+    print(f"test ({len(test['images'])} scenes, seed {test['seed']}): DM {m['dm']:.3f}, RI {m['ri']:.3f}, RS {m['rs']:.3f}, "
+          f"distinct {m['distinct_per_image']:.1f}, BLEU {m['bleu']:.1f}, {m['gen_seconds_per_image_median'] * 1000:.1f} ms per image", flush=True)
+    for name, s in ablations.items():
+        print(f"  {name}: DM {s['dm']:.3f}, RI {s['ri']:.3f}, RS {s['rs']:.3f}, distinct {s['distinct_per_image']:.1f}", flush=True)
+    return result
+
+
+def _examples_figure(path: Path, test: dict, gen, k: int) -> None:
+    """Paper Fig. 10: test images with their generated questions (red: not true in the scene)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from irobotics.datasets.questions import parse
+
+    cols = 2
+    rows = (k + cols - 1) // cols
+    fig, axes = plt.subplots(rows, 2 * cols, figsize=(13, 3.3 * rows), dpi=100, gridspec_kw={"width_ratios": [1, 2.2] * cols}, squeeze=False)
+    for i in range(rows * cols):
+        r, c = divmod(i, cols)
+        ax_img, ax_txt = axes[r, 2 * c], axes[r, 2 * c + 1]
+        ax_img.axis("off")
+        ax_txt.axis("off")
+        if i >= k:
+            continue
+        g = test["graphs"][i]
+        ax_img.imshow(test["images"][i], interpolation="nearest")
+        ax_img.set_title(f"{g.scene}: " + ", ".join(f"{grp.count} {grp.colour} {grp.category}" for grp in g.groups), fontsize=6.5, loc="left")
+        qs = gen[i][:18]
+        for j, q in enumerate(qs):
+            ok = frame_true(parse(q), g)
+            ax_txt.text(0, 1 - j * 0.055, q, fontsize=7, color="black" if ok else "red", va="top", transform=ax_txt.transAxes)
+        ax_txt.set_title(f"{len(gen[i])} distinct questions (first {len(qs)})", fontsize=7, loc="left")
+    fig.tight_layout()
+    fig.savefig(path)
+    plt.close(fig)
+
+
+def _report(cfg: RunConfig, r: dict, k: int) -> str:
+    m = r["measured"]
+    rows = [["paper (human-judged, 50 real images)", PAPER["dm"], PAPER["ri"], PAPER["rs"], PAPER["distinct_per_image"], "-", "-"],
+            ["target", f">= {TARGETS['dm']}", f">= {TARGETS['ri']}", f">= {TARGETS['rs']}", f">= {TARGETS['distinct_per_image']:g}", "-", "-"],
+            [f"{cfg.experiment} (measured, parser + scene graph)", m["dm"], m["ri"], m["rs"], m["distinct_per_image"], m["bleu"], m["oracle_bleu"]]]
+    for name, s in r["ablations"].items():
+        rows.append([f"{name} (ablation)", s["dm"], s["ri"], s["rs"], s["distinct_per_image"], s["bleu"], s["oracle_bleu"]])
+    g = r["ground_truth_questions"]
+    rows.append(["ground-truth questions (sanity)", g["dm"], g["ri"], g["rs"], g["distinct_per_image"], "-", "-"])
+    tr = r.get("training", {})
+    lines = [f"# {cfg.experiment}: visual question generation on generated scenes", "",
+             f"Test split: {r['test_images']} scenes (split seed {r['test_seed']}), {r['n_samples']} noise samples per image "
+             f"(noise seed {r['noise_seed']}), decoding `{r['decode']}`" + (f" at temperature {r['temperature']}" if r["decode"] == "sample" else "")
+             + (f", questions with mean token log-prob < {r['min_logprob']} dropped" if r.get("min_logprob") is not None else "") + ".",
+             "DM / RI / RS are shares of all distinct generated questions (micro); an unparseable question counts as a failure.", "",
+             markdown_table(["model", "DM", "RI", "RS", "distinct / image", "BLEU", "oracle BLEU"], rows), "",
+             f"Per-image means (macro): DM {m['dm_per_image']:.4f}, RI {m['ri_per_image']:.4f}, RS {m['rs_per_image']:.4f}; "
+             f"parseable {m['parsed']:.4f}; distinct meanings per image {m['distinct_meanings_per_image']:.1f}.", "",
+             f"Generation of {m['n']} samples: median {m['gen_seconds_per_image_median'] * 1000:.1f} ms per image "
+             f"(max {m['gen_seconds_per_image_max'] * 1000:.1f} ms, {m['torch_threads']} torch threads; target <= {GEN_SECONDS_TARGET} s).", "",
+             "## Targets", "", markdown_table(["target", "met"], [[t, "yes" if v else "NO"] for t, v in r["targets"].items()]), ""]
+    if tr:
+        acc = tr.get("attribute_accuracy", {})
+        lines += ["## Training", "",
+                  (f"E_I initialised from {tr['encoder_init']} (its pretraining: {tr.get('encoder_pretrain_seconds', 0):.0f} s), then "
+                   if tr.get("encoder_init") else "")
+                  + f"E_I pretraining {tr.get('pretrain_seconds', 0):.0f} s ({tr.get('pretrain_steps', 0)} steps)"
+                  + f", VQG {tr.get('vqg_seconds', 0):.0f} s "
+                  f"({tr.get('steps', 0)} steps), {tr.get('num_threads', '?')} torch thread(s).", "",
+                  "E_I attribute accuracy on the validation split: " + ", ".join(f"{k2} {v:.3f}" for k2, v in acc.items()), ""]
+        if tr.get("decode_selection"):
+            lines += ["Decoding chosen on 200 validation scenes:", "",
+                      markdown_table(["decode", "temperature", "min log-prob", "DM", "RI", "RS", "distinct", "BLEU", "targets met"],
+                                     [[x["decode"], x["temperature"], x.get("min_logprob"), x["dm"], x["ri"], x["rs"], x["distinct_per_image"], x["bleu"], x["targets_met"]]
+                                      for x in tr["decode_selection"]]), ""]
+    if "real_data" in r:
+        rd = r["real_data"]
+        lines += ["## Real VQG-format data", "", f"{rd['images']} images: {rd['distinct_per_image']:.1f} distinct questions per image, "
+                  f"BLEU {rd['bleu']:.2f}, oracle BLEU {rd['oracle_bleu']:.2f} (no scene graph: no DM / RI / RS).", ""]
+    if k:
+        lines += ["## Examples (paper Fig. 10)", "", "Questions in red are not true of the scene (RI = 0).", "", "![examples](examples.png)", ""]
+    return "\n".join(lines)
