@@ -160,6 +160,62 @@ def test_confidence_filter_keeps_a_subset():
     assert 1 <= len(few) < len(all_q) and set(few) <= set(all_q)
 
 
+def test_perception_check_keeps_true_questions_one_per_meaning():
+    from irobotics.agents.vqg.verify import FALLBACK_QUESTION, verify_questions
+    from irobotics.datasets.scenes import ObjectGroup, SceneGraph
+
+    g = SceneGraph("table", [ObjectGroup("cup", "red", 1, "small", 0), ObjectGroup("apple", "green", 3, "small", 1)])
+    qs = ["how many cups are there?", "how many cups can you see?",  # one meaning, two phrasings
+          "is there a pizza in the picture?",  # pizza not seen
+          "why are there so many apples?",  # 3 apples: true
+          "why are there so many cups?",  # 1 cup: false
+          "is the cup to the left of the apples?",  # slot 0 < 1: true
+          "cup cup cup ?",  # does not parse
+          "is there a red cup?", "is there a green cup?"]
+    assert verify_questions(qs, g) == ["how many cups are there?", "why are there so many apples?",
+                                       "is the cup to the left of the apples?", "is there a red cup?"]
+    assert verify_questions(["is there a pizza in the picture?"], g) == [FALLBACK_QUESTION]
+
+
+def test_perceived_graph_reads_the_attribute_predictions():
+    from irobotics.agents.vqg.train import attribute_head
+    from irobotics.agents.vqg.verify import perceived_graphs
+    from irobotics.datasets.scenes import ALL_CATEGORIES, COLOUR_NAMES, SCENES
+
+    head = attribute_head(VQGConfig(**SMALL))
+    with torch.no_grad():  # a head that ignores its input: scene "room", a blue cat (2 of them) in slot 1
+        head.out.weight.zero_()
+        b = torch.full_like(head.out.bias, -5.0)
+        n_s, n_c, n_col, n_cnt, n_slot = head.sizes[0], head.dims[0], head.dims[1], head.dims[2], head.dims[3]
+        cat = ALL_CATEGORIES.index("cat")
+        b[SCENES.index("room")] = 5
+        b[n_s + cat] = 5
+        off = n_s + n_c
+        b[off + cat * n_col + COLOUR_NAMES.index("blue")] = 5
+        off += n_c * n_col
+        b[off + cat * n_cnt + 1] = 5
+        off += n_c * n_cnt
+        b[off + cat * n_slot + 1] = 5
+        head.out.bias.copy_(b)
+    (g,) = perceived_graphs(head, torch.zeros(1, 32))
+    assert g.scene == "room" and [(x.category, x.colour, x.count, x.slot) for x in g.groups] == [("cat", "blue", 2, 1)]
+
+
+def test_checkpoint_with_attribute_head_round_trips(tmp_path):
+    from irobotics.agents.vqg.train import attribute_head
+
+    m = small_model()
+    m.head = attribute_head(m.cfg)
+    m.cfg.verify = True
+    img = make_split(1, 2)["images"][0]
+    m.save(tmp_path / "ck", experiment="test", step=0)
+    m2 = irobotics.load_checkpoint(tmp_path / "ck")
+    assert m2.head is not None and m2.cfg.verify and m2.generate(img, 30, seed=5) == m.generate(img, 30, seed=5)
+    m2.head = None
+    with pytest.raises(RuntimeError, match="attribute head"):
+        m2.generate(img, 5)
+
+
 def test_bad_input_is_rejected_with_a_named_argument():
     m = small_model()
     img = make_split(1, 2)["images"][0]
@@ -208,8 +264,12 @@ def test_published_checkpoint_asks_true_diverse_questions():
     d = make_split(20, split_seed("test", 0, test_seed=99))
     gen = m.generate_batch(d["images"], 100, seed=0)
     s = score_images(gen, d["graphs"])
-    # the published operating point (docs/VQG.md: 500 test scenes DM 0.965, RI 0.877, RS 0.993, 8.6 distinct)
-    assert s["distinct_per_image"] >= 6 and s["ri"] >= 0.8 and s["rs"] >= 0.95 and s["dm"] >= 0.9
+    # the published operating point (docs/VQG.md, 500 test scenes: DM 1.000, RI 0.977, RS 1.000, 17.5 distinct)
+    assert s["distinct_per_image"] >= 14 and s["ri"] >= 0.93 and s["rs"] >= 0.98 and s["dm"] >= 0.98
+    m.cfg.verify = False  # the same weights without the perception check ask less relevant questions
+    plain = score_images(m.generate_batch(d["images"], 100, seed=0), d["graphs"])
+    assert plain["ri"] < s["ri"] and plain["dm"] < s["dm"]
+    m.cfg.verify = True
     assert m.generate(d["images"][0], 100, seed=0) == gen[0]
 
 

@@ -41,9 +41,11 @@ agent:
   grad_clip: 5.0
   max_len: 12
   encoder_init: runs/vqg/2026-12-14_20-07-43
-  decode: greedy
-  temperature: 1.0
-  min_logprob: -0.1
+  decode: sample
+  temperature: 0.8
+  min_logprob: null
+  verify: true
+  verify_threshold: 0.5
   gen_seed: 0
   n_samples: 100
   state_every_s: 180.0

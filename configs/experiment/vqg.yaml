@@ -9,6 +9,8 @@ defaults:
 experiment: vqg
 task: vqg
 num_threads: 1
+agent:
+  verify: true  # perception check of the generated questions (not in the paper; irobotics/agents/vqg/verify.py)
 eval:
   seed_base: 1000000
   baseline_checkpoints:

@@ -91,7 +91,9 @@ def _score(model: QuestionGenerator, data: dict, n: int, seed: int, limit: int |
 
 
 def _select_decode(model: QuestionGenerator, val: dict, n: int, limit: int = 200) -> tuple[list, dict]:
-    """Score each candidate decoding on validation images; keep the one meeting most targets."""
+    """Score each candidate decoding on validation images; keep the one meeting most targets, then the one
+    with the largest smallest margin over the targets (each figure divided by its target), then the largest
+    mean margin (so a setting that clears a target by a hair loses to one that clears it comfortably)."""
     c = model.cfg
     modes = [("greedy", 1.0), ("sample", 0.5), ("sample", 0.8)] if c.latent else [("sample", 0.5), ("sample", 0.8), ("sample", 1.0)]
     cands = [(mode, temp, lp) for mode, temp in modes for lp in (None, -0.5, -0.3, -0.2, -0.1)]
@@ -100,7 +102,8 @@ def _select_decode(model: QuestionGenerator, val: dict, n: int, limit: int = 200
         c.decode, c.temperature, c.min_logprob = mode, temp, lp
         s = _score(model, val, n, seed=12345, limit=limit)
         met = sum(targets_met(s).values())
-        key = (met, s["dm"] + s["ri"] + s["rs"] + min(1.0, s["distinct_per_image"] / TARGETS["distinct_per_image"]))
+        margins = [s[k] / v for k, v in TARGETS.items()]
+        key = (met, min(margins), float(np.mean(margins)))
         rows.append({"decode": mode, "temperature": temp, "min_logprob": lp,
                      **{k: s[k] for k in ("dm", "ri", "rs", "distinct_per_image", "bleu")}, "targets_met": met})
         if best_key is None or key > best_key:
@@ -119,6 +122,8 @@ def train(cfg: RunConfig, run: Run) -> dict:
     print(f"data: {len(tr_data['images'])} train / {len(val['images'])} val scenes generated in {time.time() - t_start:.1f} s", flush=True)
     model = QuestionGenerator(a, vocabulary(), d.image_size)
     trainer = Trainer(model, cfg.seed)
+    if a.verify:
+        model.head = trainer.head  # the perception check reads E_I's attribute head (trained with E_I)
     state = run.load_train_state()
     if state is not None:
         trainer.load(state)
@@ -147,6 +152,12 @@ def train(cfg: RunConfig, run: Run) -> dict:
                         if k in ("dm", "ri", "rs", "distinct_per_image", "parsed")}) if a.monitor_images else None
     trainer.train_vqg(fc1, img, toks, lens, save, monitor, progress=cfg.progress, ez_toks=ez_toks, ez_lens=ez_lens)
     model.eval()
+    if a.verify:  # the perception check needs E_I's attribute head (fitted on frozen fc1 when E_I came from a checkpoint)
+        if not trainer.info.get("attribute_accuracy"):
+            from irobotics.agents.vqg.verify import fit_head
+
+            fit_head(trainer.head, fc1, tr_data["graphs"], seed=cfg.seed)
+            trainer.info["attribute_accuracy"] = attribute_accuracy(model.encoder, trainer.head, val["images"], val["graphs"])
     rows, chosen = _select_decode(model, val, a.n_samples)
     trainer.info["decode_selection"] = rows
     trainer.info["decode"] = chosen
@@ -197,7 +208,7 @@ def evaluate(cfg: RunConfig, run: Run, checkpoint=None) -> dict:
     meta = read_checkpoint(path).meta
     result = {"experiment": cfg.experiment, "checkpoint": str(path), "test_seed": test["seed"], "test_images": len(test["images"]),
               "noise_seed": seed, "n_samples": n, "decode": model.cfg.decode, "temperature": model.cfg.temperature,
-              "min_logprob": model.cfg.min_logprob,
+              "min_logprob": model.cfg.min_logprob, "verify": model.cfg.verify,
               **{k: m[k] for k in ("dm", "ri", "rs", "distinct_per_image")}, "measured": m,
               "ground_truth_questions": {k: gt[k] for k in ("dm", "ri", "rs", "parsed", "distinct_per_image")},
               "paper_human_judged": PAPER, "targets": {**targets_met(m), f"gen_le_{GEN_SECONDS_TARGET}s": m["gen_seconds_per_image_median"] <= GEN_SECONDS_TARGET},
@@ -215,6 +226,16 @@ def evaluate(cfg: RunConfig, run: Run, checkpoint=None) -> dict:
                            "min_logprob": other.cfg.min_logprob,
                            **{k: s[k] for k in ("dm", "ri", "rs", "distinct_per_image", "distinct_meanings_per_image", "parsed", "bleu", "oracle_bleu")},
                            "training": read_checkpoint(p).meta.get("training", {})}
+    if model.cfg.verify:  # the same weights without the perception check, decoded as chosen without it
+        plain = dict(result["training"].get("decode_without_verify") or {})
+        saved = {k: getattr(model.cfg, k) for k in ("verify", "decode", "temperature", "min_logprob")}
+        for k, v in {"verify": False, **plain}.items():
+            setattr(model.cfg, k, v)
+        s = score_images(model.generate_batch(test["images"], n, seed), test["graphs"], test["questions"])
+        ablations["without_perception_check"] = {"checkpoint": str(path), **{k: getattr(model.cfg, k) for k in ("decode", "temperature", "min_logprob")},
+                                                 **{k: s[k] for k in ("dm", "ri", "rs", "distinct_per_image", "distinct_meanings_per_image", "parsed", "bleu", "oracle_bleu")}}
+        for k, v in saved.items():
+            setattr(model.cfg, k, v)
     result["ablations"] = ablations
     result["ablations_missing"] = missing
     if d.real_images:
@@ -283,7 +304,9 @@ def _report(cfg: RunConfig, r: dict, k: int) -> str:
     lines = [f"# {cfg.experiment}: visual question generation on generated scenes", "",
              f"Test split: {r['test_images']} scenes (split seed {r['test_seed']}), {r['n_samples']} noise samples per image "
              f"(noise seed {r['noise_seed']}), decoding `{r['decode']}`" + (f" at temperature {r['temperature']}" if r["decode"] == "sample" else "")
-             + (f", questions with mean token log-prob < {r['min_logprob']} dropped" if r.get("min_logprob") is not None else "") + ".",
+             + (f", questions with mean token log-prob < {r['min_logprob']} dropped" if r.get("min_logprob") is not None else "")
+             + (", perception check on (one question per meaning, presuppositions checked against E_I's attribute predictions;"
+                " not in the paper; row `without_perception_check`: the same weights without it)" if r.get("verify") else "") + ".",
              "DM / RI / RS are shares of all distinct generated questions (micro); an unparseable question counts as a failure.", "",
              markdown_table(["model", "DM", "RI", "RS", "distinct / image", "BLEU", "oracle BLEU"], rows), "",
              f"Per-image means (macro): DM {m['dm_per_image']:.4f}, RI {m['ri_per_image']:.4f}, RS {m['rs_per_image']:.4f}; "
@@ -300,11 +323,13 @@ def _report(cfg: RunConfig, r: dict, k: int) -> str:
                   + f", VQG {tr.get('vqg_seconds', 0):.0f} s "
                   f"({tr.get('steps', 0)} steps), {tr.get('num_threads', '?')} torch thread(s).", "",
                   "E_I attribute accuracy on the validation split: " + ", ".join(f"{k2} {v:.3f}" for k2, v in acc.items()), ""]
-        if tr.get("decode_selection"):
-            lines += ["Decoding chosen on 200 validation scenes:", "",
-                      markdown_table(["decode", "temperature", "min log-prob", "DM", "RI", "RS", "distinct", "BLEU", "targets met"],
-                                     [[x["decode"], x["temperature"], x.get("min_logprob"), x["dm"], x["ri"], x["rs"], x["distinct_per_image"], x["bleu"], x["targets_met"]]
-                                      for x in tr["decode_selection"]]), ""]
+        for key, title in (("decode_selection_verified", "with the perception check (the published setting)"),
+                           ("decode_selection", ""), ("decode_selection_without_verify", "without the perception check")):
+            if tr.get(key):
+                lines += [f"Decoding chosen on 200 validation scenes{', ' + title if title else ''}:", "",
+                          markdown_table(["decode", "temperature", "min log-prob", "DM", "RI", "RS", "distinct", "BLEU", "targets met"],
+                                         [[x["decode"], x["temperature"], x.get("min_logprob"), x["dm"], x["ri"], x["rs"], x["distinct_per_image"], x["bleu"], x["targets_met"]]
+                                          for x in tr[key]]), ""]
     if "real_data" in r:
         rd = r["real_data"]
         lines += ["## Real VQG-format data", "", f"{rd['images']} images: {rd['distinct_per_image']:.1f} distinct questions per image, "

@@ -53,6 +53,8 @@ class VQGConfig:
     decode: str = "greedy"  # greedy: one question per noise sample; sample: tokens drawn at `temperature`
     temperature: float = 1.0
     min_logprob: Optional[float] = None  # drop generated questions whose mean token log-prob under G is lower (None: keep all)
+    verify: bool = False  # perception check of generated questions (not in the paper): irobotics/agents/vqg/verify.py
+    verify_threshold: float = 0.5  # presence probability above which the attribute head "sees" a category
     gen_seed: int = 0
     n_samples: int = 100
     # bookkeeping
@@ -81,6 +83,7 @@ class VQGConfig:
         check(self.latent or self.decode == "sample", "agent.decode",
               "the plain captioner (agent.latent=false) has no noise to vary: it needs decode=sample")
         check(self.min_logprob is None or self.min_logprob <= 0, "agent.min_logprob", f"must be <= 0 (a log-probability) or null, got {self.min_logprob}")
+        check(0 < self.verify_threshold < 1, "agent.verify_threshold", f"must be in (0, 1), got {self.verify_threshold}")
         check(self.n_samples >= 1, "agent.n_samples", f"must be >= 1, got {self.n_samples}")
         check(self.monitor_images >= 0, "agent.monitor_images", f"must be >= 0, got {self.monitor_images}")
 

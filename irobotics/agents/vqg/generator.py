@@ -4,7 +4,8 @@ the uniform categorical prior, decodes one question per sample with G from ``[z,
 the questions whose mean token log-probability under G is below ``agent.min_logprob`` (when set; a
 filter by the model's own confidence, chosen on validation scenes) and returns the distinct questions
 in order of first appearance (the paper: 100 noises, 15.7 distinct
-questions per image).
+questions per image). With ``agent.verify`` (and an attribute head in the checkpoint) the questions then pass
+the perception check of :mod:`irobotics.agents.vqg.verify` (not in the paper).
 
 Input checks (errors name the argument): ``image`` must be a numpy ``uint8`` array of shape
 (H, W, 3), RGB; other sizes are resized to the training size with OpenCV ``INTER_AREA``; ``n`` must
@@ -12,8 +13,8 @@ be an integer >= 1. A uniform image (every pixel the same, e.g. all black: nothi
 the scene-agnostic questions :data:`EMPTY_IMAGE_QUESTIONS` instead of running the model. The same
 ``seed`` (argument, else the config's ``gen_seed``) gives the same questions.
 
-The checkpoint (kind ``vqg``) holds E_I (conv blocks, fc1, FC 512), E_z and G; the discriminators are
-only needed for training and are not stored. The vocabulary is in the checkpoint config.
+The checkpoint (kind ``vqg``) holds E_I (conv blocks, fc1, FC 512), E_z, G and, for the perception check,
+E_I's attribute head; the discriminators are only needed for training and are not stored. The vocabulary is in the checkpoint config.
 """
 
 from __future__ import annotations
@@ -70,6 +71,7 @@ class QuestionGenerator:
         self.zdim = c.latent_vars * c.latent_classes if c.latent else 0
         self.ez = LatentEncoder(len(self.vocab), c.embed, c.hidden, c.feature, c.latent_vars, c.latent_classes) if c.latent else None
         self.gen = Generator(len(self.vocab), c.embed, c.hidden, c.feature, self.zdim)
+        self.head = None  # E_I's attribute head, for the perception check (agent.verify; irobotics.agents.vqg.verify)
         self.eval()
 
     # -- modules -------------------------------------------------------------------------------
@@ -77,6 +79,8 @@ class QuestionGenerator:
         out = {"encoder": self.encoder, "gen": self.gen}
         if self.ez is not None:
             out["ez"] = self.ez
+        if self.head is not None:
+            out["head"] = self.head
         return out
 
     def eval(self) -> "QuestionGenerator":
@@ -107,6 +111,10 @@ class QuestionGenerator:
     def from_checkpoint(cls, ckpt) -> "QuestionGenerator":
         cfg = ckpt.config
         obj = cls(cfg["agent"], cfg["words"], int(cfg.get("image_size", 64)))
+        if any(k.startswith("head.") for k in ckpt.tensors):
+            from irobotics.agents.vqg.train import attribute_head
+
+            obj.head = attribute_head(obj.cfg)
         obj.load_tensors(ckpt.tensors)
         return obj.eval()
 
@@ -115,6 +123,29 @@ class QuestionGenerator:
     def features(self, images: np.ndarray) -> torch.Tensor:
         """(B, S, S, 3) uint8 -> image features (B, feature)."""
         return self.encoder(torch.from_numpy(np.ascontiguousarray(images)))
+
+    @torch.no_grad()
+    def _features_and_checks(self, images: np.ndarray):
+        """Image features and, with ``agent.verify``, the perceived scene graphs (else ``None`` per image)."""
+        fc1 = self.encoder.fc1_features(torch.from_numpy(np.ascontiguousarray(images)))
+        if not self.cfg.verify:
+            return self.encoder.project(fc1), [None] * len(images)
+        if self.head is None:
+            raise RuntimeError("agent.verify is on but this generator has no attribute head: "
+                               "python -m irobotics.agents.vqg.verify CHECKPOINT --out DIR fits one")
+        from irobotics.agents.vqg.verify import perceived_graphs
+
+        return self.encoder.project(fc1), perceived_graphs(self.head, fc1, self.cfg.verify_threshold)
+
+    def _finish(self, image: np.ndarray, raw: Sequence[str], graph, n: int) -> list[str]:
+        if int(image.max()) == int(image.min()):
+            return list(EMPTY_IMAGE_QUESTIONS[:n])
+        qs = distinct(raw)
+        if graph is not None:
+            from irobotics.agents.vqg.verify import verify_questions
+
+            qs = verify_questions(qs, graph)
+        return qs
 
     @torch.no_grad()
     def generate_from_features(self, feat: torch.Tensor, n: int, seed: int) -> list[list[str]]:
@@ -142,8 +173,9 @@ class QuestionGenerator:
         img = check_image(image, self.image_size)
         if int(img.max()) == int(img.min()):
             return list(EMPTY_IMAGE_QUESTIONS[:n])
-        raw = self.generate_from_features(self.features(img[None]), n, self.cfg.gen_seed if seed is None else seed)[0]
-        return distinct(raw)
+        feat, graphs = self._features_and_checks(img[None])
+        raw = self.generate_from_features(feat, n, self.cfg.gen_seed if seed is None else seed)[0]
+        return self._finish(img, raw, graphs[0], n)
 
     def generate_batch(self, images: np.ndarray, n: int = 100, seed: int | None = None, chunk: int = 50) -> list[list[str]]:
         """:meth:`generate` for a batch (B, S, S, 3) of training-size images; same seed for every image."""
@@ -152,9 +184,9 @@ class QuestionGenerator:
         out = []
         for i in range(0, len(images), chunk):
             part = images[i:i + chunk]
-            feat = self.features(part)
-            for img, qs in zip(part, self.generate_from_features_each(feat, n, s)):
-                out.append(list(EMPTY_IMAGE_QUESTIONS[:n]) if int(img.max()) == int(img.min()) else distinct(qs))
+            feat, graphs = self._features_and_checks(part)
+            for img, qs, graph in zip(part, self.generate_from_features_each(feat, n, s), graphs):
+                out.append(self._finish(img, qs, graph, n))
         return out
 
     def generate_from_features_each(self, feat: torch.Tensor, n: int, seed: int) -> list[list[str]]:
