@@ -9,7 +9,7 @@ agent:
   discriminator: n_plus_1
   style_autoencoder: true
   cycle_weight: 1.0
-  adv_weight: 1.0
+  adv_weight: 0.1
   style_ae_weight: 1.0
   d_filters: 128
   d_widths:
@@ -20,11 +20,13 @@ agent:
   straight_through: false
   batch_size: 48
   pretrain_steps: 200
-  steps: 700
+  ae_steps: 2000
+  steps: 800
   lr: 0.0005
   d_lr: 0.0005
   grad_clip: 30.0
-  dev_every: 175
+  dev_every: 200
+  select_by: gm
   dev_sentences: 100
   state_every: 100
   max_gen_len: 20

@@ -16,5 +16,9 @@ agent:
   pretrain_steps: 200
   ae_steps: 2000
   steps: 800
+  # Shen et al. (2017) weigh a per-sentence (token-summed) reconstruction loss against the adversarial loss with
+  # rho = 1; with the per-token mean used here that balance is about 0.1 (measured: with 1.0 the reconstruction
+  # loss rose from 3.7 to 4.6 nats per token within 150 cross-aligned steps).
+  adv_weight: 0.1
   dev_every: 200
   dev_sentences: 100
