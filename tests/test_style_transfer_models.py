@@ -242,3 +242,21 @@ def test_stage_resumes_exactly_after_a_kill(tmp_path):
     for a, b in zip(net.state_dict().values(), net3.state_dict().values()):
         assert torch.equal(a, b)
     assert (Batcher(40, 8, 3).indices(7) == batcher.indices(7)).all()
+
+
+def test_resumed_cross_aligned_run_keeps_the_earlier_stages_records(tmp_path):
+    from irobotics.agents.style_transfer.cross_aligned import train_cross_aligned
+    from irobotics.run import Run
+
+    data, vocab = tiny_data()
+    cfg = CrossAlignedConfig(emb_dim=16, dim_y=8, dim_z=16, d_filters=8, batch_size=4, pretrain_steps=3, ae_steps=3, steps=6,
+                             dev_every=3, dev_sentences=3, state_every=2)
+    run = Run(tmp_path / "r")
+    _, first = train_cross_aligned(vocab, data, cfg, YelpDataConfig(), seed=0, run=run, progress=False)
+    assert set(first["stages"]) == {"pretrain", "autoencoder", "cross_aligned"}
+    # the last train state is the cross-aligned one of step 4: a new process resumes there and finishes the stage
+    _, again = train_cross_aligned(vocab, data, cfg, YelpDataConfig(), seed=0, run=Run(tmp_path / "r"), progress=False)
+    assert set(again["stages"]) == {"pretrain", "autoencoder", "cross_aligned"}
+    for name in ("pretrain", "autoencoder"):
+        assert again["stages"][name]["seconds"] == first["stages"][name]["seconds"] > 0
+    assert again["seconds_total"] >= again["stages"]["pretrain"]["seconds"] + again["stages"]["autoencoder"]["seconds"]

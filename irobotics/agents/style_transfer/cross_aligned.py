@@ -329,6 +329,14 @@ def train_cross_aligned(vocab: Vocab, data: dict, cfg, d, *, seed: int, run=None
     prior_stage = prior.get("stage") if prior else None
     if prior_stage in ("pretrain_done", "ae_done"):
         net.load_state_dict(prior["net"])
+        info["stages"].update(prior.get("stages", {}))  # the finished stages' records (seconds) survive a kill
+
+    def keep_stages() -> dict:
+        return {"stages": dict(info["stages"])}
+
+    def restore_stages(e: dict) -> None:
+        info["stages"].update(e.get("stages", {}))
+
     if cfg.pretrain_steps > 0 and prior_stage not in ("pretrain_done", "autoencoder", "ae_done", "cross_aligned"):
         opt_p = torch.optim.Adam(net.parameters(), lr=1e-3)
 
@@ -344,7 +352,7 @@ def train_cross_aligned(vocab: Vocab, data: dict, cfg, d, *, seed: int, run=None
         info["stages"]["pretrain"] = run_stage("pretrain", run, {"net": net}, {"opt": opt_p}, cfg.pretrain_steps, pre_step,
                                                state_every=cfg.state_every, progress=progress)
         if run is not None:  # the finished stage is the starting point of the next one after a kill
-            run.save_train_state({"stage": "pretrain_done", "net": net.state_dict()})
+            run.save_train_state({"stage": "pretrain_done", "net": net.state_dict(), **keep_stages()})
 
     if cfg.ae_steps > 0 and prior_stage not in ("ae_done", "cross_aligned"):
         opt_a = torch.optim.Adam(g_params, lr=1e-3)
@@ -359,9 +367,10 @@ def train_cross_aligned(vocab: Vocab, data: dict, cfg, d, *, seed: int, run=None
             return {k2: v.item() for k2, v in losses.items() if k2 != "g"}
 
         info["stages"]["autoencoder"] = run_stage("autoencoder", run, {"net": net}, {"opt": opt_a}, cfg.ae_steps, ae_step,
-                                                  state_every=cfg.state_every, progress=progress)
+                                                  state_every=cfg.state_every, progress=progress, extra=keep_stages,
+                                                  restore_extra=restore_stages)
         if run is not None:
-            run.save_train_state({"stage": "ae_done", "net": net.state_dict()})
+            run.save_train_state({"stage": "ae_done", "net": net.state_dict(), **keep_stages()})
 
     opt_g = torch.optim.Adam(g_params, lr=cfg.lr, betas=(0.5, 0.999))
     opt_d = torch.optim.Adam(disc.parameters(), lr=cfg.d_lr, betas=(0.5, 0.999))
@@ -407,12 +416,13 @@ def train_cross_aligned(vocab: Vocab, data: dict, cfg, d, *, seed: int, run=None
             dev_score(k)
 
     def restore(e: dict) -> None:
+        restore_stages(e)
         selection.update(e["selection"])
         best_state["net"] = e["best"]
 
     info["stages"]["cross_aligned"] = run_stage(
         "cross_aligned", run, {"net": net, "disc": disc}, {"g": opt_g, "d": opt_d}, cfg.steps, step, state_every=cfg.state_every,
-        progress=progress, on_step=on_step, extra=lambda: {"selection": selection, "best": best_state["net"]}, restore_extra=restore)
+        progress=progress, on_step=on_step, extra=lambda: {"selection": selection, "best": best_state["net"], **keep_stages()}, restore_extra=restore)
     if cfg.steps == 0:
         dev_score(0)
     net.load_state_dict(best_state["net"])
