@@ -32,7 +32,7 @@ import numpy as np
 import torch
 import torch.nn.functional as F
 
-from irobotics.agents.fss_cnn.sos import geometric_mean_center, shift_zero
+from irobotics.agents.fss_cnn.sos import geometric_mean_center
 
 SIZE = 19
 
@@ -40,17 +40,18 @@ SIZE = 19
 def center_patterns(x: np.ndarray) -> np.ndarray:
     """Geometric-mean centring of whole (N, 19, 19) patterns (integer shift of the on-pixel centroid to (9, 9))."""
     x = np.asarray(x, bool)
-    out = np.zeros_like(x)
     n = x.reshape(len(x), -1).sum(1)
     yy, xx = np.mgrid[0:SIZE, 0:SIZE]
     with np.errstate(invalid="ignore", divide="ignore"):
         cy = (x * yy).reshape(len(x), -1).sum(1) / n
         cx = (x * xx).reshape(len(x), -1).sum(1) / n
-    for i in range(len(x)):
-        if n[i] == 0:
-            continue
-        out[i] = shift_zero(x[i], int(round((SIZE - 1) / 2 - cy[i])), int(round((SIZE - 1) / 2 - cx[i])))
-    return out
+    # the shift of every pattern at once (np.round rounds halves to even, like round()); an empty pattern stays empty
+    dy = np.where(n > 0, np.round((SIZE - 1) / 2 - np.nan_to_num(cy)), 0).astype(np.int64)
+    dx = np.where(n > 0, np.round((SIZE - 1) / 2 - np.nan_to_num(cx)), 0).astype(np.int64)
+    padded = np.pad(x, ((0, 0), (SIZE, SIZE), (SIZE, SIZE)))  # zeros come in where a pattern shifts away
+    rows = (SIZE - dy)[:, None] + np.arange(SIZE)
+    cols = (SIZE - dx)[:, None] + np.arange(SIZE)
+    return padded[np.arange(len(x))[:, None, None], rows[:, :, None], cols[:, None, :]]
 
 
 def decompose_input(x: np.ndarray, k: int, min_pixels: int = 3) -> np.ndarray:
