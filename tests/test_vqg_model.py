@@ -292,3 +292,18 @@ def test_cli_train_and_eval_tiny(cli, tmp_path):
     assert m2["test_images"] == 3 and m2["test_seed"] != m["test_seed"]
     bad = cli("train.py", "experiment=vqg", "agent.latent_classes=1", f"paths.run_root={tmp_path}", check=False)
     assert bad.returncode == 2 and "agent.latent_classes" in bad.stderr
+
+
+def test_republish_with_perception_check_fits_the_head_and_turns_it_on(tmp_path):
+    from irobotics.tasks.vqg import republish_with_perception_check
+
+    m = small_model()
+    m.save(tmp_path / "plain", experiment="vqg", step=3)
+    out = republish_with_perception_check(str(tmp_path / "plain"), str(tmp_path / "checked"), train_size=40, head_steps=5)
+    m2 = irobotics.load_checkpoint(out)
+    assert m2.cfg.verify and m2.head is not None and m2.tensors().keys() >= m.tensors().keys()
+    meta = irobotics.checkpoint.read_checkpoint(out).meta
+    assert meta["experiment"] == "vqg" and meta["training"]["attribute_head_refit"] == {"steps": 5, "train_scenes": 40}
+    assert {"scene", "present"} <= set(meta["training"]["attribute_accuracy"]) and meta["training"]["decode_selection_verified"]
+    img = make_split(1, 2)["images"][0]
+    assert m2.generate(img, 20, seed=1) == m2.generate(img, 20, seed=1)

@@ -112,6 +112,15 @@ def _select_decode(model: QuestionGenerator, val: dict, n: int, limit: int = 200
     return rows, {"decode": best[0], "temperature": best[1], "min_logprob": best[2]}
 
 
+def _fit_attribute_head(model: QuestionGenerator, head, fc1: torch.Tensor, graphs, val: dict, seed: int, steps: int = 3000) -> dict:
+    """Fit E_I's attribute head on frozen fc1 features (for the perception check); its validation accuracy."""
+    from irobotics.agents.vqg.train import attribute_accuracy
+    from irobotics.agents.vqg.verify import fit_head
+
+    fit_head(head, fc1, graphs, steps=steps, seed=seed)
+    return attribute_accuracy(model.encoder, head, val["images"], val["graphs"])
+
+
 def train(cfg: RunConfig, run: Run) -> dict:
     from irobotics.agents.vqg.train import Trainer, attribute_accuracy, encode_questions
     from irobotics.datasets.questions import vocabulary
@@ -152,12 +161,8 @@ def train(cfg: RunConfig, run: Run) -> dict:
                         if k in ("dm", "ri", "rs", "distinct_per_image", "parsed")}) if a.monitor_images else None
     trainer.train_vqg(fc1, img, toks, lens, save, monitor, progress=cfg.progress, ez_toks=ez_toks, ez_lens=ez_lens)
     model.eval()
-    if a.verify:  # the perception check needs E_I's attribute head (fitted on frozen fc1 when E_I came from a checkpoint)
-        if not trainer.info.get("attribute_accuracy"):
-            from irobotics.agents.vqg.verify import fit_head
-
-            fit_head(trainer.head, fc1, tr_data["graphs"], seed=cfg.seed)
-            trainer.info["attribute_accuracy"] = attribute_accuracy(model.encoder, trainer.head, val["images"], val["graphs"])
+    if a.verify and not trainer.info.get("attribute_accuracy"):  # E_I came from a checkpoint without its head
+        trainer.info["attribute_accuracy"] = _fit_attribute_head(model, trainer.head, fc1, tr_data["graphs"], val, cfg.seed)
     rows, chosen = _select_decode(model, val, a.n_samples)
     trainer.info["decode_selection"] = rows
     trainer.info["decode"] = chosen
@@ -337,3 +342,50 @@ def _report(cfg: RunConfig, r: dict, k: int) -> str:
     if k:
         lines += ["## Examples (paper Fig. 10)", "", "Questions in red are not true of the scene (RI = 0).", "", "![examples](examples.png)", ""]
     return "\n".join(lines)
+
+
+# -- republish a checkpoint with the perception check ------------------------------------------------
+def republish_with_perception_check(checkpoint: str, out: str, seed: int = 0, train_size: int = 20_000, head_steps: int = 3000) -> Path:
+    """Give a VQG checkpoint the perception check (:mod:`irobotics.agents.vqg.verify`): fit E_I's attribute head on
+    the frozen fc1 features of the training scenes when it has none, turn ``verify`` on and choose the decoding
+    again on the validation scenes (what ``train`` does for a run with ``agent.verify=true``)."""
+    from irobotics.agents.vqg.train import attribute_accuracy, attribute_head
+    from irobotics.datasets.scenes import make_split, split_seed
+
+    t0 = time.time()
+    model = load_checkpoint(checkpoint)
+    meta = read_checkpoint(checkpoint).meta
+    val = make_split(2000, split_seed("val", seed), model.image_size)
+    info = dict(meta.get("training", {}))
+    if model.head is None:
+        train = make_split(train_size, split_seed("train", seed), model.image_size, questions=False)
+        model.head = attribute_head(model.cfg)
+        info["attribute_accuracy"] = _fit_attribute_head(model, model.head, _fc1(model, train["images"]), train["graphs"], val, seed, head_steps)
+        info["attribute_head_refit"] = {"steps": head_steps, "train_scenes": train_size}
+    else:
+        info["attribute_accuracy"] = attribute_accuracy(model.encoder, model.head, val["images"], val["graphs"])
+    model.cfg.verify = True
+    rows, chosen = _select_decode(model, val, model.cfg.n_samples)
+    info.update(decode_selection_verified=rows, decode=chosen, verify_seconds=time.time() - t0,
+                decode_selection_without_verify=info.get("decode_selection_without_verify", info.get("decode_selection")),
+                decode_without_verify=info.get("decode_without_verify", info.get("decode")))
+    info.pop("decode_selection", None)
+    path = model.save(Path(out), experiment=meta["experiment"], step=int(meta.get("step", 0)), metrics=meta.get("metrics", {}),
+                      extra_meta={"training": info})
+    print("attribute accuracy (val):", {k: round(v, 4) for k, v in info["attribute_accuracy"].items()})
+    print("decoding with the perception check:", chosen, "->", path)
+    return path
+
+
+if __name__ == "__main__":  # python -m irobotics.tasks.vqg CHECKPOINT --out DIR
+    import argparse
+
+    ap = argparse.ArgumentParser(description="Republish a VQG checkpoint with the perception check (agent.verify).")
+    ap.add_argument("checkpoint")
+    ap.add_argument("--out", required=True, help="folder of the new checkpoint (may be the same)")
+    ap.add_argument("--seed", type=int, default=0, help="data.seed of the train / val splits")
+    ap.add_argument("--train-size", type=int, default=20_000)
+    ap.add_argument("--head-steps", type=int, default=3000)
+    args = ap.parse_args()
+    torch.set_num_threads(1)
+    republish_with_perception_check(args.checkpoint, args.out, args.seed, args.train_size, args.head_steps)

@@ -120,11 +120,6 @@ class QuestionGenerator:
 
     # -- generation ----------------------------------------------------------------------------
     @torch.no_grad()
-    def features(self, images: np.ndarray) -> torch.Tensor:
-        """(B, S, S, 3) uint8 -> image features (B, feature)."""
-        return self.encoder(torch.from_numpy(np.ascontiguousarray(images)))
-
-    @torch.no_grad()
     def _features_and_checks(self, images: np.ndarray):
         """Image features and, with ``agent.verify``, the perceived scene graphs (else ``None`` per image)."""
         fc1 = self.encoder.fc1_features(torch.from_numpy(np.ascontiguousarray(images)))
@@ -132,7 +127,7 @@ class QuestionGenerator:
             return self.encoder.project(fc1), [None] * len(images)
         if self.head is None:
             raise RuntimeError("agent.verify is on but this generator has no attribute head: "
-                               "python -m irobotics.agents.vqg.verify CHECKPOINT --out DIR fits one")
+                               "python -m irobotics.tasks.vqg CHECKPOINT --out DIR fits one")
         from irobotics.agents.vqg.verify import perceived_graphs
 
         return self.encoder.project(fc1), perceived_graphs(self.head, fc1, self.cfg.verify_threshold)

@@ -14,7 +14,7 @@ scene graph, and a question is kept only if
   perception, never to the ground truth).
 
 When nothing survives, the scene-agnostic "what kind of place is this?" is returned. The check needs E_I's
-attribute head in the checkpoint; ``python -m irobotics.agents.vqg.verify CHECKPOINT --out DIR`` fits it on the
+attribute head in the checkpoint; ``python -m irobotics.tasks.vqg CHECKPOINT --out DIR`` fits it on the
 frozen fc1 features of the training scenes (when the checkpoint has none), turns ``verify`` on and chooses the
 decoding again on the validation scenes (what ``train.py`` does for a run with ``agent.verify=true``).
 For real, free-form questions (``load_vqg_folder``) that do not follow the templates, leave ``verify`` off.
@@ -24,7 +24,6 @@ from __future__ import annotations
 
 from typing import Sequence
 
-import numpy as np
 import torch
 
 from irobotics.agents.vqg.metrics import frame_true
@@ -83,52 +82,3 @@ def fit_head(head, fc1: torch.Tensor, graphs: Sequence[SceneGraph], *, steps: in
         sched.step()
     head.eval()
     return parts
-
-
-def main(argv: Sequence[str] | None = None) -> None:
-    """Republish a VQG checkpoint with the perception check on (see the module docstring)."""
-    import argparse
-    import time
-    from pathlib import Path
-
-    from irobotics.agents.vqg.train import attribute_accuracy, attribute_head
-    from irobotics.checkpoint import load_checkpoint, read_checkpoint
-    from irobotics.datasets.scenes import make_split, split_seed
-
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("checkpoint")
-    ap.add_argument("--out", required=True, help="folder of the new checkpoint (may be the same)")
-    ap.add_argument("--seed", type=int, default=0, help="data.seed of the train / val splits")
-    ap.add_argument("--train-size", type=int, default=20_000)
-    ap.add_argument("--head-steps", type=int, default=3000)
-    args = ap.parse_args(argv)
-    torch.set_num_threads(1)
-    t0 = time.time()
-    model = load_checkpoint(args.checkpoint)
-    meta = read_checkpoint(args.checkpoint).meta
-    train = make_split(args.train_size, split_seed("train", args.seed), model.image_size, questions=False)
-    val = make_split(2000, split_seed("val", args.seed), model.image_size)
-    info = dict(meta.get("training", {}))
-    if model.head is None:
-        model.head = attribute_head(model.cfg)
-        fc1 = torch.cat([model.encoder.fc1_features(torch.from_numpy(train["images"][i:i + 500])).detach()
-                         for i in range(0, len(train["images"]), 500)])
-        fit_head(model.head, fc1, train["graphs"], steps=args.head_steps, seed=args.seed)
-        info["attribute_head_refit"] = {"steps": args.head_steps, "train_scenes": args.train_size}
-    info["attribute_accuracy"] = attribute_accuracy(model.encoder, model.head, val["images"], val["graphs"])
-    model.cfg.verify = True
-    from irobotics.tasks.vqg import _select_decode
-
-    rows, chosen = _select_decode(model, val, model.cfg.n_samples)
-    info.update(decode_selection_verified=rows, decode=chosen, verify_seconds=time.time() - t0,
-                decode_selection_without_verify=info.get("decode_selection_without_verify", info.get("decode_selection")),
-                decode_without_verify=info.get("decode_without_verify", info.get("decode")))
-    info.pop("decode_selection", None)
-    out = model.save(Path(args.out), experiment=meta["experiment"], step=int(meta.get("step", 0)), metrics=meta.get("metrics", {}),
-                     extra_meta={"training": info})
-    print("attribute accuracy (val):", {k: round(v, 4) for k, v in info["attribute_accuracy"].items()})
-    print("decoding with the perception check:", chosen, "->", out)
-
-
-if __name__ == "__main__":
-    main()
