@@ -19,7 +19,8 @@ plays the role of the inhibitory V-cell), and ``theta`` is the S-cell threshold 
 plane's seed cell; with one-shot reinforcement the seed cell's input weights become the feature (the
 limit of the neocognitron's supervised reinforcement rule), and the shared weights copy it to the
 whole plane. The planes therefore grow exactly as the SOS adds clusters; a pruned cluster's plane
-outputs zero (its kernel is zeroed), so plane indices stay stable.
+outputs zero (its kernel is zeroed), so plane indices stay stable; it is not computed at all (its
+zeros are implied, see :meth:`FSSNet.feature_columns`).
 
 The decomposition of Step 4 (seed-cell-sized windows around the pattern's pixels, each centred by the
 geometric-mean method) lives here too (:func:`decompose_input`, :func:`decompose_c1`) because it reads
@@ -86,23 +87,37 @@ def decompose_c1(c1: np.ndarray, k: int = 3, min_activity: float = 0.05) -> np.n
     return np.asarray(out)
 
 
-def s_cells(x: torch.Tensor, kernels: torch.Tensor, theta: float) -> torch.Tensor:
-    """S-cell planes: thresholded cosine between each kernel (P, C, k, k) and the input patches (B, C, H, W)."""
-    k = kernels.shape[-1]
-    knorm = kernels.flatten(1).norm(dim=1).clamp_min(1e-12)[:, None, None, None]
-    cos = F.conv2d(x, kernels / knorm, padding=k // 2)
-    patch_norm = torch.sqrt(F.conv2d(x * x, torch.ones(1, x.shape[1], k, k, dtype=x.dtype), padding=k // 2)).add_(1e-9)
-    return cos.div_(patch_norm).sub_(theta).clamp_(min=0.0).mul_(1.0 / (1.0 - theta))
+def cosines(x: torch.Tensor, kernels: torch.Tensor) -> torch.Tensor:
+    """Cosine between each kernel (P, C, k, k) and the input patch (B, C, H, W) under every position
+    (zero padding). Written as one matrix product of the unfolded patches, whose (B, H, W, P) result is
+    the channels-last layout that ``max_pool2d`` pools fastest (3-4x faster than ``conv2d`` for these
+    small planes on the CPU)."""
+    b, _, h, w = x.shape
+    p, k = kernels.shape[0], kernels.shape[-1]
+    u = F.unfold(x, k, padding=k // 2)  # (B, C*k*k, H*W)
+    patch_norm = F.conv2d(x * x, torch.ones(1, x.shape[1], k, k, dtype=x.dtype), padding=k // 2).sqrt_().add_(1e-9)
+    unit = kernels.reshape(p, -1) / kernels.reshape(p, -1).norm(dim=1, keepdim=True).clamp_min(1e-12)
+    cos = torch.matmul(u.transpose(1, 2), unit.T).div_(patch_norm.view(b, h * w, 1))
+    return cos.view(b, h, w, p).permute(0, 3, 1, 2)
+
+
+def threshold(r: torch.Tensor, theta: float) -> torch.Tensor:
+    """The S-cell response ``max(0, r - theta) / (1 - theta)`` of cosines ``r``, in place."""
+    return r.sub_(theta).clamp_(min=0.0).mul_(1.0 / (1.0 - theta))
+
+
+def s_and_c_cells(x: torch.Tensor, kernels: torch.Tensor, theta: float, whole_retina: bool = False):
+    """C-cell planes of the S-cells ``threshold(cosines(x, kernels), theta)`` (and, if asked, each S-plane's
+    maximum over the whole retina, else None). The threshold is monotone, so it is applied after the pooling:
+    the same numbers, bit for bit, as pooling the S-planes, with the elementwise work on 4x fewer values."""
+    r = cosines(x, kernels)
+    g = threshold(r.amax((2, 3)), theta) if whole_retina else None
+    return threshold(c_cells(r), theta), g
 
 
 def c_cells(s: torch.Tensor) -> torch.Tensor:
-    """C-cell planes: 3x3 max pooling with stride 2 and padding 1 (``F.max_pool2d(s, 3, 2, 1)``, bit for
-    bit), written as two separable strided maxima, which is ~1.6x faster on the CPU for these small planes."""
-    h, w = s.shape[-2:]
-    ho, wo = (h - 1) // 2 + 1, (w - 1) // 2 + 1
-    p = F.pad(s, (1, 1, 1, 1), value=float("-inf"))
-    rows = torch.maximum(torch.maximum(p[..., 0: 2 * ho: 2, :], p[..., 1: 2 * ho + 1: 2, :]), p[..., 2: 2 * ho + 2: 2, :])
-    return torch.maximum(torch.maximum(rows[..., 0: 2 * wo: 2], rows[..., 1: 2 * wo + 1: 2]), rows[..., 2: 2 * wo + 2: 2])
+    """C-cell planes: 3x3 max pooling with stride 2 and padding 1 (10x10 from 19x19, 5x5 from 10x10)."""
+    return F.max_pool2d(s, 3, 2, 1)
 
 
 class FSSNet:
@@ -114,6 +129,8 @@ class FSSNet:
         self.c1_weight, self.c2_weight, self.global_weight = c1_weight, c2_weight, global_weight
         self.k1 = torch.zeros(0, 1, seed_cell, seed_cell, dtype=torch.float32)
         self.k2 = torch.zeros(0, 0, window2, window2, dtype=torch.float32)
+        self.on1 = self.on2 = np.zeros(0, np.int64)
+        self._k1_on, self._k2_on = self.k1, self.k2
 
     def set_kernels(self, w1: np.ndarray, active1: np.ndarray, w2: np.ndarray, active2: np.ndarray) -> None:
         """Planes from the stage-1 and stage-2 clusters (inactive, i.e. pruned, clusters give zero planes)."""
@@ -123,6 +140,12 @@ class FSSNet:
         w2 = np.asarray(w2, np.float32).reshape(-1, p1, self.window2, self.window2) if len(w2) else np.zeros((0, p1, self.window2, self.window2), np.float32)
         w2 = w2 * np.asarray(active2, np.float32)[:, None, None, None]
         self.k1, self.k2 = torch.from_numpy(np.ascontiguousarray(w1)), torch.from_numpy(np.ascontiguousarray(w2))
+        # the active planes only: a pruned plane's responses are exactly 0, so the feature vector is computed
+        # over these and the zeros are implied (``features(..., compact=True)``, ``feature_columns``)
+        self.on1 = np.flatnonzero(np.asarray(active1, bool)[:p1])
+        self.on2 = np.flatnonzero(np.asarray(active2, bool)[: len(w2)])
+        self._k1_on = self.k1[torch.from_numpy(self.on1)].contiguous()
+        self._k2_on = self.k2[torch.from_numpy(self.on2)][:, torch.from_numpy(self.on1)].contiguous()
 
     @property
     def feature_dim(self) -> int:
@@ -133,37 +156,64 @@ class FSSNet:
         x = torch.as_tensor(np.asarray(x, np.float32))[:, None]
         if self.k1.shape[0] == 0:
             return torch.zeros(x.shape[0], 0, 10, 10)
-        return c_cells(s_cells(x, self.k1, self.theta1))
+        return s_and_c_cells(x, self.k1, self.theta1)[0]
 
     def c2(self, c1: torch.Tensor) -> torch.Tensor:
         if self.k2.shape[0] == 0 or c1.shape[1] == 0:
             return torch.zeros(c1.shape[0], self.k2.shape[0], 5, 5)
-        return c_cells(s_cells(c1, self.k2, self.theta2))
+        return s_and_c_cells(c1, self.k2, self.theta2)[0]
 
-    def features(self, x: np.ndarray, batch: int = 256, dtype=np.float64) -> np.ndarray:
+    def feature_columns(self) -> np.ndarray:
+        """Where the columns of ``features(..., compact=True)`` sit in the full feature vector."""
+        k1, k2 = int(self.k1.shape[0]), int(self.k2.shape[0])
+        cols, offset = [], 0
+        if self.c1_weight > 0:
+            cols.append((self.on1[:, None] * 100 + np.arange(100)).reshape(-1))
+            offset += k1 * 100
+        if self.c2_weight > 0:
+            cols.append(offset + (self.on2[:, None] * 25 + np.arange(25)).reshape(-1))
+            offset += k2 * 25
+        if self.global_weight > 0:
+            cols.append(offset + np.concatenate([self.on1, k1 + self.on2]))
+        return np.concatenate(cols).astype(np.int64) if cols else np.zeros(0, np.int64)
+
+    def iter_features(self, x: np.ndarray, batch: int = 256):
+        """(start, float32 tensor) per batch of :meth:`features` with ``compact=True``."""
+        def unit(v, w):
+            return w * v / v.norm(dim=1, keepdim=True).clamp_min(1e-9)
+
+        n_cols = len(self.feature_columns())
+        with torch.no_grad():
+            for i in range(0, len(x), batch):
+                xb = torch.as_tensor(np.asarray(x[i: i + batch], np.float32))[:, None]
+                if len(self.on1) == 0:
+                    yield i, torch.zeros(len(xb), n_cols)
+                    continue
+                whole = self.global_weight > 0
+                c1, g1 = s_and_c_cells(xb, self._k1_on, self.theta1, whole)
+                if len(self.on2) and (self.c2_weight > 0 or whole):
+                    c2, g2 = s_and_c_cells(c1, self._k2_on, self.theta2, whole)
+                    c2 = c2.flatten(1)
+                else:
+                    c2, g2 = torch.zeros(len(xb), 0), torch.zeros(len(xb), 0) if whole else None
+                g = torch.cat([g1, g2], 1) if whole else None
+                parts = [unit(v, w) for v, w in ((c1.flatten(1), self.c1_weight), (c2, self.c2_weight), (g, self.global_weight)) if w > 0]
+                yield i, torch.cat(parts, 1)
+
+    def features(self, x: np.ndarray, batch: int = 256, dtype=np.float64, compact: bool = False) -> np.ndarray:
         """What the top stage sees, each part of a pattern's vector scaled to its own norm: the C1
         responses (K1*100, norm ``c1_weight``), the C2 responses (K2*25, norm ``c2_weight``) and the
         C-cells of the whole retina, i.e. each S1 and S2 plane's maximum over all positions
         (K1 + K2, norm ``global_weight``: which features are present, wherever they are). Parts of weight
-        0 are left out. Batches of 256 keep the S-planes in cache (2-2.7x faster than 4096 on the CPU)."""
-        def unit(v, w):
-            return w * v / v.norm(dim=1, keepdim=True).clamp_min(1e-9)
-
-        out = []
-        with torch.no_grad():
-            for i in range(0, len(x), batch):
-                xb = torch.as_tensor(np.asarray(x[i: i + batch], np.float32))[:, None]
-                if self.k1.shape[0] == 0:
-                    out.append(np.zeros((len(xb), self.feature_dim), dtype))
-                    continue
-                s1 = s_cells(xb, self.k1, self.theta1)
-                c1 = c_cells(s1)
-                if self.k2.shape[0] and (self.c2_weight > 0 or self.global_weight > 0):
-                    s2 = s_cells(c1, self.k2, self.theta2)
-                    c2, g2 = c_cells(s2).flatten(1), s2.amax((2, 3))
-                else:
-                    c2 = g2 = torch.zeros(len(xb), 0)
-                g = torch.cat([s1.amax((2, 3)), g2], 1)
-                parts = [unit(v, w) for v, w in ((c1.flatten(1), self.c1_weight), (c2, self.c2_weight), (g, self.global_weight)) if w > 0]
-                out.append(torch.cat(parts, 1).numpy().astype(dtype, copy=False))
-        return np.concatenate(out) if out else np.zeros((0, self.feature_dim), dtype)
+        0 are left out. Only the active planes are computed; ``compact=True`` returns just their columns
+        (:meth:`feature_columns`), otherwise the pruned planes' zeros are filled in. Batches of 256 keep
+        the S-planes in cache (2-2.7x faster than 4096 on the CPU)."""
+        cols = self.feature_columns()
+        out = np.zeros((len(x), len(cols) if compact else self.feature_dim), dtype)
+        for i, f in self.iter_features(x, batch):
+            f = f.numpy()
+            if compact:
+                out[i: i + len(f)] = f
+            else:
+                out[i: i + len(f), cols] = f
+        return out

@@ -29,6 +29,7 @@ from those on loading, which keeps the checkpoint small.
 
 from __future__ import annotations
 
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import asdict, fields
 from pathlib import Path
 from typing import Any, Sequence
@@ -95,6 +96,7 @@ class FSSCNNClassifier:
         self.trained = 0  # of which entered the training phase
         self._proto = None  # set once the normalized top-stage prototypes (self._pn) are cached
         self._pn = np.zeros((0, 0), np.float32)
+        self._pn_sum = np.zeros(0, np.float32)  # row sums of the cache (0 up to rounding), for the Pearson of _c3
 
     # -- labels ----------------------------------------------------------------------------------
     def label_index(self, label: Any) -> int:
@@ -124,6 +126,7 @@ class FSSCNNClassifier:
         n = len(self.stage3.weights)
         if self._proto is None:
             self._pn = self._normalize(self.stage3.weights)
+            self._pn_sum = self._pn.sum(1, dtype=np.float64).astype(np.float32)
             self._proto = True
         return self._pn[:n], self.stage3.labels, self.stage3.active
 
@@ -143,28 +146,70 @@ class FSSCNNClassifier:
             grown = np.zeros((max(n, 2 * len(self._pn)), self._pn.shape[1]), np.float32)
             grown[: len(self._pn)] = self._pn
             self._pn = grown
+            self._pn_sum = np.concatenate([self._pn_sum, np.zeros(len(grown) - len(self._pn_sum), np.float32)])
         self._pn[rows] = self._normalize(self.stage3.weights[rows])
+        self._pn_sum[rows] = self._pn[rows].sum(1, dtype=np.float64)
 
     def _class_scores(self, feats: np.ndarray) -> np.ndarray:
-        """C3 responses (N, C): per class, the best match (Pearson, clipped at 0) of its S3 cells."""
-        proto, labels, active = self._prototypes()
+        """C3 responses (N, C) of full feature vectors: per class, the best match (Pearson, clipped at 0) of its S3 cells."""
+        proto, _, _ = self._prototypes()
         f = torch.from_numpy(np.ascontiguousarray(feats, np.float32))
-        f = f - f.mean(1, keepdim=True)
-        f = f / f.norm(dim=1, keepdim=True).clamp_min(1e-12)
-        s = (f @ torch.from_numpy(proto).T).clamp_(min=0)
+        return self._c3(f, torch.from_numpy(proto), torch.from_numpy(self._pn_sum[: len(proto)]), proto.shape[1])
+
+    def _c3(self, f: torch.Tensor, proto: torch.Tensor, total: torch.Tensor, dim: int) -> np.ndarray:
+        """C3 responses of feature rows ``f`` that hold ``f.shape[1]`` of the ``dim`` feature columns, the
+        others being 0 (the pruned planes' columns); ``proto`` (K3, f.shape[1]) are the centred unit-norm
+        S3 weights on the same columns and ``total`` (K3,) their sums over all ``dim`` columns (0 up to
+        rounding). Exactly the Pearson correlation over all ``dim`` columns, the implied zeros included:
+        (f - m) . p = f . p - m sum(p) and |f - m|^2 = |f|^2 - dim m^2, with m the mean of f over ``dim``."""
+        _, labels, active = self._prototypes()
+        fsum = f.sum(1, keepdim=True, dtype=torch.float64)
+        sq = (f * f).sum(1, keepdim=True, dtype=torch.float64)
+        mean = fsum / dim
+        inv = (sq - fsum * mean).clamp_(min=0).sqrt_().clamp_(min=1e-12).reciprocal_().float()
+        s = (f @ proto.T).sub_(mean.float() * total[None]).mul_(inv).clamp_(min=0)
         if not active.all():  # deactivated (pruned) clusters do not respond
             s[:, torch.from_numpy(~active)] = 0
-        out = torch.zeros((len(feats), len(self.classes)))
+        out = torch.zeros((len(f), len(self.classes)))
         lab = torch.from_numpy(np.asarray(labels, np.int64))
-        out.scatter_reduce_(1, lab[None].expand(len(feats), -1), s, reduce="amax", include_self=True)
+        out.scatter_reduce_(1, lab[None].expand(len(f), -1), s, reduce="amax", include_self=True)
         return out.numpy()
+
+    def _recall(self, x: np.ndarray, batch: int = 256) -> np.ndarray:
+        """C3 responses (N, C) of centred patterns, batch by batch over the active planes' columns only.
+        With several torch threads, the batches go to that many Python threads running one torch thread
+        each (the ops release the GIL): 1.4x faster than intra-op threads for these small tensors."""
+        proto, _, _ = self._prototypes()
+        cols = torch.from_numpy(self.net.feature_columns())
+        full = torch.from_numpy(proto)
+        on = full[:, cols].contiguous()
+        total = torch.from_numpy(self._pn_sum[: len(proto)])
+        out = np.zeros((len(x), len(self.classes)), np.float32)
+
+        def recall_batch(lo: int) -> None:
+            for i, f in self.net.iter_features(x[lo: lo + batch], batch):
+                out[lo + i: lo + i + len(f)] = self._c3(f, on, total, proto.shape[1])
+
+        starts = range(0, len(x), batch)
+        workers = torch.get_num_threads()
+        if workers <= 1 or len(starts) <= 1:
+            for lo in starts:
+                recall_batch(lo)
+            return out
+        torch.set_num_threads(1)
+        try:
+            with ThreadPoolExecutor(workers) as pool:
+                list(pool.map(recall_batch, starts))
+        finally:
+            torch.set_num_threads(workers)
+        return out
 
     def scores(self, patterns: Any) -> np.ndarray:
         """C3 cell responses (N, C) in [0, 1]."""
         x, _ = check_patterns(patterns)
         if self.stage3.size == 0:
             return np.zeros((len(x), len(self.classes)), np.float32)
-        return self._class_scores(self.net.features(self._prepare(x), dtype=np.float32))
+        return self._recall(self._prepare(x))
 
     def predict_proba(self, patterns: Any) -> np.ndarray:
         """C3 responses normalized to sum 1 (uniform where no cell responds)."""
@@ -178,7 +223,7 @@ class FSSCNNClassifier:
         if self.stage3.size == 0:
             out = np.full(len(x), -1, np.int64)
         else:
-            out = self._winners(self._class_scores(self.net.features(self._prepare(x), dtype=np.float32)))
+            out = self._winners(self._recall(self._prepare(x)))
         return int(out[0]) if single else out
 
     def _winners(self, c3: np.ndarray) -> np.ndarray:

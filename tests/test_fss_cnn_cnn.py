@@ -1,0 +1,63 @@
+"""FSS-CNN S/C-cell stages against independent oracles (torch's conv2d and max_pool2d), and the fast recall
+over the active planes against the Pearson match of the full feature vectors (sos.match_score)."""
+
+import numpy as np
+import torch
+import torch.nn.functional as F
+
+from irobotics.agents.fss_cnn import FSSCNNClassifier
+from irobotics.agents.fss_cnn.cnn import s_and_c_cells
+from irobotics.agents.fss_cnn.sos import match_score
+from irobotics.envs.terrain.laser_patterns import CLASSES, generate
+
+
+def oracle_s_and_c(x, kernels, theta):
+    """Section II's S-cell (thresholded kernel/patch cosine) with conv2d, then 3x3/2 max pooling."""
+    k = kernels.shape[-1]
+    unit = kernels / kernels.flatten(1).norm(dim=1)[:, None, None, None]
+    cos = F.conv2d(x, unit, padding=k // 2) / (F.conv2d(x * x, torch.ones(1, x.shape[1], k, k), padding=k // 2).sqrt() + 1e-9)
+    s = (cos - theta).clamp(min=0) / (1 - theta)
+    return F.max_pool2d(s, 3, 2, 1), s.amax((2, 3))
+
+
+def test_s_and_c_cells_match_conv2d_and_max_pool2d():
+    g = torch.Generator().manual_seed(0)
+    for shape, kernels, theta in (((7, 1, 19, 19), torch.rand(5, 1, 5, 5, generator=g), 0.7),
+                                  ((4, 3, 10, 10), torch.rand(6, 3, 3, 3, generator=g), 0.5)):
+        x = (torch.rand(shape, generator=g) > 0.7).float() * torch.rand(shape, generator=g)
+        x[0] = 0  # an empty input answers 0 everywhere
+        c, whole = s_and_c_cells(x, kernels, theta, whole_retina=True)
+        c_ref, whole_ref = oracle_s_and_c(x, kernels, theta)
+        assert c.shape == c_ref.shape == (shape[0], len(kernels), (shape[2] + 1) // 2, (shape[3] + 1) // 2)
+        torch.testing.assert_close(c, c_ref, atol=2e-6, rtol=0)
+        torch.testing.assert_close(whole, whole_ref, atol=2e-6, rtol=0)
+        assert float(c[0].abs().max()) == 0.0 and float(c.max()) > 0
+
+
+def test_recall_over_active_planes_equals_the_full_pearson_match():
+    x, y = generate(40, seed=11)
+    clf = FSSCNNClassifier(CLASSES, {"global_weight": 0.3, "c2_weight": 0.5}, seed=1)
+    clf.fit_online(x, y)
+    # prune two stage-1 planes and one stage-2 plane by hand: their responses must be exactly zero
+    clf.stage1.active[[0, 2]] = False
+    clf.stage2.active[1] = False
+    clf._set_kernels()
+    clf._rebuild_top()
+    hx, _ = generate(64, seed=12)
+    xc = clf._prepare(hx)
+    full = clf.net.features(xc)
+    compact = clf.net.features(xc, compact=True)
+    cols = clf.net.feature_columns()
+    assert full.shape[1] == clf.net.feature_dim and compact.shape[1] == len(cols) < full.shape[1]
+    np.testing.assert_array_equal(full[:, cols], compact)
+    off = np.setdiff1d(np.arange(full.shape[1]), cols)
+    assert len(off) and not full[:, off].any()
+    # C3 = per class, the best Pearson match over that class's active S3 cells
+    w, labels, active = clf.stage3.weights, clf.stage3.labels, clf.stage3.active
+    want = np.zeros((len(hx), len(CLASSES)))
+    for i, f in enumerate(full):
+        m = np.where(active, match_score(f, w), 0.0)
+        for c in range(len(CLASSES)):
+            want[i, c] = m[labels == c].max(initial=0.0)
+    np.testing.assert_allclose(clf.scores(hx), want, atol=2e-5)
+    np.testing.assert_array_equal(clf.predict(hx), want.argmax(1))
