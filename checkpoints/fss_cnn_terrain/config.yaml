@@ -9,13 +9,13 @@ agent:
   vigilance:
   - 0.6
   - 0.4
-  - 0.9
+  - 0.97
   maxnet_eta_scale: 0.9
   prune_eta: 0.1
   prune_min: 0.95
   seed_cell: 5
   window2: 3
-  theta1: 0.5
+  theta1: 0.3
   theta2: 0.5
   c1_weight: 1.0
   c2_weight: 0.0
@@ -26,8 +26,8 @@ agent:
   center: true
 seed: 0
 presented: 50
-trained: 20
+trained: 31
 stage_inputs:
 - 25
-- 252
-- 2800
+- 297
+- 3300

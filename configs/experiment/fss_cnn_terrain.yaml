@@ -9,6 +9,10 @@ experiment: fss_cnn_terrain
 task: fss_cnn
 agent:
   center: true
-  theta1: 0.5
+  # tuned on dev held-out sets only (seeds 777 and 888, training seeds 100-104 and 200-207; never eval.seed_base):
+  # accuracy after 30 patterns 0.953 -> 0.962-0.965 (seed 777, V3 0.95-0.98) and 0.936 -> 0.960 (seed 888, V3 0.97)
+  # against theta1 0.5 / V3 0.9 (README, FSS-CNN results)
+  theta1: 0.3
+  vigilance: [0.6, 0.4, 0.97]
 eval:
   seed_base: 1000000
