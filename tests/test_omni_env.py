@@ -104,3 +104,35 @@ def test_increment_mode_rate_limits_the_residual_level():
     assert not ClosedLoop(cfg, base="none").incremental and ClosedLoop(cfg).incremental
     with pytest.raises(Exception, match="residual_mode"):
         OmniConfig(residual_mode="delta")
+
+
+def test_first_order_hold_ramps_the_residual_between_env_steps():
+    """env.residual_hold=foh: within an env step the applied residual goes linearly from the previous step's
+    level to the new action (reaching it on the step's last period); zoh holds it. Same action sequence."""
+    from irobotics.envs.omni.sim import ClosedLoop
+
+    actions = [np.full(3, 0.8), np.full(3, -0.4), np.full(3, -0.4), np.zeros(3)]
+    out = {}
+    for hold in ("zoh", "foh"):
+        cfg = OmniConfig(**SHORT, residual_hold=hold, residual_scale=0.5)
+        env = OmniResidualEnv(cfg)
+        env.reset(seed=5)
+        env.loop.record = True
+        env.loop.trace = {k: [] for k in ("t", "v", "r", "u", "u_base", "p", "p_ref", "s")}
+        for a in actions:
+            env.step(a.astype(np.float32))
+        tr = env.loop.traces()
+        u, ub = tr["u"][:, 0], tr["u_base"][:, 0]
+        assert np.all(np.abs(u) < cfg.u_max - 1e-9)
+        out[hold] = (u - ub) / 0.5  # the applied residual level, (T, 3)
+    n = OmniConfig().decimation
+    levels = np.array([np.zeros(3)] + actions)
+    frac = (np.arange(n) + 1) / n
+    want = np.concatenate([levels[k] + (levels[k + 1] - levels[k]) * frac[:, None] for k in range(len(actions))])
+    np.testing.assert_allclose(out["foh"], want, atol=1e-6)  # actions pass through float32
+    np.testing.assert_allclose(out["zoh"], np.repeat(levels[1:], n, axis=0), atol=1e-6)
+    # the ramp moves the residual by the same total amount but without a jump larger than a period's share
+    assert np.abs(np.diff(out["foh"], axis=0)).max() <= 1.2 / n + 1e-6 < np.abs(np.diff(out["zoh"], axis=0)).max()
+    assert not ClosedLoop(OmniConfig(residual_hold="foh"), base="none").ramp and ClosedLoop(OmniConfig(residual_hold="foh")).ramp
+    with pytest.raises(Exception, match="residual_hold"):
+        OmniConfig(residual_hold="spline")

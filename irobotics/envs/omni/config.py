@@ -68,6 +68,10 @@ class OmniConfig:
     # (base=none, the RL policy alone, always acts directly)
     residual_mode: str = "absolute"
     residual_rate: float = 0.1
+    # zoh: the residual is held over the env step; foh: it ramps linearly from the previous env step's level to
+    # the new one over the step's control periods (continuous residual, no jump at the step boundary; the RL
+    # policy alone, base=none, always holds its action)
+    residual_hold: str = "zoh"
     decimation: int = 5  # control periods per env step (the residual is held)
     reward_error: float = 100.0  # weight of int |e|^2 dt over the env step
     reward_effort: float = 0.01  # weight of |a|^2 dt
@@ -96,6 +100,7 @@ class OmniConfig:
         check(self.residual_mode in ("absolute", "increment"), "env.residual_mode",
               f"must be absolute or increment, got {self.residual_mode!r}")
         check(0 < self.residual_rate <= 2, "env.residual_rate", f"must be in (0, 2], got {self.residual_rate}")
+        check(self.residual_hold in ("zoh", "foh"), "env.residual_hold", f"must be zoh or foh, got {self.residual_hold!r}")
         check(self.decimation >= 1, "env.decimation", f"must be >= 1, got {self.decimation}")
         check(len(self.dist_freq) == 2 and 0 < self.dist_freq[0] <= self.dist_freq[1], "env.dist_freq", f"needs 0 < lo <= hi, got {self.dist_freq}")
         check(len(self.mismatch_c) == 2 and 0 < self.mismatch_c[0] <= self.mismatch_c[1], "env.mismatch_c", f"needs 0 < lo <= hi, got {self.mismatch_c}")

@@ -6,7 +6,9 @@ control periods of ``dt``; in every period the base controller (``pdc``: eqs. 14
 ``scale`` = ``residual_scale``, or ``u_max`` when there is no base controller: the RL policy alone), u is
 saturated at +-u_max and held over one RK4 step. With ``env.residual_mode=increment`` (residual only)
 the action moves the residual level instead, ``a_level <- clip(a_level + residual_rate * a, -1, 1)``: a
-rate-limited residual whose total variation per step is at most ``residual_rate * scale`` per axis. The same loop is the gymnasium env, the SB3 vector env
+rate-limited residual whose total variation per step is at most ``residual_rate * scale`` per axis. With
+``env.residual_hold=foh`` the residual ramps linearly from the previous step's level to the new one over the
+step's ``decimation`` periods (first-order hold) instead of jumping at the step boundary. The same loop is the gymnasium env, the SB3 vector env
 and the evaluation of all four controllers (PDC and SMC are the zero action), so what is trained is
 what is scored.
 
@@ -94,6 +96,7 @@ class ClosedLoop:
             raise ValueError(f"base controller must be pdc, smc or none, got {self.base_name!r}")
         self.scale = (cfg.u_max if self.base_name == "none" else cfg.residual_scale) if scale is None else scale
         self.incremental = cfg.residual_mode == "increment" and self.base_name != "none"
+        self.ramp = cfg.residual_hold == "foh" and self.base_name != "none"
         self.dt, self.dec = cfg.dt, cfg.decimation
         self.steps_per_episode = int(round(cfg.duration / (cfg.dt * cfg.decimation)))
         self.record = False
@@ -161,12 +164,13 @@ class ClosedLoop:
         pred = np.zeros((self.n, 3))
         tv = np.zeros(self.n)
         u_last = self.u_prev if self.k > 0 else None
-        for _ in range(self.dec):
+        for j in range(self.dec):
             t = self.t
             ra = self._ref_at()
             r = ra.r
             ub = self.base(self.S, t, ra) if self.base is not None else np.zeros((self.n, 3))
-            u = np.clip(ub + self.scale * a, -c.u_max, c.u_max)
+            aj = self.a_prev + (a - self.a_prev) * ((j + 1) / self.dec) if self.ramp else a
+            u = np.clip(ub + self.scale * aj, -c.u_max, c.u_max)
             v = self.S[:, 3:6]
             err += ((r - v) ** 2).sum(1) * dt
             pred += self._nominal_rhs(v, u) * dt
