@@ -5,7 +5,7 @@
 The oracle knows the true disturbance d(t, v) of every condition (step + sine + Coulomb friction,
 :class:`irobotics.envs.omni.plant.Disturbance`) and the true input gains b, and adds
 ``-alpha d / b`` to the fuzzy SMC's u (clipped to the residual bound, like the learned residual). For
-``alpha`` in 0.3..1 and a residual updated every control period (``decimation=1``) or held over the
+``alpha`` in 0.05..1 and a residual updated every control period (``decimation=1``) or held over the
 env step (``decimation=5``, what the learned residual does), it reports the ISE (31) and the
 chattering (total variation of u) relative to the fuzzy SMC alone, on the dev conditions (seeds
 500,000..; never the evaluation seeds). Issue 4 asks a learned residual for >= 30 % lower ISE and no
@@ -55,13 +55,13 @@ def main() -> None:
             cond = eval_conditions(cfg, sc, seeds)
             base = rollout(cfg, cond, "smc")
             ise0, tv0 = M.ise(base["r"] - base["v"], cfg.dt).mean(), M.chattering(base["u"]).mean()
-            for alpha in (0.3, 0.5, 0.7, 1.0):
+            for alpha in (0.05, 0.1, 0.2, 0.3, 0.5, 0.7, 1.0):
                 tr = oracle_rollout(cfg, cond, alpha)
                 ise, tv = M.ise(tr["r"] - tr["v"], cfg.dt).mean(), M.chattering(tr["u"]).mean()
                 rows.append({"decimation": decimation, "scenario": sc, "alpha": alpha, "ise_smc": float(ise0),
                              "ise_oracle": float(ise), "ise_change": float(ise / ise0 - 1), "tv_smc": float(tv0),
                              "tv_oracle": float(tv), "tv_change": float(tv / tv0 - 1)})
-                print(f"decimation {decimation} {sc:10s} alpha {alpha:.1f}: ISE {100 * (ise / ise0 - 1):+6.1f} %, "
+                print(f"decimation {decimation} {sc:10s} alpha {alpha:.2f}: ISE {100 * (ise / ise0 - 1):+6.1f} %, "
                       f"chattering {100 * (tv / tv0 - 1):+5.1f} %")
     path = write_result(args.out, {"seeds": [seeds[0], seeds[-1]], "rows": rows, "wall_s": time.perf_counter() - t0})
     print(f"wrote {path}")
