@@ -90,8 +90,8 @@ def decompose_c1(c1: np.ndarray, k: int = 3, min_activity: float = 0.05) -> np.n
 def cosines(x: torch.Tensor, kernels: torch.Tensor) -> torch.Tensor:
     """Cosine between each kernel (P, C, k, k) and the input patch (B, C, H, W) under every position
     (zero padding). Written as one matrix product of the unfolded patches, whose (B, H, W, P) result is
-    the channels-last layout that ``max_pool2d`` pools fastest (3-4x faster than ``conv2d`` for these
-    small planes on the CPU)."""
+    the channels-last layout that ``max_pool2d`` pools fastest: cosines and pooling together ~3x faster
+    than ``conv2d`` and pooling in NCHW (measured on 256 patterns x 32 planes, 2 CPU threads)."""
     b, _, h, w = x.shape
     p, k = kernels.shape[0], kernels.shape[-1]
     u = F.unfold(x, k, padding=k // 2)  # (B, C*k*k, H*W)
@@ -131,6 +131,7 @@ class FSSNet:
         self.k2 = torch.zeros(0, 0, window2, window2, dtype=torch.float32)
         self.on1 = self.on2 = np.zeros(0, np.int64)
         self._k1_on, self._k2_on = self.k1, self.k2
+        self._cols = self._column_index()
 
     def set_kernels(self, w1: np.ndarray, active1: np.ndarray, w2: np.ndarray, active2: np.ndarray) -> None:
         """Planes from the stage-1 and stage-2 clusters (inactive, i.e. pruned, clusters give zero planes)."""
@@ -146,6 +147,7 @@ class FSSNet:
         self.on2 = np.flatnonzero(np.asarray(active2, bool)[: len(w2)])
         self._k1_on = self.k1[torch.from_numpy(self.on1)].contiguous()
         self._k2_on = self.k2[torch.from_numpy(self.on2)][:, torch.from_numpy(self.on1)].contiguous()
+        self._cols = self._column_index()
 
     @property
     def feature_dim(self) -> int:
@@ -165,6 +167,9 @@ class FSSNet:
 
     def feature_columns(self) -> np.ndarray:
         """Where the columns of ``features(..., compact=True)`` sit in the full feature vector."""
+        return self._cols
+
+    def _column_index(self) -> np.ndarray:
         k1, k2 = int(self.k1.shape[0]), int(self.k2.shape[0])
         cols, offset = [], 0
         if self.c1_weight > 0:
