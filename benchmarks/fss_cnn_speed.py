@@ -5,7 +5,9 @@
 For each published checkpoint (terrain, digits; a fresh 300-digit classifier if none is published)
 the script times ``learn(pattern, label)`` on new patterns one at a time (the steady state after the
 SOS's lower stages stopped growing; every update is timed, whether it recognized the pattern or
-trained; with one torch thread) and ``predict`` on 10,000 patterns in one batch (``--threads``).
+trained; with one torch thread) and ``predict`` on 10,000 patterns in one batch (``--threads``), with the
+top stage's product in bfloat16 (certified, see ``FSSCNNClassifier._c3``) and in float32, interleaved;
+``predict_patterns_per_s`` is the mode ``predict`` picks on this CPU.
 The machine's load average at start and end is recorded: on a shared 2-core machine it moves the
 figures by several times. Targets (issue 5): one update <= 5 ms,
 prediction >= 10,000 patterns/s.
@@ -39,17 +41,23 @@ def bench(clf, stream_x, stream_y, pred_x, updates: int, threads: int) -> dict:
         times.append(time.perf_counter() - t)
         trained += r["trained"]
     torch.set_num_threads(threads)
-    clf.predict(pred_x[:100])  # warm-up
-    reps = []
+    reps = {True: [], False: []}  # bfloat16 top stage (certified) and its float32 peer, interleaved
     for _ in range(3):
-        t = time.perf_counter()
-        clf.predict(pred_x)
-        reps.append(time.perf_counter() - t)
+        for bf16 in (True, False):
+            clf.bf16_top = bf16
+            clf.predict(pred_x[:100])  # warm-up
+            t = time.perf_counter()
+            clf.predict(pred_x)
+            reps[bf16].append(time.perf_counter() - t)
+    clf.bf16_top = None
+    used = clf.uses_bf16_top()
     ms = np.array(times) * 1000
     return {"clusters": list(clf.n_clusters), "updates": updates, "updates_that_trained": int(trained),
             "update_ms_median": float(np.median(ms)), "update_ms_p95": float(np.percentile(ms, 95)),
             "update_ms_mean": float(ms.mean()), "update_ms_max": float(ms.max()),
-            "predict_patterns_per_s": float(len(pred_x) / min(reps))}
+            "predict_patterns_per_s": float(len(pred_x) / min(reps[used])), "bf16_top_used": used,
+            "predict_bf16_top_patterns_per_s": float(len(pred_x) / min(reps[True])),
+            "predict_fp32_top_patterns_per_s": float(len(pred_x) / min(reps[False]))}
 
 
 def main() -> None:
@@ -86,7 +94,8 @@ def main() -> None:
                           "load_average_start_end": [load_start[0], os.getloadavg()[0]]}}
     for k, r in rows.items():
         print(f"{k:8s} clusters {r['clusters']}: update median {r['update_ms_median']:.2f} ms (p95 {r['update_ms_p95']:.2f}, "
-              f"max {r['update_ms_max']:.2f}), predict {r['predict_patterns_per_s']:,.0f} patterns/s")
+              f"max {r['update_ms_max']:.2f}), predict {r['predict_patterns_per_s']:,.0f} patterns/s "
+              f"(bf16 top stage {r['predict_bf16_top_patterns_per_s']:,.0f}, float32 {r['predict_fp32_top_patterns_per_s']:,.0f})")
     write_result(args.out, result)
 
 

@@ -1,14 +1,21 @@
 """FSS-CNN S/C-cell stages against independent oracles (torch's conv2d and max_pool2d), and the fast recall
-over the active planes against the Pearson match of the full feature vectors (sos.match_score)."""
+over the active planes against the Pearson match of the full feature vectors (sos.match_score), and the
+bfloat16 top stage of predict against float64 products and the float32 path."""
+
+from pathlib import Path
 
 import numpy as np
 import torch
 import torch.nn.functional as F
 
-from irobotics.agents.fss_cnn import FSSCNNClassifier
+import irobotics
+from irobotics.agents.fss_cnn import FSSCNNClassifier, online
 from irobotics.agents.fss_cnn.cnn import s_and_c_cells
 from irobotics.agents.fss_cnn.sos import match_score
+from irobotics.datasets import mnist
 from irobotics.envs.terrain.laser_patterns import CLASSES, generate
+
+ROOT = Path(__file__).resolve().parents[1]
 
 
 def oracle_s_and_c(x, kernels, theta):
@@ -61,3 +68,29 @@ def test_recall_over_active_planes_equals_the_full_pearson_match():
             want[i, c] = m[labels == c].max(initial=0.0)
     np.testing.assert_allclose(clf.scores(hx), want, atol=2e-5)
     np.testing.assert_array_equal(clf.predict(hx), want.argmax(1))
+
+
+def test_bf16_dot_error_bounds_bfloat16_products():
+    g = torch.Generator().manual_seed(3)
+    for n in (25, 3200):
+        x, y = torch.rand(64, n, generator=g), torch.rand(n, 48, generator=g) - 0.3
+        exact = x.double() @ y.double()
+        err = ((x.bfloat16() @ y.bfloat16()).double() - exact).abs()
+        assert (err <= online.bf16_dot_error(n) * (x.double().abs() @ y.double().abs())).all()
+        assert err.max() > 0  # the products really were rounded
+    assert online.bf16_dot_error(3200) < 0.013
+
+
+def test_bf16_top_stage_gives_the_float32_winners(monkeypatch):
+    """predict's bfloat16 top stage recomputes in float32 every row whose two best classes are within the
+    error bound: its winners equal the float32 path's on all 8,000 digits, while without that fallback some
+    would change class (so the comparison can fail)."""
+    clf = irobotics.load_checkpoint(ROOT / "checkpoints/fss_cnn_digits")
+    d = mnist.load_vendored()
+    x = np.concatenate([d["test_x"], d["train_x"]])
+    clf.bf16_top = False
+    want = clf.predict(x)
+    clf.bf16_top = True
+    np.testing.assert_array_equal(clf.predict(x), want)
+    monkeypatch.setattr(online, "bf16_dot_error", lambda n: -1.0)  # no row is ever recomputed
+    assert (clf.predict(x) != want).sum() > 0

@@ -18,6 +18,11 @@ Section IV-B): a recall phase, and a training phase entered when a presented pat
    every top-stage cluster is rebuilt from its stored member patterns, training the CNN "step by
    step from the lower to the higher stage". Existing clusters are never dropped by a new class.
 
+``predict`` takes the top stage's product in bfloat16 where the CPU does that faster (AMX, AVX512-BF16)
+and recomputes in float32 every row whose two best classes are closer than the rounding bound
+(:func:`bf16_dot_error`): the winners are the float32 path's, ~1.25x faster on the dev machine's digits.
+``scores`` and ``learn`` stay in float32.
+
 Patterns must be (19, 19) or (N, 19, 19) arrays of booleans or of 0/1 values; labels must be one of
 ``classes`` (by index or name); anything else raises ``ValueError`` naming the problem.
 ``save``/``from_checkpoint`` go through :mod:`irobotics.checkpoint` (kind ``fss_cnn``): the clustered
@@ -29,6 +34,8 @@ from those on loading, which keeps the checkpoint small.
 
 from __future__ import annotations
 
+import functools
+import time
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import asdict, fields
 from pathlib import Path
@@ -42,6 +49,36 @@ from irobotics.agents.fss_cnn.config import FSSCNNConfig
 from irobotics.agents.fss_cnn.sos import Stage, match_score, maxnet
 
 KIND = "fss_cnn"
+_U16, _U32 = 2.0 ** -8, 2.0 ** -24  # unit roundoffs (round to nearest) of bfloat16 and float32
+BF16_MIN_TOP = 1 << 20  # top-stage weights (clusters x active columns) from which predict uses bfloat16
+
+
+def bf16_dot_error(n: int) -> float:
+    """Bound on |bf16 product - float32 product| / sum_i |x_i y_i| for dot products of length ``n``: both
+    inputs rounded to bfloat16 (2u + u^2), float32 accumulation in either product (gamma_n each, Higham's
+    bound) and the bfloat16 product's result rounded to bfloat16 (u)."""
+    g = n * _U32 / (1 - n * _U32)
+    return (2 * _U16 + _U16 ** 2) + g * (1 + _U16) ** 2 + _U16 * (1 + _U16) ** 2 * (1 + g) + g
+
+
+@functools.lru_cache(maxsize=None)
+def bf16_matmul_is_faster() -> bool:
+    """Whether a bfloat16 matrix product beats float32 by 1.5x on this CPU (AMX or AVX512-BF16: ~6x on the
+    2-core dev machine; without them bfloat16 is emulated and slower). Timed once per process, ~50 ms."""
+    g = torch.Generator().manual_seed(0)
+    a, b = torch.rand(256, 2048, generator=g), torch.rand(2048, 512, generator=g)
+    a16, b16 = a.bfloat16(), b.bfloat16()
+
+    def best(fn) -> float:
+        fn()
+        times = []
+        for _ in range(3):
+            t = time.perf_counter()
+            fn()
+            times.append(time.perf_counter() - t)
+        return min(times)
+
+    return best(lambda: a16 @ b16) * 1.5 < best(lambda: a @ b)
 
 
 def check_patterns(patterns: Any) -> tuple[np.ndarray, bool]:
@@ -76,6 +113,11 @@ def _make_config(config: FSSCNNConfig | dict | None) -> FSSCNNConfig:
 
 class FSSCNNClassifier:
     """Online FSS-CNN: ``predict(patterns) -> labels`` and ``learn(pattern, label)``."""
+
+    #: top-stage product of ``predict`` in bfloat16 with a certified float32 fallback (see :meth:`_c3`):
+    #: None = for a top stage of at least BF16_MIN_TOP weights where the CPU multiplies bfloat16 faster
+    #: (:func:`bf16_matmul_is_faster`), True/False = always/never
+    bf16_top: bool | None = None
 
     def __init__(self, classes: Sequence[str | int], config: FSSCNNConfig | dict | None = None, seed: int = 0):
         self.classes = [str(c) for c in classes]
@@ -156,39 +198,73 @@ class FSSCNNClassifier:
         f = torch.from_numpy(np.ascontiguousarray(feats, np.float32))
         return self._c3(f, torch.from_numpy(proto), torch.from_numpy(self._pn_sum[: len(proto)]), proto.shape[1])
 
-    def _c3(self, f: torch.Tensor, proto: torch.Tensor, total: torch.Tensor, dim: int) -> np.ndarray:
+    def _c3(self, f: torch.Tensor, proto: torch.Tensor, total: torch.Tensor, dim: int,
+            proto_bf16: torch.Tensor | None = None) -> np.ndarray:
         """C3 responses of feature rows ``f`` that hold ``f.shape[1]`` of the ``dim`` feature columns, the
         others being 0 (the pruned planes' columns); ``proto`` (K3, f.shape[1]) are the centred unit-norm
         S3 weights on the same columns and ``total`` (K3,) their sums over all ``dim`` columns (0 up to
         rounding). Exactly the Pearson correlation over all ``dim`` columns, the implied zeros included:
-        (f - m) . p = f . p - m sum(p) and |f - m|^2 = |f|^2 - dim m^2, with m the mean of f over ``dim``."""
+        (f - m) . p = f . p - m sum(p) and |f - m|^2 = |f|^2 - dim m^2, with m the mean of f over ``dim``.
+
+        With ``proto_bf16`` (``proto`` in bfloat16) the product f . p is taken in bfloat16 first. Each C3
+        response is then within ``err = bf16_dot_error * |f| * inv`` of the float32 one (|p| <= 1); a row
+        whose two best classes are more than ``2 err`` apart has the float32 winner, and every other row is
+        recomputed in float32. So the winners (not the responses) equal the float32 path's, row for row."""
         _, labels, active = self._prototypes()
         fsum = f.sum(1, keepdim=True, dtype=torch.float64)
         sq = (f * f).sum(1, keepdim=True, dtype=torch.float64)
         mean = fsum / dim
         inv = (sq - fsum * mean).clamp_(min=0).sqrt_().clamp_(min=1e-12).reciprocal_().float()
-        s = (f @ proto.T).sub_(mean.float() * total[None]).mul_(inv).clamp_(min=0)
-        if not active.all():  # deactivated (pruned) clusters do not respond
-            s[:, torch.from_numpy(~active)] = 0
-        out = torch.zeros((len(f), len(self.classes)))
+        mean_total = mean.float() * total[None]
         lab = torch.from_numpy(np.asarray(labels, np.int64))
-        out.scatter_reduce_(1, lab[None].expand(len(f), -1), s, reduce="amax", include_self=True)
-        return out.numpy()
+        inactive = None if active.all() else torch.from_numpy(~active)
 
-    def _recall(self, x: np.ndarray, batch: int = 256) -> np.ndarray:
+        def responses(prod: torch.Tensor, rows=slice(None)) -> np.ndarray:
+            s = prod.sub_(mean_total[rows]).mul_(inv[rows]).clamp_(min=0)
+            if inactive is not None:  # deactivated (pruned) clusters do not respond
+                s[:, inactive] = 0
+            out = torch.zeros((len(s), len(self.classes)))
+            out.scatter_reduce_(1, lab[None].expand(len(s), -1), s, reduce="amax", include_self=True)
+            return out.numpy()
+
+        if proto_bf16 is None:
+            return responses(f @ proto.T)
+        out = responses((f.bfloat16() @ proto_bf16.T).float())
+        err = (bf16_dot_error(f.shape[1]) * sq.sqrt().float() * inv).squeeze(1).numpy() + 1e-6
+        top2 = np.partition(out, -2, axis=1)
+        redo = np.flatnonzero(top2[:, -1] - top2[:, -2] <= 2 * err)
+        if len(redo):
+            rows = torch.from_numpy(redo)
+            out[redo] = responses(f[rows] @ proto.T, rows)
+        return out
+
+    def uses_bf16_top(self) -> bool:
+        """Whether ``predict`` takes the top stage's product in bfloat16 (:attr:`bf16_top`). Automatically
+        only for a large top stage (digits: 1,110 clusters x 3,200 columns): on terrain's 93 x 1,000 the
+        float32 recomputations of near-tied rows cost what the bfloat16 product saves."""
+        if self.bf16_top is not None:
+            return bool(self.bf16_top)
+        size = len(self.stage3.weights) * len(self.net.feature_columns())
+        return size >= BF16_MIN_TOP and bf16_matmul_is_faster()
+
+    def _recall(self, x: np.ndarray, batch: int = 256, winners_only: bool = False) -> np.ndarray:
         """C3 responses (N, C) of centred patterns, batch by batch over the active planes' columns only.
-        With several torch threads, the batches go to that many Python threads running one torch thread
-        each (the ops release the GIL): 1.4x faster than intra-op threads for these small tensors."""
+        ``winners_only``: only the winning class of each row must be exact (the bfloat16 top stage of
+        :meth:`_c3`, if :attr:`bf16_top` allows). With several torch threads, the batches go to that many
+        Python threads running one torch thread each (the ops release the GIL): 1.4x faster than
+        intra-op threads for these small tensors."""
         proto, _, _ = self._prototypes()
         cols = torch.from_numpy(self.net.feature_columns())
         full = torch.from_numpy(proto)
         on = full[:, cols].contiguous()
+        use_bf16 = winners_only and self.uses_bf16_top()
+        on_bf16 = on.bfloat16() if use_bf16 else None
         total = torch.from_numpy(self._pn_sum[: len(proto)])
         out = np.zeros((len(x), len(self.classes)), np.float32)
 
         def recall_batch(lo: int) -> None:
             for i, f in self.net.iter_features(x[lo: lo + batch], batch):
-                out[lo + i: lo + i + len(f)] = self._c3(f, on, total, proto.shape[1])
+                out[lo + i: lo + i + len(f)] = self._c3(f, on, total, proto.shape[1], on_bf16)
 
         starts = range(0, len(x), batch)
         workers = torch.get_num_threads()
@@ -223,7 +299,7 @@ class FSSCNNClassifier:
         if self.stage3.size == 0:
             out = np.full(len(x), -1, np.int64)
         else:
-            out = self._winners(self._recall(self._prepare(x)))
+            out = self._winners(self._recall(self._prepare(x), winners_only=True))
         return int(out[0]) if single else out
 
     def _winners(self, c3: np.ndarray) -> np.ndarray:
