@@ -11,6 +11,13 @@ chattering (total variation of u) relative to the fuzzy SMC alone, on the dev co
 500,000..; never the evaluation seeds). Issue 4 asks a learned residual for >= 30 % lower ISE and no
 more chattering than the SMC: this measures whether even perfect knowledge of the disturbance allows
 both.
+
+Two more families (session 5), both with the residual ramped over the env step (``residual_hold=foh``,
+``decimation=5``): the oracle cancelling the disturbance ``tau`` seconds ahead, ``-alpha (d(t) + d_t(t + tau)
+- d_t(t)) / b`` (d_t the time part: step + sine; Coulomb friction as now), and a *causal* residual that sees
+only what the policy sees: ``-alpha`` times the env's own disturbance prediction (observation [22:25],
+``env.dhat_lead``, an alpha-beta tracker on the per-step estimate). The SMC lags the disturbance; cancelling
+it ahead of time cuts the ISE and lowers the chattering together.
 """
 
 from __future__ import annotations
@@ -23,7 +30,7 @@ import numpy as np
 from irobotics.envs.omni import metrics as M
 from irobotics.envs.omni.config import OmniConfig
 from irobotics.envs.omni.scenarios import eval_conditions
-from irobotics.envs.omni.sim import ClosedLoop, rollout
+from irobotics.envs.omni.sim import D_SCALE, ClosedLoop, rollout
 
 from _common import write_result  # benchmarks/ is on sys.path when a script runs
 
@@ -39,6 +46,56 @@ def oracle_rollout(cfg: OmniConfig, cond, alpha: float) -> dict:
         d = cond.dist(loop.t, loop.S[:, 3:6])
         loop.step(np.clip(-alpha * d / b / loop.scale, -1.0, 1.0))
     return loop.traces()
+
+
+def lead_oracle_rollout(cfg: OmniConfig, cond, alpha: float, tau: float) -> dict:
+    loop = ClosedLoop(cfg, base="smc")
+    loop.reset(cond, record=True)
+    p, dist = cond.plant, cond.dist
+    b = np.stack([p.b_xy, p.b_xy, p.b_phi], axis=1)
+    while not loop.done:
+        d = dist(loop.t, loop.S[:, 3:6]) + dist.time_part(loop.t + tau) - dist.time_part(loop.t)
+        loop.step(np.clip(-alpha * d / b / loop.scale, -1.0, 1.0))
+    return loop.traces()
+
+
+def predicted_rollout(cfg: OmniConfig, cond, alpha: float) -> dict:
+    """-alpha x the env's observed disturbance prediction (needs cfg.dhat_lead > 0)."""
+    loop = ClosedLoop(cfg, base="smc")
+    obs = loop.reset(cond, record=True)
+    while not loop.done:
+        obs, _ = loop.step(np.clip(-alpha * obs[:, 22:25] * D_SCALE / loop.scale, -1.0, 1.0))
+    return loop.traces()
+
+
+def _score(cfg, tr, e0: np.ndarray, tv0: float) -> dict:
+    e = M.ise(tr["r"] - tr["v"], cfg.dt)
+    tv = M.chattering(tr["u"]).mean()
+    return {"ise_change": float(e.mean() / e0.mean() - 1), "worst_ratio": float((e / e0).max()), "tv_change": float(tv / tv0 - 1)}
+
+
+def lead_rows(seeds) -> list[dict]:
+    rows = []
+    cfg = OmniConfig(residual_hold="foh")
+    for sc in SCENARIOS:
+        cond = eval_conditions(cfg, sc, seeds)
+        base = rollout(cfg, cond, "smc")
+        e0, tv0 = M.ise(base["r"] - base["v"], cfg.dt), M.chattering(base["u"]).mean()
+        for alpha in (0.3, 0.5, 1.0):
+            for tau in (0.0, 0.1, 0.2, 0.3):
+                r = {"family": "future_oracle", "hold": "foh", "scenario": sc, "alpha": alpha, "tau": tau,
+                     **_score(cfg, lead_oracle_rollout(cfg, cond, alpha, tau), e0, tv0)}
+                rows.append(r)
+        for lead, gains in ((0.45, [0.3, 0.2]), (0.6, [0.3, 0.2]), (0.6, [0.4, 0.2]), (0.45, [0.3, 0.25])):
+            pcfg = OmniConfig(residual_hold="foh", dhat_lead=lead, dhat_gains=gains)
+            for alpha in (0.15, 0.2, 0.3):
+                rows.append({"family": "causal_prediction", "hold": "foh", "scenario": sc, "alpha": alpha, "dhat_lead": lead,
+                             "dhat_gains": gains, **_score(pcfg, predicted_rollout(pcfg, cond, alpha), e0, tv0)})
+        for r in rows[-24:]:
+            what = f"tau {r['tau']:.2f}" if "tau" in r else f"lead {r['dhat_lead']:.2f} gains {r['dhat_gains']}"
+            print(f"{r['family']:17s} {sc:10s} alpha {r['alpha']:.2f} {what}: ISE {100 * r['ise_change']:+6.1f} %, "
+                  f"worst {r['worst_ratio']:.2f}, chattering {100 * r['tv_change']:+5.1f} %")
+    return rows
 
 
 def main() -> None:
@@ -63,7 +120,9 @@ def main() -> None:
                              "tv_oracle": float(tv), "tv_change": float(tv / tv0 - 1)})
                 print(f"decimation {decimation} {sc:10s} alpha {alpha:.2f}: ISE {100 * (ise / ise0 - 1):+6.1f} %, "
                       f"chattering {100 * (tv / tv0 - 1):+5.1f} %")
-    path = write_result(args.out, {"seeds": [seeds[0], seeds[-1]], "rows": rows, "wall_s": time.perf_counter() - t0})
+    lead = lead_rows(seeds)
+    path = write_result(args.out, {"seeds": [seeds[0], seeds[-1]], "rows": rows, "lead_rows": lead,
+                                   "wall_s": time.perf_counter() - t0})
     print(f"wrote {path}")
 
 

@@ -136,3 +136,63 @@ def test_first_order_hold_ramps_the_residual_between_env_steps():
     assert not ClosedLoop(OmniConfig(residual_hold="foh"), base="none").ramp and ClosedLoop(OmniConfig(residual_hold="foh")).ramp
     with pytest.raises(Exception, match="residual_hold"):
         OmniConfig(residual_hold="spline")
+
+
+def test_disturbance_prediction_is_an_alpha_beta_tracker_on_the_estimate():
+    """env.dhat_lead > 0: the observation has 25 values; [22:25] is the alpha-beta prediction of the per-step
+    disturbance estimate [6:9], recomputed here by hand from the estimates the env reported; the checkers pass."""
+    from gymnasium.utils.env_checker import check_env
+    from stable_baselines3.common.env_checker import check_env as sb3_check_env
+
+    from irobotics.envs.omni.sim import D_SCALE
+
+    g, h, lead = 0.3, 0.2, 0.6
+    cfg = OmniConfig(**SHORT, dhat_lead=lead, dhat_gains=[g, h])
+    env = OmniResidualEnv(cfg)
+    check_env(env, skip_render_check=True)
+    sb3_check_env(env, warn=True)
+    obs, _ = env.reset(seed=7)
+    assert obs.shape == (25,) and env.observation_space.shape == (25,)
+    np.testing.assert_array_equal(obs[22:], 0.0)
+    T = cfg.dt * cfg.decimation
+    level = slope = np.zeros(3)
+    rng = np.random.default_rng(0)
+    for _ in range(12):
+        obs, *_ = env.step(rng.uniform(-0.3, 0.3, 3).astype(np.float32))
+        dhat = env.loop.dhat[0]
+        np.testing.assert_allclose(obs[6:9], dhat / D_SCALE, rtol=1e-6, atol=1e-7)
+        pred = level + slope * T
+        level, slope = pred + g * (dhat - pred), slope + h * (dhat - pred) / T
+        np.testing.assert_allclose(obs[22:25], (level + slope * (lead + T / 2)) / D_SCALE, rtol=1e-5, atol=1e-6)
+    assert np.abs(obs[22:25]).max() > 0
+    assert OmniResidualEnv(OmniConfig(**SHORT)).observation_space.shape == (22,)
+    for bad in ([0.0, 0.2], [0.5, 3.5], [0.3]):
+        with pytest.raises(Exception, match="dhat_gains"):
+            OmniConfig(dhat_gains=bad)
+    with pytest.raises(Exception, match="dhat_lead"):
+        OmniConfig(dhat_lead=-0.1)
+
+
+def test_residual_prior_cancels_the_predicted_disturbance_and_the_action_adds_to_it():
+    """env.residual_prior=k: with the policy's action a, the residual held over a step is
+    scale * clip(a - k p / scale) with p the predicted disturbance the policy observed before the step."""
+    from irobotics.envs.omni.sim import D_SCALE
+
+    k, scale = 0.4, 0.5
+    cfg = OmniConfig(**SHORT, dhat_lead=0.3, residual_prior=k, residual_scale=scale)
+    env = OmniResidualEnv(cfg)
+    obs, _ = env.reset(seed=11)
+    env.loop.record = True
+    env.loop.trace = {key: [] for key in ("t", "v", "r", "u", "u_base", "p", "p_ref", "s")}
+    rng = np.random.default_rng(1)
+    want = []
+    for _ in range(8):
+        a = rng.uniform(-0.2, 0.2, 3).astype(np.float32)
+        want.append(np.clip(a - k * obs[22:25] * D_SCALE / scale, -1, 1))
+        obs, *_ = env.step(a)
+    tr = env.loop.traces()
+    got = (tr["u"][:, 0] - tr["u_base"][:, 0]) / scale
+    np.testing.assert_allclose(got, np.repeat(want, cfg.decimation, axis=0), atol=1e-5)
+    assert np.abs(np.asarray(want)).max() > 0.05  # the prior did act
+    with pytest.raises(Exception, match="residual_prior"):
+        OmniConfig(residual_prior=0.2)  # without the prediction

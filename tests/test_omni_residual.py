@@ -98,3 +98,32 @@ def test_sac_training_resumes_from_its_snapshot(tmp_path):
     (state / "model.zip").write_bytes(b"not a zip")
     with pytest.raises(CheckpointError, match="corrupt"):
         train_sac(env, agent, 0, progress=False, state_dir=state)
+
+
+def test_policy_trained_with_the_disturbance_prediction_takes_25_values(tmp_path):
+    """A checkpoint whose env had dhat_lead > 0 rebuilds actors for 25 observation values; evaluating it
+    under a config without the prediction is a clear error naming env.dhat_lead."""
+    from pathlib import Path
+
+    from hydra import compose, initialize_config_dir
+
+    from irobotics.config import register_all, validate
+    from irobotics.errors import CheckpointError
+    from irobotics.tasks.omni import _load
+
+    torch.manual_seed(1)
+    res = ResidualPolicy(build_actor([16, 16], 25))
+    path = save_checkpoint(tmp_path / "ckpt", res.state_dict("residual"),
+                           {"agent": {"net_arch": [16, 16]}, "env": {"dhat_lead": 0.6}}, kind="omni_residual",
+                           experiment="test", step=1)
+    p = irobotics.load_checkpoint(path)
+    obs = np.random.default_rng(2).normal(size=(4, 25)).astype(np.float32)
+    np.testing.assert_allclose(p.act(obs), res.act(obs), atol=1e-6)
+    with pytest.raises(ValueError, match=r"\(25,\)"):
+        p.act(np.zeros(22))
+    register_all()
+    with initialize_config_dir(str(Path(__file__).resolve().parents[1] / "configs"), version_base="1.3"):
+        cfg = validate(compose(config_name="eval", overrides=["experiment=omni_residual", "env.dhat_lead=0.0",
+                                                                     "env.residual_prior=0.0"]))
+    with pytest.raises(CheckpointError, match="dhat_lead"):
+        _load(cfg, path)

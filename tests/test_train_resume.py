@@ -115,3 +115,16 @@ def test_sb3_dqn_snapshots_change_nothing_and_resume(tmp_path):
     progress = json.loads((tmp_path / "s" / "progress.json").read_text())
     assert progress["timesteps"] == 400 and r_longer[:6] == r_plain and len(r_longer) == 8
     assert not all(torch.equal(a, b) for a, b in zip(plain.q_net.parameters(), longer.q_net.parameters()))
+
+
+def test_resume_finds_the_sb3_snapshots_of_a_run_s_parts(tmp_path):
+    """Runs trained by SB3 (omni: train_state/residual/, train_state/rl_only/) have no train_state/state.json:
+    their snapshots' progress.json marks the folder as resumable; an empty train_state/ does not."""
+    from irobotics.errors import CheckpointError
+    from irobotics.run import resolve_run_dir
+
+    (tmp_path / "train_state" / "residual").mkdir(parents=True)
+    with pytest.raises(CheckpointError, match="train_state"):
+        resolve_run_dir(tmp_path)
+    (tmp_path / "train_state" / "residual" / "progress.json").write_text("{}")
+    assert resolve_run_dir(tmp_path / "checkpoint") == tmp_path

@@ -55,9 +55,17 @@ env:
   mismatch_r: 0.05
   base: smc
   residual_scale: 1.0
+  residual_mode: absolute
+  residual_rate: 0.1
+  residual_hold: foh
   decimation: 5
+  dhat_lead: 0.6
+  dhat_gains:
+  - 0.3
+  - 0.2
+  residual_prior: 0.15
   reward_error: 100.0
-  reward_effort: 0.01
+  reward_effort: 30.0
   reward_smooth: 0.1
   reward_tv: 1.5
   train_scenarios:
@@ -83,3 +91,4 @@ agent:
   - 128
   train_rl_only: true
   time_limit_min: 14.0
+  save_every: 40000

@@ -8,6 +8,17 @@ defaults:
 experiment: omni_residual
 task: omni
 num_threads: 1  # SAC's small networks: one torch thread is ~40x faster than two on the shared 2-core machine
+env:
+  # session 5, chosen on the dev seeds 500,000-500,019 only (README, omni results): the residual ramps over the
+  # env step; the observation carries the disturbance predicted 0.6 s ahead (alpha-beta tracker, g 0.3, h 0.2);
+  # the residual is an analytic prior, -0.15 x that prediction, plus SAC's correction, whose size the reward
+  # penalizes (effort weight 30): on dev, prior alone ISE -52 % / -36 %, TV -3.7 % / -1.3 %; with the correction
+  # ISE -57 % / -43 %, TV -0.4 % / +0.9 %
+  residual_hold: foh
+  dhat_lead: 0.6
+  dhat_gains: [0.3, 0.2]
+  residual_prior: 0.15
+  reward_effort: 30.0
 eval:
   episodes: 20
   seed_base: 1000000

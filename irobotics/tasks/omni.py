@@ -24,7 +24,7 @@ from irobotics.config import RunConfig
 from irobotics.envs.omni import metrics as M
 from irobotics.envs.omni.config import OmniConfig
 from irobotics.envs.omni.scenarios import SCENARIOS, eval_conditions
-from irobotics.envs.omni.sim import pdc_design, rollout
+from irobotics.envs.omni.sim import obs_dim, pdc_design, rollout
 from irobotics.errors import CheckpointError, ConfigError
 from irobotics.run import Run, markdown_table
 
@@ -101,11 +101,17 @@ def _load(cfg: RunConfig, checkpoint) -> tuple[object | None, str, dict | None]:
     pol = load_checkpoint(path)
     if getattr(pol, "kind", None) != KIND:
         raise CheckpointError(f"{path}: not an {KIND} checkpoint")
+    trained = float((pol.config.get("env") or {}).get("dhat_lead", 0.0))
+    if (trained > 0) != (cfg.env.dhat_lead > 0):
+        raise CheckpointError(f"{path}: its policies were trained with env.dhat_lead={trained}, this run has "
+                              f"env.dhat_lead={cfg.env.dhat_lead} (observation {obs_dim(trained)} vs {obs_dim(cfg.env.dhat_lead)} values)")
     return pol, str(path), read_checkpoint(path).meta.get("training")
 
 
-def _controllers(policy) -> dict:
+def _controllers(policy, env: OmniConfig) -> dict:
     out = {"pdc": ("pdc", None), "smc": ("smc", None)}
+    if env.residual_prior > 0:  # the residual's analytic prior alone (the policy's correction left out)
+        out["smc_prior"] = ("smc", lambda obs: np.zeros((len(obs), 3)))
     if policy is not None:
         out["smc_residual"] = ("smc", policy.act)
         if policy.rl_only is not None:
@@ -119,7 +125,7 @@ def evaluate(cfg: RunConfig, run: Run, checkpoint=None, training: dict | None = 
     design = pdc_design(env)
     policy, source, meta_training = _load(cfg, checkpoint)
     training = training or meta_training
-    ctrls = _controllers(policy)
+    ctrls = _controllers(policy, env)
     seeds = cfg.eval.episode_seeds()
     per: dict = {}
     metrics: dict = {"experiment": cfg.experiment, "checkpoint": source, "conditions": len(seeds),
@@ -159,16 +165,19 @@ def _targets(metrics: dict, per: dict, ctrls: dict) -> tuple[dict, dict]:
     t, ratios = {}, {}
     for sc in SCENARIOS:
         t[f"smc_ise_lt_pdc.{sc}"] = metrics[f"ise.{sc}.smc"] < metrics[f"ise.{sc}.pdc"]
-    if "smc_residual" in ctrls:
+    for name in ("smc_prior", "smc_residual"):  # the residual's prior alone is scored the same way (no targets)
+        if name not in ctrls:
+            continue
         for sc in SCENARIOS:
-            r = per[(sc, "smc_residual")]["ise"] / per[(sc, "smc")]["ise"]
-            ratios[sc] = r
-            red = 1 - metrics[f"ise.{sc}.smc_residual"] / metrics[f"ise.{sc}.smc"]
-            metrics[f"ise_reduction.{sc}.smc_residual"] = float(red)
-            metrics[f"worst_condition_ratio.{sc}.smc_residual"] = float(r.max())
-            t[f"residual_ise_reduction_ge_30pct.{sc}"] = bool(red >= 0.30)
-            t[f"residual_no_condition_5pct_worse.{sc}"] = bool(r.max() <= 1.05)
-            t[f"residual_chattering_le_smc.{sc}"] = bool(metrics[f"chattering.{sc}.smc_residual"] <= metrics[f"chattering.{sc}.smc"])
+            r = per[(sc, name)]["ise"] / per[(sc, "smc")]["ise"]
+            red = 1 - metrics[f"ise.{sc}.{name}"] / metrics[f"ise.{sc}.smc"]
+            metrics[f"ise_reduction.{sc}.{name}"] = float(red)
+            metrics[f"worst_condition_ratio.{sc}.{name}"] = float(r.max())
+            if name == "smc_residual":
+                ratios[sc] = r
+                t[f"residual_ise_reduction_ge_30pct.{sc}"] = bool(red >= 0.30)
+                t[f"residual_no_condition_5pct_worse.{sc}"] = bool(r.max() <= 1.05)
+                t[f"residual_chattering_le_smc.{sc}"] = bool(metrics[f"chattering.{sc}.smc_residual"] <= metrics[f"chattering.{sc}.smc"])
     return {k: bool(v) for k, v in t.items()}, ratios
 
 
@@ -192,7 +201,8 @@ def _nominal_runs(env: OmniConfig, ctrls: dict) -> dict:
 
 
 # -- figures -------------------------------------------------------------------------------------
-LABEL = {"pdc": "T-S fuzzy PDC", "smc": "T-S fuzzy SMC", "smc_residual": "fuzzy SMC + SAC residual", "rl_only": "SAC alone"}
+LABEL = {"pdc": "T-S fuzzy PDC", "smc": "T-S fuzzy SMC", "smc_prior": "fuzzy SMC + residual prior only",
+         "smc_residual": "fuzzy SMC + SAC residual", "rl_only": "SAC alone"}
 
 
 def _figures(d: Path, env: OmniConfig, nominal: dict, per: dict, ctrls: dict) -> list[tuple[str, str]]:
@@ -288,10 +298,15 @@ def _report(cfg, metrics, per, ctrls, ratios, figs, source, training) -> str:
           markdown_table(["scenario", "controller", "ISE (31)", "worst ISE", "ISE nominal robot", "chattering (TV of u)",
                           "energy int u'u", "settling time (s)", "settled share"], rows), ""]
     if ratios:
+        names = [n for n in ("smc_prior", "smc_residual") if n in ctrls]
         L += ["## Residual vs fuzzy SMC", "", markdown_table(
-            ["scenario", "mean ISE reduction", "worst condition (residual / smc)", "chattering residual / smc"],
-            [[sc, metrics[f"ise_reduction.{sc}.smc_residual"], float(ratios[sc].max()),
-              metrics[f"chattering.{sc}.smc_residual"] / metrics[f"chattering.{sc}.smc"]] for sc in SCENARIOS]), ""]
+            ["scenario", "controller", "mean ISE reduction", "worst condition (controller / smc)", "chattering controller / smc"],
+            [[sc, n, metrics[f"ise_reduction.{sc}.{n}"], metrics[f"worst_condition_ratio.{sc}.{n}"],
+              metrics[f"chattering.{sc}.{n}"] / metrics[f"chattering.{sc}.smc"]] for sc in SCENARIOS for n in names]), ""]
+        if "smc_prior" in ctrls:
+            L += [f"smc_prior: the residual's analytic prior alone (-{cfg.env.residual_prior} x the disturbance predicted "
+                  f"{cfg.env.dhat_lead} s ahead, env.residual_prior); smc_residual adds SAC's learned correction. "
+                  "The targets are the learned residual's (smc_residual).", ""]
     L += ["## Targets", "", markdown_table(["target", "met"], [[k, "yes" if v else "NO"] for k, v in metrics["targets"].items()]), ""]
     if training:
         L += [f"Training wall time: {training.get('wall_s_total', float('nan')) / 60:.1f} min "

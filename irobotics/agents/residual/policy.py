@@ -3,7 +3,8 @@
 A checkpoint of kind ``omni_residual`` holds ``residual.*`` (the residual actor, env.base = smc) and,
 when trained, ``rl_only.*`` (the same SAC on env.base = none). ``irobotics.load_checkpoint`` returns the
 residual :class:`ResidualPolicy`; its ``rl_only`` attribute is the RL-alone policy (or None).
-``act(obs)``: obs (22,) -> action (3,) in [-1, 1], or (N, 22) -> (N, 3), the mean action tanh(mu(obs)).
+``act(obs)``: obs (D,) -> action (3,) in [-1, 1], or (N, D) -> (N, 3), the mean action tanh(mu(obs)); D = 22,
+or 25 for a policy trained with ``env.dhat_lead > 0`` (read from the checkpoint's config).
 """
 
 from __future__ import annotations
@@ -17,13 +18,15 @@ from irobotics.checkpoint import Checkpoint
 KIND = "omni_residual"
 
 
-def build_actor(net_arch: list[int]):
+def build_actor(net_arch: list[int], obs_dim: int = 22):
     import torch
+    from gymnasium import spaces
     from stable_baselines3.sac.policies import SACPolicy
 
-    from irobotics.envs.omni.envs import ACTION_SPACE, OBSERVATION_SPACE
+    from irobotics.envs.omni.envs import ACTION_SPACE
 
-    policy = SACPolicy(OBSERVATION_SPACE, ACTION_SPACE, lr_schedule=lambda _: 0.0, net_arch=list(net_arch))
+    obs_space = spaces.Box(-np.inf, np.inf, (obs_dim,), np.float32)
+    policy = SACPolicy(obs_space, ACTION_SPACE, lr_schedule=lambda _: 0.0, net_arch=list(net_arch))
     return policy.actor.to(torch.device("cpu")).eval()
 
 
@@ -41,18 +44,21 @@ class ResidualPolicy:
     def act(self, obs: Any) -> np.ndarray:
         import torch
 
-        from irobotics.envs.omni.sim import OBS_DIM
-
+        dim = self.obs_dim
         o = np.asarray(obs, dtype=np.float32)
         single = o.ndim == 1
-        if o.shape[-1:] != (OBS_DIM,) or o.ndim > 2:
-            raise ValueError(f"obs: expected shape ({OBS_DIM},) or (N, {OBS_DIM}), got {o.shape}")
+        if o.shape[-1:] != (dim,) or o.ndim > 2:
+            raise ValueError(f"obs: expected shape ({dim},) or (N, {dim}), got {o.shape}")
         if not np.all(np.isfinite(o)):
             raise ValueError("obs: contains NaN or inf")
         with torch.no_grad():
-            a = self.actor(torch.as_tensor(o.reshape(-1, OBS_DIM)), deterministic=True).numpy()
+            a = self.actor(torch.as_tensor(o.reshape(-1, dim)), deterministic=True).numpy()
         a = np.clip(a, -1.0, 1.0)
         return a[0] if single else a
+
+    @property
+    def obs_dim(self) -> int:
+        return int(self.actor.observation_space.shape[0])
 
     def __call__(self, obs):
         return self.act(obs)
@@ -65,11 +71,14 @@ class ResidualPolicy:
         net_arch = (ckpt.config.get("agent") or {}).get("net_arch")
         if net_arch is None:
             raise ValueError("config.yaml lacks agent.net_arch")
+        from irobotics.envs.omni.sim import obs_dim
+
+        dim = obs_dim(float((ckpt.config.get("env") or {}).get("dhat_lead", 0.0)))
         policies = {}
         for mode in ("residual", "rl_only"):
             sd = {k[len(mode) + 1:]: v for k, v in ckpt.tensors.items() if k.startswith(mode + ".")}
             if sd:
-                actor = build_actor(list(net_arch))
+                actor = build_actor(list(net_arch), dim)
                 actor.load_state_dict(sd, strict=True)
                 policies[mode] = actor
         if "residual" not in policies:

@@ -73,6 +73,14 @@ class OmniConfig:
     # policy alone, base=none, always holds its action)
     residual_hold: str = "zoh"
     decimation: int = 5  # control periods per env step (the residual is held)
+    # > 0: the observation gains the apparent disturbance predicted dhat_lead seconds ahead by an alpha-beta
+    # tracker (gains dhat_gains = [g, h]) on the per-step estimate [6:9] (25 values instead of 22): what a
+    # residual needs to cancel the disturbance ahead of the SMC's lag instead of after it
+    dhat_lead: float = 0.0
+    dhat_gains: list[float] = field(default_factory=lambda: [0.3, 0.25])
+    # > 0 (needs dhat_lead > 0): the residual level is this analytic prior, -residual_prior x the predicted
+    # disturbance / residual_scale, plus the policy's action (clipped to [-1, 1]); the policy learns a correction
+    residual_prior: float = 0.0
     reward_error: float = 100.0  # weight of int |e|^2 dt over the env step
     reward_effort: float = 0.01  # weight of |a|^2 dt
     reward_smooth: float = 0.1  # weight of |a - a_prev|^2
@@ -102,6 +110,13 @@ class OmniConfig:
         check(0 < self.residual_rate <= 2, "env.residual_rate", f"must be in (0, 2], got {self.residual_rate}")
         check(self.residual_hold in ("zoh", "foh"), "env.residual_hold", f"must be zoh or foh, got {self.residual_hold!r}")
         check(self.decimation >= 1, "env.decimation", f"must be >= 1, got {self.decimation}")
+        check(math.isfinite(self.residual_prior) and 0 <= self.residual_prior <= 2, "env.residual_prior",
+              f"must be in [0, 2], got {self.residual_prior}")
+        check(self.residual_prior == 0 or (self.dhat_lead > 0 and self.residual_mode == "absolute"), "env.residual_prior",
+              "needs env.dhat_lead > 0 (the prior cancels the predicted disturbance) and env.residual_mode=absolute")
+        check(math.isfinite(self.dhat_lead) and 0 <= self.dhat_lead <= 2, "env.dhat_lead", f"must be in [0, 2] s, got {self.dhat_lead}")
+        check(len(self.dhat_gains) == 2 and 0 < self.dhat_gains[0] <= 1 and 0 < self.dhat_gains[1] < 4 - 2 * self.dhat_gains[0],
+              "env.dhat_gains", f"needs [g, h] with 0 < g <= 1 and 0 < h < 4 - 2 g (a stable alpha-beta tracker), got {self.dhat_gains}")
         check(len(self.dist_freq) == 2 and 0 < self.dist_freq[0] <= self.dist_freq[1], "env.dist_freq", f"needs 0 < lo <= hi, got {self.dist_freq}")
         check(len(self.mismatch_c) == 2 and 0 < self.mismatch_c[0] <= self.mismatch_c[1], "env.mismatch_c", f"needs 0 < lo <= hi, got {self.mismatch_c}")
         for k in ("mismatch_m", "mismatch_I_v", "mismatch_r"):

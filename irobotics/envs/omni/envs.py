@@ -1,7 +1,8 @@
 """``irobotics/OmniResidual-v0``: the fuzzy SMC (eqs. 27-30) acts, the agent adds a bounded residual to u.
 
 Action (3,) in [-1, 1]: u = sat_u_max(u_smc + ``residual_scale`` a) (``env.base=none``: u = u_max a, the RL
-policy alone; ``env.base=pdc``: the residual rides on the PDC). Observation (22,) float32 and reward: see
+policy alone; ``env.base=pdc``: the residual rides on the PDC). Observation (22,) float32 ((25,) with
+``env.dhat_lead > 0``: :func:`observation_space`) and reward: see
 :mod:`irobotics.envs.omni.sim`. Each episode draws a random training condition (plant mismatch,
 disturbance, reference among ``env.train_scenarios``) from the env's seeded generator; 10 s, 200 steps
 of 50 ms by default, truncated (never terminated). Bad actions (wrong shape, NaN, outside [-1, 1]):
@@ -19,10 +20,13 @@ from gymnasium import spaces
 
 from irobotics.envs.omni.config import OmniConfig
 from irobotics.envs.omni.scenarios import train_conditions
-from irobotics.envs.omni.sim import OBS_DIM, ClosedLoop
+from irobotics.envs.omni.sim import ClosedLoop, obs_dim
 
-OBSERVATION_SPACE = spaces.Box(-np.inf, np.inf, (OBS_DIM,), np.float32)
 ACTION_SPACE = spaces.Box(-1.0, 1.0, (3,), np.float32)
+
+
+def observation_space(config: OmniConfig) -> spaces.Box:
+    return spaces.Box(-np.inf, np.inf, (obs_dim(config.dhat_lead),), np.float32)
 
 
 def _config(config, kwargs) -> OmniConfig:
@@ -37,7 +41,7 @@ class OmniResidualEnv(gymnasium.Env):
     def __init__(self, config: OmniConfig | None = None, **kwargs):
         self.config = _config(config, kwargs)
         self.loop = ClosedLoop(self.config)
-        self.observation_space = OBSERVATION_SPACE
+        self.observation_space = observation_space(self.config)
         self.action_space = ACTION_SPACE
 
     def reset(self, *, seed=None, options=None):
@@ -59,7 +63,7 @@ def make_vec_env(config: OmniConfig, num_envs: int, seed: int):
 
     class OmniResidualVecEnv(VecEnv):
         def __init__(self):
-            super().__init__(num_envs, OBSERVATION_SPACE, ACTION_SPACE)
+            super().__init__(num_envs, observation_space(config), ACTION_SPACE)
             self.config = config
             self.loop = ClosedLoop(config)
             self.rng = np.random.default_rng(seed)

@@ -8,7 +8,10 @@ saturated at +-u_max and held over one RK4 step. With ``env.residual_mode=increm
 the action moves the residual level instead, ``a_level <- clip(a_level + residual_rate * a, -1, 1)``: a
 rate-limited residual whose total variation per step is at most ``residual_rate * scale`` per axis. With
 ``env.residual_hold=foh`` the residual ramps linearly from the previous step's level to the new one over the
-step's ``decimation`` periods (first-order hold) instead of jumping at the step boundary. The same loop is the gymnasium env, the SB3 vector env
+step's ``decimation`` periods (first-order hold) instead of jumping at the step boundary. With
+``env.residual_prior > 0`` (and ``env.dhat_lead > 0``) the residual level is ``a - residual_prior * p / scale``
+(clipped), ``p`` the predicted disturbance of the observation [22:25]: an analytic prior that cancels the
+disturbance ahead of time, which the action corrects. The same loop is the gymnasium env, the SB3 vector env
 and the evaluation of all four controllers (PDC and SMC are the zero action), so what is trained is
 what is scored.
 
@@ -19,9 +22,14 @@ a residual needs to see a disturbance and the reference):
   [9]    phi_dot                                  [10:13] memberships h_1..h_3 (eq. 3)
   [13:16] previous applied u / u_max              [16:19] previous action a
   [19:22] r_dot (reference acceleration)
+  [22:25] only with env.dhat_lead > 0: the apparent disturbance predicted dhat_lead s ahead, / 2, by an
+          alpha-beta tracker (level l, slope s; gains g, h) on [6:9]: with the prediction p = l + s T and
+          the residual q = dhat - p, l <- p + g q, s <- s + h q / T, then l + s (dhat_lead + T / 2) (the
+          estimate is the mean over the last step, T / 2 old)
 Reward per env step: -(w_e int |r - y|^2 dt + w_u |a|^2 T + w_du |a - a_prev|^2 + w_tv TV(u)), T = decimation
 dt, TV(u) the total variation of the applied u over the step: summed over an episode the first term is
-w_e times the ISE of eq. (31) and the last w_tv times the chattering metric.
+w_e times the ISE of eq. (31) and the last w_tv times the chattering metric (a: the policy's residual
+level, without the prior of env.residual_prior).
 """
 
 from __future__ import annotations
@@ -34,7 +42,12 @@ from irobotics.envs.omni.scenarios import Conditions
 from irobotics.envs.omni.smc import FuzzySMC
 from irobotics.envs.omni.ts_fuzzy import PDCController, design_from_config, memberships
 
-OBS_DIM = 22
+OBS_DIM = 22  # without the disturbance prediction (env.dhat_lead = 0)
+
+
+def obs_dim(dhat_lead: float) -> int:
+    """Observation length: 22, or 25 with the disturbance prediction (``env.dhat_lead > 0``)."""
+    return OBS_DIM + (3 if dhat_lead > 0 else 0)
 E_SCALE, Z_SCALE, D_SCALE = 0.5, 0.5, 2.0
 
 
@@ -81,7 +94,7 @@ class _RefAt:
 
 
 class ClosedLoop:
-    def __init__(self, cfg, base: str | None = None, scale: float | None = None):
+    def __init__(self, cfg, base: str | None = None, scale: float | None = None, prior: bool = True):
         self.cfg = cfg
         self.base_name = cfg.base if base is None else base
         self.nominal = PlantParams.from_config(cfg)
@@ -97,6 +110,7 @@ class ClosedLoop:
         self.scale = (cfg.u_max if self.base_name == "none" else cfg.residual_scale) if scale is None else scale
         self.incremental = cfg.residual_mode == "increment" and self.base_name != "none"
         self.ramp = cfg.residual_hold == "foh" and self.base_name != "none"
+        self.prior = cfg.residual_prior if self.base_name != "none" and prior else 0.0  # prior=False: the base alone
         self.dt, self.dec = cfg.dt, cfg.decimation
         self.steps_per_episode = int(round(cfg.duration / (cfg.dt * cfg.decimation)))
         self.record = False
@@ -110,9 +124,11 @@ class ClosedLoop:
         check_finite(self.S)
         self.k = 0
         self._cache = {}
-        self.a_prev = np.zeros((n, 3))
+        self.a_prev = np.zeros((n, 3))  # the residual level (with the prior, if any)
+        self.corr_prev = np.zeros((n, 3))  # the policy's part of it
         self.u_prev = np.zeros((n, 3))
         self.dhat = np.zeros((n, 3))
+        self.d_level, self.d_slope = np.zeros((n, 3)), np.zeros((n, 3))  # alpha-beta tracker of dhat (dhat_lead > 0)
         self.record = record
         self.trace = {k: [] for k in ("t", "v", "r", "u", "u_base", "p", "p_ref", "s")} if record else None
         return self.obs()
@@ -158,6 +174,9 @@ class ClosedLoop:
         a = self.check_action(a)
         if self.incremental:  # the action moves the residual level (rate-limited residual)
             a = np.clip(self.a_prev + self.cfg.residual_rate * a, -1.0, 1.0)
+        corr = a  # what the policy sets: the effort and smoothness terms of the reward penalize this
+        if self.prior > 0:  # analytic prior: cancel the predicted disturbance; the action corrects it
+            a = np.clip(a - self.prior * self.predicted_disturbance() / self.scale, -1.0, 1.0)
         c, cond, dt = self.cfg, self.cond, self.dt
         err = np.zeros(self.n)
         v0 = self.S[:, 3:6].copy()
@@ -187,9 +206,14 @@ class ClosedLoop:
         check_finite(self.S, "omni state")
         T = dt * self.dec
         self.dhat = (self.S[:, 3:6] - v0 - pred) / T
-        reward = -(c.reward_error * err + c.reward_effort * (a**2).sum(1) * T + c.reward_smooth * ((a - self.a_prev) ** 2).sum(1)
+        if c.dhat_lead > 0:
+            g, h = c.dhat_gains
+            p = self.d_level + self.d_slope * T
+            q = self.dhat - p
+            self.d_level, self.d_slope = p + g * q, self.d_slope + h * q / T
+        reward = -(c.reward_error * err + c.reward_effort * (corr**2).sum(1) * T + c.reward_smooth * ((corr - self.corr_prev) ** 2).sum(1)
                    + c.reward_tv * tv)
-        self.a_prev, self.u_prev = a, u
+        self.a_prev, self.corr_prev, self.u_prev = a, corr, u
         return self.obs(), reward
 
     def obs(self) -> np.ndarray:
@@ -198,17 +222,25 @@ class ClosedLoop:
         ra = self._ref_at()
         r = ra.r
         h = memberships(v[:, 2], c.centres, c.membership, c.gaussian_sigma)
-        o = np.concatenate([(v - r) / E_SCALE, z / Z_SCALE, self.dhat / D_SCALE, v[:, 2:3], h, self.u_prev / c.u_max,
-                            self.a_prev, ra.rd], axis=1)
+        parts = [(v - r) / E_SCALE, z / Z_SCALE, self.dhat / D_SCALE, v[:, 2:3], h, self.u_prev / c.u_max, self.a_prev, ra.rd]
+        if c.dhat_lead > 0:
+            parts.append(self.predicted_disturbance() / D_SCALE)
+        o = np.concatenate(parts, axis=1)
         return o.astype(np.float32)
+
+    def predicted_disturbance(self) -> np.ndarray:
+        """(N, 3) the apparent disturbance dhat_lead s ahead, from the alpha-beta tracker (dhat_lead > 0)."""
+        c = self.cfg
+        return self.d_level + self.d_slope * (c.dhat_lead + c.dt * c.decimation / 2)
 
     def traces(self) -> dict:
         return {k: np.asarray(v) for k, v in self.trace.items()}
 
 
 def rollout(cfg, cond: Conditions, base: str, policy=None, scale: float | None = None) -> dict:
-    """Run a whole episode; ``policy(obs (N, 22)) -> (N, 3)`` or None (zero action). Returns the traces."""
-    loop = ClosedLoop(cfg, base=base, scale=scale)
+    """Run a whole episode; ``policy(obs (N, obs_dim(cfg.dhat_lead))) -> (N, 3)`` or None (the base controller
+    alone: zero action and no residual prior). Returns the traces."""
+    loop = ClosedLoop(cfg, base=base, scale=scale, prior=policy is not None)
     obs = loop.reset(cond, record=True)
     zero = np.zeros((cond.n, 3))
     while not loop.done:
