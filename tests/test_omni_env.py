@@ -154,23 +154,32 @@ def test_disturbance_prediction_is_an_alpha_beta_tracker_on_the_estimate():
     obs, _ = env.reset(seed=7)
     assert obs.shape == (25,) and env.observation_space.shape == (25,)
     np.testing.assert_array_equal(obs[22:], 0.0)
+    tracked = OmniResidualEnv(OmniConfig(**SHORT, dhat_lead=lead, dhat_gains=[g, h], obs_disturbance="tracked"))
+    tracked.reset(seed=7)
     T = cfg.dt * cfg.decimation
     level = slope = np.zeros(3)
     rng = np.random.default_rng(0)
     for _ in range(12):
-        obs, *_ = env.step(rng.uniform(-0.3, 0.3, 3).astype(np.float32))
+        a = rng.uniform(-0.3, 0.3, 3).astype(np.float32)
+        obs, *_ = env.step(a)
+        obs_t, *_ = tracked.step(a)
         dhat = env.loop.dhat[0]
         np.testing.assert_allclose(obs[6:9], dhat / D_SCALE, rtol=1e-6, atol=1e-7)
         pred = level + slope * T
         level, slope = pred + g * (dhat - pred), slope + h * (dhat - pred) / T
         np.testing.assert_allclose(obs[22:25], (level + slope * (lead + T / 2)) / D_SCALE, rtol=1e-5, atol=1e-6)
-    assert np.abs(obs[22:25]).max() > 0
+        # obs_disturbance=tracked: the same episode, [6:9] holds the tracker's level instead of the raw estimate
+        np.testing.assert_allclose(obs_t[6:9], level / D_SCALE, rtol=1e-5, atol=1e-6)
+        np.testing.assert_array_equal(np.delete(obs_t, [6, 7, 8]), np.delete(obs, [6, 7, 8]))
+    assert np.abs(obs[22:25]).max() > 0 and not np.allclose(obs_t[6:9], obs[6:9])
     assert OmniResidualEnv(OmniConfig(**SHORT)).observation_space.shape == (22,)
     for bad in ([0.0, 0.2], [0.5, 3.5], [0.3]):
         with pytest.raises(Exception, match="dhat_gains"):
             OmniConfig(dhat_gains=bad)
     with pytest.raises(Exception, match="dhat_lead"):
         OmniConfig(dhat_lead=-0.1)
+    with pytest.raises(Exception, match="obs_disturbance"):
+        OmniConfig(obs_disturbance="tracked")  # no tracker without dhat_lead
 
 
 def test_residual_prior_cancels_the_predicted_disturbance_and_the_action_adds_to_it():

@@ -64,8 +64,9 @@ env:
   - 0.3
   - 0.2
   residual_prior: 0.15
+  obs_disturbance: raw
   reward_error: 100.0
-  reward_effort: 30.0
+  reward_effort: 100.0
   reward_smooth: 0.1
   reward_tv: 1.5
   train_scenarios:

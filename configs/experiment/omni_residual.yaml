@@ -12,13 +12,13 @@ env:
   # session 5, chosen on the dev seeds 500,000-500,019 only (README, omni results): the residual ramps over the
   # env step; the observation carries the disturbance predicted 0.6 s ahead (alpha-beta tracker, g 0.3, h 0.2);
   # the residual is an analytic prior, -0.15 x that prediction, plus SAC's correction, whose size the reward
-  # penalizes (effort weight 30): on dev, prior alone ISE -52 % / -36 %, TV -3.7 % / -1.3 %; with the correction
-  # ISE -57 % / -43 %, TV -0.4 % / +0.9 %
+  # penalizes (effort weight 100): on dev, prior alone ISE -52.3 % / -35.6 %, TV -3.7 % / -1.3 %; with the
+  # correction ISE -53.3 % / -39.2 %, TV -2.4 % / -0.4 % (effort 30: -57.0 % / -43.3 %, TV -0.4 % / +0.9 %)
   residual_hold: foh
   dhat_lead: 0.6
   dhat_gains: [0.3, 0.2]
   residual_prior: 0.15
-  reward_effort: 30.0
+  reward_effort: 100.0
 eval:
   episodes: 20
   seed_base: 1000000

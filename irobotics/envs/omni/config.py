@@ -81,6 +81,9 @@ class OmniConfig:
     # > 0 (needs dhat_lead > 0): the residual level is this analytic prior, -residual_prior x the predicted
     # disturbance / residual_scale, plus the policy's action (clipped to [-1, 1]); the policy learns a correction
     residual_prior: float = 0.0
+    # raw: observation [6:9] is the per-step disturbance estimate; tracked: the alpha-beta tracker's level instead
+    # (smoother; needs dhat_lead > 0)
+    obs_disturbance: str = "raw"
     reward_error: float = 100.0  # weight of int |e|^2 dt over the env step
     reward_effort: float = 0.01  # weight of |a|^2 dt
     reward_smooth: float = 0.1  # weight of |a - a_prev|^2
@@ -114,6 +117,8 @@ class OmniConfig:
               f"must be in [0, 2], got {self.residual_prior}")
         check(self.residual_prior == 0 or (self.dhat_lead > 0 and self.residual_mode == "absolute"), "env.residual_prior",
               "needs env.dhat_lead > 0 (the prior cancels the predicted disturbance) and env.residual_mode=absolute")
+        check(self.obs_disturbance in ("raw", "tracked"), "env.obs_disturbance", f"must be raw or tracked, got {self.obs_disturbance!r}")
+        check(self.obs_disturbance == "raw" or self.dhat_lead > 0, "env.obs_disturbance", "tracked needs env.dhat_lead > 0 (the tracker)")
         check(math.isfinite(self.dhat_lead) and 0 <= self.dhat_lead <= 2, "env.dhat_lead", f"must be in [0, 2] s, got {self.dhat_lead}")
         check(len(self.dhat_gains) == 2 and 0 < self.dhat_gains[0] <= 1 and 0 < self.dhat_gains[1] < 4 - 2 * self.dhat_gains[0],
               "env.dhat_gains", f"needs [g, h] with 0 < g <= 1 and 0 < h < 4 - 2 g (a stable alpha-beta tracker), got {self.dhat_gains}")

@@ -25,7 +25,8 @@ a residual needs to see a disturbance and the reference):
   [22:25] only with env.dhat_lead > 0: the apparent disturbance predicted dhat_lead s ahead, / 2, by an
           alpha-beta tracker (level l, slope s; gains g, h) on [6:9]: with the prediction p = l + s T and
           the residual q = dhat - p, l <- p + g q, s <- s + h q / T, then l + s (dhat_lead + T / 2) (the
-          estimate is the mean over the last step, T / 2 old)
+          estimate is the mean over the last step, T / 2 old); env.obs_disturbance=tracked puts the level l
+          in [6:9] instead of the raw estimate
 Reward per env step: -(w_e int |r - y|^2 dt + w_u |a|^2 T + w_du |a - a_prev|^2 + w_tv TV(u)), T = decimation
 dt, TV(u) the total variation of the applied u over the step: summed over an episode the first term is
 w_e times the ISE of eq. (31) and the last w_tv times the chattering metric (a: the policy's residual
@@ -222,7 +223,8 @@ class ClosedLoop:
         ra = self._ref_at()
         r = ra.r
         h = memberships(v[:, 2], c.centres, c.membership, c.gaussian_sigma)
-        parts = [(v - r) / E_SCALE, z / Z_SCALE, self.dhat / D_SCALE, v[:, 2:3], h, self.u_prev / c.u_max, self.a_prev, ra.rd]
+        dist = self.d_level if c.obs_disturbance == "tracked" else self.dhat
+        parts = [(v - r) / E_SCALE, z / Z_SCALE, dist / D_SCALE, v[:, 2:3], h, self.u_prev / c.u_max, self.a_prev, ra.rd]
         if c.dhat_lead > 0:
             parts.append(self.predicted_disturbance() / D_SCALE)
         o = np.concatenate(parts, axis=1)
