@@ -127,3 +127,11 @@ def test_policy_trained_with_the_disturbance_prediction_takes_25_values(tmp_path
                                                                      "env.residual_prior=0.0"]))
     with pytest.raises(CheckpointError, match="dhat_lead"):
         _load(cfg, path)
+    # the published checkpoint: a different prior is named too, the trained settings load
+    published = Path(__file__).resolve().parents[1] / "checkpoints/omni_residual"
+    with initialize_config_dir(str(Path(__file__).resolve().parents[1] / "configs"), version_base="1.3"):
+        same = validate(compose(config_name="eval", overrides=["experiment=omni_residual"]))
+        other = validate(compose(config_name="eval", overrides=["experiment=omni_residual", "env.residual_prior=0.3"]))
+    assert _load(same, published)[0].obs_dim == 25
+    with pytest.raises(CheckpointError, match="residual_prior"):
+        _load(other, published)

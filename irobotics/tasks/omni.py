@@ -29,6 +29,8 @@ from irobotics.errors import CheckpointError, ConfigError
 from irobotics.run import Run, markdown_table
 
 CONTROLLERS = ("pdc", "smc", "smc_residual", "rl_only")
+# env fields that define a policy's observation and the prior added to its action (checked against the checkpoint)
+INTERFACE_FIELDS = ("dhat_lead", "dhat_gains", "residual_prior", "obs_disturbance")
 KIND = "omni_residual"
 
 
@@ -101,10 +103,14 @@ def _load(cfg: RunConfig, checkpoint) -> tuple[object | None, str, dict | None]:
     pol = load_checkpoint(path)
     if getattr(pol, "kind", None) != KIND:
         raise CheckpointError(f"{path}: not an {KIND} checkpoint")
-    trained = float((pol.config.get("env") or {}).get("dhat_lead", 0.0))
-    if (trained > 0) != (cfg.env.dhat_lead > 0):
-        raise CheckpointError(f"{path}: its policies were trained with env.dhat_lead={trained}, this run has "
-                              f"env.dhat_lead={cfg.env.dhat_lead} (observation {obs_dim(trained)} vs {obs_dim(cfg.env.dhat_lead)} values)")
+    # what the policies observe and what the env adds to their action must be what they were trained with
+    trained_env, default = pol.config.get("env") or {}, OmniConfig()
+    differ = [f"env.{k}={trained_env.get(k, getattr(default, k))!r} in training, {getattr(cfg.env, k)!r} here"
+              for k in INTERFACE_FIELDS if trained_env.get(k, getattr(default, k)) != getattr(cfg.env, k)]
+    if differ:
+        dims = obs_dim(float(trained_env.get("dhat_lead", 0.0))), obs_dim(cfg.env.dhat_lead)
+        raise CheckpointError(f"{path}: its policies do not fit this env ({'; '.join(differ)}; observation {dims[0]} vs "
+                              f"{dims[1]} values): evaluate it with the env settings it was trained with")
     return pol, str(path), read_checkpoint(path).meta.get("training")
 
 
