@@ -18,14 +18,16 @@ from irobotics.checkpoint import Checkpoint
 KIND = "omni_residual"
 
 
-def build_actor(net_arch: list[int], obs_dim: int = 22):
+def build_actor(net_arch: list[int], obs_dim: int | None = None):
+    """The SAC actor for ``obs_dim`` observations (default: the 22 without the disturbance prediction)."""
     import torch
     from gymnasium import spaces
     from stable_baselines3.sac.policies import SACPolicy
 
     from irobotics.envs.omni.envs import ACTION_SPACE
+    from irobotics.envs.omni.sim import OBS_DIM
 
-    obs_space = spaces.Box(-np.inf, np.inf, (obs_dim,), np.float32)
+    obs_space = spaces.Box(-np.inf, np.inf, (obs_dim or OBS_DIM,), np.float32)
     policy = SACPolicy(obs_space, ACTION_SPACE, lr_schedule=lambda _: 0.0, net_arch=list(net_arch))
     return policy.actor.to(torch.device("cpu")).eval()
 
