@@ -205,3 +205,26 @@ def test_residual_prior_cancels_the_predicted_disturbance_and_the_action_adds_to
     assert np.abs(np.asarray(want)).max() > 0.05  # the prior did act
     with pytest.raises(Exception, match="residual_prior"):
         OmniConfig(residual_prior=0.2)  # without the prediction
+
+
+def test_residual_filter_low_passes_the_policy_part():
+    """env.residual_filter=tau: the policy's part c of the residual level follows c <- c + T/(tau+T) (a - c)."""
+    tau, scale = 0.15, 0.5
+    cfg = OmniConfig(**SHORT, residual_filter=tau, residual_scale=scale)
+    env = OmniResidualEnv(cfg)
+    env.reset(seed=2)
+    env.loop.record = True
+    env.loop.trace = {key: [] for key in ("t", "v", "r", "u", "u_base", "p", "p_ref", "s")}
+    T = cfg.dt * cfg.decimation
+    actions = [np.full(3, 0.8), np.full(3, 0.8), np.full(3, -0.6), np.zeros(3)]
+    c, want = np.zeros(3), []
+    for a in actions:
+        c = c + T / (tau + T) * (a - c)
+        want.append(c)
+        env.step(a.astype(np.float32))
+    tr = env.loop.traces()
+    got = (tr["u"][:, 0] - tr["u_base"][:, 0]) / scale
+    np.testing.assert_allclose(got, np.repeat(want, cfg.decimation, axis=0), atol=1e-6)
+    assert 0 < want[0][0] < 0.8
+    with pytest.raises(Exception, match="residual_filter"):
+        OmniConfig(residual_filter=-1.0)

@@ -84,6 +84,9 @@ class OmniConfig:
     # raw: observation [6:9] is the per-step disturbance estimate; tracked: the alpha-beta tracker's level instead
     # (smoother; needs dhat_lead > 0)
     obs_disturbance: str = "raw"
+    # > 0: time constant (s) of a first-order low-pass on the policy's part of the residual, per env step
+    # (c <- c + T / (residual_filter + T) (a - c)): the correction cannot jump; 0 = off
+    residual_filter: float = 0.0
     reward_error: float = 100.0  # weight of int |e|^2 dt over the env step
     reward_effort: float = 0.01  # weight of |a|^2 dt
     reward_smooth: float = 0.1  # weight of |a - a_prev|^2
@@ -117,6 +120,8 @@ class OmniConfig:
               f"must be in [0, 2], got {self.residual_prior}")
         check(self.residual_prior == 0 or (self.dhat_lead > 0 and self.residual_mode == "absolute"), "env.residual_prior",
               "needs env.dhat_lead > 0 (the prior cancels the predicted disturbance) and env.residual_mode=absolute")
+        check(math.isfinite(self.residual_filter) and 0 <= self.residual_filter <= 5, "env.residual_filter",
+              f"must be in [0, 5] s, got {self.residual_filter}")
         check(self.obs_disturbance in ("raw", "tracked"), "env.obs_disturbance", f"must be raw or tracked, got {self.obs_disturbance!r}")
         check(self.obs_disturbance == "raw" or self.dhat_lead > 0, "env.obs_disturbance", "tracked needs env.dhat_lead > 0 (the tracker)")
         check(math.isfinite(self.dhat_lead) and 0 <= self.dhat_lead <= 2, "env.dhat_lead", f"must be in [0, 2] s, got {self.dhat_lead}")

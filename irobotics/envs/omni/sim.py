@@ -11,7 +11,8 @@ rate-limited residual whose total variation per step is at most ``residual_rate 
 step's ``decimation`` periods (first-order hold) instead of jumping at the step boundary. With
 ``env.residual_prior > 0`` (and ``env.dhat_lead > 0``) the residual level is ``a - residual_prior * p / scale``
 (clipped), ``p`` the predicted disturbance of the observation [22:25]: an analytic prior that cancels the
-disturbance ahead of time, which the action corrects. The same loop is the gymnasium env, the SB3 vector env
+disturbance ahead of time, which the action corrects. With ``env.residual_filter = tau > 0`` the action's part
+passes a first-order low-pass first, ``c <- c + T / (tau + T) (a - c)`` per env step. The same loop is the gymnasium env, the SB3 vector env
 and the evaluation of all four controllers (PDC and SMC are the zero action), so what is trained is
 what is scored.
 
@@ -112,6 +113,8 @@ class ClosedLoop:
         self.incremental = cfg.residual_mode == "increment" and self.base_name != "none"
         self.ramp = cfg.residual_hold == "foh" and self.base_name != "none"
         self.prior = cfg.residual_prior if self.base_name != "none" and prior else 0.0  # prior=False: the base alone
+        T = cfg.dt * cfg.decimation
+        self.filter = T / (cfg.residual_filter + T) if cfg.residual_filter > 0 and self.base_name != "none" else 0.0
         self.dt, self.dec = cfg.dt, cfg.decimation
         self.steps_per_episode = int(round(cfg.duration / (cfg.dt * cfg.decimation)))
         self.record = False
@@ -176,6 +179,8 @@ class ClosedLoop:
         if self.incremental:  # the action moves the residual level (rate-limited residual)
             a = np.clip(self.a_prev + self.cfg.residual_rate * a, -1.0, 1.0)
         corr = a  # what the policy sets: the effort and smoothness terms of the reward penalize this
+        if self.filter > 0:  # first-order low-pass on the policy's part (state: the previous step's part)
+            corr = a = self.corr_prev + self.filter * (corr - self.corr_prev)
         if self.prior > 0:  # analytic prior: cancel the predicted disturbance; the action corrects it
             a = np.clip(a - self.prior * self.predicted_disturbance() / self.scale, -1.0, 1.0)
         c, cond, dt = self.cfg, self.cond, self.dt
