@@ -37,35 +37,23 @@ from _common import write_result  # benchmarks/ is on sys.path when a script run
 SCENARIOS = ("regulation", "tracking")
 
 
-def oracle_rollout(cfg: OmniConfig, cond, alpha: float) -> dict:
-    loop = ClosedLoop(cfg, base="smc")
-    loop.reset(cond, record=True)
-    p = cond.plant
-    b = np.stack([p.b_xy, p.b_xy, p.b_phi], axis=1)
-    while not loop.done:
-        d = cond.dist(loop.t, loop.S[:, 3:6])
-        loop.step(np.clip(-alpha * d / b / loop.scale, -1.0, 1.0))
-    return loop.traces()
-
-
-def lead_oracle_rollout(cfg: OmniConfig, cond, alpha: float, tau: float) -> dict:
+def oracle_rollout(cfg: OmniConfig, cond, alpha: float, tau: float = 0.0) -> dict:
+    """The SMC plus -alpha x the true disturbance, its time part (step + sine) taken ``tau`` s ahead."""
     loop = ClosedLoop(cfg, base="smc")
     loop.reset(cond, record=True)
     p, dist = cond.plant, cond.dist
     b = np.stack([p.b_xy, p.b_xy, p.b_phi], axis=1)
     while not loop.done:
-        d = dist(loop.t, loop.S[:, 3:6]) + dist.time_part(loop.t + tau) - dist.time_part(loop.t)
+        d = dist(loop.t, loop.S[:, 3:6])
+        if tau:
+            d = d + dist.time_part(loop.t + tau) - dist.time_part(loop.t)
         loop.step(np.clip(-alpha * d / b / loop.scale, -1.0, 1.0))
     return loop.traces()
 
 
 def predicted_rollout(cfg: OmniConfig, cond, alpha: float) -> dict:
     """-alpha x the env's observed disturbance prediction (needs cfg.dhat_lead > 0)."""
-    loop = ClosedLoop(cfg, base="smc")
-    obs = loop.reset(cond, record=True)
-    while not loop.done:
-        obs, _ = loop.step(np.clip(-alpha * obs[:, 22:25] * D_SCALE / loop.scale, -1.0, 1.0))
-    return loop.traces()
+    return rollout(cfg, cond, "smc", policy=lambda obs: np.clip(-alpha * obs[:, 22:25] * D_SCALE / cfg.residual_scale, -1.0, 1.0))
 
 
 def _score(cfg, tr, e0: np.ndarray, tv0: float) -> dict:
@@ -84,7 +72,7 @@ def lead_rows(seeds) -> list[dict]:
         for alpha in (0.3, 0.5, 1.0):
             for tau in (0.0, 0.1, 0.2, 0.3):
                 r = {"family": "future_oracle", "hold": "foh", "scenario": sc, "alpha": alpha, "tau": tau,
-                     **_score(cfg, lead_oracle_rollout(cfg, cond, alpha, tau), e0, tv0)}
+                     **_score(cfg, oracle_rollout(cfg, cond, alpha, tau), e0, tv0)}
                 rows.append(r)
         for lead, gains in ((0.45, [0.3, 0.2]), (0.6, [0.3, 0.2]), (0.6, [0.4, 0.2]), (0.45, [0.3, 0.25])):
             pcfg = OmniConfig(residual_hold="foh", dhat_lead=lead, dhat_gains=gains)

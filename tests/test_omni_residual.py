@@ -112,7 +112,7 @@ def test_policy_trained_with_the_disturbance_prediction_takes_25_values(tmp_path
     from irobotics.tasks.omni import _load
 
     torch.manual_seed(1)
-    res = ResidualPolicy(build_actor([16, 16], 25))
+    res = ResidualPolicy(build_actor([16, 16], dhat_lead=0.6))
     path = save_checkpoint(tmp_path / "ckpt", res.state_dict("residual"),
                            {"agent": {"net_arch": [16, 16]}, "env": {"dhat_lead": 0.6}}, kind="omni_residual",
                            experiment="test", step=1)

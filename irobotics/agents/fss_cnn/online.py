@@ -20,7 +20,7 @@ Section IV-B): a recall phase, and a training phase entered when a presented pat
 
 ``predict`` takes the top stage's product in bfloat16 where the CPU does that faster (AMX, AVX512-BF16)
 and recomputes in float32 every row whose two best classes are closer than the rounding bound
-(:func:`bf16_dot_error`): the winners are the float32 path's, ~1.25x faster on the dev machine's digits.
+(:func:`bf16_dot_error`): the winners are the float32 path's, 1.10-1.31x faster on the dev machine's digits (benchmark, same runs).
 ``scores`` and ``learn`` stay in float32.
 
 Patterns must be (19, 19) or (N, 19, 19) arrays of booleans or of 0/1 values; labels must be one of

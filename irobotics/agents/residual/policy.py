@@ -18,17 +18,14 @@ from irobotics.checkpoint import Checkpoint
 KIND = "omni_residual"
 
 
-def build_actor(net_arch: list[int], obs_dim: int | None = None):
-    """The SAC actor for ``obs_dim`` observations (default: the 22 without the disturbance prediction)."""
+def build_actor(net_arch: list[int], dhat_lead: float = 0.0):
+    """The SAC actor for the observation of an env with ``env.dhat_lead`` (22 values, 25 with the prediction)."""
     import torch
-    from gymnasium import spaces
     from stable_baselines3.sac.policies import SACPolicy
 
-    from irobotics.envs.omni.envs import ACTION_SPACE
-    from irobotics.envs.omni.sim import OBS_DIM
+    from irobotics.envs.omni.envs import ACTION_SPACE, observation_space
 
-    obs_space = spaces.Box(-np.inf, np.inf, (obs_dim or OBS_DIM,), np.float32)
-    policy = SACPolicy(obs_space, ACTION_SPACE, lr_schedule=lambda _: 0.0, net_arch=list(net_arch))
+    policy = SACPolicy(observation_space(dhat_lead), ACTION_SPACE, lr_schedule=lambda _: 0.0, net_arch=list(net_arch))
     return policy.actor.to(torch.device("cpu")).eval()
 
 
@@ -73,14 +70,12 @@ class ResidualPolicy:
         net_arch = (ckpt.config.get("agent") or {}).get("net_arch")
         if net_arch is None:
             raise ValueError("config.yaml lacks agent.net_arch")
-        from irobotics.envs.omni.sim import obs_dim
-
-        dim = obs_dim(float((ckpt.config.get("env") or {}).get("dhat_lead", 0.0)))
+        dhat_lead = float((ckpt.config.get("env") or {}).get("dhat_lead", 0.0))
         policies = {}
         for mode in ("residual", "rl_only"):
             sd = {k[len(mode) + 1:]: v for k, v in ckpt.tensors.items() if k.startswith(mode + ".")}
             if sd:
-                actor = build_actor(list(net_arch), dim)
+                actor = build_actor(list(net_arch), dhat_lead)
                 actor.load_state_dict(sd, strict=True)
                 policies[mode] = actor
         if "residual" not in policies:

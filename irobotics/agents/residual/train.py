@@ -9,7 +9,6 @@ from pathlib import Path
 from irobotics.agents.residual.config import SACResidualConfig
 from irobotics.agents.residual.policy import ResidualPolicy, build_actor
 from irobotics.envs.omni.config import OmniConfig
-from irobotics.envs.omni.sim import obs_dim
 
 
 def _callback(total: int, limit_s: float, progress: bool, desc: str, log=None, log_every: int = 10_000):
@@ -88,7 +87,7 @@ def train_sac(env_cfg: OmniConfig, agent: SACResidualConfig, seed: int, base: st
                                       save_every=agent.save_every, extra_state=cb.state, on_resume=cb.restore)
     finally:
         cb.close()
-    actor = build_actor(list(agent.net_arch), obs_dim(env_cfg.dhat_lead))
+    actor = build_actor(list(agent.net_arch), env_cfg.dhat_lead)
     actor.load_state_dict(model.actor.state_dict(), strict=True)
     extra = cb.state() if hasattr(cb, "t0") else prog.get("extra", {})  # a finished snapshot trains nothing
     summary = {"base": base, "timesteps": int(model.num_timesteps), "wall_s": float(extra.get("elapsed_s", 0.0)),

@@ -25,8 +25,9 @@ from irobotics.envs.omni.sim import ClosedLoop, obs_dim
 ACTION_SPACE = spaces.Box(-1.0, 1.0, (3,), np.float32)
 
 
-def observation_space(config: OmniConfig) -> spaces.Box:
-    return spaces.Box(-np.inf, np.inf, (obs_dim(config.dhat_lead),), np.float32)
+def observation_space(dhat_lead: float = 0.0) -> spaces.Box:
+    """22 values, or 25 with the disturbance prediction (``env.dhat_lead > 0``)."""
+    return spaces.Box(-np.inf, np.inf, (obs_dim(dhat_lead),), np.float32)
 
 
 def _config(config, kwargs) -> OmniConfig:
@@ -41,7 +42,7 @@ class OmniResidualEnv(gymnasium.Env):
     def __init__(self, config: OmniConfig | None = None, **kwargs):
         self.config = _config(config, kwargs)
         self.loop = ClosedLoop(self.config)
-        self.observation_space = observation_space(self.config)
+        self.observation_space = observation_space(self.config.dhat_lead)
         self.action_space = ACTION_SPACE
 
     def reset(self, *, seed=None, options=None):
@@ -63,7 +64,7 @@ def make_vec_env(config: OmniConfig, num_envs: int, seed: int):
 
     class OmniResidualVecEnv(VecEnv):
         def __init__(self):
-            super().__init__(num_envs, observation_space(config), ACTION_SPACE)
+            super().__init__(num_envs, observation_space(config.dhat_lead), ACTION_SPACE)
             self.config = config
             self.loop = ClosedLoop(config)
             self.rng = np.random.default_rng(seed)
