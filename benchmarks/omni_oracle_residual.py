@@ -18,6 +18,13 @@ Two more families (session 5), both with the residual ramped over the env step (
 only what the policy sees: ``-alpha`` times the env's own disturbance prediction (observation [22:25],
 ``env.dhat_lead``, an alpha-beta tracker on the per-step estimate). The SMC lags the disturbance; cancelling
 it ahead of time cuts the ISE and lowers the chattering together.
+
+Session 6, ``prior_rows``: the env's three analytic priors alone (zero action), on 100 dev conditions (seeds
+500,000..500,099, ``--prior-conditions``): ``env.residual_prior`` k (-k x the disturbance predicted 0.6 s ahead)
+and ``env.residual_soften`` b (the SMC's switching term blended towards a wider boundary layer Phi2,
+``env.residual_soft_boundary``) and ``env.residual_kp`` (velocity-error feedback -kp (y - r)). Besides the means, each row gives the share of 20,000 random 20-condition subsets
+(what one evaluation set holds) on which the chattering is above the SMC's (``p_tv_above_smc``) and on which the ISE
+reduction is under 30 % (``p_ise_under_30pct``).
 """
 
 from __future__ import annotations
@@ -86,11 +93,42 @@ def lead_rows(seeds) -> list[dict]:
     return rows
 
 
+SOFTEN = [(0.0, 0.15), (0.3, 0.15), (0.5, 0.15), (0.5, 0.2), (0.7, 0.15), (0.7, 0.2), (1.0, 0.15)]  # (b, Phi2)
+
+
+def prior_rows(seeds) -> list[dict]:
+    rows, rng = [], np.random.default_rng(0)
+    idx = rng.integers(0, len(seeds), (20_000, 20))
+    base_cfg = OmniConfig(residual_hold="foh")
+    zero = lambda obs: np.zeros((len(obs), 3))  # noqa: E731  the priors alone
+    for sc in SCENARIOS:
+        cond = eval_conditions(base_cfg, sc, seeds)
+        base = rollout(base_cfg, cond, "smc")
+        e0, tv0 = M.ise(base["r"] - base["v"], base_cfg.dt), M.chattering(base["u"])
+        grid = [(k, b, p, kp) for k in (0.15, 0.2, 0.25) for b, p in SOFTEN for kp in (0.0, 0.3, 0.5, 0.7, 1.0)]
+        for k, soften, phi2, kp in grid:
+            cfg = OmniConfig(residual_hold="foh", dhat_lead=0.6, dhat_gains=[0.3, 0.2], residual_prior=k,
+                             residual_soften=soften, residual_soft_boundary=phi2, residual_kp=kp)
+            tr = rollout(cfg, cond, "smc", policy=zero)
+            e, tv = M.ise(tr["r"] - tr["v"], cfg.dt), M.chattering(tr["u"])
+            sub_tv = tv[idx].mean(1) / tv0[idx].mean(1) - 1
+            sub_ise = 1 - e[idx].mean(1) / e0[idx].mean(1)
+            r = {"family": "priors", "scenario": sc, "residual_prior": k, "residual_soften": soften,
+                 "residual_soft_boundary": phi2, "residual_kp": kp, **_score(cfg, tr, e0, tv0.mean()),
+                 "p_tv_above_smc": float((sub_tv > 0).mean()), "p_ise_under_30pct": float((sub_ise < 0.3).mean())}
+            rows.append(r)
+            print(f"priors {sc:10s} k {k:.2f} soften {soften:.1f} Phi2 {phi2:.2f} kp {kp:.1f}: ISE {100 * r['ise_change']:+6.1f} %, "
+                  f"worst {r['worst_ratio']:.3f}, chattering {100 * r['tv_change']:+5.1f} %, "
+                  f"P(TV > SMC) {r['p_tv_above_smc']:.3f}, P(ISE red. < 30 %) {r['p_ise_under_30pct']:.3f}")
+    return rows
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--out", default="benchmarks/results/omni_oracle_residual.json")
     ap.add_argument("--seed", type=int, default=500_000)
     ap.add_argument("--conditions", type=int, default=20)
+    ap.add_argument("--prior-conditions", type=int, default=100)
     args = ap.parse_args()
     seeds = list(range(args.seed, args.seed + args.conditions))
     rows, t0 = [], time.perf_counter()
@@ -109,7 +147,10 @@ def main() -> None:
                 print(f"decimation {decimation} {sc:10s} alpha {alpha:.2f}: ISE {100 * (ise / ise0 - 1):+6.1f} %, "
                       f"chattering {100 * (tv / tv0 - 1):+5.1f} %")
     lead = lead_rows(seeds)
+    prior_seeds = list(range(args.seed, args.seed + args.prior_conditions))
+    priors = prior_rows(prior_seeds)
     path = write_result(args.out, {"seeds": [seeds[0], seeds[-1]], "rows": rows, "lead_rows": lead,
+                                   "prior_seeds": [prior_seeds[0], prior_seeds[-1]], "prior_rows": priors,
                                    "wall_s": time.perf_counter() - t0})
     print(f"wrote {path}")
 

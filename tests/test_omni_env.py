@@ -207,6 +207,82 @@ def test_residual_prior_cancels_the_predicted_disturbance_and_the_action_adds_to
         OmniConfig(residual_prior=0.2)  # without the prediction
 
 
+def test_residual_soften_is_the_smc_with_a_wider_boundary_layer():
+    """env.residual_soften=1 with the residual applied every control period (decimation 1, zoh) and a zero action:
+    u = u_smc(Phi) + eta (sat(s/Phi) - sat(s/Phi2)) is the fuzzy SMC whose boundary layer is Phi2, so the closed
+    loop must follow a plain SMC with smc_boundary = Phi2 step for step; with soften b < 1 the held residual is
+    b eta (sat(s/Phi) - sat(s/Phi2)), s computed from the observation (e, z) before the step."""
+    from irobotics.envs.omni.scenarios import eval_conditions
+    from irobotics.envs.omni.sim import E_SCALE, Z_SCALE, ClosedLoop, rollout
+
+    short = {**SHORT, "decimation": 1}
+    soft = OmniConfig(**short, residual_soften=1.0, residual_soft_boundary=0.3)
+    wide = OmniConfig(**short, smc_boundary=0.3)
+    for sc in ("regulation", "tracking"):
+        cond = eval_conditions(soft, sc, [3, 4, 5])
+        a = rollout(soft, cond, "smc", policy=lambda o: np.zeros((len(o), 3)))
+        b = rollout(wide, cond, "smc")
+        np.testing.assert_allclose(a["u"], b["u"], atol=1e-9)
+        np.testing.assert_allclose(a["v"], b["v"], atol=1e-9)
+        assert not np.allclose(a["u"], rollout(soft, cond, "smc")["u"], atol=1e-3)  # it changed the SMC's u
+    beta, phi2 = 0.4, 0.2
+    cfg = OmniConfig(**SHORT, residual_soften=beta, residual_soft_boundary=phi2)
+    env = OmniResidualEnv(cfg)
+    obs, _ = env.reset(seed=5)
+    env.loop.record = True
+    env.loop.trace = {key: [] for key in ("t", "v", "r", "u", "u_base", "p", "p_ref", "s")}
+    K, eta, phi = np.asarray(cfg.smc_K), cfg.smc_eta, cfg.smc_boundary
+    want = []
+    for _ in range(8):
+        s = obs[0:3] * E_SCALE + K * obs[3:6] * Z_SCALE
+        a = np.full(3, 0.1, dtype=np.float32)
+        want.append(np.clip(a + beta * eta * (np.clip(s / phi, -1, 1) - np.clip(s / phi2, -1, 1)) / cfg.residual_scale, -1, 1))
+        obs, *_ = env.step(a)
+    tr = env.loop.traces()
+    got = (tr["u"][:, 0] - tr["u_base"][:, 0]) / cfg.residual_scale
+    np.testing.assert_allclose(got, np.repeat(want, cfg.decimation, axis=0), atol=1e-5)
+    assert np.abs(np.asarray(want) - 0.1).max() > 0.05  # the softening did act
+    with pytest.raises(Exception, match="residual_soft_boundary"):
+        OmniConfig(residual_soften=0.5, residual_soft_boundary=0.05)  # not wider than smc_boundary
+    with pytest.raises(Exception, match="residual_soften"):
+        OmniConfig(residual_soften=1.5)
+    with pytest.raises(ValueError, match="residual_soften"):
+        ClosedLoop(cfg, base="pdc")
+    assert ClosedLoop(cfg, base="none").soften == 0  # the RL policy alone gets no prior
+
+
+def test_residual_kp_feeds_back_the_velocity_error_with_the_other_priors():
+    """env.residual_kp with the two other priors: the held residual level is
+    clip(a - k p / scale + b eta (sat(s/Phi) - sat(s/Phi2)) / scale - kp e / scale), every term built by hand from
+    the observation the policy saw before the step (p = [22:25], e = [0:3], s = e + K z)."""
+    from irobotics.envs.omni.sim import D_SCALE, E_SCALE, Z_SCALE
+
+    k, beta, phi2, kp, scale = 0.2, 0.5, 0.2, 0.7, 0.8
+    cfg = OmniConfig(**SHORT, dhat_lead=0.6, residual_prior=k, residual_soften=beta, residual_soft_boundary=phi2,
+                     residual_kp=kp, residual_scale=scale)
+    env = OmniResidualEnv(cfg)
+    obs, _ = env.reset(seed=7)
+    env.loop.record = True
+    env.loop.trace = {key: [] for key in ("t", "v", "r", "u", "u_base", "p", "p_ref", "s")}
+    K, eta, phi = np.asarray(cfg.smc_K), cfg.smc_eta, cfg.smc_boundary
+    rng = np.random.default_rng(3)
+    want, fb = [], []
+    for _ in range(10):
+        a = rng.uniform(-0.1, 0.1, 3).astype(np.float32)
+        e, z = obs[0:3] * E_SCALE, obs[3:6] * Z_SCALE
+        fb.append(kp * e / scale)
+        s = e + K * z
+        level = (-k * obs[22:25] * D_SCALE + beta * eta * (np.clip(s / phi, -1, 1) - np.clip(s / phi2, -1, 1)) - kp * e) / scale
+        want.append(np.clip(a + level, -1, 1))
+        obs, *_ = env.step(a)
+    tr = env.loop.traces()
+    got = (tr["u"][:, 0] - tr["u_base"][:, 0]) / scale
+    np.testing.assert_allclose(got, np.repeat(want, cfg.decimation, axis=0), atol=1e-5)
+    assert np.abs(np.asarray(fb)).max() > 0.05  # the feedback term did act
+    with pytest.raises(Exception, match="residual_kp"):
+        OmniConfig(residual_kp=-0.5)
+
+
 def test_residual_filter_low_passes_the_policy_part():
     """env.residual_filter=tau: the policy's part c of the residual level follows c <- c + T/(tau+T) (a - c)."""
     tau, scale = 0.15, 0.5

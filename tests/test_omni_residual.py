@@ -124,7 +124,7 @@ def test_policy_trained_with_the_disturbance_prediction_takes_25_values(tmp_path
     register_all()
     with initialize_config_dir(str(Path(__file__).resolve().parents[1] / "configs"), version_base="1.3"):
         cfg = validate(compose(config_name="eval", overrides=["experiment=omni_residual", "env.dhat_lead=0.0",
-                                                                     "env.residual_prior=0.0"]))
+                                                                     "env.residual_prior=0.0", "env.obs_disturbance=raw"]))
     with pytest.raises(CheckpointError, match="dhat_lead"):
         _load(cfg, path)
     # the published checkpoint: a different prior is named too, the trained settings load
@@ -132,6 +132,10 @@ def test_policy_trained_with_the_disturbance_prediction_takes_25_values(tmp_path
     with initialize_config_dir(str(Path(__file__).resolve().parents[1] / "configs"), version_base="1.3"):
         same = validate(compose(config_name="eval", overrides=["experiment=omni_residual"]))
         other = validate(compose(config_name="eval", overrides=["experiment=omni_residual", "env.residual_prior=0.3"]))
+        no_fb = validate(compose(config_name="eval", overrides=["experiment=omni_residual", "env.residual_kp=0.0",
+                                                                "env.residual_soften=0.0"]))
     assert _load(same, published)[0].obs_dim == 25
     with pytest.raises(CheckpointError, match="residual_prior"):
         _load(other, published)
+    with pytest.raises(CheckpointError, match=r"residual_soften.*residual_kp"):
+        _load(no_fb, published)

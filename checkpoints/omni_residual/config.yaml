@@ -63,10 +63,14 @@ env:
   dhat_gains:
   - 0.3
   - 0.2
-  residual_prior: 0.15
-  obs_disturbance: raw
+  residual_prior: 0.2
+  residual_soften: 0.7
+  residual_soft_boundary: 0.2
+  residual_kp: 0.7
+  obs_disturbance: tracked
+  residual_filter: 0.0
   reward_error: 100.0
-  reward_effort: 100.0
+  reward_effort: 300.0
   reward_smooth: 0.1
   reward_tv: 1.5
   train_scenarios:

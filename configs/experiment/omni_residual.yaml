@@ -9,16 +9,21 @@ experiment: omni_residual
 task: omni
 num_threads: 1  # SAC's small networks: one torch thread is ~40x faster than two on the shared 2-core machine
 env:
-  # session 5, chosen on the dev seeds 500,000-500,019 only (README, omni results): the residual ramps over the
-  # env step; the observation carries the disturbance predicted 0.6 s ahead (alpha-beta tracker, g 0.3, h 0.2);
-  # the residual is an analytic prior, -0.15 x that prediction, plus SAC's correction, whose size the reward
-  # penalizes (effort weight 100): on dev, prior alone ISE -52.3 % / -35.6 %, TV -3.7 % / -1.3 %; with the
-  # correction ISE -53.3 % / -39.2 %, TV -2.4 % / -0.4 % (effort 30: -57.0 % / -43.3 %, TV -0.4 % / +0.9 %)
+  # session 6, chosen on the dev seeds 500,000-500,099 only (README, omni results): the residual ramps over the env
+  # step (foh); three analytic priors, which SAC's correction adds to: -0.2 x the disturbance predicted 0.6 s ahead
+  # (alpha-beta tracker, g 0.3, h 0.2), the SMC's switching term blended (weight 0.7) towards a boundary layer of
+  # 0.2, and velocity-error feedback -0.7 (y - r); the observation's disturbance [6:9] is the tracker's level; the
+  # reward penalizes the size of the correction (effort weight 300). Rule: the largest share of random 20-condition
+  # dev subsets on which every residual target holds (this setting: 0.975; the session-5 one: 0.752)
   residual_hold: foh
   dhat_lead: 0.6
   dhat_gains: [0.3, 0.2]
-  residual_prior: 0.15
-  reward_effort: 100.0
+  residual_prior: 0.2
+  residual_soften: 0.7
+  residual_soft_boundary: 0.2
+  residual_kp: 0.7
+  obs_disturbance: tracked
+  reward_effort: 300.0
 eval:
   episodes: 20
   seed_base: 1000000

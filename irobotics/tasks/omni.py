@@ -30,7 +30,8 @@ from irobotics.run import Run, markdown_table
 
 CONTROLLERS = ("pdc", "smc", "smc_residual", "rl_only")
 # env fields that define a policy's observation and the prior added to its action (checked against the checkpoint)
-INTERFACE_FIELDS = ("dhat_lead", "dhat_gains", "residual_prior", "obs_disturbance")
+INTERFACE_FIELDS = ("dhat_lead", "dhat_gains", "residual_prior", "residual_soften", "residual_soft_boundary", "residual_kp",
+                    "obs_disturbance")
 KIND = "omni_residual"
 
 
@@ -116,7 +117,7 @@ def _load(cfg: RunConfig, checkpoint) -> tuple[object | None, str, dict | None]:
 
 def _controllers(policy, env: OmniConfig) -> dict:
     out = {"pdc": ("pdc", None), "smc": ("smc", None)}
-    if env.residual_prior > 0:  # the residual's analytic prior alone (the policy's correction left out)
+    if env.residual_prior > 0 or env.residual_soften > 0 or env.residual_kp > 0:  # the residual's analytic priors alone (the policy's correction left out)
         out["smc_prior"] = ("smc", lambda obs: np.zeros((len(obs), 3)))
     if policy is not None:
         out["smc_residual"] = ("smc", policy.act)
@@ -310,9 +311,12 @@ def _report(cfg, metrics, per, ctrls, ratios, figs, source, training) -> str:
             [[sc, n, metrics[f"ise_reduction.{sc}.{n}"], metrics[f"worst_condition_ratio.{sc}.{n}"],
               metrics[f"chattering.{sc}.{n}"] / metrics[f"chattering.{sc}.smc"]] for sc in SCENARIOS for n in names]), ""]
         if "smc_prior" in ctrls:
-            L += [f"smc_prior: the residual's analytic prior alone (-{cfg.env.residual_prior} x the disturbance predicted "
-                  f"{cfg.env.dhat_lead} s ahead, env.residual_prior); smc_residual adds SAC's learned correction. "
-                  "The targets are the learned residual's (smc_residual).", ""]
+            e = cfg.env
+            L += [f"smc_prior: the residual's analytic priors alone (-{e.residual_prior} x the disturbance predicted "
+                  f"{e.dhat_lead} s ahead, env.residual_prior; the SMC's switching term softened with weight "
+                  f"{e.residual_soften} towards a boundary layer of {e.residual_soft_boundary}, env.residual_soften; velocity-error "
+                  f"feedback -{e.residual_kp} (y - r), env.residual_kp); "
+                  "smc_residual adds SAC's learned correction. The targets are the learned residual's (smc_residual).", ""]
     L += ["## Targets", "", markdown_table(["target", "met"], [[k, "yes" if v else "NO"] for k, v in metrics["targets"].items()]), ""]
     if training:
         L += [f"Training wall time: {training.get('wall_s_total', float('nan')) / 60:.1f} min "

@@ -81,6 +81,15 @@ class OmniConfig:
     # > 0 (needs dhat_lead > 0): the residual level is this analytic prior, -residual_prior x the predicted
     # disturbance / residual_scale, plus the policy's action (clipped to [-1, 1]); the policy learns a correction
     residual_prior: float = 0.0
+    # > 0 (base smc): a second analytic prior that softens the SMC's switching term: the residual level gains
+    # residual_soften x eta (sat(s / Phi) - sat(s / residual_soft_boundary)) / residual_scale, s the sliding surface
+    # (27) at the env step, so the applied switching term is -eta ((1 - b) sat(s / Phi) + b sat(s / Phi2)): a wider
+    # boundary layer blended in with weight b = residual_soften; 0 = off
+    residual_soften: float = 0.0
+    residual_soft_boundary: float = 0.15  # Phi2 of the softened switching term (> smc_boundary)
+    # > 0: a third analytic prior, velocity-error feedback: the residual level gains -residual_kp (y - r) /
+    # residual_scale at the env step (a proportional term the SMC's switching gain no longer has to supply); 0 = off
+    residual_kp: float = 0.0
     # raw: observation [6:9] is the per-step disturbance estimate; tracked: the alpha-beta tracker's level instead
     # (smoother; needs dhat_lead > 0)
     obs_disturbance: str = "raw"
@@ -120,6 +129,13 @@ class OmniConfig:
               f"must be in [0, 2], got {self.residual_prior}")
         check(self.residual_prior == 0 or (self.dhat_lead > 0 and self.residual_mode == "absolute"), "env.residual_prior",
               "needs env.dhat_lead > 0 (the prior cancels the predicted disturbance) and env.residual_mode=absolute")
+        check(math.isfinite(self.residual_soften) and 0 <= self.residual_soften <= 1, "env.residual_soften",
+              f"must be in [0, 1], got {self.residual_soften}")
+        check(self.residual_soften == 0 or self.residual_mode == "absolute", "env.residual_soften", "needs env.residual_mode=absolute")
+        check(math.isfinite(self.residual_kp) and 0 <= self.residual_kp <= 10, "env.residual_kp", f"must be in [0, 10], got {self.residual_kp}")
+        check(self.residual_kp == 0 or self.residual_mode == "absolute", "env.residual_kp", "needs env.residual_mode=absolute")
+        check(self.residual_soften == 0 or (math.isfinite(self.residual_soft_boundary) and self.residual_soft_boundary > self.smc_boundary),
+              "env.residual_soft_boundary", f"must be > env.smc_boundary = {self.smc_boundary}, got {self.residual_soft_boundary}")
         check(math.isfinite(self.residual_filter) and 0 <= self.residual_filter <= 5, "env.residual_filter",
               f"must be in [0, 5] s, got {self.residual_filter}")
         check(self.obs_disturbance in ("raw", "tracked"), "env.obs_disturbance", f"must be raw or tracked, got {self.obs_disturbance!r}")

@@ -11,7 +11,12 @@ rate-limited residual whose total variation per step is at most ``residual_rate 
 step's ``decimation`` periods (first-order hold) instead of jumping at the step boundary. With
 ``env.residual_prior > 0`` (and ``env.dhat_lead > 0``) the residual level is ``a - residual_prior * p / scale``
 (clipped), ``p`` the predicted disturbance of the observation [22:25]: an analytic prior that cancels the
-disturbance ahead of time, which the action corrects. With ``env.residual_filter = tau > 0`` the action's part
+disturbance ahead of time, which the action corrects. With ``env.residual_soften = b > 0`` (base smc) the level
+gains ``b eta (sat(s / Phi) - sat(s / Phi2)) / scale``, s the sliding surface of eq. (27) at the start of the step
+and ``Phi2 = env.residual_soft_boundary``: a second prior that blends a wider boundary layer into the SMC's
+switching term (less chattering, a little more error, which the first prior more than makes up). With
+``env.residual_kp > 0`` the level also gains ``-residual_kp (y - r) / scale``: velocity-error feedback, the third
+prior. With ``env.residual_filter = tau > 0`` the action's part
 passes a first-order low-pass first, ``c <- c + T / (tau + T) (a - c)`` per env step. The same loop is the gymnasium env, the SB3 vector env
 and the evaluation of all four controllers (PDC and SMC are the zero action), so what is trained is
 what is scored.
@@ -41,7 +46,7 @@ import numpy as np
 
 from irobotics.envs.omni.plant import PlantParams, check_finite, rk4_step
 from irobotics.envs.omni.scenarios import Conditions
-from irobotics.envs.omni.smc import FuzzySMC
+from irobotics.envs.omni.smc import FuzzySMC, sat
 from irobotics.envs.omni.ts_fuzzy import PDCController, design_from_config, memberships
 
 OBS_DIM = 22  # without the disturbance prediction (env.dhat_lead = 0)
@@ -113,6 +118,10 @@ class ClosedLoop:
         self.incremental = cfg.residual_mode == "increment" and self.base_name != "none"
         self.ramp = cfg.residual_hold == "foh" and self.base_name != "none"
         self.prior = cfg.residual_prior if self.base_name != "none" and prior else 0.0  # prior=False: the base alone
+        self.soften = cfg.residual_soften if self.base_name != "none" and prior else 0.0
+        self.kp = cfg.residual_kp if self.base_name != "none" and prior else 0.0
+        if self.soften > 0 and self.base_name != "smc":
+            raise ValueError(f"env.residual_soften softens the fuzzy SMC's switching term: needs base smc, got {self.base_name!r}")
         T = cfg.dt * cfg.decimation
         self.filter = T / (cfg.residual_filter + T) if cfg.residual_filter > 0 and self.base_name != "none" else 0.0
         self.dt, self.dec = cfg.dt, cfg.decimation
@@ -181,8 +190,8 @@ class ClosedLoop:
         corr = a  # what the policy sets: the effort and smoothness terms of the reward penalize this
         if self.filter > 0:  # first-order low-pass on the policy's part (state: the previous step's part)
             corr = a = self.corr_prev + self.filter * (corr - self.corr_prev)
-        if self.prior > 0:  # analytic prior: cancel the predicted disturbance; the action corrects it
-            a = np.clip(a - self.prior * self.predicted_disturbance() / self.scale, -1.0, 1.0)
+        if self.prior > 0 or self.soften > 0 or self.kp > 0:  # analytic priors, which the action corrects
+            a = np.clip(a + self.prior_level(), -1.0, 1.0)
         c, cond, dt = self.cfg, self.cond, self.dt
         err = np.zeros(self.n)
         v0 = self.S[:, 3:6].copy()
@@ -234,6 +243,21 @@ class ClosedLoop:
             parts.append(self.predicted_disturbance() / D_SCALE)
         o = np.concatenate(parts, axis=1)
         return o.astype(np.float32)
+
+    def prior_level(self) -> np.ndarray:
+        """(N, 3) the analytic priors' residual level (before clipping): -residual_prior p / scale, cancelling the
+        predicted disturbance, plus residual_soften eta (sat(s / Phi) - sat(s / Phi2)) / scale, the softened
+        switching term, plus -residual_kp (y - r) / scale, velocity-error feedback."""
+        level = np.zeros((self.n, 3))
+        if self.prior > 0:
+            level -= self.prior * self.predicted_disturbance() / self.scale
+        if self.soften > 0:
+            smc, c = self.base, self.cfg
+            s = smc.surface(self.S, self.t, self._ref_at())
+            level += self.soften * smc.eta * (sat(s / smc.boundary) - sat(s / c.residual_soft_boundary)) / self.scale
+        if self.kp > 0:
+            level -= self.kp * (self.S[:, 3:6] - self._ref_at().r) / self.scale
+        return level
 
     def predicted_disturbance(self) -> np.ndarray:
         """(N, 3) the apparent disturbance dhat_lead s ahead, from the alpha-beta tracker (dhat_lead > 0)."""
