@@ -281,6 +281,8 @@ def test_residual_kp_feeds_back_the_velocity_error_with_the_other_priors():
     assert np.abs(np.asarray(fb)).max() > 0.05  # the feedback term did act
     with pytest.raises(Exception, match="residual_kp"):
         OmniConfig(residual_kp=-0.5)
+    with pytest.raises(Exception, match="residual_scale"):
+        OmniConfig(residual_scale=0.0, residual_kp=0.5)  # a prior needs a residual range to act in
 
 
 def test_residual_filter_low_passes_the_policy_part():

@@ -132,6 +132,8 @@ class OmniConfig:
         check(math.isfinite(self.residual_soften) and 0 <= self.residual_soften <= 1, "env.residual_soften",
               f"must be in [0, 1], got {self.residual_soften}")
         check(self.residual_soften == 0 or self.residual_mode == "absolute", "env.residual_soften", "needs env.residual_mode=absolute")
+        check(self.residual_scale > 0 or self.residual_prior == self.residual_soften == self.residual_kp == 0, "env.residual_scale",
+              "must be > 0 when an analytic prior (env.residual_prior, residual_soften, residual_kp) is on")
         check(math.isfinite(self.residual_kp) and 0 <= self.residual_kp <= 10, "env.residual_kp", f"must be in [0, 10], got {self.residual_kp}")
         check(self.residual_kp == 0 or self.residual_mode == "absolute", "env.residual_kp", "needs env.residual_mode=absolute")
         check(self.residual_soften == 0 or (math.isfinite(self.residual_soft_boundary) and self.residual_soft_boundary > self.smc_boundary),

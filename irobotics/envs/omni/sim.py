@@ -36,7 +36,7 @@ a residual needs to see a disturbance and the reference):
 Reward per env step: -(w_e int |r - y|^2 dt + w_u |a|^2 T + w_du |a - a_prev|^2 + w_tv TV(u)), T = decimation
 dt, TV(u) the total variation of the applied u over the step: summed over an episode the first term is
 w_e times the ISE of eq. (31) and the last w_tv times the chattering metric (a: the policy's residual
-level, without the prior of env.residual_prior).
+level, without the analytic priors).
 """
 
 from __future__ import annotations
