@@ -117,7 +117,7 @@ def _load(cfg: RunConfig, checkpoint) -> tuple[object | None, str, dict | None]:
 
 def _controllers(policy, env: OmniConfig) -> dict:
     out = {"pdc": ("pdc", None), "smc": ("smc", None)}
-    if env.residual_prior > 0 or env.residual_soften > 0 or env.residual_kp > 0:  # the residual's analytic priors alone (the policy's correction left out)
+    if env.has_prior:  # the residual's analytic priors alone (the policy's correction left out)
         out["smc_prior"] = ("smc", lambda obs: np.zeros((len(obs), 3)))
     if policy is not None:
         out["smc_residual"] = ("smc", policy.act)

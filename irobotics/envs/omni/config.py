@@ -102,6 +102,11 @@ class OmniConfig:
     reward_tv: float = 1.5  # weight of the total variation of the applied u over the env step (chattering)
     train_scenarios: list[str] = field(default_factory=lambda: ["regulation", "circle", "figure8"])
 
+    @property
+    def has_prior(self) -> bool:
+        """Whether any analytic prior of the residual is on (residual_prior, residual_soften, residual_kp)."""
+        return self.residual_prior > 0 or self.residual_soften > 0 or self.residual_kp > 0
+
     def __post_init__(self) -> None:
         for k in ("I_w", "I_v", "r", "m", "L", "dt", "duration", "u_max", "lmi_mu", "lmi_phi0", "alpha_hi",
                   "alpha_tol", "smc_eta", "smc_boundary", "track_radius", "track_period", "gaussian_sigma"):
@@ -132,7 +137,7 @@ class OmniConfig:
         check(math.isfinite(self.residual_soften) and 0 <= self.residual_soften <= 1, "env.residual_soften",
               f"must be in [0, 1], got {self.residual_soften}")
         check(self.residual_soften == 0 or self.residual_mode == "absolute", "env.residual_soften", "needs env.residual_mode=absolute")
-        check(self.residual_scale > 0 or self.residual_prior == self.residual_soften == self.residual_kp == 0, "env.residual_scale",
+        check(self.residual_scale > 0 or not self.has_prior, "env.residual_scale",
               "must be > 0 when an analytic prior (env.residual_prior, residual_soften, residual_kp) is on")
         check(math.isfinite(self.residual_kp) and 0 <= self.residual_kp <= 10, "env.residual_kp", f"must be in [0, 10], got {self.residual_kp}")
         check(self.residual_kp == 0 or self.residual_mode == "absolute", "env.residual_kp", "needs env.residual_mode=absolute")

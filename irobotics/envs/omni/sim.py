@@ -190,7 +190,7 @@ class ClosedLoop:
         corr = a  # what the policy sets: the effort and smoothness terms of the reward penalize this
         if self.filter > 0:  # first-order low-pass on the policy's part (state: the previous step's part)
             corr = a = self.corr_prev + self.filter * (corr - self.corr_prev)
-        if self.prior > 0 or self.soften > 0 or self.kp > 0:  # analytic priors, which the action corrects
+        if self.prior > 0 or self.soften > 0 or self.kp > 0:  # analytic priors (cfg.has_prior, unless off here)
             a = np.clip(a + self.prior_level(), -1.0, 1.0)
         c, cond, dt = self.cfg, self.cond, self.dt
         err = np.zeros(self.n)
