@@ -20,11 +20,12 @@ only what the policy sees: ``-alpha`` times the env's own disturbance prediction
 it ahead of time cuts the ISE and lowers the chattering together.
 
 Session 6, ``prior_rows``: the env's three analytic priors alone (zero action), on 100 dev conditions (seeds
-500,000..500,099, ``--prior-conditions``): ``env.residual_prior`` k (-k x the disturbance predicted 0.6 s ahead)
-and ``env.residual_soften`` b (the SMC's switching term blended towards a wider boundary layer Phi2,
-``env.residual_soft_boundary``) and ``env.residual_kp`` (velocity-error feedback -kp (y - r)). Besides the means, each row gives the share of 20,000 random 20-condition subsets
-(what one evaluation set holds) on which the chattering is above the SMC's (``p_tv_above_smc``) and on which the ISE
-reduction is under 30 % (``p_ise_under_30pct``).
+500,000..500,099, ``--prior-conditions``): ``env.residual_prior`` k (-k x the disturbance predicted 0.6 s
+ahead), ``env.residual_soften`` b (the SMC's switching term blended towards a wider boundary layer Phi2,
+``env.residual_soft_boundary``) and ``env.residual_kp`` (velocity-error feedback -kp (y - r)). Besides the
+means, each row gives the share of 20,000 random 20-condition subsets (what one evaluation set holds) on which
+the chattering is above the SMC's (``p_tv_above_smc``) and on which the ISE reduction is under 30 %
+(``p_ise_under_30pct``).
 """
 
 from __future__ import annotations

@@ -49,8 +49,7 @@ def test_zero_residual_return_is_minus_weighted_ise_and_chattering():
     cfg = OmniConfig(**SHORT)
     env = OmniResidualEnv(cfg)
     env.reset(seed=1)
-    env.loop.record = True
-    env.loop.trace = {k: [] for k in ("t", "v", "r", "u", "u_base", "p", "p_ref", "s")}
+    env.loop.start_recording()
     ret, done = 0.0, False
     while not done:
         _, r, _, done, _ = env.step(np.zeros(3, np.float32))
@@ -80,8 +79,7 @@ def test_increment_mode_rate_limits_the_residual_level():
     cfg = OmniConfig(**SHORT, residual_mode="increment", residual_rate=0.1, residual_scale=0.5)
     env = OmniResidualEnv(cfg)
     env.reset(seed=2)
-    env.loop.record = True
-    env.loop.trace = {k: [] for k in ("t", "v", "r", "u", "u_base", "p", "p_ref", "s")}
+    env.loop.start_recording()
     levels = [np.zeros(3)]
     for a in [np.ones(3)] * 12 + [-np.ones(3)] * 3 + [np.zeros(3)] * 5:
         obs, *_ = env.step(a.astype(np.float32))
@@ -117,8 +115,7 @@ def test_first_order_hold_ramps_the_residual_between_env_steps():
         cfg = OmniConfig(**SHORT, residual_hold=hold, residual_scale=0.5)
         env = OmniResidualEnv(cfg)
         env.reset(seed=5)
-        env.loop.record = True
-        env.loop.trace = {k: [] for k in ("t", "v", "r", "u", "u_base", "p", "p_ref", "s")}
+        env.loop.start_recording()
         for a in actions:
             env.step(a.astype(np.float32))
         tr = env.loop.traces()
@@ -191,8 +188,7 @@ def test_residual_prior_cancels_the_predicted_disturbance_and_the_action_adds_to
     cfg = OmniConfig(**SHORT, dhat_lead=0.3, residual_prior=k, residual_scale=scale)
     env = OmniResidualEnv(cfg)
     obs, _ = env.reset(seed=11)
-    env.loop.record = True
-    env.loop.trace = {key: [] for key in ("t", "v", "r", "u", "u_base", "p", "p_ref", "s")}
+    env.loop.start_recording()
     rng = np.random.default_rng(1)
     want = []
     for _ in range(8):
@@ -229,8 +225,7 @@ def test_residual_soften_is_the_smc_with_a_wider_boundary_layer():
     cfg = OmniConfig(**SHORT, residual_soften=beta, residual_soft_boundary=phi2)
     env = OmniResidualEnv(cfg)
     obs, _ = env.reset(seed=5)
-    env.loop.record = True
-    env.loop.trace = {key: [] for key in ("t", "v", "r", "u", "u_base", "p", "p_ref", "s")}
+    env.loop.start_recording()
     K, eta, phi = np.asarray(cfg.smc_K), cfg.smc_eta, cfg.smc_boundary
     want = []
     for _ in range(8):
@@ -262,8 +257,7 @@ def test_residual_kp_feeds_back_the_velocity_error_with_the_other_priors():
                      residual_kp=kp, residual_scale=scale)
     env = OmniResidualEnv(cfg)
     obs, _ = env.reset(seed=7)
-    env.loop.record = True
-    env.loop.trace = {key: [] for key in ("t", "v", "r", "u", "u_base", "p", "p_ref", "s")}
+    env.loop.start_recording()
     K, eta, phi = np.asarray(cfg.smc_K), cfg.smc_eta, cfg.smc_boundary
     rng = np.random.default_rng(3)
     want, fb = [], []
@@ -291,8 +285,7 @@ def test_residual_filter_low_passes_the_policy_part():
     cfg = OmniConfig(**SHORT, residual_filter=tau, residual_scale=scale)
     env = OmniResidualEnv(cfg)
     env.reset(seed=2)
-    env.loop.record = True
-    env.loop.trace = {key: [] for key in ("t", "v", "r", "u", "u_base", "p", "p_ref", "s")}
+    env.loop.start_recording()
     T = cfg.dt * cfg.decimation
     actions = [np.full(3, 0.8), np.full(3, 0.8), np.full(3, -0.6), np.zeros(3)]
     c, want = np.zeros(3), []

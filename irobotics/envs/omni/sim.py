@@ -120,6 +120,7 @@ class ClosedLoop:
         self.prior = cfg.residual_prior if self.base_name != "none" and prior else 0.0  # prior=False: the base alone
         self.soften = cfg.residual_soften if self.base_name != "none" and prior else 0.0
         self.kp = cfg.residual_kp if self.base_name != "none" and prior else 0.0
+        self.has_prior = self.prior > 0 or self.soften > 0 or self.kp > 0  # cfg.has_prior, unless off here
         if self.soften > 0 and self.base_name != "smc":
             raise ValueError(f"env.residual_soften softens the fuzzy SMC's switching term: needs base smc, got {self.base_name!r}")
         T = cfg.dt * cfg.decimation
@@ -142,9 +143,15 @@ class ClosedLoop:
         self.u_prev = np.zeros((n, 3))
         self.dhat = np.zeros((n, 3))
         self.d_level, self.d_slope = np.zeros((n, 3)), np.zeros((n, 3))  # alpha-beta tracker of dhat (dhat_lead > 0)
-        self.record = record
-        self.trace = {k: [] for k in ("t", "v", "r", "u", "u_base", "p", "p_ref", "s")} if record else None
+        self.record, self.trace = False, None
+        if record:
+            self.start_recording()
         return self.obs()
+
+    def start_recording(self) -> None:
+        """Record the traces (``traces()``) from the next control period on."""
+        self.record = True
+        self.trace = {k: [] for k in ("t", "v", "r", "u", "u_base", "p", "p_ref", "s")}
 
     @property
     def n(self) -> int:
@@ -190,7 +197,7 @@ class ClosedLoop:
         corr = a  # what the policy sets: the effort and smoothness terms of the reward penalize this
         if self.filter > 0:  # first-order low-pass on the policy's part (state: the previous step's part)
             corr = a = self.corr_prev + self.filter * (corr - self.corr_prev)
-        if self.prior > 0 or self.soften > 0 or self.kp > 0:  # analytic priors (cfg.has_prior, unless off here)
+        if self.has_prior:  # analytic priors, which the action corrects
             a = np.clip(a + self.prior_level(), -1.0, 1.0)
         c, cond, dt = self.cfg, self.cond, self.dt
         err = np.zeros(self.n)
@@ -250,14 +257,15 @@ class ClosedLoop:
         switching term, plus -residual_kp (y - r) / scale, velocity-error feedback."""
         level = np.zeros((self.n, 3))
         if self.prior > 0:
-            level -= self.prior * self.predicted_disturbance() / self.scale
+            level -= self.prior * self.predicted_disturbance()
+        ra = self._ref_at()
         if self.soften > 0:
-            smc, c = self.base, self.cfg
-            s = smc.surface(self.S, self.t, self._ref_at())
-            level += self.soften * smc.eta * (sat(s / smc.boundary) - sat(s / c.residual_soft_boundary)) / self.scale
+            smc = self.base
+            s = smc.surface(self.S, self.t, ra)  # eq. (27)
+            level += self.soften * smc.eta * (sat(s / smc.boundary) - sat(s / self.cfg.residual_soft_boundary))
         if self.kp > 0:
-            level -= self.kp * (self.S[:, 3:6] - self._ref_at().r) / self.scale
-        return level
+            level -= self.kp * (self.S[:, 3:6] - ra.r)
+        return level / self.scale
 
     def predicted_disturbance(self) -> np.ndarray:
         """(N, 3) the apparent disturbance dhat_lead s ahead, from the alpha-beta tracker (dhat_lead > 0)."""
