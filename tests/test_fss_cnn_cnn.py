@@ -94,3 +94,22 @@ def test_bf16_top_stage_gives_the_float32_winners(monkeypatch):
     np.testing.assert_array_equal(clf.predict(x), want)
     monkeypatch.setattr(online, "bf16_dot_error", lambda n: -1.0)  # no row is ever recomputed
     assert (clf.predict(x) != want).sum() > 0
+
+
+def test_deformed_variants_are_the_shifts_and_scalings_about_the_centre():
+    from irobotics.agents.fss_cnn.cnn import deformed_variants
+
+    x = np.zeros((19, 19), bool)
+    x[9, 9] = x[9, 17] = x[3, 5] = True
+    v = deformed_variants(x, 1, [0.5, 1.5])
+    assert v.shape == (8 + 2, 19, 19) and v.dtype == bool
+    # the shifts: every (dy, dx) in {-1, 0, 1}^2 but (0, 0), each the pattern moved with zeros coming in (np.roll oracle)
+    pad = np.pad(x, 1)
+    shifts = {tuple(np.argwhere(np.roll(pad, (dy, dx), (0, 1))[1:-1, 1:-1]).ravel()) for dy in (-1, 0, 1) for dx in (-1, 0, 1) if dy or dx}
+    assert {tuple(np.argwhere(s).ravel()) for s in v[:8]} == shifts
+    # a scaling z about the centre (9, 9) moves pixel p to 9 + z (p - 9): (9, 17) -> (9, 13) and (3, 5) -> (6, 7) at
+    # z = 0.5; at 1.5 (3, 5) -> (0, 3) and (9, 17) leaves the retina
+    assert np.argwhere(v[8]).tolist() == [[6, 7], [9, 9], [9, 13]]
+    assert np.argwhere(v[9]).tolist() == [[0, 3], [9, 9]]
+    assert deformed_variants(x, 2, []).shape == (24, 19, 19)
+    assert deformed_variants(x, 0, []).shape == (0, 19, 19)

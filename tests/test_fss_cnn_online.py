@@ -138,3 +138,66 @@ def test_any_idx_pair_plain_or_gz(tmp_path):
         mnist.read_idx(tmp_path / "bad.idx")
     with pytest.raises(DataError, match="not found"):
         mnist.read_idx(tmp_path / "nope.idx")
+
+
+
+def test_training_phase_teaches_the_deformed_variants_and_counts_one_presentation(tmp_path):
+    from irobotics.agents.fss_cnn.cnn import center_patterns
+    from irobotics.agents.fss_cnn.sos import shift_zero
+
+    px, _ = paper_set()
+    corner = center_patterns(px[:1])[0]  # centred already: learn()'s centring leaves it and its shifts comparable
+    shifted = [shift_zero(corner, dy, dx) for dy, dx in ((0, 1), (1, 0), (-1, -1))]
+    cfg = {"theta1": 0.3, "vigilance": [0.6, 0.4, 0.97], "center": False}
+    plain = FSSCNNClassifier(CLASSES, cfg, seed=0)
+    aug = FSSCNNClassifier(CLASSES, {**cfg, "augment_shift": 1, "augment_scales": [0.93, 1.07]}, seed=0)
+    r_plain, r_aug = plain.learn(corner, "corner"), aug.learn(corner, "corner")
+    assert r_plain["variants"] == 0 and 1 <= r_aug["variants"] <= 10
+    assert aug.presented == aug.trained == 1  # one presentation, one training phase, whatever the variants
+    assert len(aug.bank) == len(aug.assign) == 1 + r_aug["variants"]
+    assert (aug.stage3.labels[aug.stage3.active] == 0).all()
+    # without the variants a one-pixel shift fails V3 and goes to training; with them it is recognized
+    assert not all(plain.learn(s, "corner")["recognized"] for s in shifted)
+    assert all(aug.learn(s, "corner")["recognized"] for s in shifted)
+    # the variants' clusters survive the checkpoint (its bank holds them) with the augmentation settings
+    loaded = FSSCNNClassifier.load(aug.save(tmp_path / "aug", experiment="test"))
+    assert loaded.config.augment_scales == [0.93, 1.07] and len(loaded.bank) == len(aug.bank)
+    np.testing.assert_array_equal(loaded.scores(shifted), aug.scores(shifted))
+    from irobotics.agents.fss_cnn.config import FSSCNNConfig
+    from irobotics.errors import ConfigError
+
+    with pytest.raises(ConfigError, match="augment_shift"):
+        FSSCNNConfig(augment_shift=3)
+    with pytest.raises(ConfigError, match=r"augment_scales\[1\]"):
+        FSSCNNConfig(augment_scales=[0.9, 1.0])
+
+
+def test_active_presentation_asks_for_the_least_certain_pattern(terrain):
+    from irobotics.agents.fss_cnn.active import least_certain, present_actively
+
+    _, _, hx, hy = terrain
+    pool_x, pool_y = hx[:120], hy[:120]
+    clf = FSSCNNClassifier(CLASSES, {"theta1": 0.5}, seed=0)
+    steps = list(present_actively(clf, pool_x, pool_y, 12))
+    assert [n for n, _, _ in steps] == list(range(1, 13)) and clf.presented == 12
+    picked = [i for _, i, _ in steps]
+    assert picked[:4] == [int(np.flatnonzero(pool_y == k)[0]) for k in range(4)]  # one of each class first
+    assert len(set(picked)) == 12  # never the same pattern twice
+    # the next query is the unused pattern whose two best C3 responses are closest (oracle: the scores themselves)
+    used = np.zeros(len(pool_x), bool)
+    used[picked] = True
+    top = np.sort(clf.scores(pool_x), 1)
+    margin = np.where(used, np.inf, top[:, -1] - top[:, -2])
+    assert least_certain(clf, pool_x, used) == int(np.argmin(margin))
+    # active presentation beats the same number of patterns in the pool's order on the rest of the held-out set
+    order = FSSCNNClassifier(CLASSES, {"theta1": 0.5}, seed=0)
+    order.fit_online(pool_x[:12], pool_y[:12])
+    rest_x, rest_y = hx[120:], hy[120:]
+    acc_active, acc_order = (clf.predict(rest_x) == rest_y).mean(), (order.predict(rest_x) == rest_y).mean()
+    assert acc_active > acc_order
+    with pytest.raises(ValueError, match="every pattern"):
+        least_certain(clf, pool_x[:3], np.ones(3, bool))
+    with pytest.raises(ValueError, match="pool size"):
+        list(present_actively(clf, pool_x[:5], pool_y[:5], 6))
+    with pytest.raises(ValueError, match="labels has shape"):
+        list(present_actively(clf, pool_x[:5], pool_y[:4], 2))

@@ -14,5 +14,10 @@ agent:
   # against theta1 0.5 / V3 0.9 (README, FSS-CNN results)
   theta1: 0.3
   vigilance: [0.6, 0.4, 0.97]
+  # the training phase also teaches the top stage the presented pattern's +-1 px shifts and 0.93 / 1.07
+  # scalings (inside the generator's deformation model: shift +-1, scale 0.92-1.08), chosen a priori;
+  # dev check (seeds 777 / 888, training seeds 100-104) after 30: 0.963 -> 0.974 / 0.960 -> 0.972
+  augment_shift: 1
+  augment_scales: [0.93, 1.07]
 eval:
   seed_base: 1000000

@@ -6,7 +6,9 @@
 * terrain: Simulation 1 (clustered features after 4, 8, 12 paper patterns, Fig. 4; C3 responses to
   the four test patterns, Fig. 5), the learning curve on ``data.held_out`` randomized patterns
   generated from ``eval.seed_base`` after each budget, ``data.seeds`` training seeds;
-  ``metrics["terrain"]["acc_at_N"]`` (means over seeds).
+  ``metrics["terrain"]["acc_at_N"]`` (means over seeds; patterns presented in random order) and
+  ``metrics["terrain_active"]["acc_at_N"]`` (the robot asks for the labels of the patterns it is least
+  sure of among ``data.active_pool`` unlabelled ones, :mod:`irobotics.agents.fss_cnn.active`).
 * digits: the online learning curve over ``data.budgets`` for ``data.seeds`` presentation
   orders of the vendored training pool, against 1-NN, the Hamming/MAXNET clusterer and a small CNN
   given the same patterns; ``metrics["digits"][MODEL]["acc_at_N"]`` (means over seeds).
@@ -18,7 +20,9 @@ from dataclasses import asdict
 from pathlib import Path
 
 import numpy as np
+from tqdm import tqdm
 
+from irobotics.agents.fss_cnn.active import present_actively
 from irobotics.agents.fss_cnn.baselines import HammingClusterer, NearestNeighbour, predict_small_cnn, train_small_cnn
 from irobotics.agents.fss_cnn.config import DigitsDataConfig, FSSCNNConfig, TerrainDataConfig
 from irobotics.agents.fss_cnn.online import FSSCNNClassifier
@@ -241,7 +245,8 @@ def _evaluate_terrain(cfg: RunConfig, run: Run, clf, path: Path) -> dict:
     hx, hy = terrain_held_out(cfg)
     curves = {b: [] for b in d.budgets}
     nn_curves = {b: [] for b in d.budgets}
-    for s in range(d.seeds):
+    active_curves = {b: [] for b in d.budgets}
+    for s in tqdm(range(d.seeds), desc="terrain learning curves", unit="seed", mininterval=5):
         x, y = terrain_train_patterns(cfg, cfg.seed + s, d.budgets[-1])
         fss = FSSCNNClassifier(CLASSES, cfg.agent, seed=cfg.seed + s)
         done = 0
@@ -251,7 +256,14 @@ def _evaluate_terrain(cfg: RunConfig, run: Run, clf, path: Path) -> dict:
             done = b
             curves[b].append(float((fss.predict(hx) == hy).mean()))
             nn_curves[b].append(float((NearestNeighbour(x[:b], y[:b]).predict(hx) == hy).mean()))
+        if d.active_pool:
+            pool_x, pool_y = terrain_train_patterns(cfg, cfg.seed + s, d.active_pool)
+            act = FSSCNNClassifier(CLASSES, cfg.agent, seed=cfg.seed + s)
+            for n, _, _ in present_actively(act, pool_x, pool_y, d.budgets[-1]):
+                if n in active_curves:
+                    active_curves[n].append(float((act.predict(hx) == hy).mean()))
     summary, nn_summary = _summ(curves), _summ(nn_curves)
+    active_summary = _summ(active_curves) if d.active_pool else None
     # Simulation 1 on the paper set
     px, py = paper_set()
     sim = FSSCNNClassifier(CLASSES, cfg.agent, seed=cfg.seed)
@@ -264,19 +276,28 @@ def _evaluate_terrain(cfg: RunConfig, run: Run, clf, path: Path) -> dict:
     responses = sim.scores(tx)
     _sim1_figures(run.dir, px, py, snaps, tx, ty, responses, CLASSES, cfg.agent.seed_cell)
     ckpt_acc = float((clf.predict(hx) == hy).mean()) if clf is not None else None
-    best30 = max((summary[f"acc_at_{b}"] for b in d.budgets if b <= 30), default=0.0)
+    def best30(summ):
+        return max((summ[f"acc_at_{b}"] for b in d.budgets if b <= 30), default=0.0)
+
+    targets = {f"terrain_ge_{TERRAIN_TARGET}_within_30": bool(best30(summary) >= TERRAIN_TARGET)}
+    if active_summary is not None:
+        targets[f"terrain_active_ge_{TERRAIN_TARGET}_within_30"] = bool(best30(active_summary) >= TERRAIN_TARGET)
     metrics = {
         "experiment": cfg.experiment, "held_out": d.held_out, "held_out_seed": _eval_seed(cfg), "seeds": d.seeds,
         "budgets": list(d.budgets), "terrain": summary, "terrain_nearest_neighbour": nn_summary,
+        **({"terrain_active": active_summary, "active_pool": d.active_pool} if active_summary is not None else {}),
         "simulation1": {"clusters_after": {str(n): list(c) for n, _, c, _ in snaps},
                         "test_responses": {CLASSES[int(k)]: responses[i].tolist() for i, k in enumerate(ty)},
                         "test_predictions": [CLASSES[int(p)] for p in sim.predict(tx)]},
         "checkpoint": {"path": str(path), "accuracy": ckpt_acc},
-        "targets": {f"terrain_ge_{TERRAIN_TARGET}_within_30": bool(best30 >= TERRAIN_TARGET)},
+        "targets": targets,
     }
+    series = {"fss_cnn": summary, "nearest_neighbour": nn_summary}
+    if active_summary is not None:
+        series["fss_cnn, active presentation"] = active_summary
     _curve_plot(run.dir / "terrain_learning_curve.png", d.budgets,
-                {"fss_cnn": (np.array([summary[f"acc_at_{b}"] for b in d.budgets]), np.array([summary[f"std_at_{b}"] for b in d.budgets])),
-                 "nearest_neighbour": (np.array([nn_summary[f"acc_at_{b}"] for b in d.budgets]), np.array([nn_summary[f"std_at_{b}"] for b in d.budgets]))},
+                {name: (np.array([v[f"acc_at_{b}"] for b in d.budgets]), np.array([v[f"std_at_{b}"] for b in d.budgets]))
+                 for name, v in series.items()},
                 f"Terrain: {d.held_out} held-out randomized patterns", {"target 0.99": TERRAIN_TARGET})
     run.write_metrics(metrics)
     run.write_report(_terrain_report(cfg, metrics))
@@ -325,14 +346,19 @@ def _sim1_figures(out: Path, px, py, snaps, tx, ty, responses, classes, k) -> No
 
 def _terrain_report(cfg: RunConfig, m: dict) -> str:
     d = cfg.data
-    rows = [["FSS-CNN"] + [f"{m['terrain'][f'acc_at_{b}']:.4f} +- {m['terrain'][f'std_at_{b}']:.4f}" for b in d.budgets],
-            ["1-NN on pixels (same patterns)"] + [f"{m['terrain_nearest_neighbour'][f'acc_at_{b}']:.4f} +- {m['terrain_nearest_neighbour'][f'std_at_{b}']:.4f}" for b in d.budgets]]
+    names = {"terrain": "FSS-CNN (random presentation)", "terrain_nearest_neighbour": "1-NN on pixels (same patterns)",
+             "terrain_active": f"FSS-CNN (active presentation, pool of {m.get('active_pool')})"}
+    rows = [[label] + [f"{m[key][f'acc_at_{b}']:.4f} +- {m[key][f'std_at_{b}']:.4f}" for b in d.budgets]
+            for key, label in names.items() if key in m]
     s1 = m["simulation1"]
     lines = [f"# {cfg.experiment}: FSS-CNN terrain detection", "",
              f"Held-out set: {m['held_out']} randomized, deformed laser-line patterns generated from seed {m['held_out_seed']} "
              f"(eval.seed / eval.seed_base); training patterns from seeds {cfg.seed}..{cfg.seed + d.seeds - 1}.", "",
              "## Learning curve (mean +- std over seeds)", "",
              markdown_table(["model"] + [f"N={b}" for b in d.budgets], rows), "",
+             "Random presentation: the first N patterns of the seed's randomized stream. Active presentation: one labelled "
+             "pattern of each class, then the robot asks for the label of the unlabelled pool pattern whose two best C3 "
+             "responses are closest (margin sampling); N counts the labelled presentations in both.", "",
              "![terrain learning curve](terrain_learning_curve.png)", "",
              "## Simulation 1", "",
              "The twelve paper patterns (1-5 corner, 6-9 stairs, 10 clear space, 11-12 obstacle):", "",

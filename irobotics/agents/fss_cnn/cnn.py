@@ -29,11 +29,12 @@ the same maps the S-cells do.
 
 from __future__ import annotations
 
+import cv2
 import numpy as np
 import torch
 import torch.nn.functional as F
 
-from irobotics.agents.fss_cnn.sos import geometric_mean_center
+from irobotics.agents.fss_cnn.sos import geometric_mean_center, shift_zero
 
 SIZE = 19
 
@@ -53,6 +54,21 @@ def center_patterns(x: np.ndarray) -> np.ndarray:
     rows = (SIZE - dy)[:, None] + np.arange(SIZE)
     cols = (SIZE - dx)[:, None] + np.arange(SIZE)
     return padded[np.arange(len(x))[:, None, None], rows[:, :, None], cols[:, None, :]]
+
+
+def deformed_variants(x: np.ndarray, max_shift: int = 1, scales=()) -> np.ndarray:
+    """The sensor's own deformations of one (19, 19) pattern, for the training phase to teach the top stage:
+    every shift by up to ``max_shift`` pixels in each axis (zeros come in) and every scaling in ``scales``
+    about the retina's centre (nearest pixel). Not in the paper: its CNN gets such tolerance from training;
+    here they are the deformation model of the generator (shift, focal-length scale). Returns (V, 19, 19)
+    bool without the pattern itself (V = (2 max_shift + 1)^2 - 1 + len(scales))."""
+    x = np.asarray(x, bool)
+    out = [shift_zero(x, dy, dx) for dy in range(-max_shift, max_shift + 1) for dx in range(-max_shift, max_shift + 1) if dy or dx]
+    c = (SIZE - 1) / 2
+    for z in scales:
+        m = np.array([[z, 0, c * (1 - z)], [0, z, c * (1 - z)]], np.float32)
+        out.append(cv2.warpAffine(x.astype(np.uint8), m, (SIZE, SIZE), flags=cv2.INTER_NEAREST).astype(bool))
+    return np.asarray(out, bool).reshape(-1, SIZE, SIZE)
 
 
 def decompose_input(x: np.ndarray, k: int, min_pixels: int = 3) -> np.ndarray:

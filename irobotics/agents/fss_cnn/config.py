@@ -27,6 +27,9 @@ class FSSCNNConfig:
     max_planes2: int = 96  # capacity of SOS stage 2 (= S2 planes)
     plastic_patterns: int = 30  # training-phase patterns during which stages 1-2 learn (-1: always)
     center: bool = True  # geometric-mean centring of the whole pattern before stage 1
+    # the training phase also teaches the top stage the pattern's deformed variants (cnn.deformed_variants):
+    augment_shift: int = 0  # every shift by up to this many pixels per axis (0: none)
+    augment_scales: list[float] = field(default_factory=list)  # and these scalings about the centre (e.g. [0.93, 1.07])
 
     def __post_init__(self) -> None:
         check(self.name == "fss_cnn", "agent.name", f"must be 'fss_cnn', got {self.name!r}")
@@ -47,6 +50,9 @@ class FSSCNNConfig:
         check(self.c1_weight + self.c2_weight + self.global_weight > 0, "agent.c1_weight", "the three feature weights cannot all be 0")
         check(self.max_planes1 >= 1, "agent.max_planes1", f"must be >= 1, got {self.max_planes1}")
         check(self.max_planes2 >= 1, "agent.max_planes2", f"must be >= 1, got {self.max_planes2}")
+        check(self.augment_shift in (0, 1, 2), "agent.augment_shift", f"must be 0, 1 or 2 (pixels), got {self.augment_shift}")
+        for i, z in enumerate(self.augment_scales):
+            check(0.5 <= z <= 2.0 and z != 1.0, f"agent.augment_scales[{i}]", f"must be in [0.5, 2] and not 1, got {z}")
         check(self.plastic_patterns >= -1, "agent.plastic_patterns", f"must be >= -1, got {self.plastic_patterns}")
 
 
@@ -83,6 +89,7 @@ class TerrainDataConfig:
     budgets: list[int] = field(default_factory=lambda: [4, 8, 12, 20, 30, 50])
     seeds: int = 5
     train_patterns: int = 50  # the published checkpoint: the 12 paper patterns, then randomized ones
+    active_pool: int = 500  # unlabelled patterns per seed for the active-presentation curve (0: no such curve)
     max_shift: int = 1
     scale_min: float = 0.92
     scale_max: float = 1.08
@@ -95,6 +102,8 @@ class TerrainDataConfig:
               "data.budgets", f"must be increasing and positive, got {list(self.budgets)}")
         check(self.seeds >= 1, "data.seeds", f"must be >= 1, got {self.seeds}")
         check(self.train_patterns >= 12, "data.train_patterns", f"must be >= 12 (the paper set), got {self.train_patterns}")
+        check(self.active_pool == 0 or self.active_pool >= max(self.budgets), "data.active_pool",
+              f"must be 0 (off) or at least the largest budget ({max(self.budgets)}), got {self.active_pool}")
         check(0 <= self.max_shift <= 4, "data.max_shift", f"must be in 0..4, got {self.max_shift}")
         check(0 < self.scale_min <= self.scale_max, "data.scale_min", f"need 0 < scale_min <= scale_max, got {self.scale_min}, {self.scale_max}")
         check(0.0 <= self.drop < 1.0, "data.drop", f"must be in [0, 1), got {self.drop}")

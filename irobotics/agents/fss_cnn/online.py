@@ -44,7 +44,7 @@ from typing import Any, Sequence
 import numpy as np
 import torch
 
-from irobotics.agents.fss_cnn.cnn import SIZE, FSSNet, center_patterns, decompose_c1, decompose_input
+from irobotics.agents.fss_cnn.cnn import SIZE, FSSNet, center_patterns, decompose_c1, decompose_input, deformed_variants
 from irobotics.agents.fss_cnn.config import FSSCNNConfig
 from irobotics.agents.fss_cnn.sos import Stage, match_score, maxnet
 
@@ -321,8 +321,7 @@ class FSSCNNClassifier:
         predicted, match, feat = -1, 0.0, None
         if self.stage3.size:
             feat = self.net.features(xc)[0]
-            c3 = self._class_scores(feat[None])
-            predicted, match = int(self._winners(c3)[0]), float(c3[0].max())
+            predicted, match = self._recall_one(feat)
             if predicted == y and match >= self.stage3.vigilance:
                 return {"recognized": True, "trained": False, "predicted": predicted, "match": match, "created": False}
         self.trained += 1
@@ -330,16 +329,34 @@ class FSSCNNClassifier:
         rebuilt = self._train_lower(xc[0]) if plastic else False
         if rebuilt or feat is None:
             feat = self.net.features(xc)[0]
-        self.bank = np.concatenate([self.bank, xc])
         if rebuilt or self.stage3.n != len(feat):
             self._rebuild_top()
+        res = self._teach_top(xc[0], feat, y)
+        variants = 0
+        if self.config.augment_shift or self.config.augment_scales:
+            for v in deformed_variants(xc[0], self.config.augment_shift, self.config.augment_scales):
+                vf = self.net.features(v[None])[0]
+                predicted_v, match_v = self._recall_one(vf)
+                if predicted_v != y or match_v < self.stage3.vigilance:  # the recall test of the pattern itself
+                    self._teach_top(v, vf, y)
+                    variants += 1
+        return {"recognized": False, "trained": True, "predicted": predicted, "match": match, "created": res.created,
+                "pruned": res.pruned, "variants": variants, "clusters": self.n_clusters}
+
+    def _recall_one(self, feat: np.ndarray) -> tuple[int, float]:
+        """Recall of one feature vector: the MAXNET winner and its C3 response."""
+        c3 = self._class_scores(feat[None])
+        return int(self._winners(c3)[0]), float(c3[0].max())
+
+    def _teach_top(self, xc: np.ndarray, feat: np.ndarray, y: int):
+        """The labelled top stage learns one centred pattern (Steps 5-7); the pattern joins the bank."""
+        self.bank = np.concatenate([self.bank, xc[None]])
         res = self.stage3.present(feat, label=y, match_fn=self._cached_match if self._proto is not None else None)
         self.assign = np.append(self.assign, res.index)
         if res.pruned is not None:
             self.assign[self.assign == res.pruned] = res.index
         self._refresh_rows([res.index])
-        return {"recognized": False, "trained": True, "predicted": predicted, "match": match, "created": res.created,
-                "pruned": res.pruned, "clusters": self.n_clusters}
+        return res
 
     def _train_lower(self, x: np.ndarray) -> bool:
         """SOS stages 1 and 2 learn from one centred pattern; the S1/S2 planes follow. True if anything changed."""
