@@ -17,6 +17,10 @@ Section IV-B): a recall phase, and a training phase entered when a presented pat
    :class:`irobotics.agents.fss_cnn.sos.Stage`, pruning included). When the lower stages changed,
    every top-stage cluster is rebuilt from its stored member patterns, training the CNN "step by
    step from the lower to the higher stage". Existing clusters are never dropped by a new class.
+   With ``augment_shift`` / ``augment_scales`` the top stage then also learns the pattern's deformed
+   variants (:func:`irobotics.agents.fss_cnn.cnn.deformed_variants`), each only if recall does not
+   already recognize it; they are part of the same presentation (not in the paper, whose CNN gets its
+   shift tolerance from training too; here they are the sensor's own deformation model).
 
 ``predict`` takes the top stage's product in bfloat16 where the CPU does that faster (AMX, AVX512-BF16)
 and recomputes in float32 every row whose two best classes are closer than the rounding bound
