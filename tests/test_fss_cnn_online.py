@@ -201,3 +201,36 @@ def test_active_presentation_asks_for_the_least_certain_pattern(terrain):
         list(present_actively(clf, pool_x[:5], pool_y[:5], 6))
     with pytest.raises(ValueError, match="labels has shape"):
         list(present_actively(clf, pool_x[:5], pool_y[:4], 2))
+
+
+def test_batched_variant_teaching_equals_the_one_by_one_loop(terrain, monkeypatch):
+    """Oracle: every variant recalled on its own (features, C3 cells, MAXNET) and taught through the plain
+    path, one after another. The batched loop must make the same decisions and end in the same state."""
+    from irobotics.agents.fss_cnn.cnn import deformed_variants
+
+    def one_by_one(self, x, y):
+        taught = 0
+        for v in deformed_variants(x, self.config.augment_shift, self.config.augment_scales):
+            if not v.any():
+                continue
+            feat = self.net.features(v[None])[0]
+            winner, match = self._recall_one(feat)
+            if winner != y or match < self.stage3.vigilance:
+                self._teach_top(v, feat, y)
+                taught += 1
+        return taught
+
+    x, y, hx, _ = terrain
+    cfg = {"theta1": 0.3, "vigilance": [0.6, 0.4, 0.97], "augment_shift": 1, "augment_scales": [0.93, 1.07]}
+    batched = FSSCNNClassifier(CLASSES, cfg, seed=0)
+    r_batched = batched.fit_online(x[:24], y[:24])
+    monkeypatch.setattr(FSSCNNClassifier, "_teach_variants", one_by_one)
+    oracle = FSSCNNClassifier(CLASSES, cfg, seed=0)
+    r_oracle = oracle.fit_online(x[:24], y[:24])
+    assert [r.get("variants") for r in r_batched] == [r.get("variants") for r in r_oracle]
+    assert sum(r.get("variants", 0) for r in r_batched) > 24  # the variants were really taught
+    np.testing.assert_array_equal(batched.bank, oracle.bank)
+    np.testing.assert_array_equal(batched.assign, oracle.assign)
+    np.testing.assert_array_equal(batched.stage3.labels, oracle.stage3.labels)
+    np.testing.assert_allclose(batched.stage3.weights, oracle.stage3.weights, rtol=0, atol=1e-6)
+    np.testing.assert_array_equal(batched.predict(hx), oracle.predict(hx))

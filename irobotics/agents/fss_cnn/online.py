@@ -214,19 +214,12 @@ class FSSCNNClassifier:
         response is then within ``err = bf16_dot_error * |f| * inv`` of the float32 one (|p| <= 1); a row
         whose two best classes are more than ``2 err`` apart has the float32 winner, and every other row is
         recomputed in float32. So the winners (not the responses) equal the float32 path's, row for row."""
-        _, labels, active = self._prototypes()
-        fsum = f.sum(1, keepdim=True, dtype=torch.float64)
-        sq = (f * f).sum(1, keepdim=True, dtype=torch.float64)
-        mean = fsum / dim
-        inv = (sq - fsum * mean).clamp_(min=0).sqrt_().clamp_(min=1e-12).reciprocal_().float()
-        mean_total = mean.float() * total[None]
+        _, labels, _ = self._prototypes()
+        s3, sq, inv = self._s3(f, total, dim)
         lab = torch.from_numpy(np.asarray(labels, np.int64))
-        inactive = None if active.all() else torch.from_numpy(~active)
 
         def responses(prod: torch.Tensor, rows=slice(None)) -> np.ndarray:
-            s = prod.sub_(mean_total[rows]).mul_(inv[rows]).clamp_(min=0)
-            if inactive is not None:  # deactivated (pruned) clusters do not respond
-                s[:, inactive] = 0
+            s = s3(prod, rows)
             out = torch.zeros((len(s), len(self.classes)))
             out.scatter_reduce_(1, lab[None].expand(len(s), -1), s, reduce="amax", include_self=True)
             return out.numpy()
@@ -241,6 +234,26 @@ class FSSCNNClassifier:
             rows = torch.from_numpy(redo)
             out[redo] = responses(f[rows] @ proto.T, rows)
         return out
+
+    def _s3(self, f: torch.Tensor, total: torch.Tensor, dim: int):
+        """The S3 cells of :meth:`_c3`: a function of the product ``f @ proto.T`` (and of the rows it holds)
+        giving each cluster's match (Pearson over all ``dim`` columns, clipped at 0; pruned clusters 0), and
+        the rows' squared norms and inverse centred norms."""
+        active = self.stage3.active
+        fsum = f.sum(1, keepdim=True, dtype=torch.float64)
+        sq = (f * f).sum(1, keepdim=True, dtype=torch.float64)
+        mean = fsum / dim
+        inv = (sq - fsum * mean).clamp_(min=0).sqrt_().clamp_(min=1e-12).reciprocal_().float()
+        mean_total = mean.float() * total[None]
+        inactive = None if active.all() else torch.from_numpy(~active)
+
+        def s3(prod: torch.Tensor, rows=slice(None)) -> torch.Tensor:
+            s = prod.sub_(mean_total[rows]).mul_(inv[rows]).clamp_(min=0)
+            if inactive is not None:  # deactivated (pruned) clusters do not respond
+                s[:, inactive] = 0
+            return s
+
+        return s3, sq, inv
 
     def uses_bf16_top(self) -> bool:
         """Whether ``predict`` takes the top stage's product in bfloat16 (:attr:`bf16_top`). Automatically
@@ -336,14 +349,7 @@ class FSSCNNClassifier:
         if rebuilt or self.stage3.n != len(feat):
             self._rebuild_top()
         res = self._teach_top(xc[0], feat, y)
-        variants = 0
-        if self.config.augment_shift or self.config.augment_scales:
-            for v in deformed_variants(xc[0], self.config.augment_shift, self.config.augment_scales):
-                vf = self.net.features(v[None])[0]
-                predicted_v, match_v = self._recall_one(vf)
-                if predicted_v != y or match_v < self.stage3.vigilance:  # the recall test of the pattern itself
-                    self._teach_top(v, vf, y)
-                    variants += 1
+        variants = self._teach_variants(xc[0], y) if self.config.augment_shift or self.config.augment_scales else 0
         return {"recognized": False, "trained": True, "predicted": predicted, "match": match, "created": res.created,
                 "pruned": res.pruned, "variants": variants, "clusters": self.n_clusters}
 
@@ -352,10 +358,60 @@ class FSSCNNClassifier:
         c3 = self._class_scores(feat[None])
         return int(self._winners(c3)[0]), float(c3[0].max())
 
-    def _teach_top(self, xc: np.ndarray, feat: np.ndarray, y: int):
-        """The labelled top stage learns one centred pattern (Steps 5-7); the pattern joins the bank."""
-        self.bank = np.concatenate([self.bank, xc[None]])
-        res = self.stage3.present(feat, label=y, match_fn=self._cached_match if self._proto is not None else None)
+    def _teach_variants(self, x: np.ndarray, y: int) -> int:
+        """The top stage learns the deformed variants of the centred pattern ``x``, in order, each only if
+        the recall test of the pattern itself fails for it (given the variants taught before it). The S3
+        matches and the MAXNET winners of all variants come from one batched pass (as in ``predict``);
+        only the clusters this loop creates or changes, all of label ``y``, are matched afresh, and a
+        variant's winner is recomputed when its class-``y`` response changes. Returns how many were
+        taught (variants without on-pixels are skipped)."""
+        v = deformed_variants(x, self.config.augment_shift, self.config.augment_scales)
+        v = v[v.reshape(len(v), -1).any(1)]
+        if not len(v):
+            return 0
+        cols = self.net.feature_columns()
+        compact = self.net.features(v, dtype=np.float32, compact=True)
+        feats = np.zeros((len(v), self.net.feature_dim))
+        feats[:, cols] = compact
+        proto, labels, _ = self._prototypes()
+        f = torch.from_numpy(compact)
+        s3, _, _ = self._s3(f, torch.from_numpy(self._pn_sum[: len(proto)]), proto.shape[1])
+        before = s3(f @ torch.from_numpy(proto[:, cols]).T).numpy().astype(np.float64)  # (V, clusters before the loop)
+        c3 = np.zeros((len(v), len(self.classes)), np.float32)
+        np.maximum.at(c3, (np.arange(len(v))[:, None], labels[None]), before.astype(np.float32))
+        winners = self._winners(c3)
+        centred = feats - feats.mean(1, keepdims=True)  # the rows as _cached_match centres and scales them
+        unit = (centred / np.maximum(np.linalg.norm(centred, axis=1, keepdims=True), 1e-12)).astype(np.float32)
+        fresh: list[int] = []  # clusters created or changed by the loop (label y; a pruned one is inactive)
+        taught: list[int] = []
+        for i in range(len(v)):
+            match = np.zeros(len(self.stage3.weights))
+            match[: before.shape[1]] = before[i]
+            if fresh:
+                idx = np.asarray(fresh)
+                match[idx] = np.where(self.stage3.active[idx], np.maximum(self._pn[idx] @ unit[i], 0.0), 0.0)
+                own = self.stage3.active & (self.stage3.labels == y)
+                new_y = np.float32(match[own].max() if own.any() else 0.0)
+                if new_y != c3[i, y]:
+                    c3[i, y] = new_y
+                    winners[i] = self._winners(c3[i: i + 1])[0]
+            if winners[i] == y and float(c3[i].max()) >= self.stage3.vigilance:
+                continue
+            res = self._teach_top(v[i], feats[i], y, match_fn=lambda p, idx, m=match: m[idx], store=False)
+            fresh += [res.index] if res.pruned is None else [res.index, res.pruned]
+            taught.append(i)
+        self.bank = np.concatenate([self.bank, v[taught]])
+        return len(taught)
+
+    def _teach_top(self, xc: np.ndarray, feat: np.ndarray, y: int, match_fn=None, store: bool = True):
+        """The labelled top stage learns one centred pattern (Steps 5-7); the pattern joins the bank
+        (``store=False``: the caller appends it, in order). ``match_fn`` as for :meth:`Stage.present`
+        (default: the cached prototypes, once built)."""
+        if store:
+            self.bank = np.concatenate([self.bank, xc[None]])
+        if match_fn is None and self._proto is not None:
+            match_fn = self._cached_match
+        res = self.stage3.present(feat, label=y, match_fn=match_fn)
         self.assign = np.append(self.assign, res.index)
         if res.pruned is not None:
             self.assign[self.assign == res.pruned] = res.index
