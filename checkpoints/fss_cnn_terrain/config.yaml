@@ -9,7 +9,7 @@ agent:
   vigilance:
   - 0.6
   - 0.4
-  - 0.97
+  - 0.98
   maxnet_eta_scale: 0.9
   prune_eta: 0.1
   prune_min: 0.95
@@ -24,10 +24,14 @@ agent:
   max_planes2: 96
   plastic_patterns: 30
   center: true
+  augment_shift: 1
+  augment_scales:
+  - 0.93
+  - 1.07
 seed: 0
 presented: 50
-trained: 31
+trained: 30
 stage_inputs:
 - 25
-- 297
-- 3300
+- 378
+- 4200
