@@ -276,6 +276,7 @@ def _evaluate_terrain(cfg: RunConfig, run: Run, clf, path: Path) -> dict:
     responses = sim.scores(tx)
     _sim1_figures(run.dir, px, py, snaps, tx, ty, responses, CLASSES, cfg.agent.seed_cell)
     ckpt_acc = float((clf.predict(hx) == hy).mean()) if clf is not None else None
+
     def best30(summ):
         return max((summ[f"acc_at_{b}"] for b in d.budgets if b <= 30), default=0.0)
 
