@@ -377,8 +377,9 @@ class FSSCNNClassifier:
         f = torch.from_numpy(compact)
         s3, _, _ = self._s3(f, torch.from_numpy(self._pn_sum[: len(proto)]), proto.shape[1])
         before = s3(f @ torch.from_numpy(proto[:, cols]).T).numpy().astype(np.float64)  # (V, clusters before the loop)
-        c3 = np.zeros((len(v), len(self.classes)), np.float32)
-        np.maximum.at(c3, (np.arange(len(v))[:, None], labels[None]), before.astype(np.float32))
+        c3 = np.zeros((len(v), len(self.classes)), np.float32)  # the C3 cells: per class, the best S3 match
+        for k in np.unique(labels):
+            c3[:, k] = before[:, labels == k].max(1)
         winners = self._winners(c3)
         centred = feats - feats.mean(1, keepdims=True)  # the rows as _cached_match centres and scales them
         unit = (centred / np.maximum(np.linalg.norm(centred, axis=1, keepdims=True), 1e-12)).astype(np.float32)
