@@ -234,3 +234,19 @@ def test_batched_variant_teaching_equals_the_one_by_one_loop(terrain, monkeypatc
     np.testing.assert_array_equal(batched.stage3.labels, oracle.stage3.labels)
     np.testing.assert_allclose(batched.stage3.weights, oracle.stage3.weights, rtol=0, atol=1e-6)
     np.testing.assert_array_equal(batched.predict(hx), oracle.predict(hx))
+
+
+def test_winners_are_maxnets_survivors_also_at_near_and_exact_ties():
+    """The direct path for clear leaders must give MAXNET's own survivor (oracle: sos.maxnet on every row)."""
+    from irobotics.agents.fss_cnn.sos import maxnet
+
+    rng = np.random.default_rng(5)
+    c3 = rng.random((3000, 4)).astype(np.float32)
+    c3[:500, 1] = c3[:500, 3]  # exact ties: the lower index survives
+    c3[500:1000, 2] = c3[500:1000, 0] * np.float32(1 + 1e-7)  # near ties, within float32 rounding
+    c3[1000:1200, :2] = 0.0
+    clf = FSSCNNClassifier(CLASSES, seed=0)
+    eta = clf.config.maxnet_eta_scale / 4
+    expected = np.array([maxnet(row, eta, max_iter=1000) for row in c3.astype(np.float64)])
+    np.testing.assert_array_equal(clf._winners(c3), expected)
+    assert (clf._winners(np.zeros((2, 4), np.float32)) == 0).all()  # nothing responds

@@ -143,6 +143,8 @@ class FSSCNNClassifier:
         self._proto = None  # set once the normalized top-stage prototypes (self._pn) are cached
         self._pn = np.zeros((0, 0), np.float32)
         self._pn_sum = np.zeros(0, np.float32)  # row sums of the cache (0 up to rounding), for the Pearson of _c3
+        self._pn_on = np.zeros((0, 0), np.float32)  # the cache on the active planes' columns only (self._pn_cols)
+        self._pn_cols = np.zeros(0, np.int64)
 
     # -- labels ----------------------------------------------------------------------------------
     def label_index(self, label: Any) -> int:
@@ -174,33 +176,54 @@ class FSSCNNClassifier:
             self._pn = self._normalize(self.stage3.weights)
             self._pn_sum = self._pn.sum(1, dtype=np.float64).astype(np.float32)
             self._proto = True
+        if self._pn_cols is not self.net.feature_columns():  # new planes: the active columns moved
+            self._pn_cols = self.net.feature_columns()
+            self._pn_on = np.ascontiguousarray(self._pn[:, self._pn_cols])
         return self._pn[:n], self.stage3.labels, self.stage3.active
 
+    def _prototypes_on(self) -> np.ndarray:
+        """:meth:`_prototypes`'s rows on the active planes' columns (``net.feature_columns()``), cached."""
+        n = len(self._prototypes()[0])
+        return self._pn_on[:n]
+
     def _cached_match(self, p: np.ndarray, idx: np.ndarray) -> np.ndarray:
-        """``match_score(p, stage3.weights[idx])`` from the cached centred, unit-norm rows."""
-        pc = (p - p.mean()).astype(np.float32)
-        nrm = float(np.linalg.norm(pc))
+        """``match_score(p, stage3.weights[idx])`` from the cached centred, unit-norm rows, on the active
+        columns when ``p`` is zero elsewhere (a feature vector): (p - m) . w = p . w - m sum(w)."""
+        m = float(p.mean())
+        nrm = float(np.sqrt(max(float(p @ p) - len(p) * m * m, 0.0)))
         if nrm <= 1e-12:
             return match_score(p, self.stage3.weights[idx])
-        return np.maximum(self._pn[idx] @ (pc / nrm), 0.0).astype(np.float64)
+        self._prototypes()
+        on = p[self._pn_cols]
+        if np.count_nonzero(on) != np.count_nonzero(p):  # not a feature vector of the current planes
+            return np.maximum(self._pn[idx] @ ((p - m) / nrm).astype(np.float32), 0.0).astype(np.float64)
+        dot = self._pn_on[idx] @ on.astype(np.float32) - np.float32(m) * self._pn_sum[idx]
+        return np.maximum(dot / np.float32(nrm), 0.0).astype(np.float64)
 
     def _refresh_rows(self, rows: list[int]) -> None:
         if self._proto is None:
             return
         n = len(self.stage3.weights)
+        self._prototypes()  # the active-column cache follows the current planes
+        n = len(self.stage3.weights)
         if len(self._pn) < n:  # grow geometrically: amortized O(1) copies per new cluster
-            grown = np.zeros((max(n, 2 * len(self._pn)), self._pn.shape[1]), np.float32)
+            size = max(n, 2 * len(self._pn))
+            grown = np.zeros((size, self._pn.shape[1]), np.float32)
             grown[: len(self._pn)] = self._pn
             self._pn = grown
-            self._pn_sum = np.concatenate([self._pn_sum, np.zeros(len(grown) - len(self._pn_sum), np.float32)])
+            self._pn_sum = np.concatenate([self._pn_sum, np.zeros(size - len(self._pn_sum), np.float32)])
+            grown_on = np.zeros((size, self._pn_on.shape[1]), np.float32)
+            grown_on[: len(self._pn_on)] = self._pn_on
+            self._pn_on = grown_on
         self._pn[rows] = self._normalize(self.stage3.weights[rows])
         self._pn_sum[rows] = self._pn[rows].sum(1, dtype=np.float64)
+        self._pn_on[rows] = self._pn[rows][:, self._pn_cols]
 
     def _class_scores(self, feats: np.ndarray) -> np.ndarray:
         """C3 responses (N, C) of full feature vectors: per class, the best match (Pearson, clipped at 0) of its S3 cells."""
         proto, _, _ = self._prototypes()
-        f = torch.from_numpy(np.ascontiguousarray(feats, np.float32))
-        return self._c3(f, torch.from_numpy(proto), torch.from_numpy(self._pn_sum[: len(proto)]), proto.shape[1])
+        f = torch.from_numpy(np.ascontiguousarray(feats[:, self._pn_cols], np.float32))
+        return self._c3(f, torch.from_numpy(self._prototypes_on()), torch.from_numpy(self._pn_sum[: len(proto)]), proto.shape[1])
 
     def _c3(self, f: torch.Tensor, proto: torch.Tensor, total: torch.Tensor, dim: int,
             proto_bf16: torch.Tensor | None = None) -> np.ndarray:
@@ -271,9 +294,7 @@ class FSSCNNClassifier:
         Python threads running one torch thread each (the ops release the GIL): 1.4x faster than
         intra-op threads for these small tensors."""
         proto, _, _ = self._prototypes()
-        cols = torch.from_numpy(self.net.feature_columns())
-        full = torch.from_numpy(proto)
-        on = full[:, cols].contiguous()
+        on = torch.from_numpy(self._prototypes_on())
         use_bf16 = winners_only and self.uses_bf16_top()
         on_bf16 = on.bfloat16() if use_bf16 else None
         total = torch.from_numpy(self._pn_sum[: len(proto)])
@@ -320,8 +341,16 @@ class FSSCNNClassifier:
         return int(out[0]) if single else out
 
     def _winners(self, c3: np.ndarray) -> np.ndarray:
-        out = np.argmax(c3, 1).astype(np.int64)  # rows where no C3 cell responds at all
+        """MAXNET's surviving class per row of C3 responses. W_m preserves the order of the entries (in
+        float64 each update keeps a gap of more than 1e-6 of the best value open), so a row whose best
+        entry leads the second by more than that ends with the best entry's node and takes it directly;
+        rows nearer a tie run the recurrence (exact ties go to the lowest index). Rows where no C3 cell
+        responds get class 0."""
+        out = np.argmax(c3, 1).astype(np.int64)
         ok = c3.max(1) > 0
+        if c3.shape[1] > 1:
+            top2 = np.partition(c3, -2, axis=1)[:, -2:].astype(np.float64)
+            ok &= top2[:, 1] - top2[:, 0] <= 1e-6 * top2[:, 1]
         if ok.any():
             out[ok] = maxnet(c3[ok], self.config.maxnet_eta_scale / c3.shape[1], max_iter=1000)
         return out
@@ -376,13 +405,11 @@ class FSSCNNClassifier:
         proto, labels, _ = self._prototypes()
         f = torch.from_numpy(compact)
         s3, _, _ = self._s3(f, torch.from_numpy(self._pn_sum[: len(proto)]), proto.shape[1])
-        before = s3(f @ torch.from_numpy(proto[:, cols]).T).numpy().astype(np.float64)  # (V, clusters before the loop)
+        before = s3(f @ torch.from_numpy(self._prototypes_on()).T).numpy().astype(np.float64)  # (V, clusters before the loop)
         c3 = np.zeros((len(v), len(self.classes)), np.float32)  # the C3 cells: per class, the best S3 match
         for k in np.unique(labels):
             c3[:, k] = before[:, labels == k].max(1)
         winners = self._winners(c3)
-        centred = feats - feats.mean(1, keepdims=True)  # the rows as _cached_match centres and scales them
-        unit = (centred / np.maximum(np.linalg.norm(centred, axis=1, keepdims=True), 1e-12)).astype(np.float32)
         fresh: list[int] = []  # clusters created or changed by the loop (label y; a pruned one is inactive)
         taught: list[int] = []
         for i in range(len(v)):
@@ -390,7 +417,7 @@ class FSSCNNClassifier:
             match[: before.shape[1]] = before[i]
             if fresh:
                 idx = np.asarray(fresh)
-                match[idx] = np.where(self.stage3.active[idx], np.maximum(self._pn[idx] @ unit[i], 0.0), 0.0)
+                match[idx] = np.where(self.stage3.active[idx], self._cached_match(feats[i], idx), 0.0)
                 own = self.stage3.active & (self.stage3.labels == y)
                 new_y = np.float32(match[own].max() if own.any() else 0.0)
                 if new_y != c3[i, y]:
