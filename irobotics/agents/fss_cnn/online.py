@@ -203,7 +203,6 @@ class FSSCNNClassifier:
     def _refresh_rows(self, rows: list[int]) -> None:
         if self._proto is None:
             return
-        n = len(self.stage3.weights)
         self._prototypes()  # the active-column cache follows the current planes
         n = len(self.stage3.weights)
         if len(self._pn) < n:  # grow geometrically: amortized O(1) copies per new cluster
