@@ -99,7 +99,7 @@ def main() -> None:
     for k, r in rows.items():
         print(f"{k:8s} clusters {r['clusters']}: update median {r['update_ms_median']:.2f} ms (p95 {r['update_ms_p95']:.2f}, "
               f"max {r['update_ms_max']:.2f}; the {r['updates_that_trained']} training-phase ones: median "
-              f"{r['training_phase_update_ms_median']:.2f}), predict {r['predict_patterns_per_s']:,.0f} patterns/s "
+              f"{r['training_phase_update_ms_median'] or float('nan'):.2f}), predict {r['predict_patterns_per_s']:,.0f} patterns/s "
               f"(bf16 top stage {r['predict_bf16_top_patterns_per_s']:,.0f}, float32 {r['predict_fp32_top_patterns_per_s']:,.0f})")
     write_result(args.out, result)
 

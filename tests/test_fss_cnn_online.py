@@ -140,7 +140,6 @@ def test_any_idx_pair_plain_or_gz(tmp_path):
         mnist.read_idx(tmp_path / "nope.idx")
 
 
-
 def test_training_phase_teaches_the_deformed_variants_and_counts_one_presentation(tmp_path):
     from irobotics.agents.fss_cnn.cnn import center_patterns
     from irobotics.agents.fss_cnn.sos import shift_zero
@@ -250,3 +249,18 @@ def test_winners_are_maxnets_survivors_also_at_near_and_exact_ties():
     expected = np.array([maxnet(row, eta, max_iter=1000) for row in c3.astype(np.float64)])
     np.testing.assert_array_equal(clf._winners(c3), expected)
     assert (clf._winners(np.zeros((2, 4), np.float32)) == 0).all()  # nothing responds
+
+
+def test_cached_match_equals_match_score_on_features_and_on_any_vector(trained, terrain):
+    """The vigilance match from the cache, on the active columns for a feature vector and on all columns
+    otherwise, against sos.match_score on the stored weights (the oracle)."""
+    from irobotics.agents.fss_cnn.sos import match_score
+
+    _, _, hx, _ = terrain
+    idx = np.flatnonzero(trained.stage3.active)
+    trained._prototypes()
+    assert len(trained.net.feature_columns()) < trained.net.feature_dim  # some planes are pruned: two paths
+    feat = trained.net.features(trained._prepare(hx[:5]))
+    other = np.random.default_rng(0).random((3, trained.net.feature_dim))  # nonzero on the pruned columns too
+    for p in np.concatenate([feat, other]):
+        np.testing.assert_allclose(trained._cached_match(p, idx), match_score(p, trained.stage3.weights[idx]), atol=2e-6)
