@@ -9,12 +9,12 @@ experiment: omni_residual
 task: omni
 num_threads: 1  # SAC's small networks: one torch thread is ~40x faster than two on the shared 2-core machine
 env:
-  # session 6, chosen on the dev seeds 500,000-500,099 only (README, omni results): the residual ramps over the env
-  # step (foh); three analytic priors, which SAC's correction adds to: -0.2 x the disturbance predicted 0.6 s ahead
+  # chosen on the dev seeds 500,000-500,099 only (docs/omni.md): the residual ramps over the env step (foh);
+  # three analytic priors, which SAC's correction adds to: -0.2 x the disturbance predicted 0.6 s ahead
   # (alpha-beta tracker, g 0.3, h 0.2), the SMC's switching term blended (weight 0.7) towards a boundary layer of
   # 0.2, and velocity-error feedback -0.7 (y - r); the observation's disturbance [6:9] is the tracker's level; the
   # reward penalizes the size of the correction (effort weight 300). Rule: the largest share of random 20-condition
-  # dev subsets on which every residual target holds (this setting: 0.975; the session-5 one: 0.752)
+  # dev subsets on which every residual target holds
   residual_hold: foh
   dhat_lead: 0.6
   dhat_gains: [0.3, 0.2]
