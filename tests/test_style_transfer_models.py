@@ -12,7 +12,7 @@ from irobotics import load_checkpoint
 from irobotics.agents.style_transfer.config import CrossAlignedConfig, MaskInfillConfig, YelpDataConfig
 from irobotics.agents.style_transfer.cross_aligned import (CrossAligned, CrossAlignedNet, Discriminators, TRANSFERRED,
                                                            cross_aligned_losses)
-from irobotics.agents.style_transfer.gumbel import gumbel_softmax
+from irobotics.agents.common.gumbel import gumbel_softmax
 from irobotics.agents.style_transfer.infill import NgramTable, train_mask_infill
 from irobotics.agents.style_transfer.mood import speak, style_for_mood
 from irobotics.agents.style_transfer.textcnn import TextCNN

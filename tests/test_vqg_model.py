@@ -12,7 +12,8 @@ import torch
 import irobotics
 from irobotics.agents.vqg.config import VQGConfig
 from irobotics.agents.vqg.generator import EMPTY_IMAGE_QUESTIONS, QuestionGenerator
-from irobotics.agents.vqg.model import RelatednessD, TextCNN, Vocab, gumbel_softmax, kl_uniform, prior_sample
+from irobotics.agents.common.gumbel import gumbel_softmax
+from irobotics.agents.vqg.model import LATENT_NOISE_CLAMP, RelatednessD, TextCNN, Vocab, kl_uniform, prior_sample
 from irobotics.agents.vqg.train import Trainer, encode_questions
 from irobotics.datasets.questions import vocabulary
 from irobotics.datasets.scenes import make_split
@@ -32,7 +33,7 @@ def test_gumbel_softmax_matches_the_categorical_distribution():
     torch.manual_seed(0)
     probs = torch.tensor([0.5, 0.3, 0.15, 0.05])
     logits = probs.log().expand(40000, 4)
-    y = gumbel_softmax(logits, tau=1.0, hard=True)
+    y = gumbel_softmax(logits, tau=1.0, hard=True, clamp=LATENT_NOISE_CLAMP)
     assert torch.all(y.sum(-1) == 1) and set(y.unique().tolist()) <= {0.0, 1.0}
     freq = y.mean(0)
     assert torch.allclose(freq, probs, atol=0.01)  # argmax(logits + Gumbel) ~ Categorical(probs)

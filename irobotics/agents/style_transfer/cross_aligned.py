@@ -7,8 +7,8 @@
   top layer's last state.
 * Generator ``G``: a one-layer LSTM started from ``[z, y]`` (hidden ``dim_z + dim_y``). Teacher-forced on x with
   its own style it gives the reconstructed hidden sequence h-bar; run free with the other style, feeding back the
-  **Gumbel-softmax** relaxation of each sampled token (``gumbel.py``), it gives the transferred sequence h-hat
-  (professor forcing, Lamb et al. 2016, as in Shen et al. 2017).
+  **Gumbel-softmax** relaxation of each sampled token (:mod:`irobotics.agents.common.gumbel`), it gives the
+  transferred sequence h-hat (professor forcing, Lamb et al. 2016, as in Shen et al. 2017).
 * Discriminator ``D`` (``discriminator=n_plus_1``): a TextCNN over hidden-state sequences with N+1 = 3 classes:
   reconstructed negative (0), reconstructed positive (1), transferred (2). D learns the three classes; G learns to
   make a sequence transferred *to* style s look like class s (cross-alignment, Shen et al. 2017 Section 4.2).
@@ -33,7 +33,7 @@ import torch
 import torch.nn.functional as F
 from torch import nn
 
-from irobotics.agents.style_transfer.gumbel import gumbel_softmax
+from irobotics.agents.common.gumbel import gumbel_softmax
 from irobotics.agents.style_transfer.textcnn import TextCNN, length_mask
 from irobotics.agents.style_transfer.vocab import BOS_ID, EOS_ID, PAD_ID, SPECIALS, Vocab
 

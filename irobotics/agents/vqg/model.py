@@ -4,10 +4,9 @@ generator G and the discriminators D1 (professor forcing) and D2 (image-question
 * :class:`ImageEncoder` (E_I): VGG-style 3x3 conv blocks with 2x2 max-pooling, then ``fc1`` + ReLU
   (the paper: VGG16 up to fc1, 4096, frozen) and a trainable FC to the 512-d image feature. The conv
   blocks and fc1 are pretrained on the scene graphs' attributes (:class:`AttributeHead`) and frozen.
-* :func:`gumbel_softmax`: the continuous relaxation of a categorical sample, ``softmax((logits + g) /
-  tau)`` with ``g = -log(-log(u))`` (Jang et al. 2017, the paper's [28]); ``hard`` gives the one-hot
-  argmax forward with the relaxed gradient (straight-through). :func:`kl_uniform` is the KL of the
-  categorical posterior from the uniform prior.
+* Gumbel-softmax (:func:`irobotics.agents.common.gumbel.gumbel_softmax`, Jang et al. 2017, the paper's [28])
+  relaxes the categorical latents, always with the guard :data:`LATENT_NOISE_CLAMP`; :func:`kl_uniform` is
+  the KL of the categorical posterior from the uniform prior.
 * :class:`LatentEncoder` (E_z): one-layer LSTM over the question, started from the image feature; its
   last hidden state gives K categorical latents (reparameterised by Gumbel-softmax).
 * :class:`Generator` (G): one-layer LSTM whose initial state is a projection of ``[z, image feature]``
@@ -29,6 +28,8 @@ import math
 import torch
 from torch import nn
 from torch.nn import functional as F
+
+from irobotics.agents.common.gumbel import gumbel_softmax
 
 PAD, BOS, EOS, UNK = "<pad>", "<bos>", "<eos>", "<unk>"
 SPECIALS = (PAD, BOS, EOS, UNK)
@@ -111,16 +112,7 @@ class AttributeHead(nn.Module):
 
 
 # -- latent ----------------------------------------------------------------------------------------
-def gumbel_softmax(logits: torch.Tensor, tau: float, hard: bool = False, generator: torch.Generator | None = None) -> torch.Tensor:
-    """Relaxed categorical sample over the last axis (reparameterisation trick)."""
-    u = torch.rand(logits.shape, generator=generator, dtype=logits.dtype, device=logits.device)
-    g = -torch.log(-torch.log(u.clamp(1e-10, 1.0 - 1e-7)))
-    y = F.softmax((logits + g) / tau, dim=-1)
-    if not hard:
-        return y
-    idx = y.argmax(-1, keepdim=True)
-    y_hard = torch.zeros_like(y).scatter_(-1, idx, 1.0)
-    return y_hard - y.detach() + y
+LATENT_NOISE_CLAMP = (1e-10, 1.0 - 1e-7)  # the Gumbel guard of every VQG sample (irobotics.agents.common.gumbel)
 
 
 def kl_uniform(logits: torch.Tensor, free_bits: float = 0.0) -> torch.Tensor:
@@ -140,7 +132,7 @@ def prior_sample(n: int, k: int, c: int, generator: torch.Generator | None = Non
     if tau is None:
         idx = torch.randint(0, c, (n, k), generator=generator)
         return F.one_hot(idx, c).float().flatten(1)
-    return gumbel_softmax(torch.zeros(n, k, c), tau, generator=generator).flatten(1)
+    return gumbel_softmax(torch.zeros(n, k, c), tau, generator=generator, clamp=LATENT_NOISE_CLAMP).flatten(1)
 
 
 class LatentEncoder(nn.Module):

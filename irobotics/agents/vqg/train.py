@@ -31,7 +31,8 @@ import torch
 from torch.nn import functional as F
 
 from irobotics.agents.vqg.generator import QuestionGenerator
-from irobotics.agents.vqg.model import AttributeHead, RelatednessD, TextCNN, gumbel_softmax, kl_uniform, prior_sample
+from irobotics.agents.common.gumbel import gumbel_softmax
+from irobotics.agents.vqg.model import LATENT_NOISE_CLAMP, AttributeHead, RelatednessD, TextCNN, kl_uniform, prior_sample
 from irobotics.datasets.questions import tokenize
 from irobotics.datasets.scenes import ALL_CATEGORIES, COLOUR_NAMES, MAX_COUNT, MAX_GROUPS, SCENES, SceneGraph
 
@@ -221,7 +222,7 @@ class Trainer:
         kl = torch.zeros(())
         if m.ez is not None:
             q = m.ez(tok if ez_tok is None else ez_tok, lens if ez_lens is None else ez_lens, feat)
-            z = gumbel_softmax(q, self.tau(), hard=c.hard_z).flatten(1)
+            z = gumbel_softmax(q, self.tau(), hard=c.hard_z, clamp=LATENT_NOISE_CLAMP).flatten(1)
             kl = kl_uniform(q, c.free_bits)
         logits, h_tf = m.gen.teacher_forced(inputs, z, feat)
         # per-sentence negative log-likelihood (summed over tokens), on the scale of the KL term
