@@ -1,6 +1,6 @@
 # @package data
 # Simulation 2: vendored MNIST (data/mnist/), 19x19 binary. Score other IDX files with
-# data.test_images=PATH data.test_labels=PATH. Fields: irobotics/agents/fss_cnn/config.py
+# data.test_images=PATH data.test_labels=PATH. Fields: irobotics/datasets/config.py (DigitsDataConfig)
 defaults:
   - digits_schema
   - _self_

@@ -1,5 +1,5 @@
 # @package data
-# Laser-line terrain patterns (irobotics/envs/terrain/laser_patterns.py). Fields: irobotics/agents/fss_cnn/config.py
+# Laser-line terrain patterns (irobotics/datasets/laser_patterns.py). Fields: irobotics/datasets/config.py (TerrainDataConfig)
 defaults:
   - terrain_schema
   - _self_
