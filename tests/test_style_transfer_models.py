@@ -15,7 +15,7 @@ from irobotics.agents.style_transfer.cross_aligned import (CrossAligned, CrossAl
 from irobotics.agents.common.gumbel import gumbel_softmax
 from irobotics.agents.style_transfer.infill import NgramTable, train_mask_infill
 from irobotics.agents.style_transfer.mood import speak, style_for_mood
-from irobotics.agents.style_transfer.textcnn import TextCNN
+from irobotics.agents.common.textcnn import TextCNN
 from irobotics.agents.style_transfer.translator import StyleTranslator, style_label
 from irobotics.agents.style_transfer.vocab import Vocab
 from irobotics.datasets.yelp import Corpus

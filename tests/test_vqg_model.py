@@ -10,10 +10,10 @@ import pytest
 import torch
 
 import irobotics
+from irobotics.agents.common.gumbel import gumbel_softmax
 from irobotics.agents.vqg.config import VQGConfig
 from irobotics.agents.vqg.generator import EMPTY_IMAGE_QUESTIONS, QuestionGenerator
-from irobotics.agents.common.gumbel import gumbel_softmax
-from irobotics.agents.vqg.model import LATENT_NOISE_CLAMP, RelatednessD, TextCNN, Vocab, kl_uniform, prior_sample
+from irobotics.agents.vqg.model import LATENT_NOISE_CLAMP, RelatednessD, Vocab, kl_uniform, prior_sample, sequence_discriminator
 from irobotics.agents.vqg.train import Trainer, encode_questions
 from irobotics.datasets.questions import vocabulary
 from irobotics.datasets.scenes import make_split
@@ -72,7 +72,7 @@ def test_shapes_through_the_model():
     assert logits.shape == (B, T, V) and hs.shape == (B, T, 32)
     lg, p, h = m.gen.free_running(z, feat, T, m.vocab.bos, 0.5)
     assert lg.shape == (B, T, V) and torch.allclose(p.sum(-1), torch.ones(B, T), atol=1e-5) and h.shape == (B, T, 32)
-    assert TextCNN(32, 8)(hs).shape == (B,)
+    assert sequence_discriminator(32, 8).logit(hs).shape == (B,)
     d2 = RelatednessD(V, 16, 8, 16, 32)
     assert d2(tok, torch.ones(B, T), fc1).shape == (B,) and d2(p, torch.ones(B, T), fc1).shape == (B,)
     ids, score = m.gen.decode(z, feat, T, m.vocab.bos, m.vocab.eos)

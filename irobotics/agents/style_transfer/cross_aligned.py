@@ -34,7 +34,7 @@ import torch.nn.functional as F
 from torch import nn
 
 from irobotics.agents.common.gumbel import gumbel_softmax
-from irobotics.agents.style_transfer.textcnn import TextCNN, length_mask
+from irobotics.agents.common.textcnn import TextCNN
 from irobotics.agents.style_transfer.vocab import BOS_ID, EOS_ID, PAD_ID, SPECIALS, Vocab
 
 RECON_NEG, RECON_POS, TRANSFERRED = 0, 1, 2
@@ -134,9 +134,9 @@ class Discriminators(nn.Module):
         for s in (0, 1):
             real, fake = rec_style == s, tsf_style == s
             if real.any():
-                loss = loss + F.binary_cross_entropy_with_logits(self.d[s](h_rec[real], rec_len[real]).squeeze(1), torch.ones(int(real.sum())))
+                loss = loss + F.binary_cross_entropy_with_logits(self.d[s].logit(h_rec[real], rec_len[real]), torch.ones(int(real.sum())))
             if fake.any():
-                loss = loss + F.binary_cross_entropy_with_logits(self.d[s](h_tsf[fake], tsf_len[fake]).squeeze(1), torch.zeros(int(fake.sum())))
+                loss = loss + F.binary_cross_entropy_with_logits(self.d[s].logit(h_tsf[fake], tsf_len[fake]), torch.zeros(int(fake.sum())))
         return loss
 
     def g_loss(self, h_tsf: torch.Tensor, tsf_len, tsf_style: torch.Tensor) -> torch.Tensor:
@@ -147,7 +147,7 @@ class Discriminators(nn.Module):
         for s in (0, 1):
             fake = tsf_style == s
             if fake.any():
-                loss = loss + F.binary_cross_entropy_with_logits(self.d[s](h_tsf[fake], tsf_len[fake]).squeeze(1), torch.ones(int(fake.sum())))
+                loss = loss + F.binary_cross_entropy_with_logits(self.d[s].logit(h_tsf[fake], tsf_len[fake]), torch.ones(int(fake.sum())))
         return loss
 
     def classify(self, h: torch.Tensor, lengths) -> torch.Tensor:

@@ -1,12 +1,8 @@
-"""TextCNN (Kim 2014): the sentiment judge of Wu et al. 2019 Section IV-B and the core of the discriminator D.
+"""The sentiment judge of Wu et al. 2019 Section IV-B: a TextCNN (Kim 2014) over word embeddings.
 
-:class:`TextCNN` runs parallel 1-D convolutions of several widths over a ``(B, T, D)`` sequence (word
-embeddings for the judge, generator hidden states for the cross-aligned discriminator of Section III-C),
-max-pools each feature over time and classifies with one linear layer. Positions beyond each sequence's
-length are zeroed first (wide convolution, ``padding = width - 1``), so padding never changes a score.
-
-:class:`StyleJudge` is the evaluator: embedding + TextCNN over the shared vocabulary, trained on the training
-split; ``style_of`` / ``proba`` score any sentences (the paper's judge scored 97.47 % on its test split).
+:class:`StyleJudge` is the evaluator: embedding + :class:`~irobotics.agents.common.textcnn.TextCNN` over the
+shared vocabulary, trained on the training split; ``style_of`` / ``proba`` score any sentences (the paper's judge
+scored 97.47 % on its test split). The same TextCNN is the core of the cross-aligned discriminator D.
 """
 
 from __future__ import annotations
@@ -19,27 +15,9 @@ import torch
 import torch.nn.functional as F
 from torch import nn
 
+from irobotics.agents.common.textcnn import TextCNN
 from irobotics.agents.style_transfer.vocab import PAD_ID, Vocab, tokenize
 from irobotics.datasets.yelp import STYLES
-
-
-def length_mask(lengths: torch.Tensor, T: int) -> torch.Tensor:
-    return torch.arange(T, device=lengths.device)[None, :] < lengths[:, None]
-
-
-class TextCNN(nn.Module):
-    def __init__(self, in_dim: int, n_classes: int, widths: Sequence[int] = (3, 4, 5), filters: int = 100, dropout: float = 0.5):
-        super().__init__()
-        self.convs = nn.ModuleList([nn.Conv1d(in_dim, filters, w, padding=w - 1) for w in widths])
-        self.drop = nn.Dropout(dropout)
-        self.out = nn.Linear(filters * len(widths), n_classes)
-
-    def forward(self, x: torch.Tensor, lengths: torch.Tensor | None = None) -> torch.Tensor:
-        if lengths is not None:
-            x = x * length_mask(lengths, x.shape[1]).unsqueeze(-1).to(x.dtype)
-        h = x.transpose(1, 2)
-        feats = torch.cat([F.relu(c(h)).max(dim=2).values for c in self.convs], dim=1)
-        return self.out(self.drop(feats))
 
 
 class SentimentCNN(nn.Module):

@@ -14,8 +14,9 @@ generator G and the discriminators D1 (professor forcing) and D2 (image-question
   runs teacher-forced on ground-truth tokens or free-running on its own relaxed tokens (the paper's
   "previous logits with continuous relaxation": ``softmax(logits / soft_tau)``, by default
   straight-through, i.e. the one-hot argmax forward with the softmax's gradient).
-* :class:`TextCNN` (D1): widths 2, 3, 4 over a sequence of hidden states, max over time; it tells
-  teacher-forced from free-running hidden sequences (professor forcing, Lamb et al. 2016).
+* D1 (:func:`sequence_discriminator`, the shared :class:`~irobotics.agents.common.textcnn.TextCNN`): widths 2,
+  3, 4 over a sequence of hidden states, max over time; it tells teacher-forced from free-running hidden
+  sequences (professor forcing, Lamb et al. 2016).
 * :class:`RelatednessD` (D2): token CNN -> LSTM; the last LSTM state is dot-multiplied with the image
   feature; real = (ground-truth question, its image), fake = (generated question, image) and
   (ground-truth question of another image, image).
@@ -30,6 +31,7 @@ from torch import nn
 from torch.nn import functional as F
 
 from irobotics.agents.common.gumbel import gumbel_softmax
+from irobotics.agents.common.textcnn import TextCNN
 
 PAD, BOS, EOS, UNK = "<pad>", "<bos>", "<eos>", "<unk>"
 SPECIALS = (PAD, BOS, EOS, UNK)
@@ -235,18 +237,10 @@ class Generator(nn.Module):
 
 
 # -- discriminators --------------------------------------------------------------------------------
-class TextCNN(nn.Module):
-    """D1: conv widths (2, 3, 4) over (B, T, D) sequences, max over time -> one logit."""
-
-    def __init__(self, dim: int, filters: int, widths=(2, 3, 4)):
-        super().__init__()
-        self.convs = nn.ModuleList(nn.Conv1d(dim, filters, w) for w in widths)
-        self.out = nn.Linear(filters * len(widths), 1)
-
-    def forward(self, seq: torch.Tensor) -> torch.Tensor:
-        x = seq.transpose(1, 2)
-        h = torch.cat([F.relu(conv(x)).amax(-1) for conv in self.convs], -1)
-        return self.out(h).squeeze(-1)
+def sequence_discriminator(hidden: int, filters: int, widths=(2, 3, 4)) -> TextCNN:
+    """D1: a TextCNN of widths (2, 3, 4) over (B, T, hidden) hidden sequences, valid convolutions, no dropout,
+    max over time (ties share the gradient) -> one logit (:meth:`~irobotics.agents.common.textcnn.TextCNN.logit`)."""
+    return TextCNN(hidden, 1, widths, filters, dropout=0.0, wide=False, split_ties=True)
 
 
 class RelatednessD(nn.Module):

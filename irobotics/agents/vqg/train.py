@@ -30,9 +30,9 @@ import numpy as np
 import torch
 from torch.nn import functional as F
 
-from irobotics.agents.vqg.generator import QuestionGenerator
 from irobotics.agents.common.gumbel import gumbel_softmax
-from irobotics.agents.vqg.model import LATENT_NOISE_CLAMP, AttributeHead, RelatednessD, TextCNN, kl_uniform, prior_sample
+from irobotics.agents.vqg.generator import QuestionGenerator
+from irobotics.agents.vqg.model import LATENT_NOISE_CLAMP, AttributeHead, RelatednessD, kl_uniform, prior_sample, sequence_discriminator
 from irobotics.datasets.questions import tokenize
 from irobotics.datasets.scenes import ALL_CATEGORIES, COLOUR_NAMES, MAX_COUNT, MAX_GROUPS, SCENES, SceneGraph
 
@@ -114,7 +114,7 @@ class Trainer:
         self.cfg, self.seed = c, int(seed)
         V = len(model.vocab)
         self.head = attribute_head(c)
-        self.d1 = TextCNN(c.hidden, c.d_filters) if c.use_d1 else None
+        self.d1 = sequence_discriminator(c.hidden, c.d_filters) if c.use_d1 else None
         self.d2 = RelatednessD(V, c.embed, c.d_filters, c.d_hidden, c.fc1) if c.use_d2 else None
         self.pre_opt = torch.optim.Adam(list(model.encoder.features.parameters()) + list(model.encoder.fc1.parameters())
                                         + list(self.head.parameters()), lr=c.pretrain_lr)
@@ -243,7 +243,7 @@ class Trainer:
             # discriminator step
             d_loss = torch.zeros(())
             if self.d1 is not None:
-                r, f = self.d1(h_tf.detach() * real_mask[..., None]), self.d1(h_fr.detach() * alive.detach()[..., None])
+                r, f = self.d1.logit(h_tf.detach() * real_mask[..., None]), self.d1.logit(h_fr.detach() * alive.detach()[..., None])
                 d_loss = d_loss + F.binary_cross_entropy_with_logits(r, torch.ones_like(r)) + F.binary_cross_entropy_with_logits(f, torch.zeros_like(f))
                 logs["d1_acc"] = float(((r > 0).float().mean() + (f < 0).float().mean()) / 2)
             if self.d2 is not None:
@@ -259,7 +259,7 @@ class Trainer:
             self.d_opt.step()
             logs["d_loss"] = float(d_loss.detach())
             if self.d1 is not None:
-                g1 = self.d1(h_fr * alive[..., None])
+                g1 = self.d1.logit(h_fr * alive[..., None])
                 loss = loss + c.lambda_d1 * F.binary_cross_entropy_with_logits(g1, torch.ones_like(g1))
             if self.d2 is not None:
                 g2 = self.d2(p_fr, alive, fc1)
