@@ -6,7 +6,7 @@ Without ``checkpoint=`` the published checkpoint ``checkpoints/NAME/`` is evalua
 import hydra
 from omegaconf import DictConfig
 
-from irobotics.config import register_all
+from irobotics.schemas import register_all
 
 register_all()
 

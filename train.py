@@ -3,7 +3,7 @@
 import hydra
 from omegaconf import DictConfig
 
-from irobotics.config import register_all
+from irobotics.schemas import register_all
 
 register_all()
 

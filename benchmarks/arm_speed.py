@@ -16,14 +16,14 @@ import argparse
 import json
 import os
 import platform
-import tempfile
 import time
-from pathlib import Path
 
 import mujoco
 import numpy as np
 
-from irobotics.envs.arm import ra605 as A
+from irobotics.robots import ra605 as A
+from irobotics.robots.ra605._parallel import _threads
+from irobotics.robots.ra605.pinocchio_model import pinocchio_model
 
 from _common import write_result  # benchmarks/ is on sys.path when a script runs
 
@@ -50,7 +50,7 @@ def main() -> None:
     rng = np.random.default_rng(0)
     res: dict = {"machine": platform.processor() or platform.machine(), "cpu_count": os.cpu_count(),
                  "affinity": len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else None,
-                 "threads": A._threads()}
+                 "threads": _threads()}
 
     # -- IK accuracy over random configurations -----------------------------------------------------
     q = rng.uniform(P.lower, P.upper, (int(args.poses * 1.1) + 10, 6))
@@ -84,10 +84,7 @@ def main() -> None:
     res["id_vs_mj_inverse_max_Nm"] = id_err
     import pinocchio as pin
 
-    with tempfile.TemporaryDirectory() as tmp:
-        path = Path(tmp) / "ra605.xml"
-        path.write_text(A.mjcf(P))
-        pm = pin.buildModelFromMJCF(str(path))
+    pm = pinocchio_model(P)
     pdata = pm.createData()
     res["id_vs_pinocchio_max_Nm"] = float(max(np.abs(pin.rnea(pm, pdata, qo[i], qdo[i], qddo[i]) - tau[i]).max() for i in range(n_o)))
 

@@ -70,7 +70,7 @@ def main() -> None:
     args = ap.parse_args()
     torch.set_num_threads(args.threads)
     from irobotics.datasets.mnist import load_vendored
-    from irobotics.envs.terrain.laser_patterns import generate
+    from irobotics.datasets.laser_patterns import generate
 
     rows = {}
     load_start = os.getloadavg()

@@ -3,7 +3,7 @@
     python benchmarks/omni_oracle_residual.py [--out benchmarks/results/omni_oracle_residual.json]
 
 The oracle knows the true disturbance d(t, v) of every condition (step + sine + Coulomb friction,
-:class:`irobotics.envs.omni.plant.Disturbance`) and the true input gains b, and adds
+:class:`irobotics.robots.omni.plant.Disturbance`) and the true input gains b, and adds
 ``-alpha d / b`` to the fuzzy SMC's u (clipped to the residual bound, like the learned residual). For
 ``alpha`` in 0.05..1 and a residual updated every control period (``decimation=1``) or held over the
 env step (``decimation=5``, what the learned residual does), it reports the ISE (31) and the

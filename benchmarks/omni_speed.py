@@ -23,7 +23,7 @@ import time
 import numpy as np
 
 from irobotics.envs.omni.config import OmniConfig
-from irobotics.envs.omni.plant import rk4_step
+from irobotics.robots.omni.plant import rk4_step
 from irobotics.envs.omni.scenarios import train_conditions
 from irobotics.envs.omni.sim import ClosedLoop, pdc_design
 

@@ -19,7 +19,7 @@ import numpy as np
 import torch
 
 import irobotics
-from irobotics.datasets.scenes import make_split, split_seed
+from irobotics.datasets.vqg_splits import make_split, split_seed
 
 from _common import write_result  # benchmarks/ is on sys.path when a script runs
 

@@ -15,7 +15,7 @@ __version__ = "0.1.0"
 
 def load_checkpoint(path):
     """Load a checkpoint folder (or a run folder holding ``checkpoint/``) into a ready object."""
-    from irobotics.checkpoint import load_checkpoint as _load
+    from irobotics.agents.loading import load_checkpoint as _load
 
     return _load(path)
 

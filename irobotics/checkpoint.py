@@ -7,15 +7,14 @@
   tampered file fails with :class:`CheckpointError` naming the file.
 * Loading never unpickles: safetensors for tensors, ``yaml.safe_load`` and ``json`` for the rest.
 
-``irobotics.load_checkpoint(path)`` looks up ``meta["kind"]`` in :data:`LOADERS` and returns the
-ready object (a policy, a classifier, a translator...).
+``irobotics.load_checkpoint(path)`` (:mod:`irobotics.agents.loading`) looks up ``meta["kind"]`` and
+returns the ready object (a policy, a classifier, a translator...).
 """
 
 from __future__ import annotations
 
 import datetime as _dt
 import hashlib
-import importlib
 import json
 import os
 import shutil
@@ -33,19 +32,6 @@ from irobotics.errors import CheckpointError
 FORMAT = "irobotics-checkpoint"
 FORMAT_VERSION = 1
 WEIGHTS, CONFIG, META = "model.safetensors", "config.yaml", "meta.json"
-
-# kind -> "module:attribute" of a class with ``from_checkpoint(Checkpoint)``; imported lazily.
-LOADERS: dict[str, str] = {
-    "homeostatic_ddqn": "irobotics.agents.dqn.policy:DuelingDQNPolicy",
-    "homeostatic_sb3_dqn": "irobotics.agents.dqn.baselines:SB3DQNPolicy",
-    "fss_cnn": "irobotics.agents.fss_cnn.online:FSSCNNClassifier",
-    "omni_residual": "irobotics.agents.residual.policy:ResidualPolicy",
-    "style_judge": "irobotics.agents.style_transfer.textcnn:StyleJudge",
-    "style_lm": "irobotics.agents.style_transfer.lm:LanguageModel",
-    "style_transfer": "irobotics.agents.style_transfer.translator:StyleTranslator",
-    "vqg": "irobotics.agents.vqg.generator:QuestionGenerator",
-}
-
 
 @dataclass
 class Checkpoint:
@@ -138,8 +124,8 @@ def save_checkpoint(
     """Save weights + config + meta atomically into ``directory``; return it."""
     from safetensors.torch import save_file
 
-    if kind not in LOADERS:
-        raise CheckpointError(f"unknown checkpoint kind {kind!r}; known: {sorted(LOADERS)}")
+    if not isinstance(kind, str) or not kind:
+        raise CheckpointError(f"checkpoint kind must be a non-empty string, got {kind!r}")
     directory = Path(directory)
     flat = {k: v.detach().cpu().contiguous() for k, v in tensors.items()}
     cfg_bytes = yaml.safe_dump(_plain(config), sort_keys=False).encode()
@@ -214,22 +200,6 @@ def read_checkpoint(path: str | Path) -> Checkpoint:
     except yaml.YAMLError as exc:
         raise CheckpointError(f"{d / CONFIG} is not valid YAML: {exc}") from exc
     return Checkpoint(d, tensors, config, meta)
-
-
-def load_checkpoint(path: str | Path) -> Any:
-    """Return the ready object stored at ``path`` (see :data:`LOADERS`); no Hydra needed."""
-    ckpt = read_checkpoint(path)
-    kind = ckpt.meta.get("kind")
-    if kind not in LOADERS:
-        raise CheckpointError(f"{ckpt.path}: unknown checkpoint kind {kind!r}; known: {sorted(LOADERS)}")
-    module, attr = LOADERS[kind].split(":")
-    cls = getattr(importlib.import_module(module), attr)
-    try:
-        return cls.from_checkpoint(ckpt)
-    except CheckpointError:
-        raise
-    except (KeyError, RuntimeError, ValueError, TypeError) as exc:
-        raise CheckpointError(f"{ckpt.path}: weights or config do not fit a {kind} model: {exc}") from exc
 
 
 def _plain(obj: Any) -> Any:

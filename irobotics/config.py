@@ -5,8 +5,8 @@ or a wrong type fails while Hydra composes the config; :func:`validate` then bui
 (``OmegaConf.to_object``), whose ``__post_init__`` checks values (ranges, signs) and raises
 :class:`irobotics.errors.ConfigError` naming the field. Both happen before any work starts.
 
-Systems add their schemas with :func:`register_schema`; ``train.py``/``eval.py`` call
-:func:`register_all` once before composing.
+Systems add their schemas with :func:`register_schema` (in :mod:`irobotics.schemas`); ``train.py`` /
+``eval.py`` call :func:`irobotics.schemas.register_all` once before composing.
 """
 
 from __future__ import annotations
@@ -85,35 +85,12 @@ class RunConfig:
               f"must be cpu, cuda, cuda:N or auto, got {self.device!r}")
 
 
-_SCHEMAS: dict[tuple[str, str], type] = {}
+SCHEMAS: dict[tuple[str, str], type] = {}
 
 
 def register_schema(group: str, name: str, node: type) -> None:
     """Declare ``node`` as the schema ``<name>_schema`` of config group ``group`` (env, agent, dataset)."""
-    _SCHEMAS[(group, name)] = node
-
-
-def register_all() -> None:
-    """Store every schema in Hydra's ConfigStore (idempotent) and register the resolvers."""
-    from hydra.core.config_store import ConfigStore
-
-    import irobotics.schemas  # noqa: F401  (each system registers its schemas on import)
-
-    cs = ConfigStore.instance()
-    cs.store(name="run_schema", node=RunConfig)
-    for (group, name), node in _SCHEMAS.items():
-        cs.store(group=group, name=f"{name}_schema", node=node)
-    if not OmegaConf.has_resolver("run_dir"):
-        OmegaConf.register_new_resolver("run_dir", _run_dir)
-
-
-def _run_dir(resume: Optional[str], default: str) -> str:
-    """Hydra's run dir: the resumed run's own folder when ``resume`` is given, else ``default``."""
-    if resume in (None, "", "None", "null"):
-        return default
-    from irobotics.run import resolve_run_dir
-
-    return str(resolve_run_dir(resume))
+    SCHEMAS[(group, name)] = node
 
 
 def validate(cfg: DictConfig) -> RunConfig:

@@ -1,37 +1,59 @@
-"""Every system's config schemas, registered with :func:`irobotics.config.register_schema`."""
+"""Every system's config schemas, registered with :func:`irobotics.config.register_schema`, and
+:func:`register_all`, which stores them in Hydra's ConfigStore (``train.py`` / ``eval.py`` call it once)."""
+
+from __future__ import annotations
+
+from typing import Optional
+
+from hydra.core.config_store import ConfigStore
+from omegaconf import OmegaConf
 
 from irobotics.agents.dqn.config import DuelingDQNConfig, SB3DQNConfig
-from irobotics.agents.fss_cnn.config import DigitsDataConfig, FSSCNNConfig, TerrainDataConfig
-from irobotics.config import register_schema
+from irobotics.agents.fss_cnn.config import FSSCNNConfig
+from irobotics.agents.residual.config import SACResidualConfig
+from irobotics.agents.style_transfer.config import CrossAlignedConfig, MaskInfillConfig, StyleEvaluatorsConfig
+from irobotics.agents.vqg.config import VQGConfig
+from irobotics.config import SCHEMAS, RunConfig, register_schema
+from irobotics.datasets.config import DigitsDataConfig, TerrainDataConfig, VQGScenesConfig, YelpDataConfig
+from irobotics.envs.arm.config import ArmForceConfig, ArmSurfaceConfig, ArmTeachingConfig
 from irobotics.envs.homeostatic.config import HomeostaticConfig
+from irobotics.envs.omni.config import OmniConfig
+from irobotics.run import resolve_run_dir
 
-register_schema("env", "homeostatic", HomeostaticConfig)
-register_schema("agent", "ddqn", DuelingDQNConfig)
-register_schema("agent", "sb3_dqn", SB3DQNConfig)
-register_schema("agent", "fss_cnn", FSSCNNConfig)
-register_schema("dataset", "digits", DigitsDataConfig)
-register_schema("dataset", "terrain", TerrainDataConfig)
+for _group, _name, _node in [
+    ("env", "homeostatic", HomeostaticConfig),
+    ("env", "arm_force", ArmForceConfig),
+    ("env", "arm_surface", ArmSurfaceConfig),
+    ("env", "arm_teaching", ArmTeachingConfig),
+    ("env", "omni", OmniConfig),
+    ("agent", "ddqn", DuelingDQNConfig),
+    ("agent", "sb3_dqn", SB3DQNConfig),
+    ("agent", "fss_cnn", FSSCNNConfig),
+    ("agent", "sac_residual", SACResidualConfig),
+    ("agent", "style_evaluators", StyleEvaluatorsConfig),
+    ("agent", "cross_aligned", CrossAlignedConfig),
+    ("agent", "mask_infill", MaskInfillConfig),
+    ("agent", "vqg", VQGConfig),
+    ("dataset", "digits", DigitsDataConfig),
+    ("dataset", "terrain", TerrainDataConfig),
+    ("dataset", "yelp", YelpDataConfig),
+    ("dataset", "vqg_scenes", VQGScenesConfig),
+]:
+    register_schema(_group, _name, _node)
 
-from irobotics.envs.arm.config import ArmForceConfig, ArmSurfaceConfig, ArmTeachingConfig  # noqa: E402
 
-register_schema("env", "arm_force", ArmForceConfig)
-register_schema("env", "arm_surface", ArmSurfaceConfig)
-register_schema("env", "arm_teaching", ArmTeachingConfig)
+def register_all() -> None:
+    """Store every schema in Hydra's ConfigStore (idempotent) and register the ``run_dir`` resolver."""
+    cs = ConfigStore.instance()
+    cs.store(name="run_schema", node=RunConfig)
+    for (group, name), node in SCHEMAS.items():
+        cs.store(group=group, name=f"{name}_schema", node=node)
+    if not OmegaConf.has_resolver("run_dir"):
+        OmegaConf.register_new_resolver("run_dir", _run_dir)
 
-from irobotics.agents.residual.config import SACResidualConfig  # noqa: E402
-from irobotics.envs.omni.config import OmniConfig  # noqa: E402
 
-register_schema("env", "omni", OmniConfig)
-register_schema("agent", "sac_residual", SACResidualConfig)
-
-from irobotics.agents.style_transfer.config import CrossAlignedConfig, MaskInfillConfig, StyleEvaluatorsConfig, YelpDataConfig  # noqa: E402
-
-register_schema("dataset", "yelp", YelpDataConfig)
-register_schema("agent", "style_evaluators", StyleEvaluatorsConfig)
-register_schema("agent", "cross_aligned", CrossAlignedConfig)
-register_schema("agent", "mask_infill", MaskInfillConfig)
-
-from irobotics.agents.vqg.config import VQGConfig, VQGScenesConfig  # noqa: E402
-
-register_schema("agent", "vqg", VQGConfig)
-register_schema("dataset", "vqg_scenes", VQGScenesConfig)
+def _run_dir(resume: Optional[str], default: str) -> str:
+    """Hydra's run dir: the resumed run's own folder when ``resume`` is given, else ``default``."""
+    if resume in (None, "", "None", "null"):
+        return default
+    return str(resolve_run_dir(resume))

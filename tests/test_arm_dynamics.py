@@ -4,7 +4,7 @@ import mujoco
 import numpy as np
 import pytest
 
-from irobotics.envs.arm import ra605 as A
+from irobotics.robots import ra605 as A
 
 P = A.DEFAULT
 
@@ -52,7 +52,20 @@ def test_external_wrench_against_mujoco(frame):
         np.testing.assert_allclose(tau_in[i], jt[:6], atol=1e-8)  # = J^T f
 
 
-def test_pinocchio_rnea_from_the_same_mjcf(tmp_path):
+def test_pinocchio_rnea_from_the_same_parameters():
+    pin = pytest.importorskip("pinocchio")
+    from irobotics.robots.ra605.pinocchio_model import pinocchio_model
+
+    model = pinocchio_model(P)
+    data = model.createData()
+    q, qd, qdd = states(50, 3)
+    tau = A.inverse_dynamics(q, qd, qdd)
+    for i in range(len(q)):
+        np.testing.assert_allclose(tau[i], pin.rnea(model, data, q[i], qd[i], qdd[i]), atol=1e-8)
+
+
+def test_exported_mjcf_is_the_same_arm(tmp_path):
+    """The MJCF text (MuJoCo writes 6 significant digits) read by Pinocchio gives the dynamics of the model."""
     pin = pytest.importorskip("pinocchio")
     path = tmp_path / "ra605.xml"
     path.write_text(A.mjcf(P))
@@ -61,7 +74,7 @@ def test_pinocchio_rnea_from_the_same_mjcf(tmp_path):
     q, qd, qdd = states(50, 3)
     tau = A.inverse_dynamics(q, qd, qdd)
     for i in range(len(q)):
-        np.testing.assert_allclose(tau[i], pin.rnea(model, data, q[i], qd[i], qdd[i]), atol=1e-8)
+        np.testing.assert_allclose(pin.rnea(model, data, q[i], qd[i], qdd[i]), tau[i], rtol=1e-5, atol=1e-5)
 
 
 def test_scalar_path_equals_batched():

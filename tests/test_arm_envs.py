@@ -64,6 +64,7 @@ def test_surface_tracking_keeps_contact_and_follows_the_circle():
 
 def test_teaching_follows_a_small_push_stays_put_and_round_trips_through_lerobot(tmp_path):
     from irobotics.datasets import lerobot_io
+    from irobotics.envs.arm.replay import replay
 
     env = ArmCompliantTeachingEnv(path=[[0, 0, 0], [0, 0.05, 0]], hold_time=0.5, release_time=1.0, record=True)
     env.reset(seed=0)
@@ -81,7 +82,7 @@ def test_teaching_follows_a_small_push_stays_put_and_round_trips_through_lerobot
     assert len(eps) == 2
     for k in lerobot_io.FEATURES:
         np.testing.assert_allclose(eps[1][k], frames[k], atol=1e-6)
-    rep = lerobot_io.replay(eps[0]["action"], 50, q0=eps[0]["observation.state"][0])
+    rep = replay(eps[0]["action"], 50, q0=eps[0]["observation.state"][0])
     assert np.sqrt(np.mean(np.sum((rep["tcp"] - eps[0]["observation.tcp"]) ** 2, axis=1))) < 2e-3
     with pytest.raises(FileExistsError):
         lerobot_io.record_demonstrations([frames], tmp_path / "ds", 50)
@@ -111,7 +112,8 @@ def test_eval_cli_runs_without_a_checkpoint(cli):
 def test_arm_experiments_compose(config, experiment):
     from hydra import compose, initialize_config_dir
 
-    from irobotics.config import register_all, validate
+    from irobotics.config import validate
+    from irobotics.schemas import register_all
 
     from .conftest import ROOT
 

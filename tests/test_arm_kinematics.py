@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
 
-from irobotics.envs.arm import ra605 as A
+from irobotics.robots import ra605 as A
 
 P = A.DEFAULT
 

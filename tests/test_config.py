@@ -3,7 +3,8 @@
 import pytest
 from hydra import compose, initialize_config_dir
 
-from irobotics.config import register_all, validate
+from irobotics.config import validate
+from irobotics.schemas import register_all
 from irobotics.errors import ConfigError
 
 from .conftest import ROOT

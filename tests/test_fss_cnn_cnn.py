@@ -13,7 +13,7 @@ from irobotics.agents.fss_cnn import FSSCNNClassifier, online
 from irobotics.agents.fss_cnn.cnn import s_and_c_cells
 from irobotics.agents.fss_cnn.sos import match_score
 from irobotics.datasets import mnist
-from irobotics.envs.terrain.laser_patterns import CLASSES, generate
+from irobotics.datasets.laser_patterns import CLASSES, generate
 
 ROOT = Path(__file__).resolve().parents[1]
 

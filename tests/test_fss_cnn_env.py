@@ -6,7 +6,7 @@ import pytest
 
 import irobotics.envs  # noqa: F401
 from irobotics.envs.terrain.env import RESPONSE, ClassProbabilities, ResponsePolicy, TerrainPatrolEnv
-from irobotics.envs.terrain.laser_patterns import CLASSES, Scene, generate, paper_set, render
+from irobotics.datasets.laser_patterns import CLASSES, Scene, generate, paper_set, render
 
 
 def test_paper_set_has_the_twelve_patterns_of_simulation_1():

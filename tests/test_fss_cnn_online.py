@@ -11,7 +11,7 @@ import pytest
 import irobotics
 from irobotics.agents.fss_cnn import FSSCNNClassifier
 from irobotics.datasets import mnist
-from irobotics.envs.terrain.laser_patterns import CLASSES, generate, paper_set
+from irobotics.datasets.laser_patterns import CLASSES, generate, paper_set
 from irobotics.errors import CheckpointError, DataError
 
 

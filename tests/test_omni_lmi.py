@@ -5,8 +5,8 @@ import numpy as np
 import pytest
 
 from irobotics.envs.omni.config import OmniConfig
-from irobotics.envs.omni.plant import PlantParams
-from irobotics.envs.omni.ts_fuzzy import LMIInfeasibleError, augment, design_pdc, vertices
+from irobotics.robots.omni.plant import PlantParams
+from irobotics.control.omni.ts_fuzzy import LMIInfeasibleError, augment, design_pdc, vertices
 
 
 @pytest.fixture(scope="module")
@@ -51,8 +51,8 @@ def test_every_rule_vertex_is_stable_with_the_decay_rate(design):
 
 
 def test_lyapunov_function_decreases_along_simulated_trajectories(design):
-    from irobotics.envs.omni.plant import BatchPlant, rk4_step
-    from irobotics.envs.omni.ts_fuzzy import PDCController
+    from irobotics.robots.omni.plant import BatchPlant, rk4_step
+    from irobotics.control.omni.ts_fuzzy import PDCController
 
     ctrl = PDCController(design)
     rng = np.random.default_rng(0)
@@ -89,7 +89,7 @@ def test_infeasible_at_zero_alpha_reports_status_and_alpha():
 
 
 def test_design_from_config_uses_scs_too():
-    from irobotics.envs.omni.ts_fuzzy import design_from_config
+    from irobotics.control.omni.ts_fuzzy import design_from_config
 
     d = design_from_config(OmniConfig(lmi_solver="SCS", alpha_tol=0.05, alpha_hi=2.0))
     assert d.verify()["ok"] and 0.5 < d.alpha_max <= 2.0

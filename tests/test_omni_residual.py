@@ -107,7 +107,8 @@ def test_policy_trained_with_the_disturbance_prediction_takes_25_values(tmp_path
 
     from hydra import compose, initialize_config_dir
 
-    from irobotics.config import register_all, validate
+    from irobotics.config import validate
+    from irobotics.schemas import register_all
     from irobotics.errors import CheckpointError
     from irobotics.tasks.omni import _load
 

@@ -5,10 +5,10 @@ import pytest
 
 from irobotics.envs.omni import metrics as M
 from irobotics.envs.omni.config import OmniConfig
-from irobotics.envs.omni.plant import PlantParams
+from irobotics.robots.omni.plant import PlantParams
 from irobotics.envs.omni.scenarios import eval_conditions
 from irobotics.envs.omni.sim import rollout
-from irobotics.envs.omni.smc import FuzzySMC
+from irobotics.control.omni.smc import FuzzySMC
 
 
 def test_control_law_by_hand():

@@ -9,9 +9,8 @@ saw and replays it:
   ``action`` (the joint-position target of the next frame: the next recorded q, 6, rad - what the
   position controller must track to replay the demonstration). No images, so no video encoding.
 * :func:`record_demonstrations` writes one episode per trace and finalises the parquet files;
-  :func:`load_demonstrations` reads them back with ``LeRobotDataset(repo_id, root=...)``;
-  :func:`replay` drives the MuJoCo arm through the recorded actions with :class:`JointPID` at 1 kHz
-  (linear interpolation between frames) and returns the replayed tip path.
+  :func:`load_demonstrations` reads them back with ``LeRobotDataset(repo_id, root=...)``.
+  :func:`irobotics.envs.arm.replay.replay` drives the MuJoCo arm through the recorded actions.
 """
 
 from __future__ import annotations
@@ -97,42 +96,3 @@ def load_demonstrations(root: str | Path, repo_id: str = REPO_ID) -> list[dict[s
         ep["fps"] = ds.fps
         out.append(ep)
     return out
-
-
-def replay(actions: np.ndarray, fps: int, q0=None, dt: float = 0.001, wn: float = 60.0, zeta: float = 1.0,
-           settle: float = 0.5) -> dict[str, np.ndarray]:
-    """Track recorded joint targets with the joint PID (eqs. 30-31) in MuJoCo; returns per-frame q and tip."""
-    import mujoco
-
-    from irobotics.envs.arm import ra605
-    from irobotics.envs.arm.controllers import JointPID, PIDGains, joint_inertia
-
-    actions = np.asarray(actions, float)
-    if actions.ndim != 2 or actions.shape[1] != 6 or not np.all(np.isfinite(actions)):
-        raise ValueError(f"actions: expected finite (T, 6), got {actions.shape}")
-    params = ra605.DEFAULT
-    model = ra605.mujoco_model(params, None, timestep=dt)
-    data = mujoco.MjData(model)
-    q0 = actions[0] if q0 is None else np.asarray(q0, float)
-    data.qpos[:6] = q0
-    mujoco.mj_forward(model, data)
-    pid = JointPID(PIDGains.design(joint_inertia(q0, params), params.damping, wn, zeta), dt, params)
-    pid.reset(q0)
-    stride = int(round(1.0 / (dt * fps)))
-    qs, tips = [], []
-    prev = q0
-    for k in range(len(actions)):
-        for s in range(stride):
-            target = prev + (actions[k] - prev) * (s + 1) / stride
-            data.ctrl[:6] = pid.torque(target, data.qpos[:6].copy(), data.qvel[:6].copy())
-            mujoco.mj_step(model, data)
-        prev = actions[k]
-        q = data.qpos[:6].copy()
-        T = ra605.fk_scalar(q, params)
-        qs.append(q)
-        tips.append(T[:3, 3] + params.tool_length * T[:3, 2])
-    for _ in range(int(settle / dt)):
-        data.ctrl[:6] = pid.torque(actions[-1], data.qpos[:6].copy(), data.qvel[:6].copy())
-        mujoco.mj_step(model, data)
-    T = ra605.fk_scalar(data.qpos[:6], params)
-    return {"q": np.asarray(qs), "tcp": np.asarray(tips), "final_tcp": T[:3, 3] + params.tool_length * T[:3, 2]}

@@ -15,7 +15,7 @@ The paper's human metrics (DM, RI, RS; eqs. (6)-(8)) can then be computed automa
   for it (:data:`ALLOWED_COLOURS`), in two sizes. A scene holds 2-4 groups of distinct categories in
   left-to-right slots, 1-4 instances per group, all instances of a group the same colour and size.
 * :func:`generate_graph` draws a graph from a ``numpy`` generator; :func:`render` draws it
-  (RGB ``uint8``, ``size`` x ``size``, 64 by default). :func:`make_split` makes a split deterministically
+  (RGB ``uint8``, ``size`` x ``size``, 64 by default). :func:`irobotics.datasets.vqg_splits.make_split` makes a split deterministically
   from a seed; :func:`split_seed` gives the seeds of the fixed splits (train 20,000 / val 2,000 /
   test 500 by default), and ``data.test_seed=K`` makes a fresh test split from another seed.
 * :func:`load_vqg_folder` reads real VQG-format data: an image folder and a CSV (the Microsoft VQG
@@ -62,7 +62,6 @@ ALLOWED_COLOURS: dict[str, tuple[str, ...]] = {
 SIZES = ("small", "large")
 MAX_GROUPS, MAX_COUNT = 4, 4
 SPLIT_SIZES = {"train": 20_000, "val": 2_000, "test": 500}
-_SPLIT_OFFSET = {"train": 0, "val": 1, "test": 2}
 
 
 def plural(cat: str) -> str:
@@ -288,37 +287,6 @@ def _draw_object(img: np.ndarray, cat: str, col: tuple[int, int, int], box: tupl
             cv2.circle(img, (wx, y1 - h // 6), max(1, w // 8), (20, 20, 20), -1)
     else:  # pragma: no cover - every category is drawn above
         raise ValueError(f"no drawing for category {cat!r}")
-
-
-# -- splits ----------------------------------------------------------------------------------------
-def split_seed(split: str, seed: int = 0, test_seed: int | None = None) -> int:
-    """Seed of a fixed split; ``test_seed`` (``data.test_seed``) replaces the test split's seed."""
-    if split not in _SPLIT_OFFSET:
-        raise DataError(f"unknown split {split!r}; known: {sorted(_SPLIT_OFFSET)}")
-    if split == "test" and test_seed is not None:
-        return 7_000_000 + int(test_seed)
-    return 1_000 * int(seed) + _SPLIT_OFFSET[split] * 100_003 + 17
-
-
-def make_split(n: int, seed: int, size: int = 64, questions: bool = True, q_min: int = 3, q_max: int = 5):
-    """``n`` scenes from ``seed``: ``{"images": (n, size, size, 3) uint8, "graphs": [...], "questions": [[str]], "frames": [[Frame]]}``.
-
-    Image ``i`` depends only on ``(seed, i)``, so a split's prefix is the smaller split.
-    """
-    from irobotics.datasets.questions import sample_questions
-
-    images = np.zeros((n, size, size, 3), np.uint8)
-    graphs, qs, fs = [], [], []
-    for i in range(n):
-        rng = np.random.default_rng([int(seed), i])
-        g = generate_graph(rng, size)
-        images[i] = render(g, size)
-        graphs.append(g)
-        if questions:
-            pairs = sample_questions(g, rng, int(rng.integers(q_min, q_max + 1)))
-            qs.append([p[0] for p in pairs])
-            fs.append([p[1] for p in pairs])
-    return {"images": images, "graphs": graphs, "questions": qs, "frames": fs}
 
 
 # -- real VQG-format data --------------------------------------------------------------------------

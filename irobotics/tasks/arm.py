@@ -53,7 +53,7 @@ def _episode(env_cls, config):
 
 def ik_check(n: int = 20000, seed: int = 0) -> dict:
     """Fig. 6 counterpart: random in-limit configurations away from singularities -> fk -> ik -> fk."""
-    from irobotics.envs.arm import ra605
+    from irobotics.robots import ra605
 
     rng = np.random.default_rng(seed)
     P = ra605.DEFAULT
@@ -165,6 +165,7 @@ def _surface(cfg: RunConfig, run: Run):
 
 def _teaching(cfg: RunConfig, run: Run):
     from irobotics.datasets import lerobot_io
+    from irobotics.envs.arm.replay import replay
     from irobotics.envs.arm.envs import ArmCompliantTeachingEnv
 
     c = cfg.env
@@ -187,7 +188,7 @@ def _teaching(cfg: RunConfig, run: Run):
     frames = lerobot_io.frames_from_trace(env.trace, c.dt, c.record_fps)
     lerobot_io.record_demonstrations([frames], root, c.record_fps)
     ep = lerobot_io.load_demonstrations(root)[0]
-    rep = lerobot_io.replay(ep["action"], c.record_fps, q0=ep["observation.state"][0], dt=c.dt, wn=c.wn, zeta=c.zeta)
+    rep = replay(ep["action"], c.record_fps, q0=ep["observation.state"][0], dt=c.dt, wn=c.wn, zeta=c.zeta)
     m["dataset_frames"] = int(len(ep["action"]))
     m["dataset_root"] = str(root)
     m["replay_rmse_mm"] = float(np.sqrt(np.mean(np.sum((rep["tcp"] - ep["observation.tcp"]) ** 2, axis=1))) * 1e3)

@@ -24,9 +24,10 @@ from tqdm import tqdm
 
 from irobotics.agents.fss_cnn.active import present_actively
 from irobotics.agents.fss_cnn.baselines import HammingClusterer, NearestNeighbour, predict_small_cnn, train_small_cnn
-from irobotics.agents.fss_cnn.config import DigitsDataConfig, FSSCNNConfig, TerrainDataConfig
+from irobotics.agents.fss_cnn.config import FSSCNNConfig
+from irobotics.datasets.config import DigitsDataConfig, TerrainDataConfig
 from irobotics.agents.fss_cnn.online import FSSCNNClassifier
-from irobotics.checkpoint import load_checkpoint
+from irobotics.agents.loading import load_checkpoint
 from irobotics.config import RunConfig
 from irobotics.errors import ConfigError
 from irobotics.run import Run, markdown_table
@@ -51,7 +52,7 @@ def _eval_seed(cfg: RunConfig) -> int:
 
 
 def _deformation(d: TerrainDataConfig):
-    from irobotics.envs.terrain.laser_patterns import Deformation
+    from irobotics.datasets.laser_patterns import Deformation
 
     return Deformation(max_shift=d.max_shift, scale=(d.scale_min, d.scale_max), drop=d.drop, spurious=d.spurious)
 
@@ -74,13 +75,13 @@ def digits_data(cfg: RunConfig) -> dict[str, np.ndarray]:
 
 
 def terrain_train_patterns(cfg: RunConfig, seed: int, n: int) -> tuple[np.ndarray, np.ndarray]:
-    from irobotics.envs.terrain.laser_patterns import generate
+    from irobotics.datasets.laser_patterns import generate
 
     return generate(n, seed, _deformation(cfg.data))
 
 
 def terrain_held_out(cfg: RunConfig) -> tuple[np.ndarray, np.ndarray]:
-    from irobotics.envs.terrain.laser_patterns import generate
+    from irobotics.datasets.laser_patterns import generate
 
     return generate(cfg.data.held_out, _eval_seed(cfg), _deformation(cfg.data))
 
@@ -96,7 +97,7 @@ def train(cfg: RunConfig, run: Run) -> dict:
         acc = float((clf.predict(data["test_x"]) == data["test_y"]).mean())
         info = {"presented": d.train_patterns, "test_source": data["test_source"], "test_accuracy": acc}
     else:
-        from irobotics.envs.terrain.laser_patterns import CLASSES, paper_set
+        from irobotics.datasets.laser_patterns import CLASSES, paper_set
 
         px, py = paper_set()
         rx, ry = terrain_train_patterns(cfg, cfg.seed, d.train_patterns - len(px))
@@ -239,7 +240,7 @@ def _digits_report(cfg: RunConfig, m: dict, models) -> str:
 
 # -- terrain ---------------------------------------------------------------------------------------
 def _evaluate_terrain(cfg: RunConfig, run: Run, clf, path: Path) -> dict:
-    from irobotics.envs.terrain.laser_patterns import CLASSES, paper_set, test_set
+    from irobotics.datasets.laser_patterns import CLASSES, paper_set, test_set
 
     d: TerrainDataConfig = cfg.data
     hx, hy = terrain_held_out(cfg)

@@ -9,7 +9,8 @@ import numpy as np
 
 from irobotics.agents.dqn.baselines import GreedyPolicy, RandomPolicy, SB3DQNPolicy, train_sb3_dqn
 from irobotics.agents.dqn.config import DuelingDQNConfig, SB3DQNConfig
-from irobotics.checkpoint import load_checkpoint, read_checkpoint, save_checkpoint
+from irobotics.agents.loading import load_checkpoint
+from irobotics.checkpoint import read_checkpoint, save_checkpoint
 from irobotics.config import RunConfig
 from irobotics.envs.homeostatic.config import ACTIONS, DRIVES, HomeostaticConfig
 from irobotics.envs.homeostatic.rollout import rollout

@@ -93,7 +93,8 @@ def _compact(summ: dict, num_envs: int) -> dict:
 
 # -- evaluate ------------------------------------------------------------------------------------
 def _load(cfg: RunConfig, checkpoint) -> tuple[object | None, str, dict | None]:
-    from irobotics.checkpoint import load_checkpoint, read_checkpoint
+    from irobotics.agents.loading import load_checkpoint
+    from irobotics.checkpoint import read_checkpoint
 
     path = Path(checkpoint) if checkpoint is not None else (
         Path(cfg.checkpoint) if cfg.checkpoint not in (None, "", "none") else Path(cfg.paths.checkpoints) / cfg.experiment)

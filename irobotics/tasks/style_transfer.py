@@ -22,7 +22,8 @@ from pathlib import Path
 
 import numpy as np
 
-from irobotics.agents.style_transfer.config import CrossAlignedConfig, MaskInfillConfig, StyleEvaluatorsConfig, YelpDataConfig
+from irobotics.agents.style_transfer.config import CrossAlignedConfig, MaskInfillConfig, StyleEvaluatorsConfig
+from irobotics.datasets.config import YelpDataConfig
 from irobotics.config import RunConfig
 from irobotics.errors import CheckpointError, ConfigError
 from irobotics.run import Run, markdown_table
@@ -64,7 +65,7 @@ def build_vocab(d: YelpDataConfig, train):
 
 
 def _load_or_none(path: Path):
-    from irobotics.checkpoint import load_checkpoint
+    from irobotics.agents.loading import load_checkpoint
 
     return load_checkpoint(path) if (path / "meta.json").exists() else None
 
@@ -160,7 +161,7 @@ def _evaluator(path: str, what: str):
     if not (p / "meta.json").exists():
         raise CheckpointError(f"data.{what}: {p} not found; train it with `python train.py experiment=style_evaluators` "
                               "and publish runs/style_evaluators/<date>/{judge,lm}")
-    from irobotics.checkpoint import load_checkpoint
+    from irobotics.agents.loading import load_checkpoint
 
     return load_checkpoint(p)
 
@@ -223,7 +224,7 @@ def _meta(path: Path) -> dict:
 def evaluate(cfg: RunConfig, run: Run, checkpoint=None) -> dict:
     import torch
 
-    from irobotics.checkpoint import load_checkpoint
+    from irobotics.agents.loading import load_checkpoint
     from irobotics.datasets.yelp import read_references
 
     d = _check(cfg)

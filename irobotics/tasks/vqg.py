@@ -20,10 +20,12 @@ from pathlib import Path
 import numpy as np
 import torch
 
-from irobotics.agents.vqg.config import VQGConfig, VQGScenesConfig
+from irobotics.agents.vqg.config import VQGConfig
+from irobotics.datasets.config import VQGScenesConfig
 from irobotics.agents.vqg.generator import QuestionGenerator
 from irobotics.agents.vqg.metrics import frame_true, score_images
-from irobotics.checkpoint import load_checkpoint, read_checkpoint
+from irobotics.agents.loading import load_checkpoint
+from irobotics.checkpoint import read_checkpoint
 from irobotics.config import RunConfig
 from irobotics.errors import ConfigError
 from irobotics.run import Run, line_plot, markdown_table
@@ -42,7 +44,7 @@ def _check(cfg: RunConfig) -> tuple[VQGConfig, VQGScenesConfig]:
 
 
 def split(d: VQGScenesConfig, name: str) -> dict:
-    from irobotics.datasets.scenes import make_split, split_seed
+    from irobotics.datasets.vqg_splits import make_split, split_seed
 
     n = {"train": d.train_size, "val": d.val_size, "test": d.test_size}[name]
     seed = split_seed(name, d.seed, d.test_seed if name == "test" else None)
@@ -350,7 +352,7 @@ def republish_with_perception_check(checkpoint: str, out: str, seed: int = 0, tr
     the frozen fc1 features of the training scenes when it has none, turn ``verify`` on and choose the decoding
     again on the validation scenes (what ``train`` does for a run with ``agent.verify=true``)."""
     from irobotics.agents.vqg.train import attribute_accuracy, attribute_head
-    from irobotics.datasets.scenes import make_split, split_seed
+    from irobotics.datasets.vqg_splits import make_split, split_seed
 
     t0 = time.time()
     model = load_checkpoint(checkpoint)

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Optional
 
 from irobotics.errors import check
 
@@ -54,57 +53,3 @@ class FSSCNNConfig:
         for i, z in enumerate(self.augment_scales):
             check(0.5 <= z <= 2.0 and z != 1.0, f"agent.augment_scales[{i}]", f"must be in [0.5, 2] and not 1, got {z}")
         check(self.plastic_patterns >= -1, "agent.plastic_patterns", f"must be >= -1, got {self.plastic_patterns}")
-
-
-@dataclass
-class DigitsDataConfig:
-    """``configs/dataset/digits.yaml``: the digit experiment (Simulation 2)."""
-
-    name: str = "digits"
-    threshold: float = 0.4  # binarization of the resized digits
-    test_images: Optional[str] = None  # any IDX image file to score; default: the vendored held-out 2,000
-    test_labels: Optional[str] = None
-    budgets: list[int] = field(default_factory=lambda: [10, 20, 30, 50, 100, 300, 1000])
-    seeds: int = 5  # learning-curve repetitions (presentation orders)
-    train_patterns: int = 1000  # presented patterns for the published checkpoint
-    cnn_steps: int = 300  # Adam steps of the small-CNN baseline per budget
-
-    def __post_init__(self) -> None:
-        check(0.0 < self.threshold < 1.0, "data.threshold", f"must be in (0, 1), got {self.threshold}")
-        check((self.test_images is None) == (self.test_labels is None), "data.test_images",
-              "give both data.test_images and data.test_labels, or neither")
-        check(len(self.budgets) >= 1 and all(0 < b <= 6000 for b in self.budgets) and list(self.budgets) == sorted(self.budgets),
-              "data.budgets", f"must be increasing, each in 1..6000 (the training pool), got {list(self.budgets)}")
-        check(self.seeds >= 1, "data.seeds", f"must be >= 1, got {self.seeds}")
-        check(1 <= self.train_patterns <= 6000, "data.train_patterns", f"must be in 1..6000, got {self.train_patterns}")
-        check(self.cnn_steps >= 1, "data.cnn_steps", f"must be >= 1, got {self.cnn_steps}")
-
-
-@dataclass
-class TerrainDataConfig:
-    """``configs/dataset/terrain.yaml``: the laser-line terrain experiment (Simulation 1 and the learning curve)."""
-
-    name: str = "terrain"
-    held_out: int = 2000  # randomized held-out patterns, generated from eval.seed_base
-    budgets: list[int] = field(default_factory=lambda: [4, 8, 12, 20, 30, 50])
-    seeds: int = 5
-    train_patterns: int = 50  # the published checkpoint: the 12 paper patterns, then randomized ones
-    active_pool: int = 500  # unlabelled patterns per seed for the active-presentation curve (0: no such curve)
-    max_shift: int = 1
-    scale_min: float = 0.92
-    scale_max: float = 1.08
-    drop: float = 0.03
-    spurious: int = 1
-
-    def __post_init__(self) -> None:
-        check(self.held_out >= 1, "data.held_out", f"must be >= 1, got {self.held_out}")
-        check(len(self.budgets) >= 1 and all(b > 0 for b in self.budgets) and list(self.budgets) == sorted(self.budgets),
-              "data.budgets", f"must be increasing and positive, got {list(self.budgets)}")
-        check(self.seeds >= 1, "data.seeds", f"must be >= 1, got {self.seeds}")
-        check(self.train_patterns >= 12, "data.train_patterns", f"must be >= 12 (the paper set), got {self.train_patterns}")
-        check(self.active_pool == 0 or self.active_pool >= max(self.budgets), "data.active_pool",
-              f"must be 0 (off) or at least the largest budget ({max(self.budgets)}), got {self.active_pool}")
-        check(0 <= self.max_shift <= 4, "data.max_shift", f"must be in 0..4, got {self.max_shift}")
-        check(0 < self.scale_min <= self.scale_max, "data.scale_min", f"need 0 < scale_min <= scale_max, got {self.scale_min}, {self.scale_max}")
-        check(0.0 <= self.drop < 1.0, "data.drop", f"must be in [0, 1), got {self.drop}")
-        check(self.spurious >= 0, "data.spurious", f"must be >= 0, got {self.spurious}")

@@ -537,7 +537,7 @@ class FSSCNNClassifier:
 
     @classmethod
     def load(cls, path: str | Path) -> "FSSCNNClassifier":
-        from irobotics.checkpoint import load_checkpoint
+        from irobotics.agents.loading import load_checkpoint
 
         obj = load_checkpoint(path)
         if not isinstance(obj, cls):

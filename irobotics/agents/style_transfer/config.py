@@ -4,7 +4,6 @@ cross_aligned,mask_infill}.yaml``). Every field is checked in ``__post_init__``;
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Optional
 
 from irobotics.errors import check
 
@@ -19,30 +18,6 @@ def _steps(obj, prefix: str, *names: str) -> None:
     for n in names:
         v = getattr(obj, n)
         check(v >= 0, f"{prefix}.{n}", f"must be >= 0, got {v}")
-
-
-@dataclass
-class YelpDataConfig:
-    """The Yelp data, the test files and the evaluators (judge TextCNN and language model) used by eval."""
-
-    name: str = "yelp"
-    max_len: int = 15  # training sentences with more tokens are dropped (paper: 15)
-    min_count: int = 5  # words seen fewer times in training become <unk> (paper: 5)
-    max_tokens: int = 30  # inference: longer inputs are truncated to this many tokens (never dropped)
-    test_files: list[str] = field(default_factory=list)  # [negative_file, positive_file]; empty: the vendored dev split
-    reference_file: Optional[str] = None  # source<TAB>reference lines -> BLEU against references
-    max_test: int = 0  # score only the first N sentences of each style (0: all)
-    examples: int = 6  # examples per direction in the report (Table V)
-    batch_size: int = 500  # inference batch
-    judge_checkpoint: str = "checkpoints/style_evaluators/judge"  # the TextCNN evaluator (transfer accuracy)
-    lm_checkpoint: str = "checkpoints/style_evaluators/lm"  # the language model (perplexity)
-
-    def __post_init__(self) -> None:
-        check(self.name == "yelp", "data.name", f"must be 'yelp', got {self.name!r}")
-        _positive(self, "data", "max_len", "min_count", "max_tokens", "batch_size")
-        check(len(self.test_files) in (0, 2), "data.test_files", f"needs [negative_file, positive_file], got {list(self.test_files)}")
-        check(self.max_test >= 0, "data.max_test", f"must be >= 0, got {self.max_test}")
-        check(self.examples >= 0, "data.examples", f"must be >= 0, got {self.examples}")
 
 
 @dataclass

@@ -2,7 +2,7 @@
 training (``train``), the ready generator (``generator``) and the automatic DM / RI / RS metrics
 (``metrics``). ``irobotics.load_checkpoint(path)`` returns a :class:`QuestionGenerator`."""
 
-from irobotics.agents.vqg.config import VQGConfig, VQGScenesConfig
+from irobotics.agents.vqg.config import VQGConfig
 from irobotics.agents.vqg.generator import QuestionGenerator
 
-__all__ = ["VQGConfig", "VQGScenesConfig", "QuestionGenerator"]
+__all__ = ["VQGConfig", "QuestionGenerator"]

@@ -86,31 +86,3 @@ class VQGConfig:
         check(0 < self.verify_threshold < 1, "agent.verify_threshold", f"must be in (0, 1), got {self.verify_threshold}")
         check(self.n_samples >= 1, "agent.n_samples", f"must be >= 1, got {self.n_samples}")
         check(self.monitor_images >= 0, "agent.monitor_images", f"must be >= 0, got {self.monitor_images}")
-
-
-@dataclass
-class VQGScenesConfig:
-    """Generated scenes with scene graphs and 3-5 questions each (:mod:`irobotics.datasets.scenes`)."""
-
-    name: str = "vqg_scenes"
-    image_size: int = 64
-    seed: int = 0  # seed of the fixed train / val / test splits
-    train_size: int = 20_000
-    val_size: int = 2_000
-    test_size: int = 500
-    test_seed: Optional[int] = None  # a fresh test split from this seed (scenes nobody tuned on)
-    q_min: int = 3
-    q_max: int = 5
-    examples: int = 8  # test images drawn with their generated questions in the report (Fig. 10)
-    real_images: Optional[str] = None  # eval also on real VQG-format data: an image folder ...
-    real_annotations: Optional[str] = None  # ... and its CSV / JSON of questions (BLEU and distinct only: no scene graph)
-
-    def __post_init__(self) -> None:
-        check(self.name == "vqg_scenes", "data.name", f"must be 'vqg_scenes', got {self.name!r}")
-        check(32 <= self.image_size <= 256, "data.image_size", f"must be in [32, 256], got {self.image_size}")
-        for k in ("train_size", "val_size", "test_size"):
-            check(getattr(self, k) >= 1, f"data.{k}", f"must be >= 1, got {getattr(self, k)}")
-        check(1 <= self.q_min <= self.q_max, "data.q_min", f"need 1 <= q_min <= q_max, got {self.q_min}, {self.q_max}")
-        check(self.examples >= 0, "data.examples", f"must be >= 0, got {self.examples}")
-        check((self.real_images is None) == (self.real_annotations is None), "data.real_images",
-              "give both data.real_images and data.real_annotations, or neither")

@@ -4,7 +4,7 @@ Paper: Tsai et al., iRobotics 2(3), 2019: force regulation on a load cell (Secti
 circular trajectory on a compliant surface (Section VII-B, Fig. 7), force-compliance teaching (Section
 VI, VIII-B, Figs. 5, 10-11).
 
-Every env runs the analytic controller of :mod:`irobotics.envs.arm.controllers` in its inner loop; the
+Every env runs the analytic controller of :mod:`irobotics.control.arm` in its inner loop; the
 action is a *residual* on top of it (zero action = the paper's controller), so that a learned policy
 can be added later without touching the controller:
 
@@ -31,9 +31,9 @@ import mujoco
 import numpy as np
 from gymnasium import spaces
 
-from irobotics.envs.arm import ra605
+from irobotics.robots import ra605
 from irobotics.envs.arm.config import ArmForceConfig, ArmSurfaceConfig, ArmTeachingConfig
-from irobotics.envs.arm.controllers import (HOME, JointPID, PIDGains, PIImpedanceController, TeachingController,
+from irobotics.control.arm import (HOME, JointPID, PIDGains, PIImpedanceController, TeachingController,
                                             joint_inertia)
 
 OBS_DIM = 20

@@ -1,2 +1,3 @@
-"""Omni-directional mobile robot (Yu and Chen, iRobotics 2(3), 2019): plant (eqs. 9-11), T-S fuzzy PDC by
-LMIs (eqs. 7-8, 12-26), T-S fuzzy SMC (eqs. 27-30), scenarios and ISE (eq. 31), residual env."""
+"""Omni-directional mobile robot (Yu and Chen, iRobotics 2(3), 2019): closed-loop simulation, scenarios and ISE
+(eq. 31), the residual env. The plant is :mod:`irobotics.robots.omni.plant`, the controllers
+:mod:`irobotics.control.omni`."""

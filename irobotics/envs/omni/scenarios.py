@@ -22,7 +22,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from irobotics.envs.omni.plant import BatchPlant, Disturbance, PlantParams, SumOfSines, perturbed
+from irobotics.robots.omni.plant import BatchPlant, Disturbance, PlantParams, SumOfSines, perturbed
 
 SCENARIOS = ("regulation", "tracking")
 

@@ -44,10 +44,10 @@ from __future__ import annotations
 import functools
 import numpy as np
 
-from irobotics.envs.omni.plant import PlantParams, check_finite, rk4_step
+from irobotics.robots.omni.plant import PlantParams, check_finite, rk4_step
 from irobotics.envs.omni.scenarios import Conditions
-from irobotics.envs.omni.smc import FuzzySMC, sat
-from irobotics.envs.omni.ts_fuzzy import PDCController, design_from_config, memberships
+from irobotics.control.omni.smc import FuzzySMC, sat
+from irobotics.control.omni.ts_fuzzy import PDCController, design_from_config, memberships
 
 OBS_DIM = 22  # without the disturbance prediction (env.dhat_lead = 0)
 

@@ -1,6 +1,6 @@
 """``irobotics/TerrainPatrol-v0``: a mobile robot drives forward over a randomized course and reacts to
 the laser-line pattern of the terrain ahead (Hwang and Hwang 2019, Section IV; patterns from
-:mod:`irobotics.envs.terrain.laser_patterns`).
+:mod:`irobotics.datasets.laser_patterns`).
 
 * Observation: the 19x19 binary laser pattern of the segment ahead, ``Box(0, 1, (19, 19), float32)``.
 * Actions (``Discrete(4)``): 0 continue, 1 slow down, 2 stop, 3 turn.
@@ -23,7 +23,7 @@ import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
-from irobotics.envs.terrain.laser_patterns import CLASSES, SIZE, Deformation, random_scene, render
+from irobotics.datasets.laser_patterns import CLASSES, SIZE, Deformation, random_scene, render
 
 ACTIONS = ("continue", "slow_down", "stop", "turn")
 RESPONSE = {"corner": 3, "stairs": 1, "clear": 0, "obstacle": 2}
