@@ -99,7 +99,7 @@ class QuestionGenerator:
     def config_dict(self) -> dict:
         from dataclasses import asdict
 
-        return {"agent": asdict(self.cfg), "words": self.vocab.itos[4:], "image_size": self.image_size}
+        return {"agent": asdict(self.cfg), "words": self.vocab.word_list(), "image_size": self.image_size}
 
     def save(self, directory: str | Path, *, experiment: str, step: int, metrics: dict | None = None, extra_meta: dict | None = None) -> Path:
         from irobotics.checkpoint import save_checkpoint

@@ -30,35 +30,20 @@ import torch
 from torch import nn
 from torch.nn import functional as F
 
+from irobotics.agents.common import vocab as _common
 from irobotics.agents.common.gumbel import gumbel_softmax
 from irobotics.agents.common.textcnn import TextCNN
-
-PAD, BOS, EOS, UNK = "<pad>", "<bos>", "<eos>", "<unk>"
-SPECIALS = (PAD, BOS, EOS, UNK)
+from irobotics.agents.common.vocab import BOS, EOS, PAD, UNK
 
 
-class Vocab:
-    def __init__(self, words):
-        self.itos = list(SPECIALS) + [w for w in words if w not in SPECIALS]
-        self.stoi = {w: i for i, w in enumerate(self.itos)}
-        self.pad, self.bos, self.eos, self.unk = (self.stoi[s] for s in SPECIALS)
+class Vocab(_common.Vocab):
+    """The question vocabulary (:mod:`irobotics.agents.common.vocab`): ``<pad> <bos> <eos> <unk>``, then the words."""
 
-    def __len__(self) -> int:
-        return len(self.itos)
-
-    def encode(self, tokens, max_len: int) -> list[int]:
-        ids = [self.stoi.get(t, self.unk) for t in tokens][: max_len - 1] + [self.eos]
-        return ids + [self.pad] * (max_len - len(ids))
+    specials = (PAD, BOS, EOS, UNK)
 
     def decode(self, ids) -> str:
-        out = []
-        for i in ids:
-            i = int(i)
-            if i == self.eos:
-                break
-            if i not in (self.pad, self.bos):
-                out.append(self.itos[i])
-        text = " ".join(out)
+        """The question up to ``<eos>``, its final ``?`` attached to the last word."""
+        text = " ".join(self.words(ids))
         return text[:-2] + "?" if text.endswith(" ?") else text
 
 
