@@ -9,7 +9,8 @@ import torch
 import torch.nn.functional as F
 
 from irobotics import load_checkpoint
-from irobotics.agents.style_transfer.config import CrossAlignedConfig, MaskInfillConfig, YelpDataConfig
+from irobotics.agents.style_transfer.config import CrossAlignedConfig, MaskInfillConfig
+from irobotics.datasets.config import YelpDataConfig
 from irobotics.agents.style_transfer.cross_aligned import (CrossAligned, CrossAlignedNet, Discriminators, TRANSFERRED,
                                                            cross_aligned_losses)
 from irobotics.agents.common.gumbel import gumbel_softmax

@@ -16,7 +16,7 @@ from irobotics.agents.vqg.generator import EMPTY_IMAGE_QUESTIONS, QuestionGenera
 from irobotics.agents.vqg.model import LATENT_NOISE_CLAMP, RelatednessD, Vocab, kl_uniform, prior_sample, sequence_discriminator
 from irobotics.agents.vqg.train import Trainer, encode_questions
 from irobotics.datasets.questions import vocabulary
-from irobotics.datasets.scenes import make_split
+from irobotics.datasets.vqg_splits import make_split
 from irobotics.errors import ConfigError
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -257,7 +257,7 @@ PUBLISHED = ROOT / "checkpoints" / "vqg"
 @pytest.mark.skipif(not (PUBLISHED / "meta.json").exists(), reason="checkpoints/vqg not published yet")
 def test_published_checkpoint_asks_true_diverse_questions():
     from irobotics.agents.vqg.metrics import score_images
-    from irobotics.datasets.scenes import split_seed
+    from irobotics.datasets.vqg_splits import split_seed
 
     m = irobotics.load_checkpoint(PUBLISHED)
     assert isinstance(m, QuestionGenerator)

@@ -62,7 +62,7 @@ class StyleTranslator:
     @property
     def judge(self):
         if self._judge is None:
-            from irobotics.checkpoint import load_checkpoint
+            from irobotics.agents.loading import load_checkpoint
             from irobotics.tasks.style_transfer import resolve
 
             path = resolve(self.judge_checkpoint)
