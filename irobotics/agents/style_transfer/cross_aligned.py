@@ -33,6 +33,7 @@ import torch
 import torch.nn.functional as F
 from torch import nn
 
+from irobotics.agents.common.bleu import corpus_bleu
 from irobotics.agents.common.gumbel import gumbel_softmax
 from irobotics.agents.common.textcnn import TextCNN
 from irobotics.agents.style_transfer.vocab import BOS_ID, EOS_ID, PAD_ID, SPECIALS, Vocab
@@ -381,13 +382,11 @@ def train_cross_aligned(vocab: Vocab, data: dict, cfg, d, *, seed: int, run=None
         net.eval()
         model = CrossAligned(vocab, net, c, d.max_len)
         accs, bleus = [], []
-        import sacrebleu
-
         for s in (0, 1):
             outs = [" ".join(t) for t in model.transfer_tokens([tokenize(x, d.max_len) for x in dev_sets[s]], 1 - s)]
             p = table.proba([np.array(vocab.ids(o.split()), dtype=np.int64) for o in outs])
             accs.append(float(((p >= 0.5) == (1 - s)).mean()))
-            bleus.append(sacrebleu.corpus_bleu(outs, [dev_sets[s]]).score)
+            bleus.append(corpus_bleu(outs, [[r] for r in dev_sets[s]]))
         acc, bleu = float(np.mean(accs)), float(np.mean(bleus))
         selection["history"].append({"step": step, "own_classifier_acc": acc, "self_bleu": bleu})
         print(f"[dev] step {step}: own-classifier accuracy {acc:.3f}, self-BLEU {bleu:.1f}", flush=True)

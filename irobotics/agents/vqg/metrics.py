@@ -14,7 +14,7 @@ For the set ``S`` of distinct questions generated for one image (from ``n`` nois
 
 :func:`score_images` pools the sentences of all images (the paper reports 785 sentences for 50
 images, so its figures are shares of all sentences: micro averages) and also gives the per-image means.
-BLEU (sacrebleu) scores the generated questions against the image's ground-truth questions: corpus
+BLEU (sacrebleu, :mod:`irobotics.agents.common.bleu`) scores the generated questions against the image's ground-truth questions: corpus
 BLEU of every generated question with all ground-truth questions of its image as references, and the
 oracle BLEU (per image, the best sentence BLEU of any generated question; averaged).
 """
@@ -26,6 +26,7 @@ from typing import Sequence
 
 import numpy as np
 
+from irobotics.agents.common.bleu import corpus_bleu, sentence_bleu
 from irobotics.datasets.questions import Frame, parse
 from irobotics.datasets.scenes import CATEGORIES, SceneGraph
 
@@ -104,8 +105,6 @@ def score_images(generated: Sequence[Sequence[str]], graphs: Sequence[SceneGraph
 
 def bleu_scores(generated: Sequence[Sequence[str]], references: Sequence[Sequence[str]]) -> dict:
     """Corpus BLEU (each generated question vs. all references of its image) and the oracle BLEU."""
-    import sacrebleu
-
     hyps, refs = [], []
     for gen, ref in zip(generated, references, strict=True):
         ref = list(ref) or [""]
@@ -114,11 +113,5 @@ def bleu_scores(generated: Sequence[Sequence[str]], references: Sequence[Sequenc
             refs.append(ref)
     if not hyps:
         return {"bleu": 0.0, "oracle_bleu": 0.0}
-    width = max(len(r) for r in refs)
-    streams = [[r[i] if i < len(r) else r[0] for r in refs] for i in range(width)]  # pad with a duplicate
-    corpus = sacrebleu.corpus_bleu(hyps, streams).score
-    oracle = []
-    for gen, ref in zip(generated, references):
-        best = max((sacrebleu.sentence_bleu(h, list(ref)).score for h in gen), default=0.0)
-        oracle.append(best)
-    return {"bleu": float(corpus), "oracle_bleu": float(np.mean(oracle))}
+    oracle = [max((sentence_bleu(h, ref) for h in gen), default=0.0) for gen, ref in zip(generated, references)]
+    return {"bleu": corpus_bleu(hyps, refs), "oracle_bleu": float(np.mean(oracle))}
