@@ -209,7 +209,8 @@ def test_speak_uses_the_mood(translators):
 
 
 def test_stage_resumes_exactly_after_a_kill(tmp_path):
-    from irobotics.agents.style_transfer.training import Batcher, run_stage
+    from irobotics.agents.common.training import Batcher
+    from irobotics.agents.style_transfer.training import run_stage
     from irobotics.run import Run
 
     def make():
@@ -236,9 +237,9 @@ def test_stage_resumes_exactly_after_a_kill(tmp_path):
     run = Run(tmp_path / "r")
     net2, opt2 = make()
     with pytest.raises(KeyboardInterrupt):
-        run_stage("s", run, {"n": net2}, {"o": opt2}, 10, stepper(net2, opt2, die_at=7), state_every=3, progress=False)
+        run_stage("s", run, {"n": net2}, {"o": opt2}, 10, stepper(net2, opt2, die_at=7), save_every=3, progress=False)
     net3, opt3 = make()  # a fresh process: starts from the state saved at step 6
-    info = run_stage("s", run, {"n": net3}, {"o": opt3}, 10, stepper(net3, opt3), state_every=3, progress=False)
+    info = run_stage("s", run, {"n": net3}, {"o": opt3}, 10, stepper(net3, opt3), save_every=3, progress=False)
     assert info["steps"] == 10
     for a, b in zip(net.state_dict().values(), net3.state_dict().values()):
         assert torch.equal(a, b)

@@ -135,6 +135,48 @@ def test_training_step_runs_all_losses_and_resume_is_exact():
         assert ka == kb and torch.equal(va, vb), ka
 
 
+class _Killed(Exception):
+    pass
+
+
+def test_both_phases_resume_exactly_from_a_saved_state():
+    """Pretraining and VQG training through their loops, killed after a saved state and resumed from it in a
+    fresh trainer, end with the weights of an uninterrupted run (same batches, same noise)."""
+
+    def run(kill_at=None, state=None):
+        torch.manual_seed(0)
+        m = small_model(steps=6, pretrain_epochs=3)
+        tr = Trainer(m, seed=3)
+        tr.save_every = 2
+        if state is not None:
+            tr.load(state)
+        d = make_split(24, 1)
+        saved = []
+
+        def save():
+            saved.append(copy.deepcopy(tr.state()))
+            if kill_at is not None and len(saved) == kill_at:
+                raise _Killed
+
+        try:
+            tr.pretrain(d["images"], d["graphs"], save, progress=False)
+            with torch.no_grad():
+                fc1 = m.encoder.fc1_features(torch.from_numpy(d["images"]))
+            img, toks, lens, _, _ = encode_questions(m.vocab, d["questions"], m.cfg.max_len)
+            tr.train_vqg(fc1, img, toks, lens, save, progress=False)
+        except _Killed:
+            pass
+        return tr, saved
+
+    whole, saves = run()
+    assert [(s["pre_step"], s["step"]) for s in saves] == [(2, 0), (4, 0), (5, 0), (5, 2), (5, 4), (5, 6)]
+    for kill_at in (2, 4):  # inside pretraining, inside VQG training
+        _, saved = run(kill_at=kill_at)
+        again, _ = run(state=saved[-1])
+        for (k, a), b in zip(whole.model.tensors().items(), again.model.tensors().values()):
+            assert torch.equal(a, b), (kill_at, k)
+
+
 def test_checkpoint_round_trip_and_determinism(tmp_path):
     m = small_model()
     img = make_split(1, 2)["images"][0]

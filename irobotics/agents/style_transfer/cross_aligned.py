@@ -25,6 +25,7 @@ updated on its own loss. Inference: encode the source with its style, decode gre
 
 from __future__ import annotations
 
+import logging
 from dataclasses import asdict
 from typing import Sequence
 
@@ -36,7 +37,12 @@ from torch import nn
 from irobotics.agents.common.bleu import corpus_bleu
 from irobotics.agents.common.gumbel import gumbel_softmax
 from irobotics.agents.common.textcnn import TextCNN
-from irobotics.agents.style_transfer.vocab import BOS_ID, EOS_ID, PAD_ID, SPECIALS, Vocab
+from irobotics.agents.common.training import Batcher, save_interval
+from irobotics.agents.style_transfer.infill import NgramTable
+from irobotics.agents.style_transfer.training import from_storage, quantize_, run_stage, to_storage
+from irobotics.agents.style_transfer.vocab import BOS_ID, EOS_ID, PAD_ID, SPECIALS, Vocab, tokenize
+
+log = logging.getLogger(__name__)
 
 RECON_NEG, RECON_POS, TRANSFERRED = 0, 1, 2
 
@@ -255,8 +261,6 @@ class CrossAligned:
         return out
 
     def tensors(self) -> dict[str, torch.Tensor]:
-        from irobotics.agents.style_transfer.training import to_storage
-
         sd = {k: v for k, v in self.net.state_dict().items() if not k.startswith("enc_lm_head.")}
         return to_storage(sd, "net.")
 
@@ -269,8 +273,6 @@ class CrossAligned:
 
     @classmethod
     def from_tensors(cls, vocab: Vocab, config: dict, tensors) -> "CrossAligned":
-        from irobotics.agents.style_transfer.training import from_storage
-
         cfg = config["agent"]
         net = cls.build_net(len(vocab), cfg)
         missing, unexpected = net.load_state_dict(from_storage(tensors, "net."), strict=False)
@@ -294,14 +296,12 @@ def train_cross_aligned(vocab: Vocab, data: dict, cfg, d, *, seed: int, run=None
     """
     import copy
 
-    from irobotics.agents.style_transfer.infill import NgramTable
-    from irobotics.agents.style_transfer.training import Batcher, quantize_, run_stage
     from irobotics.agents.style_transfer.translator import StyleTranslator
-    from irobotics.agents.style_transfer.vocab import tokenize
 
     # Subnormal floats appear in the LSTM/TextCNN gradients as training goes on and slowed the CPU backward
     # pass 3-4x (measured: 2 s -> 8 s per step without the style AE); flushing them to zero is harmless here.
     torch.set_flush_denormal(True)
+    save_every = save_interval(cfg, "state_every")
 
     train = data["train"]
     toks = [tokenize(s, d.max_len) for s in train.sentences]
@@ -351,7 +351,7 @@ def train_cross_aligned(vocab: Vocab, data: dict, cfg, d, *, seed: int, run=None
             return {k2: v.item() for k2, v in losses.items() if k2 != "g"}
 
         info["stages"]["pretrain"] = run_stage("pretrain", run, {"net": net}, {"opt": opt_p}, cfg.pretrain_steps, pre_step,
-                                               state_every=cfg.state_every, progress=progress)
+                                               save_every=save_every, progress=progress)
         if run is not None:  # the finished stage is the starting point of the next one after a kill
             run.save_train_state({"stage": "pretrain_done", "net": net.state_dict(), **keep_stages()})
 
@@ -368,7 +368,7 @@ def train_cross_aligned(vocab: Vocab, data: dict, cfg, d, *, seed: int, run=None
             return {k2: v.item() for k2, v in losses.items() if k2 != "g"}
 
         info["stages"]["autoencoder"] = run_stage("autoencoder", run, {"net": net}, {"opt": opt_a}, cfg.ae_steps, ae_step,
-                                                  state_every=cfg.state_every, progress=progress, extra=keep_stages,
+                                                  save_every=save_every, progress=progress, extra=keep_stages,
                                                   restore_extra=restore_stages)
         if run is not None:
             run.save_train_state({"stage": "ae_done", "net": net.state_dict(), **keep_stages()})
@@ -389,7 +389,7 @@ def train_cross_aligned(vocab: Vocab, data: dict, cfg, d, *, seed: int, run=None
             bleus.append(corpus_bleu(outs, [[r] for r in dev_sets[s]]))
         acc, bleu = float(np.mean(accs)), float(np.mean(bleus))
         selection["history"].append({"step": step, "own_classifier_acc": acc, "self_bleu": bleu})
-        print(f"[dev] step {step}: own-classifier accuracy {acc:.3f}, self-BLEU {bleu:.1f}", flush=True)
+        log.info("[dev] step %d: own-classifier accuracy %.3f, self-BLEU %.1f", step, acc, bleu)
         score = acc if cfg.select_by == "accuracy" else float(np.sqrt(max(acc, 0.0) * 100 * max(bleu, 0.0)))
         if score > selection["best_score"]:
             selection.update(best_step=step, best_acc=acc, best_bleu=bleu, best_score=score)
@@ -420,7 +420,7 @@ def train_cross_aligned(vocab: Vocab, data: dict, cfg, d, *, seed: int, run=None
         best_state["net"] = e["best"]
 
     info["stages"]["cross_aligned"] = run_stage(
-        "cross_aligned", run, {"net": net, "disc": disc}, {"g": opt_g, "d": opt_d}, cfg.steps, step, state_every=cfg.state_every,
+        "cross_aligned", run, {"net": net, "disc": disc}, {"g": opt_g, "d": opt_d}, cfg.steps, step, save_every=save_every,
         progress=progress, on_step=on_step, extra=lambda: {"selection": selection, "best": best_state["net"], **keep_stages()}, restore_extra=restore)
     if cfg.steps == 0:
         dev_score(0)

@@ -24,6 +24,7 @@ kept unchanged (only the first ``max_len`` are edited), so no content is lost on
 
 from __future__ import annotations
 
+import logging
 import math
 from dataclasses import asdict
 from typing import Sequence
@@ -33,7 +34,11 @@ import torch
 import torch.nn.functional as F
 from torch import nn
 
-from irobotics.agents.style_transfer.vocab import MASK_ID, PAD_ID, SPECIALS, UNK_ID, Vocab
+from irobotics.agents.common.training import Batcher, save_interval
+from irobotics.agents.style_transfer.training import from_storage, quantize_, run_stage, to_storage
+from irobotics.agents.style_transfer.vocab import MASK_ID, PAD_ID, SPECIALS, Vocab, tokenize
+
+log = logging.getLogger(__name__)
 
 BASE = 1 << 16  # n-gram key: sum_k (id_k + 1) * BASE**k  (ids < 65535)
 
@@ -339,8 +344,6 @@ class MaskInfill:
 
     # -- storage --------------------------------------------------------------------------------------
     def tensors(self) -> dict[str, torch.Tensor]:
-        from irobotics.agents.style_transfer.training import to_storage
-
         return {**to_storage(self.net.state_dict(), "mlm."), **self.table.tensors()}
 
     def config(self) -> dict:
@@ -352,8 +355,6 @@ class MaskInfill:
 
     @classmethod
     def from_tensors(cls, vocab: Vocab, config: dict, tensors) -> "MaskInfill":
-        from irobotics.agents.style_transfer.training import from_storage
-
         cfg = config["agent"]
         net = cls.build_net(len(vocab), cfg, config["max_len"])
         net.load_state_dict(from_storage(tensors, "mlm."))
@@ -377,19 +378,18 @@ def train_mask_infill(vocab: Vocab, data: dict, cfg, d, *, seed: int, run=None, 
     """Build the n-gram table, train the style-conditioned MLM; return (StyleTranslator, info)."""
     import time
 
-    from irobotics.agents.style_transfer.training import Batcher, quantize_, run_stage
     from irobotics.agents.style_transfer.translator import StyleTranslator
-    from irobotics.agents.style_transfer.vocab import tokenize
 
     t0 = time.time()
+    save_every = save_interval(cfg, "state_every")
     train = data["train"]
     seqs = [np.array(vocab.ids(tokenize(s, d.max_len)), dtype=np.int64) for s in train.sentences]
     labels = np.asarray(train.labels)
     table = NgramTable.build(seqs, labels, cfg.ngram, cfg.min_ngram_count, cfg.smoothing)
     masks = _training_masks(table, seqs, labels, cfg)
     prep = time.time() - t0
-    print(f"n-gram table {len(table.keys)} entries, markers found in {masks[:, -1].any(-1).mean():.3f} "
-          f"of training sentences ({prep:.0f} s)", flush=True)
+    log.info("n-gram table %d entries, markers found in %.3f of training sentences (%.0f s)", len(table.keys),
+             masks[:, -1].any(-1).mean(), prep)
     torch.manual_seed(seed)
     c = asdict(cfg)
     net = MaskInfill.build_net(len(vocab), c, d.max_len)
@@ -430,7 +430,7 @@ def train_mask_infill(vocab: Vocab, data: dict, cfg, d, *, seed: int, run=None, 
         sched.step()
         return {"loss": loss.item(), "acc": (logits.argmax(-1) == target).float().mean().item()}
 
-    info = run_stage("mlm", run, {"mlm": net}, {"mlm": opt}, cfg.steps, step, state_every=cfg.state_every, progress=progress,
+    info = run_stage("mlm", run, {"mlm": net}, {"mlm": opt}, cfg.steps, step, save_every=save_every, progress=progress,
                      extra=lambda: {"sched": sched.state_dict()}, restore_extra=lambda e: sched.load_state_dict(e["sched"]))
     quantize_(net.eval())
     model = MaskInfill(vocab, table, net, c, d.max_len)

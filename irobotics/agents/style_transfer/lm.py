@@ -17,6 +17,8 @@ import torch
 import torch.nn.functional as F
 from torch import nn
 
+from irobotics.agents.common.training import Batcher
+from irobotics.agents.style_transfer.training import from_storage, quantize_, run_stage, to_storage
 from irobotics.agents.style_transfer.vocab import PAD_ID, Vocab, tokenize
 
 
@@ -64,7 +66,6 @@ class LanguageModel:
         return float(math.exp(n.sum() / max(c.sum(), 1))) if len(n) else float("nan")
 
     def save(self, directory, experiment: str, metrics: dict | None = None, extra_meta: dict | None = None) -> Path:
-        from irobotics.agents.style_transfer.training import to_storage
         from irobotics.checkpoint import save_checkpoint
 
         return save_checkpoint(directory, to_storage(self.net.state_dict()), {**self.config, "vocab": self.vocab.to_list()},
@@ -76,7 +77,6 @@ class LanguageModel:
 
     @classmethod
     def from_checkpoint(cls, ckpt) -> "LanguageModel":
-        from irobotics.agents.style_transfer.training import from_storage
 
         lm = cls.build(Vocab(ckpt.config["vocab"]), {k: v for k, v in ckpt.config.items() if k != "vocab"})
         lm.net.load_state_dict(from_storage(ckpt.tensors))
@@ -84,11 +84,11 @@ class LanguageModel:
         return lm
 
 
-def train_lm(vocab: Vocab, sentences: Sequence[str], cfg, *, seed: int, run=None, progress: bool = True, state_every: int = 200,
-             max_len: int = 15) -> tuple[LanguageModel, dict]:
+def train_lm(vocab: Vocab, sentences: Sequence[str], cfg, *, seed: int, run=None, progress: bool = True, save_every: int = 200,
+             state_every: int | None = None, max_len: int = 15) -> tuple[LanguageModel, dict]:
+    """Train the LSTM LM on ``sentences`` (cfg: :class:`~irobotics.agents.style_transfer.config.LMConfig`); a train
+    state every ``save_every`` steps (``state_every``: the same, under its former name)."""
     from dataclasses import asdict
-
-    from irobotics.agents.style_transfer.training import Batcher, quantize_, run_stage
 
     torch.manual_seed(seed)
     c = asdict(cfg)
@@ -109,6 +109,7 @@ def train_lm(vocab: Vocab, sentences: Sequence[str], cfg, *, seed: int, run=None
         opt.step()
         return {"nll": loss.item()}
 
-    info = run_stage("lm", run, {"lm": lm.net}, {"lm": opt}, cfg.steps, step, state_every=state_every, progress=progress)
+    info = run_stage("lm", run, {"lm": lm.net}, {"lm": opt}, cfg.steps, step,
+                     save_every=save_every if state_every is None else state_every, progress=progress)
     quantize_(lm.net.eval())
     return lm, info

@@ -16,6 +16,8 @@ import torch.nn.functional as F
 from torch import nn
 
 from irobotics.agents.common.textcnn import TextCNN
+from irobotics.agents.common.training import Batcher
+from irobotics.agents.style_transfer.training import from_storage, quantize_, run_stage, to_storage
 from irobotics.agents.style_transfer.vocab import PAD_ID, Vocab, tokenize
 from irobotics.datasets.yelp import STYLES
 
@@ -60,7 +62,6 @@ class StyleJudge:
 
     # -- checkpoint ---------------------------------------------------------------------------
     def save(self, directory, experiment: str, metrics: dict | None = None, extra_meta: dict | None = None) -> Path:
-        from irobotics.agents.style_transfer.training import to_storage
         from irobotics.checkpoint import save_checkpoint
 
         return save_checkpoint(directory, to_storage(self.net.state_dict()), {**self.config, "vocab": self.vocab.to_list()},
@@ -73,7 +74,6 @@ class StyleJudge:
 
     @classmethod
     def from_checkpoint(cls, ckpt) -> "StyleJudge":
-        from irobotics.agents.style_transfer.training import from_storage
 
         cfg = {k: v for k, v in ckpt.config.items() if k != "vocab"}
         judge = cls.build(Vocab(ckpt.config["vocab"]), cfg)
@@ -83,11 +83,10 @@ class StyleJudge:
 
 
 def train_judge(vocab: Vocab, sentences: Sequence[str], labels: Sequence[int], cfg, *, seed: int, run=None, progress: bool = True,
-                state_every: int = 200, max_len: int = 15) -> tuple[StyleJudge, dict]:
-    """Train the TextCNN judge on ``sentences`` (cfg: :class:`~irobotics.agents.style_transfer.config.JudgeConfig`)."""
+                save_every: int = 200, state_every: int | None = None, max_len: int = 15) -> tuple[StyleJudge, dict]:
+    """Train the TextCNN judge on ``sentences`` (cfg: :class:`~irobotics.agents.style_transfer.config.JudgeConfig`);
+    a train state every ``save_every`` steps (``state_every``: the same, under its former name)."""
     from dataclasses import asdict
-
-    from irobotics.agents.style_transfer.training import Batcher, quantize_, run_stage
 
     torch.manual_seed(seed)
     c = asdict(cfg)
@@ -108,6 +107,7 @@ def train_judge(vocab: Vocab, sentences: Sequence[str], labels: Sequence[int], c
         opt.step()
         return {"loss": loss.item(), "acc": (logits.argmax(-1) == y[idx]).float().mean().item()}
 
-    info = run_stage("judge", run, {"judge": judge.net}, {"judge": opt}, cfg.steps, step, state_every=state_every, progress=progress)
+    info = run_stage("judge", run, {"judge": judge.net}, {"judge": opt}, cfg.steps, step,
+                     save_every=save_every if state_every is None else state_every, progress=progress)
     quantize_(judge.net.eval())
     return judge, info

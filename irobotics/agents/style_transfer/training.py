@@ -1,10 +1,10 @@
-"""Shared training machinery of the style-transfer models: deterministic batches, resumable stages, fp16 storage.
+"""Training machinery of the style-transfer models (Wu et al. 2019, Sections III-C, IV-B): resumable stages and
+fp16 storage.
 
-* :class:`Batcher`: the batch of optimisation step ``k`` depends only on (seed, k) (a fresh seeded permutation
-  per epoch), so a resumed run sees exactly the batches an uninterrupted one would.
-* :func:`run_stage`: the loop of one training stage (judge, LM, pretraining, ...) that saves a train state
-  (weights, optimizer, torch RNG, step) every ``state_every`` steps through :meth:`irobotics.run.Run.save_train_state`
-  and continues from it after a kill.
+* :func:`run_stage`: one training stage (judge, LM, pretraining, ...) on the shared loop of
+  :mod:`irobotics.agents.common.training`; it saves a train state (weights, optimizer, torch RNG, step) every
+  ``save_every`` steps through :meth:`irobotics.run.Run.save_train_state` and continues from it after a kill.
+  Its batches come from :class:`~irobotics.agents.common.training.Batcher`.
 * :func:`to_storage` / :func:`quantize_`: checkpoints store float16 weights (small published folders); the
   trained model is rounded to float16 before it is evaluated, so the published model is the evaluated one and a
   save/load round trip is exact.
@@ -12,28 +12,15 @@
 
 from __future__ import annotations
 
-import time
+import logging
 from typing import Callable, Mapping
 
-import numpy as np
 import torch
 from torch import nn
 
+from irobotics.agents.common.training import train_loop, window_means
 
-class Batcher:
-    def __init__(self, n: int, batch_size: int, seed: int):
-        if n <= 0:
-            raise ValueError("Batcher: empty data set")
-        self.n, self.bs, self.seed = n, min(batch_size, n), seed
-        self.per_epoch = max(1, n // self.bs)
-        self._epoch, self._perm = -1, None
-
-    def indices(self, step: int) -> np.ndarray:
-        epoch, k = divmod(step, self.per_epoch)
-        if epoch != self._epoch:
-            self._perm = np.random.default_rng([self.seed, epoch]).permutation(self.n)
-            self._epoch = epoch
-        return self._perm[k * self.bs:(k + 1) * self.bs]
+log = logging.getLogger(__name__)
 
 
 def to_storage(state: Mapping[str, torch.Tensor], prefix: str = "") -> dict[str, torch.Tensor]:
@@ -54,7 +41,7 @@ def quantize_(module: nn.Module) -> nn.Module:
 
 
 def run_stage(name: str, run, modules: Mapping[str, nn.Module], optimizers: Mapping[str, torch.optim.Optimizer], total_steps: int,
-              step_fn: Callable[[int], Mapping[str, float]], *, state_every: int = 200, log_every: int = 50,
+              step_fn: Callable[[int], Mapping[str, float]], *, save_every: int = 200, log_every: int = 50,
               progress: bool = True, extra: Callable[[], dict] | None = None, restore_extra: Callable[[dict], None] | None = None,
               on_step: Callable[[int], None] | None = None) -> dict:
     """Run ``step_fn(step)`` for ``step`` in ``[start, total_steps)``; resumable (see the module docstring).
@@ -62,8 +49,6 @@ def run_stage(name: str, run, modules: Mapping[str, nn.Module], optimizers: Mapp
     Returns ``{"steps": ..., "seconds": ..., "last": {loss means of the last log window}}``; ``seconds`` adds
     up the wall-clock of every (resumed) piece of the stage.
     """
-    from tqdm import tqdm
-
     start, seconds = 0, 0.0
     state = run.load_train_state() if run is not None else None
     if state is not None and state.get("stage") == name:
@@ -75,41 +60,30 @@ def run_stage(name: str, run, modules: Mapping[str, nn.Module], optimizers: Mapp
         start, seconds = int(state["step"]), float(state["seconds"])
         if restore_extra is not None:
             restore_extra(state.get("extra", {}))
-        print(f"[{name}] resumed at step {start}", flush=True)
+        log.info("[%s] resumed at step %d", name, start)
 
     def save(step: int, spent: float) -> None:
-        if run is None:
-            return
         run.save_train_state({"stage": name, "step": step, "seconds": spent,
                               "modules": {k: m.state_dict() for k, m in modules.items()},
                               "optimizers": {k: o.state_dict() for k, o in optimizers.items()},
                               "torch_rng": torch.get_rng_state(), "extra": extra() if extra else {}})
 
+    last: dict[str, float] = {}
+
+    def on_log(step: int, window: dict[str, list[float]]) -> dict:
+        last.clear()
+        last.update(window_means(window))
+        if run is not None:
+            for k, v in last.items():
+                run.scalar(f"{name}/{k}", v, step)
+        if not progress:
+            log.info("[%s] step %d/%d %s", name, step, total_steps, " ".join(f"{k} {v:.4f}" for k, v in last.items()))
+        return {k: f"{v:.3f}" for k, v in last.items()}
+
     for m in modules.values():
         m.train()
-    window: dict[str, list[float]] = {}
-    t0 = time.time()
-    bar = tqdm(range(start, total_steps), desc=name, disable=not progress, mininterval=5, initial=start, total=total_steps)
-    last = {}
-    for step in bar:
-        losses = step_fn(step)
-        for k, v in losses.items():
-            window.setdefault(k, []).append(float(v))
-        if (step + 1) % log_every == 0 or step + 1 == total_steps:
-            last = {k: float(np.mean(v)) for k, v in window.items()}
-            window = {}
-            if run is not None:
-                for k, v in last.items():
-                    run.scalar(f"{name}/{k}", v, step + 1)
-            bar.set_postfix({k: f"{v:.3f}" for k, v in last.items()})
-            if not progress:
-                print(f"[{name}] step {step + 1}/{total_steps} " + " ".join(f"{k} {v:.4f}" for k, v in last.items()), flush=True)
-        if on_step is not None:
-            on_step(step + 1)
-        if (step + 1) % state_every == 0 and step + 1 < total_steps:
-            save(step + 1, seconds + time.time() - t0)
-    bar.close()
-    seconds += time.time() - t0
+    seconds = train_loop(name, start, total_steps, step_fn, save=save if run is not None else None, save_every=save_every,
+                         log_every=log_every, on_log=on_log, on_step=on_step, seconds=seconds, progress=progress)
     for m in modules.values():
         m.eval()
-    return {"steps": total_steps, "seconds": seconds, "last": last}
+    return {"steps": total_steps, "seconds": seconds, "last": dict(last)}

@@ -17,13 +17,14 @@
    ``rec + beta KL + lambda_d1 BCE(D1(free), real) + lambda_d2 BCE(D2(generated, image), real)``.
 
 Every batch is a pure function of ``(seed, step)``, and the train state (weights, optimisers, torch
-RNG, counters) is saved every ``state_every_s`` seconds, so a killed run resumes exactly.
+RNG, counters) is saved every ``agent.save_every`` optimisation steps of each phase and at its end (the shared
+loop of :mod:`irobotics.agents.common.training`), so a killed run resumes exactly.
 """
 
 from __future__ import annotations
 
+import logging
 import math
-import time
 from typing import Callable, Sequence
 
 import numpy as np
@@ -31,10 +32,15 @@ import torch
 from torch.nn import functional as F
 
 from irobotics.agents.common.gumbel import gumbel_softmax
+from irobotics.agents.common.training import Batcher, save_interval, train_loop, window_means
 from irobotics.agents.vqg.generator import QuestionGenerator
 from irobotics.agents.vqg.model import LATENT_NOISE_CLAMP, AttributeHead, RelatednessD, kl_uniform, prior_sample, sequence_discriminator
 from irobotics.datasets.questions import tokenize
 from irobotics.datasets.scenes import ALL_CATEGORIES, COLOUR_NAMES, MAX_COUNT, MAX_GROUPS, SCENES, SceneGraph
+
+log = logging.getLogger(__name__)
+
+DEFAULT_SAVE_EVERY = 500  # optimisation steps between train states (both phases) of a config without agent.save_every
 
 
 def attribute_targets(graphs: Sequence[SceneGraph]) -> dict[str, torch.Tensor]:
@@ -124,6 +130,7 @@ class Trainer:
         d_params = (list(self.d1.parameters()) if self.d1 else []) + (list(self.d2.parameters()) if self.d2 else [])
         self.d_params = d_params
         self.d_opt = torch.optim.Adam(d_params, lr=c.d_lr, betas=(0.5, 0.999)) if d_params else None
+        self.save_every = save_interval(c, default=DEFAULT_SAVE_EVERY)
         self.pre_step = 0
         self.step = 0
         self.elapsed = {"pretrain": 0.0, "vqg": 0.0}
@@ -163,6 +170,7 @@ class Trainer:
         return int(math.ceil(self.cfg.pretrain_epochs * n_images / self.cfg.pretrain_batch))
 
     def pretrain(self, images: np.ndarray, graphs, save: Callable[[], None], progress: bool = True) -> None:
+        """Phase 1 up to :meth:`pretrain_steps`; ``save()`` writes :meth:`state` (every ``save_every`` steps and at the end)."""
         c = self.cfg
         total = self.pretrain_steps(len(images))
         if self.pre_step >= total:
@@ -171,34 +179,38 @@ class Trainer:
         enc, head = self.model.encoder, self.head
         enc.train()
         head.train()
-        per_epoch = int(math.ceil(len(images) / c.pretrain_batch))
-        from tqdm import tqdm
+        batches = Batcher(len(images), c.pretrain_batch, self.seed, stream=(11,), drop_last=False)
 
-        bar = tqdm(total=total, initial=self.pre_step, desc="E_I pretraining", disable=not progress, mininterval=5)
-        last_save, t0 = time.time(), time.time()
-        while self.pre_step < total:
-            epoch, k = divmod(self.pre_step, per_epoch)
-            perm = np.random.default_rng([self.seed, 11, epoch]).permutation(len(images))
-            idx = perm[k * c.pretrain_batch:(k + 1) * c.pretrain_batch]
+        def step(k: int) -> dict:
+            idx = batches.indices(k)
             for grp in self.pre_opt.param_groups:  # cosine decay, a pure function of the step (exact resume)
-                grp["lr"] = c.pretrain_lr * 0.5 * (1 + math.cos(math.pi * self.pre_step / total))
+                grp["lr"] = c.pretrain_lr * 0.5 * (1 + math.cos(math.pi * k / total))
             out = head(enc.fc1_features(torch.from_numpy(images[idx])))
             loss, parts = attribute_loss(out, {n: v[idx] for n, v in targets.items()})
             self.pre_opt.zero_grad()
             loss.backward()
             self.pre_opt.step()
-            self.pre_step += 1
-            bar.update(1)
-            if self.pre_step % 50 == 0:
-                bar.set_postfix(loss=f"{float(loss.detach()):.3f}")
-                self.history.append({"phase": "pretrain", "step": self.pre_step, "loss": float(loss), **parts})
-            if time.time() - last_save > c.state_every_s or self.pre_step == total:
-                self.elapsed["pretrain"] += time.time() - t0
-                t0 = time.time()
-                save()
-                last_save = time.time()
-        bar.close()
+            self.pre_step = k + 1
+            return {"loss": float(loss.detach()), **parts}
+
+        def on_log(k: int, window: dict[str, list[float]]) -> dict | None:
+            if k % 50:  # the history holds every 50th pretraining step (the loop also logs the last)
+                return None
+            latest = {n: v[-1] for n, v in window.items()}
+            self.history.append({"phase": "pretrain", "step": k, **latest})
+            return {"loss": f"{latest['loss']:.3f}"}
+
+        self.elapsed["pretrain"] = train_loop("E_I pretraining", self.pre_step, total, step, save=self._saver("pretrain", save),
+                                              save_every=self.save_every, save_at_end=True, log_every=50, on_log=on_log,
+                                              seconds=self.elapsed["pretrain"], progress=progress)
         enc.eval()
+
+    def _saver(self, phase: str, save: Callable[[], None]) -> Callable[[int, float], None]:
+        def save_state(step: int, seconds: float) -> None:
+            self.elapsed[phase] = seconds
+            save()
+
+        return save_state
 
     # -- phase 2 -------------------------------------------------------------------------------
     def tau(self) -> float:
@@ -279,41 +291,35 @@ class Trainer:
 
     def train_vqg(self, fc1_all: torch.Tensor, img_idx, toks, lens, save: Callable[[], None],
                   monitor: Callable[[], dict] | None = None, progress: bool = True, ez_toks=None, ez_lens=None) -> None:
-        c = self.cfg
-        from tqdm import tqdm
+        """Phase 2 up to ``agent.steps``; ``save()`` writes :meth:`state` (every ``save_every`` steps and at the end);
+        ``monitor()`` scores the validation scenes every ``10 * log_every`` steps."""
+        c, m = self.cfg, self.model
 
-        m = self.model
-        for mod in list(m.modules().values()) + [x for x in (self.d1, self.d2) if x is not None]:
-            mod.train()
-        m.encoder.features.eval()
-        bar = tqdm(total=c.steps, initial=self.step, desc="VQG training", disable=not progress, mininterval=5)
-        last_save, t0 = time.time(), time.time()
-        acc: dict[str, list[float]] = {}
-        while self.step < c.steps:
+        def train_mode() -> None:
+            for mod in list(m.modules().values()) + [x for x in (self.d1, self.d2) if x is not None]:
+                mod.train()
+            m.encoder.features.eval()
+
+        def step(k: int) -> dict:
             pi, other = self.batch(len(toks), len(fc1_all))
             logs = self.train_step(fc1_all[img_idx[pi]], toks[pi], lens[pi], fc1_all[other],
                                    None if ez_toks is None else ez_toks[pi], None if ez_lens is None else ez_lens[pi])
-            for k, v in logs.items():
-                acc.setdefault(k, []).append(v)
-            self.step += 1
-            bar.update(1)
-            if self.step % c.log_every == 0 or self.step == c.steps:
-                row = {"phase": "vqg", "step": self.step, "tau": self.tau(), **{k: float(np.mean(v)) for k, v in acc.items()}}
-                acc = {}
-                if monitor is not None and (self.step % (10 * c.log_every) == 0 or self.step == c.steps):
-                    m.eval()
-                    row.update({f"val_{k}": v for k, v in monitor().items()})
-                    for mod in m.modules().values():
-                        mod.train()
-                    m.encoder.features.eval()
-                self.history.append(row)
-                bar.set_postfix(rec=f"{row.get('rec', 0):.3f}", kl=f"{row.get('kl', 0):.2f}")
-                if "val_ri" in row:
-                    print(time.strftime("%H:%M:%S ") + f"step {self.step}: " + ", ".join(f"{k} {v:.3f}" for k, v in row.items() if isinstance(v, float)), flush=True)
-            if time.time() - last_save > c.state_every_s or self.step == c.steps:
-                self.elapsed["vqg"] += time.time() - t0
-                t0 = time.time()
-                save()
-                last_save = time.time()
-        bar.close()
+            self.step = k + 1
+            return logs
+
+        def on_log(k: int, window: dict[str, list[float]]) -> dict:
+            row = {"phase": "vqg", "step": k, "tau": self.tau(), **window_means(window)}
+            if monitor is not None and (k % (10 * c.log_every) == 0 or k == c.steps):
+                m.eval()
+                row.update({f"val_{n}": v for n, v in monitor().items()})
+                train_mode()
+            self.history.append(row)
+            if "val_ri" in row:
+                log.info("step %d: %s", k, ", ".join(f"{n} {v:.3f}" for n, v in row.items() if isinstance(v, float)))
+            return {"rec": f"{row.get('rec', 0):.3f}", "kl": f"{row.get('kl', 0):.2f}"}
+
+        train_mode()
+        self.elapsed["vqg"] = train_loop("VQG training", self.step, c.steps, step, save=self._saver("vqg", save),
+                                         save_every=self.save_every, save_at_end=True, log_every=c.log_every, on_log=on_log,
+                                         seconds=self.elapsed["vqg"], progress=progress)
         m.eval()
