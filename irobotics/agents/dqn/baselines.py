@@ -82,37 +82,15 @@ class SB3DQNPolicy:
         return cls(q_net, ckpt.config, ckpt.meta)
 
 
-def _TqdmCallback(total: int, enabled: bool):
-    """A tqdm progress bar for SB3's ``learn`` (SB3's own bar needs ``rich``); one bar over resumable chunks."""
-    from stable_baselines3.common.callbacks import BaseCallback
-    from tqdm.auto import tqdm
-
-    class Callback(BaseCallback):
-        bar = None
-
-        def _on_training_start(self) -> None:
-            if self.bar is None:
-                self.bar = tqdm(total=total, initial=self.model.num_timesteps, desc="sb3_dqn", unit="step",
-                                disable=not enabled, mininterval=2)
-
-        def _on_step(self) -> bool:
-            self.bar.update(1)
-            if self.model.num_timesteps >= total:
-                self.bar.close()
-            return True
-
-    return Callback()
-
-
 def train_sb3_dqn(env_config: HomeostaticConfig, agent, seed: int, progress: bool = True, tb_dir: str | None = None,
                   state_dir=None):
     """Train SB3's DQN on the single-robot env; return ``(SB3DQNPolicy, episode rewards)``. With a
     ``state_dir`` the run snapshots every ``agent.save_every`` steps and resumes from there
-    (:func:`irobotics.agents.sb3_resume.learn_resumable`)."""
+    (:func:`irobotics.agents.common.sb3.learn_resumable`)."""
     from stable_baselines3 import DQN
     from stable_baselines3.common.monitor import Monitor
 
-    from irobotics.agents.sb3_resume import learn_resumable
+    from irobotics.agents.common.sb3 import learn_resumable, progress_callback
     from irobotics.envs.homeostatic.env import HomeostaticEnv
 
     env = Monitor(HomeostaticEnv(env_config))
@@ -132,7 +110,7 @@ def train_sb3_dqn(env_config: HomeostaticConfig, agent, seed: int, progress: boo
         return earlier + [float(r) for r in env.get_episode_rewards()]
 
     model, _ = learn_resumable(make_model, DQN, env, agent.total_timesteps, state_dir,
-                               callback=_TqdmCallback(agent.total_timesteps, progress), save_every=agent.save_every,
+                               callback=progress_callback(agent.total_timesteps, "sb3_dqn", progress), save_every=agent.save_every,
                                extra_state=lambda: {"episode_rewards": rewards()},
                                on_resume=lambda extra: earlier.extend(extra.get("episode_rewards", [])))
     return SB3DQNPolicy(model.q_net), rewards()

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import time
 from dataclasses import replace
 from pathlib import Path
 
@@ -11,63 +10,15 @@ from irobotics.agents.residual.policy import ResidualPolicy, build_actor
 from irobotics.envs.omni.config import OmniConfig
 
 
-def _callback(total: int, limit_s: float, progress: bool, desc: str, log=None, log_every: int = 10_000):
-    """Progress bar, episode returns, TensorBoard scalars and a wall-clock cap; it survives several
-    ``learn`` calls (resumable chunks) and a resume (:meth:`restore`)."""
-    from stable_baselines3.common.callbacks import BaseCallback
-    from tqdm.auto import tqdm
-
-    class Callback(BaseCallback):
-        returns: list[float]
-        elapsed_before = 0.0  # wall-clock of the runs before a resume
-
-        def restore(self, extra: dict) -> None:
-            self.returns = list(extra.get("episode_returns", []))
-            self.elapsed_before = float(extra.get("elapsed_s", 0.0))
-
-        def state(self) -> dict:
-            return {"episode_returns": [float(r) for r in self.returns], "elapsed_s": self.elapsed}
-
-        def _on_training_start(self) -> None:
-            if getattr(self, "bar", None) is None:  # first chunk of this process
-                self.t0 = time.perf_counter() - self.elapsed_before
-                self.bar = tqdm(total=total, initial=self.model.num_timesteps, desc=desc, unit="step", disable=not progress,
-                                mininterval=5)
-                if not hasattr(self, "returns"):
-                    self.returns = []
-                self.last_log = self.model.num_timesteps
-
-        @property
-        def elapsed(self) -> float:
-            return time.perf_counter() - self.t0
-
-        def _on_step(self) -> bool:
-            n = self.training_env.num_envs
-            self.bar.update(n)
-            for info in self.locals.get("infos", []):
-                if "episode" in info:
-                    self.returns.append(info["episode"]["r"])
-            if log is not None and self.num_timesteps - self.last_log >= log_every and self.returns:
-                self.last_log = self.num_timesteps
-                log(f"{desc}/episode_return", sum(self.returns[-64:]) / len(self.returns[-64:]), self.num_timesteps)
-            return self.elapsed < limit_s
-
-        def close(self) -> None:
-            if getattr(self, "bar", None) is not None:
-                self.bar.close()
-
-    return Callback()
-
-
 def train_sac(env_cfg: OmniConfig, agent: SACResidualConfig, seed: int, base: str = "smc", progress: bool = True,
               log=None, state_dir: Path | None = None) -> tuple[ResidualPolicy, dict]:
     """Train one SAC policy on ``base`` (smc: the residual; none: the RL policy alone). With a
     ``state_dir`` the model and replay buffer are snapshotted every ``agent.save_every`` transitions and
-    a rerun on the same directory resumes (:func:`irobotics.agents.sb3_resume.learn_resumable`)."""
+    a rerun on the same directory resumes (:func:`irobotics.agents.common.sb3.learn_resumable`)."""
     import torch
     from stable_baselines3 import SAC
 
-    from irobotics.agents.sb3_resume import learn_resumable
+    from irobotics.agents.common.sb3 import learn_resumable, progress_callback
     from irobotics.envs.omni.envs import make_vec_env
 
     cfg = replace(env_cfg, base=base)
@@ -81,7 +32,7 @@ def train_sac(env_cfg: OmniConfig, agent: SACResidualConfig, seed: int, base: st
                    target_entropy=agent.target_entropy, policy_kwargs={"net_arch": list(agent.net_arch)}, seed=seed,
                    verbose=0, device="cpu")
 
-    cb = _callback(agent.total_timesteps, agent.time_limit_min * 60, progress, f"sac_{base}", log)
+    cb = progress_callback(agent.total_timesteps, f"sac_{base}", progress, time_limit_s=agent.time_limit_min * 60, log=log)
     try:
         model, prog = learn_resumable(make_model, SAC, venv, agent.total_timesteps, state_dir, callback=cb,
                                       save_every=agent.save_every, extra_state=cb.state, on_resume=cb.restore)
