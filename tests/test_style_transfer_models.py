@@ -262,3 +262,13 @@ def test_resumed_cross_aligned_run_keeps_the_earlier_stages_records(tmp_path):
     for name in ("pretrain", "autoencoder"):
         assert again["stages"][name]["seconds"] == first["stages"][name]["seconds"] > 0
     assert again["seconds_total"] >= again["stages"]["pretrain"]["seconds"] + again["stages"]["autoencoder"]["seconds"]
+
+
+def test_a_fresh_interpreter_knows_both_translator_models():
+    """The translator imports no model module; the package registers both, whichever module is imported first."""
+    import subprocess
+    import sys
+
+    code = ("import irobotics.agents.style_transfer.translator as t; "
+            "assert sorted(t.MODELS) == ['cross_aligned', 'mask_infill'], t.MODELS")
+    subprocess.run([sys.executable, "-c", code], check=True)

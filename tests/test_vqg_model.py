@@ -221,7 +221,7 @@ def test_perception_check_keeps_true_questions_one_per_meaning():
 
 
 def test_perceived_graph_reads_the_attribute_predictions():
-    from irobotics.agents.vqg.train import attribute_head
+    from irobotics.agents.vqg.attributes import attribute_head
     from irobotics.agents.vqg.verify import perceived_graphs
     from irobotics.datasets.scenes import ALL_CATEGORIES, COLOUR_NAMES, SCENES
 
@@ -245,7 +245,7 @@ def test_perceived_graph_reads_the_attribute_predictions():
 
 
 def test_checkpoint_with_attribute_head_round_trips(tmp_path):
-    from irobotics.agents.vqg.train import attribute_head
+    from irobotics.agents.vqg.attributes import attribute_head
 
     m = small_model()
     m.head = attribute_head(m.cfg)

@@ -40,7 +40,9 @@ from irobotics.agents.common.textcnn import TextCNN
 from irobotics.agents.common.training import Batcher, save_interval
 from irobotics.agents.style_transfer.infill import NgramTable
 from irobotics.agents.style_transfer.training import from_storage, quantize_, run_stage, to_storage
+from irobotics.agents.style_transfer.translator import StyleTranslator, register_model
 from irobotics.agents.style_transfer.vocab import BOS_ID, EOS_ID, PAD_ID, SPECIALS, Vocab, tokenize
+from irobotics.errors import CheckpointError
 
 log = logging.getLogger(__name__)
 
@@ -234,6 +236,7 @@ def pretrain_losses(net: CrossAlignedNet, ids: torch.Tensor, lengths: torch.Tens
     return {"enc_lm": enc, "dec_lm": dec, "g": enc + dec}
 
 
+@register_model
 class CrossAligned:
     """The trained paper model: ``transfer_tokens(token_lists, target) -> token_lists`` (greedy decoding)."""
 
@@ -277,8 +280,6 @@ class CrossAligned:
         net = cls.build_net(len(vocab), cfg)
         missing, unexpected = net.load_state_dict(from_storage(tensors, "net."), strict=False)
         if unexpected or any(not k.startswith("enc_lm_head.") for k in missing):
-            from irobotics.errors import CheckpointError
-
             raise CheckpointError(f"cross_aligned checkpoint: missing {missing}, unexpected {unexpected}")
         return cls(vocab, net, cfg, config["max_len"])
 
@@ -296,7 +297,6 @@ def train_cross_aligned(vocab: Vocab, data: dict, cfg, d, *, seed: int, run=None
     """
     import copy
 
-    from irobotics.agents.style_transfer.translator import StyleTranslator
 
     # Subnormal floats appear in the LSTM/TextCNN gradients as training goes on and slowed the CPU backward
     # pass 3-4x (measured: 2 s -> 8 s per step without the style AE); flushing them to zero is harmless here.

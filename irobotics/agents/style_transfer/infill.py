@@ -36,6 +36,7 @@ from torch import nn
 
 from irobotics.agents.common.training import Batcher, save_interval
 from irobotics.agents.style_transfer.training import from_storage, quantize_, run_stage, to_storage
+from irobotics.agents.style_transfer.translator import StyleTranslator, register_model
 from irobotics.agents.style_transfer.vocab import MASK_ID, PAD_ID, SPECIALS, Vocab, tokenize
 
 log = logging.getLogger(__name__)
@@ -201,6 +202,7 @@ class InfillMLM(nn.Module):
         return h @ self.emb.weight.t() + self.bias
 
 
+@register_model
 class MaskInfill:
     """The trained mask-and-infill model: ``transfer_tokens(token_lists, target) -> token_lists``."""
 
@@ -378,7 +380,6 @@ def train_mask_infill(vocab: Vocab, data: dict, cfg, d, *, seed: int, run=None, 
     """Build the n-gram table, train the style-conditioned MLM; return (StyleTranslator, info)."""
     import time
 
-    from irobotics.agents.style_transfer.translator import StyleTranslator
 
     t0 = time.time()
     save_every = save_interval(cfg, "state_every")

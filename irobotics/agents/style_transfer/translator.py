@@ -6,6 +6,11 @@ joined by single spaces like the data); ``style_of(sentences)`` labels sentences
 translator's config; the translator itself never uses it). Bad input never drops a sentence: empty or blank
 strings give ``""``, unknown / non-ASCII words map to ``<unk>`` inside the model (the infill model copies them
 through), long input is truncated to ``max_tokens``; an unknown style name raises :class:`ConfigError`.
+
+The translator wraps any model with ``transfer_tokens``, ``config``, ``tensors`` and ``from_tensors``; a
+checkpoint's ``model`` entry names the class in :data:`MODELS`, which the model modules fill with
+:func:`register_model` (:mod:`~irobotics.agents.style_transfer.cross_aligned`,
+:mod:`~irobotics.agents.style_transfer.infill`; the package imports both).
 """
 
 from __future__ import annotations
@@ -25,11 +30,13 @@ def style_label(style) -> int:
     raise ConfigError(f"to_style: unknown style {style!r}; expected one of {list(STYLES)}")
 
 
-def _models():
-    from irobotics.agents.style_transfer.cross_aligned import CrossAligned
-    from irobotics.agents.style_transfer.infill import MaskInfill
+MODELS: dict[str, type] = {}  # a checkpoint's config["model"] -> the model class that loads it
 
-    return {MaskInfill.model: MaskInfill, CrossAligned.model: CrossAligned}
+
+def register_model(cls: type) -> type:
+    """Class decorator: checkpoints whose config ``model`` is ``cls.model`` load with ``cls.from_tensors``."""
+    MODELS[cls.model] = cls
+    return cls
 
 
 class StyleTranslator:
@@ -85,10 +92,9 @@ class StyleTranslator:
 
     @classmethod
     def from_checkpoint(cls, ckpt) -> "StyleTranslator":
-        models = _models()
         name = ckpt.config.get("model")
-        if name not in models:
-            raise CheckpointError(f"{ckpt.path}: unknown style-transfer model {name!r}; known: {sorted(models)}")
+        if name not in MODELS:
+            raise CheckpointError(f"{ckpt.path}: unknown style-transfer model {name!r}; known: {sorted(MODELS)}")
         vocab = Vocab(ckpt.config["vocab"])
-        model = models[name].from_tensors(vocab, ckpt.config, ckpt.tensors)
+        model = MODELS[name].from_tensors(vocab, ckpt.config, ckpt.tensors)
         return cls(vocab, model, ckpt.config.get("judge_checkpoint", "checkpoints/style_evaluators/judge"), ckpt.config.get("max_tokens", 30))

@@ -25,8 +25,10 @@ from typing import Any, Sequence
 import numpy as np
 import torch
 
+from irobotics.agents.vqg.attributes import attribute_head
 from irobotics.agents.vqg.config import VQGConfig
 from irobotics.agents.vqg.model import Generator, ImageEncoder, LatentEncoder, Vocab, prior_sample
+from irobotics.agents.vqg.verify import perceived_graphs, verify_questions
 
 KIND = "vqg"
 EMPTY_IMAGE_QUESTIONS = ("what kind of place is this?", "where was this picture taken?")
@@ -112,8 +114,6 @@ class QuestionGenerator:
         cfg = ckpt.config
         obj = cls(cfg["agent"], cfg["words"], int(cfg.get("image_size", 64)))
         if any(k.startswith("head.") for k in ckpt.tensors):
-            from irobotics.agents.vqg.train import attribute_head
-
             obj.head = attribute_head(obj.cfg)
         obj.load_tensors(ckpt.tensors)
         return obj.eval()
@@ -128,8 +128,6 @@ class QuestionGenerator:
         if self.head is None:
             raise RuntimeError("agent.verify is on but this generator has no attribute head: "
                                "python -m irobotics.tasks.vqg CHECKPOINT --out DIR fits one")
-        from irobotics.agents.vqg.verify import perceived_graphs
-
         return self.encoder.project(fc1), perceived_graphs(self.head, fc1, self.cfg.verify_threshold)
 
     def _finish(self, image: np.ndarray, raw: Sequence[str], graph, n: int) -> list[str]:
@@ -137,8 +135,6 @@ class QuestionGenerator:
             return list(EMPTY_IMAGE_QUESTIONS[:n])
         qs = distinct(raw)
         if graph is not None:
-            from irobotics.agents.vqg.verify import verify_questions
-
             qs = verify_questions(qs, graph)
         return qs
 

@@ -1,6 +1,6 @@
 """Training of the VQG model (Wu et al. 2019, Section III-D), in two resumable phases.
 
-1. **E_I pretraining** (:func:`attribute_targets`, :class:`Trainer` phase ``pretrain``): the paper's
+1. **E_I pretraining** (:mod:`irobotics.agents.vqg.attributes`, :class:`Trainer` phase ``pretrain``): the paper's
    VGG16 is ImageNet-pretrained; nothing can be downloaded here, so the conv blocks and fc1 learn the
    scene graphs' attributes instead: scene type (3-way), which categories are present (multi-label),
    and for each present category its colour, count (1-4) and left-to-right slot (cross-entropy,
@@ -33,43 +33,14 @@ from torch.nn import functional as F
 
 from irobotics.agents.common.gumbel import gumbel_softmax
 from irobotics.agents.common.training import Batcher, save_interval, train_loop, window_means
+from irobotics.agents.vqg.attributes import attribute_head, attribute_loss, attribute_targets
 from irobotics.agents.vqg.generator import QuestionGenerator
-from irobotics.agents.vqg.model import LATENT_NOISE_CLAMP, AttributeHead, RelatednessD, kl_uniform, prior_sample, sequence_discriminator
+from irobotics.agents.vqg.model import LATENT_NOISE_CLAMP, RelatednessD, kl_uniform, prior_sample, sequence_discriminator
 from irobotics.datasets.questions import tokenize
-from irobotics.datasets.scenes import ALL_CATEGORIES, COLOUR_NAMES, MAX_COUNT, MAX_GROUPS, SCENES, SceneGraph
 
 log = logging.getLogger(__name__)
 
 DEFAULT_SAVE_EVERY = 500  # optimisation steps between train states (both phases) of a config without agent.save_every
-
-
-def attribute_targets(graphs: Sequence[SceneGraph]) -> dict[str, torch.Tensor]:
-    """Pretraining targets: scene (B,), present (B, C), colour / count / slot (B, C) with -1 where absent."""
-    B, C = len(graphs), len(ALL_CATEGORIES)
-    cat_i = {c: i for i, c in enumerate(ALL_CATEGORIES)}
-    scene = torch.tensor([SCENES.index(g.scene) for g in graphs])
-    present = torch.zeros(B, C)
-    colour, count, slot = (torch.full((B, C), -1, dtype=torch.long) for _ in range(3))
-    for b, g in enumerate(graphs):
-        for grp in g.groups:
-            i = cat_i[grp.category]
-            present[b, i] = 1
-            colour[b, i] = COLOUR_NAMES.index(grp.colour)
-            count[b, i] = grp.count - 1
-            slot[b, i] = grp.slot
-    return {"scene": scene, "present": present, "colour": colour, "count": count, "slot": slot}
-
-
-def attribute_head(cfg) -> AttributeHead:
-    return AttributeHead(cfg.fc1, len(SCENES), len(ALL_CATEGORIES), len(COLOUR_NAMES), MAX_COUNT, MAX_GROUPS)
-
-
-def attribute_loss(out, t: dict[str, torch.Tensor]) -> tuple[torch.Tensor, dict[str, float]]:
-    s, p, col, cnt, slot = out
-    losses = {"scene": F.cross_entropy(s, t["scene"]), "present": F.binary_cross_entropy_with_logits(p, t["present"])}
-    for name, lg in (("colour", col), ("count", cnt), ("slot", slot)):
-        losses[name] = F.cross_entropy(lg.flatten(0, 1), t[name].flatten(), ignore_index=-1)
-    return sum(losses.values()), {k: float(v.detach()) for k, v in losses.items()}
 
 
 @torch.no_grad()

@@ -3,7 +3,7 @@
 The paper asks D2 (Section III-D) to make questions related to the image, and measures RI with human judges.
 Here the generator can also check each question it produced against what its own image encoder sees: the
 attribute head of E_I's pretraining (scene type, category presence, colour, count and slot per category; see
-:mod:`irobotics.agents.vqg.train`) reads E_I's fc1 features, its predictions are assembled into a *perceived*
+:mod:`irobotics.agents.vqg.attributes`) reads E_I's fc1 features, its predictions are assembled into a *perceived*
 scene graph, and a question is kept only if
 
 * it parses to a canonical meaning (:func:`irobotics.datasets.questions.parse`: G is trained on template
@@ -26,6 +26,7 @@ from typing import Sequence
 
 import torch
 
+from irobotics.agents.vqg.attributes import attribute_loss, attribute_targets
 from irobotics.agents.vqg.metrics import frame_true
 from irobotics.datasets.questions import parse
 from irobotics.datasets.scenes import ALL_CATEGORIES, COLOUR_NAMES, SCENES, ObjectGroup, SceneGraph
@@ -65,8 +66,6 @@ def fit_head(head, fc1: torch.Tensor, graphs: Sequence[SceneGraph], *, steps: in
              seed: int = 0) -> dict[str, float]:
     """Train the attribute head alone on precomputed, frozen fc1 features (Adam, cosine decay); returns the
     last batch's losses."""
-    from irobotics.agents.vqg.train import attribute_loss, attribute_targets
-
     g = torch.Generator().manual_seed(int(seed))
     targets = attribute_targets(graphs)
     opt = torch.optim.Adam(head.parameters(), lr=lr)
