@@ -1,5 +1,7 @@
 # The two commands of the README: `make train` and `make test`. Both run `make setup` first, which
 # only installs (idempotent: it does nothing when pyproject.toml and constraints.txt are unchanged).
+# `make test-fast`: the tests not marked slow (under 3 minutes), while editing; `make lint`: ruff and the
+# one-way imports (import-linter, contracts in .importlinter); CI (.ci/run) runs lint, then make test.
 SHELL := /bin/bash
 PYTHON ?= python3
 VENV := .venv
@@ -8,7 +10,7 @@ STAMP := $(VENV)/.setup-stamp
 export MUJOCO_GL ?= osmesa
 export PYOPENGL_PLATFORM ?= osmesa
 
-.PHONY: setup train test test-fast bench system-deps clean
+.PHONY: setup train test test-fast lint bench system-deps clean
 
 setup: $(STAMP)
 
@@ -36,6 +38,10 @@ test: setup
 
 test-fast: setup
 	$(PY) -m pytest -q -m "not slow"
+
+lint: setup
+	$(VENV)/bin/ruff check .
+	$(VENV)/bin/lint-imports
 
 bench: setup
 	$(PY) benchmarks/homeostatic_env.py

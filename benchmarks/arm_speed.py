@@ -3,7 +3,7 @@
     python benchmarks/arm_speed.py [--poses 100000] [--configs 200000] [--repeats 3] [--out benchmarks/results/arm_speed.json]
 
 Everything is measured in the same run on the same machine (threads: IROBOTICS_ARM_THREADS, default 2;
-pin to 2 cores with ``taskset -c 0,1`` for the issue's "on 2 cores"). Targets (issue 3):
+pin to 2 cores with ``taskset -c 0,1``). Targets:
 IK round trip mean <= 1e-9 mm and max <= 1e-6 mm over 100,000 random in-limit configurations away from
 singularities (|sin theta5| > 0.05); fk == MuJoCo flange site to 1e-9 m; inverse dynamics == mj_inverse
 to 1e-8 N m (Pinocchio second oracle); batched IK >= 1,000,000 poses/s (all 8 branches); batched

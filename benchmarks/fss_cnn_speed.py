@@ -9,7 +9,7 @@ trained; with one torch thread) and ``predict`` on 10,000 patterns in one batch 
 top stage's product in bfloat16 (certified, see ``FSSCNNClassifier._c3``) and in float32, interleaved;
 ``predict_patterns_per_s`` is the mode ``predict`` picks on this CPU.
 The machine's load average at start and end is recorded: on a shared 2-core machine it moves the
-figures by several times. Targets (issue 5): one update <= 5 ms (the median over the stream, and
+figures by several times. Targets: one update <= 5 ms (the median over the stream, and
 separately over the updates that entered the training phase), prediction >= 10,000 patterns/s.
 """
 

@@ -3,7 +3,7 @@
     python benchmarks/homeostatic_env.py [--seconds 3] [--out benchmarks/results/homeostatic_env.json]
 
 Both are measured in the same run, on the same machine, with pre-drawn random actions; the ratio is
-robot-steps/s of the batched env over robot-steps/s of SyncVectorEnv. Targets (issue 2):
+robot-steps/s of the batched env over robot-steps/s of SyncVectorEnv. Targets:
 >= 2,000,000 robot-steps/s and >= 50x SyncVectorEnv.
 """
 

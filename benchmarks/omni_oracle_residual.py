@@ -8,18 +8,18 @@ The oracle knows the true disturbance d(t, v) of every condition (step + sine + 
 ``alpha`` in 0.05..1 and a residual updated every control period (``decimation=1``) or held over the
 env step (``decimation=5``, what the learned residual does), it reports the ISE (31) and the
 chattering (total variation of u) relative to the fuzzy SMC alone, on the dev conditions (seeds
-500,000..; never the evaluation seeds). Issue 4 asks a learned residual for >= 30 % lower ISE and no
+500,000..; never the evaluation seeds). The residual targets ask for >= 30 % lower ISE and no
 more chattering than the SMC: this measures whether even perfect knowledge of the disturbance allows
 both.
 
-Two more families (session 5), both with the residual ramped over the env step (``residual_hold=foh``,
+Two more families, both with the residual ramped over the env step (``residual_hold=foh``,
 ``decimation=5``): the oracle cancelling the disturbance ``tau`` seconds ahead, ``-alpha (d(t) + d_t(t + tau)
 - d_t(t)) / b`` (d_t the time part: step + sine; Coulomb friction as now), and a *causal* residual that sees
 only what the policy sees: ``-alpha`` times the env's own disturbance prediction (observation [22:25],
 ``env.dhat_lead``, an alpha-beta tracker on the per-step estimate). The SMC lags the disturbance; cancelling
 it ahead of time cuts the ISE and lowers the chattering together.
 
-Session 6, ``prior_rows``: the env's three analytic priors alone (zero action), on 100 dev conditions (seeds
+``prior_rows``: the env's three analytic priors alone (zero action), on 100 dev conditions (seeds
 500,000..500,099, ``--prior-conditions``): ``env.residual_prior`` k (-k x the disturbance predicted 0.6 s
 ahead), ``env.residual_soften`` b (the SMC's switching term blended towards a wider boundary layer Phi2,
 ``env.residual_soft_boundary``) and ``env.residual_kp`` (velocity-error feedback -kp (y - r)). Besides the

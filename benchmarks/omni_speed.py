@@ -1,4 +1,4 @@
-"""Omni robot simulation speed: batched RK4 robot-steps per second (issue 4 target: >= 1,000,000).
+"""Omni robot simulation speed: batched RK4 robot-steps per second (target: >= 1,000,000).
 
     nice -n 10 python benchmarks/omni_speed.py [--robots 20000] [--steps 200] [--repeats 3] [--out benchmarks/results/omni_speed.json]
 

@@ -7,7 +7,7 @@ For each published translator (``checkpoints/style_transfer``: mask-and-infill, 
 the paper's cross-aligned model) the script transfers the first ``--sentences`` dev sentences of each style to
 the other style (so 2 x ``--sentences`` sentences), in batches of ``--batch``, with each torch thread count of
 ``--threads``, best of ``--repeats``. The load average at start and end is recorded: on the shared 2-core machine it
-moves the figures a lot. Target (issue 6): >= 500 sentences/s batched on the CPU.
+moves the figures a lot. Target: >= 500 sentences/s batched on the CPU.
 """
 
 from __future__ import annotations

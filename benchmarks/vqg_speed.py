@@ -5,7 +5,7 @@
 
 Times every call (input checks, E_I forward, 100 prior samples decoded in one batch, de-duplication)
 on test-split scenes after one warm-up call, and records the machine's load average: on the shared
-2-core machine it moves the figures. Target (issue 7): <= 0.5 s per image for 100 samples on the CPU.
+2-core machine it moves the figures. Target: <= 0.5 s per image for 100 samples on the CPU.
 """
 
 from __future__ import annotations

@@ -153,6 +153,18 @@ def save_checkpoint(
     return directory
 
 
+REPO_ROOT = Path(__file__).resolve().parents[1]
+
+
+def repo_path(path: str | Path) -> Path:
+    """A repository-relative path (``checkpoints/...``) from any working directory; an absolute path, or one
+    that exists from here, is returned unchanged."""
+    p = Path(path).expanduser()
+    if p.is_absolute() or p.exists():
+        return p
+    return REPO_ROOT / p
+
+
 def resolve_checkpoint_dir(path: str | Path) -> Path:
     """Accept a checkpoint folder, a run folder holding ``checkpoint/``, or a file inside a checkpoint."""
     p = Path(path).expanduser()

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import logging
 import random
 import sys
 from pathlib import Path
@@ -12,6 +13,8 @@ from omegaconf import DictConfig, OmegaConf
 from irobotics.config import RunConfig, validate
 from irobotics.errors import CheckpointError, ConfigError, DataError
 from irobotics.run import Run
+
+log = logging.getLogger(__name__)
 
 
 def seed_everything(seed: int) -> None:
@@ -29,14 +32,15 @@ def output_dir() -> Path:
 
 
 def main(cfg: DictConfig, mode: str) -> dict:
-    """Validate, build the run directory, dispatch to the task; clean one-line errors for bad input."""
+    """Validate, build the run directory, dispatch to the task (``train(cfg, run)`` or
+    ``evaluate(cfg, run, checkpoint=cfg.checkpoint)``); one-line errors on stderr for bad input."""
     from irobotics.tasks import get_task
 
     try:
         typed: RunConfig = validate(cfg)
         task = get_task(typed.task)
     except ConfigError as exc:
-        print(f"config error: {exc}", file=sys.stderr)
+        sys.stderr.write(f"config error: {exc}\n")
         sys.exit(2)
     import torch
 
@@ -44,13 +48,13 @@ def main(cfg: DictConfig, mode: str) -> dict:
     seed_everything(typed.seed)
     run = Run(output_dir(), OmegaConf.to_container(cfg, resolve=True), tensorboard=typed.logger.enabled and typed.logger.name == "tensorboard")
     try:
-        metrics = task.train(typed, run) if mode == "train" else task.evaluate(typed, run)
+        metrics = task.train(typed, run) if mode == "train" else task.evaluate(typed, run, checkpoint=typed.checkpoint)
     except (ConfigError, CheckpointError, DataError) as exc:
-        print(f"{type(exc).__name__}: {exc}", file=sys.stderr)
+        sys.stderr.write(f"{type(exc).__name__}: {exc}\n")
         sys.exit(2)
     finally:
         run.close()
-    print(f"run directory: {run.dir}")
+    log.info("run directory: %s", run.dir)
     if (run.dir / "report.md").exists():
-        print(f"report: {run.dir / 'report.md'}")
+        log.info("report: %s", run.dir / "report.md")
     return metrics

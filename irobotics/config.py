@@ -36,8 +36,37 @@ class LoggerConfig:
         check(self.log_every >= 1, "logger.log_every", f"must be >= 1, got {self.log_every}")
 
 
+TARGET_OPS = (">=", ">", "<=", "<")
+
+
+@dataclass
+class TargetConfig:
+    """One target of an experiment (``eval.targets``): ``metric OP value`` or ``metric OP ref``.
+
+    ``metric`` and ``ref`` are paths into ``metrics.json`` (``rsr.ddqn``, ``ise.tracking.smc``: keys may
+    themselves contain dots; the longest key that exists is taken at each level). A target whose metric
+    is absent is an error unless ``required`` is false (targets on optional baselines), in which case it
+    is left out.
+    """
+
+    name: str = MISSING
+    metric: str = MISSING
+    op: str = ">="
+    value: Optional[float] = None
+    ref: Optional[str] = None
+    required: bool = True
+
+    def __post_init__(self) -> None:
+        check(self.op in TARGET_OPS, f"eval.targets.{self.name}.op", f"must be one of {TARGET_OPS}, got {self.op!r}")
+        check((self.value is None) != (self.ref is None), f"eval.targets.{self.name}",
+              "give exactly one of value (a threshold) and ref (another metric)")
+
+
 @dataclass
 class EvalConfig:
+    checkpoint_kind: Optional[str] = None  # the kind of checkpoint this experiment evaluates; null: none (analytic)
+    paper: dict[str, Any] = field(default_factory=dict)  # the paper's figures, reported next to the measured ones
+    targets: list[TargetConfig] = field(default_factory=list)
     episodes: int = 100
     seeds: list[int] = field(default_factory=list)  # one per episode; empty -> seed_base + range(episodes)
     seed: Optional[int] = None  # the evaluation seed; when set it replaces seed_base

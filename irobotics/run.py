@@ -8,10 +8,9 @@ the weights: optimiser, replay buffer, RNG, counters), ``metrics.json``, ``repor
 from __future__ import annotations
 
 import json
-import math
 from collections import OrderedDict
 from pathlib import Path
-from typing import Any, Iterable, Mapping, Sequence
+from typing import Any, Mapping
 
 import torch
 import yaml
@@ -151,42 +150,3 @@ class Run:
         except Exception as exc:
             raise CheckpointError(f"resume: {self.state_dir} is corrupt: {exc}") from exc
         return join_state(tensors, skeleton)
-
-
-# -- report helpers ----------------------------------------------------------------------------
-def markdown_table(header: Sequence[str], rows: Iterable[Sequence[Any]]) -> str:
-    def fmt(v: Any) -> str:
-        if isinstance(v, float):
-            if math.isnan(v):
-                return "n/a"
-            return f"{v:.4f}" if abs(v) < 10 else f"{v:.2f}"
-        return str(v)
-
-    lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
-    lines += ["| " + " | ".join(fmt(v) for v in row) + " |" for row in rows]
-    return "\n".join(lines)
-
-
-def line_plot(path: Path, x: Sequence[float], series: Mapping[str, Sequence[float]], *, title: str, xlabel: str,
-              ylabel: str, hlines: Mapping[str, float] | None = None) -> Path:
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    fig, ax = plt.subplots(figsize=(7, 3.6), dpi=110)
-    for label, ys in series.items():
-        ax.plot(x[: len(ys)], ys, label=label, linewidth=1.3)
-    for label, y in (hlines or {}).items():
-        ax.axhline(y, linestyle="--", linewidth=1, color="grey")
-        ax.text(x[0] if len(x) else 0, y, f" {label}", va="bottom", fontsize=8, color="grey")
-    ax.set_title(title)
-    ax.set_xlabel(xlabel)
-    ax.set_ylabel(ylabel)
-    ax.grid(alpha=0.3)
-    if len(series) > 1:
-        ax.legend(fontsize=8, loc="best")
-    fig.tight_layout()
-    fig.savefig(path)
-    plt.close(fig)
-    return path

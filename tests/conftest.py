@@ -32,6 +32,6 @@ def cli():
 
 def run_dir_of(proc: subprocess.CompletedProcess) -> Path:
     for line in proc.stdout.splitlines():
-        if line.startswith("run directory: "):
-            return Path(line.split(": ", 1)[1].strip())
+        if "run directory: " in line:
+            return Path(line.split("run directory: ", 1)[1].strip())
     raise AssertionError(f"no run directory printed:\n{proc.stdout[-2000:]}")

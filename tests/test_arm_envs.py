@@ -98,8 +98,10 @@ def test_bad_config_values_name_the_field():
 
 
 def test_eval_cli_runs_without_a_checkpoint(cli):
-    proc = cli("eval.py", "experiment=arm_force_regulation", "env.press_time=0.3", "env.hold_after=0.2",
-               "env.steady_window=0.1", "checkpoint=/nonexistent")
+    short = ("experiment=arm_force_regulation", "env.press_time=0.3", "env.hold_after=0.2", "env.steady_window=0.1")
+    refused = cli("eval.py", *short, "checkpoint=checkpoints/vqg", check=False)  # analytic: a checkpoint is an error
+    assert refused.returncode == 2 and "takes no checkpoint" in refused.stderr and "checkpoints/vqg" in refused.stderr
+    proc = cli("eval.py", *short)
     d = run_dir_of(proc)
     m = json.loads((d / "metrics.json").read_text())
     for key in ("steady_state_force_N", "force_error_pct", "max_force_N"):

@@ -116,7 +116,7 @@ def test_policy_trained_with_the_disturbance_prediction_takes_25_values(tmp_path
     res = ResidualPolicy(build_actor([16, 16], dhat_lead=0.6))
     path = save_checkpoint(tmp_path / "ckpt", res.state_dict("residual"),
                            {"agent": {"net_arch": [16, 16]}, "env": {"dhat_lead": 0.6}}, kind="omni_residual",
-                           experiment="test", step=1)
+                           experiment="omni_residual", step=1)
     p = irobotics.load_checkpoint(path)
     obs = np.random.default_rng(2).normal(size=(4, 25)).astype(np.float32)
     np.testing.assert_allclose(p.act(obs), res.act(obs), atol=1e-6)

@@ -25,5 +25,15 @@ env:
   obs_disturbance: tracked
   reward_effort: 300.0
 eval:
+  checkpoint_kind: omni_residual
   episodes: 20
   seed_base: 1000000
+  targets:
+    - {name: smc_ise_lt_pdc.regulation, metric: ise.regulation.smc, op: "<", ref: ise.regulation.pdc}
+    - {name: smc_ise_lt_pdc.tracking, metric: ise.tracking.smc, op: "<", ref: ise.tracking.pdc}
+    - {name: residual_ise_reduction_ge_30pct.regulation, metric: ise_reduction.regulation.smc_residual, op: ">=", value: 0.30}
+    - {name: residual_no_condition_5pct_worse.regulation, metric: worst_condition_ratio.regulation.smc_residual, op: "<=", value: 1.05}
+    - {name: residual_chattering_le_smc.regulation, metric: chattering.regulation.smc_residual, op: "<=", ref: chattering.regulation.smc}
+    - {name: residual_ise_reduction_ge_30pct.tracking, metric: ise_reduction.tracking.smc_residual, op: ">=", value: 0.30}
+    - {name: residual_no_condition_5pct_worse.tracking, metric: worst_condition_ratio.tracking.smc_residual, op: "<=", value: 1.05}
+    - {name: residual_chattering_le_smc.tracking, metric: chattering.tracking.smc_residual, op: "<=", ref: chattering.tracking.smc}

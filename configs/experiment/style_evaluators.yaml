@@ -14,3 +14,5 @@ agent:
   lm:
     steps: 800
     lr: 0.003
+eval:
+  paper: {judge_accuracy: 97.47}  # Wu et al. Section IV-B: the paper's TextCNN judge, accuracy (%) on its test data

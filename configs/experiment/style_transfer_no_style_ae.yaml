@@ -7,3 +7,6 @@ defaults:
 experiment: style_transfer_no_style_ae
 agent:
   style_autoencoder: false
+eval:
+  targets:
+    - {name: style_transfer_no_style_ae_ge_500_sentences_per_s, metric: models.style_transfer_no_style_ae.sentences_per_s, op: ">=", value: 500, required: false}

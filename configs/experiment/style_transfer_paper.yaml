@@ -17,8 +17,21 @@ agent:
   ae_steps: 2000
   steps: 800
   # Shen et al. (2017) weigh a per-sentence (token-summed) reconstruction loss against the adversarial loss with
-  # rho = 1; with the per-token mean used here that balance is about 0.1 (measured: with 1.0 the reconstruction
-  # loss rose from 3.7 to 4.6 nats per token within 150 cross-aligned steps).
+  # rho = 1; with the per-token mean used here that balance is about 0.1 (docs/style_transfer.md)
   adv_weight: 0.1
   dev_every: 200
   dev_sentences: 100
+eval:
+  checkpoint_kind: style_transfer
+  # Wu et al. Section IV-B: the judge's accuracy (%) and Table IV (transfer accuracy, %)
+  paper:
+    judge_accuracy: 97.47
+    table_iv:
+      "Hu et al. (2017)": 83.5
+      "Shen et al. (2017): cross-aligned auto-encoder": 78.4
+      "Shen et al. (2018 github code)": 83.94
+      "Ours (W/O style auto-encoder)": 82.05
+      "Ours (W/ style auto-encoder)": 84.65
+  targets:
+    - {name: style_transfer_paper_accuracy_ge_0.8465, metric: models.style_transfer_paper.accuracy, op: ">=", value: 0.8465}
+    - {name: style_transfer_paper_ge_500_sentences_per_s, metric: models.style_transfer_paper.sentences_per_s, op: ">=", value: 500, required: false}

@@ -11,3 +11,6 @@ agent:
   style_autoencoder: false
   cycle_weight: 0.0
   pretrain_steps: 0
+eval:
+  targets:
+    - {name: style_transfer_shen_ge_500_sentences_per_s, metric: models.style_transfer_shen.sentences_per_s, op: ">=", value: 500, required: false}

@@ -1,8 +1,8 @@
 """HIWIN RA605 task (Tsai et al., iRobotics 2(3), 2019): evaluate the analytic controllers in MuJoCo.
 
 The controllers are analytic (PI kinematic impedance control, eqs. 23-31; compliance teaching, Section
-VI), so there is nothing to train: ``train`` runs ``evaluate``, and ``evaluate`` ignores
-``cfg.checkpoint``. One deterministic episode per scenario (``cfg.eval.episodes`` is accepted but the
+VI), so there is nothing to train: ``train`` runs ``evaluate``, and ``evaluate`` takes no
+checkpoints (``eval.checkpoint_kind: null``: giving one is an error). One deterministic episode per scenario (``cfg.eval.episodes`` is accepted but the
 physics has no randomness). Each run writes ``metrics.json``, ``report.md`` and PNG figures next to the
 paper's numbers (its figures are not in the text; Figs. 6, 7, 9 and 10-11 are described, and
 Section VII-A / VIII-A give the numbers quoted here).
@@ -10,23 +10,23 @@ Section VII-A / VIII-A give the numbers quoted here).
 
 from __future__ import annotations
 
-from pathlib import Path
 
 import numpy as np
 
 from irobotics.config import RunConfig
 from irobotics.envs.arm.config import ArmForceConfig, ArmSurfaceConfig, ArmTeachingConfig
 from irobotics.errors import ConfigError
-from irobotics.run import Run, line_plot, markdown_table
-
-PAPER = {"ik_mean_error_mm": 1.4e-12, "force_target_N": 19.61, "force_measured_N": 20.74, "force_error_pct": 5.8}
+from irobotics.evaluation import NO_CHECKPOINT, checkpoint_path, score_targets, targets_met
+from irobotics.report import line_plot, markdown_table, targets_table
+from irobotics.run import Run
 
 
 def train(cfg: RunConfig, run: Run) -> dict:
     return evaluate(cfg, run)
 
 
-def evaluate(cfg: RunConfig, run: Run) -> dict:
+def evaluate(cfg: RunConfig, run: Run, checkpoint=None) -> dict:
+    checkpoint_path(cfg, checkpoint)  # analytic: refuses a checkpoint
     env = cfg.env
     if isinstance(env, ArmForceConfig):
         metrics, report = _force(cfg, run)
@@ -36,7 +36,7 @@ def evaluate(cfg: RunConfig, run: Run) -> dict:
         metrics, report = _teaching(cfg, run)
     else:
         raise ConfigError(f"env: the arm task needs env=arm_force, arm_surface or arm_teaching, got {type(env).__name__}")
-    metrics = {"experiment": cfg.experiment, "checkpoint": "none (analytic controller)", **metrics}
+    metrics = {"experiment": cfg.experiment, "checkpoint": NO_CHECKPOINT, **metrics}
     run.write_metrics(metrics)
     run.write_report(report)
     return metrics
@@ -66,7 +66,7 @@ def ik_check(n: int = 20000, seed: int = 0) -> dict:
     return {"poses": int(len(q)), "valid_branches": int(valid.sum()), "mean_mm": float(err.mean()), "max_mm": float(err.max())}
 
 
-def _force(cfg: RunConfig, run: Run):
+def _force(cfg: RunConfig, run: Run):  # noqa: N806 (PAPER: the paper's figures, from eval.paper)
     from irobotics.envs.arm.envs import ArmForceRegulationEnv
 
     c = cfg.env
@@ -84,25 +84,28 @@ def _force(cfg: RunConfig, run: Run):
         "target_force_N": c.target_force,
         "impedance_error_final_mm": float(np.linalg.norm(tr["xi"][-1]) * 1e3),
         "ik_check": ik_check(),
-        "paper": PAPER,
+        "paper": dict(cfg.eval.paper),
     }
-    m["targets"] = {"steady_state_within_0.5pct": abs(m["force_error_pct"]) <= 0.5, "max_below_1.5x": m["overshoot_ratio"] <= 1.5}
+    m["force_abs_error_pct"] = abs(m["force_error_pct"])
+    target_rows = score_targets(m, cfg.eval.targets)
+    m["targets"] = targets_met(target_rows)
+    PAPER = cfg.eval.paper
     line_plot(run.dir / "force.png", t, {"load cell": f, "F/T sensor": ft}, title="Force regulation (cf. paper Fig. 9(b))",
               xlabel="time (s)", ylabel="force (N)", hlines={f"target {c.target_force} N": c.target_force,
-                                                            "paper mean 20.74 N": PAPER["force_measured_N"]})
+                                                            f"paper mean {PAPER['force_measured_N']} N": PAPER["force_measured_N"]})
     line_plot(run.dir / "z.png", t, {"x_r (reference)": tr["x_r"][:, 2], "x (TCP)": tr["x"][:, 2], "x_d (impedance output)": tr["x_d"][:, 2]},
               title="TCP height", xlabel="time (s)", ylabel="z (m)")
     rows = [["steady-state force (N)", steady, PAPER["force_measured_N"], c.target_force],
             ["error vs target (%)", m["force_error_pct"], PAPER["force_error_pct"], 0.0],
             ["max force (N)", m["max_force_N"], float("nan"), 1.5 * c.target_force],
-            ["IK round trip mean (mm)", f"{m['ik_check']['mean_mm']:.3g}", "1.4e-12", "<= 1e-9"],
+            ["IK round trip mean (mm)", f"{m['ik_check']['mean_mm']:.3g}", f"{PAPER['ik_mean_error_mm']:.2g}", "<= 1e-9"],
             ["IK round trip max (mm)", f"{m['ik_check']['max_mm']:.3g}", "n/a", "<= 1e-6"]]
     report = [f"# {cfg.experiment}: RA605 force regulation on a load cell", "",
               f"PI kinematic impedance control (eqs. 23-29; m_d={c.m_d}, b_d={c.b_d}, k_d={c.k_d}, K_P={c.K_p}, K_I={c.K_i}), "
               f"analytic IK in the loop, joint PID with prefilter (eqs. 30-31), {1 / c.dt:.0f} Hz, MuJoCo. Load cell: "
               f"spring {c.cell_stiffness} N/m, damping {c.cell_damping} N s/m. Steady state: mean of the last {c.steady_window} s.", "",
               markdown_table(["quantity", "measured", "paper (experiment)", "target"], rows), "",
-              "## Targets", "", markdown_table(["target", "met"], [[k, "yes" if v else "NO"] for k, v in m["targets"].items()]), "",
+              "## Targets", "", targets_table(target_rows), "",
               "![force](force.png)", "", "![z](z.png)", "",
               "The paper's Fig. 9(b) is not in the text; its caption and Section VIII-A give the 20.74 N average on a "
               "real scale (5.8 % above target). Here the environment is exactly known, so the steady state is set by the "

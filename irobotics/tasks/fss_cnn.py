@@ -16,7 +16,7 @@
 
 from __future__ import annotations
 
-from dataclasses import asdict
+import logging
 from pathlib import Path
 
 import numpy as np
@@ -30,10 +30,11 @@ from irobotics.agents.fss_cnn.online import FSSCNNClassifier
 from irobotics.agents.loading import load_checkpoint
 from irobotics.config import RunConfig
 from irobotics.errors import ConfigError
-from irobotics.run import Run, markdown_table
+from irobotics.evaluation import checkpoint_path, score_targets, targets_met
+from irobotics.report import markdown_table, save_figure, targets_table
+from irobotics.run import Run
 
-PAPER = {"acc_after_20": 0.95, "acc_after_30": 0.99}
-TERRAIN_TARGET = 0.99
+log = logging.getLogger(__name__)
 DIGITS = [str(i) for i in range(10)]
 BASELINES = ("nearest_neighbour", "hamming_maxnet", "small_cnn")
 
@@ -108,19 +109,15 @@ def train(cfg: RunConfig, run: Run) -> dict:
         info = {"presented": d.train_patterns, "held_out_seed": _eval_seed(cfg), "held_out_accuracy": acc}
     info["clusters"] = list(clf.n_clusters)
     clf.save(run.checkpoint_dir, experiment=cfg.experiment, metrics={"accuracy": acc}, extra_meta={"training": info})
-    print(f"trained on {d.train_patterns} patterns: accuracy {acc:.4f}, clusters {clf.n_clusters}")
+    log.info("trained on %d patterns: accuracy %.4f, clusters %s", d.train_patterns, acc, clf.n_clusters)
     return evaluate(cfg, run, checkpoint=run.checkpoint_dir)
 
 
 # -- evaluate --------------------------------------------------------------------------------------
-def _ckpt_path(cfg: RunConfig, checkpoint) -> Path:
-    return Path(checkpoint) if checkpoint is not None else Path(cfg.checkpoint or Path(cfg.paths.checkpoints) / cfg.experiment)
-
-
 def evaluate(cfg: RunConfig, run: Run, checkpoint=None) -> dict:
     d = _check(cfg)
-    path = _ckpt_path(cfg, checkpoint)
-    clf = load_checkpoint(path) if path.exists() else None
+    path = checkpoint_path(cfg, checkpoint)
+    clf = load_checkpoint(path)
     if isinstance(d, DigitsDataConfig):
         return _evaluate_digits(cfg, run, clf, path)
     return _evaluate_terrain(cfg, run, clf, path)
@@ -152,9 +149,7 @@ def _curve_plot(path: Path, budgets, series: dict[str, tuple[np.ndarray, np.ndar
     ax.set_title(title)
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8)
-    fig.tight_layout()
-    fig.savefig(path)
-    plt.close(fig)
+    save_figure(fig, path)
 
 
 def _evaluate_digits(cfg: RunConfig, run: Run, clf, path: Path) -> dict:
@@ -182,7 +177,7 @@ def _evaluate_digits(cfg: RunConfig, run: Run, clf, path: Path) -> dict:
             net = train_small_cnn(x[:b], y[:b], 10, seed=cfg.seed + s, steps=d.cnn_steps)
             curves["small_cnn"][b].append(float((predict_small_cnn(net, tx) == ty).mean()))
             clusters[b].append(list(fss.n_clusters))
-        print(f"seed {s}: " + ", ".join(f"{m} {curves[m][d.budgets[-1]][-1]:.3f}" for m in models), flush=True)
+        log.info("seed %d: %s", s, ", ".join(f"{m} {curves[m][d.budgets[-1]][-1]:.3f}" for m in models))
     summary = {m: _summ(curves[m]) for m in models}
     ckpt_acc = float((clf.predict(tx) == ty).mean()) if clf is not None else None
     margins = {b: summary["fss_cnn"][f"acc_at_{b}"] - max(summary[m][f"acc_at_{b}"] for m in BASELINES) for b in d.budgets}
@@ -192,22 +187,20 @@ def _evaluate_digits(cfg: RunConfig, run: Run, clf, path: Path) -> dict:
         "margin_over_best_baseline": {f"at_{b}": float(v) for b, v in margins.items()},
         "fss_cnn_clusters_mean": {f"at_{b}": np.mean(clusters[b], 0).tolist() for b in d.budgets},
         "checkpoint": {"path": str(path), "accuracy": ckpt_acc},
-        "paper": PAPER,
-        "targets": {
-            "fss_cnn_above_every_baseline_at_every_budget": bool(all(v > 0 for v in margins.values())),
-            "paper_gt_0.95_after_20": bool(summary["fss_cnn"].get("acc_at_20", 0) > 0.95),
-            "paper_gt_0.99_after_30": bool(summary["fss_cnn"].get("acc_at_30", 0) > 0.99),
-        },
+        "min_margin_over_best_baseline": float(min(margins.values())),
+        "paper": dict(cfg.eval.paper),
     }
+    target_rows = score_targets(metrics, cfg.eval.targets)
+    metrics["targets"] = targets_met(target_rows)
     _curve_plot(run.dir / "digits_learning_curve.png", d.budgets,
                 {m: (np.array([summary[m][f"acc_at_{b}"] for b in d.budgets]), np.array([summary[m][f"std_at_{b}"] for b in d.budgets]))
                  for m in models}, "Digits: online learning curve (mean +- std over seeds)", {"paper: 0.95 after 20, 0.99 after 30": 0.95})
     run.write_metrics(metrics)
-    run.write_report(_digits_report(cfg, metrics, models))
+    run.write_report(_digits_report(cfg, metrics, models, target_rows))
     return metrics
 
 
-def _digits_report(cfg: RunConfig, m: dict, models) -> str:
+def _digits_report(cfg: RunConfig, m: dict, models, target_rows: list[dict]) -> str:
     d = cfg.data
     rows = [[name] + [f"{m['digits'][name][f'acc_at_{b}']:.4f} +- {m['digits'][name][f'std_at_{b}']:.4f}" for b in d.budgets] for name in models]
     margin = [["FSS-CNN minus best baseline"] + [f"{m['margin_over_best_baseline'][f'at_{b}']:+.4f}" for b in d.budgets]]
@@ -225,8 +218,7 @@ def _digits_report(cfg: RunConfig, m: dict, models) -> str:
                   f"{fss20:.1%} after 20 and {fss30:.1%} after 30: the claim is **{'reproduced' if fss20 > 0.95 and fss30 > 0.99 else 'not reproduced'}** "
                   "on real MNIST digits. The paper gives no test set, no digit source and no protocol; with 2-3 examples "
                   "per class no model here (including 1-NN and a CNN) gets near 95 %.", ""]
-    t = m["targets"]
-    lines += ["## Targets", "", markdown_table(["target", "met"], [[k, "yes" if v else "NO"] for k, v in t.items()]), ""]
+    lines += ["## Targets", "", targets_table(target_rows), ""]
     short = {b: v for b, v in m["margin_over_best_baseline"].items() if v <= 0}
     if short:
         lines += ["FSS-CNN falls short of the best baseline at: " + ", ".join(f"{k.replace('at_', 'N=')} by {-v:.4f}" for k, v in short.items()) + ".", ""]
@@ -281,9 +273,6 @@ def _evaluate_terrain(cfg: RunConfig, run: Run, clf, path: Path) -> dict:
     def best30(summ):
         return max((summ[f"acc_at_{b}"] for b in d.budgets if b <= 30), default=0.0)
 
-    targets = {f"terrain_ge_{TERRAIN_TARGET}_within_30": bool(best30(summary) >= TERRAIN_TARGET)}
-    if active_summary is not None:
-        targets[f"terrain_active_ge_{TERRAIN_TARGET}_within_30"] = bool(best30(active_summary) >= TERRAIN_TARGET)
     metrics = {
         "experiment": cfg.experiment, "held_out": d.held_out, "held_out_seed": _eval_seed(cfg), "seeds": d.seeds,
         "budgets": list(d.budgets), "terrain": summary, "terrain_nearest_neighbour": nn_summary,
@@ -292,17 +281,20 @@ def _evaluate_terrain(cfg: RunConfig, run: Run, clf, path: Path) -> dict:
                         "test_responses": {CLASSES[int(k)]: responses[i].tolist() for i, k in enumerate(ty)},
                         "test_predictions": [CLASSES[int(p)] for p in sim.predict(tx)]},
         "checkpoint": {"path": str(path), "accuracy": ckpt_acc},
-        "targets": targets,
+        "best_within_30": {"terrain": best30(summary), **({"terrain_active": best30(active_summary)} if active_summary else {})},
+        "paper": dict(cfg.eval.paper),
     }
+    target_rows = score_targets(metrics, cfg.eval.targets)
+    metrics["targets"] = targets_met(target_rows)
     series = {"fss_cnn": summary, "nearest_neighbour": nn_summary}
     if active_summary is not None:
         series["fss_cnn, active presentation"] = active_summary
     _curve_plot(run.dir / "terrain_learning_curve.png", d.budgets,
                 {name: (np.array([v[f"acc_at_{b}"] for b in d.budgets]), np.array([v[f"std_at_{b}"] for b in d.budgets]))
                  for name, v in series.items()},
-                f"Terrain: {d.held_out} held-out randomized patterns", {"target 0.99": TERRAIN_TARGET})
+                f"Terrain: {d.held_out} held-out randomized patterns", {f"paper: {cfg.eval.paper['acc_after_30']} after 30": cfg.eval.paper["acc_after_30"]})
     run.write_metrics(metrics)
-    run.write_report(_terrain_report(cfg, metrics))
+    run.write_report(_terrain_report(cfg, metrics, target_rows))
     return metrics
 
 
@@ -317,9 +309,7 @@ def _sim1_figures(out: Path, px, py, snaps, tx, ty, responses, classes, k) -> No
         ax.imshow(px[i], cmap="gray_r")
         ax.set_title(f"{i + 1} {classes[py[i]]}", fontsize=7)
         ax.axis("off")
-    fig.tight_layout()
-    fig.savefig(out / "sim1_paper_patterns.png")
-    plt.close(fig)
+    save_figure(fig, out / "sim1_paper_patterns.png")
     width = max(len(w) for _, w, _, _ in snaps)
     fig, axes = plt.subplots(len(snaps), max(width, 1), figsize=(max(width, 1) * 0.7 + 1, 1.0 * len(snaps) + 0.6), dpi=100, squeeze=False)
     for r, (n, w, c, _) in enumerate(snaps):
@@ -329,9 +319,7 @@ def _sim1_figures(out: Path, px, py, snaps, tx, ty, responses, classes, k) -> No
             if j < len(w):
                 ax.imshow(w[j].reshape(k, k), cmap="gray_r", vmin=0, vmax=1)
         axes[r, 0].set_title(f"after {n} patterns: clusters {c}", fontsize=8, loc="left")
-    fig.tight_layout()
-    fig.savefig(out / "sim1_features.png")
-    plt.close(fig)
+    save_figure(fig, out / "sim1_features.png")
     fig, axes = plt.subplots(2, len(tx), figsize=(2.6 * len(tx), 4.2), dpi=100)
     for i in range(len(tx)):
         axes[0, i].imshow(tx[i], cmap="gray_r")
@@ -341,12 +329,10 @@ def _sim1_figures(out: Path, px, py, snaps, tx, ty, responses, classes, k) -> No
         axes[1, i].set_xticks(range(len(classes)), classes, fontsize=7, rotation=30)
         axes[1, i].set_ylim(0, 1)
     axes[1, 0].set_ylabel("C3 response")
-    fig.tight_layout()
-    fig.savefig(out / "sim1_responses.png")
-    plt.close(fig)
+    save_figure(fig, out / "sim1_responses.png")
 
 
-def _terrain_report(cfg: RunConfig, m: dict) -> str:
+def _terrain_report(cfg: RunConfig, m: dict, target_rows: list[dict]) -> str:
     d = cfg.data
     names = {"terrain": "FSS-CNN (random presentation)", "terrain_nearest_neighbour": "1-NN on pixels (same patterns)",
              "terrain_active": f"FSS-CNN (active presentation, pool of {m.get('active_pool')})"}
@@ -371,7 +357,7 @@ def _terrain_report(cfg: RunConfig, m: dict) -> str:
              "C3 responses of the network trained on the twelve patterns to the four test patterns (Fig. 5); predicted: "
              + ", ".join(s1["test_predictions"]), "",
              "![responses](sim1_responses.png)", "",
-             "## Targets", "", markdown_table(["target", "met"], [[k, "yes" if v else "NO"] for k, v in m["targets"].items()]), ""]
+             "## Targets", "", targets_table(target_rows), ""]
     ck = m["checkpoint"]
     if ck["accuracy"] is not None:
         lines += [f"Published checkpoint `{ck['path']}`: accuracy {ck['accuracy']:.4f} on the held-out set.", ""]

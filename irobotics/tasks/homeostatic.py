@@ -1,13 +1,16 @@
-"""Homeostatic robot task: train the Dueling DQN (or SB3's DQN), evaluate against the baselines."""
+"""Homeostatic robot task (Wu et al., iRobotics 2(3), 2019): train the Dueling DQN (or SB3's DQN), evaluate
+it against the baselines by the Robot Secure Rate (Wu et al. eq. (5)). The paper's figures and the targets
+are ``eval.paper`` / ``eval.targets`` of the experiment YAML."""
 
 from __future__ import annotations
 
+import logging
 from dataclasses import asdict
 from pathlib import Path
 
 import numpy as np
 
-from irobotics.agents.dqn.baselines import GreedyPolicy, RandomPolicy, SB3DQNPolicy, train_sb3_dqn
+from irobotics.agents.dqn.baselines import GreedyPolicy, RandomPolicy, train_sb3_dqn
 from irobotics.agents.dqn.config import DuelingDQNConfig, SB3DQNConfig
 from irobotics.agents.loading import load_checkpoint
 from irobotics.checkpoint import read_checkpoint, save_checkpoint
@@ -15,10 +18,11 @@ from irobotics.config import RunConfig
 from irobotics.envs.homeostatic.config import ACTIONS, DRIVES, HomeostaticConfig
 from irobotics.envs.homeostatic.rollout import rollout
 from irobotics.errors import CheckpointError, ConfigError
-from irobotics.run import Run, line_plot, markdown_table
+from irobotics.evaluation import checkpoint_path, score_targets, targets_met
+from irobotics.report import Report, line_plot, markdown_table
+from irobotics.run import Run
 
-PAPER = {"rsr": 0.9994, "rsr_lin": 0.90, "rsr_yang": 0.98, "test_reward": 770.19, "train_reward": 650}
-TARGET_RSR = 0.9995
+log = logging.getLogger(__name__)
 
 
 def _checkpoint_config(cfg: RunConfig) -> dict:
@@ -35,7 +39,8 @@ def train(cfg: RunConfig, run: Run) -> dict:
         training = _train_sb3(cfg, run)
     else:
         raise ConfigError(f"agent: the homeostatic task trains ddqn or sb3_dqn, got {type(cfg.agent).__name__}")
-    return evaluate(cfg, run, checkpoint=run.checkpoint_dir, training=training)
+    log.info("trained %s: %d training episodes", cfg.experiment, len(training["episode_rewards"]))
+    return evaluate(cfg, run, checkpoint=run.checkpoint_dir)
 
 
 def _train_ddqn(cfg: RunConfig, run: Run) -> dict:
@@ -47,7 +52,7 @@ def _train_ddqn(cfg: RunConfig, run: Run) -> dict:
         if state is None:
             raise CheckpointError(f"resume: nothing to resume in {run.dir}")
         trainer.load_state_dict(state)
-        print(f"resumed from {run.state_dir} at frame {trainer.frames}")
+        log.info("resumed from %s at frame %d", run.state_dir, trainer.frames)
 
     def save(tr: DuelingDQNTrainer) -> None:
         # checkpoint/ first (the best-so-far policy), then train_state/: a kill between the two
@@ -81,9 +86,8 @@ def _training_summary(rewards, rsr, dev_history) -> dict:
 
 
 # -- evaluate ----------------------------------------------------------------------------------
-def _policies(cfg: RunConfig, checkpoint: Path | str | None) -> tuple[dict, list[str]]:
+def _policies(cfg: RunConfig, path: Path) -> tuple[dict, list[str]]:
     """The evaluated policy first, then the baselines of ``eval.baselines``; plus notes on skipped ones."""
-    path = Path(checkpoint) if checkpoint is not None else Path(cfg.checkpoint or Path(cfg.paths.checkpoints) / cfg.experiment)
     main = load_checkpoint(path)
     name = "ddqn" if main.__class__.__name__ == "DuelingDQNPolicy" else "sb3_dqn"
     policies, notes = {name: main.act}, []
@@ -105,13 +109,12 @@ def _policies(cfg: RunConfig, checkpoint: Path | str | None) -> tuple[dict, list
     return policies, notes
 
 
-def evaluate(cfg: RunConfig, run: Run, checkpoint: Path | str | None = None, training: dict | None = None) -> dict:
-    policies, notes = _policies(cfg, checkpoint)
+def evaluate(cfg: RunConfig, run: Run, checkpoint: Path | str | None = None) -> dict:
+    path = checkpoint_path(cfg, checkpoint)
+    policies, notes = _policies(cfg, path)
     seeds = cfg.eval.episode_seeds()
     results = {name: rollout(act, cfg.env, seeds, trace_episode=cfg.eval.plot_episode) for name, act in policies.items()}
-    if training is None:
-        ckpt_path = Path(checkpoint) if checkpoint is not None else Path(cfg.checkpoint or Path(cfg.paths.checkpoints) / cfg.experiment)
-        training = read_checkpoint(ckpt_path).meta.get("training")
+    training = read_checkpoint(path).meta.get("training")
     metrics = {
         "experiment": cfg.experiment,
         "episodes": len(seeds),
@@ -121,36 +124,35 @@ def evaluate(cfg: RunConfig, run: Run, checkpoint: Path | str | None = None, tra
         "min_episode_rsr": {k: float(r["episode_rsr"].min()) for k, r in results.items()},
         "action_freq": {k: r["action_freq"] for k, r in results.items()},
         "positive_mood_share": {k: r["positive_mood_share"] for k, r in results.items()},
-        "paper": PAPER,
+        "paper": dict(cfg.eval.paper),
     }
-    main = next(iter(results))
-    metrics["targets"] = {
-        f"{main}_rsr_ge_{TARGET_RSR}": metrics["rsr"][main] >= TARGET_RSR,
-        **({f"{main}_rsr_gt_greedy": metrics["rsr"][main] > metrics["rsr"]["greedy"]} if "greedy" in results else {}),
-        **({"random_rsr_lt_0.9": metrics["rsr"]["random"] < 0.9} if "random" in results else {}),
-    }
+    rows = score_targets(metrics, cfg.eval.targets)
+    metrics["targets"] = targets_met(rows)
     run.write_metrics(metrics)
-    run.write_report(_report(cfg, run, results, metrics, training, notes))
+    run.write_report(_report(cfg, run, results, metrics, rows, training, notes))
     return metrics
 
 
-def _report(cfg: RunConfig, run: Run, results: dict, metrics: dict, training: dict | None, notes: list[str]) -> str:
+def _report(cfg: RunConfig, run: Run, results: dict, metrics: dict, target_rows: list[dict], training: dict | None,
+            notes: list[str]) -> str:
     main = next(iter(results))
-    lines = [f"# {cfg.experiment}: homeostatic social robot", "",
-             f"{metrics['episodes']} evaluation episodes of {cfg.env.episode_steps} steps, seeds "
-             f"{metrics['seeds'][0]}..{metrics['seeds'][1]} (never used in training or model selection).", ""]
+    paper = cfg.eval.paper
+    rep = Report(f"# {cfg.experiment}: homeostatic social robot",
+                 f"{metrics['episodes']} evaluation episodes of {cfg.env.episode_steps} steps, seeds "
+                 f"{metrics['seeds'][0]}..{metrics['seeds'][1]} (never used in training or model selection).")
+    lines = rep.lines
     rows = [[name, f"{r['rsr']:.5f}", f"{r['episode_rsr'].min():.3f}", r["mean_reward"], r["positive_mood_share"]]
             for name, r in results.items()]
-    rows += [["paper: Wu et al. (DDQN)", f"{PAPER['rsr']:.4f}", "n/a", PAPER["test_reward"], "n/a"],
-             ["paper: Yang et al. [17]", f"{PAPER['rsr_yang']:.2f}", "n/a", "n/a", "n/a"],
-             ["paper: Lin et al. [16]", f"{PAPER['rsr_lin']:.2f}", "n/a", "n/a", "n/a"]]
+    rows += [["paper: Wu et al. (DDQN)", f"{paper['rsr']:.4f}", "n/a", paper["test_reward"], "n/a"],
+             ["paper: Yang et al. [17]", f"{paper['rsr_yang']:.2f}", "n/a", "n/a", "n/a"],
+             ["paper: Lin et al. [16]", f"{paper['rsr_lin']:.2f}", "n/a", "n/a", "n/a"]]
     lines += ["## Robot Secure Rate (eq. 5) and reward", "",
               markdown_table(["policy", "RSR", "worst episode RSR", "mean episode reward", "positive mood share"], rows), "",
-              "Rewards are not directly comparable with the paper's 770.19: the paper gives neither its drive dynamics "
+              f"Rewards are not directly comparable with the paper's {paper['test_reward']}: the paper gives neither its drive dynamics "
               "nor its episode length, kappa, lambda or nu, and the reward scale depends on all of them (here "
               f"kappa={cfg.env.kappa}, lambda={cfg.env.lam}, nu={cfg.env.nu}, {cfg.env.episode_steps} steps). "
               "RSR is comparable in definition (share of steps with every drive < 0.9), not in environment.", ""]
-    lines += ["## Targets", "", markdown_table(["target", "met"], [[k, "yes" if v else "NO"] for k, v in metrics["targets"].items()]), ""]
+    rep.targets(target_rows)
     lines += ["## Action frequencies", "",
               markdown_table(["policy", *ACTIONS], [[n, *[r["action_freq"][a] for a in ACTIONS]] for n, r in results.items()]), ""]
     if training and training.get("episode_rewards"):
@@ -178,4 +180,4 @@ def _report(cfg: RunConfig, run: Run, results: dict, metrics: dict, training: di
         lines += ["## One evaluation episode (cf. paper Fig. 9)", "", "![drives](episode_drives.png)", "", "![mood](episode_mood.png)", ""]
     if notes:
         lines += ["## Notes", "", *[f"- {n}" for n in notes], ""]
-    return "\n".join(lines)
+    return rep.markdown()

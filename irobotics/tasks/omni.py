@@ -6,7 +6,7 @@ checkpoint (kind ``omni_residual``), then ``evaluate`` runs on it.
 
 ``evaluate``: the held-out conditions ``S + i``, i < ``eval.episodes`` (20 by default; ``eval.seed``, or
 ``eval.seed_base`` when it is unset, is S), in both scenarios, for pdc, smc, smc_residual and rl_only
-(the last two need the checkpoint; without one only pdc and smc are scored). Writes ``metrics.json``
+(the last two need the checkpoint; experiment ``omni_analytic`` takes none and scores pdc and smc only). Writes ``metrics.json``
 (``ise.SCENARIO.CONTROLLER``, ``chattering.SCENARIO.CONTROLLER`` = means over the held-out conditions,
 ``alpha_max``; plus energy/settling/nominal figures under the same naming), ``report.md`` and the
 figures of the paper's Figs. 5-13 on the nominal robot.
@@ -14,6 +14,7 @@ figures of the paper's Figs. 5-13 on the nominal robot.
 
 from __future__ import annotations
 
+import logging
 import time
 from dataclasses import asdict
 from pathlib import Path
@@ -26,7 +27,11 @@ from irobotics.envs.omni.config import OmniConfig
 from irobotics.envs.omni.scenarios import SCENARIOS, eval_conditions
 from irobotics.envs.omni.sim import obs_dim, pdc_design, rollout
 from irobotics.errors import CheckpointError, ConfigError
-from irobotics.run import Run, markdown_table
+from irobotics.evaluation import checkpoint_path, score_targets, targets_met
+from irobotics.report import markdown_table, save_figure, targets_table
+from irobotics.run import Run
+
+log = logging.getLogger(__name__)
 
 CONTROLLERS = ("pdc", "smc", "smc_residual", "rl_only")
 # env fields that define a policy's observation and the prior added to its action (checked against the checkpoint)
@@ -37,12 +42,9 @@ KIND = "omni_residual"
 
 def _save(fig, directory, name: str, caption: str, figs: list) -> None:
     """Save a report figure as ``directory/name`` and list it with its caption."""
-    import matplotlib.pyplot as plt
-
-    fig.tight_layout()
-    fig.savefig(directory / name)
-    plt.close(fig)
+    save_figure(fig, directory / name)
     figs.append((name, caption))
+
 
 def _check(cfg: RunConfig, need_agent: bool) -> None:
     from irobotics.agents.residual.config import SACResidualConfig
@@ -62,7 +64,7 @@ def train(cfg: RunConfig, run: Run) -> dict:
     if cfg.resume and not run.state_dir.exists():
         raise CheckpointError(f"resume: nothing to resume in {run.dir} (no {run.state_dir.name}/)")
     design = pdc_design(cfg.env)
-    print(f"PDC: alpha_max = {design.alpha_max:.4f}")
+    log.info("PDC: alpha_max = %.4f", design.alpha_max)
     t0 = time.perf_counter()
     policies, summaries = {}, {}
     modes = [("residual", "smc", cfg.seed)] + ([("rl_only", "none", cfg.seed + 1)] if cfg.agent.train_rl_only else [])
@@ -70,9 +72,9 @@ def train(cfg: RunConfig, run: Run) -> dict:
         pol, summ = train_sac(cfg.env, cfg.agent, seed, base=base, progress=cfg.progress, log=run.scalar,
                               state_dir=run.state_dir / mode)
         if summ["resumed_at"]:
-            print(f"{mode}: resumed from {run.state_dir / mode} at {summ['resumed_at']} steps")
+            log.info("%s: resumed from %s at %s steps", mode, run.state_dir / mode, summ["resumed_at"])
         policies[mode], summaries[mode] = pol, _compact(summ, cfg.agent.num_envs)
-        print(f"trained {mode}: {summ['timesteps']} steps in {summ['wall_s'] / 60:.1f} min")
+        log.info("trained %s: %d steps in %.1f min", mode, summ["timesteps"], summ["wall_s"] / 60)
     training = {"wall_s_total": time.perf_counter() - t0, **summaries}
     tensors = {}
     for mode, pol in policies.items():
@@ -81,7 +83,7 @@ def train(cfg: RunConfig, run: Run) -> dict:
     save_checkpoint(run.checkpoint_dir, tensors, config, kind=KIND, experiment=cfg.experiment,
                     step=sum(s["timesteps"] for s in summaries.values()), metrics={"alpha_max": design.alpha_max},
                     extra_meta={"training": training})
-    return evaluate(cfg, run, checkpoint=run.checkpoint_dir, training=training)
+    return evaluate(cfg, run, checkpoint=run.checkpoint_dir)
 
 
 def _compact(summ: dict, num_envs: int) -> dict:
@@ -96,15 +98,10 @@ def _load(cfg: RunConfig, checkpoint) -> tuple[object | None, str, dict | None]:
     from irobotics.agents.loading import load_checkpoint
     from irobotics.checkpoint import read_checkpoint
 
-    path = Path(checkpoint) if checkpoint is not None else (
-        Path(cfg.checkpoint) if cfg.checkpoint not in (None, "", "none") else Path(cfg.paths.checkpoints) / cfg.experiment)
-    if cfg.checkpoint == "none" and checkpoint is None:
-        return None, "checkpoint=none: analytic controllers only", None
-    if not path.exists():
-        return None, f"no checkpoint at {path}: only pdc and smc are evaluated (train: python train.py experiment={cfg.experiment})", None
+    path = checkpoint_path(cfg, checkpoint)
+    if path is None:
+        return None, "none: analytic controllers only", None
     pol = load_checkpoint(path)
-    if getattr(pol, "kind", None) != KIND:
-        raise CheckpointError(f"{path}: not an {KIND} checkpoint")
     # what the policies observe and what the env adds to their action must be what they were trained with
     trained_env, default = pol.config.get("env") or {}, OmniConfig()
     differ = [f"env.{k}={trained_env.get(k, getattr(default, k))!r} in training, {getattr(cfg.env, k)!r} here"
@@ -127,12 +124,11 @@ def _controllers(policy, env: OmniConfig) -> dict:
     return out
 
 
-def evaluate(cfg: RunConfig, run: Run, checkpoint=None, training: dict | None = None) -> dict:
+def evaluate(cfg: RunConfig, run: Run, checkpoint=None) -> dict:
     _check(cfg, need_agent=False)
     env = cfg.env
     design = pdc_design(env)
-    policy, source, meta_training = _load(cfg, checkpoint)
-    training = training or meta_training
+    policy, source, training = _load(cfg, checkpoint)
     ctrls = _controllers(policy, env)
     seeds = cfg.eval.episode_seeds()
     per: dict = {}
@@ -158,21 +154,22 @@ def evaluate(cfg: RunConfig, run: Run, checkpoint=None, training: dict | None = 
     nominal = _nominal_runs(env, ctrls)
     for (sc, name), tr in nominal.items():
         metrics[f"ise_nominal.{sc}.{name}"] = float(M.ise(tr["r"] - tr["v"], env.dt).mean())
-    targets, ratios = _targets(metrics, per, ctrls)
-    metrics["targets"] = targets
+    ratios = _derived(metrics, per, ctrls)
+    target_rows = score_targets(metrics, cfg.eval.targets)
+    metrics["targets"] = targets_met(target_rows)
     metrics["lmi"] = _lmi_summary(design)
     if training:
         metrics["training_wall_min"] = float(training.get("wall_s_total", float("nan"))) / 60
     run.write_metrics(metrics)
     figs = _figures(run.dir, env, nominal, per, ctrls)
-    run.write_report(_report(cfg, metrics, per, ctrls, ratios, figs, source, training))
+    run.write_report(_report(cfg, metrics, per, ctrls, ratios, figs, source, training, target_rows))
     return metrics
 
 
-def _targets(metrics: dict, per: dict, ctrls: dict) -> tuple[dict, dict]:
-    t, ratios = {}, {}
-    for sc in SCENARIOS:
-        t[f"smc_ise_lt_pdc.{sc}"] = metrics[f"ise.{sc}.smc"] < metrics[f"ise.{sc}.pdc"]
+def _derived(metrics: dict, per: dict, ctrls: dict) -> dict:
+    """ISE reduction against the SMC and the worst per-condition ISE ratio (into ``metrics``); returns the
+    residual's per-condition ratios."""
+    ratios = {}
     for name in ("smc_prior", "smc_residual"):  # the residual's prior alone is scored the same way (no targets)
         if name not in ctrls:
             continue
@@ -183,10 +180,7 @@ def _targets(metrics: dict, per: dict, ctrls: dict) -> tuple[dict, dict]:
             metrics[f"worst_condition_ratio.{sc}.{name}"] = float(r.max())
             if name == "smc_residual":
                 ratios[sc] = r
-                t[f"residual_ise_reduction_ge_30pct.{sc}"] = bool(red >= 0.30)
-                t[f"residual_no_condition_5pct_worse.{sc}"] = bool(r.max() <= 1.05)
-                t[f"residual_chattering_le_smc.{sc}"] = bool(metrics[f"chattering.{sc}.smc_residual"] <= metrics[f"chattering.{sc}.smc"])
-    return {k: bool(v) for k, v in t.items()}, ratios
+    return ratios
 
 
 def _lmi_summary(design) -> dict:
@@ -284,7 +278,7 @@ def _figures(d: Path, env: OmniConfig, nominal: dict, per: dict, ctrls: dict) ->
     return figs
 
 
-def _report(cfg, metrics, per, ctrls, ratios, figs, source, training) -> str:
+def _report(cfg, metrics, per, ctrls, ratios, figs, source, training, target_rows) -> str:
     env = cfg.env
     L = [f"# {cfg.experiment}: omni-directional robot, T-S fuzzy PDC / fuzzy SMC / SAC residual", "",
          f"Checkpoint: `{source}`. {metrics['conditions']} held-out conditions per scenario, seeds "
@@ -318,7 +312,7 @@ def _report(cfg, metrics, per, ctrls, ratios, figs, source, training) -> str:
                   f"{e.residual_soften} towards a boundary layer of {e.residual_soft_boundary}, env.residual_soften; velocity-error "
                   f"feedback -{e.residual_kp} (y - r), env.residual_kp); "
                   "smc_residual adds SAC's learned correction. The targets are the learned residual's (smc_residual).", ""]
-    L += ["## Targets", "", markdown_table(["target", "met"], [[k, "yes" if v else "NO"] for k, v in metrics["targets"].items()]), ""]
+    L += ["## Targets", "", targets_table(target_rows), ""]
     if training:
         L += [f"Training wall time: {training.get('wall_s_total', float('nan')) / 60:.1f} min "
               f"({', '.join(str(k) + ': ' + str(v.get('timesteps')) + ' steps' for k, v in training.items() if isinstance(v, dict))}).", ""]

@@ -12,11 +12,12 @@ Experiments (``configs/experiment/``):
 ``evaluate`` scores the checkpoint (and every ``eval.baseline_checkpoints`` entry) on ``data.test_files``
 (default: the vendored dev split): transfer accuracy by the judge, self-BLEU against the sources, BLEU
 against ``data.reference_file`` when given, perplexity by the LM, speed, and Table V-style examples;
-``report.md`` puts the paper's Table IV next to the measured figures.
+``report.md`` puts the paper's Table IV (``eval.paper.table_iv``) next to the measured figures.
 """
 
 from __future__ import annotations
 
+import logging
 import time
 from pathlib import Path
 
@@ -24,16 +25,14 @@ import numpy as np
 
 from irobotics.agents.style_transfer.config import CrossAlignedConfig, MaskInfillConfig, StyleEvaluatorsConfig
 from irobotics.datasets.config import YelpDataConfig
+from irobotics.checkpoint import repo_path
 from irobotics.config import RunConfig
 from irobotics.errors import CheckpointError, ConfigError
-from irobotics.run import Run, markdown_table
+from irobotics.evaluation import checkpoint_path, score_targets, targets_met
+from irobotics.report import markdown_table, targets_table
+from irobotics.run import Run
 
-ROOT = Path(__file__).resolve().parents[2]
-PAPER_TABLE_IV = [("Hu et al. (2017)", 83.5), ("Shen et al. (2017): cross-aligned auto-encoder", 78.4),
-                  ("Shen et al. (2018 github code)", 83.94), ("Ours (W/O style auto-encoder)", 82.05),
-                  ("Ours (W/ style auto-encoder)", 84.65)]
-PAPER_JUDGE_ACC = 97.47
-TARGETS = {"style_transfer_paper": {"accuracy": 0.8465}, "style_transfer": {"accuracy": 0.88, "self_bleu": 55.0}}
+log = logging.getLogger(__name__)
 
 
 def _check(cfg: RunConfig) -> YelpDataConfig:
@@ -42,14 +41,6 @@ def _check(cfg: RunConfig) -> YelpDataConfig:
     if not isinstance(cfg.agent, (StyleEvaluatorsConfig, CrossAlignedConfig, MaskInfillConfig)):
         raise ConfigError("agent: the style_transfer task needs agent=style_evaluators, cross_aligned or mask_infill")
     return cfg.data
-
-
-def resolve(path: str | Path) -> Path:
-    """A repository-relative path (``checkpoints/...``) from any working directory; absolute paths unchanged."""
-    p = Path(path).expanduser()
-    if p.is_absolute() or p.exists():
-        return p
-    return ROOT / p
 
 
 def load_data(d: YelpDataConfig):
@@ -89,7 +80,7 @@ def train(cfg: RunConfig, run: Run) -> dict:
     info["wall_clock_s_this_process"] = time.time() - t0
     info["num_threads"] = cfg.num_threads
     translator.save(run.checkpoint_dir, experiment=cfg.experiment, extra_meta={"training": info})
-    print(f"trained {cfg.experiment}: {info.get('seconds_total', 0):.0f} s of training", flush=True)
+    log.info("trained %s: %.0f s of training", cfg.experiment, info.get("seconds_total", 0))
     return evaluate(cfg, run, checkpoint=run.checkpoint_dir)
 
 
@@ -101,7 +92,7 @@ def _train_evaluators(cfg: RunConfig, run: Run) -> dict:
     data = load_data(d)
     train_c, dev = data["train"], data["dev"]
     vocab = build_vocab(d, train_c)
-    print(f"vocabulary: {len(vocab)} types (min count {d.min_count}); train {len(train_c)} dev {len(dev)}", flush=True)
+    log.info("vocabulary: %d types (min count %d); train %d dev %d", len(vocab), d.min_count, len(train_c), len(dev))
     info = {}
     judge = _load_or_none(run.dir / "judge")
     if judge is None:
@@ -112,7 +103,7 @@ def _train_evaluators(cfg: RunConfig, run: Run) -> dict:
                    extra_meta={"training": info["judge"]})
     else:
         info["judge"] = {"dev_accuracy": judge.accuracy(dev.sentences, dev.labels), "resumed": True}
-    print(f"judge dev accuracy {info['judge']['dev_accuracy']:.4f}", flush=True)
+    log.info("judge dev accuracy %.4f", info["judge"]["dev_accuracy"])
     lm = _load_or_none(run.dir / "lm")
     if lm is None:
         lm, info["lm"] = train_lm(vocab, train_c.sentences, a.lm, seed=cfg.seed + 1, run=run, progress=cfg.progress,
@@ -122,16 +113,16 @@ def _train_evaluators(cfg: RunConfig, run: Run) -> dict:
                 extra_meta={"training": info["lm"]})
     else:
         info["lm"] = {"dev_perplexity": lm.perplexity(dev.sentences), "resumed": True}
-    print(f"LM dev perplexity {info['lm']['dev_perplexity']:.2f}", flush=True)
+    log.info("LM dev perplexity %.2f", info["lm"]["dev_perplexity"])
     metrics = {"experiment": cfg.experiment, "vocab_size": len(vocab), "train_sentences": len(train_c),
-               "judge_dev_accuracy": info["judge"]["dev_accuracy"], "paper_judge_accuracy": PAPER_JUDGE_ACC / 100,
+               "judge_dev_accuracy": info["judge"]["dev_accuracy"], "paper_judge_accuracy": cfg.eval.paper["judge_accuracy"] / 100,
                "lm_dev_perplexity": info["lm"]["dev_perplexity"], "training": info}
     run.write_metrics(metrics)
     run.write_report("\n".join([
         f"# {cfg.experiment}: the evaluators of text style transfer", "",
         f"Vocabulary {len(vocab)} types (training words seen >= {d.min_count} times; training sentences <= {d.max_len} tokens).", "",
         markdown_table(["evaluator", "dev figure", "paper", "training s"], [
-            ["TextCNN judge (accuracy)", info["judge"]["dev_accuracy"], PAPER_JUDGE_ACC / 100, info["judge"].get("seconds", float("nan"))],
+            ["TextCNN judge (accuracy)", info["judge"]["dev_accuracy"], cfg.eval.paper["judge_accuracy"] / 100, info["judge"].get("seconds", float("nan"))],
             ["LSTM LM (perplexity)", info["lm"]["dev_perplexity"], "n/a", info["lm"].get("seconds", float("nan"))]]),
         "", f"Checkpoints: `{run.dir / 'judge'}` and `{run.dir / 'lm'}` (publish them to `{d.judge_checkpoint}` / `{d.lm_checkpoint}`).", ""]))
     return metrics
@@ -157,7 +148,7 @@ def test_corpus(d: YelpDataConfig):
 
 
 def _evaluator(path: str, what: str):
-    p = resolve(path)
+    p = repo_path(path)
     if not (p / "meta.json").exists():
         raise CheckpointError(f"data.{what}: {p} not found; train it with `python train.py experiment=style_evaluators` "
                               "and publish runs/style_evaluators/<date>/{judge,lm}")
@@ -228,17 +219,18 @@ def evaluate(cfg: RunConfig, run: Run, checkpoint=None) -> dict:
     from irobotics.datasets.yelp import read_references
 
     d = _check(cfg)
+    if isinstance(cfg.agent, StyleEvaluatorsConfig):
+        raise ConfigError(f"experiment {cfg.experiment}: the evaluators' figures come from training (python train.py "
+                          f"experiment={cfg.experiment}); evaluate a style transfer experiment instead")
+    main = checkpoint_path(cfg, checkpoint)
     torch.manual_seed(cfg.eval.base_seed())
     corpus = test_corpus(d)
     judge, lm = _evaluator(d.judge_checkpoint, "judge_checkpoint"), _evaluator(d.lm_checkpoint, "lm_checkpoint")
     references = read_references(d.reference_file) if d.reference_file else None
-    main = Path(checkpoint) if checkpoint is not None else resolve(cfg.checkpoint or Path(cfg.paths.checkpoints) / cfg.experiment)
-    if not (main / "meta.json").exists():
-        raise CheckpointError(f"checkpoint: {main} not found (train it: python train.py experiment={cfg.experiment})")
     paths = {cfg.experiment: main}
     for name, p in cfg.eval.baseline_checkpoints.items():
         if name != cfg.experiment:
-            paths[name] = resolve(p)
+            paths[name] = repo_path(p)
     models, outputs, missing = {}, {}, []
     for name, p in paths.items():
         if not (p / "meta.json").exists():
@@ -254,8 +246,8 @@ def evaluate(cfg: RunConfig, run: Run, checkpoint=None) -> dict:
         models[name], outputs[name] = m, outs
         table_v = {st: tr.transfer([s for s, _ in TABLE_V], st) for st in ("negative", "positive")}
         m["table_v"] = [{"source": s, "to_negative": n, "to_positive": q} for (s, _), n, q in zip(TABLE_V, table_v["negative"], table_v["positive"])]
-        print(f"{name}: accuracy {m['accuracy']:.4f} self-BLEU {m['self_bleu']:.2f} perplexity {m['perplexity']:.1f} "
-              f"{speed:.0f} sentences/s" + (f" BLEU {m['bleu']:.2f}" if 'bleu' in m else ""), flush=True)
+        log.info("%s: accuracy %.4f self-BLEU %.2f perplexity %.1f %.0f sentences/s%s", name, m["accuracy"], m["self_bleu"],
+                 m["perplexity"], speed, f" BLEU {m['bleu']:.2f}" if "bleu" in m else "")
     copy = score_outputs(corpus.sentences, corpus.labels, [" ".join(s.split()) for s in corpus.sentences], judge, lm, references)
     first = models[cfg.experiment]
     metrics = {"experiment": cfg.experiment, "test_source": corpus.source, "sentences": len(corpus),
@@ -264,33 +256,27 @@ def evaluate(cfg: RunConfig, run: Run, checkpoint=None) -> dict:
                "accuracy": first["accuracy"], "self_bleu": first["self_bleu"], "perplexity": first["perplexity"],
                **({"bleu": first["bleu"]} if "bleu" in first else {}),
                "models": models, "copy_input_baseline": copy, "not_trained": missing,
-               "paper_table_iv": dict(PAPER_TABLE_IV), "paper_judge_accuracy": PAPER_JUDGE_ACC / 100}
-    targets = {}
-    for name, t in TARGETS.items():
-        if name in models:
-            for k, v in t.items():
-                targets[f"{name}_{k}_ge_{v}"] = bool(models[name][k] >= v)
-    for name, m in models.items():
-        targets[f"{name}_ge_500_sentences_per_s"] = bool(m["sentences_per_s"] >= 500)
-    metrics["targets"] = targets
+               "paper_table_iv": dict(cfg.eval.paper["table_iv"]), "paper_judge_accuracy": cfg.eval.paper["judge_accuracy"] / 100}
+    target_rows = score_targets(metrics, cfg.eval.targets)
+    metrics["targets"] = targets_met(target_rows)
     run.write_metrics(metrics)
-    run.write_report(_report(cfg, metrics, corpus, outputs))
+    run.write_report(_report(cfg, metrics, corpus, outputs, target_rows))
     return metrics
 
 
-def _report(cfg: RunConfig, m: dict, corpus, outputs: dict) -> str:
+def _report(cfg: RunConfig, m: dict, corpus, outputs: dict, target_rows: list[dict]) -> str:
     d = cfg.data
     models = m["models"]
     f = lambda v, scale=1.0: "n/a" if v is None or (isinstance(v, float) and np.isnan(v)) else f"{v * scale:.2f}"
     lines = [f"# {cfg.experiment}: mood-conditioned text style transfer on Yelp", "",
              f"Test data: {m['sentences']} sentences from {m['test_source']}; every sentence is transferred to the other style. "
              f"Judge: TextCNN `{d.judge_checkpoint}` (accuracy on the untransferred test sentences: {m['judge_accuracy_on_sources']:.2%}; "
-             f"the paper's judge: {PAPER_JUDGE_ACC} % on its test split). Perplexity: LSTM LM `{d.lm_checkpoint}` "
+             f"the paper's judge: {cfg.eval.paper['judge_accuracy']} % on its test split). Perplexity: LSTM LM `{d.lm_checkpoint}` "
              f"(test sources: {m['source_perplexity']:.1f}). Self-BLEU: sacrebleu corpus BLEU of the outputs against their sources"
              + ("; BLEU: against the references of `" + str(d.reference_file) + "`." if d.reference_file else "."), "",
              "## Table IV of the paper next to the measured figures", ""]
     rows = []
-    for row, paper in PAPER_TABLE_IV:
+    for row, paper in cfg.eval.paper["table_iv"].items():
         v = VARIANT_OF_ROW.get(row)
         meas = models.get(v, {}).get("accuracy") if v else None
         rows.append([row, f"{paper:.2f}", f(meas, 100) if meas is not None else ("not trained" if v is None or v not in models else "n/a"),
@@ -310,8 +296,7 @@ def _report(cfg: RunConfig, m: dict, corpus, outputs: dict) -> str:
             + [f(x["perplexity"]), f(x["unchanged_fraction"], 100), f"{x['sentences_per_s']:.0f}", f(x["training_seconds"])] for n, x in models.items()]
     lines += ["## All measured figures", "", markdown_table(hdr, rows), "",
               f"Speed: both directions of the whole test set, batch {d.batch_size}, {list(models.values())[0]['num_threads']} torch thread(s), CPU.", ""]
-    t = m["targets"]
-    lines += ["## Targets", "", markdown_table(["target", "met"], [[k, "yes" if v else "NO"] for k, v in t.items()]), ""]
+    lines += ["## Targets", "", targets_table(target_rows), ""]
     lines += ["## Examples (like the paper's Table V)", ""]
     for name, mm in models.items():
         lines += [f"### {name}", "", "The paper's Table V chit-chat sentences:", "",

@@ -9,11 +9,13 @@ split of ``data.seed``, or a fresh one from ``data.test_seed``; noise seed ``eva
 ``eval.seed_base``) and writes ``metrics.json`` (``dm``, ``ri``, ``rs``, ``distinct_per_image``, BLEU,
 generation time) and ``report.md`` with the paper's human-judged figures beside the measured ones,
 the checkpoints of ``eval.baseline_checkpoints`` (the ablations) scored on the same scenes, and the
-example figure (paper Fig. 10).
+example figure (paper Fig. 10). The paper's figures and the targets are ``eval.paper`` / ``eval.targets``;
+the decoding is chosen on the validation split against the same targets.
 """
 
 from __future__ import annotations
 
+import logging
 import time
 from pathlib import Path
 
@@ -28,11 +30,13 @@ from irobotics.agents.loading import load_checkpoint
 from irobotics.checkpoint import read_checkpoint
 from irobotics.config import RunConfig
 from irobotics.errors import ConfigError
-from irobotics.run import Run, line_plot, markdown_table
+from irobotics.evaluation import checkpoint_path, score_targets, targets_met
+from irobotics.report import line_plot, markdown_table, save_figure, targets_table
+from irobotics.run import Run
 
-PAPER = {"dm": 0.879, "ri": 0.917, "rs": 0.996, "distinct_per_image": 15.7}
-TARGETS = {"dm": 0.90, "ri": 0.95, "rs": 0.99, "distinct_per_image": 16.0}
-GEN_SECONDS_TARGET = 0.5
+log = logging.getLogger(__name__)
+ROOT = Path(__file__).resolve().parents[2]
+QUALITY = ("dm", "ri", "rs", "distinct_per_image")
 
 
 def _check(cfg: RunConfig) -> tuple[VQGConfig, VQGScenesConfig]:
@@ -53,8 +57,12 @@ def split(d: VQGScenesConfig, name: str) -> dict:
     return out
 
 
-def targets_met(m: dict) -> dict[str, bool]:
-    return {f"{k}_ge_{v:g}": bool(m[k] >= v) for k, v in TARGETS.items()}
+def quality_targets(targets) -> dict[str, float]:
+    """The thresholds of the ``>=`` targets on DM / RI / RS / distinct (what the decoding is chosen against)."""
+    out = {t.metric: float(t.value) for t in targets if t.metric in QUALITY and t.op == ">=" and t.value is not None}
+    if not out:
+        raise ConfigError("eval.targets: the vqg task needs >= targets on some of " + ", ".join(QUALITY))
+    return out
 
 
 # -- train -----------------------------------------------------------------------------------------
@@ -92,7 +100,7 @@ def _score(model: QuestionGenerator, data: dict, n: int, seed: int, limit: int |
     return score_images(gen, data["graphs"][:k], data["questions"][:k])
 
 
-def _select_decode(model: QuestionGenerator, val: dict, n: int, limit: int = 200) -> tuple[list, dict]:
+def _select_decode(model: QuestionGenerator, val: dict, n: int, targets: dict[str, float], limit: int = 200) -> tuple[list, dict]:
     """Score each candidate decoding on validation images; keep the one meeting most targets, then the one
     with the largest smallest margin over the targets (each figure divided by its target), then the largest
     mean margin (so a setting that clears a target by a hair loses to one that clears it comfortably)."""
@@ -103,8 +111,8 @@ def _select_decode(model: QuestionGenerator, val: dict, n: int, limit: int = 200
     for mode, temp, lp in cands:
         c.decode, c.temperature, c.min_logprob = mode, temp, lp
         s = _score(model, val, n, seed=12345, limit=limit)
-        met = sum(targets_met(s).values())
-        margins = [s[k] / v for k, v in TARGETS.items()]
+        met = sum(bool(s[k] >= v) for k, v in targets.items())
+        margins = [s[k] / v for k, v in targets.items()]
         key = (met, min(margins), float(np.mean(margins)))
         rows.append({"decode": mode, "temperature": temp, "min_logprob": lp,
                      **{k: s[k] for k in ("dm", "ri", "rs", "distinct_per_image", "bleu")}, "targets_met": met})
@@ -130,7 +138,7 @@ def train(cfg: RunConfig, run: Run) -> dict:
     a, d = _check(cfg)
     t_start = time.time()
     tr_data, val = split(d, "train"), split(d, "val")
-    print(f"data: {len(tr_data['images'])} train / {len(val['images'])} val scenes generated in {time.time() - t_start:.1f} s", flush=True)
+    log.info("data: %d train / %d val scenes generated in %.1f s", len(tr_data["images"]), len(val["images"]), time.time() - t_start)
     model = QuestionGenerator(a, vocabulary(), d.image_size)
     trainer = Trainer(model, cfg.seed)
     if a.verify:
@@ -138,7 +146,7 @@ def train(cfg: RunConfig, run: Run) -> dict:
     state = run.load_train_state()
     if state is not None:
         trainer.load(state)
-        print(f"resumed: pretraining step {trainer.pre_step}, VQG step {trainer.step}", flush=True)
+        log.info("resumed: pretraining step %d, VQG step %d", trainer.pre_step, trainer.step)
 
     def save() -> None:
         run.save_train_state(trainer.state())
@@ -153,7 +161,7 @@ def train(cfg: RunConfig, run: Run) -> dict:
     trainer.pretrain(tr_data["images"], tr_data["graphs"], save, progress=cfg.progress)
     if "attribute_accuracy" not in trainer.info:
         trainer.info["attribute_accuracy"] = attribute_accuracy(model.encoder, trainer.head, val["images"], val["graphs"])
-        print("E_I attribute accuracy on val:", {k: round(v, 4) for k, v in trainer.info["attribute_accuracy"].items()}, flush=True)
+        log.info("E_I attribute accuracy on val: %s", {k: round(v, 4) for k, v in trainer.info["attribute_accuracy"].items()})
     for p in list(model.encoder.features.parameters()) + list(model.encoder.fc1.parameters()):
         p.requires_grad_(False)
     fc1 = _fc1(model, tr_data["images"])
@@ -165,10 +173,10 @@ def train(cfg: RunConfig, run: Run) -> dict:
     model.eval()
     if a.verify and not trainer.info.get("attribute_accuracy"):  # E_I came from a checkpoint without its head
         trainer.info["attribute_accuracy"] = _fit_attribute_head(model, trainer.head, fc1, tr_data["graphs"], val, cfg.seed)
-    rows, chosen = _select_decode(model, val, a.n_samples)
+    rows, chosen = _select_decode(model, val, a.n_samples, quality_targets(cfg.eval.targets))
     trainer.info["decode_selection"] = rows
     trainer.info["decode"] = chosen
-    print("decode selection on val:", rows, "->", chosen, flush=True)
+    log.info("decode selection on val: %s -> %s", rows, chosen)
     info = {"pretrain_seconds": trainer.elapsed["pretrain"], "vqg_seconds": trainer.elapsed["vqg"],
             "train_wall_seconds_this_process": time.time() - t_start, "num_threads": cfg.num_threads,
             "steps": trainer.step, "pretrain_steps": trainer.pre_step, **trainer.info}
@@ -179,15 +187,11 @@ def train(cfg: RunConfig, run: Run) -> dict:
                   {"reconstruction CE": [h.get("rec", np.nan) for h in vqg_rows], "KL(q || uniform)": [h.get("kl", np.nan) for h in vqg_rows]},
                   title=f"{cfg.experiment}: E_z / G losses", xlabel="step", ylabel="loss")
     run.write_metrics({"training": info, "history": trainer.history}, name="train_metrics.json")
-    print(f"trained: pretraining {info['pretrain_seconds']:.0f} s, VQG {info['vqg_seconds']:.0f} s; checkpoint {run.checkpoint_dir}", flush=True)
+    log.info("trained: pretraining %.0f s, VQG %.0f s; checkpoint %s", info["pretrain_seconds"], info["vqg_seconds"], run.checkpoint_dir)
     return evaluate(cfg, run, checkpoint=run.checkpoint_dir)
 
 
 # -- evaluate --------------------------------------------------------------------------------------
-def _ckpt_path(cfg: RunConfig, checkpoint) -> Path:
-    return Path(checkpoint) if checkpoint is not None else Path(cfg.checkpoint or Path(cfg.paths.checkpoints) / cfg.experiment)
-
-
 def _timing(model: QuestionGenerator, images: np.ndarray, n: int, reps: int = 30) -> dict:
     torch_threads = torch.get_num_threads()
     model.generate(images[0], n)  # warm-up
@@ -202,10 +206,8 @@ def _timing(model: QuestionGenerator, images: np.ndarray, n: int, reps: int = 30
 
 def evaluate(cfg: RunConfig, run: Run, checkpoint=None) -> dict:
     a, d = _check(cfg)
-    path = _ckpt_path(cfg, checkpoint)
+    path = checkpoint_path(cfg, checkpoint)
     model = load_checkpoint(path)
-    if not isinstance(model, QuestionGenerator):
-        raise ConfigError(f"checkpoint: {path} is not a vqg checkpoint")
     n, seed = a.n_samples, cfg.eval.base_seed()
     test = split(d, "test")
     gen = model.generate_batch(test["images"], n, seed)
@@ -218,14 +220,15 @@ def evaluate(cfg: RunConfig, run: Run, checkpoint=None) -> dict:
               "min_logprob": model.cfg.min_logprob, "verify": model.cfg.verify,
               **{k: m[k] for k in ("dm", "ri", "rs", "distinct_per_image")}, "measured": m,
               "ground_truth_questions": {k: gt[k] for k in ("dm", "ri", "rs", "parsed", "distinct_per_image")},
-              "paper_human_judged": PAPER, "targets": {**targets_met(m), f"gen_le_{GEN_SECONDS_TARGET}s": m["gen_seconds_per_image_median"] <= GEN_SECONDS_TARGET},
-              "training": meta.get("training", {})}
+              "paper_human_judged": dict(cfg.eval.paper), "training": meta.get("training", {})}
+    target_rows = score_targets(result, cfg.eval.targets)
+    result["targets"] = targets_met(target_rows)
     ablations = {}
     missing = {}
     for name, p in cfg.eval.baseline_checkpoints.items():
         if not Path(p).exists():
             missing[name] = str(p)
-            print(f"ablation {name}: no checkpoint at {p} (train it with: python train.py experiment={name}); skipped", flush=True)
+            log.warning("ablation %s: no checkpoint at %s (train it with: python train.py experiment=%s); skipped", name, p, name)
             continue
         other = load_checkpoint(p)
         s = score_images(other.generate_batch(test["images"], n, seed), test["graphs"], test["questions"])
@@ -258,11 +261,11 @@ def evaluate(cfg: RunConfig, run: Run, checkpoint=None) -> dict:
     if k:
         _examples_figure(run.dir / "examples.png", test, gen, k)
     run.write_metrics(result)
-    run.write_report(_report(cfg, result, k))
-    print(f"test ({len(test['images'])} scenes, seed {test['seed']}): DM {m['dm']:.3f}, RI {m['ri']:.3f}, RS {m['rs']:.3f}, "
-          f"distinct {m['distinct_per_image']:.1f}, BLEU {m['bleu']:.1f}, {m['gen_seconds_per_image_median'] * 1000:.1f} ms per image", flush=True)
+    run.write_report(_report(cfg, result, k, target_rows))
+    log.info("test (%d scenes, seed %d): DM %.3f, RI %.3f, RS %.3f, distinct %.1f, BLEU %.1f, %.1f ms per image", len(test["images"]),
+             test["seed"], m["dm"], m["ri"], m["rs"], m["distinct_per_image"], m["bleu"], m["gen_seconds_per_image_median"] * 1000)
     for name, s in ablations.items():
-        print(f"  {name}: DM {s['dm']:.3f}, RI {s['ri']:.3f}, RS {s['rs']:.3f}, distinct {s['distinct_per_image']:.1f}", flush=True)
+        log.info("  %s: DM %.3f, RI %.3f, RS %.3f, distinct %.1f", name, s["dm"], s["ri"], s["rs"], s["distinct_per_image"])
     return result
 
 
@@ -293,15 +296,14 @@ def _examples_figure(path: Path, test: dict, gen, k: int) -> None:
             ok = frame_true(parse(q), g)
             ax_txt.text(0, 1 - j * 0.055, q, fontsize=7, color="black" if ok else "red", va="top", transform=ax_txt.transAxes)
         ax_txt.set_title(f"{len(gen[i])} distinct questions (first {len(qs)})", fontsize=7, loc="left")
-    fig.tight_layout()
-    fig.savefig(path)
-    plt.close(fig)
+    save_figure(fig, path)
 
 
-def _report(cfg: RunConfig, r: dict, k: int) -> str:
+def _report(cfg: RunConfig, r: dict, k: int, target_rows: list[dict]) -> str:
     m = r["measured"]
-    rows = [["paper (human-judged, 50 real images)", PAPER["dm"], PAPER["ri"], PAPER["rs"], PAPER["distinct_per_image"], "-", "-"],
-            ["target", f">= {TARGETS['dm']}", f">= {TARGETS['ri']}", f">= {TARGETS['rs']}", f">= {TARGETS['distinct_per_image']:g}", "-", "-"],
+    paper, want = cfg.eval.paper, quality_targets(cfg.eval.targets)
+    rows = [["paper (human-judged, 50 real images)", *[paper.get(q, "n/a") for q in QUALITY], "-", "-"],
+            ["target", *[f">= {want[q]:g}" if q in want else "-" for q in QUALITY], "-", "-"],
             [f"{cfg.experiment} (measured, parser + scene graph)", m["dm"], m["ri"], m["rs"], m["distinct_per_image"], m["bleu"], m["oracle_bleu"]]]
     for name, s in r["ablations"].items():
         rows.append([f"{name} (ablation)", s["dm"], s["ri"], s["rs"], s["distinct_per_image"], s["bleu"], s["oracle_bleu"]])
@@ -319,8 +321,8 @@ def _report(cfg: RunConfig, r: dict, k: int) -> str:
              f"Per-image means (macro): DM {m['dm_per_image']:.4f}, RI {m['ri_per_image']:.4f}, RS {m['rs_per_image']:.4f}; "
              f"parseable {m['parsed']:.4f}; distinct meanings per image {m['distinct_meanings_per_image']:.1f}.", "",
              f"Generation of {m['n']} samples: median {m['gen_seconds_per_image_median'] * 1000:.1f} ms per image "
-             f"(max {m['gen_seconds_per_image_max'] * 1000:.1f} ms, {m['torch_threads']} torch threads; target <= {GEN_SECONDS_TARGET} s).", "",
-             "## Targets", "", markdown_table(["target", "met"], [[t, "yes" if v else "NO"] for t, v in r["targets"].items()]), ""]
+             f"(max {m['gen_seconds_per_image_max'] * 1000:.1f} ms, {m['torch_threads']} torch threads).", "",
+             "## Targets", "", targets_table(target_rows), ""]
     if tr:
         acc = tr.get("attribute_accuracy", {})
         lines += ["## Training", "",
@@ -347,10 +349,12 @@ def _report(cfg: RunConfig, r: dict, k: int) -> str:
 
 
 # -- republish a checkpoint with the perception check ------------------------------------------------
-def republish_with_perception_check(checkpoint: str, out: str, seed: int = 0, train_size: int = 20_000, head_steps: int = 3000) -> Path:
+def republish_with_perception_check(checkpoint: str, out: str, seed: int = 0, train_size: int = 20_000, head_steps: int = 3000,
+                                    targets: dict[str, float] | None = None) -> Path:
     """Give a VQG checkpoint the perception check (:mod:`irobotics.agents.vqg.verify`): fit E_I's attribute head on
     the frozen fc1 features of the training scenes when it has none, turn ``verify`` on and choose the decoding
-    again on the validation scenes (what ``train`` does for a run with ``agent.verify=true``)."""
+    again on the validation scenes (what ``train`` does for a run with ``agent.verify=true``) against ``targets``
+    (default: those of ``configs/experiment/vqg.yaml``)."""
     from irobotics.agents.vqg.train import attribute_accuracy, attribute_head
     from irobotics.datasets.vqg_splits import make_split, split_seed
 
@@ -367,15 +371,22 @@ def republish_with_perception_check(checkpoint: str, out: str, seed: int = 0, tr
     else:
         info["attribute_accuracy"] = attribute_accuracy(model.encoder, model.head, val["images"], val["graphs"])
     model.cfg.verify = True
-    rows, chosen = _select_decode(model, val, model.cfg.n_samples)
+    if targets is None:
+        from omegaconf import OmegaConf
+
+        from irobotics.config import TargetConfig
+
+        raw = OmegaConf.to_container(OmegaConf.load(ROOT / "configs" / "experiment" / "vqg.yaml").eval.targets)
+        targets = quality_targets([TargetConfig(**t) for t in raw])
+    rows, chosen = _select_decode(model, val, model.cfg.n_samples, targets)
     info.update(decode_selection_verified=rows, decode=chosen, verify_seconds=time.time() - t0,
                 decode_selection_without_verify=info.get("decode_selection_without_verify", info.get("decode_selection")),
                 decode_without_verify=info.get("decode_without_verify", info.get("decode")))
     info.pop("decode_selection", None)
     path = model.save(Path(out), experiment=meta["experiment"], step=int(meta.get("step", 0)), metrics=meta.get("metrics", {}),
                       extra_meta={"training": info})
-    print("attribute accuracy (val):", {k: round(v, 4) for k, v in info["attribute_accuracy"].items()})
-    print("decoding with the perception check:", chosen, "->", path)
+    log.info("attribute accuracy (val): %s", {k: round(v, 4) for k, v in info["attribute_accuracy"].items()})
+    log.info("decoding with the perception check: %s -> %s", chosen, path)
     return path
 
 
@@ -389,5 +400,6 @@ if __name__ == "__main__":  # python -m irobotics.tasks.vqg CHECKPOINT --out DIR
     ap.add_argument("--train-size", type=int, default=20_000)
     ap.add_argument("--head-steps", type=int, default=3000)
     args = ap.parse_args()
+    logging.basicConfig(level=logging.INFO, format="%(message)s")
     torch.set_num_threads(1)
     republish_with_perception_check(args.checkpoint, args.out, args.seed, args.train_size, args.head_steps)

@@ -1,4 +1,4 @@
-"""Config schema of the FSS-CNN classifier (``configs/agent/fss_cnn.yaml``)."""
+"""Config schema of the FSS-CNN classifier of Hwang and Hwang (``configs/agent/fss_cnn.yaml``)."""
 
 from __future__ import annotations
 

@@ -70,9 +70,9 @@ class StyleTranslator:
     def judge(self):
         if self._judge is None:
             from irobotics.agents.loading import load_checkpoint
-            from irobotics.tasks.style_transfer import resolve
+            from irobotics.checkpoint import repo_path
 
-            path = resolve(self.judge_checkpoint)
+            path = repo_path(self.judge_checkpoint)
             if not (path / "meta.json").exists():
                 raise CheckpointError(f"style_of: the judge checkpoint {path} is missing (train it: python train.py experiment=style_evaluators)")
             self._judge = load_checkpoint(path)

@@ -8,7 +8,7 @@ scene graph, and a question is kept only if
 
 * it parses to a canonical meaning (:func:`irobotics.datasets.questions.parse`: G is trained on template
   questions only, so an unparseable output is a malformed question), and that meaning was not asked already
-  (one question per meaning: the DM criterion of eq. 6 applied by the model to itself), and
+  (one question per meaning: the DM criterion of Wu et al. eq. 6 applied by the model to itself), and
 * its presuppositions hold in the perceived graph (the category is seen, "why are there so many" needs a
   perceived count of 3 or more, "left of" the perceived order, ...: the same rules as eq. (7), applied to the
   perception, never to the ground truth).

@@ -1,4 +1,5 @@
-"""Batched evaluation rollouts: every episode is one robot of a vector env seeded with its own seed."""
+"""Batched evaluation rollouts of the homeostatic robot (Wu et al., iRobotics 2(3), 2019): every episode is one
+robot of a vector env seeded with its own seed; RSR by Wu et al. eq. (5)."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""``irobotics/OmniResidual-v0``: the fuzzy SMC (eqs. 27-30) acts, the agent adds a bounded residual to u.
+"""``irobotics/OmniResidual-v0``: the fuzzy SMC (Yu and Chen eqs. 27-30) acts, the agent adds a bounded residual to u.
 
 Action (3,) in [-1, 1]: u = sat_u_max(u_smc + ``residual_scale`` a) (``env.base=none``: u = u_max a, the RL
 policy alone; ``env.base=pdc``: the residual rides on the PDC). Observation (22,) float32 ((25,) with

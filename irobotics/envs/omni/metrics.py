@@ -1,6 +1,6 @@
 """Metrics of a closed-loop run (arrays of shape (T, N, 3), sampled every dt, ZOH between samples).
 
-* ISE, eq. (31): E_I = int_0^10 e(t)' e(t) dt with e = r - y the velocity tracking error of (12)
+* ISE, Yu and Chen eq. (31): E_I = int_0^10 e(t)' e(t) dt with e = r - y the velocity tracking error of (12)
   (rectangle rule on the control grid, the same sum the env's reward uses).
 * control energy: int u(t)' u(t) dt.
 * chattering: total variation of u, sum_k sum_axes |u_{k+1} - u_k| (u piecewise constant).

@@ -1,4 +1,4 @@
-"""Batched closed loop of the omni robot: plant (eqs. 9-11, RK4) + analytic controller + optional action.
+"""Batched closed loop of the omni robot (Yu and Chen, iRobotics 2(3), 2019): plant (eqs. 9-11, RK4) + analytic controller + optional action.
 
 One :class:`ClosedLoop` runs N robots in lock-step. Each *env step* holds the action for ``decimation``
 control periods of ``dt``; in every period the base controller (``pdc``: eqs. 14-26, ``smc``: eqs.

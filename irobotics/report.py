@@ -1,0 +1,118 @@
+"""The one report builder of every evaluation: ``report.md`` with a targets table, a paper-vs-measured
+table, other tables and PNG figures saved by one helper.
+
+    rep = Report(f"# {cfg.experiment}: ...", intro)
+    rep.targets(score_targets(metrics, cfg.eval.targets))
+    rep.paper_vs_measured([("RSR", cfg.eval.paper["rsr"], metrics["rsr"]["ddqn"])])
+    rep.figure(run.dir, "curve.png", fig, "caption")
+    run.write_report(rep.markdown())
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+from typing import Any, Iterable, Mapping, Sequence
+
+
+def _matplotlib():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+def figure(*args, **kwargs):
+    """``matplotlib.pyplot.subplots`` on the non-interactive backend."""
+    return _matplotlib().subplots(*args, **kwargs)
+
+
+def save_figure(fig, path: str | Path) -> Path:
+    """Lay out, save (PNG) and close a matplotlib figure."""
+    plt = _matplotlib()
+    fig.tight_layout()
+    fig.savefig(path)
+    plt.close(fig)
+    return Path(path)
+
+
+def fmt(v: Any) -> str:
+    """Table cell: floats with 4 decimals below 10 and 2 above, NaN as n/a."""
+    if isinstance(v, float):
+        if math.isnan(v):
+            return "n/a"
+        return f"{v:.4f}" if abs(v) < 10 else f"{v:.2f}"
+    return str(v)
+
+
+def markdown_table(header: Sequence[str], rows: Iterable[Sequence[Any]]) -> str:
+    lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+    lines += ["| " + " | ".join(fmt(v) for v in row) + " |" for row in rows]
+    return "\n".join(lines)
+
+
+def line_plot(path: Path, x: Sequence[float], series: Mapping[str, Sequence[float]], *, title: str, xlabel: str,
+              ylabel: str, hlines: Mapping[str, float] | None = None) -> Path:
+    fig, ax = figure(figsize=(7, 3.6), dpi=110)
+    for label, ys in series.items():
+        ax.plot(x[: len(ys)], ys, label=label, linewidth=1.3)
+    for label, y in (hlines or {}).items():
+        ax.axhline(y, linestyle="--", linewidth=1, color="grey")
+        ax.text(x[0] if len(x) else 0, y, f" {label}", va="bottom", fontsize=8, color="grey")
+    ax.set_title(title)
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
+    ax.grid(alpha=0.3)
+    if len(series) > 1:
+        ax.legend(fontsize=8, loc="best")
+    return save_figure(fig, path)
+
+
+def targets_table(rows: list[dict]) -> str:
+    """The rows of :func:`irobotics.evaluation.score_targets` as a table."""
+    return markdown_table(["target", "measured", "needs", "met"],
+                          [[r["name"], r["measured"], f"{r['op']} {r['against']}" if r["against"] != f"{r['threshold']:g}"
+                            else f"{r['op']} {r['threshold']:g}", "yes" if r["met"] else "NO"] for r in rows])
+
+
+class Report:
+    """Markdown sections in order; :meth:`markdown` joins them."""
+
+    def __init__(self, title: str, *intro: str):
+        self.lines: list[str] = [title, ""]
+        for paragraph in intro:
+            self.text(paragraph)
+
+    def section(self, title: str, *paragraphs: str) -> "Report":
+        self.lines += [f"## {title}", ""]
+        for p in paragraphs:
+            self.text(p)
+        return self
+
+    def text(self, *paragraphs: str) -> "Report":
+        for p in paragraphs:
+            self.lines += [p, ""]
+        return self
+
+    def table(self, header: Sequence[str], rows: Iterable[Sequence[Any]]) -> "Report":
+        return self.text(markdown_table(header, rows))
+
+    def targets(self, rows: list[dict], title: str = "Targets") -> "Report":
+        self.section(title)
+        return self.text(targets_table(rows)) if rows else self.text("No targets for this configuration.")
+
+    def paper_vs_measured(self, rows: Iterable[Sequence[Any]], title: str = "Against the paper",
+                          header: Sequence[str] = ("quantity", "paper", "measured")) -> "Report":
+        return self.section(title).table(header, rows)
+
+    def figure(self, directory: str | Path, name: str, fig, caption: str = "") -> "Report":
+        save_figure(fig, Path(directory) / name)
+        return self.image(name, caption)
+
+    def image(self, name: str, caption: str = "") -> "Report":
+        return self.text(f"![{caption or name}]({name})")
+
+    def markdown(self) -> str:
+        return "\n".join(self.lines)
