@@ -194,6 +194,17 @@ def test_checkpoint_round_trip_and_determinism(tmp_path):
     assert c.generate(img, 20, seed=1) == c.generate(img, 20, seed=1)
 
 
+def test_checkpoint_config_may_hold_retired_fields(monkeypatch):
+    from irobotics.agents.vqg import generator
+
+    values = {**SMALL, "state_every_s": 180.0, "retired_knob": 1}
+    monkeypatch.setattr(generator, "RETIRED_FIELDS", ("state_every_s", "retired_knob"))
+    cfg = generator.agent_config(values)
+    assert cfg.hidden == SMALL["hidden"] and not hasattr(cfg, "retired_knob")
+    with pytest.raises(TypeError, match="unknown_knob"):
+        generator.agent_config({**SMALL, "unknown_knob": 1})
+
+
 def test_confidence_filter_keeps_a_subset():
     m = small_model()
     img = make_split(1, 2)["images"][0]

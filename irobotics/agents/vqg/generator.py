@@ -19,6 +19,7 @@ E_I's attribute head; the discriminators are only needed for training and are no
 
 from __future__ import annotations
 
+import dataclasses
 from pathlib import Path
 from typing import Any, Sequence
 
@@ -31,7 +32,16 @@ from irobotics.agents.vqg.model import Generator, ImageEncoder, LatentEncoder, V
 from irobotics.agents.vqg.verify import perceived_graphs, verify_questions
 
 KIND = "vqg"
+# training-only fields that a published checkpoint's agent config may hold and VQGConfig may no longer know
+RETIRED_FIELDS = ("state_every_s",)
 EMPTY_IMAGE_QUESTIONS = ("what kind of place is this?", "where was this picture taken?")
+
+
+def agent_config(values: dict) -> VQGConfig:
+    """The :class:`VQGConfig` of a checkpoint's ``agent`` entry; :data:`RETIRED_FIELDS` that VQGConfig no longer
+    has are left out (any other unknown field is an error)."""
+    known = {f.name for f in dataclasses.fields(VQGConfig)}
+    return VQGConfig(**{k: v for k, v in values.items() if k in known or k not in RETIRED_FIELDS})
 
 
 def check_image(image: Any, size: int) -> np.ndarray:
@@ -65,7 +75,7 @@ class QuestionGenerator:
     """E_I + (E_z) + G, ready to generate; built fresh for training or from a checkpoint."""
 
     def __init__(self, cfg: VQGConfig | dict, words: Sequence[str], image_size: int = 64):
-        self.cfg = cfg if isinstance(cfg, VQGConfig) else VQGConfig(**cfg)
+        self.cfg = cfg if isinstance(cfg, VQGConfig) else agent_config(cfg)
         c = self.cfg
         self.vocab = Vocab(words)
         self.image_size = int(image_size)
@@ -99,9 +109,7 @@ class QuestionGenerator:
             m.load_state_dict(sd, strict=True)
 
     def config_dict(self) -> dict:
-        from dataclasses import asdict
-
-        return {"agent": asdict(self.cfg), "words": self.vocab.word_list(), "image_size": self.image_size}
+        return {"agent": dataclasses.asdict(self.cfg), "words": self.vocab.word_list(), "image_size": self.image_size}
 
     def save(self, directory: str | Path, *, experiment: str, step: int, metrics: dict | None = None, extra_meta: dict | None = None) -> Path:
         from irobotics.checkpoint import save_checkpoint
