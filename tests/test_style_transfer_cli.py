@@ -1,6 +1,5 @@
 """train.py / eval.py end to end for style transfer on a tiny budget, and the published checkpoints."""
 
-from pathlib import Path
 
 import pytest
 import torch
@@ -27,7 +26,8 @@ def test_train_and_eval_cli(cli, tmp_path):
     neg, pos, ref = tmp_path / "neg.txt", tmp_path / "pos.txt", tmp_path / "ref.tsv"
     neg.write_text("the food was cold and bland .\n\nzzqx wibble !\n")
     pos.write_text("great service , friendly staff .\n")
-    ref.write_text("the food was cold and bland .\tthe food was warm and tasty .\ngreat service , friendly staff .\tawful service , rude staff .\n")
+    ref.write_text("the food was cold and bland .\tthe food was warm and tasty .\n"
+                   "great service , friendly staff .\tawful service , rude staff .\n")
     proc = cli("train.py", "experiment=style_transfer", f"paths.run_root={tmp_path}/runs", *TINY)
     run = run_dir_of(proc)
     assert (run / "checkpoint" / "model.safetensors").exists() and (run / "report.md").exists()
@@ -51,7 +51,8 @@ def test_published_evaluators(dev):
     judge = irobotics.load_checkpoint(PUBLISHED["style_judge"])
     sents, labels = dev.sentences[:300] + dev.sentences[-300:], dev.labels[:300] + dev.labels[-300:]
     assert judge.accuracy(sents, labels) > 0.93
-    assert judge.style_of(["the food was amazing and the staff were lovely !", "worst service ever , never again ."]) == ["positive", "negative"]
+    sentences = ["the food was amazing and the staff were lovely !", "worst service ever , never again ."]
+    assert judge.style_of(sentences) == ["positive", "negative"]
     lm = irobotics.load_checkpoint(PUBLISHED["style_lm"])
     assert lm.perplexity(sents) < 80
     s = "the food was great and the service was friendly ."

@@ -9,16 +9,15 @@ import torch
 import torch.nn.functional as F
 
 from irobotics import load_checkpoint
-from irobotics.agents.style_transfer.config import CrossAlignedConfig, MaskInfillConfig
-from irobotics.datasets.config import YelpDataConfig
-from irobotics.agents.style_transfer.cross_aligned import (CrossAligned, CrossAlignedNet, Discriminators, TRANSFERRED,
-                                                           cross_aligned_losses)
 from irobotics.agents.common.gumbel import gumbel_softmax
+from irobotics.agents.common.textcnn import TextCNN
+from irobotics.agents.style_transfer.config import CrossAlignedConfig, MaskInfillConfig
+from irobotics.agents.style_transfer.cross_aligned import TRANSFERRED, CrossAlignedNet, Discriminators, cross_aligned_losses
 from irobotics.agents.style_transfer.infill import NgramTable, train_mask_infill
 from irobotics.agents.style_transfer.mood import speak, style_for_mood
-from irobotics.agents.common.textcnn import TextCNN
 from irobotics.agents.style_transfer.translator import StyleTranslator, style_label
 from irobotics.agents.style_transfer.vocab import Vocab
+from irobotics.datasets.config import YelpDataConfig
 from irobotics.datasets.yelp import Corpus
 from irobotics.errors import ConfigError
 
@@ -86,7 +85,8 @@ def test_n_plus_1_discriminator_three_classes():
     assert disc.classify(h, lengths).shape == (4, 3)
     style = torch.tensor([0, 1, 1, 0])
     h_t = torch.randn(4, 5, 6)
-    expected = F.cross_entropy(disc.classify(h, lengths), style) + F.cross_entropy(disc.classify(h_t, lengths), torch.full((4,), TRANSFERRED))
+    expected = (F.cross_entropy(disc.classify(h, lengths), style)
+                + F.cross_entropy(disc.classify(h_t, lengths), torch.full((4,), TRANSFERRED)))
     assert torch.allclose(disc.d_loss(h, lengths, style, h_t, lengths, 1 - style), expected)
     # the generator wants a sequence transferred to s classified as "reconstructed s"
     assert torch.allclose(disc.g_loss(h_t, lengths, 1 - style), F.cross_entropy(disc.classify(h_t, lengths), 1 - style))

@@ -7,10 +7,19 @@ import numpy as np
 import pytest
 
 from irobotics.agents.vqg.metrics import bleu_scores, frame_on_topic, frame_true, image_scores, score_images
-from irobotics.datasets.questions import (TEMPLATES, Frame, all_frames, normalise, parse, question_for, question_table,
-                                          render_question, sample_questions, true_frames)
-from irobotics.datasets.scenes import (ALL_CATEGORIES, CATEGORIES, ObjectGroup, SceneGraph, generate_graph, load_vqg_folder,
-                                       render)
+from irobotics.datasets.questions import (
+    TEMPLATES,
+    Frame,
+    all_frames,
+    normalise,
+    parse,
+    question_for,
+    question_table,
+    render_question,
+    sample_questions,
+    true_frames,
+)
+from irobotics.datasets.scenes import ALL_CATEGORIES, CATEGORIES, ObjectGroup, SceneGraph, generate_graph, load_vqg_folder, render
 from irobotics.datasets.vqg_splits import make_split, split_seed
 from irobotics.errors import DataError
 

@@ -121,16 +121,19 @@ def test_training_step_runs_all_losses_and_resume_is_exact():
     a, fc1, img, toks, lens = _trainer_and_data()
     for _ in range(2):
         pi, other = a.batch(len(toks), len(fc1))
-        a.train_step(fc1[img[pi]], toks[pi], lens[pi], fc1[other]); a.step += 1
+        a.train_step(fc1[img[pi]], toks[pi], lens[pi], fc1[other])
+        a.step += 1
     st = copy.deepcopy(a.state())  # state() holds live tensors; save_train_state writes them at once
     for _ in range(3):
         pi, other = a.batch(len(toks), len(fc1))
-        a.train_step(fc1[img[pi]], toks[pi], lens[pi], fc1[other]); a.step += 1
+        a.train_step(fc1[img[pi]], toks[pi], lens[pi], fc1[other])
+        a.step += 1
     b, *_ = _trainer_and_data()
     b.load(st)
     for _ in range(3):
         pi, other = b.batch(len(toks), len(fc1))
-        b.train_step(fc1[img[pi]], toks[pi], lens[pi], fc1[other]); b.step += 1
+        b.train_step(fc1[img[pi]], toks[pi], lens[pi], fc1[other])
+        b.step += 1
     for (ka, va), (kb, vb) in zip(a.model.tensors().items(), b.model.tensors().items()):
         assert ka == kb and torch.equal(va, vb), ka
 

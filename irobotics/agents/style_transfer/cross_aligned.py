@@ -134,7 +134,8 @@ class Discriminators(nn.Module):
         else:
             self.d = nn.ModuleList([TextCNN(in_dim, 1, widths, filters, dropout) for _ in range(2)])
 
-    def d_loss(self, h_rec: torch.Tensor, rec_len, rec_style: torch.Tensor, h_tsf: torch.Tensor, tsf_len, tsf_style: torch.Tensor) -> torch.Tensor:
+    def d_loss(self, h_rec: torch.Tensor, rec_len, rec_style: torch.Tensor, h_tsf: torch.Tensor, tsf_len,
+               tsf_style: torch.Tensor) -> torch.Tensor:
         """Discriminator loss (inputs already detached). ``tsf_style`` is the style each h-hat was transferred to."""
         if self.kind == "n_plus_1":
             return (F.cross_entropy(self.d(h_rec, rec_len), rec_style)
@@ -185,7 +186,8 @@ def style_ae_loss(net: CrossAlignedNet, labels: torch.Tensor) -> torch.Tensor:
     return F.cross_entropy(net.style_dec(net.style(both)), both)
 
 
-def autoencoder_losses(net: CrossAlignedNet, ids: torch.Tensor, lengths: torch.Tensor, labels: torch.Tensor, cfg) -> dict[str, torch.Tensor]:
+def autoencoder_losses(net: CrossAlignedNet, ids: torch.Tensor, lengths: torch.Tensor, labels: torch.Tensor,
+                       cfg) -> dict[str, torch.Tensor]:
     """Warm-up of the auto-encoder alone (``ae_steps``): L_rec (+ L_styleAE), no discriminator, no transfer."""
     dec_in, tgt = decoder_io(ids, lengths)
     y = net.style(labels)
@@ -421,11 +423,14 @@ def train_cross_aligned(vocab: Vocab, data: dict, cfg, d, *, seed: int, run=None
 
     info["stages"]["cross_aligned"] = run_stage(
         "cross_aligned", run, {"net": net, "disc": disc}, {"g": opt_g, "d": opt_d}, cfg.steps, step, save_every=save_every,
-        progress=progress, on_step=on_step, extra=lambda: {"selection": selection, "best": best_state["net"], **keep_stages()}, restore_extra=restore)
+        progress=progress, on_step=on_step, extra=lambda: {"selection": selection, "best": best_state["net"], **keep_stages()},
+        restore_extra=restore)
     if cfg.steps == 0:
         dev_score(0)
     net.load_state_dict(best_state["net"])
     quantize_(net.eval())
     info["selection"] = selection
     info["seconds_total"] = sum(s["seconds"] for s in info["stages"].values())
-    return StyleTranslator(vocab, CrossAligned(vocab, net, c, d.max_len), judge_checkpoint=d.judge_checkpoint, max_tokens=d.max_tokens), info
+    model = CrossAligned(vocab, net, c, d.max_len)
+    translator = StyleTranslator(vocab, model, judge_checkpoint=d.judge_checkpoint, max_tokens=d.max_tokens)
+    return translator, info

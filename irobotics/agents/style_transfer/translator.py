@@ -74,7 +74,8 @@ class StyleTranslator:
 
             path = repo_path(self.judge_checkpoint)
             if not (path / "meta.json").exists():
-                raise CheckpointError(f"style_of: the judge checkpoint {path} is missing (train it: python train.py experiment=style_evaluators)")
+                raise CheckpointError(f"style_of: the judge checkpoint {path} is missing "
+                                      "(train it: python train.py experiment=style_evaluators)")
             self._judge = load_checkpoint(path)
         return self._judge
 
@@ -97,4 +98,5 @@ class StyleTranslator:
             raise CheckpointError(f"{ckpt.path}: unknown style-transfer model {name!r}; known: {sorted(MODELS)}")
         vocab = Vocab(ckpt.config["vocab"])
         model = MODELS[name].from_tensors(vocab, ckpt.config, ckpt.tensors)
-        return cls(vocab, model, ckpt.config.get("judge_checkpoint", "checkpoints/style_evaluators/judge"), ckpt.config.get("max_tokens", 30))
+        return cls(vocab, model, ckpt.config.get("judge_checkpoint", "checkpoints/style_evaluators/judge"),
+                   ckpt.config.get("max_tokens", 30))

@@ -111,7 +111,8 @@ class QuestionGenerator:
     def config_dict(self) -> dict:
         return {"agent": dataclasses.asdict(self.cfg), "words": self.vocab.word_list(), "image_size": self.image_size}
 
-    def save(self, directory: str | Path, *, experiment: str, step: int, metrics: dict | None = None, extra_meta: dict | None = None) -> Path:
+    def save(self, directory: str | Path, *, experiment: str, step: int, metrics: dict | None = None,
+             extra_meta: dict | None = None) -> Path:
         from irobotics.checkpoint import save_checkpoint
 
         return save_checkpoint(directory, self.tensors(), self.config_dict(), kind=KIND, experiment=experiment, step=step,

@@ -227,7 +227,8 @@ class Trainer:
             d_loss = torch.zeros(())
             if self.d1 is not None:
                 r, f = self.d1.logit(h_tf.detach() * real_mask[..., None]), self.d1.logit(h_fr.detach() * alive.detach()[..., None])
-                d_loss = d_loss + F.binary_cross_entropy_with_logits(r, torch.ones_like(r)) + F.binary_cross_entropy_with_logits(f, torch.zeros_like(f))
+                d_loss = (d_loss + F.binary_cross_entropy_with_logits(r, torch.ones_like(r))
+                          + F.binary_cross_entropy_with_logits(f, torch.zeros_like(f)))
                 logs["d1_acc"] = float(((r > 0).float().mean() + (f < 0).float().mean()) / 2)
             if self.d2 is not None:
                 r = self.d2(tok, real_mask, fc1)
