@@ -1,6 +1,7 @@
-"""Visual question generation (Wu et al. 2019, Sections II-C, III-D, IV-C): networks (``model``),
-training (``train``), the ready generator (``generator``) and the automatic DM / RI / RS metrics
-(``metrics``). ``irobotics.load_checkpoint(path)`` returns a :class:`QuestionGenerator`."""
+"""Visual question generation (Wu et al. 2019, Sections II-C, III-D, IV-C): networks (``model``), E_I's
+attribute pretraining pieces (``attributes``), the automatic DM / RI / RS metrics (``metrics``), the perception
+check (``verify``), the ready generator (``generator``) and training (``train``), each importing only those
+before it. ``irobotics.load_checkpoint(path)`` returns a :class:`QuestionGenerator`."""
 
 from irobotics.agents.vqg.config import VQGConfig
 from irobotics.agents.vqg.generator import QuestionGenerator
