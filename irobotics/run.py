@@ -29,7 +29,7 @@ def resolve_run_dir(path: str | Path) -> Path:
     if not p.is_dir():
         raise CheckpointError(f"resume: run directory not found: {p}")
     state = p / "train_state"
-    # the run's own state (state.json), or SB3 snapshots of its parts (train_state/PART/progress.json, sb3_resume)
+    # the run's own state (state.json), or SB3 snapshots of its parts (train_state/PART/progress.json, irobotics.agents.common.sb3)
     if not ((state / STATE_JSON).exists() or any(state.glob("*/progress.json"))):
         raise CheckpointError(f"resume: {p} has no train_state/ to resume from (was it started with this version?)")
     return p

@@ -10,7 +10,7 @@ import torch
 from irobotics.agents.common.bleu import corpus_bleu, sentence_bleu
 from irobotics.agents.common.gumbel import gumbel_noise, gumbel_softmax
 from irobotics.agents.common.textcnn import TextCNN
-from irobotics.agents.common.training import Batcher, save_interval, train_loop, window_means
+from irobotics.agents.common.training import Batcher, train_loop, window_means
 from irobotics.agents.common.vocab import BOS, EOS, MASK, PAD, UNK, Vocab
 
 
@@ -84,20 +84,6 @@ def test_batcher_streams_and_last_batches():
     assert (a.indices(2) == np.random.default_rng([1, 1]).permutation(10)[:4]).all()
     assert (b.indices(3) == np.random.default_rng([1, 11, 1]).permutation(10)[:4]).all()
     assert sorted(np.concatenate([b.indices(k) for k in range(3)]).tolist()) == list(range(10))
-
-
-def test_save_interval_reads_the_old_names():
-    class New:
-        save_every = 7
-        state_every = 3
-
-    class Old:
-        state_every = 3
-
-    assert save_interval(New(), "state_every") == 7 and save_interval(Old(), "state_every") == 3
-    assert save_interval(object(), default=5) == 5
-    with pytest.raises(AttributeError):
-        save_interval(object())
 
 
 def test_train_loop_logs_saves_and_resumes():

@@ -73,7 +73,7 @@ def test_sac_training_resumes_from_its_snapshot(tmp_path):
 
     from irobotics.agents.residual.config import SACResidualConfig
     from irobotics.agents.residual.train import train_sac
-    from irobotics.agents.sb3_resume import load_snapshot
+    from irobotics.agents.common.sb3 import load_snapshot
     from irobotics.envs.omni.config import OmniConfig
     from irobotics.envs.omni.envs import make_vec_env
     from irobotics.errors import CheckpointError

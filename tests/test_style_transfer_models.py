@@ -252,7 +252,7 @@ def test_resumed_cross_aligned_run_keeps_the_earlier_stages_records(tmp_path):
 
     data, vocab = tiny_data()
     cfg = CrossAlignedConfig(emb_dim=16, dim_y=8, dim_z=16, d_filters=8, batch_size=4, pretrain_steps=3, ae_steps=3, steps=6,
-                             dev_every=3, dev_sentences=3, state_every=2)
+                             dev_every=3, dev_sentences=3, save_every=2)
     run = Run(tmp_path / "r")
     _, first = train_cross_aligned(vocab, data, cfg, YelpDataConfig(), seed=0, run=run, progress=False)
     assert set(first["stages"]) == {"pretrain", "autoencoder", "cross_aligned"}

@@ -23,6 +23,7 @@ from pathlib import Path
 
 import numpy as np
 
+from irobotics.agents.common.bleu import corpus_bleu
 from irobotics.agents.style_transfer.config import CrossAlignedConfig, MaskInfillConfig, StyleEvaluatorsConfig
 from irobotics.datasets.config import YelpDataConfig
 from irobotics.checkpoint import repo_path
@@ -97,7 +98,7 @@ def _train_evaluators(cfg: RunConfig, run: Run) -> dict:
     judge = _load_or_none(run.dir / "judge")
     if judge is None:
         judge, info["judge"] = train_judge(vocab, train_c.sentences, train_c.labels, a.judge, seed=cfg.seed, run=run,
-                                           progress=cfg.progress, state_every=a.state_every, max_len=d.max_len)
+                                           progress=cfg.progress, save_every=a.save_every, max_len=d.max_len)
         info["judge"]["dev_accuracy"] = judge.accuracy(dev.sentences, dev.labels)
         judge.save(run.dir / "judge", experiment=cfg.experiment, metrics={"dev_accuracy": info["judge"]["dev_accuracy"]},
                    extra_meta={"training": info["judge"]})
@@ -107,7 +108,7 @@ def _train_evaluators(cfg: RunConfig, run: Run) -> dict:
     lm = _load_or_none(run.dir / "lm")
     if lm is None:
         lm, info["lm"] = train_lm(vocab, train_c.sentences, a.lm, seed=cfg.seed + 1, run=run, progress=cfg.progress,
-                                  state_every=a.state_every, max_len=d.max_len)
+                                  save_every=a.save_every, max_len=d.max_len)
         info["lm"]["dev_perplexity"] = lm.perplexity(dev.sentences)
         lm.save(run.dir / "lm", experiment=cfg.experiment, metrics={"dev_perplexity": info["lm"]["dev_perplexity"]},
                 extra_meta={"training": info["lm"]})
@@ -157,22 +158,6 @@ def _evaluator(path: str, what: str):
     return load_checkpoint(p)
 
 
-def bleu(hyps: list[str], refs: list[list[str]]) -> float:
-    """sacrebleu corpus BLEU (default 13a tokenization); ``refs[i]`` are the references of ``hyps[i]`` (padded to
-    equal counts by repeating the first)."""
-    import logging
-
-    import sacrebleu
-
-    logging.getLogger("sacrebleu").setLevel(logging.ERROR)  # the data is tokenized on purpose
-
-    if not hyps:
-        return float("nan")
-    k = max(len(r) for r in refs)
-    streams = [[r[j] if j < len(r) else r[0] for r in refs] for j in range(k)]
-    return float(sacrebleu.corpus_bleu(hyps, streams).score)
-
-
 def score_outputs(sources: list[str], labels: list[int], outputs: list[str], judge, lm, references: dict | None) -> dict:
     targets = np.array([1 - y for y in labels])
     pred = judge.predict(outputs)
@@ -180,12 +165,12 @@ def score_outputs(sources: list[str], labels: list[int], outputs: list[str], jud
     out = {"accuracy": float((pred == targets).mean()),
            "accuracy_to_positive": float((pred[labels_arr == 0] == 1).mean()) if (labels_arr == 0).any() else float("nan"),
            "accuracy_to_negative": float((pred[labels_arr == 1] == 0).mean()) if (labels_arr == 1).any() else float("nan"),
-           "self_bleu": bleu(outputs, [[s] for s in sources]),
+           "self_bleu": corpus_bleu(outputs, [[s] for s in sources]),
            "perplexity": lm.perplexity(outputs),
            "unchanged_fraction": float(np.mean([o == " ".join(s.split()) for o, s in zip(outputs, sources)]))}
     if references is not None:
         pairs = [(o, references[" ".join(s.split())]) for o, s in zip(outputs, sources) if " ".join(s.split()) in references]
-        out["bleu"] = bleu([o for o, _ in pairs], [r for _, r in pairs]) if pairs else float("nan")
+        out["bleu"] = corpus_bleu([o for o, _ in pairs], [r for _, r in pairs]) if pairs else float("nan")
         out["bleu_sentences"] = len(pairs)
     return out
 
@@ -267,7 +252,9 @@ def evaluate(cfg: RunConfig, run: Run, checkpoint=None) -> dict:
 def _report(cfg: RunConfig, m: dict, corpus, outputs: dict, target_rows: list[dict]) -> str:
     d = cfg.data
     models = m["models"]
-    f = lambda v, scale=1.0: "n/a" if v is None or (isinstance(v, float) and np.isnan(v)) else f"{v * scale:.2f}"
+    def f(v, scale=1.0):
+        return "n/a" if v is None or (isinstance(v, float) and np.isnan(v)) else f"{v * scale:.2f}"
+
     lines = [f"# {cfg.experiment}: mood-conditioned text style transfer on Yelp", "",
              f"Test data: {m['sentences']} sentences from {m['test_source']}; every sentence is transferred to the other style. "
              f"Judge: TextCNN `{d.judge_checkpoint}` (accuracy on the untransferred test sentences: {m['judge_accuracy_on_sources']:.2%}; "

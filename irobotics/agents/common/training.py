@@ -10,7 +10,6 @@ pretraining, CVAE + adversarial training).
   before; every ``save_every`` optimisation steps it calls ``save(step, seconds)`` so that the caller writes
   that state. The values ``step_fn`` returns are collected, and every ``log_every`` steps (and at the last)
   handed to ``on_log(step, window)``, which may return the progress bar's postfix.
-* :func:`save_interval`: the ``save_every`` of a config (optimisation steps between saved train states).
 """
 
 from __future__ import annotations
@@ -41,17 +40,6 @@ class Batcher:
             self._perm = np.random.default_rng([self.seed, *self.stream, epoch]).permutation(self.n)
             self._epoch = epoch
         return self._perm[k * self.bs:(k + 1) * self.bs]
-
-
-def save_interval(cfg, *old_names: str, default: int | None = None) -> int:
-    """``cfg.save_every``; for a config without that field, the first of ``old_names`` it has, else ``default``."""
-    for name in ("save_every", *old_names):
-        value = getattr(cfg, name, None)
-        if value is not None:
-            return int(value)
-    if default is None:
-        raise AttributeError(f"{type(cfg).__name__} has no save_every")
-    return int(default)
 
 
 def window_means(window: Mapping[str, list[float]]) -> dict[str, float]:

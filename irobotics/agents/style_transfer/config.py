@@ -52,7 +52,7 @@ class StyleEvaluatorsConfig:
     name: str = "style_evaluators"
     judge: JudgeConfig = field(default_factory=JudgeConfig)
     lm: LMConfig = field(default_factory=LMConfig)
-    state_every: int = 200  # steps between resumable train states
+    save_every: int = 200  # optimisation steps between resumable train states
 
     def __post_init__(self) -> None:
         check(self.name == "style_evaluators", "agent.name", f"must be 'style_evaluators', got {self.name!r}")
@@ -64,7 +64,7 @@ class StyleEvaluatorsConfig:
         check(0 <= self.lm.dropout < 1, "agent.lm.dropout", f"must be in [0, 1), got {self.lm.dropout}")
         _steps(self.judge, "agent.judge", "steps")
         _steps(self.lm, "agent.lm", "steps")
-        _positive(self, "agent", "state_every")
+        _positive(self, "agent", "save_every")
 
 
 @dataclass
@@ -100,14 +100,14 @@ class CrossAlignedConfig:
     dev_every: int = 250  # steps between dev-set model selections (own-classifier accuracy and self-BLEU)
     select_by: str = "gm"  # gm: sqrt(accuracy % x self-BLEU) | accuracy
     dev_sentences: int = 200  # per style
-    state_every: int = 100
+    save_every: int = 100  # optimisation steps between resumable train states
     max_gen_len: int = 20  # decoding limit
 
     def __post_init__(self) -> None:
         check(self.name == "cross_aligned", "agent.name", f"must be 'cross_aligned', got {self.name!r}")
         check(self.discriminator in ("n_plus_1", "two"), "agent.discriminator", f"must be 'n_plus_1' or 'two', got {self.discriminator!r}")
         _positive(self, "agent", "emb_dim", "dim_y", "dim_z", "d_filters", "gumbel_tau", "batch_size", "lr", "d_lr",
-                  "grad_clip", "dev_every", "dev_sentences", "state_every", "max_gen_len")
+                  "grad_clip", "dev_every", "dev_sentences", "save_every", "max_gen_len")
         _steps(self, "agent", "pretrain_steps", "ae_steps", "steps")
         check(self.select_by in ("gm", "accuracy"), "agent.select_by", f"must be 'gm' or 'accuracy', got {self.select_by!r}")
         for n in ("cycle_weight", "adv_weight", "style_ae_weight"):
@@ -137,7 +137,7 @@ class MaskInfillConfig:
     steps: int = 2000
     lr: float = 5e-4
     warmup: int = 200
-    state_every: int = 300
+    save_every: int = 300  # optimisation steps between resumable train states
     accept_prob: float = 0.5  # a candidate is accepted once the own classifier gives the target style >= this
     top_k_edits: list[int] = field(default_factory=lambda: [1, 2, 3])  # minimal-edit candidates: mask the k most salient words
     style_boost: float = 2.0  # fills: MLM log-prob + style_boost * clip(log target salience, 0, 3)
@@ -145,7 +145,7 @@ class MaskInfillConfig:
     def __post_init__(self) -> None:
         check(self.name == "mask_infill", "agent.name", f"must be 'mask_infill', got {self.name!r}")
         _positive(self, "agent", "ngram", "smoothing", "min_ngram_count", "d_model", "layers", "heads", "max_masks",
-                  "fill_passes", "batch_size", "lr", "state_every")
+                  "fill_passes", "batch_size", "lr", "save_every")
         _steps(self, "agent", "steps", "warmup")
         check(self.d_model % self.heads == 0, "agent.heads", f"must divide d_model={self.d_model}, got {self.heads}")
         check(len(self.thresholds) >= 1 and all(t > 1 for t in self.thresholds) and list(self.thresholds) == sorted(self.thresholds, reverse=True),

@@ -37,7 +37,7 @@ from torch import nn
 from irobotics.agents.common.bleu import corpus_bleu
 from irobotics.agents.common.gumbel import gumbel_softmax
 from irobotics.agents.common.textcnn import TextCNN
-from irobotics.agents.common.training import Batcher, save_interval
+from irobotics.agents.common.training import Batcher
 from irobotics.agents.style_transfer.infill import NgramTable
 from irobotics.agents.style_transfer.training import from_storage, quantize_, run_stage, to_storage
 from irobotics.agents.style_transfer.translator import StyleTranslator, register_model
@@ -303,7 +303,7 @@ def train_cross_aligned(vocab: Vocab, data: dict, cfg, d, *, seed: int, run=None
     # Subnormal floats appear in the LSTM/TextCNN gradients as training goes on and slowed the CPU backward
     # pass 3-4x (measured: 2 s -> 8 s per step without the style AE); flushing them to zero is harmless here.
     torch.set_flush_denormal(True)
-    save_every = save_interval(cfg, "state_every")
+    save_every = cfg.save_every
 
     train = data["train"]
     toks = [tokenize(s, d.max_len) for s in train.sentences]

@@ -34,7 +34,7 @@ import torch
 import torch.nn.functional as F
 from torch import nn
 
-from irobotics.agents.common.training import Batcher, save_interval
+from irobotics.agents.common.training import Batcher
 from irobotics.agents.style_transfer.training import from_storage, quantize_, run_stage, to_storage
 from irobotics.agents.style_transfer.translator import StyleTranslator, register_model
 from irobotics.agents.style_transfer.vocab import MASK_ID, PAD_ID, SPECIALS, Vocab, tokenize
@@ -382,7 +382,7 @@ def train_mask_infill(vocab: Vocab, data: dict, cfg, d, *, seed: int, run=None, 
 
 
     t0 = time.time()
-    save_every = save_interval(cfg, "state_every")
+    save_every = cfg.save_every
     train = data["train"]
     seqs = [np.array(vocab.ids(tokenize(s, d.max_len)), dtype=np.int64) for s in train.sentences]
     labels = np.asarray(train.labels)

@@ -85,9 +85,9 @@ class LanguageModel:
 
 
 def train_lm(vocab: Vocab, sentences: Sequence[str], cfg, *, seed: int, run=None, progress: bool = True, save_every: int = 200,
-             state_every: int | None = None, max_len: int = 15) -> tuple[LanguageModel, dict]:
+             max_len: int = 15) -> tuple[LanguageModel, dict]:
     """Train the LSTM LM on ``sentences`` (cfg: :class:`~irobotics.agents.style_transfer.config.LMConfig`); a train
-    state every ``save_every`` steps (``state_every``: the same, under its former name)."""
+    state every ``save_every`` steps."""
     from dataclasses import asdict
 
     torch.manual_seed(seed)
@@ -110,6 +110,6 @@ def train_lm(vocab: Vocab, sentences: Sequence[str], cfg, *, seed: int, run=None
         return {"nll": loss.item()}
 
     info = run_stage("lm", run, {"lm": lm.net}, {"lm": opt}, cfg.steps, step,
-                     save_every=save_every if state_every is None else state_every, progress=progress)
+                     save_every=save_every, progress=progress)
     quantize_(lm.net.eval())
     return lm, info

@@ -83,9 +83,9 @@ class StyleJudge:
 
 
 def train_judge(vocab: Vocab, sentences: Sequence[str], labels: Sequence[int], cfg, *, seed: int, run=None, progress: bool = True,
-                save_every: int = 200, state_every: int | None = None, max_len: int = 15) -> tuple[StyleJudge, dict]:
+                save_every: int = 200, max_len: int = 15) -> tuple[StyleJudge, dict]:
     """Train the TextCNN judge on ``sentences`` (cfg: :class:`~irobotics.agents.style_transfer.config.JudgeConfig`);
-    a train state every ``save_every`` steps (``state_every``: the same, under its former name)."""
+    a train state every ``save_every`` steps."""
     from dataclasses import asdict
 
     torch.manual_seed(seed)
@@ -108,6 +108,6 @@ def train_judge(vocab: Vocab, sentences: Sequence[str], labels: Sequence[int], c
         return {"loss": loss.item(), "acc": (logits.argmax(-1) == y[idx]).float().mean().item()}
 
     info = run_stage("judge", run, {"judge": judge.net}, {"judge": opt}, cfg.steps, step,
-                     save_every=save_every if state_every is None else state_every, progress=progress)
+                     save_every=save_every, progress=progress)
     quantize_(judge.net.eval())
     return judge, info

@@ -58,7 +58,7 @@ class VQGConfig:
     gen_seed: int = 0
     n_samples: int = 100
     # bookkeeping
-    state_every_s: float = 180.0  # seconds between resumable train-state saves
+    save_every: int = 500  # optimisation steps between resumable train states (both phases)
     log_every: int = 100
     monitor_images: int = 100  # validation images scored (DM/RI/RS) at every log_every*10 steps
 
@@ -66,11 +66,12 @@ class VQGConfig:
         check(self.name == "vqg", "agent.name", f"must be 'vqg', got {self.name!r}")
         check(len(self.enc_blocks) >= 1 and all(len(b) >= 1 and all(w >= 1 for w in b) for b in self.enc_blocks),
               "agent.enc_blocks", f"must be a non-empty list of non-empty lists of positive widths, got {self.enc_blocks}")
-        for k in ("fc1", "feature", "pretrain_batch", "embed", "hidden", "latent_vars", "d_filters", "d_hidden", "steps", "batch", "log_every"):
+        for k in ("fc1", "feature", "pretrain_batch", "embed", "hidden", "latent_vars", "d_filters", "d_hidden", "steps", "batch", "log_every",
+                  "save_every"):
             check(getattr(self, k) >= 1, f"agent.{k}", f"must be >= 1, got {getattr(self, k)}")
         check(self.latent_classes >= 2, "agent.latent_classes", f"must be >= 2, got {self.latent_classes}")
         check(self.pretrain_epochs >= 0, "agent.pretrain_epochs", f"must be >= 0, got {self.pretrain_epochs}")
-        for k in ("pretrain_lr", "lr", "d_lr", "tau_start", "tau_end", "soft_tau", "temperature", "grad_clip", "state_every_s"):
+        for k in ("pretrain_lr", "lr", "d_lr", "tau_start", "tau_end", "soft_tau", "temperature", "grad_clip"):
             check(getattr(self, k) > 0, f"agent.{k}", f"must be > 0, got {getattr(self, k)}")
         check(self.tau_end <= self.tau_start, "agent.tau_end", f"must be <= tau_start ({self.tau_start}), got {self.tau_end}")
         check(0 <= self.word_dropout < 1, "agent.word_dropout", f"must be in [0, 1), got {self.word_dropout}")

@@ -32,7 +32,7 @@ import torch
 from torch.nn import functional as F
 
 from irobotics.agents.common.gumbel import gumbel_softmax
-from irobotics.agents.common.training import Batcher, save_interval, train_loop, window_means
+from irobotics.agents.common.training import Batcher, train_loop, window_means
 from irobotics.agents.vqg.attributes import attribute_head, attribute_loss, attribute_targets
 from irobotics.agents.vqg.generator import QuestionGenerator
 from irobotics.agents.vqg.model import LATENT_NOISE_CLAMP, RelatednessD, kl_uniform, prior_sample, sequence_discriminator
@@ -40,7 +40,6 @@ from irobotics.datasets.questions import tokenize
 
 log = logging.getLogger(__name__)
 
-DEFAULT_SAVE_EVERY = 500  # optimisation steps between train states (both phases) of a config without agent.save_every
 
 
 @torch.no_grad()
@@ -101,7 +100,7 @@ class Trainer:
         d_params = (list(self.d1.parameters()) if self.d1 else []) + (list(self.d2.parameters()) if self.d2 else [])
         self.d_params = d_params
         self.d_opt = torch.optim.Adam(d_params, lr=c.d_lr, betas=(0.5, 0.999)) if d_params else None
-        self.save_every = save_interval(c, default=DEFAULT_SAVE_EVERY)
+        self.save_every = c.save_every
         self.pre_step = 0
         self.step = 0
         self.elapsed = {"pretrain": 0.0, "vqg": 0.0}
