@@ -33,6 +33,7 @@ def test_checkers_and_bad_actions(env_id, kwargs):
             env.step(bad)
 
 
+@pytest.mark.slow
 def test_force_regulation_reaches_target_in_a_short_episode():
     env = ArmForceRegulationEnv(press_time=4.0, hold_after=2.0, steady_window=1.0, record=True)
     env.reset(seed=0)
@@ -47,6 +48,7 @@ def test_force_regulation_reaches_target_in_a_short_episode():
     assert abs(ft[t > t[-1] - 1.0].mean() - steady) < 0.2
 
 
+@pytest.mark.slow
 def test_surface_tracking_keeps_contact_and_follows_the_circle():
     env = ArmSurfaceTrackingEnv(press_time=4.0, settle_time=1.0, period=1.5, laps=1, record=True)
     env.reset(seed=0)
@@ -62,6 +64,7 @@ def test_surface_tracking_keeps_contact_and_follows_the_circle():
     assert np.sqrt(np.mean(xi**2)) < np.sqrt(np.mean(xt**2))  # |xi| < |x~| (eq. 29)
 
 
+@pytest.mark.slow
 def test_teaching_follows_a_small_push_stays_put_and_round_trips_through_lerobot(tmp_path):
     from irobotics.datasets import lerobot_io
     from irobotics.envs.arm.replay import replay
@@ -97,6 +100,7 @@ def test_bad_config_values_name_the_field():
         ArmForceRegulationEnv(ki_ratio=5.0)
 
 
+@pytest.mark.slow
 def test_eval_cli_runs_without_a_checkpoint(cli):
     short = ("experiment=arm_force_regulation", "env.press_time=0.3", "env.hold_after=0.2", "env.steady_window=0.1")
     refused = cli("eval.py", *short, "checkpoint=checkpoints/vqg", check=False)  # analytic: a checkpoint is an error

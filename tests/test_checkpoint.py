@@ -25,6 +25,7 @@ def saved(tmp_path):
     return path, DuelingDQNPolicy(net)
 
 
+@pytest.mark.slow
 def test_round_trip_in_a_fresh_process_gives_the_same_actions(saved, tmp_path):
     path, policy = saved
     obs = np.random.default_rng(0).random((64, 9)).astype(np.float32)
@@ -127,6 +128,7 @@ def test_published_checkpoints_load():
         assert policy.act(np.full(9, 0.5, np.float32)) in range(7)
 
 
+@pytest.mark.slow
 def test_every_published_checkpoint_verifies_and_builds():
     from .conftest import ROOT
 

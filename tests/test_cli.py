@@ -2,9 +2,12 @@
 
 import json
 
+import pytest
+
 from .conftest import TINY_DDQN
 
 
+@pytest.mark.slow
 def test_joblib_multirun_runs_every_seed(cli, tmp_path):
     proc = cli("train.py", "-m", "seed=0,1", "hydra/launcher=joblib", "hydra.launcher.n_jobs=2", *TINY_DDQN,
                f"paths.run_root={tmp_path}", timeout=600)

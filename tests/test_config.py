@@ -72,6 +72,7 @@ def test_cli_config_error_exits_before_work_with_a_message(cli, tmp_path):
     assert not any(tmp_path.rglob("checkpoint")), "no work may start on an invalid config"
 
 
+@pytest.mark.slow
 def test_cli_help_lists_the_groups(cli):
     out = cli("train.py", "--help").stdout
     for group in ("env:", "agent:", "logger:", "experiment:"):

@@ -5,6 +5,7 @@ bfloat16 top stage of predict against float64 products and the float32 path."""
 from pathlib import Path
 
 import numpy as np
+import pytest
 import torch
 import torch.nn.functional as F
 
@@ -81,6 +82,7 @@ def test_bf16_dot_error_bounds_bfloat16_products():
     assert online.bf16_dot_error(3200) < 0.013
 
 
+@pytest.mark.slow
 def test_bf16_top_stage_gives_the_float32_winners(monkeypatch):
     """predict's bfloat16 top stage recomputes in float32 every row whose two best classes are within the
     error bound: its winners equal the float32 path's on all 8,000 digits, while without that fallback some

@@ -25,6 +25,7 @@ def saved(tmp_path):
     return path, res, rl
 
 
+@pytest.mark.slow
 def test_round_trip_in_a_fresh_process(saved, tmp_path):
     path, res, rl = saved
     obs = np.random.default_rng(0).normal(size=(16, 22)).astype(np.float32)
@@ -51,6 +52,7 @@ def test_act_shapes_bounds_and_bad_obs(saved):
         p.act(np.full(22, np.nan))
 
 
+@pytest.mark.slow
 def test_train_and_eval_cli_tiny(cli, tmp_path):
     args = ["experiment=omni_residual", f"paths.run_root={tmp_path}", "progress=false", "logger.enabled=false",
             "env.duration=1.0", "env.alpha_tol=0.05", "agent.total_timesteps=320", "agent.learning_starts=160",
@@ -66,6 +68,7 @@ def test_train_and_eval_cli_tiny(cli, tmp_path):
     assert m2["eval_seeds"] == [2000000, 2000001] and m2["ise.regulation.smc_residual"] != m["ise.regulation.smc_residual"]
 
 
+@pytest.mark.slow
 def test_sac_training_resumes_from_its_snapshot(tmp_path):
     """A run stopped after its first snapshot continues from it: same weights at the resume point, the
     replay buffer kept, only the remaining transitions trained; a corrupt snapshot is a clear error."""

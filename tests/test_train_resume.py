@@ -25,6 +25,7 @@ class Killed(Exception):
     pass
 
 
+@pytest.mark.slow
 def test_resumed_training_equals_uninterrupted_training(tmp_path):
     torch.set_num_threads(1)
     full = DuelingDQNTrainer(ENV, AGENT, seed=3)
@@ -48,6 +49,7 @@ def test_resumed_training_equals_uninterrupted_training(tmp_path):
     assert full.result.episode_rewards == resumed.result.episode_rewards
 
 
+@pytest.mark.slow
 def test_train_writes_every_artefact_and_same_seed_gives_same_metrics(cli, tmp_path):
     runs = [run_dir_of(cli("train.py", *TINY_DDQN, f"paths.run_root={tmp_path / str(i)}", "seed=5")) for i in range(2)]
     d = runs[0]
@@ -64,6 +66,7 @@ def test_train_writes_every_artefact_and_same_seed_gives_same_metrics(cli, tmp_p
     assert meta["step"] == 3200 and meta["experiment"] == "homeostatic_ddqn" and meta["git_commit"]
 
 
+@pytest.mark.slow
 def test_cli_resume_after_kill(tmp_path):
     args = [a for a in TINY_DDQN if not a.startswith("agent.total_frames")] + ["agent.total_frames=40000", f"paths.run_root={tmp_path}"]
     proc = subprocess.Popen([sys.executable, str(ROOT / "train.py"), *args], cwd=ROOT, stdout=subprocess.PIPE,
@@ -96,6 +99,7 @@ def test_resume_of_a_folder_without_state_is_a_clear_error(cli, tmp_path):
     assert "train_state" in proc.stderr
 
 
+@pytest.mark.slow
 def test_sb3_dqn_snapshots_change_nothing_and_resume(tmp_path):
     """SB3 baseline: a run with snapshots equals one without (bitwise), and a rerun on its state
     directory continues from the saved step count with the earlier episode rewards kept."""
