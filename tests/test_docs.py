@@ -76,3 +76,27 @@ def test_modules_that_cite_equations_name_their_paper():
         if EQUATION.search(src) and not PAPERS.search(ast.get_docstring(ast.parse(src)) or ""):
             bad.append(path.relative_to(ROOT).as_posix())
     assert not bad, "modules citing equations without naming the paper in their docstring: " + ", ".join(bad)
+
+
+# the last numbered equation of each implemented paper in the journal text (../shared/papers)
+LAST_EQUATION = {"Wu": 8, "Tsai": 41, "Yu & Chen": 31, "Hwang": 3}
+
+
+def _covered(text: str) -> dict[str, set[int]]:
+    out: dict[str, set[int]] = {}
+    for line in text.splitlines():
+        cells = [c.strip() for c in line.strip().strip("|").split("|")]
+        if not line.startswith("| ") or len(cells) < 4 or "eq" not in cells[1]:
+            continue
+        nums = {int(x) for x in re.findall(r"\((\d+)\)", cells[1])}
+        for a, b in re.findall(r"\(?(\d+)\)?\s*[-\u2013]\s*\(?(\d+)\)?", cells[1]):
+            nums.update(range(int(a), int(b) + 1))
+        out.setdefault(cells[0], set()).update(nums)
+    return out
+
+
+def test_every_numbered_equation_has_a_row():
+    covered = _covered((ROOT / "docs" / "equations.md").read_text())
+    missing = {p: sorted(set(range(1, n + 1)) - covered.get(p, set())) for p, n in LAST_EQUATION.items()}
+    assert not any(missing.values()), f"equations without a row in docs/equations.md: {missing}"
+    assert _covered("| Wu | eqs. (1)-(3) | x | y |\n| Wu | eq. (5) | x | y |")["Wu"] == {1, 2, 3, 5}

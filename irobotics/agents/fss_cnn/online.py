@@ -40,7 +40,6 @@ from __future__ import annotations
 
 import functools
 import time
-from concurrent.futures import ThreadPoolExecutor
 from dataclasses import asdict, fields
 from pathlib import Path
 from typing import Any, Sequence
@@ -289,9 +288,8 @@ class FSSCNNClassifier:
     def _recall(self, x: np.ndarray, batch: int = 256, winners_only: bool = False) -> np.ndarray:
         """C3 responses (N, C) of centred patterns, batch by batch over the active planes' columns only.
         ``winners_only``: only the winning class of each row must be exact (the bfloat16 top stage of
-        :meth:`_c3`, if :attr:`bf16_top` allows). With several torch threads, the batches go to that many
-        Python threads running one torch thread each (the ops release the GIL): 1.4x faster than
-        intra-op threads for these small tensors."""
+        :meth:`_c3`, if :attr:`bf16_top` allows). The batches run one after the other on torch's intra-op
+        threads, as many as the caller set (``torch.set_num_threads``); nothing here changes that setting."""
         proto, _, _ = self._prototypes()
         on = torch.from_numpy(self._prototypes_on())
         use_bf16 = winners_only and self.uses_bf16_top()
@@ -303,18 +301,8 @@ class FSSCNNClassifier:
             for i, f in self.net.iter_features(x[lo: lo + batch], batch):
                 out[lo + i: lo + i + len(f)] = self._c3(f, on, total, proto.shape[1], on_bf16)
 
-        starts = range(0, len(x), batch)
-        workers = torch.get_num_threads()
-        if workers <= 1 or len(starts) <= 1:
-            for lo in starts:
-                recall_batch(lo)
-            return out
-        torch.set_num_threads(1)
-        try:
-            with ThreadPoolExecutor(workers) as pool:
-                list(pool.map(recall_batch, starts))
-        finally:
-            torch.set_num_threads(workers)
+        for lo in range(0, len(x), batch):
+            recall_batch(lo)
         return out
 
     def scores(self, patterns: Any) -> np.ndarray:
