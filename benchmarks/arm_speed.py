@@ -20,12 +20,11 @@ import time
 
 import mujoco
 import numpy as np
+from _common import write_result  # benchmarks/ is on sys.path when a script runs
 
 from irobotics.robots import ra605 as A
 from irobotics.robots.ra605._parallel import _threads
 from irobotics.robots.ra605.pinocchio_model import pinocchio_model
-
-from _common import write_result  # benchmarks/ is on sys.path when a script runs
 
 
 def best_rate(fn, n: int, repeats: int) -> float:

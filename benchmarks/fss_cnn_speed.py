@@ -24,11 +24,10 @@ from pathlib import Path
 
 import numpy as np
 import torch
+from _common import write_result  # benchmarks/ is on sys.path when a script runs
 
 import irobotics
 from irobotics.agents.fss_cnn import FSSCNNClassifier
-
-from _common import write_result  # benchmarks/ is on sys.path when a script runs
 
 
 def bench(clf, stream_x, stream_y, pred_x, updates: int, threads: int) -> dict:
@@ -69,8 +68,8 @@ def main() -> None:
     ap.add_argument("--threads", type=int, default=2, help="torch threads for batched prediction (updates use 1)")
     args = ap.parse_args()
     torch.set_num_threads(args.threads)
-    from irobotics.datasets.mnist import load_vendored
     from irobotics.datasets.laser_patterns import generate
+    from irobotics.datasets.mnist import load_vendored
 
     rows = {}
     load_start = os.getloadavg()

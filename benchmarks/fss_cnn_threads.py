@@ -21,13 +21,12 @@ from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
 import torch
+from _common import write_result  # benchmarks/ is on sys.path when a script runs
 
 import irobotics
 from irobotics.agents.fss_cnn.online import check_patterns
 from irobotics.datasets.laser_patterns import Deformation, generate
 from irobotics.datasets.mnist import load_vendored
-
-from _common import write_result  # benchmarks/ is on sys.path when a script runs
 
 
 def threaded_scores(clf, x: np.ndarray, one_torch_thread: bool, batch: int = 256) -> np.ndarray:

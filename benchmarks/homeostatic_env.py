@@ -16,11 +16,10 @@ import time
 
 import gymnasium
 import numpy as np
+from _common import write_result  # benchmarks/ is on sys.path when a script runs
 
 import irobotics.envs  # noqa: F401
 from irobotics.envs.homeostatic.env import HomeostaticVectorEnv
-
-from _common import write_result  # benchmarks/ is on sys.path when a script runs
 
 
 def throughput(env, n: int, seconds: float) -> float:

@@ -34,13 +34,12 @@ import argparse
 import time
 
 import numpy as np
+from _common import write_result  # benchmarks/ is on sys.path when a script runs
 
 from irobotics.envs.omni import metrics as M
 from irobotics.envs.omni.config import OmniConfig
 from irobotics.envs.omni.scenarios import eval_conditions
 from irobotics.envs.omni.sim import D_SCALE, ClosedLoop, rollout
-
-from _common import write_result  # benchmarks/ is on sys.path when a script runs
 
 SCENARIOS = ("regulation", "tracking")
 

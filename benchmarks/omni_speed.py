@@ -21,13 +21,12 @@ import platform
 import time
 
 import numpy as np
+from _common import write_result  # benchmarks/ is on sys.path when a script runs
 
 from irobotics.envs.omni.config import OmniConfig
-from irobotics.robots.omni.plant import rk4_step
 from irobotics.envs.omni.scenarios import train_conditions
 from irobotics.envs.omni.sim import ClosedLoop, pdc_design
-
-from _common import write_result  # benchmarks/ is on sys.path when a script runs
+from irobotics.robots.omni.plant import rk4_step
 
 TARGET = 1_000_000
 

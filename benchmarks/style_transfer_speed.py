@@ -19,11 +19,10 @@ import time
 from pathlib import Path
 
 import torch
+from _common import write_result  # benchmarks/ is on sys.path when a script runs
 
 import irobotics
 from irobotics.datasets.yelp import load_vendored
-
-from _common import write_result  # benchmarks/ is on sys.path when a script runs
 
 ROOT = Path(__file__).resolve().parents[1]
 CHECKPOINTS = {"style_transfer": ROOT / "checkpoints/style_transfer", "style_transfer_paper": ROOT / "checkpoints/style_transfer_paper"}

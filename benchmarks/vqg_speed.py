@@ -17,11 +17,10 @@ import time
 
 import numpy as np
 import torch
+from _common import write_result  # benchmarks/ is on sys.path when a script runs
 
 import irobotics
 from irobotics.datasets.vqg_splits import make_split, split_seed
-
-from _common import write_result  # benchmarks/ is on sys.path when a script runs
 
 TARGET_S = 0.5
 

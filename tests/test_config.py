@@ -4,8 +4,8 @@ import pytest
 from hydra import compose, initialize_config_dir
 
 from irobotics.config import validate
-from irobotics.schemas import register_all
 from irobotics.errors import ConfigError
+from irobotics.schemas import register_all
 
 from .conftest import ROOT
 

@@ -5,8 +5,8 @@ import numpy as np
 import pytest
 
 import irobotics.envs  # noqa: F401
-from irobotics.envs.terrain.env import RESPONSE, ClassProbabilities, ResponsePolicy, TerrainPatrolEnv
 from irobotics.datasets.laser_patterns import CLASSES, Scene, generate, paper_set, render
+from irobotics.envs.terrain.env import RESPONSE, ClassProbabilities, ResponsePolicy, TerrainPatrolEnv
 
 
 def test_paper_set_has_the_twelve_patterns_of_simulation_1():
@@ -34,7 +34,8 @@ def test_generator_is_seeded_and_balanced():
     a, ya = generate(40, 5)
     b, yb = generate(40, 5)
     c, _ = generate(40, 6)
-    np.testing.assert_array_equal(a, b); np.testing.assert_array_equal(ya, yb)
+    np.testing.assert_array_equal(a, b)
+    np.testing.assert_array_equal(ya, yb)
     assert not np.array_equal(a, c)
     assert np.bincount(ya, minlength=4).tolist() == [10, 10, 10, 10]
 
@@ -57,7 +58,9 @@ def test_rewards_and_crash_termination():
         right = RESPONSE[info["terrain_ahead"]]
         obs, r, term, trunc, info2 = env.step(right)
         assert r == 1.0 and info2["correct"] and not term
-        total += r; steps += 1; info = info2
+        total += r
+        steps += 1
+        info = info2
         if trunc:
             break
     assert steps == 5 and total == 5.0

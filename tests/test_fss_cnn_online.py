@@ -123,8 +123,12 @@ def test_mnist_errors_on_missing_or_altered_files(tmp_path):
 
 
 def test_any_idx_pair_plain_or_gz(tmp_path):
-    imgs = np.zeros((3, 28, 28), np.uint8); imgs[:, 10:18, 13:15] = 255
-    header = lambda magic, shape: bytes([0, 0, 8, magic]) + b"".join(int(s).to_bytes(4, "big") for s in shape)
+    imgs = np.zeros((3, 28, 28), np.uint8)
+    imgs[:, 10:18, 13:15] = 255
+
+    def header(magic, shape):
+        return bytes([0, 0, 8, magic]) + b"".join(int(s).to_bytes(4, "big") for s in shape)
+
     (tmp_path / "i.idx").write_bytes(header(3, imgs.shape) + imgs.tobytes())
     with gzip.open(tmp_path / "l.idx.gz", "wb") as f:
         f.write(header(1, (3,)) + bytes([1, 7, 9]))

@@ -3,8 +3,16 @@
 import numpy as np
 import pytest
 
-from irobotics.agents.fss_cnn.sos import (Stage, geometric_mean_center, hamming_distance_score, hamming_scores, match_score,
-                                          maxnet, maxnet_step, normalized_weights)
+from irobotics.agents.fss_cnn.sos import (
+    Stage,
+    geometric_mean_center,
+    hamming_distance_score,
+    hamming_scores,
+    match_score,
+    maxnet,
+    maxnet_step,
+    normalized_weights,
+)
 
 W = np.array([[1, 1, 0, 0], [1, 1, 1, 1], [0, 0, 1, 0]])
 X = np.array([1, 1, 0, 0])
@@ -56,11 +64,14 @@ def test_maxnet_eta_bound():
 
 
 def test_match_score_and_geometric_mean_centring():
-    h = np.zeros((5, 5)); h[2, :] = 1
-    v = np.zeros((5, 5)); v[:, 2] = 1
+    h = np.zeros((5, 5))
+    h[2, :] = 1
+    v = np.zeros((5, 5))
+    v[:, 2] = 1
     assert match_score(h.ravel(), h.ravel()[None])[0] == pytest.approx(1.0)
     assert match_score(h.ravel(), v.ravel()[None])[0] == pytest.approx(0.0, abs=1e-12)  # perpendicular lines through one pixel
-    off = np.zeros((5, 5)); off[0, 0:3] = 1
+    off = np.zeros((5, 5))
+    off[0, 0:3] = 1
     c = geometric_mean_center(off)
     ys, xs = np.nonzero(c)
     assert ys.mean() == 2 and xs.mean() == 2 and c.sum() == 3

@@ -4,9 +4,9 @@ V = e'Pe decreases along simulated trajectories, and infeasible requests fail wi
 import numpy as np
 import pytest
 
+from irobotics.control.omni.ts_fuzzy import LMIInfeasibleError, augment, design_pdc, vertices
 from irobotics.envs.omni.config import OmniConfig
 from irobotics.robots.omni.plant import PlantParams
-from irobotics.control.omni.ts_fuzzy import LMIInfeasibleError, augment, design_pdc, vertices
 
 
 @pytest.fixture(scope="module")
@@ -51,8 +51,8 @@ def test_every_rule_vertex_is_stable_with_the_decay_rate(design):
 
 
 def test_lyapunov_function_decreases_along_simulated_trajectories(design):
-    from irobotics.robots.omni.plant import BatchPlant, rk4_step
     from irobotics.control.omni.ts_fuzzy import PDCController
+    from irobotics.robots.omni.plant import BatchPlant, rk4_step
 
     ctrl = PDCController(design)
     rng = np.random.default_rng(0)

@@ -5,10 +5,8 @@ import math
 import numpy as np
 import pytest
 
-from irobotics.robots.omni.plant import (BatchPlant, Disturbance, PlantParams, SumOfSines, accel, check_finite,
-                                       perturbed, rk4_step)
 from irobotics.control.omni.ts_fuzzy import check_memberships, memberships, vertices
-from irobotics.robots.omni.plant import A_matrix
+from irobotics.robots.omni.plant import A_matrix, BatchPlant, Disturbance, PlantParams, SumOfSines, accel, check_finite, perturbed, rk4_step
 
 # by hand from Table II: J = I_w + m r^2 = 0.02108 + 9.4 * 0.0245^2 = 0.02672235
 A1_HAND = -5.983e-6 / 0.02672235  # -2.23895e-4

@@ -74,13 +74,14 @@ def test_sac_training_resumes_from_its_snapshot(tmp_path):
     replay buffer kept, only the remaining transitions trained; a corrupt snapshot is a clear error."""
     from dataclasses import replace
 
+    from stable_baselines3 import SAC
+
+    from irobotics.agents.common.sb3 import load_snapshot
     from irobotics.agents.residual.config import SACResidualConfig
     from irobotics.agents.residual.train import train_sac
-    from irobotics.agents.common.sb3 import load_snapshot
     from irobotics.envs.omni.config import OmniConfig
     from irobotics.envs.omni.envs import make_vec_env
     from irobotics.errors import CheckpointError
-    from stable_baselines3 import SAC
 
     env = OmniConfig(duration=1.0, alpha_tol=0.05)
     agent = SACResidualConfig(total_timesteps=192, learning_starts=64, num_envs=16, batch_size=32, net_arch=[16, 16],
@@ -111,8 +112,8 @@ def test_policy_trained_with_the_disturbance_prediction_takes_25_values(tmp_path
     from hydra import compose, initialize_config_dir
 
     from irobotics.config import validate
-    from irobotics.schemas import register_all
     from irobotics.errors import CheckpointError
+    from irobotics.schemas import register_all
     from irobotics.tasks.omni import _load
 
     torch.manual_seed(1)

@@ -3,12 +3,12 @@
 import numpy as np
 import pytest
 
+from irobotics.control.omni.smc import FuzzySMC
 from irobotics.envs.omni import metrics as M
 from irobotics.envs.omni.config import OmniConfig
-from irobotics.robots.omni.plant import PlantParams
 from irobotics.envs.omni.scenarios import eval_conditions
 from irobotics.envs.omni.sim import rollout
-from irobotics.control.omni.smc import FuzzySMC
+from irobotics.robots.omni.plant import PlantParams
 
 
 def test_control_law_by_hand():

@@ -20,6 +20,7 @@ def dev():
     return load_vendored()["dev"]
 
 
+@pytest.mark.slow
 def test_train_and_eval_cli(cli, tmp_path):
     import json
 

@@ -330,6 +330,7 @@ def test_published_checkpoint_asks_true_diverse_questions():
     assert m.generate(d["images"][0], 100, seed=0) == gen[0]
 
 
+@pytest.mark.slow
 def test_cli_train_and_eval_tiny(cli, tmp_path):
     from tests.conftest import run_dir_of
 
@@ -351,6 +352,7 @@ def test_cli_train_and_eval_tiny(cli, tmp_path):
     assert bad.returncode == 2 and "agent.latent_classes" in bad.stderr
 
 
+@pytest.mark.slow
 def test_republish_with_perception_check_fits_the_head_and_turns_it_on(tmp_path):
     from irobotics.tasks.vqg import republish_with_perception_check
 

@@ -10,7 +10,6 @@ Section VII-A / VIII-A give the numbers quoted here).
 
 from __future__ import annotations
 
-
 import numpy as np
 
 from irobotics.config import RunConfig
@@ -168,8 +167,8 @@ def _surface(cfg: RunConfig, run: Run):
 
 def _teaching(cfg: RunConfig, run: Run):
     from irobotics.datasets import lerobot_io
-    from irobotics.envs.arm.replay import replay
     from irobotics.envs.arm.envs import ArmCompliantTeachingEnv
+    from irobotics.envs.arm.replay import replay
 
     c = cfg.env
     env, tr = _episode(ArmCompliantTeachingEnv, c)

@@ -25,10 +25,10 @@ from tqdm import tqdm
 from irobotics.agents.fss_cnn.active import present_actively
 from irobotics.agents.fss_cnn.baselines import HammingClusterer, NearestNeighbour, predict_small_cnn, train_small_cnn
 from irobotics.agents.fss_cnn.config import FSSCNNConfig
-from irobotics.datasets.config import DigitsDataConfig, TerrainDataConfig
 from irobotics.agents.fss_cnn.online import FSSCNNClassifier
 from irobotics.agents.loading import load_checkpoint
 from irobotics.config import RunConfig
+from irobotics.datasets.config import DigitsDataConfig, TerrainDataConfig
 from irobotics.errors import ConfigError
 from irobotics.evaluation import checkpoint_path, score_targets, targets_met
 from irobotics.report import markdown_table, save_figure, targets_table
@@ -264,7 +264,8 @@ def _evaluate_terrain(cfg: RunConfig, run: Run, clf, path: Path) -> dict:
     for i in range(12):
         sim.learn(px[i], int(py[i]))
         if i + 1 in (4, 8, 12):
-            snaps.append((i + 1, sim.stage1.active_weights().copy(), sim.n_clusters, sim.bank[sim.stage3.active[sim.assign]].copy() if len(sim.assign) else None))
+            top = sim.bank[sim.stage3.active[sim.assign]].copy() if len(sim.assign) else None
+            snaps.append((i + 1, sim.stage1.active_weights().copy(), sim.n_clusters, top))
     tx, ty = test_set(_eval_seed(cfg))
     responses = sim.scores(tx)
     _sim1_figures(run.dir, px, py, snaps, tx, ty, responses, CLASSES, cfg.agent.seed_cell)

@@ -25,9 +25,9 @@ import numpy as np
 
 from irobotics.agents.common.bleu import corpus_bleu
 from irobotics.agents.style_transfer.config import CrossAlignedConfig, MaskInfillConfig, StyleEvaluatorsConfig
-from irobotics.datasets.config import YelpDataConfig
 from irobotics.checkpoint import repo_path
 from irobotics.config import RunConfig
+from irobotics.datasets.config import YelpDataConfig
 from irobotics.errors import CheckpointError, ConfigError
 from irobotics.evaluation import checkpoint_path, score_targets, targets_met
 from irobotics.report import markdown_table, targets_table

@@ -22,13 +22,13 @@ from pathlib import Path
 import numpy as np
 import torch
 
+from irobotics.agents.loading import load_checkpoint
 from irobotics.agents.vqg.config import VQGConfig
-from irobotics.datasets.config import VQGScenesConfig
 from irobotics.agents.vqg.generator import QuestionGenerator
 from irobotics.agents.vqg.metrics import frame_true, score_images
-from irobotics.agents.loading import load_checkpoint
 from irobotics.checkpoint import read_checkpoint
 from irobotics.config import RunConfig
+from irobotics.datasets.config import VQGScenesConfig
 from irobotics.errors import ConfigError
 from irobotics.evaluation import checkpoint_path, score_targets, targets_met
 from irobotics.report import line_plot, markdown_table, save_figure, targets_table
@@ -37,6 +37,7 @@ from irobotics.run import Run
 log = logging.getLogger(__name__)
 ROOT = Path(__file__).resolve().parents[2]
 QUALITY = ("dm", "ri", "rs", "distinct_per_image")
+SCORED = (*QUALITY, "distinct_meanings_per_image", "parsed", "bleu", "oracle_bleu")  # what each ablation reports
 
 
 def _check(cfg: RunConfig) -> tuple[VQGConfig, VQGScenesConfig]:
@@ -234,7 +235,7 @@ def evaluate(cfg: RunConfig, run: Run, checkpoint=None) -> dict:
         s = score_images(other.generate_batch(test["images"], n, seed), test["graphs"], test["questions"])
         ablations[name] = {"checkpoint": str(p), "decode": other.cfg.decode, "temperature": other.cfg.temperature,
                            "min_logprob": other.cfg.min_logprob,
-                           **{k: s[k] for k in ("dm", "ri", "rs", "distinct_per_image", "distinct_meanings_per_image", "parsed", "bleu", "oracle_bleu")},
+                           **{k: s[k] for k in SCORED},
                            "training": read_checkpoint(p).meta.get("training", {})}
     if model.cfg.verify:  # the same weights without the perception check, decoded as chosen without it
         plain = dict(result["training"].get("decode_without_verify") or {})
@@ -243,7 +244,7 @@ def evaluate(cfg: RunConfig, run: Run, checkpoint=None) -> dict:
             setattr(model.cfg, k, v)
         s = score_images(model.generate_batch(test["images"], n, seed), test["graphs"], test["questions"])
         ablations["without_perception_check"] = {"checkpoint": str(path), **{k: getattr(model.cfg, k) for k in ("decode", "temperature", "min_logprob")},
-                                                 **{k: s[k] for k in ("dm", "ri", "rs", "distinct_per_image", "distinct_meanings_per_image", "parsed", "bleu", "oracle_bleu")}}
+                                                 **{k: s[k] for k in SCORED}}
         for k, v in saved.items():
             setattr(model.cfg, k, v)
     result["ablations"] = ablations
@@ -337,7 +338,8 @@ def _report(cfg: RunConfig, r: dict, k: int, target_rows: list[dict]) -> str:
             if tr.get(key):
                 lines += [f"Decoding chosen on 200 validation scenes{', ' + title if title else ''}:", "",
                           markdown_table(["decode", "temperature", "min log-prob", "DM", "RI", "RS", "distinct", "BLEU", "targets met"],
-                                         [[x["decode"], x["temperature"], x.get("min_logprob"), x["dm"], x["ri"], x["rs"], x["distinct_per_image"], x["bleu"], x["targets_met"]]
+                                         [[x["decode"], x["temperature"], x.get("min_logprob"), x["dm"], x["ri"], x["rs"],
+                                           x["distinct_per_image"], x["bleu"], x["targets_met"]]
                                           for x in tr[key]]), ""]
     if "real_data" in r:
         rd = r["real_data"]

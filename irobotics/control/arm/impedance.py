@@ -23,6 +23,7 @@ from scipy.linalg import expm
 from irobotics.robots import ra605
 from irobotics.robots.ra605 import DEFAULT, ArmParams
 
+
 class ImpedanceFilter:
     """y = F(D) f with F(D) = c_f K_d [M_d D^2 + B_d D + K_d]^{-1} per axis (eq. 24), exact ZOH."""
 

@@ -16,6 +16,7 @@ import numpy as np
 from irobotics.robots import ra605
 from irobotics.robots.ra605 import DEFAULT, ArmParams
 
+
 class TeachingController:
     """Torque-mode compliance teaching (Fig. 5): gravity + friction compensation + inward dynamics."""
 

@@ -21,8 +21,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from irobotics.robots.omni.plant import PlantParams
 from irobotics.control.omni.ts_fuzzy import check_centres, memberships, vertices
+from irobotics.robots.omni.plant import PlantParams
 
 
 def sat(x: np.ndarray) -> np.ndarray:

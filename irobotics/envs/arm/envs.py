@@ -24,17 +24,16 @@ Actions that are not finite, of the wrong shape, or outside [-1, 1]: ``ValueErro
 from __future__ import annotations
 
 import math
-from dataclasses import asdict, fields
+from dataclasses import asdict
 
 import gymnasium
 import mujoco
 import numpy as np
 from gymnasium import spaces
 
-from irobotics.robots import ra605
+from irobotics.control.arm import HOME, JointPID, PIDGains, PIImpedanceController, TeachingController, joint_inertia
 from irobotics.envs.arm.config import ArmForceConfig, ArmSurfaceConfig, ArmTeachingConfig
-from irobotics.control.arm import (HOME, JointPID, PIDGains, PIImpedanceController, TeachingController,
-                                            joint_inertia)
+from irobotics.robots import ra605
 
 OBS_DIM = 20
 

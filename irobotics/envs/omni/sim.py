@@ -42,12 +42,13 @@ level, without the analytic priors).
 from __future__ import annotations
 
 import functools
+
 import numpy as np
 
-from irobotics.robots.omni.plant import PlantParams, check_finite, rk4_step
-from irobotics.envs.omni.scenarios import Conditions
 from irobotics.control.omni.smc import FuzzySMC, sat
 from irobotics.control.omni.ts_fuzzy import PDCController, design_from_config, memberships
+from irobotics.envs.omni.scenarios import Conditions
+from irobotics.robots.omni.plant import PlantParams, check_finite, rk4_step
 
 OBS_DIM = 22  # without the disturbance prediction (env.dhat_lead = 0)
 
@@ -239,7 +240,7 @@ class ClosedLoop:
         return self.obs(), reward
 
     def obs(self) -> np.ndarray:
-        c, t = self.cfg, self.t
+        c = self.cfg
         v, z = self.S[:, 3:6], self.S[:, 6:9]
         ra = self._ref_at()
         r = ra.r

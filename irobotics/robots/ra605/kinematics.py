@@ -43,8 +43,7 @@ import numpy as np
 from irobotics.robots.ra605 import _soa as S
 from irobotics.robots.ra605._parallel import _map_chunks
 from irobotics.robots.ra605._soa import NumpyBackend, ScalarBackend
-from irobotics.robots.ra605.params import (DEFAULT, N_BRANCHES, N_JOINTS, ArmParams, IKError, _as_q, _rnea_constants,
-                                           check_joint_limits, within_limits)
+from irobotics.robots.ra605.params import DEFAULT, N_BRANCHES, N_JOINTS, ArmParams, IKError, _as_q, _rnea_constants, check_joint_limits, within_limits
 
 
 # forward kinematics, eqs. (1)-(2)

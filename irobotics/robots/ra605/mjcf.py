@@ -16,6 +16,7 @@ import numpy as np
 
 from irobotics.robots.ra605.params import DEFAULT, N_JOINTS, ArmParams
 
+
 # MuJoCo model
 @dataclass(frozen=True)
 class ContactSpec:
