@@ -35,3 +35,14 @@ def run_dir_of(proc: subprocess.CompletedProcess) -> Path:
         if "run directory: " in line:
             return Path(line.split("run directory: ", 1)[1].strip())
     raise AssertionError(f"no run directory printed:\n{proc.stdout[-2000:]}")
+
+
+@pytest.fixture(scope="module")
+def one_torch_thread():
+    """One torch thread for a module's tests (the small models run faster so on the shared 2 cores)."""
+    import torch
+
+    before = torch.get_num_threads()
+    torch.set_num_threads(1)
+    yield
+    torch.set_num_threads(before)

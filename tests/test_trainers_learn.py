@@ -13,17 +13,9 @@ import irobotics
 
 from .conftest import ROOT
 
-pytestmark = pytest.mark.slow
+pytestmark = [pytest.mark.slow, pytest.mark.usefixtures("one_torch_thread")]
 
 EVAL_SEED = 1_000_000  # held-out seeds / noise seed, as in the experiment configs' eval.seed_base
-
-
-@pytest.fixture(autouse=True, scope="module")
-def _one_thread():
-    before = torch.get_num_threads()
-    torch.set_num_threads(1)
-    yield
-    torch.set_num_threads(before)
 
 
 # -- homeostatic robot: Dueling DQN (torchrl) and SB3's DQN ------------------------------------
