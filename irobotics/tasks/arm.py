@@ -16,7 +16,7 @@ from irobotics.config import RunConfig
 from irobotics.envs.arm.config import ArmForceConfig, ArmSurfaceConfig, ArmTeachingConfig
 from irobotics.errors import ConfigError
 from irobotics.evaluation import NO_CHECKPOINT, checkpoint_path, score_targets, targets_met
-from irobotics.report import line_plot, markdown_table, targets_table
+from irobotics.report import figure, line_plot, markdown_table, save_figure, targets_table
 from irobotics.run import Run
 
 
@@ -113,10 +113,6 @@ def _force(cfg: RunConfig, run: Run):  # noqa: N806 (PAPER: the paper's figures,
 
 
 def _surface(cfg: RunConfig, run: Run):
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
 
     from irobotics.envs.arm.envs import ArmSurfaceTrackingEnv
 
@@ -138,7 +134,7 @@ def _surface(cfg: RunConfig, run: Run):
         "kept_contact": bool((f[circ] > 0).all()),
     }
     m["impedance_error_below_position_error"] = m["impedance_error_rmse_mm"] < m["position_error_eq29_rmse_mm"]
-    fig, ax = plt.subplots(figsize=(4.5, 4.5), dpi=110)
+    fig, ax = figure(figsize=(4.5, 4.5), dpi=110)
     ax.plot(tr["x_r"][circ, 0], tr["x_r"][circ, 1], "--", label="reference x_r")
     ax.plot(tr["x"][circ, 0], tr["x"][circ, 1], label="TCP x")
     ax.set_aspect("equal")
@@ -146,9 +142,7 @@ def _surface(cfg: RunConfig, run: Run):
     ax.set_ylabel("y (m)")
     ax.set_title("Circular trajectory on the surface (cf. Fig. 7(a))")
     ax.legend(fontsize=8)
-    fig.tight_layout()
-    fig.savefig(run.dir / "circle.png")
-    plt.close(fig)
+    save_figure(fig, run.dir / "circle.png")
     line_plot(run.dir / "errors.png", t[circ], {"|x_d - x| (eq. 29)": xt[circ] * 1e3, "|xi| impedance error": xi[circ] * 1e3,
                                                 "|x - x_r| in the plane": exy[circ] * 1e3},
               title="Position and impedance errors (cf. Fig. 7(b))", xlabel="time (s)", ylabel="mm")

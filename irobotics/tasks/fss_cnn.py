@@ -31,7 +31,7 @@ from irobotics.config import RunConfig
 from irobotics.datasets.config import DigitsDataConfig, TerrainDataConfig
 from irobotics.errors import ConfigError
 from irobotics.evaluation import checkpoint_path, score_targets, targets_met
-from irobotics.report import markdown_table, save_figure, targets_table
+from irobotics.report import figure, markdown_table, save_figure, targets_table
 from irobotics.run import Run
 
 log = logging.getLogger(__name__)
@@ -132,12 +132,8 @@ def _summ(curves: dict[int, list[float]]) -> dict:
 
 
 def _curve_plot(path: Path, budgets, series: dict[str, tuple[np.ndarray, np.ndarray]], title: str, hlines=None):
-    import matplotlib
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    fig, ax = plt.subplots(figsize=(7, 3.8), dpi=110)
+    fig, ax = figure(figsize=(7, 3.8), dpi=110)
     for name, (m, s) in series.items():
         ax.errorbar(budgets, m, yerr=s, marker="o", capsize=3, label=name, linewidth=1.3)
     for label, y in (hlines or {}).items():
@@ -300,19 +296,15 @@ def _evaluate_terrain(cfg: RunConfig, run: Run, clf, path: Path) -> dict:
 
 
 def _sim1_figures(out: Path, px, py, snaps, tx, ty, responses, classes, k) -> None:
-    import matplotlib
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    fig, axes = plt.subplots(1, 12, figsize=(14, 1.6), dpi=100)
+    fig, axes = figure(1, 12, figsize=(14, 1.6), dpi=100)
     for i, ax in enumerate(axes):
         ax.imshow(px[i], cmap="gray_r")
         ax.set_title(f"{i + 1} {classes[py[i]]}", fontsize=7)
         ax.axis("off")
     save_figure(fig, out / "sim1_paper_patterns.png")
     width = max(len(w) for _, w, _, _ in snaps)
-    fig, axes = plt.subplots(len(snaps), max(width, 1), figsize=(max(width, 1) * 0.7 + 1, 1.0 * len(snaps) + 0.6), dpi=100, squeeze=False)
+    fig, axes = figure(len(snaps), max(width, 1), figsize=(max(width, 1) * 0.7 + 1, 1.0 * len(snaps) + 0.6), dpi=100, squeeze=False)
     for r, (n, w, c, _) in enumerate(snaps):
         for j in range(axes.shape[1]):
             ax = axes[r, j]
@@ -321,7 +313,7 @@ def _sim1_figures(out: Path, px, py, snaps, tx, ty, responses, classes, k) -> No
                 ax.imshow(w[j].reshape(k, k), cmap="gray_r", vmin=0, vmax=1)
         axes[r, 0].set_title(f"after {n} patterns: clusters {c}", fontsize=8, loc="left")
     save_figure(fig, out / "sim1_features.png")
-    fig, axes = plt.subplots(2, len(tx), figsize=(2.6 * len(tx), 4.2), dpi=100)
+    fig, axes = figure(2, len(tx), figsize=(2.6 * len(tx), 4.2), dpi=100)
     for i in range(len(tx)):
         axes[0, i].imshow(tx[i], cmap="gray_r")
         axes[0, i].set_title(f"test: {classes[ty[i]]}", fontsize=9)

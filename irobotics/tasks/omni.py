@@ -28,7 +28,7 @@ from irobotics.envs.omni.scenarios import SCENARIOS, eval_conditions
 from irobotics.envs.omni.sim import obs_dim, pdc_design, rollout
 from irobotics.errors import CheckpointError, ConfigError
 from irobotics.evaluation import checkpoint_path, score_targets, targets_met
-from irobotics.report import markdown_table, save_figure, targets_table
+from irobotics.report import figure, markdown_table, save_figure, targets_table
 from irobotics.run import Run
 
 log = logging.getLogger(__name__)
@@ -208,15 +208,11 @@ LABEL = {"pdc": "T-S fuzzy PDC", "smc": "T-S fuzzy SMC", "smc_prior": "fuzzy SMC
 
 
 def _figures(d: Path, env: OmniConfig, nominal: dict, per: dict, ctrls: dict) -> list[tuple[str, str]]:
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
 
     figs = []
 
     def panels(fname, title, sc, key, robot, names, ylabels, ref=True):
-        fig, axs = plt.subplots(3, 1, figsize=(7, 6.5), dpi=110, sharex=True)
+        fig, axs = figure(3, 1, figsize=(7, 6.5), dpi=110, sharex=True)
         for k, ax in enumerate(axs):
             for name in names:
                 tr = nominal[(sc, name)]
@@ -239,7 +235,7 @@ def _figures(d: Path, env: OmniConfig, nominal: dict, per: dict, ctrls: dict) ->
     panels("fig09_11_tracking_velocity.png", "Path tracking, figure eight: velocities (cf. Figs. 9-11)", "tracking", "v", 1,
            names, vel)
     panels("tracking_u.png", "Path tracking, figure eight: u", "tracking", "u", 1, names, ["u1", "u2", "u3"], ref=False)
-    fig, axs = plt.subplots(1, 2, figsize=(9, 4.3), dpi=110)
+    fig, axs = figure(1, 2, figsize=(9, 4.3), dpi=110)
     for robot, ax, nm in ((0, axs[0], "circle"), (1, axs[1], "figure eight")):
         tr = nominal[("tracking", names[0])]
         ax.plot(tr["p_ref"][:, robot, 0], tr["p_ref"][:, robot, 1], "k--", lw=1, label="reference")
@@ -253,7 +249,7 @@ def _figures(d: Path, env: OmniConfig, nominal: dict, per: dict, ctrls: dict) ->
         ax.grid(alpha=0.3)
     axs[0].legend(fontsize=7)
     _save(fig, d, "fig12_path.png", "Path tracking: x-y paths (cf. Fig. 12)", figs)
-    fig, axs = plt.subplots(1, 2, figsize=(9, 3.6), dpi=110)
+    fig, axs = figure(1, 2, figsize=(9, 3.6), dpi=110)
     for ax, sc, robot in ((axs[0], "regulation", 0), (axs[1], "tracking", 1)):
         for name in names:
             tr = nominal[(sc, name)]
@@ -264,7 +260,7 @@ def _figures(d: Path, env: OmniConfig, nominal: dict, per: dict, ctrls: dict) ->
         ax.grid(alpha=0.3)
     axs[0].legend(fontsize=7)
     _save(fig, d, "fig13_ise.png", "Integral square error (cf. Fig. 13)", figs)
-    fig, axs = plt.subplots(1, 2, figsize=(10, 3.6), dpi=110)
+    fig, axs = figure(1, 2, figsize=(10, 3.6), dpi=110)
     for ax, sc in zip(axs, SCENARIOS):
         n = len(per[(sc, "smc")]["ise"])
         w = 0.8 / len(names)

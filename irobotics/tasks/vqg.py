@@ -31,7 +31,7 @@ from irobotics.config import RunConfig
 from irobotics.datasets.config import VQGScenesConfig
 from irobotics.errors import ConfigError
 from irobotics.evaluation import checkpoint_path, score_targets, targets_met
-from irobotics.report import line_plot, markdown_table, save_figure, targets_table
+from irobotics.report import figure, line_plot, markdown_table, save_figure, targets_table
 from irobotics.run import Run
 
 log = logging.getLogger(__name__)
@@ -272,16 +272,12 @@ def evaluate(cfg: RunConfig, run: Run, checkpoint=None) -> dict:
 
 def _examples_figure(path: Path, test: dict, gen, k: int) -> None:
     """Paper Fig. 10: test images with their generated questions (red: not true in the scene)."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
 
     from irobotics.datasets.questions import parse
 
     cols = 2
     rows = (k + cols - 1) // cols
-    fig, axes = plt.subplots(rows, 2 * cols, figsize=(13, 3.3 * rows), dpi=100, gridspec_kw={"width_ratios": [1, 2.2] * cols}, squeeze=False)
+    fig, axes = figure(rows, 2 * cols, figsize=(13, 3.3 * rows), dpi=100, gridspec_kw={"width_ratios": [1, 2.2] * cols}, squeeze=False)
     for i in range(rows * cols):
         r, c = divmod(i, cols)
         ax_img, ax_txt = axes[r, 2 * c], axes[r, 2 * c + 1]
