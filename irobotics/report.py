@@ -72,9 +72,11 @@ def line_plot(path: Path, x: Sequence[float], series: Mapping[str, Sequence[floa
 
 def targets_table(rows: list[dict]) -> str:
     """The rows of :func:`irobotics.evaluation.score_targets` as a table."""
+    def needs(r: dict) -> str:  # "> rsr.greedy (0.9946)" against another metric, ">= 0.9995" against a value
+        return f"{r['op']} {r['against']}" + (f" ({fmt(r['threshold'])})" if r["against"] != f"{r['threshold']:g}" else "")
+
     return markdown_table(["target", "measured", "needs", "met"],
-                          [[r["name"], r["measured"], f"{r['op']} {r['against']}" if r["against"] != f"{r['threshold']:g}"
-                            else f"{r['op']} {r['threshold']:g}", "yes" if r["met"] else "NO"] for r in rows])
+                          [[r["name"], r["measured"], needs(r), "yes" if r["met"] else "NO"] for r in rows])
 
 
 class Report:
