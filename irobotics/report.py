@@ -73,10 +73,10 @@ def line_plot(path: Path, x: Sequence[float], series: Mapping[str, Sequence[floa
 def targets_table(rows: list[dict]) -> str:
     """The rows of :func:`irobotics.evaluation.score_targets` as a table."""
     def needs(r: dict) -> str:  # "> rsr.greedy (0.9946)" against another metric, ">= 0.9995" against a value
-        return f"{r['op']} {r['against']}" + (f" ({fmt(r['threshold'])})" if r["against"] != f"{r['threshold']:g}" else "")
+        return f"{r['op']} {r['against']}" + (f" ({r['threshold']:.6g})" if r["against"] != f"{r['threshold']:g}" else "")
 
-    return markdown_table(["target", "measured", "needs", "met"],
-                          [[r["name"], r["measured"], needs(r), "yes" if r["met"] else "NO"] for r in rows])
+    return markdown_table(["target", "measured", "needs", "met"],  # 6 significant digits: 0.99995 is not 1.0000
+                          [[r["name"], f"{r['measured']:.6g}", needs(r), "yes" if r["met"] else "NO"] for r in rows])
 
 
 class Report:

@@ -37,7 +37,9 @@ def test_targets_against_values_and_other_metrics():
         TargetConfig(name="optional", metric="rsr.random", op="<", value=0.9, required=False),
     ])
     assert targets_met(rows) == {"high": True, "beats_greedy": True, "smc_below_pdc": False, "nan_never_met": False}
-    assert "> rsr.greedy (0.9900)" in targets_table(rows) and "| smc_below_pdc | 3.1000 | < ise.tracking.smc (0.2000) | NO |" in targets_table(rows)
+    table = targets_table(rows)
+    assert "| high | 0.9999 | >= 0.9995 | yes |" in table and "> rsr.greedy (0.99)" in table
+    assert "| smc_below_pdc | 3.1 | < ise.tracking.smc (0.2) | NO |" in table
     with pytest.raises(ConfigError, match=r"eval.targets.typo: metric 'rsr.ddqq'"):
         score_targets(METRICS, [TargetConfig(name="typo", metric="rsr.ddqq", value=1.0)])
     with pytest.raises(ConfigError, match="exactly one of value"):
