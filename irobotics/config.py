@@ -45,8 +45,8 @@ class TargetConfig:
 
     ``metric`` and ``ref`` are paths into ``metrics.json`` (``rsr.ddqn``, ``ise.tracking.smc``: keys may
     themselves contain dots; the longest key that exists is taken at each level). A target whose metric
-    is absent is an error unless ``required`` is false (targets on optional baselines), in which case it
-    is left out.
+    is absent is logged as an error and not met, unless ``required`` is false (targets on optional
+    baselines), in which case it is left out.
     """
 
     name: str = MISSING

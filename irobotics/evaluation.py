@@ -14,6 +14,7 @@ Targets are data (``eval.targets`` in the experiment YAML, :class:`irobotics.con
 
 from __future__ import annotations
 
+import logging
 import math
 import operator
 from pathlib import Path
@@ -21,7 +22,9 @@ from typing import Any, Mapping, Optional
 
 from irobotics.checkpoint import read_checkpoint, resolve_checkpoint_dir
 from irobotics.config import RunConfig, TargetConfig
-from irobotics.errors import CheckpointError, ConfigError
+from irobotics.errors import CheckpointError
+
+log = logging.getLogger(__name__)
 
 _OPS = {">=": operator.ge, ">": operator.gt, "<=": operator.le, "<": operator.lt}
 NO_CHECKPOINT = "none (analytic controller)"
@@ -73,7 +76,8 @@ def get_metric(metrics: Mapping[str, Any], path: str) -> Any:
 
 
 def score_targets(metrics: Mapping[str, Any], targets: list[TargetConfig]) -> list[dict]:
-    """One row per target: name, the measured value, the comparison, the threshold, met (bool)."""
+    """One row per target: name, the measured value, the comparison, the threshold, met (bool). A required
+    target whose metric is absent (a misnamed ``metric`` / ``ref``) is logged as an error and not met."""
     rows = []
     for t in targets:
         try:
@@ -82,7 +86,9 @@ def score_targets(metrics: Mapping[str, Any], targets: list[TargetConfig]) -> li
         except KeyError as exc:
             if not t.required:
                 continue
-            raise ConfigError(f"eval.targets.{t.name}: metric {exc.args[0]!r} is not in this evaluation's metrics") from None
+            # a misnamed metric: said in one line, scored as not met; the evaluation's figures are kept
+            log.error("eval.targets.%s: metric %r is not in this evaluation's metrics", t.name, exc.args[0])
+            measured = threshold = math.nan
         met = not (math.isnan(measured) or math.isnan(threshold)) and bool(_OPS[t.op](measured, threshold))
         rows.append({"name": t.name, "metric": t.metric, "measured": measured, "op": t.op,
                      "threshold": threshold, "against": t.ref or f"{t.value:g}", "met": met})

@@ -28,7 +28,7 @@ def test_metric_paths_take_the_longest_existing_key():
         get_metric(METRICS, "rsr.random")
 
 
-def test_targets_against_values_and_other_metrics():
+def test_targets_against_values_and_other_metrics(caplog):
     rows = score_targets(METRICS, [
         TargetConfig(name="high", metric="rsr.ddqn", op=">=", value=0.9995),
         TargetConfig(name="beats_greedy", metric="rsr.ddqn", op=">", ref="rsr.greedy"),
@@ -40,8 +40,8 @@ def test_targets_against_values_and_other_metrics():
     table = targets_table(rows)
     assert "| high | 0.9999 | >= 0.9995 | yes |" in table and "> rsr.greedy (0.99)" in table
     assert "| smc_below_pdc | 3.1 | < ise.tracking.smc (0.2) | NO |" in table
-    with pytest.raises(ConfigError, match=r"eval.targets.typo: metric 'rsr.ddqq'"):
-        score_targets(METRICS, [TargetConfig(name="typo", metric="rsr.ddqq", value=1.0)])
+    typo = score_targets(METRICS, [TargetConfig(name="typo", metric="rsr.ddqq", value=1.0)])
+    assert targets_met(typo) == {"typo": False} and "eval.targets.typo: metric 'rsr.ddqq'" in caplog.text
     with pytest.raises(ConfigError, match="exactly one of value"):
         TargetConfig(name="both", metric="rsr.ddqn", value=1.0, ref="rsr.greedy")
     with pytest.raises(ConfigError, match="op"):
