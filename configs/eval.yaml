@@ -11,9 +11,9 @@ defaults:
 
 hydra:
   run:
-    dir: ${paths.run_root}/${experiment}/eval_${now:%Y-%m-%d_%H-%M-%S}
+    dir: ${paths.run_root}/${experiment}/eval_${now:%Y-%m-%d_%H-%M-%S.%f}_${run_tag:}
   sweep:
-    dir: ${paths.run_root}/${experiment}/multirun_eval_${now:%Y-%m-%d_%H-%M-%S}
+    dir: ${paths.run_root}/${experiment}/multirun_eval_${now:%Y-%m-%d_%H-%M-%S.%f}_${run_tag:}
     subdir: ${hydra.job.num}_seed${seed}
   job:
     chdir: false

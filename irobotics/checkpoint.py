@@ -78,7 +78,8 @@ def git_commit() -> str | None:
 
 
 def _atomic_replace_dir(tmp: Path, target: Path) -> None:
-    """Swap ``tmp`` into ``target``; an existing ``target`` is moved aside first, then deleted."""
+    """Swap ``tmp`` into ``target``; an existing ``target`` is moved aside first, then deleted. A kill between
+    the two renames leaves ``.NAME.old-PID`` and no ``target``: :func:`recover_dir` puts it back."""
     old = None
     if target.exists():
         old = target.with_name(f".{target.name}.old-{os.getpid()}")
@@ -90,24 +91,51 @@ def _atomic_replace_dir(tmp: Path, target: Path) -> None:
         shutil.rmtree(old, ignore_errors=True)
 
 
+def recover_dir(target: Path) -> None:
+    """Repair what a killed :func:`write_dir_atomically` left next to ``target``: when ``target`` is missing,
+    the newest complete ``.NAME.old-PID`` copy becomes ``target`` again; then every leftover ``.old-*`` and
+    ``.tmp-*`` folder of ``target`` is deleted (a ``.tmp-*`` folder is never trusted: it may be half written)."""
+    target = Path(target)
+    if not target.parent.is_dir():
+        return
+    olds = sorted(target.parent.glob(f".{target.name}.old-*"), key=lambda p: p.stat().st_mtime, reverse=True)
+    if not target.exists() and olds:
+        os.replace(olds.pop(0), target)
+    for left in [*olds, *target.parent.glob(f".{target.name}.tmp-*")]:
+        shutil.rmtree(left, ignore_errors=True)
+
+
 def write_dir_atomically(target: Path, files: Mapping[str, bytes | Path | callable]) -> None:
-    """Write a directory of files all at once. Values: bytes, or a callable ``f(path)`` that writes."""
+    """Write a directory of files all at once. Values: bytes, or a callable ``f(path)`` that writes. The folder
+    and its files get the usual permissions of the user's umask (readable by the group), not ``mkdtemp``'s 0700."""
     target = Path(target)
     target.parent.mkdir(parents=True, exist_ok=True)
+    recover_dir(target)
     tmp = Path(tempfile.mkdtemp(prefix=f".{target.name}.tmp-", dir=target.parent))
+    umask = os.umask(0)
+    os.umask(umask)
     try:
+        os.chmod(tmp, 0o777 & ~umask)
         for name, content in files.items():
             dest = tmp / name
             if isinstance(content, bytes):
                 dest.write_bytes(content)
             else:
                 content(dest)
+            os.chmod(dest, 0o666 & ~umask)
             with open(dest, "rb") as f:
                 os.fsync(f.fileno())
         _atomic_replace_dir(tmp, target)
     except BaseException:
         shutil.rmtree(tmp, ignore_errors=True)
         raise
+
+
+def check_finite(tensors: Mapping[str, torch.Tensor], where: str) -> None:
+    """Raise :class:`CheckpointError` naming the first floating tensor with a NaN or an infinity."""
+    for name, t in tensors.items():
+        if t.is_floating_point() and not bool(torch.isfinite(t).all()):
+            raise CheckpointError(f"{where}: tensor {name!r} holds non-finite values (NaN or inf): diverged weights are refused")
 
 
 def save_checkpoint(
@@ -128,6 +156,7 @@ def save_checkpoint(
         raise CheckpointError(f"checkpoint kind must be a non-empty string, got {kind!r}")
     directory = Path(directory)
     flat = {k: v.detach().cpu().contiguous() for k, v in tensors.items()}
+    check_finite(flat, f"save {directory}")
     cfg_bytes = yaml.safe_dump(_plain(config), sort_keys=False).encode()
 
     def write_weights(path: Path) -> None:
@@ -183,6 +212,7 @@ def read_checkpoint(path: str | Path) -> Checkpoint:
     """Read and verify a checkpoint directory without building anything from it."""
     from safetensors.torch import load_file
 
+    recover_dir(Path(path).expanduser())
     d = resolve_checkpoint_dir(path)
     for name in (META, WEIGHTS, CONFIG):
         if not (d / name).is_file():
@@ -207,6 +237,7 @@ def read_checkpoint(path: str | Path) -> Checkpoint:
         tensors = load_file(str(d / WEIGHTS))
     except Exception as exc:  # safetensors raises its own error types
         raise CheckpointError(f"{d / WEIGHTS} cannot be read as safetensors: {exc}") from exc
+    check_finite(tensors, str(d / WEIGHTS))
     try:
         config = yaml.safe_load((d / CONFIG).read_text()) or {}
     except yaml.YAMLError as exc:

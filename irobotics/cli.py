@@ -46,7 +46,12 @@ def main(cfg: DictConfig, mode: str) -> dict:
 
     torch.set_num_threads(typed.num_threads)
     seed_everything(typed.seed)
-    run = Run(output_dir(), OmegaConf.to_container(cfg, resolve=True), tensorboard=typed.logger.enabled and typed.logger.name == "tensorboard")
+    out = output_dir()
+    if not typed.resume and (out / "config.yaml").exists():
+        sys.stderr.write(f"config error: hydra.run.dir: {out} already holds a run (its config.yaml); resume it with "
+                         f"resume={out} or choose another folder\n")
+        sys.exit(2)
+    run = Run(out, OmegaConf.to_container(cfg, resolve=True), tensorboard=typed.logger.enabled and typed.logger.name == "tensorboard")
     try:
         metrics = task.train(typed, run) if mode == "train" else task.evaluate(typed, run, checkpoint=typed.checkpoint)
     except (ConfigError, CheckpointError, DataError) as exc:

@@ -122,8 +122,48 @@ def register_schema(group: str, name: str, node: type) -> None:
     SCHEMAS[(group, name)] = node
 
 
+def _unknown_keys(node: Any, prefix: str = "") -> list[str]:
+    """Keys of a structured node that its dataclass does not have (``+agent.x=1`` adds them past the schema)."""
+    import dataclasses
+
+    if not isinstance(node, DictConfig):
+        return []
+    out = []
+    kind = OmegaConf.get_type(node)
+    fields = {f.name for f in dataclasses.fields(kind)} if dataclasses.is_dataclass(kind) else None
+    for key in node.keys():
+        if fields is not None and key not in fields:
+            out.append(f"{prefix}{key}")
+        elif not OmegaConf.is_missing(node, key) and not OmegaConf.is_interpolation(node, key):
+            out += _unknown_keys(node._get_node(key), f"{prefix}{key}.")
+    return out
+
+
+def _non_finite(obj: Any, prefix: str = "") -> list[tuple[str, float]]:
+    """(path, value) of every float in a config tree that is NaN or infinite (no setting takes one)."""
+    import dataclasses
+    import math
+
+    if isinstance(obj, float):
+        return [] if math.isfinite(obj) else [(prefix.rstrip("."), obj)]
+    if dataclasses.is_dataclass(obj):
+        items = ((f.name, getattr(obj, f.name)) for f in dataclasses.fields(obj))
+    elif isinstance(obj, dict):
+        items = obj.items()
+    elif isinstance(obj, (list, tuple)):
+        items = ((str(i), v) for i, v in enumerate(obj))
+    else:
+        return []
+    return [bad for key, value in items for bad in _non_finite(value, f"{prefix}{key}.")]
+
+
 def validate(cfg: DictConfig) -> RunConfig:
-    """Build the dataclasses (running every ``__post_init__`` check); return the typed config."""
+    """Build the dataclasses (running every ``__post_init__`` check); return the typed config. A key that
+    no schema has (``+agent.learning_rate=...``) is refused like a misspelt one."""
+    unknown = [k for k in _unknown_keys(cfg) if k != "hydra"]
+    if unknown:
+        raise ConfigError(f"{unknown[0]}: not a field of its schema" + (f" (also: {', '.join(unknown[1:])})" if unknown[1:] else "")
+                          + "; python train.py --cfg job shows the fields")
     try:
         obj = OmegaConf.to_object(cfg)
     except ConfigError:
@@ -132,6 +172,9 @@ def validate(cfg: DictConfig) -> RunConfig:
         raise ConfigError(str(exc)) from exc
     if not isinstance(obj, RunConfig):
         raise ConfigError("the root config must extend run_schema")
+    bad = _non_finite(obj)
+    if bad:
+        raise ConfigError(f"{bad[0][0]}: must be a finite number, got {bad[0][1]}")
     for group in ("env", "agent"):
         node = getattr(obj, group)
         if isinstance(node, dict):

@@ -15,7 +15,7 @@ from typing import Any, Mapping
 import torch
 import yaml
 
-from irobotics.checkpoint import _plain, write_dir_atomically
+from irobotics.checkpoint import _plain, recover_dir, write_dir_atomically
 from irobotics.errors import CheckpointError
 
 STATE_TENSORS, STATE_JSON = "state.safetensors", "state.json"
@@ -29,6 +29,11 @@ def resolve_run_dir(path: str | Path) -> Path:
     if not p.is_dir():
         raise CheckpointError(f"resume: run directory not found: {p}")
     state = p / "train_state"
+    for folder in (state, p / "checkpoint"):  # what a kill in the middle of a save left behind
+        recover_dir(folder)
+    if state.is_dir():  # the SB3 parts' snapshot folders inside train_state/
+        for name in {q.name[1:].split(".old-")[0].split(".tmp-")[0] for q in state.glob(".*.*-*")}:
+            recover_dir(state / name)
     # the run's own state (state.json), or SB3 snapshots of its parts (train_state/PART/progress.json, irobotics.agents.common.sb3)
     if not ((state / STATE_JSON).exists() or any(state.glob("*/progress.json"))):
         raise CheckpointError(f"resume: {p} has no train_state/ to resume from (was it started with this version?)")
@@ -142,6 +147,7 @@ class Run:
     def load_train_state(self) -> dict[str, Any] | None:
         from safetensors.torch import load_file
 
+        recover_dir(self.state_dir)
         if not (self.state_dir / STATE_JSON).exists():
             return None
         try:

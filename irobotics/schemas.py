@@ -3,6 +3,7 @@
 
 from __future__ import annotations
 
+import secrets
 from typing import Optional
 
 from hydra.core.config_store import ConfigStore
@@ -43,13 +44,16 @@ for _group, _name, _node in [
 
 
 def register_all() -> None:
-    """Store every schema in Hydra's ConfigStore (idempotent) and register the ``run_dir`` resolver."""
+    """Store every schema in Hydra's ConfigStore (idempotent) and register the resolvers: ``run_dir`` (a resumed
+    run's own folder) and ``run_tag`` (a random suffix that keeps runs started in the same microsecond apart)."""
     cs = ConfigStore.instance()
     cs.store(name="run_schema", node=RunConfig)
     for (group, name), node in SCHEMAS.items():
         cs.store(group=group, name=f"{name}_schema", node=node)
     if not OmegaConf.has_resolver("run_dir"):
         OmegaConf.register_new_resolver("run_dir", _run_dir)
+    if not OmegaConf.has_resolver("run_tag"):  # resolved once per run (cached), like Hydra's ${now:}
+        OmegaConf.register_new_resolver("run_tag", lambda: secrets.token_hex(3), use_cache=True)
 
 
 def _run_dir(resume: Optional[str], default: str) -> str:

@@ -121,3 +121,6 @@ class HomeostaticConfig:
         check(abs(sum(self.mood_weights) - 1) < 1e-6, "env.mood_weights",
               f"must sum to 1 (eq. 4), got {sum(self.mood_weights)}")
         check(all(w >= 0 for w in self.mood_weights), "env.mood_weights", "must be non-negative")
+        lo, hi = -self.mood_mu - abs(self.mood_epsilon), 1.0 + abs(self.mood_epsilon)  # the range of v (eq. 4)
+        check(lo < self.mood_eta < hi, "env.mood_eta",
+              f"must lie inside the range of the mood value v, ({lo:g}, {hi:g}), or the mood never changes; got {self.mood_eta}")
