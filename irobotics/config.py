@@ -37,6 +37,11 @@ class LoggerConfig:
 
 
 TARGET_OPS = (">=", ">", "<=", "<")
+SEED_LIMIT = 2**63  # every seed, of a run, an evaluation or an env: 0 <= seed < 2**63
+
+
+def check_seed(value: int, field: str, note: str = "") -> None:
+    check(0 <= int(value) < SEED_LIMIT, field, f"seeds must be in [0, 2**63), got {value}{note}")
 
 
 @dataclass
@@ -80,6 +85,12 @@ class EvalConfig:
         check(not self.seeds or len(self.seeds) == self.episodes, "eval.seeds",
               f"needs one seed per episode ({self.episodes}), got {len(self.seeds)}")
         check(0 <= self.plot_episode < self.episodes, "eval.plot_episode", f"must be in [0, {self.episodes}), got {self.plot_episode}")
+        for name, value in (("eval.seed", self.seed), ("eval.seed_base", self.seed_base), *((f"eval.seeds[{i}]", v) for i, v in enumerate(self.seeds))):
+            if value is not None:
+                check_seed(value, name)
+        if not self.seeds:
+            check_seed(self.base_seed() + self.episodes - 1, "eval.seed" if self.seed is not None else "eval.seed_base",
+                       f" (its {self.episodes} episodes go up to that)")
 
     def base_seed(self) -> int:
         """``eval.seed`` when given, else ``eval.seed_base``: where held-out episodes / conditions / data start."""
@@ -110,6 +121,7 @@ class RunConfig:
 
     def __post_init__(self) -> None:
         check(self.num_threads >= 1, "num_threads", f"must be >= 1, got {self.num_threads}")
+        check_seed(self.seed, "seed")
         check(self.device in ("cpu", "cuda", "auto") or self.device.startswith("cuda:"), "device",
               f"must be cpu, cuda, cuda:N or auto, got {self.device!r}")
 

@@ -98,3 +98,11 @@ def test_added_keys_and_non_finite_numbers_are_refused():
     with pytest.raises(ConfigError, match=r"env.mood_eta: must lie inside the range of the mood value"):
         compose_train("env.mood_eta=5.0")
     assert compose_train("agent.lr=0.001").agent.lr == 0.001
+
+
+def test_seeds_are_checked_against_one_range():
+    for override, field in (("seed=-1", "seed"), (f"seed={2**63}", "seed"), ("eval.seed=-5", "eval.seed"),
+                            (f"eval.seed_base={2**63 - 10}", "eval.seed_base")):
+        with pytest.raises(ConfigError, match=rf"^{field}: seeds must be in \[0, 2\*\*63\)"):
+            compose_train(override)
+    assert compose_train(f"seed={2**63 - 1}").seed == 2**63 - 1
