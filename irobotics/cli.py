@@ -8,11 +8,12 @@ import sys
 from pathlib import Path
 
 import numpy as np
+import yaml
 from omegaconf import DictConfig, OmegaConf
 
 from irobotics.config import RunConfig, validate
 from irobotics.errors import CheckpointError, ConfigError, DataError
-from irobotics.run import Run
+from irobotics.run import Run, resume_changes
 
 log = logging.getLogger(__name__)
 
@@ -51,7 +52,16 @@ def main(cfg: DictConfig, mode: str) -> dict:
         sys.stderr.write(f"config error: hydra.run.dir: {out} already holds a run (its config.yaml); resume it with "
                          f"resume={out} or choose another folder\n")
         sys.exit(2)
-    run = Run(out, OmegaConf.to_container(cfg, resolve=True), tensorboard=typed.logger.enabled and typed.logger.name == "tensorboard")
+    resolved = OmegaConf.to_container(cfg, resolve=True)
+    if typed.resume and (out / "config.yaml").exists():  # checked before anything of the run is written
+        refused, budget = resume_changes(yaml.safe_load((out / "config.yaml").read_text()) or {}, resolved)
+        if refused:
+            sys.stderr.write(f"config error: resume={typed.resume}: a resumed run keeps its settings; these differ: "
+                             + "; ".join(refused) + "\n")
+            sys.exit(2)
+        for change in budget:
+            log.info("resume with another budget: %s", change)
+    run = Run(out, resolved, tensorboard=typed.logger.enabled and typed.logger.name == "tensorboard")
     try:
         metrics = task.train(typed, run) if mode == "train" else task.evaluate(typed, run, checkpoint=typed.checkpoint)
     except (ConfigError, CheckpointError, DataError) as exc:

@@ -40,6 +40,36 @@ def resolve_run_dir(path: str | Path) -> Path:
     return p
 
 
+# what a resumed run may change: how it reports and where it writes, the evaluation after training, and its
+# training budget (the schedules then run over the new budget; a budget already spent ends the run at once)
+RESUME_FREE = ("resume", "progress", "num_threads", "device", "logger", "paths", "eval", "checkpoint")
+RESUME_BUDGET = ("agent.total_frames", "agent.total_timesteps", "agent.steps")
+
+
+def _flat(d: Any, prefix: str = "") -> dict[str, Any]:
+    if isinstance(d, Mapping):
+        out: dict[str, Any] = {}
+        for k, v in d.items():
+            out.update(_flat(v, f"{prefix}{k}."))
+        return out
+    return {prefix.rstrip("."): d}
+
+
+def resume_changes(saved: Mapping[str, Any], new: Mapping[str, Any]) -> tuple[list[str], list[str]]:
+    """(refused, budget): the settings a resume would change against the run's saved ``config.yaml``. The budget
+    keys may change (listed in ``budget`` as ``key old -> new``); any other change is refused."""
+    a, b = _flat(saved), _flat(new)
+    refused, budget = [], []
+    for key in sorted(set(a) | set(b)):
+        if key.split(".")[0] in RESUME_FREE or a.get(key) == b.get(key):
+            continue
+        if key in RESUME_BUDGET and isinstance(a.get(key), int) and isinstance(b.get(key), int):
+            budget.append(f"{key} {a[key]} -> {b[key]}")
+        else:
+            refused.append(f"{key}: {a.get(key, '(absent)')!r} in the run, {b.get(key, '(absent)')!r} now")
+    return refused, budget
+
+
 def split_state(obj: Any, prefix: str = "") -> tuple[dict[str, torch.Tensor], Any]:
     """Split a nested structure into (tensors, JSON skeleton with ``{"__tensor__": key}`` leaves)."""
     tensors: dict[str, torch.Tensor] = {}

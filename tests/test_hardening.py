@@ -3,6 +3,7 @@
 import hashlib
 import json
 import os
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -106,3 +107,30 @@ def test_seeds_are_checked_against_one_range():
         with pytest.raises(ConfigError, match=rf"^{field}: seeds must be in \[0, 2\*\*63\)"):
             compose_train(override)
     assert compose_train(f"seed={2**63 - 1}").seed == 2**63 - 1
+
+
+@pytest.mark.slow
+def test_resume_refuses_changed_settings_before_writing_and_allows_another_budget(tmp_path, cli):
+    from tests.conftest import TINY_DDQN
+
+    run = run_dir_of(cli("train.py", *TINY_DDQN, f"paths.run_root={tmp_path}"))
+    saved = (run / "config.yaml").read_text()
+    bad = cli("train.py", *TINY_DDQN, f"paths.run_root={tmp_path}", f"resume={run}", "agent.lr=0.5", "seed=9", check=False)
+    assert bad.returncode == 2 and "a resumed run keeps its settings" in bad.stderr
+    assert re.search(r"agent\.lr: [0-9.e-]+ in the run, 0\.5 now", bad.stderr) and "seed: 0 in the run, 9 now" in bad.stderr, bad.stderr
+    assert (run / "config.yaml").read_text() == saved  # nothing of the run was written
+    frames = next(a for a in TINY_DDQN if a.startswith("agent.total_frames=")).split("=")[1]
+    longer = [a for a in TINY_DDQN if not a.startswith("agent.total_frames=")] + [f"agent.total_frames={2 * int(frames)}"]
+    ok = cli("train.py", *longer, f"paths.run_root={tmp_path}", f"resume={run}")
+    assert f"resume with another budget: agent.total_frames {frames} -> {2 * int(frames)}" in ok.stdout
+
+
+def test_resume_changes_lists_what_differs():
+    from irobotics.run import resume_changes
+
+    saved = {"seed": 0, "agent": {"lr": 0.001, "total_frames": 100}, "progress": True, "env": {"kappa": 0.2}}
+    assert resume_changes(saved, {**saved, "progress": False}) == ([], [])
+    assert resume_changes(saved, {**saved, "agent": {"lr": 0.001, "total_frames": 300}}) == ([], ["agent.total_frames 100 -> 300"])
+    refused, budget = resume_changes(saved, {**saved, "seed": 1, "agent": {"lr": 0.01, "total_frames": 50}, "env": {"kappa": 0.3}})
+    assert refused == ["agent.lr: 0.001 in the run, 0.01 now", "env.kappa: 0.2 in the run, 0.3 now", "seed: 0 in the run, 1 now"]
+    assert budget == ["agent.total_frames 100 -> 50"]
