@@ -208,10 +208,8 @@ def resolve_checkpoint_dir(path: str | Path) -> Path:
     return p
 
 
-def read_checkpoint(path: str | Path) -> Checkpoint:
-    """Read and verify a checkpoint directory without building anything from it."""
-    from safetensors.torch import load_file
-
+def _read_meta(path: str | Path) -> tuple[Path, dict[str, Any]]:
+    """The checkpoint folder and its parsed, format-checked ``meta.json`` (files present; not hashed)."""
     recover_dir(Path(path).expanduser())
     d = resolve_checkpoint_dir(path)
     for name in (META, WEIGHTS, CONFIG):
@@ -225,6 +223,20 @@ def read_checkpoint(path: str | Path) -> Checkpoint:
         raise CheckpointError(f"{d / META} is not an irobotics checkpoint (format={meta.get('format') if isinstance(meta, dict) else None!r})")
     if int(meta.get("format_version", -1)) > FORMAT_VERSION:
         raise CheckpointError(f"{d} has format_version {meta.get('format_version')}, newer than this irobotics ({FORMAT_VERSION})")
+    return d, meta
+
+
+def read_meta(path: str | Path) -> dict[str, Any]:
+    """A checkpoint's ``meta.json`` (kind, experiment, training record...) without reading or hashing the
+    weights: for what an evaluation reports about a checkpoint that :func:`read_checkpoint` verifies anyway."""
+    return _read_meta(path)[1]
+
+
+def read_checkpoint(path: str | Path) -> Checkpoint:
+    """Read and verify a checkpoint directory without building anything from it."""
+    from safetensors.torch import load_file
+
+    d, meta = _read_meta(path)
     for name in (WEIGHTS, CONFIG):
         expected = meta.get("sha256", {}).get(name)
         if expected is None:

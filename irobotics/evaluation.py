@@ -20,7 +20,7 @@ import operator
 from pathlib import Path
 from typing import Any, Mapping, Optional
 
-from irobotics.checkpoint import read_checkpoint, resolve_checkpoint_dir
+from irobotics.checkpoint import read_meta, resolve_checkpoint_dir
 from irobotics.config import RunConfig, TargetConfig
 from irobotics.errors import CheckpointError
 
@@ -46,7 +46,7 @@ def checkpoint_path(cfg: RunConfig, checkpoint: str | Path | None = None) -> Opt
     except CheckpointError as exc:
         raise CheckpointError(f"checkpoint: {exc} (experiment {cfg.experiment} evaluates a {kind} checkpoint; "
                               f"train one: python train.py experiment={cfg.experiment})") from None
-    meta = read_checkpoint(d).meta
+    meta = read_meta(d)  # the weights are verified when the task loads them
     found_kind, found_exp = meta.get("kind"), meta.get("experiment")
     if found_kind != kind or found_exp != cfg.experiment:
         raise CheckpointError(f"checkpoint: {d} holds a {found_kind} checkpoint of experiment {found_exp}, but experiment "

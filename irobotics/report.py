@@ -1,11 +1,10 @@
-"""The one report builder of every evaluation: ``report.md`` with a targets table, a paper-vs-measured
-table, other tables and PNG figures saved by one helper.
+"""What every evaluation's ``report.md`` is built from: markdown tables (:func:`markdown_table`), the targets
+table of :func:`irobotics.evaluation.score_targets` (:func:`targets_table`), and PNG figures drawn with
+:func:`figure` / :func:`line_plot` and saved by :func:`save_figure`.
 
-    rep = Report(f"# {cfg.experiment}: ...", intro)
-    rep.targets(score_targets(metrics, cfg.eval.targets))
-    rep.paper_vs_measured([("RSR", cfg.eval.paper["rsr"], metrics["rsr"]["ddqn"])])
-    rep.figure(run.dir, "curve.png", fig, "caption")
-    run.write_report(rep.markdown())
+    lines = [f"# {cfg.experiment}: ...", "", markdown_table(["quantity", "paper", "measured"], rows), ""]
+    lines += ["## Targets", "", targets_table(score_targets(metrics, cfg.eval.targets)), ""]
+    run.write_report("\n".join(lines))
 """
 
 from __future__ import annotations
@@ -77,44 +76,3 @@ def targets_table(rows: list[dict]) -> str:
 
     return markdown_table(["target", "measured", "needs", "met"],  # 6 significant digits: 0.99995 is not 1.0000
                           [[r["name"], f"{r['measured']:.6g}", needs(r), "yes" if r["met"] else "NO"] for r in rows])
-
-
-class Report:
-    """Markdown sections in order; :meth:`markdown` joins them."""
-
-    def __init__(self, title: str, *intro: str):
-        self.lines: list[str] = [title, ""]
-        for paragraph in intro:
-            self.text(paragraph)
-
-    def section(self, title: str, *paragraphs: str) -> "Report":
-        self.lines += [f"## {title}", ""]
-        for p in paragraphs:
-            self.text(p)
-        return self
-
-    def text(self, *paragraphs: str) -> "Report":
-        for p in paragraphs:
-            self.lines += [p, ""]
-        return self
-
-    def table(self, header: Sequence[str], rows: Iterable[Sequence[Any]]) -> "Report":
-        return self.text(markdown_table(header, rows))
-
-    def targets(self, rows: list[dict], title: str = "Targets") -> "Report":
-        self.section(title)
-        return self.text(targets_table(rows)) if rows else self.text("No targets for this configuration.")
-
-    def paper_vs_measured(self, rows: Iterable[Sequence[Any]], title: str = "Against the paper",
-                          header: Sequence[str] = ("quantity", "paper", "measured")) -> "Report":
-        return self.section(title).table(header, rows)
-
-    def figure(self, directory: str | Path, name: str, fig, caption: str = "") -> "Report":
-        save_figure(fig, Path(directory) / name)
-        return self.image(name, caption)
-
-    def image(self, name: str, caption: str = "") -> "Report":
-        return self.text(f"![{caption or name}]({name})")
-
-    def markdown(self) -> str:
-        return "\n".join(self.lines)

@@ -65,7 +65,7 @@ def ik_check(n: int = 20000, seed: int = 0) -> dict:
     return {"poses": int(len(q)), "valid_branches": int(valid.sum()), "mean_mm": float(err.mean()), "max_mm": float(err.max())}
 
 
-def _force(cfg: RunConfig, run: Run):  # noqa: N806 (PAPER: the paper's figures, from eval.paper)
+def _force(cfg: RunConfig, run: Run):
     from irobotics.envs.arm.envs import ArmForceRegulationEnv
 
     c = cfg.env
@@ -88,16 +88,16 @@ def _force(cfg: RunConfig, run: Run):  # noqa: N806 (PAPER: the paper's figures,
     m["force_abs_error_pct"] = abs(m["force_error_pct"])
     target_rows = score_targets(m, cfg.eval.targets)
     m["targets"] = targets_met(target_rows)
-    PAPER = cfg.eval.paper
+    paper = cfg.eval.paper
     line_plot(run.dir / "force.png", t, {"load cell": f, "F/T sensor": ft}, title="Force regulation (cf. paper Fig. 9(b))",
               xlabel="time (s)", ylabel="force (N)", hlines={f"target {c.target_force} N": c.target_force,
-                                                            f"paper mean {PAPER['force_measured_N']} N": PAPER["force_measured_N"]})
+                                                            f"paper mean {paper['force_measured_N']} N": paper["force_measured_N"]})
     line_plot(run.dir / "z.png", t, {"x_r (reference)": tr["x_r"][:, 2], "x (TCP)": tr["x"][:, 2], "x_d (impedance output)": tr["x_d"][:, 2]},
               title="TCP height", xlabel="time (s)", ylabel="z (m)")
-    rows = [["steady-state force (N)", steady, PAPER["force_measured_N"], c.target_force],
-            ["error vs target (%)", m["force_error_pct"], PAPER["force_error_pct"], 0.0],
+    rows = [["steady-state force (N)", steady, paper["force_measured_N"], c.target_force],
+            ["error vs target (%)", m["force_error_pct"], paper["force_error_pct"], 0.0],
             ["max force (N)", m["max_force_N"], float("nan"), 1.5 * c.target_force],
-            ["IK round trip mean (mm)", f"{m['ik_check']['mean_mm']:.3g}", f"{PAPER['ik_mean_error_mm']:.2g}", "<= 1e-9"],
+            ["IK round trip mean (mm)", f"{m['ik_check']['mean_mm']:.3g}", f"{paper['ik_mean_error_mm']:.2g}", "<= 1e-9"],
             ["IK round trip max (mm)", f"{m['ik_check']['max_mm']:.3g}", "n/a", "<= 1e-6"]]
     report = [f"# {cfg.experiment}: RA605 force regulation on a load cell", "",
               f"PI kinematic impedance control (eqs. 23-29; m_d={c.m_d}, b_d={c.b_d}, k_d={c.k_d}, K_P={c.K_p}, K_I={c.K_i}), "

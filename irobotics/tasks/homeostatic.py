@@ -13,13 +13,13 @@ import numpy as np
 from irobotics.agents.dqn.baselines import GreedyPolicy, RandomPolicy, train_sb3_dqn
 from irobotics.agents.dqn.config import DuelingDQNConfig, SB3DQNConfig
 from irobotics.agents.loading import load_checkpoint
-from irobotics.checkpoint import read_checkpoint, save_checkpoint
+from irobotics.checkpoint import read_meta, save_checkpoint
 from irobotics.config import RunConfig
 from irobotics.envs.homeostatic.config import ACTIONS, DRIVES, HomeostaticConfig
 from irobotics.envs.homeostatic.rollout import rollout
 from irobotics.errors import CheckpointError, ConfigError
 from irobotics.evaluation import checkpoint_path, score_targets, targets_met
-from irobotics.report import Report, line_plot, markdown_table
+from irobotics.report import line_plot, markdown_table, targets_table
 from irobotics.run import Run
 
 log = logging.getLogger(__name__)
@@ -114,7 +114,7 @@ def evaluate(cfg: RunConfig, run: Run, checkpoint: Path | str | None = None) -> 
     policies, notes = _policies(cfg, path)
     seeds = cfg.eval.episode_seeds()
     results = {name: rollout(act, cfg.env, seeds, trace_episode=cfg.eval.plot_episode) for name, act in policies.items()}
-    training = read_checkpoint(path).meta.get("training")
+    training = read_meta(path).get("training")
     metrics = {
         "experiment": cfg.experiment,
         "episodes": len(seeds),
@@ -137,10 +137,9 @@ def _report(cfg: RunConfig, run: Run, results: dict, metrics: dict, target_rows:
             notes: list[str]) -> str:
     main = next(iter(results))
     paper = cfg.eval.paper
-    rep = Report(f"# {cfg.experiment}: homeostatic social robot",
-                 f"{metrics['episodes']} evaluation episodes of {cfg.env.episode_steps} steps, seeds "
-                 f"{metrics['seeds'][0]}..{metrics['seeds'][1]} (never used in training or model selection).")
-    lines = rep.lines
+    lines = [f"# {cfg.experiment}: homeostatic social robot", "",
+             f"{metrics['episodes']} evaluation episodes of {cfg.env.episode_steps} steps, seeds "
+             f"{metrics['seeds'][0]}..{metrics['seeds'][1]} (never used in training or model selection).", ""]
     rows = [[name, f"{r['rsr']:.5f}", f"{r['episode_rsr'].min():.3f}", r["mean_reward"], r["positive_mood_share"]]
             for name, r in results.items()]
     rows += [["paper: Wu et al. (DDQN)", f"{paper['rsr']:.4f}", "n/a", paper["test_reward"], "n/a"],
@@ -152,7 +151,7 @@ def _report(cfg: RunConfig, run: Run, results: dict, metrics: dict, target_rows:
               "nor its episode length, kappa, lambda or nu, and the reward scale depends on all of them (here "
               f"kappa={cfg.env.kappa}, lambda={cfg.env.lam}, nu={cfg.env.nu}, {cfg.env.episode_steps} steps). "
               "RSR is comparable in definition (share of steps with every drive < 0.9), not in environment.", ""]
-    rep.targets(target_rows)
+    lines += ["## Targets", "", targets_table(target_rows), ""]
     lines += ["## Action frequencies", "",
               markdown_table(["policy", *ACTIONS], [[n, *[r["action_freq"][a] for a in ACTIONS]] for n, r in results.items()]), ""]
     if training and training.get("episode_rewards"):
@@ -180,4 +179,4 @@ def _report(cfg: RunConfig, run: Run, results: dict, metrics: dict, target_rows:
         lines += ["## One evaluation episode (cf. paper Fig. 9)", "", "![drives](episode_drives.png)", "", "![mood](episode_mood.png)", ""]
     if notes:
         lines += ["## Notes", "", *[f"- {n}" for n in notes], ""]
-    return rep.markdown()
+    return "\n".join(lines)

@@ -96,7 +96,7 @@ def _compact(summ: dict, num_envs: int) -> dict:
 # -- evaluate ------------------------------------------------------------------------------------
 def _load(cfg: RunConfig, checkpoint) -> tuple[object | None, str, dict | None]:
     from irobotics.agents.loading import load_checkpoint
-    from irobotics.checkpoint import read_checkpoint
+    from irobotics.checkpoint import read_meta
 
     path = checkpoint_path(cfg, checkpoint)
     if path is None:
@@ -110,7 +110,7 @@ def _load(cfg: RunConfig, checkpoint) -> tuple[object | None, str, dict | None]:
         dims = obs_dim(float(trained_env.get("dhat_lead", 0.0))), obs_dim(cfg.env.dhat_lead)
         raise CheckpointError(f"{path}: its policies do not fit this env ({'; '.join(differ)}; observation {dims[0]} vs "
                               f"{dims[1]} values): evaluate it with the env settings it was trained with")
-    return pol, str(path), read_checkpoint(path).meta.get("training")
+    return pol, str(path), read_meta(path).get("training")
 
 
 def _controllers(policy, env: OmniConfig) -> dict:

@@ -26,7 +26,7 @@ from irobotics.agents.loading import load_checkpoint
 from irobotics.agents.vqg.config import VQGConfig
 from irobotics.agents.vqg.generator import QuestionGenerator
 from irobotics.agents.vqg.metrics import frame_true, score_images
-from irobotics.checkpoint import read_checkpoint
+from irobotics.checkpoint import read_checkpoint, read_meta
 from irobotics.config import RunConfig
 from irobotics.datasets.config import VQGScenesConfig
 from irobotics.errors import ConfigError
@@ -215,7 +215,7 @@ def evaluate(cfg: RunConfig, run: Run, checkpoint=None) -> dict:
     m = score_images(gen, test["graphs"], test["questions"])
     gt = score_images(test["questions"], test["graphs"], test["questions"])
     m.update(_timing(model, test["images"], n))
-    meta = read_checkpoint(path).meta
+    meta = read_meta(path)
     result = {"experiment": cfg.experiment, "checkpoint": str(path), "test_seed": test["seed"], "test_images": len(test["images"]),
               "noise_seed": seed, "n_samples": n, "decode": model.cfg.decode, "temperature": model.cfg.temperature,
               "min_logprob": model.cfg.min_logprob, "verify": model.cfg.verify,
@@ -236,7 +236,7 @@ def evaluate(cfg: RunConfig, run: Run, checkpoint=None) -> dict:
         ablations[name] = {"checkpoint": str(p), "decode": other.cfg.decode, "temperature": other.cfg.temperature,
                            "min_logprob": other.cfg.min_logprob,
                            **{k: s[k] for k in SCORED},
-                           "training": read_checkpoint(p).meta.get("training", {})}
+                           "training": read_meta(p).get("training", {})}
     if model.cfg.verify:  # the same weights without the perception check, decoded as chosen without it
         plain = dict(result["training"].get("decode_without_verify") or {})
         saved = {k: getattr(model.cfg, k) for k in ("verify", "decode", "temperature", "min_logprob")}
@@ -358,7 +358,7 @@ def republish_with_perception_check(checkpoint: str, out: str, seed: int = 0, tr
 
     t0 = time.time()
     model = load_checkpoint(checkpoint)
-    meta = read_checkpoint(checkpoint).meta
+    meta = read_meta(checkpoint)
     val = make_split(2000, split_seed("val", seed), model.image_size)
     info = dict(meta.get("training", {}))
     if model.head is None:
