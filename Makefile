@@ -18,16 +18,23 @@ $(STAMP): pyproject.toml constraints.txt
 	@$(MAKE) --no-print-directory system-deps
 	@test -x $(PY) || $(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install --quiet --upgrade pip wheel setuptools
-	$(PY) -m pip install --quiet -c constraints.txt -e ".[control,text,test]"
+	$(PY) -m pip install --quiet -c constraints.txt -e ".[control,text,localization,mapping,apps,test]"
 	@touch $(STAMP)
 
-# libosmesa6: offscreen MuJoCo rendering (MUJOCO_GL=osmesa). Installed only when missing.
+# System packages, installed only when missing: libosmesa6 (offscreen MuJoCo rendering, MUJOCO_GL=osmesa),
+# libusb-1.0-0 (open3d), chromium + chromium-driver (the web page's browser tests), espeak-ng (speech).
 system-deps:
-	@if ! ldconfig -p 2>/dev/null | grep -q libOSMesa; then \
+	@missing=""; \
+	ldconfig -p 2>/dev/null | grep -q libOSMesa || missing="$$missing libosmesa6"; \
+	ldconfig -p 2>/dev/null | grep -q libusb-1.0 || missing="$$missing libusb-1.0-0"; \
+	command -v chromium >/dev/null || missing="$$missing chromium"; \
+	command -v chromedriver >/dev/null || missing="$$missing chromium-driver"; \
+	command -v espeak-ng >/dev/null || missing="$$missing espeak-ng"; \
+	if [ -n "$$missing" ]; then \
 	  if command -v apt-get >/dev/null && [ "$$(id -u)" = 0 ]; then \
-	    (apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq libosmesa6 >/dev/null) \
-	      || echo "warning: could not install libosmesa6; offscreen rendering will be unavailable"; \
-	  else echo "warning: libosmesa6 missing (install it with your package manager for offscreen rendering)"; fi; \
+	    (apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq $$missing >/dev/null) \
+	      || echo "warning: could not install$$missing"; \
+	  else echo "warning: missing system packages:$$missing (install them with your package manager)"; fi; \
 	fi
 
 train: setup
