@@ -17,3 +17,7 @@ def check(condition: bool, field: str, message: str) -> None:
     """Raise :class:`ConfigError` ``"<field>: <message>"`` unless ``condition`` holds."""
     if not condition:
         raise ConfigError(f"{field}: {message}")
+
+
+class DivergenceError(RuntimeError):
+    """Training produced a non-finite loss, weight or gradient; the message names what, where and at which step."""

@@ -146,6 +146,10 @@ class Run:
             self._writer = SummaryWriter(log_dir=str(self.dir / "tb"))
         self._writer.add_scalar(tag, float(value), int(step))
 
+    def tb_dir(self, name: str) -> Path | None:
+        """A folder of ``tb/`` for a library's own TensorBoard writer (SB3's), None when TensorBoard is off."""
+        return self.dir / "tb" / name if self._tensorboard else None
+
     def close(self) -> None:
         if self._writer is not None:
             self._writer.close()

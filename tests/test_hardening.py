@@ -134,3 +134,179 @@ def test_resume_changes_lists_what_differs():
     refused, budget = resume_changes(saved, {**saved, "seed": 1, "agent": {"lr": 0.01, "total_frames": 50}, "env": {"kappa": 0.3}})
     assert refused == ["agent.lr: 0.001 in the run, 0.01 now", "env.kappa: 0.2 in the run, 0.3 now", "seed: 0 in the run, 1 now"]
     assert budget == ["agent.total_frames 100 -> 50"]
+
+
+# -- resume never unpickles ---------------------------------------------------------------------------
+class _Payload:
+    """Unpickled, it creates the file ``marker`` (a stand-in for any code a crafted file could run)."""
+
+    def __init__(self, marker: Path):
+        self.marker = str(marker)
+
+    def __reduce__(self):
+        return open, (self.marker, "w")
+
+
+def _crafted_sb3_snapshot(folder: Path, marker: Path) -> None:
+    """An SB3-style snapshot (model.zip + replay_buffer.pkl + progress.json) whose pickles would run code."""
+    import base64
+    import pickle
+    import zipfile
+
+    folder.mkdir(parents=True)
+    payload = base64.b64encode(pickle.dumps(_Payload(marker))).decode()
+    with zipfile.ZipFile(folder / "model.zip", "w") as z:  # SB3's "data" member: objects are base64 cloudpickles
+        z.writestr("data", json.dumps({"policy_class": {":type:": "x", ":serialized:": payload}}))
+        z.writestr("_stable_baselines3_version", "2.9.0")
+    (folder / "replay_buffer.pkl").write_bytes(pickle.dumps(_Payload(marker)))
+    (folder / "progress.json").write_text(json.dumps({"timesteps": 10, "stopped": False, "extra": {}}))
+
+
+TINY_SB3 = dict(total_timesteps=300, learning_starts=100, buffer_size=1000, batch_size=16, target_update_interval=50,
+                net_arch=[16], save_every=100)
+
+
+def test_a_crafted_sb3_snapshot_never_runs_code(tmp_path):
+    from irobotics.agents.dqn.baselines import train_sb3_dqn
+    from irobotics.agents.dqn.config import SB3DQNConfig
+    from irobotics.envs.homeostatic.config import HomeostaticConfig
+
+    marker = tmp_path / "pwned"
+    _crafted_sb3_snapshot(tmp_path / "sb3_dqn", marker)
+    with pytest.raises(CheckpointError, match=r"pickle.*never loaded"):
+        train_sb3_dqn(HomeostaticConfig(episode_steps=50), SB3DQNConfig(**TINY_SB3), 0, progress=False, state_dir=tmp_path / "sb3_dqn")
+    assert not marker.exists(), "resume unpickled a file of the run folder"
+
+
+def test_a_crafted_sac_snapshot_never_runs_code(tmp_path):
+    from irobotics.agents.residual.config import SACResidualConfig
+    from irobotics.agents.residual.train import train_sac
+    from irobotics.envs.omni.config import OmniConfig
+
+    marker = tmp_path / "pwned"
+    _crafted_sb3_snapshot(tmp_path / "residual", marker)
+    agent = SACResidualConfig(total_timesteps=64, learning_starts=32, num_envs=16, batch_size=16, net_arch=[8])
+    with pytest.raises(CheckpointError, match=r"pickle.*never loaded"):
+        train_sac(OmniConfig(duration=1.0, alpha_tol=0.05), agent, 0, progress=False, state_dir=tmp_path / "residual")
+    assert not marker.exists(), "resume unpickled a file of the run folder"
+
+
+@pytest.mark.slow
+def test_a_crafted_run_folder_is_a_one_line_error_of_the_cli(tmp_path, cli):
+    marker = tmp_path / "pwned"
+    run = tmp_path / "run"
+    _crafted_sb3_snapshot(run / "train_state" / "sb3_dqn", marker)
+    proc = cli("train.py", "experiment=homeostatic_sb3_dqn", f"resume={run}", "progress=false", "num_threads=1",
+               *[f"agent.{k}={v}".replace(" ", "") for k, v in TINY_SB3.items()], check=False)
+    assert proc.returncode == 2 and "never loaded" in proc.stderr and len(proc.stderr.strip().splitlines()) == 1, proc.stderr
+    assert not marker.exists()
+
+
+def test_an_object_array_in_a_replay_buffer_file_is_refused(tmp_path):
+    """The buffer arrays are read with allow_pickle=False: an object array (a pickle inside the .npz) is refused."""
+    from irobotics.agents.common.sb3 import BUFFER, load_snapshot
+    from irobotics.agents.dqn.baselines import make_sb3_dqn, train_sb3_dqn
+    from irobotics.agents.dqn.config import SB3DQNConfig
+    from irobotics.envs.homeostatic.config import HomeostaticConfig
+
+    env, agent = HomeostaticConfig(episode_steps=50), SB3DQNConfig(**{**TINY_SB3, "total_timesteps": 120})
+    train_sb3_dqn(env, agent, 0, progress=False, state_dir=tmp_path / "s")
+    marker = tmp_path / "pwned"
+    import numpy as np
+
+    with np.load(tmp_path / "s" / BUFFER) as z:
+        arrays = {k: z[k] for k in z.files}
+    arrays["observations"] = np.array([_Payload(marker)] * len(arrays["observations"]), dtype=object)
+    with open(tmp_path / "s" / BUFFER, "wb") as f:
+        np.savez(f, **arrays)
+    with pytest.raises(CheckpointError, match=r"replay_buffer.npz is corrupt.*allow_pickle=False"):
+        load_snapshot(make_sb3_dqn(env, agent, 0), tmp_path / "s")
+    assert not marker.exists()
+
+
+def _sb3_state(model) -> dict:
+    """Everything a resumed SB3 model continues from: weights, optimiser states, buffer, counters."""
+    import numpy as np
+    from stable_baselines3.common.save_util import recursive_getattr
+
+    names, variables = model._get_torch_save_params()
+    out = {f"sd.{n}": recursive_getattr(model, n).state_dict() for n in names}
+    out.update({f"var.{n}": recursive_getattr(model, n).detach().clone() for n in variables})
+    buf = model.replay_buffer
+    out.update({f"buf.{k}": np.array(getattr(buf, k)) for k in ("observations", "next_observations", "actions", "rewards", "dones", "timeouts")})
+    out.update(pos=buf.pos, full=buf.full, **{k: getattr(model, k) for k in ("num_timesteps", "_n_updates", "_episode_num") if hasattr(model, k)})
+    return out
+
+
+def _assert_same(a, b, where=""):
+    import numpy as np
+
+    if isinstance(a, dict):
+        assert set(a) == set(b), where
+        for k in a:
+            _assert_same(a[k], b[k], f"{where}.{k}")
+    elif isinstance(a, (list, tuple)):
+        assert len(a) == len(b), where
+        for i, (x, y) in enumerate(zip(a, b)):
+            _assert_same(x, y, f"{where}[{i}]")
+    elif isinstance(a, torch.Tensor):
+        assert torch.equal(a, b), where
+    elif isinstance(a, np.ndarray):
+        assert np.array_equal(a, b), where
+    else:
+        assert a == b, where
+
+
+@pytest.mark.slow
+def test_sb3_resume_restores_what_sb3_s_own_loaders_restore_and_continues_deterministically(tmp_path):
+    """The pickle-free snapshot holds the same state as SB3's own model.zip + replay_buffer.pkl (weights, optimiser,
+    entropy coefficient, buffer, counters), and two resumes of one snapshot train to the same weights."""
+    from dataclasses import replace
+
+    from stable_baselines3 import SAC
+
+    from irobotics.agents.common.sb3 import load_snapshot, save_snapshot
+    from irobotics.agents.residual.config import SACResidualConfig
+    from irobotics.agents.residual.train import make_sac, train_sac
+    from irobotics.envs.omni.config import OmniConfig
+
+    torch.set_num_threads(1)
+    env = OmniConfig(duration=1.0, alpha_tol=0.05)
+    agent = SACResidualConfig(total_timesteps=96, learning_starts=32, num_envs=16, batch_size=16, net_arch=[8], save_every=48)
+    model = make_sac(env, agent, 0)
+    model.learn(96)
+    save_snapshot(model, tmp_path / "ours", {"timesteps": 96, "stopped": False, "extra": {}})
+    model.save(tmp_path / "sb3.zip")  # the oracle: SB3's own (pickling) format, loaded here from our own file
+    model.save_replay_buffer(tmp_path / "sb3_buffer.pkl")
+    oracle = SAC.load(tmp_path / "sb3.zip", env=make_sac(env, agent, 0).get_env(), device="cpu")
+    oracle.load_replay_buffer(tmp_path / "sb3_buffer.pkl")
+    ours = make_sac(env, agent, 0)
+    assert load_snapshot(ours, tmp_path / "ours")["timesteps"] == 96
+    _assert_same(_sb3_state(oracle), _sb3_state(ours))
+    _assert_same(_sb3_state(model), _sb3_state(ours))
+    assert {p.name for p in (tmp_path / "ours").iterdir()} == {"state.safetensors", "state.json", "replay_buffer.npz", "progress.json"}
+    longer = replace(agent, total_timesteps=192)
+    import shutil
+
+    shutil.copytree(tmp_path / "ours", tmp_path / "again")
+    a, sa = train_sac(env, longer, 0, progress=False, state_dir=tmp_path / "ours")
+    b, sb = train_sac(env, longer, 0, progress=False, state_dir=tmp_path / "again")
+    assert sa["resumed_at"] == sb["resumed_at"] == 96 and sa["timesteps"] == 192
+    _assert_same(a.actor.state_dict(), b.actor.state_dict())
+    assert not all(torch.equal(x, y) for x, y in zip(a.actor.state_dict().values(), model.actor.state_dict().values()))
+
+
+def test_sb3_training_leaves_no_temporary_logger_folder(tmp_path, monkeypatch):
+    """SB3's default logger makes a /tmp/SB3-<date> folder per run; the trainers give it their own logger."""
+    import tempfile
+
+    from irobotics.agents.dqn.baselines import train_sb3_dqn
+    from irobotics.agents.dqn.config import SB3DQNConfig
+    from irobotics.envs.homeostatic.config import HomeostaticConfig
+
+    monkeypatch.setattr(tempfile, "tempdir", str(tmp_path))
+    monkeypatch.delenv("SB3_LOGDIR", raising=False)
+    train_sb3_dqn(HomeostaticConfig(episode_steps=50), SB3DQNConfig(**{**TINY_SB3, "total_timesteps": 120}), 0, progress=False)
+    train_sb3_dqn(HomeostaticConfig(episode_steps=50), SB3DQNConfig(**{**TINY_SB3, "total_timesteps": 120}), 0, progress=False,
+                  state_dir=tmp_path / "state")
+    assert not list(tmp_path.glob("SB3-*"))

@@ -74,13 +74,10 @@ def test_sac_training_resumes_from_its_snapshot(tmp_path):
     replay buffer kept, only the remaining transitions trained; a corrupt snapshot is a clear error."""
     from dataclasses import replace
 
-    from stable_baselines3 import SAC
-
     from irobotics.agents.common.sb3 import load_snapshot
     from irobotics.agents.residual.config import SACResidualConfig
-    from irobotics.agents.residual.train import train_sac
+    from irobotics.agents.residual.train import make_sac, train_sac
     from irobotics.envs.omni.config import OmniConfig
-    from irobotics.envs.omni.envs import make_vec_env
     from irobotics.errors import CheckpointError
 
     env = OmniConfig(duration=1.0, alpha_tol=0.05)
@@ -89,17 +86,19 @@ def test_sac_training_resumes_from_its_snapshot(tmp_path):
     state = tmp_path / "state"
     first, s1 = train_sac(env, replace(agent, total_timesteps=96), 0, progress=False, state_dir=state)
     assert s1["resumed_at"] == 0 and s1["timesteps"] == 96
-    snap, progress = load_snapshot(SAC, state, make_vec_env(env, 16, 0))
+    snap = make_sac(env, agent, 0)
+    progress = load_snapshot(snap, state)
     assert progress["timesteps"] == 96 and snap.replay_buffer.size() == 96 // 16
     for a, b in zip(snap.actor.parameters(), first.actor.parameters()):
         torch.testing.assert_close(a, b)
     _, s2 = train_sac(env, agent, 0, progress=False, state_dir=state)  # the "killed" run, rerun on its state
     assert s2["resumed_at"] == 96 and s2["timesteps"] == 192
-    snap2, _ = load_snapshot(SAC, state, make_vec_env(env, 16, 0))
+    snap2 = make_sac(env, agent, 0)
+    load_snapshot(snap2, state)
     assert snap2.replay_buffer.size() == 192 // 16  # the old transitions are still in the buffer
     _, s3 = train_sac(env, agent, 0, progress=False, state_dir=state)  # finished: nothing left to train
     assert s3["resumed_at"] == 192 and s3["timesteps"] == 192
-    (state / "model.zip").write_bytes(b"not a zip")
+    (state / "state.safetensors").write_bytes(b"not a safetensors file")
     with pytest.raises(CheckpointError, match="corrupt"):
         train_sac(env, agent, 0, progress=False, state_dir=state)
 

@@ -10,6 +10,7 @@ from pathlib import Path
 
 import numpy as np
 
+from irobotics.agents.common.device import resolve_device
 from irobotics.agents.dqn.baselines import GreedyPolicy, RandomPolicy, train_sb3_dqn
 from irobotics.agents.dqn.config import DuelingDQNConfig, SB3DQNConfig
 from irobotics.agents.loading import load_checkpoint
@@ -71,8 +72,9 @@ def _train_sb3(cfg: RunConfig, run: Run) -> dict:
     state = run.state_dir / "sb3_dqn"
     if cfg.resume and not state.exists():
         raise CheckpointError(f"resume: nothing to resume in {run.dir} (no {run.state_dir.name}/sb3_dqn/)")
-    policy, rewards = train_sb3_dqn(cfg.env, cfg.agent, cfg.seed, progress=cfg.progress,
-                                    tb_dir=str(run.dir / "tb") if cfg.logger.enabled else None, state_dir=state)
+    policy, rewards = train_sb3_dqn(cfg.env, cfg.agent, cfg.seed, progress=cfg.progress, state_dir=state,
+                                    tb_dir=str(run.dir / "tb") if cfg.logger.enabled and cfg.logger.name == "tensorboard" else None,
+                                    device=str(resolve_device(cfg.device)), log_every=cfg.logger.log_every)
     dev = rollout(policy.act, cfg.env, [500_000 + i for i in range(16)], trace_episode=None)
     summary = _training_summary(rewards, [], [{"frames": cfg.agent.total_timesteps, "rsr": dev["rsr"], "mean_reward": dev["mean_reward"]}])
     save_checkpoint(run.checkpoint_dir, policy.q_net.state_dict(), _checkpoint_config(cfg), kind="homeostatic_sb3_dqn",

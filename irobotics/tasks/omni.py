@@ -57,6 +57,7 @@ def _check(cfg: RunConfig, need_agent: bool) -> None:
 
 # -- train ---------------------------------------------------------------------------------------
 def train(cfg: RunConfig, run: Run) -> dict:
+    from irobotics.agents.common.device import resolve_device
     from irobotics.agents.residual.train import train_sac
     from irobotics.checkpoint import save_checkpoint
 
@@ -70,7 +71,8 @@ def train(cfg: RunConfig, run: Run) -> dict:
     modes = [("residual", "smc", cfg.seed)] + ([("rl_only", "none", cfg.seed + 1)] if cfg.agent.train_rl_only else [])
     for mode, base, seed in modes:
         pol, summ = train_sac(cfg.env, cfg.agent, seed, base=base, progress=cfg.progress, log=run.scalar,
-                              state_dir=run.state_dir / mode)
+                              state_dir=run.state_dir / mode, device=str(resolve_device(cfg.device)),
+                              log_every=cfg.logger.log_every, tb_dir=run.tb_dir(f"sac_{mode}"))
         if summ["resumed_at"]:
             log.info("%s: resumed from %s at %s steps", mode, run.state_dir / mode, summ["resumed_at"])
         policies[mode], summaries[mode] = pol, _compact(summ, cfg.agent.num_envs)

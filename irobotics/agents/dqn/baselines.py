@@ -82,35 +82,46 @@ class SB3DQNPolicy:
         return cls(q_net, ckpt.config, ckpt.meta)
 
 
-def train_sb3_dqn(env_config: HomeostaticConfig, agent, seed: int, progress: bool = True, tb_dir: str | None = None,
-                  state_dir=None):
-    """Train SB3's DQN on the single-robot env; return ``(SB3DQNPolicy, episode rewards)``. With a
-    ``state_dir`` the run snapshots every ``agent.save_every`` steps and resumes from there
-    (:func:`irobotics.agents.common.sb3.learn_resumable`)."""
-    from stable_baselines3 import DQN
+def _monitored_env(env_config: HomeostaticConfig, seed: int):
     from stable_baselines3.common.monitor import Monitor
 
-    from irobotics.agents.common.sb3 import learn_resumable, progress_callback
     from irobotics.envs.homeostatic.env import HomeostaticEnv
 
     env = Monitor(HomeostaticEnv(env_config))
     env.reset(seed=seed)
-    earlier: list[float] = []  # episode rewards of the runs before a resume
+    return env
 
-    def make_model():
-        return DQN(
-            "MlpPolicy", env, learning_rate=agent.lr, buffer_size=agent.buffer_size, learning_starts=agent.learning_starts,
-            batch_size=agent.batch_size, gamma=agent.gamma, train_freq=agent.train_freq, gradient_steps=agent.gradient_steps,
-            target_update_interval=agent.target_update_interval, exploration_fraction=agent.exploration_fraction,
-            exploration_final_eps=agent.exploration_final_eps, policy_kwargs={"net_arch": list(agent.net_arch)},
-            seed=seed, verbose=0, device="cpu", tensorboard_log=tb_dir,
-        )
+
+def make_sb3_dqn(env_config: HomeostaticConfig, agent, seed: int, env=None, device: str = "cpu"):
+    """A fresh SB3 DQN of ``agent``'s settings on the single-robot env (``env``: a Monitor-wrapped one, else new)."""
+    from stable_baselines3 import DQN
+
+    return DQN(
+        "MlpPolicy", env if env is not None else _monitored_env(env_config, seed), learning_rate=agent.lr,
+        buffer_size=agent.buffer_size, learning_starts=agent.learning_starts, batch_size=agent.batch_size, gamma=agent.gamma,
+        train_freq=agent.train_freq, gradient_steps=agent.gradient_steps, target_update_interval=agent.target_update_interval,
+        exploration_fraction=agent.exploration_fraction, exploration_final_eps=agent.exploration_final_eps,
+        policy_kwargs={"net_arch": list(agent.net_arch)}, seed=seed, verbose=0, device=device,
+    )
+
+
+def train_sb3_dqn(env_config: HomeostaticConfig, agent, seed: int, progress: bool = True, tb_dir: str | None = None,
+                  state_dir=None, device: str = "cpu", log_every: int = 1000):
+    """Train SB3's DQN on the single-robot env; return ``(SB3DQNPolicy, episode rewards)``. With a
+    ``state_dir`` the run snapshots every ``agent.save_every`` steps and resumes from there
+    (:func:`irobotics.agents.common.sb3.learn_resumable`, nothing unpickled). SB3's scalars go to TensorBoard in
+    ``tb_dir`` every ``log_every`` steps; the model trains on ``device``."""
+    from irobotics.agents.common.sb3 import learn_resumable, progress_callback
+
+    env = _monitored_env(env_config, seed)
+    earlier: list[float] = []  # episode rewards of the runs before a resume
 
     def rewards() -> list[float]:
         return earlier + [float(r) for r in env.get_episode_rewards()]
 
-    model, _ = learn_resumable(make_model, DQN, env, agent.total_timesteps, state_dir,
-                               callback=progress_callback(agent.total_timesteps, "sb3_dqn", progress), save_every=agent.save_every,
-                               extra_state=lambda: {"episode_rewards": rewards()},
-                               on_resume=lambda extra: earlier.extend(extra.get("episode_rewards", [])))
-    return SB3DQNPolicy(model.q_net), rewards()
+    model, _ = learn_resumable(lambda: make_sb3_dqn(env_config, agent, seed, env, device), agent.total_timesteps, state_dir,
+                               callback=progress_callback(agent.total_timesteps, "sb3_dqn", progress, log_every=log_every),
+                               save_every=agent.save_every, extra_state=lambda: {"episode_rewards": rewards()},
+                               on_resume=lambda extra: earlier.extend(extra.get("episode_rewards", [])),
+                               tb_dir=str(tb_dir) + "/sb3_dqn" if tb_dir else None)
+    return SB3DQNPolicy(model.q_net.to("cpu")), rewards()
