@@ -18,6 +18,7 @@ LOADERS: dict[str, str] = {
     "homeostatic_ddqn": "irobotics.agents.dqn.policy:DuelingDQNPolicy",
     "homeostatic_sb3_dqn": "irobotics.agents.dqn.baselines:SB3DQNPolicy",
     "fss_cnn": "irobotics.agents.fss_cnn.online:FSSCNNClassifier",
+    "dialogue_intent": "irobotics.agents.dialogue_intent.model:IntentClassifier",
     "omni_residual": "irobotics.agents.residual.policy:ResidualPolicy",
     "style_judge": "irobotics.agents.style_transfer.textcnn:StyleJudge",
     "style_lm": "irobotics.agents.style_transfer.lm:LanguageModel",

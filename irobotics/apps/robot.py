@@ -1,0 +1,299 @@
+"""Talking to the robot: the dialogue manager of Wu et al. (2019), Section III-C and Fig. 2, as a Python API.
+
+    from irobotics.apps.robot import Robot
+    robot = Robot.create(seed=0)                 # loads the published models once
+    turn = robot.say("hello there", mode="chitchat")
+    turn.reply, turn.style, turn.mood, turn.drives
+    robot.say("what time is it?", mode="qa").reply
+
+The person chooses the kind of dialogue (``mode``, the touch-pad buttons of the paper): ``"chitchat"`` passes
+the text to the chit-chat model, whose answer the style-transfer model rewrites in the robot's mood (eq. 4);
+``"qa"`` passes it through category detection and keyword extraction to the QA functions
+(:mod:`irobotics.apps.qa`). Each turn is also a step of the robot's life (:class:`irobotics.apps.body.Body`):
+chatting with a person present, whose emotion (the sentiment of what they said, by the style judge) and
+encouragement (praise of the robot, :data:`PRAISE`) move the mood. With the policy on, the published
+Dueling DQN acts ``steps_per_turn`` times between turns (and, in the web app, once every ``tick_seconds``);
+when it chooses *asking question*, the robot asks the VQG's question about its current camera frame.
+
+The models are shared by every session (:class:`Models`); a :class:`Robot` is one person's conversation.
+Any model can be replaced by an object with the same method (tests inject stubs): ``chitchat.reply(list[str])
+-> list[str]``, ``styler(list[str], style) -> list[str]``, ``sentiment(list[str]) -> probabilities of
+positive``, ``policy.act(obs) -> int``, ``classifier.classify(text) -> (category, p)``.
+"""
+
+from __future__ import annotations
+
+import datetime as dt
+import logging
+import re
+import threading
+from dataclasses import asdict, dataclass, field
+from typing import Any, Callable, Mapping, Sequence
+
+import numpy as np
+
+from irobotics.apps.body import ASKING, FINDING, Body, Camera
+from irobotics.apps.knowledge import DEFAULT_DIR, KnowledgeBase
+from irobotics.apps.qa import FUNCTIONS, QABot, QAContext
+from irobotics.checkpoint import repo_path
+from irobotics.envs.homeostatic.config import ACTIONS
+from irobotics.errors import ConfigError
+
+log = logging.getLogger(__name__)
+
+MODES = ("chitchat", "qa")
+MAX_TEXT_CHARS = 1000
+PRAISE = re.compile(
+    r"\b(good (robot|job|boy|girl|work)|well done|great (job|work)|nice (job|work|robot)|bravo|thank(s| you)|"
+    r"you('re| are) (so |very |really )?(great|awesome|smart|clever|nice|amazing|cute|wonderful|the best|good)|"
+    r"i (like|love) you|love you|proud of you)\b", re.I)
+
+
+def check_text(text: Any, limit: int = MAX_TEXT_CHARS) -> str:
+    """The person's utterance, stripped; a :class:`ConfigError` naming ``text`` when empty, too long or not text."""
+    if not isinstance(text, str):
+        raise ConfigError(f"text: expected a string, got {type(text).__name__}")
+    text = text.replace("\x00", "").strip()
+    if not text:
+        raise ConfigError("text: empty; say something")
+    if len(text) > limit:
+        raise ConfigError(f"text: {len(text)} characters is over the limit of {limit}")
+    return text
+
+
+def check_mode(mode: Any) -> str:
+    if not isinstance(mode, str) or mode.strip().lower() not in MODES:
+        raise ConfigError(f"mode: unknown mode {mode!r}; expected one of {list(MODES)}")
+    return mode.strip().lower()
+
+
+@dataclass
+class RobotConfig:
+    """Which models the robot uses (paths are repository-relative) and how it behaves."""
+
+    chitchat: str | None = "checkpoints/chitchat"  # None or missing: the corpus retrieval fallback
+    style_transfer: str | None = "checkpoints/style_transfer"
+    policy: str | None = "checkpoints/homeostatic_ddqn"
+    vqg: str | None = "checkpoints/vqg"
+    intent: str | None = "checkpoints/dialogue_intent"
+    knowledge_base: str = DEFAULT_DIR
+    providers: dict[str, str] = field(default_factory=dict)  # QA function -> "package.module:Class"
+    policy_on: bool = False  # the page's toggle starts off: the robot keeps still between turns
+    steps_per_turn: int = 3
+    tick_seconds: float = 2.0
+    emotion_margin: float = 0.2  # |P(positive) - 0.5| above this counts as a positive / negative emotion
+
+    def __post_init__(self) -> None:
+        from irobotics.errors import check
+
+        check(self.steps_per_turn >= 0, "robot.steps_per_turn", f"must be >= 0, got {self.steps_per_turn}")
+        check(self.tick_seconds > 0, "robot.tick_seconds", f"must be > 0, got {self.tick_seconds}")
+        check(0 <= self.emotion_margin < 0.5, "robot.emotion_margin", f"must be in [0, 0.5), got {self.emotion_margin}")
+        for k in self.providers:
+            check(k in FUNCTIONS, f"robot.providers.{k}", f"unknown QA function; known: {list(FUNCTIONS)}")
+
+
+def _load(path: str | None):
+    if not path:
+        return None
+    p = repo_path(path)
+    if not (p / "meta.json").exists():
+        return None
+    from irobotics import load_checkpoint
+
+    return load_checkpoint(p)
+
+
+class TranslatorStyler:
+    """``styler(sentences, style)``: the style-transfer model rewriting sentences into ``"positive"`` / ``"negative"``."""
+
+    def __init__(self, translator):
+        self.translator = translator
+
+    def __call__(self, sentences: Sequence[str], style: str) -> list[str]:
+        from irobotics.agents.style_transfer.mood import style_for_mood
+
+        return self.translator.transfer(list(sentences), style_for_mood(style))
+
+
+@dataclass
+class Models:
+    """The models every session shares, and a lock that serialises their use."""
+
+    chitchat: Any
+    styler: Callable[[Sequence[str], str], list[str]] | None
+    sentiment: Callable[[Sequence[str]], np.ndarray] | None
+    policy: Any
+    vqg: Any
+    classifier: Any
+    kb: KnowledgeBase
+    env_config: dict | None = None
+    chitchat_name: str = "unknown"
+    lock: threading.RLock = field(default_factory=threading.RLock)
+
+    @classmethod
+    def load(cls, config: RobotConfig | None = None) -> "Models":
+        """Load the published checkpoints named in ``config`` (a missing optional one is left out and logged)."""
+        c = config or RobotConfig()
+        chit = _load(c.chitchat)
+        name = f"seq2seq chit-chat ({c.chitchat})"
+        if chit is None:
+            from irobotics.apps.fallback import CorpusChitChat
+
+            chit, name = CorpusChitChat(), CorpusChitChat.name
+            log.warning("no chit-chat checkpoint at %s: using %s", c.chitchat, name)
+        translator = _load(c.style_transfer)
+        styler = TranslatorStyler(translator) if translator is not None else None
+        sentiment = (lambda texts: translator.judge.proba(list(texts))) if translator is not None else None
+        policy = _load(c.policy)
+        env_config = dict(policy.config.get("env") or {}) if policy is not None and hasattr(policy, "config") else None
+        if env_config is not None:
+            env_config.pop("name", None)
+            env_config = {"name": "homeostatic", **env_config}
+        return cls(chit, styler, sentiment, policy, _load(c.vqg), _load(c.intent), KnowledgeBase.load(c.knowledge_base),
+                   env_config, name)
+
+
+@dataclass
+class Turn:
+    """One exchange: what the person said and everything the robot answers and shows."""
+
+    text: str
+    mode: str
+    reply: str
+    style: str | None  # the style the reply was spoken in (chit-chat), None for QA answers
+    mood: str
+    mood_value: float
+    drives: dict[str, float]
+    raw_reply: str | None = None  # the chit-chat answer before style transfer
+    category: str | None = None  # QA function
+    detector: str | None = None  # "keywords", "classifier" or "default"
+    keywords: list[str] = field(default_factory=list)
+    entities: list[list[str]] = field(default_factory=list)
+    offline: bool = False
+    image: str | None = None  # data URL of a photo
+    wav: bytes | None = None  # a tune
+    emotion: int = 0
+    encouraged: bool = False
+    actions: list[str] = field(default_factory=list)  # the policy's actions between the turns
+    question: str | None = None  # the robot's own question, when its policy chose to ask
+
+    def to_dict(self) -> dict:
+        d = asdict(self)
+        d.pop("wav")
+        return d
+
+
+class Robot:
+    """One person's conversation with the robot (see the module docstring)."""
+
+    def __init__(self, models: Models, config: RobotConfig | None = None, seed: int = 0,
+                 clock: Callable[[], dt.datetime] | None = None):
+        self.models, self.config, self.seed = models, config or RobotConfig(), int(seed)
+        self.body = Body(models.env_config, seed=self.seed)
+        self.camera = Camera(models.vqg, seed=self.seed)
+        self.qa = QABot(models.kb, models.classifier, self.config.providers)
+        self.policy_on = bool(self.config.policy_on)
+        self.context = QAContext(camera=self.camera, seed=self.seed)
+        if clock is not None:
+            self.context.now = clock
+        self.question: str | None = None
+        self.asks = 0
+        self.history: list[Turn] = []
+        self.lock = threading.RLock()
+
+    @classmethod
+    def create(cls, config: RobotConfig | None = None, seed: int = 0, **kwargs) -> "Robot":
+        return cls(Models.load(config), config, seed, **kwargs)
+
+    # -- between turns -----------------------------------------------------------------------------
+    def set_policy(self, on: bool) -> None:
+        if on and self.models.policy is None:
+            raise ConfigError("policy: no policy checkpoint is loaded (RobotConfig.policy)")
+        self.policy_on = bool(on)
+
+    def act(self, n: int = 1) -> list[str]:
+        """Let the policy act ``n`` steps (nothing when the policy is off); the actions' names."""
+        out = []
+        if not self.policy_on or self.models.policy is None:
+            return out
+        with self.lock:
+            for _ in range(int(n)):
+                with self.models.lock:
+                    a = int(self.models.policy.act(self.body.observation()))
+                self.body.step(a)
+                out.append(ACTIONS[a])
+                if a == FINDING:
+                    self.camera.look_elsewhere()
+                elif a == ASKING:
+                    with self.models.lock:
+                        self.question = self.camera.question()
+                    self.asks += 1
+        return out
+
+    def look_elsewhere(self) -> None:
+        with self.lock:
+            self.camera.look_elsewhere()
+            self.question = None
+
+    # -- a turn ----------------------------------------------------------------------------------------
+    def perceive_person(self, text: str) -> tuple[int, bool]:
+        """The person's emotion in {-1, 0, +1} (the sentiment of ``text``) and whether they encourage the robot."""
+        emotion = 0
+        if self.models.sentiment is not None:
+            with self.models.lock:
+                p = float(self.models.sentiment([text])[0])
+            if p >= 0.5 + self.config.emotion_margin:
+                emotion = 1
+            elif p <= 0.5 - self.config.emotion_margin:
+                emotion = -1
+        return emotion, bool(PRAISE.search(text))
+
+    def say(self, text: str, mode: str = "chitchat") -> Turn:
+        """The robot's answer to ``text`` in ``mode`` (``"chitchat"`` or ``"qa"``); bad input is a ``ConfigError``."""
+        text, mode = check_text(text), check_mode(mode)
+        with self.lock:
+            self.question = None
+            actions = self.act(self.config.steps_per_turn)
+            emotion, encouraged = self.perceive_person(text)
+            self.body.chat_turn(emotion, encouraged)
+            mood = self.body.mood
+            turn_kw: dict[str, Any] = {}
+            if mode == "chitchat":
+                with self.models.lock:
+                    raw = self.models.chitchat.reply([text])[0]
+                    styled = self.models.styler([raw], mood)[0] if self.models.styler is not None else raw
+                reply = styled.strip() or raw
+                turn_kw = {"style": mood, "raw_reply": raw}
+            else:
+                self.context.mood = mood
+                with self.models.lock:
+                    q, a = self.qa.answer(text, self.context)
+                reply = a.text
+                turn_kw = {"style": None, "category": q.category, "detector": q.detector, "keywords": q.analysis.keywords,
+                           "entities": [list(e) for e in q.analysis.entities], "offline": a.offline,
+                           "image": a.data.get("image"), "wav": a.data.get("wav")}
+            snap = self.body.snapshot()
+            turn = Turn(text, mode, reply, mood=snap["mood"], mood_value=snap["mood_value"], drives=snap["drives"],
+                        emotion=emotion, encouraged=encouraged, actions=actions, question=self.question, **turn_kw)
+            self.history.append(turn)
+            del self.history[:-50]
+            return turn
+
+    def state(self) -> dict:
+        """What the page shows besides the conversation: drives, mood, policy, scene and the robot's question."""
+        with self.lock:
+            return {**self.body.snapshot(), "policy_on": self.policy_on, "policy_available": self.models.policy is not None,
+                    "scene": self.camera.data_url(), "frame": self.camera.frame.index, "question": self.question}
+
+
+def robot_config(values: Mapping[str, Any] | None = None) -> RobotConfig:
+    """A :class:`RobotConfig` from a mapping; an unknown key is a ``ConfigError`` naming it."""
+    from dataclasses import fields
+
+    values = dict(values or {})
+    known = {f.name for f in fields(RobotConfig)}
+    unknown = sorted(set(values) - known)
+    if unknown:
+        raise ConfigError(f"robot: unknown option(s) {unknown}; known: {sorted(known)}")
+    return RobotConfig(**values)

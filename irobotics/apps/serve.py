@@ -1,0 +1,57 @@
+"""``python -m irobotics.apps.serve [--host 127.0.0.1] [--port 8000]``: the robot's touch-pad web app
+(:mod:`irobotics.apps.server`) under uvicorn, on the loopback address unless told otherwise.
+
+``--provider FUNCTION=package.module:Class`` replaces a QA function's provider (e.g. a real weather service),
+``--policy`` starts with the robot's policy acting between turns, ``--seed`` fixes the robots' seeds.
+"""
+
+from __future__ import annotations
+
+import argparse
+import logging
+
+from irobotics.errors import ConfigError
+
+log = logging.getLogger(__name__)
+
+
+def parse_providers(items: list[str]) -> dict[str, str]:
+    out = {}
+    for item in items:
+        name, sep, spec = item.partition("=")
+        if not sep or not name or not spec:
+            raise ConfigError(f"--provider: expected FUNCTION=package.module:Class, got {item!r}")
+        out[name.strip()] = spec.strip()
+    return out
+
+
+def main(argv: list[str] | None = None) -> None:
+    ap = argparse.ArgumentParser(prog="python -m irobotics.apps.serve", description="Talk to the robot in a browser.")
+    ap.add_argument("--host", default="127.0.0.1", help="address to bind (default: loopback only)")
+    ap.add_argument("--port", type=int, default=8000)
+    ap.add_argument("--provider", action="append", default=[], metavar="FUNCTION=MODULE:CLASS")
+    ap.add_argument("--policy", action="store_true", help="the policy acts between turns from the start")
+    ap.add_argument("--seed", type=int, default=None)
+    ap.add_argument("--log-level", default="info")
+    a = ap.parse_args(argv)
+    logging.basicConfig(level=a.log_level.upper(), format="%(asctime)s %(name)s %(levelname)s %(message)s")
+    import torch
+    import uvicorn
+
+    from irobotics.apps.robot import RobotConfig
+    from irobotics.apps.server import create_app
+
+    torch.set_num_threads(1)
+    try:
+        config = RobotConfig(providers=parse_providers(a.provider), policy_on=a.policy)
+        app = create_app(config, seed=a.seed)
+    except ConfigError as exc:
+        ap.error(str(exc))
+    if a.host not in ("127.0.0.1", "localhost", "::1"):
+        log.warning("serving on %s: the robot's page is reachable from other machines", a.host)
+    log.info("the robot's page: http://%s:%d/", a.host, a.port)
+    uvicorn.run(app, host=a.host, port=a.port, log_level=a.log_level.lower(), access_log=False)
+
+
+if __name__ == "__main__":
+    main()
