@@ -26,6 +26,7 @@ from dataclasses import dataclass, field
 from typing import Iterable, Sequence
 
 MAX_TOKENS = 64
+_SENTENCE = re.compile(r"(?<=[.!?])\s+")
 _TOKEN = re.compile(r"\d{1,2}:\d{2}|\d+(?:\.\d+)?|[A-Za-z]+(?:'[a-z]+)?|n't")
 
 _CLOSED: dict[str, str] = {}
@@ -155,19 +156,20 @@ def _tag_word(w: str, prev: str | None, capitalised: bool, first: bool) -> str:
 
 
 def pos_tag(text: str) -> list[tuple[str, str]]:
-    """``[(token, Penn tag), ...]`` of ``text`` (tokens lower-cased as by :func:`tokenize`)."""
-    raw = raw_tokens(text)
-    caps = []
-    for t in raw:  # align capitalisation with the split clitics of tokenize
-        n = len(tokenize(t))
-        caps += [t[:1].isupper() and not t.isupper() or (t.isupper() and len(t) > 1)] * n
-    toks = tokenize(text)
-    caps = (caps + [False] * len(toks))[:len(toks)]
-    out, prev = [], None
-    for i, (w, cap) in enumerate(zip(toks, caps)):
-        out.append((w, _tag_word(w, prev, cap, i == 0)))
-        prev = w
-    return out
+    """``[(token, Penn tag), ...]`` of ``text`` (tokens lower-cased as by :func:`tokenize`); the first word of each
+    sentence gives no capitalisation cue."""
+    out: list[tuple[str, str]] = []
+    for sentence in _SENTENCE.split(text):
+        caps = []
+        for t in raw_tokens(sentence):  # align capitalisation with the split clitics of tokenize
+            caps += [t[:1].isupper() and not t.isupper() or (t.isupper() and len(t) > 1)] * len(tokenize(t))
+        toks = tokenize(sentence)
+        caps = (caps + [False] * len(toks))[:len(toks)]
+        prev = None
+        for i, (w, cap) in enumerate(zip(toks, caps)):
+            out.append((w, _tag_word(w, prev, cap, i == 0)))
+            prev = w
+    return out[:MAX_TOKENS]
 
 
 def _gazetteer_matches(tokens: Sequence[str], entries: Iterable[str]) -> list[tuple[int, int, str]]:
