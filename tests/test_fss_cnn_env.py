@@ -64,6 +64,7 @@ def test_rewards_and_crash_termination():
         if trunc:
             break
     assert steps == 5 and total == 5.0
+    env = TerrainPatrolEnv(course_length=50)
     env.reset(seed=1)
     for _ in range(50):  # drive on blindly until the course has a wall or an obstacle
         _, r, term, trunc, info = env.step(0)
@@ -72,6 +73,7 @@ def test_rewards_and_crash_termination():
             break
     else:
         pytest.fail("no obstacle or corner in 50 segments")
+    env.reset(seed=1)
     with pytest.raises(ValueError, match="action"):
         env.step(7)
 

@@ -1,4 +1,8 @@
-"""Gymnasium environments of irobotics; importing this module registers them (``irobotics/NAME-vN``)."""
+"""Gymnasium environments of irobotics; importing this module registers them (``irobotics/NAME-vN``).
+
+Every registration carries ``max_episode_steps`` (the env's default episode length; ``gymnasium.make(ID,
+max_episode_steps=N)`` for longer episodes) and keeps Gymnasium's env checker on; the conventions every env
+follows are in :mod:`irobotics.envs.conventions`."""
 
 from gymnasium.envs.registration import register, registry
 
@@ -6,13 +10,13 @@ _ENVS = {
     "irobotics/Homeostatic-v0": dict(
         entry_point="irobotics.envs.homeostatic.env:HomeostaticEnv",
         vector_entry_point="irobotics.envs.homeostatic.env:HomeostaticVectorEnv",
-        disable_env_checker=True,  # the test suite runs gymnasium's and SB3's checkers explicitly
+        max_episode_steps=1000,
     ),
-    "irobotics/TerrainPatrol-v0": dict(entry_point="irobotics.envs.terrain.env:TerrainPatrolEnv", disable_env_checker=True),
+    "irobotics/TerrainPatrol-v0": dict(entry_point="irobotics.envs.terrain.env:TerrainPatrolEnv", max_episode_steps=50),
     "irobotics/ArmForceRegulation-v0": dict(entry_point="irobotics.envs.arm.envs:ArmForceRegulationEnv", disable_env_checker=True),
     "irobotics/ArmSurfaceTracking-v0": dict(entry_point="irobotics.envs.arm.envs:ArmSurfaceTrackingEnv", disable_env_checker=True),
     "irobotics/ArmCompliantTeaching-v0": dict(entry_point="irobotics.envs.arm.envs:ArmCompliantTeachingEnv", disable_env_checker=True),
-    "irobotics/OmniResidual-v0": dict(entry_point="irobotics.envs.omni.envs:OmniResidualEnv", disable_env_checker=True),
+    "irobotics/OmniResidual-v0": dict(entry_point="irobotics.envs.omni.envs:OmniResidualEnv", max_episode_steps=200),
 }
 
 for _env_id, _spec in _ENVS.items():

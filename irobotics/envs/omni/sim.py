@@ -205,6 +205,7 @@ class ClosedLoop:
         v0 = self.S[:, 3:6].copy()
         pred = np.zeros((self.n, 3))
         tv = np.zeros(self.n)
+        energy = np.zeros(self.n)
         u_last = self.u_prev if self.k > 0 else None
         for j in range(self.dec):
             t = self.t
@@ -215,6 +216,7 @@ class ClosedLoop:
             u = np.clip(ub + self.scale * aj, -c.u_max, c.u_max)
             v = self.S[:, 3:6]
             err += ((r - v) ** 2).sum(1) * dt
+            energy += (u**2).sum(1) * dt
             pred += self._nominal_rhs(v, u) * dt
             if u_last is not None:
                 tv += np.abs(u - u_last).sum(1)
@@ -237,6 +239,8 @@ class ClosedLoop:
         reward = -(c.reward_error * err + c.reward_effort * (corr**2).sum(1) * T + c.reward_smooth * ((corr - self.corr_prev) ** 2).sum(1)
                    + c.reward_tv * tv)
         self.a_prev, self.corr_prev, self.u_prev = a, corr, u
+        # this step's share of the episode metrics (irobotics.envs.omni.metrics): their sums over the steps
+        self.last_step = {"ise": err, "energy": energy, "chattering": tv}
         return self.obs(), reward
 
     def obs(self) -> np.ndarray:

@@ -9,6 +9,8 @@ the laser-line pattern of the terrain ahead (Hwang and Hwang 2019, Section IV; p
   (-5) with termination for driving on (continue) into an obstacle or a corner's wall.
 * Episodes are truncated after ``course_length`` segments. ``info``: ``terrain`` (the segment the action
   answered), ``correct``, ``crash`` and ``terrain_ahead`` (the class of the new observation).
+* An action must be an integer (a Python or numpy integer, or a 0-d integer array): ``1.7`` or ``True`` is a
+  ``ValueError``, not rounded. Seeds, ``step()`` after the end, rendering: :mod:`irobotics.envs.conventions`.
 
 :class:`ResponsePolicy` is the default policy: the FSS-CNN classifier plus the fixed response table.
 :class:`ClassProbabilities` replaces the observation by the classifier's class probabilities (4,),
@@ -24,6 +26,7 @@ import numpy as np
 from gymnasium import spaces
 
 from irobotics.datasets.laser_patterns import CLASSES, SIZE, Deformation, random_scene, render
+from irobotics.envs.conventions import check_render_mode, check_seed, check_step
 
 ACTIONS = ("continue", "slow_down", "stop", "turn")
 RESPONSE = {"corner": 3, "stairs": 1, "clear": 0, "obstacle": 2}
@@ -38,8 +41,7 @@ class TerrainPatrolEnv(gym.Env):
             raise ValueError(f"course_length must be >= 1, got {course_length}")
         if not (0.0 <= clear_share <= 1.0):
             raise ValueError(f"clear_share must be in [0, 1], got {clear_share}")
-        if render_mode not in (None, "rgb_array"):
-            raise ValueError(f"render_mode must be None or 'rgb_array', got {render_mode!r}")
+        check_render_mode(render_mode, "TerrainPatrolEnv")
         self.course_length, self.clear_share, self.crash_penalty = int(course_length), float(clear_share), float(crash_penalty)
         self.deformation = deformation or Deformation()
         self.render_mode = render_mode
@@ -48,6 +50,7 @@ class TerrainPatrolEnv(gym.Env):
         self._kind = 2
         self._pattern = np.zeros((SIZE, SIZE), bool)
         self._t = 0
+        self._over: bool | None = None  # None: not reset yet
 
     def _next_segment(self) -> None:
         rng = self.np_random
@@ -64,13 +67,18 @@ class TerrainPatrolEnv(gym.Env):
         return self._pattern.astype(np.float32)
 
     def reset(self, *, seed: int | None = None, options: dict | None = None):
+        if seed is not None:
+            seed = check_seed(seed, "TerrainPatrolEnv")
         super().reset(seed=seed)
-        self._t = 0
+        self._t, self._over = 0, False
         self._next_segment()
         return self._obs(), {"terrain_ahead": CLASSES[self._kind]}
 
     def step(self, action: Any):
-        if not self.action_space.contains(int(action) if np.ndim(action) == 0 else action):
+        check_step(self._over, "TerrainPatrolEnv")
+        integer = isinstance(action, (int, np.integer)) or (isinstance(action, np.ndarray) and action.shape == ()
+                                                            and np.issubdtype(action.dtype, np.integer))
+        if isinstance(action, (bool, np.bool_)) or not integer or not self.action_space.contains(int(action)):
             raise ValueError(f"action must be an integer in 0..{len(ACTIONS) - 1} = {ACTIONS}, got {action!r}")
         a = int(action)
         terrain = CLASSES[self._kind]
@@ -83,6 +91,7 @@ class TerrainPatrolEnv(gym.Env):
         if not crash:
             self._next_segment()
         info["terrain_ahead"] = CLASSES[self._kind]
+        self._over = bool(crash or truncated)
         return self._obs(), float(reward), bool(crash), bool(truncated), info
 
     def render(self):
