@@ -45,8 +45,68 @@ class ArmCommon:
         check(self.action_scale >= 0, "env.action_scale", f"must be >= 0, got {self.action_scale}")
 
 
+def _pair(cfg, k: str, lo: float = 0.0) -> None:
+    v = getattr(cfg, k)
+    check(len(v) == 2 and lo <= v[0] <= v[1], f"env.{k}", f"needs [lo, hi] with {lo} <= lo <= hi, got {v}")
+
+
 @dataclass
-class ArmForceConfig(ArmCommon):
+class ContactCommon(ArmCommon):
+    """Fields of the two contact scenarios: the base controller, the analytic_best force loop, the mismatch
+    protocol (irobotics/envs/arm/mismatch.py) and the residual's observation and reward."""
+
+    # paper: the PI kinematic impedance controller with the nominal model; analytic_best: plus the outer force
+    # loop of irobotics/control/arm/force_loop.py (tare, stiffness RLS, PID on the set-point)
+    base: str = "paper"
+    fl_kp: float = 0.2  # force-loop gains (dimensionless, 1/s, s); chosen on dev seeds (docs/arm.md)
+    fl_ki: float = 2.0
+    fl_kd: float = 0.0
+    fl_adapt: bool = True  # online stiffness / surface-height estimate (RLS)
+    fl_forget: float = 2.0  # s, RLS forgetting time constant
+    fl_tare: bool = True  # F/T tare in free air during the first tare_time seconds
+    fl_deriv_tau: float = 0.02  # s, low pass of the force-error derivative
+    fl_tangential: float = 1.0  # factor on the in-plane force fed to F(D) (1: the paper's full impedance)
+    tare_time: float = 0.4  # s (must end before contact)
+    # mismatch protocol: reset draws a condition from the env's generator (options={"condition": c} overrides)
+    mismatch: bool = False
+    mm_stiffness: list[float] = field(default_factory=lambda: [1000.0, 20000.0])  # N/m, log-uniform
+    mm_damping: list[float] = field(default_factory=lambda: [0.25, 2.0])  # factor on the nominal, log-uniform
+    mm_tilt_deg: float = 3.0
+    mm_offset_mm: float = 3.0
+    mm_friction: list[float] = field(default_factory=lambda: [0.0, 0.3])
+    mm_payload_kg: list[float] = field(default_factory=lambda: [0.0, 0.3])
+    mm_ft_bias_N: float = 1.0
+    mm_ft_noise_N: list[float] = field(default_factory=lambda: [0.0, 0.3])
+    mm_joint_friction: list[float] = field(default_factory=lambda: [0.5, 2.0])
+    # residual interface: observe_controller adds 6 values to the observation (tared force error / f_d, its
+    # filtered derivative x 0.1 s / f_d, log(K_hat / K_nom), the force-loop correction (mm), x_d - x along z (mm),
+    # the reference force / f_d); reward "tracking": -((f - f_ref) / f_d)^2 - effort |a|^2 (f the true force)
+    observe_controller: bool = False
+    reward_mode: str = "paper"  # paper | tracking
+    reward_effort: float = 0.0
+
+    def _check_contact(self) -> None:
+        self._check_common()
+        check(self.base in ("paper", "analytic_best"), "env.base", f"must be paper or analytic_best, got {self.base!r}")
+        for k in ("fl_kp", "fl_ki", "fl_kd"):
+            check(getattr(self, k) >= 0, f"env.{k}", f"must be >= 0, got {getattr(self, k)}")
+        check(self.fl_forget > 0 and self.fl_deriv_tau >= 0, "env.fl_forget/fl_deriv_tau", "must be > 0 / >= 0")
+        check(0 <= self.fl_tangential <= 1, "env.fl_tangential", f"must be in [0, 1], got {self.fl_tangential}")
+        check(self.tare_time > 0, "env.tare_time", f"must be > 0, got {self.tare_time}")
+        _pair(self, "mm_stiffness", 1e-9)
+        _pair(self, "mm_damping", 1e-9)
+        for k in ("mm_friction", "mm_payload_kg", "mm_ft_noise_N"):
+            _pair(self, k)
+        _pair(self, "mm_joint_friction")
+        check(0 <= self.mm_tilt_deg <= 10, "env.mm_tilt_deg", f"must be in [0, 10], got {self.mm_tilt_deg}")
+        check(0 <= self.mm_offset_mm <= 4, "env.mm_offset_mm", f"must be in [0, 4] (the probe starts 5 mm above), got {self.mm_offset_mm}")
+        check(self.mm_ft_bias_N >= 0, "env.mm_ft_bias_N", f"must be >= 0, got {self.mm_ft_bias_N}")
+        check(self.reward_mode in ("paper", "tracking"), "env.reward_mode", f"must be paper or tracking, got {self.reward_mode!r}")
+        check(self.reward_effort >= 0, "env.reward_effort", f"must be >= 0, got {self.reward_effort}")
+
+
+@dataclass
+class ArmForceConfig(ContactCommon):
     name: str = "arm_force"
     target_force: float = 19.61  # N (2 kgf)
     cell_position: list[float] = field(default_factory=lambda: [0.45, 0.0, 0.25])  # top of the load cell (m)
@@ -59,7 +119,9 @@ class ArmForceConfig(ArmCommon):
     steady_window: float = 2.0  # s at the end averaged for the steady-state force
 
     def __post_init__(self) -> None:
-        self._check_common()
+        self._check_contact()
+        check(self.base == "paper" or not self.fl_tare or self.tare_time <= self.hold_before, "env.tare_time",
+              f"must be <= env.hold_before = {self.hold_before} (free air, arm at rest), got {self.tare_time}")
         check(self.target_force > 0, "env.target_force", f"must be positive, got {self.target_force}")
         check(len(self.cell_position) == 3, "env.cell_position", f"needs x, y, z, got {self.cell_position}")
         check(self.cell_stiffness > 0, "env.cell_stiffness", f"must be positive, got {self.cell_stiffness}")
@@ -76,7 +138,7 @@ class ArmForceConfig(ArmCommon):
 
 
 @dataclass
-class ArmSurfaceConfig(ArmCommon):
+class ArmSurfaceConfig(ContactCommon):
     name: str = "arm_surface"
     target_force: float = 10.0  # N normal contact force while tracking
     surface_position: list[float] = field(default_factory=lambda: [0.45, 0.0, 0.25])  # top centre (m)
@@ -90,7 +152,9 @@ class ArmSurfaceConfig(ArmCommon):
     settle_time: float = 1.0
 
     def __post_init__(self) -> None:
-        self._check_common()
+        self._check_contact()
+        check(self.base == "paper" or not self.fl_tare or self.tare_time < self.press_time / 6, "env.tare_time",
+              f"must end before contact (< press_time / 6 = {self.press_time / 6:.3g} s), got {self.tare_time}")
         check(self.target_force > 0, "env.target_force", f"must be positive, got {self.target_force}")
         check(len(self.surface_position) == 3, "env.surface_position", f"needs x, y, z, got {self.surface_position}")
         check(self.surface_stiffness > 0, "env.surface_stiffness", f"must be positive, got {self.surface_stiffness}")

@@ -32,7 +32,9 @@ import numpy as np
 from gymnasium import spaces
 
 from irobotics.control.arm import HOME, JointPID, PIDGains, PIImpedanceController, TeachingController, joint_inertia
+from irobotics.envs.arm import mismatch
 from irobotics.envs.arm.config import ArmForceConfig, ArmSurfaceConfig, ArmTeachingConfig
+from irobotics.envs.arm.contact import N_EXTRA_OBS, ContactLayer
 from irobotics.robots import ra605
 
 OBS_DIM = 20
@@ -135,7 +137,43 @@ class _ArmEnv(gymnasium.Env):
 
 
 class _ImpedanceEnv(_ArmEnv):
-    """Position-based PI impedance control with the IK in the loop (eqs. 23-31)."""
+    """Position-based PI impedance control with the IK in the loop (eqs. 23-31).
+
+    Contact scenarios also take a mismatch :class:`~irobotics.envs.arm.mismatch.Condition` per episode
+    (``reset(options={"condition": c})``, or drawn from the env's generator with ``env.mismatch=true``; the
+    nominal one otherwise) and run ``env.base`` = paper or analytic_best (:mod:`irobotics.envs.arm.contact`).
+    """
+
+    def __init__(self, config=None, render_mode: str | None = None, record: bool = False, **kwargs):
+        super().__init__(config, render_mode, record, **kwargs)
+        self._handles = mismatch.ModelHandles.of(self.model, self.params)
+        if self.config.observe_controller:
+            self.observation_space = spaces.Box(-np.inf, np.inf, (OBS_DIM + N_EXTRA_OBS,), np.float32)
+        self.condition = mismatch.nominal(self.config)
+
+    def _condition(self, options) -> "mismatch.Condition":
+        cond = (options or {}).get("condition")
+        if cond is None:
+            return mismatch.draw(self.np_random, self.config) if self.config.mismatch else mismatch.nominal(self.config)
+        if not isinstance(cond, mismatch.Condition):
+            raise ValueError(f"options['condition']: expected a mismatch.Condition, got {type(cond).__name__}")
+        return cond
+
+    def contact_force(self) -> float:
+        """True contact force of the episode's condition (N, positive pressing)."""
+        return mismatch.platen_force(self.model, self.data, self._handles)
+
+    def _obs_full(self, q, qd, pos_err, force, scalar, x_d, x) -> np.ndarray:
+        o = self._obs(q, qd, pos_err, force, scalar)
+        if not self.config.observe_controller:
+            return o
+        return np.concatenate([o, self.layer.extra_obs(x_d[None], x[None])[0].astype(np.float32)])
+
+    def _reward(self, f: float, a) -> float | None:
+        c = self.config
+        if c.reward_mode != "tracking":
+            return None
+        return float(-((f - self.layer.f_ref) / c.target_force) ** 2 - c.reward_effort * float(np.sum(np.square(a))))
 
     def _target_depth(self, K_e: float) -> float:
         """Reference depth of x_r below the unloaded surface giving the target force at steady state:
@@ -143,17 +181,26 @@ class _ImpedanceEnv(_ArmEnv):
         c = self.config
         return c.target_force * (self.ctrl.filter.c_f + 1.0 / K_e)
 
-    def _start_episode(self, tcp0, contact_z: float, stiffness: float) -> np.ndarray:
-        """Controllers at ``tcp0``, goal depth from the contact stiffness, arm at rest: the first observation."""
+    def _start_episode(self, tcp0, contact_z: float, stiffness: float, options=None, t_press_end: float = 0.0) -> np.ndarray:
+        """Controllers at ``tcp0``, goal depth from the (nominal) contact stiffness, the episode's condition
+        applied to the model, arm at rest: the first observation."""
+        self.condition = self._condition(options)
+        mismatch.apply(self.model, self._handles, self.condition)
         self._setup_controllers(tcp0)
         self.z_goal = contact_z - self._target_depth(stiffness)
+        c = self.config
+        self.layer = ContactLayer(c, [self.condition], self.steps_per_episode * c.decimation + 1,
+                                  tool_weight=self.params.tool_mass * self.params.gravity, c_f=self.ctrl.filter.c_f,
+                                  K_nom=stiffness, z_contact=contact_z, z_goal=self.z_goal, t_press_end=t_press_end)
+        self._k = 0
         self._reset_arm(self.q0)
         self.q_d = self.q0.copy()
         self.pid.reset(self.q0)
         self.step_count, self.t = 0, 0.0
         self.trace = {}
-        q, qd, _ = self._state()
-        return self._obs(q, qd, np.zeros(3), np.zeros(3), 0.0)
+        q, qd, T = self._state()
+        x = T[:3, 3] + self.params.tool_length * T[:3, 2]
+        return self._obs_full(q, qd, np.zeros(3), np.zeros(3), 0.0, x, x)
 
     def _setup_controllers(self, tcp0) -> None:
         c = self.config
@@ -165,11 +212,17 @@ class _ImpedanceEnv(_ArmEnv):
 
     _R_down = np.diag([-1.0, 1.0, -1.0])  # probe pointing down (flange z = -z_base)
 
+    def _progress(self, t: float) -> float:
+        return 1.0
+
     def _tick(self, x_r, residual) -> tuple:
         q, qd, T = self._state()
         x = (T[:3, 3] + self.params.tool_length * T[:3, 2])
-        f_e = self._force_on_env(T[:3, :3])
-        x_d = self.ctrl.update(x_r, x, f_e) + residual
+        f_e = self.layer.sense(self._k, T[None, :3, :3], self._ft()[0][None])
+        x_r2, f_imp = self.layer.setpoint(self.t, x_r[None], self._progress(self.t), f_e, x[None])
+        self._k += 1
+        f_e = f_e[0]
+        x_d = self.ctrl.update(x_r2[0], x, f_imp[0]) + residual
         self.q_d = PIImpedanceController.joint_target(x_d, self.R_d, self.q_d, self.params)
         self.data.ctrl[:6] = self.pid.torque(self.q_d, q, qd)
         mujoco.mj_step(self.model, self.data)
@@ -185,6 +238,10 @@ class ArmForceRegulationEnv(_ImpedanceEnv):
         c = self.config
         return ra605.ContactSpec("load_cell", tuple(c.cell_position), c.cell_stiffness, c.cell_damping)
 
+    def _progress(self, t: float) -> float:
+        c = self.config
+        return min_jerk((t - c.hold_before) / c.press_time)
+
     def _ref(self, t: float) -> np.ndarray:
         c = self.config
         s = min_jerk((t - c.hold_before) / c.press_time)
@@ -192,7 +249,8 @@ class ArmForceRegulationEnv(_ImpedanceEnv):
         return np.array([c.cell_position[0], c.cell_position[1], z])
 
     def load_cell_force(self) -> float:
-        return float(-self.data.qpos[6] * self.config.cell_stiffness)
+        """The load cell's reading: the true force of the episode's condition."""
+        return self.contact_force()
 
     def reset(self, *, seed=None, options=None):
         super().reset(seed=seed)
@@ -200,7 +258,8 @@ class ArmForceRegulationEnv(_ImpedanceEnv):
         tip = 0.0  # the TCP is the lowest point of the probe-tip sphere (tool_length below the flange)
         self.z_start = c.cell_position[2] + tip + c.start_height
         tcp0 = np.array([c.cell_position[0], c.cell_position[1], self.z_start])
-        return self._start_episode(tcp0, c.cell_position[2] + tip, c.cell_stiffness), {"load_cell_N": 0.0}
+        obs = self._start_episode(tcp0, c.cell_position[2] + tip, c.cell_stiffness, options, c.hold_before + c.press_time)
+        return obs, {"load_cell_N": 0.0}
 
     def step(self, action):
         a = self._check_action(action)
@@ -216,9 +275,10 @@ class ArmForceRegulationEnv(_ImpedanceEnv):
         f = self.load_cell_force()
         q, qd, T = self._state()
         x = T[:3, 3] + self.params.tool_length * T[:3, 2]
-        f_e = self._force_on_env(T[:3, :3])
-        obs = self._obs(q, qd, x - self._ref(self.t), f_e, f / c.target_force)
-        reward = -abs(f - c.target_force) / c.target_force
+        f_e = self.layer.sense(self._k, T[None, :3, :3], self._ft()[0][None])[0]
+        obs = self._obs_full(q, qd, x - self._ref(self.t), f_e, f / c.target_force, x_d, x)
+        reward = self._reward(f, a)
+        reward = -abs(f - c.target_force) / c.target_force if reward is None else reward
         trunc = self.step_count >= self.steps_per_episode
         return obs, float(reward), False, trunc, {"load_cell_N": f, "ft_force_N": float(-f_e[2])}
 
@@ -244,8 +304,15 @@ class ArmSurfaceTrackingEnv(_ImpedanceEnv):
         ang = 2 * math.pi * t_circle / c.period
         return np.array([cx + c.radius * math.cos(ang), cy + c.radius * math.sin(ang), self.z_goal]), True
 
+    def _progress(self, t: float) -> float:
+        return min_jerk(t / self.config.press_time)
+
     def surface_force(self) -> float:
-        return float(-self.data.qpos[6] * self.config.surface_stiffness)
+        """The true normal force of the episode's condition."""
+        return self.contact_force()
+
+    def _circling_weight(self) -> float:
+        return 1.0 if self._ref(self.t)[1] else 0.0
 
     def reset(self, *, seed=None, options=None):
         super().reset(seed=seed)
@@ -253,7 +320,8 @@ class ArmSurfaceTrackingEnv(_ImpedanceEnv):
         tip = 0.0  # the TCP is the lowest point of the probe tip
         self.z_start = c.surface_position[2] + tip + 0.005
         tcp0 = np.array([c.surface_position[0] + c.radius, c.surface_position[1], self.z_start])
-        return self._start_episode(tcp0, c.surface_position[2] + tip, c.surface_stiffness), {"surface_N": 0.0}
+        obs = self._start_episode(tcp0, c.surface_position[2] + tip, c.surface_stiffness, options, c.press_time + c.settle_time)
+        return obs, {"surface_N": 0.0}
 
     def step(self, action):
         a = self._check_action(action)
@@ -270,10 +338,11 @@ class ArmSurfaceTrackingEnv(_ImpedanceEnv):
         x = T[:3, 3] + self.params.tool_length * T[:3, 2]
         x_r, _ = self._ref(self.t)
         f = self.surface_force()
-        f_e = self._force_on_env(T[:3, :3])
+        f_e = self.layer.sense(self._k, T[None, :3, :3], self._ft()[0][None])[0]
         e_xy = float(np.linalg.norm((x - x_r)[:2]))
-        reward = -(e_xy / 1e-3 + abs(f - c.target_force) / c.target_force)
-        obs = self._obs(q, qd, x - x_r, f_e, f / c.target_force)
+        reward = self._reward(f, a)
+        reward = -(e_xy / 1e-3 + abs(f - c.target_force) / c.target_force) if reward is None else reward - (e_xy / 1e-3) ** 2 * self._circling_weight()
+        obs = self._obs_full(q, qd, x - x_r, f_e, f / c.target_force, x_d, x)
         trunc = self.step_count >= self.steps_per_episode
         return obs, float(reward), False, trunc, {"surface_N": f, "xy_error_m": e_xy}
 

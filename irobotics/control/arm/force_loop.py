@@ -1,0 +1,139 @@
+"""The strongest analytic answer to unknown contact for the RA605 impedance controller: an outer force loop.
+
+Paper: Tsai, Chan, Lin, Tai, iRobotics 2(3), 2019, Section V (eqs. 23-29) is the inner loop it wraps: the PI
+kinematic impedance controller holds ``x_r - x = F(D) f_e``, so at steady state the contact force is
+``(x_e - x_r) / (c_f + 1 / K_e)`` and is right only when the environment's position ``x_e`` and stiffness
+``K_e`` are the nominal ones. The paper's controller is given those; under an unknown contact this module
+adds the textbook corrections (none of them is in the paper):
+
+* :class:`ForceTare` - the F/T reading averaged in free air before contact is the sensor's bias plus any
+  unmodelled payload weight; it is subtracted afterwards.
+* :class:`StiffnessRLS` - recursive least squares with exponential forgetting on the contact law
+  ``f = K_e (x_e - z)`` (parameters ``K_e delta`` and ``K_e``, ``delta = x_e - z_nominal``): online estimates of
+  the environment stiffness ``K_e`` and the surface height ``x_e``, used for the goal depth of the press and
+  for the force loop's gain.
+* :class:`ForceLoop` - an outer PID force loop on the impedance set-point ``x_r`` (normal axis):
+  ``dz_r = -(k_p e + k_i int e dt + k_d de/dt) / K_hat``, ``e = f_ref - f_meas`` (filtered derivative). Above
+  the impedance's 1 rad/s the arm follows ``x_r`` stiffly, so the force answers a set-point change with the
+  environment's stiffness: dividing by ``K_hat`` makes the loop's crossover ``k_i`` rad/s whatever the
+  stiffness, and the gains dimensionless (k_p), per second (k_i) and seconds (k_d).
+
+Every class is vectorized: one instance runs ``N`` arms (arrays of shape ``(N,)``); ``N = 1`` for a single
+env. Gains may be scalars or ``(N,)`` arrays (a grid search runs every candidate in one batch).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+
+class ForceTare:
+    """Mean of the measured force over the free-air window; ``bias`` (N, 3) once :meth:`freeze` is called."""
+
+    def __init__(self, n: int):
+        self.sum = np.zeros((n, 3))
+        self.count = 0
+        self.bias = np.zeros((n, 3))
+
+    def add(self, f) -> None:
+        self.sum += f
+        self.count += 1
+
+    def freeze(self) -> None:
+        if self.count:
+            self.bias = self.sum / self.count
+
+
+class StiffnessRLS:
+    """RLS estimate of ``K_e`` and ``x_e`` from ``f = K_e (x_e - z)``, per arm, with forgetting factor ``lam``.
+
+    Regressor ``phi = (1, -(z - z_nom))``, parameters ``theta = (K_e (x_e - z_nom), K_e)``; updated only where
+    the measured force exceeds ``f_min``. ``K`` and ``x_e`` are the nominal values until ``min_samples``
+    contact samples have been seen, then the estimates clipped to ``[K_lo, K_hi]`` and ``z_nom +- offset_max``.
+    """
+
+    def __init__(self, n: int, K0: float, z_nom: float, lam: float, f_min: float = 1.0, min_samples: int = 200,
+                 K_lo: float = 200.0, K_hi: float = 1e5, offset_max: float = 0.01):
+        self.z_nom, self.lam, self.f_min, self.min_samples = float(z_nom), lam, float(f_min), int(min_samples)
+        self.K0, self.K_lo, self.K_hi, self.offset_max = float(K0), K_lo, K_hi, offset_max
+        self.theta = np.zeros((n, 2))
+        self.theta[:, 1] = K0
+        self.P = np.zeros((n, 2, 2))
+        self.P[:, 0, 0] = 50.0**2
+        self.P[:, 1, 1] = (2.0 * K0) ** 2
+        self.samples = np.zeros(n, dtype=int)
+
+    def update(self, z, f) -> None:
+        """``z`` (N,) probe height, ``f`` (N,) measured normal force (positive pressing)."""
+        m = f > self.f_min
+        if not m.any():
+            return
+        phi = np.stack([np.ones_like(z), -(z - self.z_nom)], axis=1)  # (N, 2)
+        lam = np.asarray(self.lam)
+        Pphi = np.einsum("nij,nj->ni", self.P, phi)
+        denom = lam + np.einsum("ni,ni->n", phi, Pphi)
+        gain = Pphi / denom[:, None]
+        err = f - np.einsum("ni,ni->n", phi, self.theta)
+        theta = self.theta + gain * err[:, None]
+        P = (self.P - np.einsum("ni,nj->nij", gain, Pphi)) / np.reshape(lam, (-1, 1, 1))
+        self.theta = np.where(m[:, None], theta, self.theta)
+        self.P = np.where(m[:, None, None], P, self.P)
+        self.samples += m
+
+    @property
+    def ready(self) -> np.ndarray:
+        return self.samples >= self.min_samples
+
+    @property
+    def K(self) -> np.ndarray:
+        return np.where(self.ready, np.clip(self.theta[:, 1], self.K_lo, self.K_hi), self.K0)
+
+    @property
+    def x_e(self) -> np.ndarray:
+        off = np.clip(self.theta[:, 0] / np.maximum(self.theta[:, 1], self.K_lo), -self.offset_max, self.offset_max)
+        return self.z_nom + np.where(self.ready, off, 0.0)
+
+
+class ForceLoop:
+    """Outer PID force loop on the normal axis of the impedance set-point, with optional stiffness adaptation.
+
+    :meth:`update` takes the force reference ``f_ref`` (N,), the measured normal force ``f_meas`` (N,), the probe
+    height ``z`` (N,) and whether the loop may integrate (``active`` (N,) bool: in contact or past the press),
+    and returns the set-point correction ``dz`` (N,) (metres, added to x_r's z) and the goal-depth correction of
+    the adapted model ``dgoal`` (N,) (the press then aims at ``x_e_hat - f_d (c_f + 1 / K_hat)``).
+    """
+
+    def __init__(self, n: int, *, c_f: float, K_nom: float, z_nom: float, f_d: float, dt: float, kp=0.0, ki=1.0, kd=0.0,
+                 adapt=True, forget: float = 2.0, deriv_tau: float = 0.02, i_max: float = 200.0):
+        self.n, self.c_f, self.K_nom, self.z_nom, self.f_d, self.dt = n, float(c_f), float(K_nom), float(z_nom), float(f_d), float(dt)
+        self.kp, self.ki, self.kd = (np.broadcast_to(np.asarray(g, float), (n,)).copy() for g in (kp, ki, kd))
+        self.adapt = np.broadcast_to(np.asarray(adapt, bool), (n,)).copy()
+        lam = np.exp(-dt / np.broadcast_to(np.asarray(forget, float), (n,)))
+        self.rls = StiffnessRLS(n, K_nom, z_nom, lam)
+        self.a_deriv = 1.0 - np.exp(-dt / deriv_tau) if deriv_tau > 0 else 1.0
+        self.i_max = float(i_max)
+        self.integral = np.zeros(n)
+        self.e_prev = None
+        self.de = np.zeros(n)
+        self.dz = np.zeros(n)
+
+    def K_hat(self) -> np.ndarray:
+        return np.where(self.adapt, self.rls.K, self.K_nom)
+
+    def goal_correction(self) -> np.ndarray:
+        """Adapted goal depth minus the nominal one (0 where adaptation is off or not ready)."""
+        K = self.K_hat()
+        x_e = np.where(self.adapt, self.rls.x_e, self.z_nom)
+        return (x_e - self.f_d * (self.c_f + 1.0 / K)) - (self.z_nom - self.f_d * (self.c_f + 1.0 / self.K_nom))
+
+    def update(self, f_ref, f_meas, z, active) -> np.ndarray:
+        self.rls.update(z, f_meas)
+        e = f_ref - f_meas
+        raw = np.zeros(self.n) if self.e_prev is None else (e - self.e_prev) / self.dt
+        self.e_prev = e
+        self.de = self.de + self.a_deriv * (raw - self.de)
+        self.integral = np.clip(self.integral + np.where(active, e * self.dt, 0.0), -self.i_max, self.i_max)
+        gain = 1.0 / self.K_hat()
+        u = self.kp * e + self.ki * self.integral + self.kd * self.de
+        self.dz = np.where(active, -gain * u, -gain * self.ki * self.integral)
+        return self.dz

@@ -1,0 +1,85 @@
+"""What the single and the batched contact envs share: the sensed force under a condition, the analytic_best
+outer loop around the impedance controller, the force reference and the residual's extra observation.
+
+Everything is an array over ``N`` arms (``N = 1`` in the single envs), so the two envs run the same code here.
+Paper: Tsai et al., iRobotics 2(3), 2019, eqs. (23)-(27) (the impedance loop this wraps); the outer loop is
+:mod:`irobotics.control.arm.force_loop`.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from irobotics.control.arm.force_loop import ForceLoop, ForceTare
+from irobotics.envs.arm.mismatch import Condition, ft_noise
+
+N_EXTRA_OBS = 6
+F_CONTACT = 2.0  # N of tared force above which the force loop integrates before the press ends (contact)
+
+
+class ContactLayer:
+    """Per-episode state of ``N`` arms: F/T bias and noise of their conditions, tare, force loop."""
+
+    def __init__(self, cfg, conditions: list[Condition], ticks: int, *, tool_weight: float, c_f: float, K_nom: float,
+                 z_contact: float, z_goal: float, t_press_end: float):
+        n = len(conditions)
+        self.cfg, self.n = cfg, n
+        self.bias = np.array([c.ft_bias for c in conditions], float)
+        self.noise = np.stack([ft_noise(c, ticks) for c in conditions])  # (N, ticks, 3)
+        self.tool_weight = float(tool_weight)
+        self.z_contact, self.z_goal, self.t_press_end = float(z_contact), float(z_goal), float(t_press_end)
+        self.best = cfg.base == "analytic_best"
+        self.tare = ForceTare(n)
+        self.tared = False
+        self.loop = ForceLoop(n, c_f=c_f, K_nom=K_nom, z_nom=z_contact, f_d=cfg.target_force, dt=cfg.dt, kp=cfg.fl_kp,
+                              ki=cfg.fl_ki, kd=cfg.fl_kd, adapt=cfg.fl_adapt, forget=cfg.fl_forget, deriv_tau=cfg.fl_deriv_tau)
+        self.goal_corr = np.zeros(n)
+        self.f_meas = np.zeros((n, 3))
+        self.f_ref = 0.0
+
+    def sense(self, k: int, R, f_sensor) -> np.ndarray:
+        """Force on the environment (N, 3), base frame, from the F/T force reading (N, 3) in the flange frame R
+        (N, 3, 3) at control tick ``k``: bias and noise of the condition added, the nominal tool weight removed."""
+        f = np.einsum("nij,nj->ni", R, f_sensor + self.bias + self.noise[:, min(k, self.noise.shape[1] - 1)])
+        f[:, 2] -= self.tool_weight
+        return f
+
+    def force_ref(self, t: float, z_ref_nominal: float) -> float:
+        """The force the nominal model predicts for the nominal reference height (the press profile), f_d after it."""
+        if t >= self.t_press_end:
+            return float(self.cfg.target_force)
+        s = (self.z_contact - z_ref_nominal) / (self.z_contact - self.z_goal)
+        return float(self.cfg.target_force * min(max(s, 0.0), 1.0))
+
+    def setpoint(self, t: float, x_r, s: float, f_e, x):
+        """(x_r (N, 3), the force the impedance filter sees (N, 3)): paper: unchanged; analytic_best: tare, force
+        loop and adapted goal on x_r's z, in-plane force scaled by ``fl_tangential``. ``s`` is the press progress."""
+        self.f_ref = self.force_ref(t, float(x_r[0, 2]))
+        if not self.best:
+            self.f_meas = f_e
+            return x_r, f_e
+        cfg = self.cfg
+        if t < cfg.tare_time and cfg.fl_tare:
+            self.tare.add(f_e)
+        elif not self.tared and cfg.fl_tare:
+            self.tare.freeze()
+            self.tared = True
+        f = f_e - self.tare.bias
+        self.f_meas = f
+        fn = -f[:, 2]
+        active = ((fn > F_CONTACT) | (t >= self.t_press_end)) & (t >= cfg.tare_time)
+        dz = self.loop.update(self.f_ref, fn, x[:, 2], active)
+        self.goal_corr = self.loop.goal_correction()
+        x_r = x_r.copy()
+        x_r[:, 2] += dz + self.goal_corr * s
+        f_imp = f.copy()
+        f_imp[:, :2] *= cfg.fl_tangential
+        return x_r, f_imp
+
+    def extra_obs(self, x_d, x) -> np.ndarray:
+        """(N, 6) float64: see :class:`~irobotics.envs.arm.config.ContactCommon` ``observe_controller``."""
+        fd = self.cfg.target_force
+        fn = -self.f_meas[:, 2]
+        return np.stack([(self.f_ref - fn) / fd, -0.1 * self.loop.de / fd if self.best else np.zeros(self.n),
+                         np.log(self.loop.K_hat() / self.loop.K_nom), self.loop.dz * 1e3,
+                         (x_d[:, 2] - x[:, 2]) * 1e3, np.full(self.n, self.f_ref / fd)], axis=1)

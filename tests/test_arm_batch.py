@@ -1,0 +1,138 @@
+"""Batched RA605 contact envs (irobotics/envs/arm/batch.py), the mismatch protocol and the analytic_best loop."""
+
+import numpy as np
+import pytest
+
+from irobotics.envs.arm import mismatch
+from irobotics.envs.arm.batch import ArmBatch, make_vec_env
+from irobotics.envs.arm.config import ArmForceConfig, ArmSurfaceConfig
+from irobotics.envs.arm.envs import ArmForceRegulationEnv, ArmSurfaceTrackingEnv
+from irobotics.errors import ConfigError
+
+SHORT_FORCE = dict(press_time=0.8, hold_before=0.5, hold_after=0.3, steady_window=0.3)
+SHORT_SURF = dict(press_time=1.2, settle_time=0.1, period=0.3, laps=1, tare_time=0.15)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("env_cls, cfg_cls, kw", [(ArmForceRegulationEnv, ArmForceConfig, SHORT_FORCE),
+                                                  (ArmSurfaceTrackingEnv, ArmSurfaceConfig, SHORT_SURF)])
+@pytest.mark.parametrize("base", ["paper", "analytic_best"])
+def test_batch_equals_n_single_envs_step_for_step(env_cls, cfg_cls, kw, base):
+    cfg = cfg_cls(base=base, observe_controller=True, reward_mode="tracking", reward_effort=0.01, **kw)
+    conds = mismatch.conditions_from_seeds(cfg, range(3))
+    batch = ArmBatch(cfg, 3)
+    ob = batch.reset(conds)
+    envs = [env_cls(cfg) for _ in conds]
+    os_ = np.array([e.reset(seed=0, options={"condition": c})[0] for e, c in zip(envs, conds)])
+    np.testing.assert_allclose(ob, os_, atol=1e-9)
+    rng = np.random.default_rng(0)
+    done, pressed = False, 0.0
+    key = "load_cell_N" if cfg_cls is ArmForceConfig else "surface_N"
+    while not done:
+        a = rng.uniform(-0.3, 0.3, (3, 3))
+        ob, rb, done, info = batch.step(a)
+        outs = [e.step(a[i]) for i, e in enumerate(envs)]
+        np.testing.assert_allclose(ob, np.array([o[0] for o in outs]), atol=1e-7, rtol=1e-7)
+        np.testing.assert_allclose(rb, [o[1] for o in outs], atol=1e-7, rtol=1e-7)
+        assert all(o[3] == done for o in outs)
+        np.testing.assert_allclose(info[key], [o[4][key] for o in outs], atol=1e-7)
+        pressed = max(pressed, float(info[key].max()))
+    assert pressed > 1.0  # the probe was in contact
+
+
+def test_mismatch_sampler_is_seeded_and_respects_its_ranges():
+    cfg = ArmForceConfig()
+    a = mismatch.conditions_from_seeds(cfg, range(200))
+    assert a == mismatch.conditions_from_seeds(cfg, range(200))
+    assert a[0] != a[1]
+    K = np.array([c.stiffness for c in a])
+    assert K.min() >= 1000 and K.max() <= 20000 and K.max() / K.min() > 10  # over a decade
+    assert np.median(K) < 6000  # log-uniform, not uniform
+    d = np.array([c.damping for c in a]) / cfg.cell_damping
+    assert d.min() >= 0.25 - 1e-12 and d.max() <= 2.0 + 1e-12
+    tilt = np.array([np.hypot(*c.tilt) for c in a])
+    assert tilt.max() <= np.radians(3.0) + 1e-12
+    for name, lo, hi in [("offset", -3e-3, 3e-3), ("friction", 0, 0.3), ("payload", 0, 0.3), ("ft_noise", 0, 0.3)]:
+        v = np.array([getattr(c, name) for c in a])
+        assert v.min() >= lo and v.max() <= hi and v.max() - v.min() > 0.8 * (hi - lo), name
+    bias = np.array([c.ft_bias for c in a])
+    assert np.abs(bias).max() <= 1.0
+    jf = np.array([c.joint_friction for c in a])
+    assert jf.min() >= 0.5 and jf.max() <= 2.0
+
+
+def test_condition_is_applied_to_the_model_and_nominal_restores_it():
+    cfg = ArmForceConfig(**SHORT_FORCE)
+    env = ArmForceRegulationEnv(cfg)
+    env.reset(seed=0)
+    before = (env.model.jnt_stiffness.copy(), env.model.body_pos.copy(), env.model.body_quat.copy(), env.model.body_mass.copy(),
+              env.model.dof_frictionloss.copy(), env.model.qpos_spring.copy())
+    cond = mismatch.Condition(stiffness=12000.0, damping=77.0, tilt=(0.02, -0.01), offset=0.002, friction=0.2, payload=0.25,
+                              joint_friction=(2.0,) * 6)
+    env.reset(options={"condition": cond})
+    h = env._handles
+    assert env.model.jnt_stiffness[h.platen_joint] == 12000.0
+    assert env.model.dof_damping[h.platen_dof] == 77.0
+    assert env.model.body_mass[h.tool_body] == pytest.approx(h.tool_mass0 + 0.25)
+    assert env.model.geom_condim[h.tip_geom] == 3
+    np.testing.assert_allclose(env.model.dof_frictionloss[:6], 2 * before[4][:6])
+    # the unloaded platen top (centre) is offset by 2 mm and tilted; the spring holds it there at rest
+    import mujoco
+
+    mujoco.mj_forward(env.model, env.data)
+    top = env.data.xpos[h.platen_body] + env.data.xmat[h.platen_body].reshape(3, 3) @ [0, 0, env.model.geom_size[h.platen_geom][2]]
+    np.testing.assert_allclose(top, np.array(cfg.cell_position) + [0, 0, 0.002], atol=1e-9)
+    env.reset(seed=0)  # nominal again
+    after = (env.model.jnt_stiffness, env.model.body_pos, env.model.body_quat, env.model.body_mass, env.model.dof_frictionloss,
+             env.model.qpos_spring)
+    for x, y in zip(before, after):
+        np.testing.assert_allclose(x, y, atol=1e-15)
+    with pytest.raises(ValueError, match="condition"):
+        env.reset(options={"condition": {"stiffness": 1.0}})
+
+
+def test_nominal_condition_reproduces_the_paper_env():
+    """The nominal condition applied to the model changes nothing: the first steps match a fresh model's."""
+    cfg = ArmForceConfig(**SHORT_FORCE)
+    env = ArmForceRegulationEnv(cfg)
+    o1 = env.reset(seed=0)[0]
+    env.reset(options={"condition": mismatch.conditions_from_seeds(cfg, [7])[0]})
+    for _ in range(5):
+        env.step(np.zeros(3))
+    o2 = env.reset(seed=0)[0]
+    np.testing.assert_array_equal(o1, o2)
+
+
+def test_batch_rejects_bad_actions_and_conditions():
+    b = ArmBatch(ArmForceConfig(**SHORT_FORCE), 2)
+    b.reset()
+    for bad, match in [(np.full((2, 3), 1.5), "outside"), (np.zeros((2, 4)), "shape"), (np.full((2, 3), np.nan), "NaN")]:
+        with pytest.raises(ValueError, match=match):
+            b.step(bad)
+    with pytest.raises(ValueError, match="conditions"):
+        b.reset([mismatch.nominal(b.config)])
+    with pytest.raises(TypeError, match="config"):
+        ArmBatch(object(), 2)
+
+
+@pytest.mark.parametrize("field, value", [("base", "pid"), ("fl_ki", -1.0), ("mm_stiffness", [5.0, 1.0]), ("mm_offset_mm", 9.0),
+                                          ("reward_mode", "x"), ("fl_tangential", 2.0)])
+def test_bad_contact_config_names_the_field(field, value):
+    with pytest.raises(ConfigError, match=f"env.{field}"):
+        ArmForceConfig(**{field: value})
+
+
+def test_vec_env_passes_sb3_checks_and_redraws_conditions():
+    from stable_baselines3.common.vec_env import VecEnv
+
+    cfg = ArmForceConfig(mismatch=True, observe_controller=True, **SHORT_FORCE)
+    venv = make_vec_env(cfg, 2, seed=3)
+    assert isinstance(venv, VecEnv)
+    obs = venv.reset()
+    assert obs.shape == (2, 26) and obs.dtype == np.float32
+    first = list(venv.batch.conditions)
+    done = np.zeros(2, bool)
+    while not done.all():
+        obs, rew, done, infos = venv.step(np.zeros((2, 3)))
+    assert "terminal_observation" in infos[0]
+    assert venv.batch.conditions != first
