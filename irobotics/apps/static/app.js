@@ -53,7 +53,7 @@
     box.textContent = "";
     for (const [name, value] of Object.entries(s.drives)) {
       box.appendChild(el("span", "drive-name", name));
-      const bar = el("div", "bar");
+      const bar = el("div", "bar drive-bar");
       bar.dataset.drive = name;
       bar.setAttribute("role", "meter");
       bar.setAttribute("aria-valuenow", String(value));
@@ -62,6 +62,20 @@
       bar.appendChild(fill);
       box.appendChild(bar);
     }
+    // the mood value v of eq. (4) on its range [-mu - epsilon, 1 + epsilon], with the threshold eta marked
+    const lo = -0.3, hi = 1.1, eta = Number(s.mood_threshold || 0.44);
+    box.appendChild(el("span", "drive-name mood-name", "mood value"));
+    const mbar = el("div", "bar mood-bar");
+    mbar.id = "mood-bar";
+    mbar.setAttribute("role", "meter");
+    mbar.setAttribute("aria-valuenow", String(s.mood_value));
+    const mfill = el("span");
+    mfill.style.width = Math.round(100 * Math.max(0, Math.min(1, (s.mood_value - lo) / (hi - lo)))) + "%";
+    const mark = el("i");
+    mark.style.left = Math.round(100 * (eta - lo) / (hi - lo)) + "%";
+    mbar.appendChild(mfill);
+    mbar.appendChild(mark);
+    box.appendChild(mbar);
     if (s.scene) $("scene").src = s.scene;
     if (s.question) $("question").textContent = s.question;
     if (typeof s.policy_on === "boolean") $("policy").checked = s.policy_on;
@@ -96,7 +110,7 @@
     li.dataset.mode = t.mode;
     if (t.category) li.dataset.category = t.category;
     if (t.style) li.dataset.style = t.style;
-    showState(Object.assign({}, t, {mood_threshold: (info && info.mood_threshold) || 0.44, question: t.question, acted: t.actions}));
+    showState(Object.assign({}, t, {mood_threshold: (info && info.mood_threshold) || 0.44, acted: t.actions}));
     if (t.question) addMessage("robot", t.question, "the robot asks about what it sees");
     if (t.audio) play(t.audio);
     else if ($("speak").checked && t.speech) play(t.speech);
