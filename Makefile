@@ -53,5 +53,10 @@ lint: setup
 bench: setup
 	$(PY) benchmarks/homeostatic_env.py
 
+# The robot's touch-pad web page on http://127.0.0.1:8000/ (docs/web.md); ARGS="--port 8080 --policy" etc.
+.PHONY: demo
+demo: setup
+	$(PY) -m irobotics.apps.serve $(ARGS)
+
 clean:
 	rm -rf runs outputs multirun .pytest_cache
