@@ -12,7 +12,7 @@ import yaml
 from omegaconf import DictConfig, OmegaConf
 
 from irobotics.config import RunConfig, validate
-from irobotics.errors import CheckpointError, ConfigError, DataError
+from irobotics.errors import CheckpointError, ConfigError, DataError, DivergenceError
 from irobotics.run import Run, resume_changes
 
 log = logging.getLogger(__name__)
@@ -67,6 +67,9 @@ def main(cfg: DictConfig, mode: str) -> dict:
     except (ConfigError, CheckpointError, DataError) as exc:
         sys.stderr.write(f"{type(exc).__name__}: {exc}\n")
         sys.exit(2)
+    except DivergenceError as exc:  # training diverged: nothing of the diverged model was saved
+        sys.stderr.write(f"{type(exc).__name__}: {exc}\n")
+        sys.exit(1)
     finally:
         run.close()
     log.info("run directory: %s", run.dir)

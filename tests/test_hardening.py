@@ -310,3 +310,67 @@ def test_sb3_training_leaves_no_temporary_logger_folder(tmp_path, monkeypatch):
     train_sb3_dqn(HomeostaticConfig(episode_steps=50), SB3DQNConfig(**{**TINY_SB3, "total_timesteps": 120}), 0, progress=False,
                   state_dir=tmp_path / "state")
     assert not list(tmp_path.glob("SB3-*"))
+
+
+# -- divergence -----------------------------------------------------------------------------------------
+def test_the_training_loop_stops_at_a_non_finite_loss_before_saving():
+    from irobotics.agents.common.training import train_loop
+    from irobotics.errors import DivergenceError
+
+    saved = []
+    losses = [1.0, 0.5, float("nan"), 0.2]
+    with pytest.raises(DivergenceError, match=r"^stage: non-finite loss \(nan\) at step 3; lower agent.lr"):
+        train_loop("stage", 0, 4, lambda k: {"loss": losses[k]}, save=lambda step, s: saved.append(step), save_every=1, progress=False)
+    assert saved == [1, 2]  # the diverged step was never saved
+    net = torch.nn.Linear(2, 2)
+    with torch.no_grad():
+        net.weight[0, 0] = float("inf")
+    with pytest.raises(DivergenceError, match=r"non-finite weights in net.weight at step 1"):
+        train_loop("stage", 0, 2, lambda k: {"loss": 1.0}, save=lambda step, s: saved.append(step), save_every=1, progress=False,
+                   modules={"net": net})
+    assert saved == [1, 2]
+
+
+def test_ddqn_that_diverges_stops_with_a_clear_error_and_saves_nothing_diverged(tmp_path):
+    from irobotics.agents.dqn.config import DuelingDQNConfig
+    from irobotics.agents.dqn.train import DuelingDQNTrainer
+    from irobotics.envs.homeostatic.config import HomeostaticConfig
+    from irobotics.errors import DivergenceError
+
+    torch.set_num_threads(1)
+    agent = DuelingDQNConfig(total_frames=4000, num_envs=8, learning_starts=200, batch_size=32, buffer_size=3000, dev_every=800,
+                             checkpoint_every=400, dev_episodes=1, hidden=[16], head_hidden=8, lr=1e30, grad_clip=1e30)
+    trainer = DuelingDQNTrainer(HomeostaticConfig(episode_steps=50), agent, seed=0)
+    saved = []
+    with pytest.raises(DivergenceError, match=r"^ddqn: non-finite (loss|gradient norm|weights)"):
+        trainer.run(on_checkpoint=lambda tr: saved.append({k: v.clone() for k, v in tr.network.state_dict().items()}), progress=False)
+    assert all(bool(torch.isfinite(v).all()) for s in saved for v in s.values())
+    assert trainer.best_state is None or all(bool(torch.isfinite(v).all()) for v in trainer.best_state.values())
+
+
+def test_sb3_dqn_that_diverges_stops_with_a_clear_error(tmp_path):
+    from irobotics.agents.dqn.baselines import train_sb3_dqn
+    from irobotics.agents.dqn.config import SB3DQNConfig
+    from irobotics.envs.homeostatic.config import HomeostaticConfig
+    from irobotics.errors import DivergenceError
+
+    agent = SB3DQNConfig(**{**TINY_SB3, "lr": 1e30})
+    with pytest.raises(DivergenceError, match=r"^sb3_dqn: non-finite (train/loss|weights)"):
+        train_sb3_dqn(HomeostaticConfig(episode_steps=50), agent, 0, progress=False, state_dir=tmp_path / "s")
+    if (tmp_path / "s" / "state.safetensors").exists():  # a snapshot written before the divergence holds finite weights
+        from safetensors.torch import load_file
+
+        assert all(bool(torch.isfinite(v).all()) for v in load_file(str(tmp_path / "s" / "state.safetensors")).values() if v.is_floating_point())
+
+
+@pytest.mark.slow
+def test_a_diverging_cli_run_is_one_line_and_leaves_no_diverged_checkpoint(tmp_path, cli):
+    from tests.conftest import TINY_DDQN
+
+    proc = cli("train.py", *TINY_DDQN, f"paths.run_root={tmp_path}", "agent.lr=1e30", "agent.grad_clip=1e30", check=False)
+    assert proc.returncode == 1 and proc.stderr.startswith("DivergenceError: ddqn: non-finite"), proc.stderr[-2000:]
+    assert len(proc.stderr.strip().splitlines()) == 1, proc.stderr
+    for ckpt in tmp_path.glob("*/*/checkpoint"):
+        from irobotics.checkpoint import read_checkpoint
+
+        read_checkpoint(ckpt)  # refuses non-finite weights: a saved checkpoint is a finite one

@@ -9,16 +9,24 @@ pretraining, CVAE + adversarial training).
   (weights, optimisers, torch RNG, counters) before and passes the step to start at and the seconds spent
   before; every ``save_every`` optimisation steps it calls ``save(step, seconds)`` so that the caller writes
   that state. The values ``step_fn`` returns are collected, and every ``log_every`` steps (and at the last)
-  handed to ``on_log(step, window)``, which may return the progress bar's postfix.
+  handed to ``on_log(step, window)``, which may return the progress bar's postfix. It is also the divergence
+  guard (:mod:`irobotics.agents.common.guard`): a non-finite value returned by ``step_fn`` stops the loop with a
+  :class:`irobotics.errors.DivergenceError` naming it and the step, and the weights of ``modules`` are checked
+  before every save, so nothing diverged is ever written.
 """
 
 from __future__ import annotations
 
 import logging
 import time
-from typing import Callable, Mapping
+from typing import TYPE_CHECKING, Callable, Mapping
 
 import numpy as np
+
+from irobotics.agents.common.guard import check_finite_params, check_finite_values
+
+if TYPE_CHECKING:
+    import torch
 
 log = logging.getLogger(__name__)
 
@@ -50,13 +58,15 @@ def window_means(window: Mapping[str, list[float]]) -> dict[str, float]:
 def train_loop(name: str, start: int, total: int, step_fn: Callable[[int], Mapping[str, float]], *,
                save: Callable[[int, float], None] | None = None, save_every: int = 0, save_at_end: bool = False,
                log_every: int = 50, on_log: Callable[[int, dict[str, list[float]]], Mapping | None] | None = None,
-               on_step: Callable[[int], None] | None = None, seconds: float = 0.0, progress: bool = True) -> float:
+               on_step: Callable[[int], None] | None = None, seconds: float = 0.0, progress: bool = True,
+               modules: Mapping[str, "torch.nn.Module"] | None = None) -> float:
     """Run the steps ``[start, total)``; return the seconds spent in all (resumed) runs of this loop.
 
     After step ``k`` (``done = k + 1`` steps): ``on_log(done, window)`` when ``done`` is a multiple of ``log_every``
     or ``total`` (``window``: each value's list since the last log), then ``on_step(done)``, then
     ``save(done, seconds so far)`` when ``done`` is a multiple of ``save_every`` (``0``: never) before the end, or
-    at the end with ``save_at_end``.
+    at the end with ``save_at_end``. A non-finite value of ``step_fn``, or a non-finite weight of ``modules`` before
+    a save, raises :class:`irobotics.errors.DivergenceError`.
     """
     from tqdm import tqdm
 
@@ -64,9 +74,11 @@ def train_loop(name: str, start: int, total: int, step_fn: Callable[[int], Mappi
     window: dict[str, list[float]] = {}
     bar = tqdm(total=total, initial=start, desc=name, disable=not progress, mininterval=5)
     for step in range(start, total):
-        for k, v in step_fn(step).items():
-            window.setdefault(k, []).append(float(v))
+        values = step_fn(step)
         done = step + 1
+        check_finite_values(values, name, done)
+        for k, v in values.items():
+            window.setdefault(k, []).append(float(v))
         bar.update(1)
         if done % log_every == 0 or done == total:
             postfix = on_log(done, window) if on_log is not None else None
@@ -77,6 +89,8 @@ def train_loop(name: str, start: int, total: int, step_fn: Callable[[int], Mappi
             on_step(done)
         periodic = save_every > 0 and done % save_every == 0 and done < total
         if save is not None and (periodic or (save_at_end and done == total)):
+            for key, module in (modules or {}).items():
+                check_finite_params(((f"{key}.{n}", p) for n, p in module.named_parameters()), name, done)
             save(done, seconds + time.time() - t0)
     bar.close()
     return seconds + time.time() - t0

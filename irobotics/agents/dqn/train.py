@@ -21,6 +21,7 @@ from torchrl.modules import EGreedyModule, QValueActor
 from torchrl.objectives import DQNLoss, SoftUpdate
 from tqdm.auto import tqdm
 
+from irobotics.agents.common.guard import check_finite_params, check_finite_values, check_grad_norm
 from irobotics.agents.dqn.config import DuelingDQNConfig
 from irobotics.agents.dqn.policy import DuelingDQNPolicy, build_network
 from irobotics.envs.homeostatic.config import HomeostaticConfig
@@ -99,11 +100,13 @@ class DuelingDQNTrainer:
         sample = self.buffer.sample()
         loss = self.loss(sample)["loss"]
         self.optim.zero_grad(set_to_none=True)
+        value = float(loss.detach())
+        check_finite_values({"loss": value}, "ddqn", self.frames)
         loss.backward()
-        torch.nn.utils.clip_grad_norm_(self.loss.parameters(), self.cfg.grad_clip)
+        check_grad_norm(torch.nn.utils.clip_grad_norm_(self.loss.parameters(), self.cfg.grad_clip), "ddqn", self.frames)
         self.optim.step()
         self.target.step()
-        return float(loss.detach())
+        return value
 
     def evaluate_dev(self) -> dict:
         policy = DuelingDQNPolicy(self.network)
@@ -146,6 +149,7 @@ class DuelingDQNTrainer:
                     log("dev/mean_reward", entry["mean_reward"], self.frames)
             if on_checkpoint is not None and (self.frames >= self.next_checkpoint or self.frames >= cfg.total_frames):
                 self.next_checkpoint += cfg.checkpoint_every
+                check_finite_params(self.loss, "ddqn", self.frames)  # nothing diverged is saved
                 on_checkpoint(self)
         bar.close()
         return self.finish()

@@ -15,6 +15,7 @@ import numpy as np
 import torch
 import torch.nn as nn
 
+from irobotics.agents.common.guard import check_finite_values
 from irobotics.agents.fss_cnn.sos import EPSILON, Stage, hamming_scores, match_score, maxnet
 
 
@@ -91,9 +92,10 @@ def train_small_cnn(x: np.ndarray, y: np.ndarray, n_classes: int, seed: int, ste
     xt = torch.from_numpy(np.asarray(x, np.float32))[:, None]
     yt = torch.from_numpy(np.asarray(y, np.int64))
     net.train()
-    for _ in range(steps):
+    for step in range(steps):
         idx = torch.randint(0, len(xt), (min(batch, len(xt)),), generator=g)
         loss = nn.functional.cross_entropy(net(xt[idx]), yt[idx])
+        check_finite_values({"loss": loss.detach()}, "small_cnn", step + 1)
         opt.zero_grad()
         loss.backward()
         opt.step()

@@ -83,7 +83,8 @@ def run_stage(name: str, run, modules: Mapping[str, nn.Module], optimizers: Mapp
     for m in modules.values():
         m.train()
     seconds = train_loop(name, start, total_steps, step_fn, save=save if run is not None else None, save_every=save_every,
-                         log_every=log_every, on_log=on_log, on_step=on_step, seconds=seconds, progress=progress)
+                         log_every=log_every, on_log=on_log, on_step=on_step, seconds=seconds, progress=progress,
+                         modules=modules)
     for m in modules.values():
         m.eval()
     return {"steps": total_steps, "seconds": seconds, "last": dict(last)}
