@@ -174,3 +174,16 @@ def test_serve_binds_to_loopback_by_default(monkeypatch):
     assert seen["host"] == "127.0.0.1" and seen["port"] == 8123
     with pytest.raises(SystemExit):
         serve.main(["--provider", "weather"])
+
+
+def test_terminal_chat(monkeypatch, capsys):
+    from irobotics.apps import chat
+
+    monkeypatch.setattr("irobotics.apps.robot.Models.load", classmethod(lambda cls, config=None: cls(
+        EchoChat(), tag_styler, None, None, None, None, KnowledgeBase.load(), None, "echo")))
+    chat.main(["--say", "hello", "--say", "/qa", "--say", "any news today?", "--say", "/policy on", "--say", ""])
+    out, err = capsys.readouterr()
+    lines = out.splitlines()
+    assert lines[0].startswith("robot [positive]: positive: you said hello") or lines[0].startswith("robot [negative]: negative: you said hello")
+    assert "(mode: qa)" in out and "robot [news, offline]: I am offline, so I cannot look up the news" in out
+    assert "error: policy: no policy checkpoint" in out and "error: text: empty" in err
