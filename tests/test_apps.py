@@ -369,3 +369,22 @@ def test_robot_config_validation():
         RobotConfig(providers={"horoscope": "x:y"})
     with pytest.raises(ConfigError, match=r"unknown option\(s\) \['colour'\]"):
         robot_config({"colour": "red"})
+
+
+def test_photo_description_comes_from_the_vqg_perception():
+    """Against the generated scenes' ground truth: the scene type always, most object categories."""
+    from irobotics.datasets.scenes import SCENE_NAMES, plural
+
+    vqg = irobotics.load_checkpoint(ROOT / "checkpoints/vqg")
+    cam = Camera(vqg, seed=11)
+    named, total = 0, 0
+    for _ in range(20):
+        text, truth = cam.describe(), cam.frame.graph
+        assert text.startswith(f"I see a {SCENE_NAMES[truth.scene]}"), (text, truth)
+        for g in truth.groups:
+            total += 1
+            named += f" {g.category}" in text or f" {plural(g.category)}" in text
+        cam.look_elsewhere()
+    assert named / total >= 0.8
+    q = cam.question()
+    assert q.endswith("?") and cam.question() != q  # the next ask of the same frame asks something else
