@@ -117,6 +117,14 @@ def test_chitchat_reply_is_styled_and_the_mood_changes(server, browser, tmp_path
     assert li.get_attribute("data-mode") == "chitchat" and li.get_attribute("data-style") in ("positive", "negative")
     assert f"in a {li.get_attribute('data-style')} mood" in li.text and len(li.text.splitlines()[0]) > 0
     assert browser.find_element(By.ID, "mood").text in ("positive", "negative")
+    if shutil.which("espeak-ng"):  # the page offers the spoken reply
+        voice = li.find_element(By.CSS_SELECTOR, "button.voice")
+        assert voice.is_displayed()
+        url = browser.execute_script(
+            "return fetch('/api/say', {method: 'POST', headers: {'Content-Type': 'application/json'},"
+            " body: JSON.stringify({text: 'hello', mode: 'chitchat'})}).then(r => r.json()).then(t => t.speech)")
+        size = browser.execute_script(f"return fetch('{url}').then(r => r.arrayBuffer()).then(b => b.byteLength)")
+        assert size > 10_000
     assert browser.find_element(By.ID, "mood-value").text != mood_before
     v = float(browser.find_element(By.ID, "mood-bar").get_attribute("aria-valuenow"))
     assert browser.find_element(By.ID, "mood").text == ("positive" if v <= 0.44 else "negative")

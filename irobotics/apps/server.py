@@ -65,7 +65,7 @@ class Session:
     def add_audio(self, wav: bytes | None = None, text: str | None = None) -> str:
         key = secrets.token_urlsafe(9)
         self.audio[key] = (wav, text)
-        while len(self.audio) > 20:
+        while len(self.audio) > 8:
             self.audio.popitem(last=False)
         return key
 

@@ -106,6 +106,12 @@
     const li = addMessage("robot" + (t.offline ? " offline" : ""), t.reply, meta, (node) => {
       if (t.image) { const img = el("img"); img.src = t.image; img.alt = "the robot's photo"; node.appendChild(img); }
       if (t.audio) { const au = el("audio"); au.controls = true; au.src = t.audio; node.appendChild(au); }
+      if (t.speech) {
+        const b = el("button", "voice", "Play voice");
+        b.type = "button";
+        b.addEventListener("click", () => play(t.speech));
+        node.appendChild(b);
+      }
     });
     li.dataset.mode = t.mode;
     if (t.category) li.dataset.category = t.category;
