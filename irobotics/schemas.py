@@ -19,6 +19,7 @@ from irobotics.datasets.config import DigitsDataConfig, TerrainDataConfig, VQGSc
 from irobotics.envs.arm.config import ArmForceConfig, ArmSurfaceConfig, ArmTeachingConfig
 from irobotics.envs.homeostatic.config import HomeostaticConfig
 from irobotics.envs.omni.config import OmniConfig
+from irobotics.estimation.config import EkfKittiConfig, EkfRouteConfig
 from irobotics.run import resolve_run_dir
 
 for _group, _name, _node in [
@@ -27,6 +28,8 @@ for _group, _name, _node in [
     ("env", "arm_surface", ArmSurfaceConfig),
     ("env", "arm_teaching", ArmTeachingConfig),
     ("env", "omni", OmniConfig),
+    ("env", "ekf_kitti", EkfKittiConfig),
+    ("env", "ekf_route", EkfRouteConfig),
     ("agent", "ddqn", DuelingDQNConfig),
     ("agent", "sb3_dqn", SB3DQNConfig),
     ("agent", "fss_cnn", FSSCNNConfig),

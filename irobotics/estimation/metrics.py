@@ -56,6 +56,12 @@ def nees_in_bounds(values: np.ndarray) -> float:
     return float(((avg >= lo) & (avg <= hi)).mean())
 
 
+def _quiet_evo() -> None:
+    import logging
+
+    logging.getLogger("evo").setLevel(logging.WARNING)
+
+
 def _trajectory(t: np.ndarray, xyz: np.ndarray, R: np.ndarray):
     from evo.core.trajectory import PoseTrajectory3D
 
@@ -73,6 +79,7 @@ def ape_rmse(t, xyz, R, truth_xyz, truth_R) -> float:
     from evo.core.metrics import PoseRelation
     from evo.main_ape import ape
 
+    _quiet_evo()
     t, xyz, R, tx, tR = _valid(t, xyz, R, truth_xyz, truth_R)
     res = ape(_trajectory(t, tx, tR), _trajectory(t, xyz, R), PoseRelation.translation_part)
     return float(res.stats["rmse"])
@@ -83,6 +90,7 @@ def rpe_per_100m(t, xyz, R, truth_xyz, truth_R, delta_m: float = 100.0) -> float
     from evo.core.metrics import PoseRelation, Unit
     from evo.main_rpe import rpe
 
+    _quiet_evo()
     t, xyz, R, tx, tR = _valid(t, xyz, R, truth_xyz, truth_R)
     res = rpe(_trajectory(t, tx, tR), _trajectory(t, xyz, R), PoseRelation.translation_part, delta=delta_m,
               delta_unit=Unit.meters, all_pairs=False)

@@ -18,6 +18,7 @@ TASKS: dict[str, str] = {
     "omni": "irobotics.tasks.omni",
     "style_transfer": "irobotics.tasks.style_transfer",
     "vqg": "irobotics.tasks.vqg",
+    "ekf": "irobotics.tasks.ekf",
 }
 
 
