@@ -61,7 +61,7 @@ def main(cfg: DictConfig, mode: str) -> dict:
             sys.exit(2)
         for change in budget:
             log.info("resume with another budget: %s", change)
-    run = Run(out, resolved, tensorboard=typed.logger.enabled and typed.logger.name == "tensorboard")
+    run = Run(out, resolved, tensorboard=typed.logger.enabled and typed.logger.name == "tensorboard", log_every=typed.logger.log_every)
     try:
         metrics = task.train(typed, run) if mode == "train" else task.evaluate(typed, run, checkpoint=typed.checkpoint)
     except (ConfigError, CheckpointError, DataError) as exc:

@@ -125,8 +125,10 @@ def join_state(tensors: Mapping[str, torch.Tensor], skeleton: Any) -> Any:
 class Run:
     """Artefact writer for one train or eval run."""
 
-    def __init__(self, directory: str | Path, config: Mapping[str, Any] | None = None, *, tensorboard: bool = True):
+    def __init__(self, directory: str | Path, config: Mapping[str, Any] | None = None, *, tensorboard: bool = True,
+                 log_every: int = 1000):
         self.dir = Path(directory)
+        self.log_every = int(log_every)  # logger.log_every: steps between TensorBoard scalars, for every trainer
         self.dir.mkdir(parents=True, exist_ok=True)
         self.checkpoint_dir = self.dir / "checkpoint"
         self.state_dir = self.dir / "train_state"

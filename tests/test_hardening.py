@@ -374,3 +374,69 @@ def test_a_diverging_cli_run_is_one_line_and_leaves_no_diverged_checkpoint(tmp_p
         from irobotics.checkpoint import read_checkpoint
 
         read_checkpoint(ckpt)  # refuses non-finite weights: a saved checkpoint is a finite one
+
+
+# -- logger.log_every -----------------------------------------------------------------------------------
+def _tb_steps(folder: Path) -> dict[str, list[int]]:
+    """{tag: steps} of the TensorBoard scalars written under ``folder``."""
+    from tensorboard.backend.event_processing.event_accumulator import EventAccumulator
+
+    out: dict[str, list[int]] = {}
+    for events in sorted(folder.rglob("events.out.tfevents.*")):
+        acc = EventAccumulator(str(events))
+        acc.Reload()
+        for tag in acc.Tags()["scalars"]:
+            out.setdefault(tag, []).extend(e.step for e in acc.Scalars(tag))
+    return out
+
+
+def test_train_loop_writes_scalars_every_log_every_steps():
+    from irobotics.agents.common.training import train_loop
+
+    got = []
+    train_loop("stage", 0, 7, lambda k: {"loss": float(k)}, scalar=lambda tag, v, step: got.append((tag, v, step)), scalar_every=3,
+               progress=False)
+    assert got == [("stage/loss", 1.0, 3), ("stage/loss", 4.0, 6), ("stage/loss", 6.0, 7)]
+
+
+def test_style_stage_writes_scalars_at_the_run_s_log_every(tmp_path):
+    from irobotics.agents.style_transfer.training import run_stage
+
+    net = torch.nn.Linear(2, 1)
+    opt = torch.optim.SGD(net.parameters(), lr=0.1)
+
+    class Recorder(Run):
+        def scalar(self, tag, value, step):
+            self.got.append((tag, step))
+
+    run = Recorder(tmp_path / "r", tensorboard=False, log_every=4)
+    run.got = []
+    run_stage("lm", run, {"lm": net}, {"lm": opt}, 10, lambda k: {"loss": 1.0 / (k + 1)}, save_every=100, progress=False)
+    assert run.got == [("lm/loss", 4), ("lm/loss", 8), ("lm/loss", 10)]
+
+
+def test_ddqn_logs_every_log_every_frames():
+    from irobotics.agents.dqn.config import DuelingDQNConfig
+    from irobotics.agents.dqn.train import DuelingDQNTrainer
+    from irobotics.envs.homeostatic.config import HomeostaticConfig
+
+    torch.set_num_threads(1)
+    agent = DuelingDQNConfig(total_frames=2400, num_envs=8, learning_starts=400, batch_size=32, buffer_size=3000, dev_every=2400,
+                             checkpoint_every=2400, dev_episodes=1, hidden=[16], head_hidden=8)
+    got = []
+    DuelingDQNTrainer(HomeostaticConfig(episode_steps=50), agent, seed=0).run(log=lambda t, v, s: got.append((t, s)), progress=False,
+                                                                              log_every=400)
+    steps = [s for t, s in got if t == "train/loss"]
+    assert steps == list(range(400, 2401, 400)), steps
+
+
+def test_sb3_scalars_follow_log_every(tmp_path):
+    from irobotics.agents.dqn.baselines import train_sb3_dqn
+    from irobotics.agents.dqn.config import SB3DQNConfig
+    from irobotics.envs.homeostatic.config import HomeostaticConfig
+
+    train_sb3_dqn(HomeostaticConfig(episode_steps=50), SB3DQNConfig(**TINY_SB3), 0, progress=False, tb_dir=str(tmp_path / "tb"),
+                  log_every=60)
+    steps = _tb_steps(tmp_path / "tb")
+    assert steps["train/loss"] == [120, 180, 240, 300], steps  # training starts after learning_starts=100
+    assert steps["rollout/exploration_rate"] == [60, 120, 180, 240, 300]

@@ -64,7 +64,7 @@ def _train_ddqn(cfg: RunConfig, run: Run) -> dict:
                         extra_meta={"training": _training_summary(tr.result.episode_rewards, tr.result.episode_rsr, tr.result.dev_history)})
         run.save_train_state(tr.state_dict())
 
-    result = trainer.run(log=run.scalar, on_checkpoint=save, progress=cfg.progress)
+    result = trainer.run(log=run.scalar, on_checkpoint=save, progress=cfg.progress, log_every=cfg.logger.log_every)
     return _training_summary(result.episode_rewards, result.episode_rsr, result.dev_history)
 
 

@@ -142,6 +142,7 @@ def train(cfg: RunConfig, run: Run) -> dict:
     log.info("data: %d train / %d val scenes generated in %.1f s", len(tr_data["images"]), len(val["images"]), time.time() - t_start)
     model = QuestionGenerator(a, vocabulary(), d.image_size)
     trainer = Trainer(model, cfg.seed)
+    trainer.scalar, trainer.scalar_every = run.scalar, cfg.logger.log_every
     if a.verify:
         model.head = trainer.head  # the perception check reads E_I's attribute head (trained with E_I)
     state = run.load_train_state()

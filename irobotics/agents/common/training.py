@@ -59,19 +59,23 @@ def train_loop(name: str, start: int, total: int, step_fn: Callable[[int], Mappi
                save: Callable[[int, float], None] | None = None, save_every: int = 0, save_at_end: bool = False,
                log_every: int = 50, on_log: Callable[[int, dict[str, list[float]]], Mapping | None] | None = None,
                on_step: Callable[[int], None] | None = None, seconds: float = 0.0, progress: bool = True,
-               modules: Mapping[str, "torch.nn.Module"] | None = None) -> float:
+               modules: Mapping[str, "torch.nn.Module"] | None = None,
+               scalar: Callable[[str, float, int], None] | None = None, scalar_every: int = 1000) -> float:
     """Run the steps ``[start, total)``; return the seconds spent in all (resumed) runs of this loop.
 
     After step ``k`` (``done = k + 1`` steps): ``on_log(done, window)`` when ``done`` is a multiple of ``log_every``
     or ``total`` (``window``: each value's list since the last log), then ``on_step(done)``, then
     ``save(done, seconds so far)`` when ``done`` is a multiple of ``save_every`` (``0``: never) before the end, or
     at the end with ``save_at_end``. A non-finite value of ``step_fn``, or a non-finite weight of ``modules`` before
-    a save, raises :class:`irobotics.errors.DivergenceError`.
+    a save, raises :class:`irobotics.errors.DivergenceError`. With ``scalar`` (``Run.scalar``), every value's mean
+    over the last ``scalar_every`` steps (``logger.log_every``) is written as ``f"{name}/{key}"`` at those steps and at
+    the last.
     """
     from tqdm import tqdm
 
     t0 = time.time()
     window: dict[str, list[float]] = {}
+    tb_window: dict[str, list[float]] = {}
     bar = tqdm(total=total, initial=start, desc=name, disable=not progress, mininterval=5)
     for step in range(start, total):
         values = step_fn(step)
@@ -79,6 +83,12 @@ def train_loop(name: str, start: int, total: int, step_fn: Callable[[int], Mappi
         check_finite_values(values, name, done)
         for k, v in values.items():
             window.setdefault(k, []).append(float(v))
+            if scalar is not None:
+                tb_window.setdefault(k, []).append(float(v))
+        if scalar is not None and (done % scalar_every == 0 or done == total):
+            for k, v in window_means(tb_window).items():
+                scalar(f"{name}/{k}", v, done)
+            tb_window = {}
         bar.update(1)
         if done % log_every == 0 or done == total:
             postfix = on_log(done, window) if on_log is not None else None

@@ -121,7 +121,8 @@ class DuelingDQNTrainer:
         return entry
 
     def run(self, log: Callable[[str, float, int], None] | None = None, on_checkpoint: Callable[["DuelingDQNTrainer"], None] | None = None,
-            progress: bool = True) -> TrainResult:
+            progress: bool = True, log_every: int = 1000) -> TrainResult:
+        """Train to ``total_frames``; ``log(tag, value, frames)`` every ``log_every`` frames (``logger.log_every``)."""
         cfg = self.cfg
         bar = tqdm(total=cfg.total_frames, initial=self.frames, desc="ddqn", unit="frame", disable=not progress, mininterval=2)
         last_log = self.frames
@@ -133,7 +134,7 @@ class DuelingDQNTrainer:
                 for _ in range(cfg.updates_per_iter):
                     loss = self.update()
             bar.update(self.frames - before)
-            if log is not None and self.frames - last_log >= 10_000:
+            if log is not None and self.frames - last_log >= log_every:
                 last_log = self.frames
                 log("train/loss", loss, self.frames)
                 log("train/epsilon", float(self.explore.eps), self.frames)

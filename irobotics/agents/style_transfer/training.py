@@ -73,9 +73,6 @@ def run_stage(name: str, run, modules: Mapping[str, nn.Module], optimizers: Mapp
     def on_log(step: int, window: dict[str, list[float]]) -> dict:
         last.clear()
         last.update(window_means(window))
-        if run is not None:
-            for k, v in last.items():
-                run.scalar(f"{name}/{k}", v, step)
         if not progress:
             log.info("[%s] step %d/%d %s", name, step, total_steps, " ".join(f"{k} {v:.4f}" for k, v in last.items()))
         return {k: f"{v:.3f}" for k, v in last.items()}
@@ -84,7 +81,8 @@ def run_stage(name: str, run, modules: Mapping[str, nn.Module], optimizers: Mapp
         m.train()
     seconds = train_loop(name, start, total_steps, step_fn, save=save if run is not None else None, save_every=save_every,
                          log_every=log_every, on_log=on_log, on_step=on_step, seconds=seconds, progress=progress,
-                         modules=modules)
+                         modules=modules, scalar=run.scalar if run is not None else None,
+                         scalar_every=getattr(run, "log_every", 1000))
     for m in modules.values():
         m.eval()
     return {"steps": total_steps, "seconds": seconds, "last": dict(last)}

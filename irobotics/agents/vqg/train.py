@@ -106,6 +106,8 @@ class Trainer:
         self.elapsed = {"pretrain": 0.0, "vqg": 0.0}
         self.history: list[dict] = []
         self.info: dict = {}
+        self.scalar = None  # Run.scalar: TensorBoard scalars of both phases every scalar_every steps (logger.log_every)
+        self.scalar_every = 1000
 
     # -- state ---------------------------------------------------------------------------------
     def _modules(self):
@@ -172,6 +174,7 @@ class Trainer:
 
         self.elapsed["pretrain"] = train_loop("E_I pretraining", self.pre_step, total, step, save=self._saver("pretrain", save),
                                               save_every=self.save_every, save_at_end=True, log_every=50, on_log=on_log,
+                                              scalar=self.scalar, scalar_every=self.scalar_every, modules={"encoder": enc, "head": head},
                                               seconds=self.elapsed["pretrain"], progress=progress)
         enc.eval()
 
@@ -292,5 +295,6 @@ class Trainer:
         train_mode()
         self.elapsed["vqg"] = train_loop("VQG training", self.step, c.steps, step, save=self._saver("vqg", save),
                                          save_every=self.save_every, save_at_end=True, log_every=c.log_every, on_log=on_log,
+                                         scalar=self.scalar, scalar_every=self.scalar_every, modules=self._modules(),
                                          seconds=self.elapsed["vqg"], progress=progress)
         m.eval()
