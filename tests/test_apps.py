@@ -311,7 +311,7 @@ def test_camera_frames_are_seeded():
 def test_chitchat_turn_is_styled_in_the_mood(kb):
     r = Robot(stub_models(kb, sentiment=lambda t: np.array([0.9])), seed=1)
     t = r.say("  nice weather  ", mode="chitchat")
-    assert t.raw_reply == "you said nice weather" and t.reply == f"{t.style}: you said nice weather"
+    assert t.raw_reply == "you said nice weather" and t.reply == f"{t.style.capitalize()}: you said nice weather"
     assert t.style == t.mood == r.body.mood and t.emotion == 1 and t.drives == r.body.snapshot()["drives"]
     assert t.category is None and t.to_dict()["mode"] == "chitchat"
 
@@ -360,6 +360,14 @@ def test_sessions_are_separate(kb):
     assert b.state() == before and len(a.history) == 3 and not b.history
 
 
+def test_pretty_writes_model_tokens_as_a_person_would():
+    from irobotics.apps.robot import pretty
+
+    assert pretty("i do n't know , i 'm a robot .") == "I don't know, I'm a robot."
+    assert pretty("hello ! how are you ?") == "Hello! How are you?"
+    assert pretty("Robots rule.") == "Robots rule."
+
+
 def test_robot_config_validation():
     from irobotics.apps.robot import robot_config
 
@@ -388,3 +396,40 @@ def test_photo_description_comes_from_the_vqg_perception():
     assert named / total >= 0.8
     q = cam.question()
     assert q.endswith("?") and cam.question() != q  # the next ask of the same frame asks something else
+
+
+@pytest.mark.slow
+def test_robot_with_the_published_models():
+    """Robot.create loads the published checkpoints; a chit-chat turn is the chit-chat reply styled by the
+    style-transfer model in the turn's style; the policy's actions are the DDQN's greedy actions."""
+    import torch
+
+    from irobotics.apps.robot import pretty
+
+    torch.set_num_threads(1)
+    r = Robot.create(RobotConfig(steps_per_turn=4), seed=3)
+    m = r.models
+    assert m.styler is not None and m.policy is not None and m.vqg is not None and m.classifier is not None
+    t = r.say("i love talking to you, you are a great robot", mode="chitchat")
+    assert t.encouraged and t.raw_reply == m.chitchat.reply([t.text])[0]
+    assert t.reply == pretty(m.styler([t.raw_reply], t.style)[0] or t.raw_reply)
+    r.set_policy(True)
+    twin = Body(m.env_config, seed=3)
+    twin.chat_turn(t.emotion, True)
+    t2 = r.say("what is a robot?", mode="qa")
+    expect = []
+    for _ in range(4):
+        a = int(m.policy.act(twin.observation()))
+        expect.append(a)
+        twin.step(a)
+    from irobotics.envs.homeostatic.config import ACTIONS
+
+    assert t2.actions == [ACTIONS[a] for a in expect] and t2.category == "information_retrieval"
+
+
+@pytest.mark.parametrize("text,praise", [("i love talking to you", True), ("you are a great robot", True), ("good job!", True),
+                                         ("thank you", True), ("you are late", False), ("the job is good", False)])
+def test_praise_words(text, praise):
+    from irobotics.apps.robot import PRAISE
+
+    assert bool(PRAISE.search(text)) is praise

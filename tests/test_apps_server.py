@@ -52,7 +52,7 @@ def test_say_answers_the_fields_of_the_api(app):
     assert r.status_code == 200 and COOKIE in r.cookies
     t = r.json()
     assert {"reply", "mode", "style", "mood", "drives"} <= set(t) and t["mode"] == "chitchat"
-    assert t["reply"] == f"{t['style']}: you said hello" and set(t["drives"]) == {
+    assert t["reply"] == f"{t['style'].capitalize()}: you said hello" and set(t["drives"]) == {
         "energy", "rest", "belonging", "esteem", "social interaction", "curiosity"}
     q = c.post("/api/say", json={"text": "play a happy tune", "mode": "qa"}).json()
     assert q["category"] == "music" and q["style"] is None and q["audio"].endswith(".wav")
@@ -184,6 +184,6 @@ def test_terminal_chat(monkeypatch, capsys):
     chat.main(["--say", "hello", "--say", "/qa", "--say", "any news today?", "--say", "/policy on", "--say", ""])
     out, err = capsys.readouterr()
     lines = out.splitlines()
-    assert lines[0].startswith("robot [positive]: positive: you said hello") or lines[0].startswith("robot [negative]: negative: you said hello")
+    assert lines[0] in ("robot [positive]: Positive: you said hello", "robot [negative]: Negative: you said hello")
     assert "(mode: qa)" in out and "robot [news, offline]: I am offline, so I cannot look up the news" in out
     assert "error: policy: no policy checkpoint" in out and "error: text: empty" in err

@@ -7,7 +7,8 @@
     robot.say("what time is it?", mode="qa").reply
 
 The person chooses the kind of dialogue (``mode``, the touch-pad buttons of the paper): ``"chitchat"`` passes
-the text to the chit-chat model, whose answer the style-transfer model rewrites in the robot's mood (eq. 4);
+the text to the chit-chat model, whose answer the style-transfer model rewrites in the robot's mood (eq. 4) and
+:func:`pretty` writes as a person would;
 ``"qa"`` passes it through category detection and keyword extraction to the QA functions
 (:mod:`irobotics.apps.qa`). Each turn is also a step of the robot's life (:class:`irobotics.apps.body.Body`):
 chatting with a person present, whose emotion (the sentiment of what they said, by the style judge) and
@@ -45,8 +46,8 @@ MODES = ("chitchat", "qa")
 MAX_TEXT_CHARS = 1000
 PRAISE = re.compile(
     r"\b(good (robot|job|boy|girl|work)|well done|great (job|work)|nice (job|work|robot)|bravo|thank(s| you)|"
-    r"you('re| are) (so |very |really )?(great|awesome|smart|clever|nice|amazing|cute|wonderful|the best|good)|"
-    r"i (like|love) you|love you|proud of you)\b", re.I)
+    r"you('re| are) (so |very |really |such )?(a |an )?(great|awesome|smart|clever|nice|amazing|cute|wonderful|the best|good)|"
+    r"i (like|love) (you|talking to you|chatting with you)|love you|proud of you)\b", re.I)
 
 
 def check_text(text: Any, limit: int = MAX_TEXT_CHARS) -> str:
@@ -59,6 +60,17 @@ def check_text(text: Any, limit: int = MAX_TEXT_CHARS) -> str:
     if len(text) > limit:
         raise ConfigError(f"text: {len(text)} characters is over the limit of {limit}")
     return text
+
+
+def pretty(sentence: str) -> str:
+    """A model's tokenized, lower-cased sentence as a person writes it: no space before punctuation or inside
+    clitics, "i" as "I", each sentence capitalised (``"i do n't know ."`` -> ``"I don't know."``)."""
+    s = " ".join(sentence.split())
+    s = re.sub(r" (n't|'s|'re|'m|'ve|'ll|'d)\b", r"\1", s)
+    s = re.sub(r" ([.,!?;:%)])", r"\1", s)
+    s = re.sub(r"\( ", "(", s)
+    s = re.sub(r"\bi\b", "I", s)
+    return re.sub(r"(^|[.!?] )([a-z])", lambda m: m.group(1) + m.group(2).upper(), s)
 
 
 def check_mode(mode: Any) -> str:
@@ -165,7 +177,7 @@ class Turn:
     mood: str
     mood_value: float
     drives: dict[str, float]
-    raw_reply: str | None = None  # the chit-chat answer before style transfer
+    raw_reply: str | None = None  # the chit-chat model's answer before style transfer (as the model writes it)
     category: str | None = None  # QA function
     detector: str | None = None  # "keywords", "classifier" or "default"
     keywords: list[str] = field(default_factory=list)
@@ -263,7 +275,7 @@ class Robot:
                 with self.models.lock:
                     raw = self.models.chitchat.reply([text])[0]
                     styled = self.models.styler([raw], mood)[0] if self.models.styler is not None else raw
-                reply = styled.strip() or raw
+                reply = pretty(styled.strip() or raw)
                 turn_kw = {"style": mood, "raw_reply": raw}
             else:
                 self.context.mood = mood
