@@ -187,3 +187,15 @@ def test_terminal_chat(monkeypatch, capsys):
     assert lines[0] in ("robot [positive]: Positive: you said hello", "robot [negative]: Negative: you said hello")
     assert "(mode: qa)" in out and "robot [news, offline]: I am offline, so I cannot look up the news" in out
     assert "error: policy: no policy checkpoint" in out and "error: text: empty" in err
+
+
+def test_a_failing_model_gets_a_clear_500_and_the_server_goes_on():
+    class Broken:
+        def reply(self, texts):
+            raise RuntimeError("boom")
+
+    app = create_app(models=Models(Broken(), None, None, None, None, None, KnowledgeBase.load(), None, "broken"))
+    c = client(app)
+    r = c.post("/api/say", json={"text": "hello", "mode": "chitchat"})
+    assert r.status_code == 500 and r.json()["error"].startswith("internal: the robot could not answer (RuntimeError)")
+    assert c.post("/api/say", json={"text": "what time is it", "mode": "qa"}).status_code == 200

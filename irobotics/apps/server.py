@@ -175,6 +175,10 @@ def create_app(config: RobotConfig | None = None, models: Models | None = None, 
             turn = await _run(sess.robot.say, text, mode)
         except ConfigError as exc:
             return respond({"error": str(exc)}, sid, new, 413 if "over the limit" in str(exc) else 400)
+        except Exception as exc:  # noqa: BLE001 - a model failing must not take the page down
+            log.exception("turn failed: %r (%s)", text[:80] if isinstance(text, str) else text, mode)
+            return respond({"error": f"internal: the robot could not answer ({type(exc).__name__}); see the server log"},
+                           sid, new, 500)
         sess.last_tick = time.monotonic()
         out = turn.to_dict()
         if turn.wav is not None:
