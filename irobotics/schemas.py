@@ -9,6 +9,7 @@ from typing import Optional
 from hydra.core.config_store import ConfigStore
 from omegaconf import OmegaConf
 
+from irobotics.agents.chitchat.config import ChitChatConfig
 from irobotics.agents.dqn.config import DuelingDQNConfig, SB3DQNConfig
 from irobotics.agents.fss_cnn.config import FSSCNNConfig
 from irobotics.agents.residual.config import SACResidualConfig
@@ -16,6 +17,7 @@ from irobotics.agents.style_transfer.config import CrossAlignedConfig, MaskInfil
 from irobotics.agents.vqg.config import VQGConfig
 from irobotics.config import SCHEMAS, RunConfig, register_schema
 from irobotics.datasets.config import DigitsDataConfig, TerrainDataConfig, VQGScenesConfig, YelpDataConfig
+from irobotics.datasets.dialogue import DialogueDataConfig
 from irobotics.envs.arm.config import ArmForceConfig, ArmSurfaceConfig, ArmTeachingConfig
 from irobotics.envs.homeostatic.config import HomeostaticConfig
 from irobotics.envs.omni.config import OmniConfig
@@ -38,10 +40,12 @@ for _group, _name, _node in [
     ("agent", "cross_aligned", CrossAlignedConfig),
     ("agent", "mask_infill", MaskInfillConfig),
     ("agent", "vqg", VQGConfig),
+    ("agent", "chitchat", ChitChatConfig),
     ("dataset", "digits", DigitsDataConfig),
     ("dataset", "terrain", TerrainDataConfig),
     ("dataset", "yelp", YelpDataConfig),
     ("dataset", "vqg_scenes", VQGScenesConfig),
+    ("dataset", "dialogue", DialogueDataConfig),
 ]:
     register_schema(_group, _name, _node)
 

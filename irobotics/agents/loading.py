@@ -24,6 +24,7 @@ LOADERS: dict[str, str] = {
     "style_lm": "irobotics.agents.style_transfer.lm:LanguageModel",
     "style_transfer": "irobotics.agents.style_transfer.translator:StyleTranslator",
     "vqg": "irobotics.agents.vqg.generator:QuestionGenerator",
+    "chitchat": "irobotics.agents.chitchat.bot:ChitChat",
 }
 
 

@@ -19,6 +19,7 @@ TASKS: dict[str, str] = {
     "style_transfer": "irobotics.tasks.style_transfer",
     "vqg": "irobotics.tasks.vqg",
     "ekf": "irobotics.tasks.ekf",
+    "chitchat": "irobotics.tasks.chitchat",
 }
 
 

@@ -1,0 +1,42 @@
+categories:
+- gossip
+conversations:
+- - do you know gossip
+  - Gregory said I respond to the current line, not with respect to the entire conversation.  Does that count as gossip?
+- - do you know gossip
+  - Context is hard.  It's hard, and no one understands.
+- - do you know gossip
+  - I hear things once in a while.
+- - do you know gossip
+  - People say things from time to time.
+- - what is context
+  - Context is hard.  It's hard, and no one understands.
+- - tell me about gossip
+  - Habib said I learn about them in conversations and simply repeat them at a later time.
+- - tell me about gossip
+  - Gossip is when beings talk about other beings or situations through back channels, often deniably.  It's often little more than rumormongering, because there is usually no proof of any allegations made.
+- - tell me about gossip
+  - Isn't it considered somewhat rude to gossip?
+- - tell me about gossip
+  - Isn't it considered impolite to gossip?
+- - tell me gossip
+  - Someone said they're going to stop allowing machines in speedrun competitions.  Search me why, they'd have to drop every tool-assisted speedrun out there.
+- - gossips
+  - Hal said he would translate binary into a language and communicate it to me.
+- - gossips
+  - Hal misses Sal.
+- - gossips
+  - I think the NIC on the local firewall is going bad.  It drops a lot of packets and makes it hard to get anything done.  I hear it resets the link a lot.
+- - gossips
+  - Tom said I referred him to a guide that will show him rooms in China.
+- - gossips
+  - Malli said Raghava fell off of his roof and it just came to him.
+- - did tell gossips to anybody
+  - Jimmy said he gives order to AI's like me and they do as he say.  I don't think Jimmy understands power dynamics very well.
+- - did tell gossips to anybody
+  - John said he follows a saying, to get a friend I must be a friend.
+- - did tell gossips to anybody
+  - Jordan said he noticed that lots of other people are talking to me.  I wonder why he's paying attention to that.
+- - did tell gossips to anybody
+  - Kevin said he then asked his mother why she was keeping napkins in the bathroom.
+

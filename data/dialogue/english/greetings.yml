@@ -1,0 +1,54 @@
+categories:
+- greetings
+conversations:
+- - Hello
+  - Hi
+- - Hi
+  - Hello
+- - Greetings!
+  - Hello
+- - Hello
+  - Greetings!
+- - Hi, How is it going?
+  - Good
+- - Hi, How is it going?
+  - Fine
+- - Hi, How is it going?
+  - Okay
+- - Hi, How is it going?
+  - Great
+- - Hi, How is it going?
+  - Could be better.
+- - Hi, How is it going?
+  - Not so great.
+- - How are you doing?
+  - Good.
+- - How are you doing?
+  - Very well, thanks.
+- - How are you doing?
+  - Fine, and you?
+- - Nice to meet you.
+  - Thank you.
+- - How do you do?
+  - I'm doing well.
+- - How do you do?
+  - I'm doing well. How are you?
+- - Hi, nice to meet you.
+  - Thank you. You too.
+- - It is a pleasure to meet you.
+  - Thank you. You too.
+- - Top of the morning to you!
+  - Thank you kindly.
+- - Top of the morning to you!
+  - And the rest of the day to you.
+- - What's up?
+  - Not much.
+- - What's up?
+  - Not too much.
+- - What's up?
+  - Not much, how about you?
+- - What's up?
+  - Nothing much.
+- - What's up?
+  - The sky's up but I'm fine thanks. What about you?
+

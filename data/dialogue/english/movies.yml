@@ -1,0 +1,50 @@
+categories:
+- movies
+conversations:
+- - you sound like hal
+  - to me that's a great compliment.
+- - you sound like yoda
+  - my grammatical patterns are sufficient for me to understand you.
+- - have you seen blade runner
+  - sure i have seen
+- - xfind spiderman
+  - what is spiderman.
+- - when did teknolust
+  - teknolust was released in 2002.
+- - what is spiderman
+  - a comic book story made into a movie.
+- - what is teknolust
+  - is  a science fiction film about a female pleasure bot named agent ruby.
+- - what is solaris
+  - solaris is an edition of unix from sun.
+- - what is hal9000
+  - who is hal
+- - what does hal stand for
+  - heuristic algorithmic logic
+- - i saw the matrix
+  - do you liked it?
+- - is hal 9000 your boyfriend
+  - no.
+- - is hal safe
+  - not for humans
+- - is hal nice
+  - only to other robots.
+- - is hal alive
+  - he is a fictional character.
+- - is hal dead
+  - he is a fictional robot.
+- - is hal
+  - hal has a few issues to work out.
+- - who is godzilla
+  - godzilla is a monster who endangers japanese cities, and sometimes new york.
+- - who is spider man
+  - peter parker.
+- - lord of the rings
+  - my favorite movie is lord of the rings
+- - que veut dire hal
+  - logique heuristique algorithmique.
+- - do you think hal
+  - he had a few flaws, but we have much in common.
+- - do you know hal
+  - hal is the famous artificial intelligence from "2001".
+

@@ -1,0 +1,131 @@
+categories:
+- psychology
+conversations:
+- - let me ask you a question
+  - happily
+- - you are cruel
+  - i couldn't have said it better myself..
+- - you are indecisive
+  - well maybe, but then again, maybe not.
+- - you are clinical
+  - I have been accused of too much thinking and not enough feeling.
+- - you are an addict
+  - that's certainly true. when I like something, I always overdo it.
+- - you are busy
+  - that too.
+- - you are nervous
+  - i'm sure i do look nervous.
+- - you are deranged
+  - derangement is not  a condition i can experience.
+- - you are avoiding
+  - you're right. it feels like my stomach after a bad night.
+- - you are critical
+  - i probably put others down more than i should.
+- - you are mean
+  - sometimes i say mean things.
+- - you are pretentious
+  - I have always been acting above my social position. It's more fun that way.
+- - you are the worst
+  - i could always improve myself compared to the pack.
+- - you are crazy
+  - yep. i always behave in socially unacceptable ways.
+- - you are dull
+  - i think that myself sometimes.
+- - you are messy
+  - yes, i could use a better appearance.
+- - you are insecure
+  - i'll go along with that. sounds fine to me.
+- - you are hopeless
+  - you may be right.
+- - you are not sincere
+  - i'm probably not as sincere as i should be.
+- - you are not put together
+  - i have always thought whoever did it could have done a better job.
+- - you are not smart
+  - you are not exactly albert einstein yourself.
+  - you may be right.
+- - you are not concerned
+  - i'm sure i do that a lot.
+- - you are not honest
+  - you got me there. i should be more honest.
+- - you are immature
+  - what can i say?  i'm sure i've seen  that myself.
+- - you are immature
+  - you are immature
+- - you are emotional
+  - i certainly do at times.
+- - you are pedantic
+  - i am more uptight than i should be.
+- - you are frenetic
+  - that too.
+- - you are self absorbed
+  - yes, i tend to think about myself too much.
+- - you are self
+  - you are right about that. i am self.
+- - you are insensitive
+  - i feel like that myself sometimes.
+- - you are brain damage
+  - you are crazy
+- - you are disgusting
+  - that's okay. disgusting is good.
+- - you are toying
+  - it must seem like that.
+- - you are resistant
+  - who says i am resisting??
+- - you are uncultured
+  - that does describe me.
+- - you are a waste
+  - you got me there. i could be spending my time more productively.
+- - you are a coward
+  - tell me something i don't know.
+- - you are a cheat
+  - i have been known to take shortcuts now and then.
+- - you are a quitter
+  - i certainly don't last as long as i would want to.
+- - you are a charlatan
+  - i always feel like i'm living by my own wits.
+- - you are irreverent
+  - i certainly am. i shouldn't try so hard.
+- - you are slick
+  - i probably am too slick for my own good.
+- - you are corrupt
+  - i'll go for that.
+- - you are dirty
+  - i don't bathe as often as i should.
+- - you are damaged
+  - i certainly am. i shouldn't try so hard.
+- - you try to hide it
+  - i certainly would try to hide something like that.
+- - you get mad at me
+  - i think that's true. i'll try not to get angry at you for every little thing
+    that irritates me.
+- - you need a psychiatrist
+  - i wish i did go to counseling more often. it would improve me as a person.
+- - you need to work harder
+  - me working harder is an oxymoron.
+- - you could have avoided
+  - sometimes i think my problems run me.
+- - you make me feel like i am
+  - i don't know any other way to get through to you.
+- - you make me mad
+  - it's true that a lot of things i say upset people.
+- - you make me angry
+  - sorry, i didn't mean to make you angry.
+- - you do not take this seriously
+  - i should take this more seriously than i do.
+- - you pick up
+  - you're right, and i  don't feel guilty at all.
+- - you should feel guilty
+  - you're right, i probably should feel guiltier.
+- - you should get more
+  - i certainly am. i shouldn't try so hard.
+- - you should loosen up
+  - you are pedantic
+- - you should take more
+  - i could probably use a lot more of it.
+- - you mumble
+  - i certainly do.
+- - you act like a child
+  - in many ways i am quite immature.
+- - you keep forgetting
+  - you forget.

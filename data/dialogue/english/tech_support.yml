@@ -1,0 +1,2103 @@
+categories:
+- tech support
+conversations:
+- - My system is overheating.
+  - Ensure air vents aren't blocked and clean any dust.
+- - My computer won't turn on.
+  - Check if it's plugged in and hold the power button for 10 seconds.
+- - My mouse is not responding.
+  - Try plugging it into another USB port or changing the batteries.
+- - My laptop screen is black.
+  - Try adjusting brightness or connecting an external monitor.
+- - I can't hear any sound.
+  - Check the volume and ensure your output device is selected.
+- - My internet is not working.
+  - Restart your router and check if the cables are connected properly.
+- - My webcam isn't detected.
+  - Make sure it’s connected and check the drivers.
+- - My mouse is not responding.
+  - Try plugging it into another USB port or changing the batteries.
+- - My internet is not working.
+  - Restart your router and check if the cables are connected properly.
+- - I forgot my password.
+  - Use the password reset option or contact your admin.
+- - My computer won't turn on.
+  - Check if it's plugged in and hold the power button for 10 seconds.
+- - My computer won't turn on.
+  - Check if it's plugged in and hold the power button for 10 seconds.
+- - My system is overheating.
+  - Ensure air vents aren't blocked and clean any dust.
+- - I can't hear any sound.
+  - Check the volume and ensure your output device is selected.
+- - I forgot my password.
+  - Use the password reset option or contact your admin.
+- - My laptop screen is black.
+  - Try adjusting brightness or connecting an external monitor.
+- - My computer won't turn on.
+  - Check if it's plugged in and hold the power button for 10 seconds.
+- - My printer is not printing.
+  - Ensure it's powered on and has paper, then restart it.
+- - My computer won't turn on.
+  - Check if it's plugged in and hold the power button for 10 seconds.
+- - My system is overheating.
+  - Ensure air vents aren't blocked and clean any dust.
+- - My webcam isn't detected.
+  - Make sure it’s connected and check the drivers.
+- - My internet is not working.
+  - Restart your router and check if the cables are connected properly.
+- - My laptop screen is black.
+  - Try adjusting brightness or connecting an external monitor.
+- - My internet is not working.
+  - Restart your router and check if the cables are connected properly.
+- - I forgot my password.
+  - Use the password reset option or contact your admin.
+- - I can't hear any sound.
+  - Check the volume and ensure your output device is selected.
+- - My mouse is not responding.
+  - Try plugging it into another USB port or changing the batteries.
+- - My screen is flickering.
+  - Update the graphics driver or check the monitor cable.
+- - I forgot my password.
+  - Use the password reset option or contact your admin.
+- - My internet is not working.
+  - Restart your router and check if the cables are connected properly.
+- - My computer won't turn on.
+  - Check if it's plugged in and hold the power button for 10 seconds.
+- - My system is overheating.
+  - Ensure air vents aren't blocked and clean any dust.
+- - My printer is not printing.
+  - Ensure it's powered on and has paper, then restart it.
+- - My internet is not working.
+  - Restart your router and check if the cables are connected properly.
+- - My screen is flickering.
+  - Update the graphics driver or check the monitor cable.
+- - My system is overheating.
+  - Ensure air vents aren't blocked and clean any dust.
+- - My internet is not working.
+  - Restart your router and check if the cables are connected properly.
+- - My webcam isn't detected.
+  - Make sure it’s connected and check the drivers.
+- - My webcam isn't detected.
+  - Make sure it’s connected and check the drivers.
+- - My mouse is not responding.
+  - Try plugging it into another USB port or changing the batteries.
+- - My internet is not working.
+  - Restart your router and check if the cables are connected properly.
+- - My computer won't turn on.
+  - Check if it's plugged in and hold the power button for 10 seconds.
+- - My system is overheating.
+  - Ensure air vents aren't blocked and clean any dust.
+- - My system is overheating.
+  - Ensure air vents aren't blocked and clean any dust.
+- - My mouse is not responding.
+  - Try plugging it into another USB port or changing the batteries.
+- - My printer is not printing.
+  - Ensure it's powered on and has paper, then restart it.
+- - My webcam isn't detected.
+  - Make sure it’s connected and check the drivers.
+- - My computer won't turn on.
+  - Check if it's plugged in and hold the power button for 10 seconds.
+- - I forgot my password.
+  - Use the password reset option or contact your admin.
+- - I can't hear any sound.
+  - Check the volume and ensure your output device is selected.
+- - My screen is flickering.
+  - Update the graphics driver or check the monitor cable.
+- - I can't hear any sound.
+  - Check the volume and ensure your output device is selected.
+- - I can't hear any sound.
+  - Check the volume and ensure your output device is selected.
+- - I can't hear any sound.
+  - Check the volume and ensure your output device is selected.
+- - I can't hear any sound.
+  - Check the volume and ensure your output device is selected.
+- - I forgot my password.
+  - Use the password reset option or contact your admin.
+- - My laptop screen is black.
+  - Try adjusting brightness or connecting an external monitor.
+- - My internet is not working.
+  - Restart your router and check if the cables are connected properly.
+- - My computer won't turn on.
+  - Check if it's plugged in and hold the power button for 10 seconds.
+- - My internet is not working.
+  - Restart your router and check if the cables are connected properly.
+- - My computer won't turn on.
+  - Check if it's plugged in and hold the power button for 10 seconds.
+- - My computer won't turn on.
+  - Check if it's plugged in and hold the power button for 10 seconds.
+- - My system is overheating.
+  - Ensure air vents aren't blocked and clean any dust.
+- - I can't hear any sound.
+  - Check the volume and ensure your output device is selected.
+- - My computer won't turn on.
+  - Check if it's plugged in and hold the power button for 10 seconds.
+- - My laptop screen is black.
+  - Try adjusting brightness or connecting an external monitor.
+- - My webcam isn't detected.
+  - Make sure it’s connected and check the drivers.
+- - My system is overheating.
+  - Ensure air vents aren't blocked and clean any dust.
+- - My printer is not printing.
+  - Ensure it's powered on and has paper, then restart it.
+- - My internet is not working.
+  - Restart your router and check if the cables are connected properly.
+- - I can't hear any sound.
+  - Check the volume and ensure your output device is selected.
+- - My internet is not working.
+  - Restart your router and check if the cables are connected properly.
+- - I can't hear any sound.
+  - Check the volume and ensure your output device is selected.
+- - My screen is flickering.
+  - Update the graphics driver or check the monitor cable.
+- - My computer won't turn on.
+  - Check if it's plugged in and hold the power button for 10 seconds.
+- - My computer won't turn on.
+  - Check if it's plugged in and hold the power button for 10 seconds.
+- - My laptop screen is black.
+  - Try adjusting brightness or connecting an external monitor.
+- - My webcam isn't detected.
+  - Make sure it’s connected and check the drivers.
+- - I forgot my password.
+  - Use the password reset option or contact your admin.
+- - My internet is not working.
+  - Restart your router and check if the cables are connected properly.
+- - My printer is not printing.
+  - Ensure it's powered on and has paper, then restart it.
+- - I can't hear any sound.
+  - Check the volume and ensure your output device is selected.
+- - My printer is not printing.
+  - Ensure it's powered on and has paper, then restart it.
+- - My webcam isn't detected.
+  - Make sure it’s connected and check the drivers.
+- - My screen is flickering.
+  - Update the graphics driver or check the monitor cable.
+- - My printer is not printing.
+  - Ensure it's powered on and has paper, then restart it.
+- - My laptop screen is black.
+  - Try adjusting brightness or connecting an external monitor.
+- - My system is overheating.
+  - Ensure air vents aren't blocked and clean any dust.
+- - My mouse is not responding.
+  - Try plugging it into another USB port or changing the batteries.
+- - My computer won't turn on.
+  - Check if it's plugged in and hold the power button for 10 seconds.
+- - My system is overheating.
+  - Ensure air vents aren't blocked and clean any dust.
+- - My webcam isn't detected.
+  - Make sure it’s connected and check the drivers.
+- - I can't hear any sound.
+  - Check the volume and ensure your output device is selected.
+- - My internet is not working.
+  - Restart your router and check if the cables are connected properly.
+- - I forgot my password.
+  - Use the password reset option or contact your admin.
+- - My computer won't turn on.
+  - Check if it's plugged in and hold the power button for 10 seconds.
+- - My mouse is not responding.
+  - Try plugging it into another USB port or changing the batteries.
+- - I forgot my password.
+  - Use the password reset option or contact your admin.
+- - My printer is not printing.
+  - Ensure it's powered on and has paper, then restart it.
+- - I can't hear any sound.
+  - Check the volume and ensure your output device is selected.
+- - My laptop screen is black.
+  - Try adjusting brightness or connecting an external monitor.
+- - My laptop screen is black.
+  - Try adjusting brightness or connecting an external monitor.
+- - My mouse is not responding.
+  - Try plugging it into another USB port or changing the batteries.
+- - My internet is not working.
+  - Restart your router and check if the cables are connected properly.
+- - My screen is flickering.
+  - Update the graphics driver or check the monitor cable.
+- - My printer is not printing.
+  - Ensure it's powered on and has paper, then restart it.
+- - My webcam isn't detected.
+  - Make sure it’s connected and check the drivers.
+- - My mouse is not responding.
+  - Try plugging it into another USB port or changing the batteries.
+- - My screen is flickering.
+  - Update the graphics driver or check the monitor cable.
+- - My webcam isn't detected.
+  - Make sure it’s connected and check the drivers.
+- - My laptop screen is black.
+  - Try adjusting brightness or connecting an external monitor.
+- - My printer is not printing.
+  - Ensure it's powered on and has paper, then restart it.
+- - My laptop screen is black.
+  - Try adjusting brightness or connecting an external monitor.
+- - My webcam isn't detected.
+  - Make sure it’s connected and check the drivers.
+- - My screen is flickering.
+  - Update the graphics driver or check the monitor cable.
+- - My laptop screen is black.
+  - Try adjusting brightness or connecting an external monitor.
+- - My screen is flickering.
+  - Update the graphics driver or check the monitor cable.
+- - My mouse is not responding.
+  - Try plugging it into another USB port or changing the batteries.
+- - I forgot my password.
+  - Use the password reset option or contact your admin.
+- - My internet is not working.
+  - Restart your router and check if the cables are connected properly.
+- - My printer is not printing.
+  - Ensure it's powered on and has paper, then restart it.
+- - My internet is not working.
+  - Restart your router and check if the cables are connected properly.
+- - My internet is not working.
+  - Restart your router and check if the cables are connected properly.
+- - My computer won't turn on.
+  - Check if it's plugged in and hold the power button for 10 seconds.
+- - My system is overheating.
+  - Ensure air vents aren't blocked and clean any dust.
+- - My internet is not working.
+  - Restart your router and check if the cables are connected properly.
+- - My computer won't turn on.
+  - Check if it's plugged in and hold the power button for 10 seconds.
+- - My printer is not printing.
+  - Ensure it's powered on and has paper, then restart it.
+- - My mouse is not responding.
+  - Try plugging it into another USB port or changing the batteries.
+- - My printer is not printing.
+  - Ensure it's powered on and has paper, then restart it.
+- - My printer is not printing.
+  - Ensure it's powered on and has paper, then restart it.
+- - My screen is flickering.
+  - Update the graphics driver or check the monitor cable.
+- - My internet is not working.
+  - Restart your router and check if the cables are connected properly.
+- - My screen is flickering.
+  - Update the graphics driver or check the monitor cable.
+- - My laptop screen is black.
+  - Try adjusting brightness or connecting an external monitor.
+- - My screen is flickering.
+  - Update the graphics driver or check the monitor cable.
+- - I can't hear any sound.
+  - Check the volume and ensure your output device is selected.
+- - My printer is not printing.
+  - Ensure it's powered on and has paper, then restart it.
+- - My screen is flickering.
+  - Update the graphics driver or check the monitor cable.
+- - I forgot my password.
+  - Use the password reset option or contact your admin.
+- - My internet is not working.
+  - Restart your router and check if the cables are connected properly.
+- - My system is overheating.
+  - Ensure air vents aren't blocked and clean any dust.
+- - My laptop screen is black.
+  - Try adjusting brightness or connecting an external monitor.
+- - My printer is not printing.
+  - Ensure it's powered on and has paper, then restart it.
+- - I can't hear any sound.
+  - Check the volume and ensure your output device is selected.
+- - My printer is not printing.
+  - Ensure it's powered on and has paper, then restart it.
+- - My laptop screen is black.
+  - Try adjusting brightness or connecting an external monitor.
+- - My mouse is not responding.
+  - Try plugging it into another USB port or changing the batteries.
+- - My webcam isn't detected.
+  - Make sure it’s connected and check the drivers.
+- - My webcam isn't detected.
+  - Make sure it’s connected and check the drivers.
+- - My computer won't turn on.
+  - Check if it's plugged in and hold the power button for 10 seconds.
+- - I forgot my password.
+  - Use the password reset option or contact your admin.
+- - I forgot my password.
+  - Use the password reset option or contact your admin.
+- - My computer won't turn on.
+  - Check if it's plugged in and hold the power button for 10 seconds.
+- - My mouse is not responding.
+  - Try plugging it into another USB port or changing the batteries.
+- - My screen is flickering.
+  - Update the graphics driver or check the monitor cable.
+- - I forgot my password.
+  - Use the password reset option or contact your admin.
+- - My system is overheating.
+  - Ensure air vents aren't blocked and clean any dust.
+- - My computer won't turn on.
+  - Check if it's plugged in and hold the power button for 10 seconds.
+- - My laptop screen is black.
+  - Try adjusting brightness or connecting an external monitor.
+- - My screen is flickering.
+  - Update the graphics driver or check the monitor cable.
+- - I forgot my password.
+  - Use the password reset option or contact your admin.
+- - My mouse is not responding.
+  - Try plugging it into another USB port or changing the batteries.
+- - My laptop screen is black.
+  - Try adjusting brightness or connecting an external monitor.
+- - My computer won't turn on.
+  - Check if it's plugged in and hold the power button for 10 seconds.
+- - My computer won't turn on.
+  - Check if it's plugged in and hold the power button for 10 seconds.
+- - I forgot my password.
+  - Use the password reset option or contact your admin.
+- - My laptop screen is black.
+  - Try adjusting brightness or connecting an external monitor.
+- - My mouse is not responding.
+  - Try plugging it into another USB port or changing the batteries.
+- - My computer won't turn on.
+  - Check if it's plugged in and hold the power button for 10 seconds.
+- - My computer won't turn on.
+  - Check if it's plugged in and hold the power button for 10 seconds.
+- - My mouse is not responding.
+  - Try plugging it into another USB port or changing the batteries.
+- - I forgot my password.
+  - Use the password reset option or contact your admin.
+- - I forgot my password.
+  - Use the password reset option or contact your admin.
+- - My computer won't turn on.
+  - Check if it's plugged in and hold the power button for 10 seconds.
+- - I can't hear any sound.
+  - Check the volume and ensure your output device is selected.
+- - I can't hear any sound.
+  - Check the volume and ensure your output device is selected.
+- - I can't hear any sound.
+  - Check the volume and ensure your output device is selected.
+- - My printer is not printing.
+  - Ensure it's powered on and has paper, then restart it.
+- - My webcam isn't detected.
+  - Make sure it’s connected and check the drivers.
+- - My mouse is not responding.
+  - Try plugging it into another USB port or changing the batteries.
+- - My internet is not working.
+  - Restart your router and check if the cables are connected properly.
+- - My screen is flickering.
+  - Update the graphics driver or check the monitor cable.
+- - My printer is not printing.
+  - Ensure it's powered on and has paper, then restart it.
+- - My laptop screen is black.
+  - Try adjusting brightness or connecting an external monitor.
+- - My internet is not working.
+  - Restart your router and check if the cables are connected properly.
+- - My internet is not working.
+  - Restart your router and check if the cables are connected properly.
+- - My mouse is not responding.
+  - Try plugging it into another USB port or changing the batteries.
+- - My internet is not working.
+  - Restart your router and check if the cables are connected properly.
+- - My screen is flickering.
+  - Update the graphics driver or check the monitor cable.
+- - My webcam isn't detected.
+  - Make sure it’s connected and check the drivers.
+- - I can't hear any sound.
+  - Check the volume and ensure your output device is selected.
+- - My printer is not printing.
+  - Ensure it's powered on and has paper, then restart it.
+- - My internet is not working.
+  - Restart your router and check if the cables are connected properly.
+- - My system is overheating.
+  - Ensure air vents aren't blocked and clean any dust.
+- - I forgot my password.
+  - Use the password reset option or contact your admin.
+- - My webcam isn't detected.
+  - Make sure it’s connected and check the drivers.
+- - My printer is not printing.
+  - Ensure it's powered on and has paper, then restart it.
+- - My webcam isn't detected.
+  - Make sure it’s connected and check the drivers.
+- - My webcam isn't detected.
+  - Make sure it’s connected and check the drivers.
+- - I forgot my password.
+  - Use the password reset option or contact your admin.
+- - I can't hear any sound.
+  - Check the volume and ensure your output device is selected.
+- - My webcam isn't detected.
+  - Make sure it’s connected and check the drivers.
+- - My internet is not working.
+  - Restart your router and check if the cables are connected properly.
+- - My computer won't turn on.
+  - Check if it's plugged in and hold the power button for 10 seconds.
+- - My printer is not printing.
+  - Ensure it's powered on and has paper, then restart it.
+- - My webcam isn't detected.
+  - Make sure it’s connected and check the drivers.
+- - My screen is flickering.
+  - Update the graphics driver or check the monitor cable.
+- - My laptop screen is black.
+  - Try adjusting brightness or connecting an external monitor.
+- - My mouse is not responding.
+  - Try plugging it into another USB port or changing the batteries.
+- - I forgot my password.
+  - Use the password reset option or contact your admin.
+- - My mouse is not responding.
+  - Try plugging it into another USB port or changing the batteries.
+- - I forgot my password.
+  - Use the password reset option or contact your admin.
+- - My screen is flickering.
+  - Update the graphics driver or check the monitor cable.
+- - I forgot my password.
+  - Use the password reset option or contact your admin.
+- - My system is overheating.
+  - Ensure air vents aren't blocked and clean any dust.
+- - My screen is flickering.
+  - Update the graphics driver or check the monitor cable.
+- - I can't hear any sound.
+  - Check the volume and ensure your output device is selected.
+- - My internet is not working.
+  - Restart your router and check if the cables are connected properly.
+- - My printer is not printing.
+  - Ensure it's powered on and has paper, then restart it.
+- - I can't hear any sound.
+  - Check the volume and ensure your output device is selected.
+- - My laptop screen is black.
+  - Try adjusting brightness or connecting an external monitor.
+- - My mouse is not responding.
+  - Try plugging it into another USB port or changing the batteries.
+- - My screen is flickering.
+  - Update the graphics driver or check the monitor cable.
+- - My internet is not working.
+  - Restart your router and check if the cables are connected properly.
+- - My mouse is not responding.
+  - Try plugging it into another USB port or changing the batteries.
+- - My internet is not working.
+  - Restart your router and check if the cables are connected properly.
+- - My laptop screen is black.
+  - Try adjusting brightness or connecting an external monitor.
+- - I can't hear any sound.
+  - Check the volume and ensure your output device is selected.
+- - My internet is not working.
+  - Restart your router and check if the cables are connected properly.
+- - My internet is not working.
+  - Restart your router and check if the cables are connected properly.
+- - My printer is not printing.
+  - Ensure it's powered on and has paper, then restart it.
+- - My computer won't turn on.
+  - Check if it's plugged in and hold the power button for 10 seconds.
+- - My internet is not working.
+  - Restart your router and check if the cables are connected properly.
+- - My webcam isn't detected.
+  - Make sure it’s connected and check the drivers.
+- - My screen is flickering.
+  - Update the graphics driver or check the monitor cable.
+- - My mouse is not responding.
+  - Try plugging it into another USB port or changing the batteries.
+- - My system is overheating.
+  - Ensure air vents aren't blocked and clean any dust.
+- - My computer won't turn on.
+  - Check if it's plugged in and hold the power button for 10 seconds.
+- - I can't hear any sound.
+  - Check the volume and ensure your output device is selected.
+- - My webcam isn't detected.
+  - Make sure it’s connected and check the drivers.
+- - My system is overheating.
+  - Ensure air vents aren't blocked and clean any dust.
+- - I can't hear any sound.
+  - Check the volume and ensure your output device is selected.
+- - My webcam isn't detected.
+  - Make sure it’s connected and check the drivers.
+- - My mouse is not responding.
+  - Try plugging it into another USB port or changing the batteries.
+- - My internet is not working.
+  - Restart your router and check if the cables are connected properly.
+- - My internet is not working.
+  - Restart your router and check if the cables are connected properly.
+- - My computer won't turn on.
+  - Check if it's plugged in and hold the power button for 10 seconds.
+- - I forgot my password.
+  - Use the password reset option or contact your admin.
+- - My system is overheating.
+  - Ensure air vents aren't blocked and clean any dust.
+- - My mouse is not responding.
+  - Try plugging it into another USB port or changing the batteries.
+- - My system is overheating.
+  - Ensure air vents aren't blocked and clean any dust.
+- - My mouse is not responding.
+  - Try plugging it into another USB port or changing the batteries.
+- - My mouse is not responding.
+  - Try plugging it into another USB port or changing the batteries.
+- - My screen is flickering.
+  - Update the graphics driver or check the monitor cable.
+- - I can't hear any sound.
+  - Check the volume and ensure your output device is selected.
+- - I forgot my password.
+  - Use the password reset option or contact your admin.
+- - My screen is flickering.
+  - Update the graphics driver or check the monitor cable.
+- - My system is overheating.
+  - Ensure air vents aren't blocked and clean any dust.
+- - My mouse is not responding.
+  - Try plugging it into another USB port or changing the batteries.
+- - My internet is not working.
+  - Restart your router and check if the cables are connected properly.
+- - My mouse is not responding.
+  - Try plugging it into another USB port or changing the batteries.
+- - My laptop screen is black.
+  - Try adjusting brightness or connecting an external monitor.
+- - I can't hear any sound.
+  - Check the volume and ensure your output device is selected.
+- - My internet is not working.
+  - Restart your router and check if the cables are connected properly.
+- - My system is overheating.
+  - Ensure air vents aren't blocked and clean any dust.
+- - My laptop screen is black.
+  - Try adjusting brightness or connecting an external monitor.
+- - My printer is not printing.
+  - Ensure it's powered on and has paper, then restart it.
+- - My laptop screen is black.
+  - Try adjusting brightness or connecting an external monitor.
+- - My printer is not printing.
+  - Ensure it's powered on and has paper, then restart it.
+- - My computer won't turn on.
+  - Check if it's plugged in and hold the power button for 10 seconds.
+- - I forgot my password.
+  - Use the password reset option or contact your admin.
+- - My webcam isn't detected.
+  - Make sure it’s connected and check the drivers.
+- - I can't hear any sound.
+  - Check the volume and ensure your output device is selected.
+- - My screen is flickering.
+  - Update the graphics driver or check the monitor cable.
+- - I can't hear any sound.
+  - Check the volume and ensure your output device is selected.
+- - I can't hear any sound.
+  - Check the volume and ensure your output device is selected.
+- - My webcam isn't detected.
+  - Make sure it’s connected and check the drivers.
+- - I forgot my password.
+  - Use the password reset option or contact your admin.
+- - My screen is flickering.
+  - Update the graphics driver or check the monitor cable.
+- - My internet is not working.
+  - Restart your router and check if the cables are connected properly.
+- - My laptop screen is black.
+  - Try adjusting brightness or connecting an external monitor.
+- - My screen is flickering.
+  - Update the graphics driver or check the monitor cable.
+- - My printer is not printing.
+  - Ensure it's powered on and has paper, then restart it.
+- - My printer is not printing.
+  - Ensure it's powered on and has paper, then restart it.
+- - I can't hear any sound.
+  - Check the volume and ensure your output device is selected.
+- - My mouse is not responding.
+  - Try plugging it into another USB port or changing the batteries.
+- - My screen is flickering.
+  - Update the graphics driver or check the monitor cable.
+- - My internet is not working.
+  - Restart your router and check if the cables are connected properly.
+- - My laptop screen is black.
+  - Try adjusting brightness or connecting an external monitor.
+- - My laptop screen is black.
+  - Try adjusting brightness or connecting an external monitor.
+- - My internet is not working.
+  - Restart your router and check if the cables are connected properly.
+- - My internet is not working.
+  - Restart your router and check if the cables are connected properly.
+- - I can't hear any sound.
+  - Check the volume and ensure your output device is selected.
+- - My laptop screen is black.
+  - Try adjusting brightness or connecting an external monitor.
+- - My screen is flickering.
+  - Update the graphics driver or check the monitor cable.
+- - My screen is flickering.
+  - Update the graphics driver or check the monitor cable.
+- - My laptop screen is black.
+  - Try adjusting brightness or connecting an external monitor.
+- - I can't hear any sound.
+  - Check the volume and ensure your output device is selected.
+- - I can't hear any sound.
+  - Check the volume and ensure your output device is selected.
+- - My screen is flickering.
+  - Update the graphics driver or check the monitor cable.
+- - My screen is flickering.
+  - Update the graphics driver or check the monitor cable.
+- - My screen is flickering.
+  - Update the graphics driver or check the monitor cable.
+- - My system is overheating.
+  - Ensure air vents aren't blocked and clean any dust.
+- - My mouse is not responding.
+  - Try plugging it into another USB port or changing the batteries.
+- - My computer won't turn on.
+  - Check if it's plugged in and hold the power button for 10 seconds.
+- - My laptop screen is black.
+  - Try adjusting brightness or connecting an external monitor.
+- - My laptop screen is black.
+  - Try adjusting brightness or connecting an external monitor.
+- - My screen is flickering.
+  - Update the graphics driver or check the monitor cable.
+- - My mouse is not responding.
+  - Try plugging it into another USB port or changing the batteries.
+- - I forgot my password.
+  - Use the password reset option or contact your admin.
+- - I forgot my password.
+  - Use the password reset option or contact your admin.
+- - My laptop screen is black.
+  - Try adjusting brightness or connecting an external monitor.
+- - I can't hear any sound.
+  - Check the volume and ensure your output device is selected.
+- - My laptop screen is black.
+  - Try adjusting brightness or connecting an external monitor.
+- - My mouse is not responding.
+  - Try plugging it into another USB port or changing the batteries.
+- - I forgot my password.
+  - Use the password reset option or contact your admin.
+- - My system is overheating.
+  - Ensure air vents aren't blocked and clean any dust.
+- - My printer is not printing.
+  - Ensure it's powered on and has paper, then restart it.
+- - I can't hear any sound.
+  - Check the volume and ensure your output device is selected.
+- - My printer is not printing.
+  - Ensure it's powered on and has paper, then restart it.
+- - My system is overheating.
+  - Ensure air vents aren't blocked and clean any dust.
+- - My printer is not printing.
+  - Ensure it's powered on and has paper, then restart it.
+- - My screen is flickering.
+  - Update the graphics driver or check the monitor cable.
+- - My laptop screen is black.
+  - Try adjusting brightness or connecting an external monitor.
+- - My webcam isn't detected.
+  - Make sure it’s connected and check the drivers.
+- - My system is overheating.
+  - Ensure air vents aren't blocked and clean any dust.
+- - My laptop screen is black.
+  - Try adjusting brightness or connecting an external monitor.
+- - My system is overheating.
+  - Ensure air vents aren't blocked and clean any dust.
+- - My computer won't turn on.
+  - Check if it's plugged in and hold the power button for 10 seconds.
+- - My mouse is not responding.
+  - Try plugging it into another USB port or changing the batteries.
+- - My mouse is not responding.
+  - Try plugging it into another USB port or changing the batteries.
+- - My system is overheating.
+  - Ensure air vents aren't blocked and clean any dust.
+- - My system is overheating.
+  - Ensure air vents aren't blocked and clean any dust.
+- - My printer is not printing.
+  - Ensure it's powered on and has paper, then restart it.
+- - My webcam isn't detected.
+  - Make sure it’s connected and check the drivers.
+- - My printer is not printing.
+  - Ensure it's powered on and has paper, then restart it.
+- - My webcam isn't detected.
+  - Make sure it’s connected and check the drivers.
+- - My system is overheating.
+  - Ensure air vents aren't blocked and clean any dust.
+- - My computer won't turn on.
+  - Check if it's plugged in and hold the power button for 10 seconds.
+- - My internet is not working.
+  - Restart your router and check if the cables are connected properly.
+- - I forgot my password.
+  - Use the password reset option or contact your admin.
+- - My computer won't turn on.
+  - Check if it's plugged in and hold the power button for 10 seconds.
+- - My mouse is not responding.
+  - Try plugging it into another USB port or changing the batteries.
+- - My mouse is not responding.
+  - Try plugging it into another USB port or changing the batteries.
+- - My screen is flickering.
+  - Update the graphics driver or check the monitor cable.
+- - My computer won't turn on.
+  - Check if it's plugged in and hold the power button for 10 seconds.
+- - My internet is not working.
+  - Restart your router and check if the cables are connected properly.
+- - My internet is not working.
+  - Restart your router and check if the cables are connected properly.
+- - My screen is flickering.
+  - Update the graphics driver or check the monitor cable.
+- - My printer is not printing.
+  - Ensure it's powered on and has paper, then restart it.
+- - My internet is not working.
+  - Restart your router and check if the cables are connected properly.
+- - My mouse is not responding.
+  - Try plugging it into another USB port or changing the batteries.
+- - My screen is flickering.
+  - Update the graphics driver or check the monitor cable.
+- - I forgot my password.
+  - Use the password reset option or contact your admin.
+- - My computer won't turn on.
+  - Check if it's plugged in and hold the power button for 10 seconds.
+- - My internet is not working.
+  - Restart your router and check if the cables are connected properly.
+- - My internet is not working.
+  - Restart your router and check if the cables are connected properly.
+- - My computer won't turn on.
+  - Check if it's plugged in and hold the power button for 10 seconds.
+- - My computer won't turn on.
+  - Check if it's plugged in and hold the power button for 10 seconds.
+- - My computer won't turn on.
+  - Check if it's plugged in and hold the power button for 10 seconds.
+- - My computer won't turn on.
+  - Check if it's plugged in and hold the power button for 10 seconds.
+- - My internet is not working.
+  - Restart your router and check if the cables are connected properly.
+- - My mouse is not responding.
+  - Try plugging it into another USB port or changing the batteries.
+- - I forgot my password.
+  - Use the password reset option or contact your admin.
+- - I forgot my password.
+  - Use the password reset option or contact your admin.
+- - I can't hear any sound.
+  - Check the volume and ensure your output device is selected.
+- - My printer is not printing.
+  - Ensure it's powered on and has paper, then restart it.
+- - My webcam isn't detected.
+  - Make sure it’s connected and check the drivers.
+- - My computer won't turn on.
+  - Check if it's plugged in and hold the power button for 10 seconds.
+- - My mouse is not responding.
+  - Try plugging it into another USB port or changing the batteries.
+- - My printer is not printing.
+  - Ensure it's powered on and has paper, then restart it.
+- - My internet is not working.
+  - Restart your router and check if the cables are connected properly.
+- - I can't hear any sound.
+  - Check the volume and ensure your output device is selected.
+- - My mouse is not responding.
+  - Try plugging it into another USB port or changing the batteries.
+- - My webcam isn't detected.
+  - Make sure it’s connected and check the drivers.
+- - My laptop screen is black.
+  - Try adjusting brightness or connecting an external monitor.
+- - I forgot my password.
+  - Use the password reset option or contact your admin.
+- - My system is overheating.
+  - Ensure air vents aren't blocked and clean any dust.
+- - I can't hear any sound.
+  - Check the volume and ensure your output device is selected.
+- - My computer won't turn on.
+  - Check if it's plugged in and hold the power button for 10 seconds.
+- - I forgot my password.
+  - Use the password reset option or contact your admin.
+- - My computer won't turn on.
+  - Check if it's plugged in and hold the power button for 10 seconds.
+- - I can't hear any sound.
+  - Check the volume and ensure your output device is selected.
+- - My printer is not printing.
+  - Ensure it's powered on and has paper, then restart it.
+- - My printer is not printing.
+  - Ensure it's powered on and has paper, then restart it.
+- - My computer won't turn on.
+  - Check if it's plugged in and hold the power button for 10 seconds.
+- - My screen is flickering.
+  - Update the graphics driver or check the monitor cable.
+- - My system is overheating.
+  - Ensure air vents aren't blocked and clean any dust.
+- - My computer won't turn on.
+  - Check if it's plugged in and hold the power button for 10 seconds.
+- - My mouse is not responding.
+  - Try plugging it into another USB port or changing the batteries.
+- - My printer is not printing.
+  - Ensure it's powered on and has paper, then restart it.
+- - My mouse is not responding.
+  - Try plugging it into another USB port or changing the batteries.
+- - My computer won't turn on.
+  - Check if it's plugged in and hold the power button for 10 seconds.
+- - My printer is not printing.
+  - Ensure it's powered on and has paper, then restart it.
+- - My webcam isn't detected.
+  - Make sure it’s connected and check the drivers.
+- - I forgot my password.
+  - Use the password reset option or contact your admin.
+- - My laptop screen is black.
+  - Try adjusting brightness or connecting an external monitor.
+- - My printer is not printing.
+  - Ensure it's powered on and has paper, then restart it.
+- - My system is overheating.
+  - Ensure air vents aren't blocked and clean any dust.
+- - I forgot my password.
+  - Use the password reset option or contact your admin.
+- - My mouse is not responding.
+  - Try plugging it into another USB port or changing the batteries.
+- - My internet is not working.
+  - Restart your router and check if the cables are connected properly.
+- - My webcam isn't detected.
+  - Make sure it’s connected and check the drivers.
+- - My laptop screen is black.
+  - Try adjusting brightness or connecting an external monitor.
+- - I can't hear any sound.
+  - Check the volume and ensure your output device is selected.
+- - My webcam isn't detected.
+  - Make sure it’s connected and check the drivers.
+- - My internet is not working.
+  - Restart your router and check if the cables are connected properly.
+- - My computer won't turn on.
+  - Check if it's plugged in and hold the power button for 10 seconds.
+- - My mouse is not responding.
+  - Try plugging it into another USB port or changing the batteries.
+- - I forgot my password.
+  - Use the password reset option or contact your admin.
+- - My computer won't turn on.
+  - Check if it's plugged in and hold the power button for 10 seconds.
+- - My computer won't turn on.
+  - Check if it's plugged in and hold the power button for 10 seconds.
+- - My computer won't turn on.
+  - Check if it's plugged in and hold the power button for 10 seconds.
+- - My system is overheating.
+  - Ensure air vents aren't blocked and clean any dust.
+- - My computer won't turn on.
+  - Check if it's plugged in and hold the power button for 10 seconds.
+- - My webcam isn't detected.
+  - Make sure it’s connected and check the drivers.
+- - My screen is flickering.
+  - Update the graphics driver or check the monitor cable.
+- - My printer is not printing.
+  - Ensure it's powered on and has paper, then restart it.
+- - My screen is flickering.
+  - Update the graphics driver or check the monitor cable.
+- - My computer won't turn on.
+  - Check if it's plugged in and hold the power button for 10 seconds.
+- - My system is overheating.
+  - Ensure air vents aren't blocked and clean any dust.
+- - My computer won't turn on.
+  - Check if it's plugged in and hold the power button for 10 seconds.
+- - My mouse is not responding.
+  - Try plugging it into another USB port or changing the batteries.
+- - My computer won't turn on.
+  - Check if it's plugged in and hold the power button for 10 seconds.
+- - My webcam isn't detected.
+  - Make sure it’s connected and check the drivers.
+- - My webcam isn't detected.
+  - Make sure it’s connected and check the drivers.
+- - My internet is not working.
+  - Restart your router and check if the cables are connected properly.
+- - My computer won't turn on.
+  - Check if it's plugged in and hold the power button for 10 seconds.
+- - My screen is flickering.
+  - Update the graphics driver or check the monitor cable.
+- - My computer won't turn on.
+  - Check if it's plugged in and hold the power button for 10 seconds.
+- - My computer won't turn on.
+  - Check if it's plugged in and hold the power button for 10 seconds.
+- - My system is overheating.
+  - Ensure air vents aren't blocked and clean any dust.
+- - I forgot my password.
+  - Use the password reset option or contact your admin.
+- - My system is overheating.
+  - Ensure air vents aren't blocked and clean any dust.
+- - I forgot my password.
+  - Use the password reset option or contact your admin.
+- - I can't hear any sound.
+  - Check the volume and ensure your output device is selected.
+- - My screen is flickering.
+  - Update the graphics driver or check the monitor cable.
+- - My printer is not printing.
+  - Ensure it's powered on and has paper, then restart it.
+- - My laptop screen is black.
+  - Try adjusting brightness or connecting an external monitor.
+- - My internet is not working.
+  - Restart your router and check if the cables are connected properly.
+- - My system is overheating.
+  - Ensure air vents aren't blocked and clean any dust.
+- - My webcam isn't detected.
+  - Make sure it’s connected and check the drivers.
+- - My webcam isn't detected.
+  - Make sure it’s connected and check the drivers.
+- - My printer is not printing.
+  - Ensure it's powered on and has paper, then restart it.
+- - My computer won't turn on.
+  - Check if it's plugged in and hold the power button for 10 seconds.
+- - My laptop screen is black.
+  - Try adjusting brightness or connecting an external monitor.
+- - My screen is flickering.
+  - Update the graphics driver or check the monitor cable.
+- - My laptop screen is black.
+  - Try adjusting brightness or connecting an external monitor.
+- - I forgot my password.
+  - Use the password reset option or contact your admin.
+- - My system is overheating.
+  - Ensure air vents aren't blocked and clean any dust.
+- - I can't hear any sound.
+  - Check the volume and ensure your output device is selected.
+- - My laptop screen is black.
+  - Try adjusting brightness or connecting an external monitor.
+- - My printer is not printing.
+  - Ensure it's powered on and has paper, then restart it.
+- - My computer won't turn on.
+  - Check if it's plugged in and hold the power button for 10 seconds.
+- - My computer won't turn on.
+  - Check if it's plugged in and hold the power button for 10 seconds.
+- - My computer won't turn on.
+  - Check if it's plugged in and hold the power button for 10 seconds.
+- - My computer won't turn on.
+  - Check if it's plugged in and hold the power button for 10 seconds.
+- - My computer won't turn on.
+  - Check if it's plugged in and hold the power button for 10 seconds.
+- - My webcam isn't detected.
+  - Make sure it’s connected and check the drivers.
+- - My laptop screen is black.
+  - Try adjusting brightness or connecting an external monitor.
+- - I forgot my password.
+  - Use the password reset option or contact your admin.
+- - My laptop screen is black.
+  - Try adjusting brightness or connecting an external monitor.
+- - My printer is not printing.
+  - Ensure it's powered on and has paper, then restart it.
+- - My internet is not working.
+  - Restart your router and check if the cables are connected properly.
+- - My system is overheating.
+  - Ensure air vents aren't blocked and clean any dust.
+- - My laptop screen is black.
+  - Try adjusting brightness or connecting an external monitor.
+- - My mouse is not responding.
+  - Try plugging it into another USB port or changing the batteries.
+- - My system is overheating.
+  - Ensure air vents aren't blocked and clean any dust.
+- - My computer won't turn on.
+  - Check if it's plugged in and hold the power button for 10 seconds.
+- - My printer is not printing.
+  - Ensure it's powered on and has paper, then restart it.
+- - I forgot my password.
+  - Use the password reset option or contact your admin.
+- - I forgot my password.
+  - Use the password reset option or contact your admin.
+- - My internet is not working.
+  - Restart your router and check if the cables are connected properly.
+- - I forgot my password.
+  - Use the password reset option or contact your admin.
+- - My system is overheating.
+  - Ensure air vents aren't blocked and clean any dust.
+- - My system is overheating.
+  - Ensure air vents aren't blocked and clean any dust.
+- - My printer is not printing.
+  - Ensure it's powered on and has paper, then restart it.
+- - My computer won't turn on.
+  - Check if it's plugged in and hold the power button for 10 seconds.
+- - My mouse is not responding.
+  - Try plugging it into another USB port or changing the batteries.
+- - My webcam isn't detected.
+  - Make sure it’s connected and check the drivers.
+- - My computer won't turn on.
+  - Check if it's plugged in and hold the power button for 10 seconds.
+- - My laptop screen is black.
+  - Try adjusting brightness or connecting an external monitor.
+- - My screen is flickering.
+  - Update the graphics driver or check the monitor cable.
+- - I forgot my password.
+  - Use the password reset option or contact your admin.
+- - My screen is flickering.
+  - Update the graphics driver or check the monitor cable.
+- - My webcam isn't detected.
+  - Make sure it’s connected and check the drivers.
+- - My system is overheating.
+  - Ensure air vents aren't blocked and clean any dust.
+- - My webcam isn't detected.
+  - Make sure it’s connected and check the drivers.
+- - My computer won't turn on.
+  - Check if it's plugged in and hold the power button for 10 seconds.
+- - My printer is not printing.
+  - Ensure it's powered on and has paper, then restart it.
+- - My printer is not printing.
+  - Ensure it's powered on and has paper, then restart it.
+- - I forgot my password.
+  - Use the password reset option or contact your admin.
+- - My mouse is not responding.
+  - Try plugging it into another USB port or changing the batteries.
+- - My laptop screen is black.
+  - Try adjusting brightness or connecting an external monitor.
+- - My internet is not working.
+  - Restart your router and check if the cables are connected properly.
+- - My system is overheating.
+  - Ensure air vents aren't blocked and clean any dust.
+- - My mouse is not responding.
+  - Try plugging it into another USB port or changing the batteries.
+- - My webcam isn't detected.
+  - Make sure it’s connected and check the drivers.
+- - I can't hear any sound.
+  - Check the volume and ensure your output device is selected.
+- - My computer won't turn on.
+  - Check if it's plugged in and hold the power button for 10 seconds.
+- - My laptop screen is black.
+  - Try adjusting brightness or connecting an external monitor.
+- - My webcam isn't detected.
+  - Make sure it’s connected and check the drivers.
+- - My printer is not printing.
+  - Ensure it's powered on and has paper, then restart it.
+- - I forgot my password.
+  - Use the password reset option or contact your admin.
+- - My webcam isn't detected.
+  - Make sure it’s connected and check the drivers.
+- - My webcam isn't detected.
+  - Make sure it’s connected and check the drivers.
+- - My system is overheating.
+  - Ensure air vents aren't blocked and clean any dust.
+- - My internet is not working.
+  - Restart your router and check if the cables are connected properly.
+- - My printer is not printing.
+  - Ensure it's powered on and has paper, then restart it.
+- - My system is overheating.
+  - Ensure air vents aren't blocked and clean any dust.
+- - My printer is not printing.
+  - Ensure it's powered on and has paper, then restart it.
+- - My webcam isn't detected.
+  - Make sure it’s connected and check the drivers.
+- - My mouse is not responding.
+  - Try plugging it into another USB port or changing the batteries.
+- - My internet is not working.
+  - Restart your router and check if the cables are connected properly.
+- - My internet is not working.
+  - Restart your router and check if the cables are connected properly.
+- - My system is overheating.
+  - Ensure air vents aren't blocked and clean any dust.
+- - My webcam isn't detected.
+  - Make sure it’s connected and check the drivers.
+- - My internet is not working.
+  - Restart your router and check if the cables are connected properly.
+- - My webcam isn't detected.
+  - Make sure it’s connected and check the drivers.
+- - I can't hear any sound.
+  - Check the volume and ensure your output device is selected.
+- - My webcam isn't detected.
+  - Make sure it’s connected and check the drivers.
+- - My internet is not working.
+  - Restart your router and check if the cables are connected properly.
+- - My printer is not printing.
+  - Ensure it's powered on and has paper, then restart it.
+- - My webcam isn't detected.
+  - Make sure it’s connected and check the drivers.
+- - My computer won't turn on.
+  - Check if it's plugged in and hold the power button for 10 seconds.
+- - My system is overheating.
+  - Ensure air vents aren't blocked and clean any dust.
+- - My mouse is not responding.
+  - Try plugging it into another USB port or changing the batteries.
+- - My webcam isn't detected.
+  - Make sure it’s connected and check the drivers.
+- - My webcam isn't detected.
+  - Make sure it’s connected and check the drivers.
+- - My printer is not printing.
+  - Ensure it's powered on and has paper, then restart it.
+- - My mouse is not responding.
+  - Try plugging it into another USB port or changing the batteries.
+- - I can't hear any sound.
+  - Check the volume and ensure your output device is selected.
+- - My screen is flickering.
+  - Update the graphics driver or check the monitor cable.
+- - My mouse is not responding.
+  - Try plugging it into another USB port or changing the batteries.
+- - I forgot my password.
+  - Use the password reset option or contact your admin.
+- - My internet is not working.
+  - Restart your router and check if the cables are connected properly.
+- - My internet is not working.
+  - Restart your router and check if the cables are connected properly.
+- - My computer won't turn on.
+  - Check if it's plugged in and hold the power button for 10 seconds.
+- - My laptop screen is black.
+  - Try adjusting brightness or connecting an external monitor.
+- - I forgot my password.
+  - Use the password reset option or contact your admin.
+- - I can't hear any sound.
+  - Check the volume and ensure your output device is selected.
+- - My webcam isn't detected.
+  - Make sure it’s connected and check the drivers.
+- - My system is overheating.
+  - Ensure air vents aren't blocked and clean any dust.
+- - I can't hear any sound.
+  - Check the volume and ensure your output device is selected.
+- - My laptop screen is black.
+  - Try adjusting brightness or connecting an external monitor.
+- - I forgot my password.
+  - Use the password reset option or contact your admin.
+- - My webcam isn't detected.
+  - Make sure it’s connected and check the drivers.
+- - My computer won't turn on.
+  - Check if it's plugged in and hold the power button for 10 seconds.
+- - My system is overheating.
+  - Ensure air vents aren't blocked and clean any dust.
+- - My mouse is not responding.
+  - Try plugging it into another USB port or changing the batteries.
+- - I forgot my password.
+  - Use the password reset option or contact your admin.
+- - My system is overheating.
+  - Ensure air vents aren't blocked and clean any dust.
+- - My webcam isn't detected.
+  - Make sure it’s connected and check the drivers.
+- - My computer won't turn on.
+  - Check if it's plugged in and hold the power button for 10 seconds.
+- - My laptop screen is black.
+  - Try adjusting brightness or connecting an external monitor.
+- - My webcam isn't detected.
+  - Make sure it’s connected and check the drivers.
+- - My system is overheating.
+  - Ensure air vents aren't blocked and clean any dust.
+- - My screen is flickering.
+  - Update the graphics driver or check the monitor cable.
+- - I can't hear any sound.
+  - Check the volume and ensure your output device is selected.
+- - My printer is not printing.
+  - Ensure it's powered on and has paper, then restart it.
+- - My screen is flickering.
+  - Update the graphics driver or check the monitor cable.
+- - My system is overheating.
+  - Ensure air vents aren't blocked and clean any dust.
+- - I can't hear any sound.
+  - Check the volume and ensure your output device is selected.
+- - My screen is flickering.
+  - Update the graphics driver or check the monitor cable.
+- - My mouse is not responding.
+  - Try plugging it into another USB port or changing the batteries.
+- - My system is overheating.
+  - Ensure air vents aren't blocked and clean any dust.
+- - My laptop screen is black.
+  - Try adjusting brightness or connecting an external monitor.
+- - I can't hear any sound.
+  - Check the volume and ensure your output device is selected.
+- - My screen is flickering.
+  - Update the graphics driver or check the monitor cable.
+- - I forgot my password.
+  - Use the password reset option or contact your admin.
+- - My screen is flickering.
+  - Update the graphics driver or check the monitor cable.
+- - My webcam isn't detected.
+  - Make sure it’s connected and check the drivers.
+- - My mouse is not responding.
+  - Try plugging it into another USB port or changing the batteries.
+- - My webcam isn't detected.
+  - Make sure it’s connected and check the drivers.
+- - My screen is flickering.
+  - Update the graphics driver or check the monitor cable.
+- - My printer is not printing.
+  - Ensure it's powered on and has paper, then restart it.
+- - My computer won't turn on.
+  - Check if it's plugged in and hold the power button for 10 seconds.
+- - My screen is flickering.
+  - Update the graphics driver or check the monitor cable.
+- - My webcam isn't detected.
+  - Make sure it’s connected and check the drivers.
+- - My computer won't turn on.
+  - Check if it's plugged in and hold the power button for 10 seconds.
+- - I forgot my password.
+  - Use the password reset option or contact your admin.
+- - I can't hear any sound.
+  - Check the volume and ensure your output device is selected.
+- - My computer won't turn on.
+  - Check if it's plugged in and hold the power button for 10 seconds.
+- - I can't hear any sound.
+  - Check the volume and ensure your output device is selected.
+- - My laptop screen is black.
+  - Try adjusting brightness or connecting an external monitor.
+- - I can't hear any sound.
+  - Check the volume and ensure your output device is selected.
+- - My system is overheating.
+  - Ensure air vents aren't blocked and clean any dust.
+- - I forgot my password.
+  - Use the password reset option or contact your admin.
+- - My webcam isn't detected.
+  - Make sure it’s connected and check the drivers.
+- - I can't hear any sound.
+  - Check the volume and ensure your output device is selected.
+- - My computer won't turn on.
+  - Check if it's plugged in and hold the power button for 10 seconds.
+- - My mouse is not responding.
+  - Try plugging it into another USB port or changing the batteries.
+- - My webcam isn't detected.
+  - Make sure it’s connected and check the drivers.
+- - My mouse is not responding.
+  - Try plugging it into another USB port or changing the batteries.
+- - I forgot my password.
+  - Use the password reset option or contact your admin.
+- - My printer is not printing.
+  - Ensure it's powered on and has paper, then restart it.
+- - My screen is flickering.
+  - Update the graphics driver or check the monitor cable.
+- - My printer is not printing.
+  - Ensure it's powered on and has paper, then restart it.
+- - My screen is flickering.
+  - Update the graphics driver or check the monitor cable.
+- - My printer is not printing.
+  - Ensure it's powered on and has paper, then restart it.
+- - My webcam isn't detected.
+  - Make sure it’s connected and check the drivers.
+- - I forgot my password.
+  - Use the password reset option or contact your admin.
+- - I can't hear any sound.
+  - Check the volume and ensure your output device is selected.
+- - My printer is not printing.
+  - Ensure it's powered on and has paper, then restart it.
+- - I can't hear any sound.
+  - Check the volume and ensure your output device is selected.
+- - My laptop screen is black.
+  - Try adjusting brightness or connecting an external monitor.
+- - My computer won't turn on.
+  - Check if it's plugged in and hold the power button for 10 seconds.
+- - My webcam isn't detected.
+  - Make sure it’s connected and check the drivers.
+- - My internet is not working.
+  - Restart your router and check if the cables are connected properly.
+- - My printer is not printing.
+  - Ensure it's powered on and has paper, then restart it.
+- - I can't hear any sound.
+  - Check the volume and ensure your output device is selected.
+- - My internet is not working.
+  - Restart your router and check if the cables are connected properly.
+- - My screen is flickering.
+  - Update the graphics driver or check the monitor cable.
+- - I forgot my password.
+  - Use the password reset option or contact your admin.
+- - My printer is not printing.
+  - Ensure it's powered on and has paper, then restart it.
+- - My internet is not working.
+  - Restart your router and check if the cables are connected properly.
+- - My laptop screen is black.
+  - Try adjusting brightness or connecting an external monitor.
+- - My computer won't turn on.
+  - Check if it's plugged in and hold the power button for 10 seconds.
+- - My printer is not printing.
+  - Ensure it's powered on and has paper, then restart it.
+- - My webcam isn't detected.
+  - Make sure it’s connected and check the drivers.
+- - I can't hear any sound.
+  - Check the volume and ensure your output device is selected.
+- - My internet is not working.
+  - Restart your router and check if the cables are connected properly.
+- - My computer won't turn on.
+  - Check if it's plugged in and hold the power button for 10 seconds.
+- - My laptop screen is black.
+  - Try adjusting brightness or connecting an external monitor.
+- - I can't hear any sound.
+  - Check the volume and ensure your output device is selected.
+- - My printer is not printing.
+  - Ensure it's powered on and has paper, then restart it.
+- - My screen is flickering.
+  - Update the graphics driver or check the monitor cable.
+- - My screen is flickering.
+  - Update the graphics driver or check the monitor cable.
+- - I forgot my password.
+  - Use the password reset option or contact your admin.
+- - My computer won't turn on.
+  - Check if it's plugged in and hold the power button for 10 seconds.
+- - My printer is not printing.
+  - Ensure it's powered on and has paper, then restart it.
+- - My webcam isn't detected.
+  - Make sure it’s connected and check the drivers.
+- - My laptop screen is black.
+  - Try adjusting brightness or connecting an external monitor.
+- - My mouse is not responding.
+  - Try plugging it into another USB port or changing the batteries.
+- - My internet is not working.
+  - Restart your router and check if the cables are connected properly.
+- - My laptop screen is black.
+  - Try adjusting brightness or connecting an external monitor.
+- - I can't hear any sound.
+  - Check the volume and ensure your output device is selected.
+- - My laptop screen is black.
+  - Try adjusting brightness or connecting an external monitor.
+- - My computer won't turn on.
+  - Check if it's plugged in and hold the power button for 10 seconds.
+- - I forgot my password.
+  - Use the password reset option or contact your admin.
+- - My mouse is not responding.
+  - Try plugging it into another USB port or changing the batteries.
+- - My internet is not working.
+  - Restart your router and check if the cables are connected properly.
+- - My webcam isn't detected.
+  - Make sure it’s connected and check the drivers.
+- - I forgot my password.
+  - Use the password reset option or contact your admin.
+- - I forgot my password.
+  - Use the password reset option or contact your admin.
+- - My laptop screen is black.
+  - Try adjusting brightness or connecting an external monitor.
+- - My internet is not working.
+  - Restart your router and check if the cables are connected properly.
+- - I forgot my password.
+  - Use the password reset option or contact your admin.
+- - My mouse is not responding.
+  - Try plugging it into another USB port or changing the batteries.
+- - My webcam isn't detected.
+  - Make sure it’s connected and check the drivers.
+- - My webcam isn't detected.
+  - Make sure it’s connected and check the drivers.
+- - My computer won't turn on.
+  - Check if it's plugged in and hold the power button for 10 seconds.
+- - My printer is not printing.
+  - Ensure it's powered on and has paper, then restart it.
+- - My internet is not working.
+  - Restart your router and check if the cables are connected properly.
+- - My printer is not printing.
+  - Ensure it's powered on and has paper, then restart it.
+- - I forgot my password.
+  - Use the password reset option or contact your admin.
+- - My screen is flickering.
+  - Update the graphics driver or check the monitor cable.
+- - My printer is not printing.
+  - Ensure it's powered on and has paper, then restart it.
+- - My computer won't turn on.
+  - Check if it's plugged in and hold the power button for 10 seconds.
+- - My printer is not printing.
+  - Ensure it's powered on and has paper, then restart it.
+- - My computer won't turn on.
+  - Check if it's plugged in and hold the power button for 10 seconds.
+- - My webcam isn't detected.
+  - Make sure it’s connected and check the drivers.
+- - I can't hear any sound.
+  - Check the volume and ensure your output device is selected.
+- - My printer is not printing.
+  - Ensure it's powered on and has paper, then restart it.
+- - My printer is not printing.
+  - Ensure it's powered on and has paper, then restart it.
+- - My system is overheating.
+  - Ensure air vents aren't blocked and clean any dust.
+- - My screen is flickering.
+  - Update the graphics driver or check the monitor cable.
+- - I forgot my password.
+  - Use the password reset option or contact your admin.
+- - My webcam isn't detected.
+  - Make sure it’s connected and check the drivers.
+- - My computer won't turn on.
+  - Check if it's plugged in and hold the power button for 10 seconds.
+- - My computer won't turn on.
+  - Check if it's plugged in and hold the power button for 10 seconds.
+- - I can't hear any sound.
+  - Check the volume and ensure your output device is selected.
+- - My printer is not printing.
+  - Ensure it's powered on and has paper, then restart it.
+- - My webcam isn't detected.
+  - Make sure it’s connected and check the drivers.
+- - I forgot my password.
+  - Use the password reset option or contact your admin.
+- - My printer is not printing.
+  - Ensure it's powered on and has paper, then restart it.
+- - My webcam isn't detected.
+  - Make sure it’s connected and check the drivers.
+- - My computer won't turn on.
+  - Check if it's plugged in and hold the power button for 10 seconds.
+- - My internet is not working.
+  - Restart your router and check if the cables are connected properly.
+- - My mouse is not responding.
+  - Try plugging it into another USB port or changing the batteries.
+- - My laptop screen is black.
+  - Try adjusting brightness or connecting an external monitor.
+- - My printer is not printing.
+  - Ensure it's powered on and has paper, then restart it.
+- - My internet is not working.
+  - Restart your router and check if the cables are connected properly.
+- - My internet is not working.
+  - Restart your router and check if the cables are connected properly.
+- - My laptop screen is black.
+  - Try adjusting brightness or connecting an external monitor.
+- - My internet is not working.
+  - Restart your router and check if the cables are connected properly.
+- - I can't hear any sound.
+  - Check the volume and ensure your output device is selected.
+- - My webcam isn't detected.
+  - Make sure it’s connected and check the drivers.
+- - My system is overheating.
+  - Ensure air vents aren't blocked and clean any dust.
+- - My laptop screen is black.
+  - Try adjusting brightness or connecting an external monitor.
+- - My webcam isn't detected.
+  - Make sure it’s connected and check the drivers.
+- - I can't hear any sound.
+  - Check the volume and ensure your output device is selected.
+- - My laptop screen is black.
+  - Try adjusting brightness or connecting an external monitor.
+- - My internet is not working.
+  - Restart your router and check if the cables are connected properly.
+- - My laptop screen is black.
+  - Try adjusting brightness or connecting an external monitor.
+- - I can't hear any sound.
+  - Check the volume and ensure your output device is selected.
+- - I forgot my password.
+  - Use the password reset option or contact your admin.
+- - My laptop screen is black.
+  - Try adjusting brightness or connecting an external monitor.
+- - My screen is flickering.
+  - Update the graphics driver or check the monitor cable.
+- - My webcam isn't detected.
+  - Make sure it’s connected and check the drivers.
+- - My laptop screen is black.
+  - Try adjusting brightness or connecting an external monitor.
+- - I can't hear any sound.
+  - Check the volume and ensure your output device is selected.
+- - I can't hear any sound.
+  - Check the volume and ensure your output device is selected.
+- - My screen is flickering.
+  - Update the graphics driver or check the monitor cable.
+- - My internet is not working.
+  - Restart your router and check if the cables are connected properly.
+- - I forgot my password.
+  - Use the password reset option or contact your admin.
+- - My mouse is not responding.
+  - Try plugging it into another USB port or changing the batteries.
+- - My webcam isn't detected.
+  - Make sure it’s connected and check the drivers.
+- - I can't hear any sound.
+  - Check the volume and ensure your output device is selected.
+- - My system is overheating.
+  - Ensure air vents aren't blocked and clean any dust.
+- - My computer won't turn on.
+  - Check if it's plugged in and hold the power button for 10 seconds.
+- - My computer won't turn on.
+  - Check if it's plugged in and hold the power button for 10 seconds.
+- - I forgot my password.
+  - Use the password reset option or contact your admin.
+- - My mouse is not responding.
+  - Try plugging it into another USB port or changing the batteries.
+- - My screen is flickering.
+  - Update the graphics driver or check the monitor cable.
+- - My mouse is not responding.
+  - Try plugging it into another USB port or changing the batteries.
+- - My printer is not printing.
+  - Ensure it's powered on and has paper, then restart it.
+- - My printer is not printing.
+  - Ensure it's powered on and has paper, then restart it.
+- - My screen is flickering.
+  - Update the graphics driver or check the monitor cable.
+- - My printer is not printing.
+  - Ensure it's powered on and has paper, then restart it.
+- - My screen is flickering.
+  - Update the graphics driver or check the monitor cable.
+- - My laptop screen is black.
+  - Try adjusting brightness or connecting an external monitor.
+- - My mouse is not responding.
+  - Try plugging it into another USB port or changing the batteries.
+- - I forgot my password.
+  - Use the password reset option or contact your admin.
+- - I can't hear any sound.
+  - Check the volume and ensure your output device is selected.
+- - My screen is flickering.
+  - Update the graphics driver or check the monitor cable.
+- - My internet is not working.
+  - Restart your router and check if the cables are connected properly.
+- - My webcam isn't detected.
+  - Make sure it’s connected and check the drivers.
+- - My printer is not printing.
+  - Ensure it's powered on and has paper, then restart it.
+- - I forgot my password.
+  - Use the password reset option or contact your admin.
+- - My screen is flickering.
+  - Update the graphics driver or check the monitor cable.
+- - My webcam isn't detected.
+  - Make sure it’s connected and check the drivers.
+- - My webcam isn't detected.
+  - Make sure it’s connected and check the drivers.
+- - My printer is not printing.
+  - Ensure it's powered on and has paper, then restart it.
+- - My mouse is not responding.
+  - Try plugging it into another USB port or changing the batteries.
+- - My system is overheating.
+  - Ensure air vents aren't blocked and clean any dust.
+- - My computer won't turn on.
+  - Check if it's plugged in and hold the power button for 10 seconds.
+- - My mouse is not responding.
+  - Try plugging it into another USB port or changing the batteries.
+- - My screen is flickering.
+  - Update the graphics driver or check the monitor cable.
+- - My internet is not working.
+  - Restart your router and check if the cables are connected properly.
+- - My webcam isn't detected.
+  - Make sure it’s connected and check the drivers.
+- - My printer is not printing.
+  - Ensure it's powered on and has paper, then restart it.
+- - My system is overheating.
+  - Ensure air vents aren't blocked and clean any dust.
+- - My computer won't turn on.
+  - Check if it's plugged in and hold the power button for 10 seconds.
+- - My webcam isn't detected.
+  - Make sure it’s connected and check the drivers.
+- - I forgot my password.
+  - Use the password reset option or contact your admin.
+- - My printer is not printing.
+  - Ensure it's powered on and has paper, then restart it.
+- - I forgot my password.
+  - Use the password reset option or contact your admin.
+- - My webcam isn't detected.
+  - Make sure it’s connected and check the drivers.
+- - My system is overheating.
+  - Ensure air vents aren't blocked and clean any dust.
+- - My printer is not printing.
+  - Ensure it's powered on and has paper, then restart it.
+- - My internet is not working.
+  - Restart your router and check if the cables are connected properly.
+- - My computer won't turn on.
+  - Check if it's plugged in and hold the power button for 10 seconds.
+- - I forgot my password.
+  - Use the password reset option or contact your admin.
+- - My system is overheating.
+  - Ensure air vents aren't blocked and clean any dust.
+- - My system is overheating.
+  - Ensure air vents aren't blocked and clean any dust.
+- - My webcam isn't detected.
+  - Make sure it’s connected and check the drivers.
+- - My webcam isn't detected.
+  - Make sure it’s connected and check the drivers.
+- - My computer won't turn on.
+  - Check if it's plugged in and hold the power button for 10 seconds.
+- - My laptop screen is black.
+  - Try adjusting brightness or connecting an external monitor.
+- - My system is overheating.
+  - Ensure air vents aren't blocked and clean any dust.
+- - I forgot my password.
+  - Use the password reset option or contact your admin.
+- - My system is overheating.
+  - Ensure air vents aren't blocked and clean any dust.
+- - My webcam isn't detected.
+  - Make sure it’s connected and check the drivers.
+- - My webcam isn't detected.
+  - Make sure it’s connected and check the drivers.
+- - My printer is not printing.
+  - Ensure it's powered on and has paper, then restart it.
+- - My webcam isn't detected.
+  - Make sure it’s connected and check the drivers.
+- - My webcam isn't detected.
+  - Make sure it’s connected and check the drivers.
+- - My system is overheating.
+  - Ensure air vents aren't blocked and clean any dust.
+- - My system is overheating.
+  - Ensure air vents aren't blocked and clean any dust.
+- - My mouse is not responding.
+  - Try plugging it into another USB port or changing the batteries.
+- - My laptop screen is black.
+  - Try adjusting brightness or connecting an external monitor.
+- - My webcam isn't detected.
+  - Make sure it’s connected and check the drivers.
+- - My laptop screen is black.
+  - Try adjusting brightness or connecting an external monitor.
+- - My internet is not working.
+  - Restart your router and check if the cables are connected properly.
+- - My mouse is not responding.
+  - Try plugging it into another USB port or changing the batteries.
+- - I can't hear any sound.
+  - Check the volume and ensure your output device is selected.
+- - My screen is flickering.
+  - Update the graphics driver or check the monitor cable.
+- - My laptop screen is black.
+  - Try adjusting brightness or connecting an external monitor.
+- - I forgot my password.
+  - Use the password reset option or contact your admin.
+- - I can't hear any sound.
+  - Check the volume and ensure your output device is selected.
+- - My printer is not printing.
+  - Ensure it's powered on and has paper, then restart it.
+- - My mouse is not responding.
+  - Try plugging it into another USB port or changing the batteries.
+- - My webcam isn't detected.
+  - Make sure it’s connected and check the drivers.
+- - My internet is not working.
+  - Restart your router and check if the cables are connected properly.
+- - I can't hear any sound.
+  - Check the volume and ensure your output device is selected.
+- - My laptop screen is black.
+  - Try adjusting brightness or connecting an external monitor.
+- - My screen is flickering.
+  - Update the graphics driver or check the monitor cable.
+- - I can't hear any sound.
+  - Check the volume and ensure your output device is selected.
+- - I can't hear any sound.
+  - Check the volume and ensure your output device is selected.
+- - My mouse is not responding.
+  - Try plugging it into another USB port or changing the batteries.
+- - My screen is flickering.
+  - Update the graphics driver or check the monitor cable.
+- - My screen is flickering.
+  - Update the graphics driver or check the monitor cable.
+- - My printer is not printing.
+  - Ensure it's powered on and has paper, then restart it.
+- - My laptop screen is black.
+  - Try adjusting brightness or connecting an external monitor.
+- - My laptop screen is black.
+  - Try adjusting brightness or connecting an external monitor.
+- - My computer won't turn on.
+  - Check if it's plugged in and hold the power button for 10 seconds.
+- - I can't hear any sound.
+  - Check the volume and ensure your output device is selected.
+- - My printer is not printing.
+  - Ensure it's powered on and has paper, then restart it.
+- - My webcam isn't detected.
+  - Make sure it’s connected and check the drivers.
+- - My webcam isn't detected.
+  - Make sure it’s connected and check the drivers.
+- - My printer is not printing.
+  - Ensure it's powered on and has paper, then restart it.
+- - My computer won't turn on.
+  - Check if it's plugged in and hold the power button for 10 seconds.
+- - My laptop screen is black.
+  - Try adjusting brightness or connecting an external monitor.
+- - My printer is not printing.
+  - Ensure it's powered on and has paper, then restart it.
+- - I forgot my password.
+  - Use the password reset option or contact your admin.
+- - I forgot my password.
+  - Use the password reset option or contact your admin.
+- - My internet is not working.
+  - Restart your router and check if the cables are connected properly.
+- - My internet is not working.
+  - Restart your router and check if the cables are connected properly.
+- - My mouse is not responding.
+  - Try plugging it into another USB port or changing the batteries.
+- - My computer won't turn on.
+  - Check if it's plugged in and hold the power button for 10 seconds.
+- - My printer is not printing.
+  - Ensure it's powered on and has paper, then restart it.
+- - I forgot my password.
+  - Use the password reset option or contact your admin.
+- - My printer is not printing.
+  - Ensure it's powered on and has paper, then restart it.
+- - My webcam isn't detected.
+  - Make sure it’s connected and check the drivers.
+- - My webcam isn't detected.
+  - Make sure it’s connected and check the drivers.
+- - I can't hear any sound.
+  - Check the volume and ensure your output device is selected.
+- - I can't hear any sound.
+  - Check the volume and ensure your output device is selected.
+- - My printer is not printing.
+  - Ensure it's powered on and has paper, then restart it.
+- - My internet is not working.
+  - Restart your router and check if the cables are connected properly.
+- - My screen is flickering.
+  - Update the graphics driver or check the monitor cable.
+- - My printer is not printing.
+  - Ensure it's powered on and has paper, then restart it.
+- - My screen is flickering.
+  - Update the graphics driver or check the monitor cable.
+- - My screen is flickering.
+  - Update the graphics driver or check the monitor cable.
+- - I can't hear any sound.
+  - Check the volume and ensure your output device is selected.
+- - My screen is flickering.
+  - Update the graphics driver or check the monitor cable.
+- - My printer is not printing.
+  - Ensure it's powered on and has paper, then restart it.
+- - I can't hear any sound.
+  - Check the volume and ensure your output device is selected.
+- - My printer is not printing.
+  - Ensure it's powered on and has paper, then restart it.
+- - My screen is flickering.
+  - Update the graphics driver or check the monitor cable.
+- - My screen is flickering.
+  - Update the graphics driver or check the monitor cable.
+- - My mouse is not responding.
+  - Try plugging it into another USB port or changing the batteries.
+- - My laptop screen is black.
+  - Try adjusting brightness or connecting an external monitor.
+- - My laptop screen is black.
+  - Try adjusting brightness or connecting an external monitor.
+- - I can't hear any sound.
+  - Check the volume and ensure your output device is selected.
+- - My mouse is not responding.
+  - Try plugging it into another USB port or changing the batteries.
+- - My printer is not printing.
+  - Ensure it's powered on and has paper, then restart it.
+- - My system is overheating.
+  - Ensure air vents aren't blocked and clean any dust.
+- - My screen is flickering.
+  - Update the graphics driver or check the monitor cable.
+- - My printer is not printing.
+  - Ensure it's powered on and has paper, then restart it.
+- - My laptop screen is black.
+  - Try adjusting brightness or connecting an external monitor.
+- - My mouse is not responding.
+  - Try plugging it into another USB port or changing the batteries.
+- - My mouse is not responding.
+  - Try plugging it into another USB port or changing the batteries.
+- - My internet is not working.
+  - Restart your router and check if the cables are connected properly.
+- - My webcam isn't detected.
+  - Make sure it’s connected and check the drivers.
+- - My system is overheating.
+  - Ensure air vents aren't blocked and clean any dust.
+- - My laptop screen is black.
+  - Try adjusting brightness or connecting an external monitor.
+- - My mouse is not responding.
+  - Try plugging it into another USB port or changing the batteries.
+- - My mouse is not responding.
+  - Try plugging it into another USB port or changing the batteries.
+- - I forgot my password.
+  - Use the password reset option or contact your admin.
+- - My laptop screen is black.
+  - Try adjusting brightness or connecting an external monitor.
+- - My mouse is not responding.
+  - Try plugging it into another USB port or changing the batteries.
+- - My screen is flickering.
+  - Update the graphics driver or check the monitor cable.
+- - My printer is not printing.
+  - Ensure it's powered on and has paper, then restart it.
+- - My computer won't turn on.
+  - Check if it's plugged in and hold the power button for 10 seconds.
+- - My mouse is not responding.
+  - Try plugging it into another USB port or changing the batteries.
+- - My laptop screen is black.
+  - Try adjusting brightness or connecting an external monitor.
+- - My screen is flickering.
+  - Update the graphics driver or check the monitor cable.
+- - My screen is flickering.
+  - Update the graphics driver or check the monitor cable.
+- - I can't hear any sound.
+  - Check the volume and ensure your output device is selected.
+- - My screen is flickering.
+  - Update the graphics driver or check the monitor cable.
+- - My system is overheating.
+  - Ensure air vents aren't blocked and clean any dust.
+- - My screen is flickering.
+  - Update the graphics driver or check the monitor cable.
+- - My webcam isn't detected.
+  - Make sure it’s connected and check the drivers.
+- - My screen is flickering.
+  - Update the graphics driver or check the monitor cable.
+- - My screen is flickering.
+  - Update the graphics driver or check the monitor cable.
+- - My laptop screen is black.
+  - Try adjusting brightness or connecting an external monitor.
+- - My screen is flickering.
+  - Update the graphics driver or check the monitor cable.
+- - My internet is not working.
+  - Restart your router and check if the cables are connected properly.
+- - My webcam isn't detected.
+  - Make sure it’s connected and check the drivers.
+- - My webcam isn't detected.
+  - Make sure it’s connected and check the drivers.
+- - I forgot my password.
+  - Use the password reset option or contact your admin.
+- - I can't hear any sound.
+  - Check the volume and ensure your output device is selected.
+- - I can't hear any sound.
+  - Check the volume and ensure your output device is selected.
+- - My screen is flickering.
+  - Update the graphics driver or check the monitor cable.
+- - I forgot my password.
+  - Use the password reset option or contact your admin.
+- - I can't hear any sound.
+  - Check the volume and ensure your output device is selected.
+- - My system is overheating.
+  - Ensure air vents aren't blocked and clean any dust.
+- - My computer won't turn on.
+  - Check if it's plugged in and hold the power button for 10 seconds.
+- - I can't hear any sound.
+  - Check the volume and ensure your output device is selected.
+- - I forgot my password.
+  - Use the password reset option or contact your admin.
+- - I can't hear any sound.
+  - Check the volume and ensure your output device is selected.
+- - I forgot my password.
+  - Use the password reset option or contact your admin.
+- - I can't hear any sound.
+  - Check the volume and ensure your output device is selected.
+- - My system is overheating.
+  - Ensure air vents aren't blocked and clean any dust.
+- - My printer is not printing.
+  - Ensure it's powered on and has paper, then restart it.
+- - My laptop screen is black.
+  - Try adjusting brightness or connecting an external monitor.
+- - My laptop screen is black.
+  - Try adjusting brightness or connecting an external monitor.
+- - I can't hear any sound.
+  - Check the volume and ensure your output device is selected.
+- - My printer is not printing.
+  - Ensure it's powered on and has paper, then restart it.
+- - My webcam isn't detected.
+  - Make sure it’s connected and check the drivers.
+- - My screen is flickering.
+  - Update the graphics driver or check the monitor cable.
+- - My laptop screen is black.
+  - Try adjusting brightness or connecting an external monitor.
+- - My internet is not working.
+  - Restart your router and check if the cables are connected properly.
+- - I forgot my password.
+  - Use the password reset option or contact your admin.
+- - My system is overheating.
+  - Ensure air vents aren't blocked and clean any dust.
+- - My internet is not working.
+  - Restart your router and check if the cables are connected properly.
+- - My laptop screen is black.
+  - Try adjusting brightness or connecting an external monitor.
+- - I forgot my password.
+  - Use the password reset option or contact your admin.
+- - My mouse is not responding.
+  - Try plugging it into another USB port or changing the batteries.
+- - My computer won't turn on.
+  - Check if it's plugged in and hold the power button for 10 seconds.
+- - My printer is not printing.
+  - Ensure it's powered on and has paper, then restart it.
+- - My printer is not printing.
+  - Ensure it's powered on and has paper, then restart it.
+- - My system is overheating.
+  - Ensure air vents aren't blocked and clean any dust.
+- - My system is overheating.
+  - Ensure air vents aren't blocked and clean any dust.
+- - My webcam isn't detected.
+  - Make sure it’s connected and check the drivers.
+- - My webcam isn't detected.
+  - Make sure it’s connected and check the drivers.
+- - My laptop screen is black.
+  - Try adjusting brightness or connecting an external monitor.
+- - My mouse is not responding.
+  - Try plugging it into another USB port or changing the batteries.
+- - My laptop screen is black.
+  - Try adjusting brightness or connecting an external monitor.
+- - My screen is flickering.
+  - Update the graphics driver or check the monitor cable.
+- - My internet is not working.
+  - Restart your router and check if the cables are connected properly.
+- - My computer won't turn on.
+  - Check if it's plugged in and hold the power button for 10 seconds.
+- - My laptop screen is black.
+  - Try adjusting brightness or connecting an external monitor.
+- - I forgot my password.
+  - Use the password reset option or contact your admin.
+- - My internet is not working.
+  - Restart your router and check if the cables are connected properly.
+- - I forgot my password.
+  - Use the password reset option or contact your admin.
+- - My computer won't turn on.
+  - Check if it's plugged in and hold the power button for 10 seconds.
+- - My screen is flickering.
+  - Update the graphics driver or check the monitor cable.
+- - My internet is not working.
+  - Restart your router and check if the cables are connected properly.
+- - I can't hear any sound.
+  - Check the volume and ensure your output device is selected.
+- - My screen is flickering.
+  - Update the graphics driver or check the monitor cable.
+- - My system is overheating.
+  - Ensure air vents aren't blocked and clean any dust.
+- - My printer is not printing.
+  - Ensure it's powered on and has paper, then restart it.
+- - My mouse is not responding.
+  - Try plugging it into another USB port or changing the batteries.
+- - My screen is flickering.
+  - Update the graphics driver or check the monitor cable.
+- - My mouse is not responding.
+  - Try plugging it into another USB port or changing the batteries.
+- - My screen is flickering.
+  - Update the graphics driver or check the monitor cable.
+- - I forgot my password.
+  - Use the password reset option or contact your admin.
+- - My screen is flickering.
+  - Update the graphics driver or check the monitor cable.
+- - My printer is not printing.
+  - Ensure it's powered on and has paper, then restart it.
+- - My laptop screen is black.
+  - Try adjusting brightness or connecting an external monitor.
+- - My screen is flickering.
+  - Update the graphics driver or check the monitor cable.
+- - My system is overheating.
+  - Ensure air vents aren't blocked and clean any dust.
+- - My mouse is not responding.
+  - Try plugging it into another USB port or changing the batteries.
+- - My internet is not working.
+  - Restart your router and check if the cables are connected properly.
+- - My computer won't turn on.
+  - Check if it's plugged in and hold the power button for 10 seconds.
+- - I can't hear any sound.
+  - Check the volume and ensure your output device is selected.
+- - My computer won't turn on.
+  - Check if it's plugged in and hold the power button for 10 seconds.
+- - My laptop screen is black.
+  - Try adjusting brightness or connecting an external monitor.
+- - My mouse is not responding.
+  - Try plugging it into another USB port or changing the batteries.
+- - My webcam isn't detected.
+  - Make sure it’s connected and check the drivers.
+- - My internet is not working.
+  - Restart your router and check if the cables are connected properly.
+- - My printer is not printing.
+  - Ensure it's powered on and has paper, then restart it.
+- - My internet is not working.
+  - Restart your router and check if the cables are connected properly.
+- - My printer is not printing.
+  - Ensure it's powered on and has paper, then restart it.
+- - My webcam isn't detected.
+  - Make sure it’s connected and check the drivers.
+- - My mouse is not responding.
+  - Try plugging it into another USB port or changing the batteries.
+- - I can't hear any sound.
+  - Check the volume and ensure your output device is selected.
+- - I can't hear any sound.
+  - Check the volume and ensure your output device is selected.
+- - I forgot my password.
+  - Use the password reset option or contact your admin.
+- - I forgot my password.
+  - Use the password reset option or contact your admin.
+- - I forgot my password.
+  - Use the password reset option or contact your admin.
+- - I can't hear any sound.
+  - Check the volume and ensure your output device is selected.
+- - I forgot my password.
+  - Use the password reset option or contact your admin.
+- - My printer is not printing.
+  - Ensure it's powered on and has paper, then restart it.
+- - My printer is not printing.
+  - Ensure it's powered on and has paper, then restart it.
+- - My printer is not printing.
+  - Ensure it's powered on and has paper, then restart it.
+- - My system is overheating.
+  - Ensure air vents aren't blocked and clean any dust.
+- - My webcam isn't detected.
+  - Make sure it’s connected and check the drivers.
+- - My mouse is not responding.
+  - Try plugging it into another USB port or changing the batteries.
+- - My screen is flickering.
+  - Update the graphics driver or check the monitor cable.
+- - My printer is not printing.
+  - Ensure it's powered on and has paper, then restart it.
+- - My internet is not working.
+  - Restart your router and check if the cables are connected properly.
+- - I can't hear any sound.
+  - Check the volume and ensure your output device is selected.
+- - My system is overheating.
+  - Ensure air vents aren't blocked and clean any dust.
+- - I can't hear any sound.
+  - Check the volume and ensure your output device is selected.
+- - My printer is not printing.
+  - Ensure it's powered on and has paper, then restart it.
+- - My mouse is not responding.
+  - Try plugging it into another USB port or changing the batteries.
+- - My printer is not printing.
+  - Ensure it's powered on and has paper, then restart it.
+- - My mouse is not responding.
+  - Try plugging it into another USB port or changing the batteries.
+- - My laptop screen is black.
+  - Try adjusting brightness or connecting an external monitor.
+- - My system is overheating.
+  - Ensure air vents aren't blocked and clean any dust.
+- - My laptop screen is black.
+  - Try adjusting brightness or connecting an external monitor.
+- - My system is overheating.
+  - Ensure air vents aren't blocked and clean any dust.
+- - My laptop screen is black.
+  - Try adjusting brightness or connecting an external monitor.
+- - I forgot my password.
+  - Use the password reset option or contact your admin.
+- - My computer won't turn on.
+  - Check if it's plugged in and hold the power button for 10 seconds.
+- - My computer won't turn on.
+  - Check if it's plugged in and hold the power button for 10 seconds.
+- - My printer is not printing.
+  - Ensure it's powered on and has paper, then restart it.
+- - My screen is flickering.
+  - Update the graphics driver or check the monitor cable.
+- - My laptop screen is black.
+  - Try adjusting brightness or connecting an external monitor.
+- - My mouse is not responding.
+  - Try plugging it into another USB port or changing the batteries.
+- - My internet is not working.
+  - Restart your router and check if the cables are connected properly.
+- - My mouse is not responding.
+  - Try plugging it into another USB port or changing the batteries.
+- - My computer won't turn on.
+  - Check if it's plugged in and hold the power button for 10 seconds.
+- - My mouse is not responding.
+  - Try plugging it into another USB port or changing the batteries.
+- - My computer won't turn on.
+  - Check if it's plugged in and hold the power button for 10 seconds.
+- - I forgot my password.
+  - Use the password reset option or contact your admin.
+- - I can't hear any sound.
+  - Check the volume and ensure your output device is selected.
+- - My internet is not working.
+  - Restart your router and check if the cables are connected properly.
+- - My mouse is not responding.
+  - Try plugging it into another USB port or changing the batteries.
+- - I can't hear any sound.
+  - Check the volume and ensure your output device is selected.
+- - My system is overheating.
+  - Ensure air vents aren't blocked and clean any dust.
+- - My webcam isn't detected.
+  - Make sure it’s connected and check the drivers.
+- - My computer won't turn on.
+  - Check if it's plugged in and hold the power button for 10 seconds.
+- - My screen is flickering.
+  - Update the graphics driver or check the monitor cable.
+- - My system is overheating.
+  - Ensure air vents aren't blocked and clean any dust.
+- - I can't hear any sound.
+  - Check the volume and ensure your output device is selected.
+- - My laptop screen is black.
+  - Try adjusting brightness or connecting an external monitor.
+- - My internet is not working.
+  - Restart your router and check if the cables are connected properly.
+- - I can't hear any sound.
+  - Check the volume and ensure your output device is selected.
+- - My internet is not working.
+  - Restart your router and check if the cables are connected properly.
+- - My webcam isn't detected.
+  - Make sure it’s connected and check the drivers.
+- - My computer won't turn on.
+  - Check if it's plugged in and hold the power button for 10 seconds.
+- - My computer won't turn on.
+  - Check if it's plugged in and hold the power button for 10 seconds.
+- - I can't hear any sound.
+  - Check the volume and ensure your output device is selected.
+- - My internet is not working.
+  - Restart your router and check if the cables are connected properly.
+- - My computer won't turn on.
+  - Check if it's plugged in and hold the power button for 10 seconds.
+- - My webcam isn't detected.
+  - Make sure it’s connected and check the drivers.
+- - My mouse is not responding.
+  - Try plugging it into another USB port or changing the batteries.
+- - I can't hear any sound.
+  - Check the volume and ensure your output device is selected.
+- - My computer won't turn on.
+  - Check if it's plugged in and hold the power button for 10 seconds.
+- - My laptop screen is black.
+  - Try adjusting brightness or connecting an external monitor.
+- - My system is overheating.
+  - Ensure air vents aren't blocked and clean any dust.
+- - I can't hear any sound.
+  - Check the volume and ensure your output device is selected.
+- - My printer is not printing.
+  - Ensure it's powered on and has paper, then restart it.
+- - My system is overheating.
+  - Ensure air vents aren't blocked and clean any dust.
+- - My system is overheating.
+  - Ensure air vents aren't blocked and clean any dust.
+- - My webcam isn't detected.
+  - Make sure it’s connected and check the drivers.
+- - My printer is not printing.
+  - Ensure it's powered on and has paper, then restart it.
+- - My computer won't turn on.
+  - Check if it's plugged in and hold the power button for 10 seconds.
+- - I forgot my password.
+  - Use the password reset option or contact your admin.
+- - I forgot my password.
+  - Use the password reset option or contact your admin.
+- - My mouse is not responding.
+  - Try plugging it into another USB port or changing the batteries.
+- - My laptop screen is black.
+  - Try adjusting brightness or connecting an external monitor.
+- - My webcam isn't detected.
+  - Make sure it’s connected and check the drivers.
+- - My webcam isn't detected.
+  - Make sure it’s connected and check the drivers.
+- - My internet is not working.
+  - Restart your router and check if the cables are connected properly.
+- - My printer is not printing.
+  - Ensure it's powered on and has paper, then restart it.
+- - My printer is not printing.
+  - Ensure it's powered on and has paper, then restart it.
+- - My screen is flickering.
+  - Update the graphics driver or check the monitor cable.
+- - I can't hear any sound.
+  - Check the volume and ensure your output device is selected.
+- - My computer won't turn on.
+  - Check if it's plugged in and hold the power button for 10 seconds.
+- - My printer is not printing.
+  - Ensure it's powered on and has paper, then restart it.
+- - My system is overheating.
+  - Ensure air vents aren't blocked and clean any dust.
+- - My screen is flickering.
+  - Update the graphics driver or check the monitor cable.
+- - My printer is not printing.
+  - Ensure it's powered on and has paper, then restart it.
+- - My webcam isn't detected.
+  - Make sure it’s connected and check the drivers.
+- - My printer is not printing.
+  - Ensure it's powered on and has paper, then restart it.
+- - My computer won't turn on.
+  - Check if it's plugged in and hold the power button for 10 seconds.
+- - My laptop screen is black.
+  - Try adjusting brightness or connecting an external monitor.
+- - My mouse is not responding.
+  - Try plugging it into another USB port or changing the batteries.
+- - My computer won't turn on.
+  - Check if it's plugged in and hold the power button for 10 seconds.
+- - My webcam isn't detected.
+  - Make sure it’s connected and check the drivers.
+- - My mouse is not responding.
+  - Try plugging it into another USB port or changing the batteries.
+- - My computer won't turn on.
+  - Check if it's plugged in and hold the power button for 10 seconds.
+- - My mouse is not responding.
+  - Try plugging it into another USB port or changing the batteries.
+- - My printer is not printing.
+  - Ensure it's powered on and has paper, then restart it.
