@@ -316,6 +316,14 @@ def test_chitchat_turn_is_styled_in_the_mood(kb):
     assert t.category is None and t.to_dict()["mode"] == "chitchat"
 
 
+def test_a_rewrite_without_words_is_not_said(kb):
+    m = stub_models(kb)
+    m.styler = lambda sentences, style: ["!" for _ in sentences]
+    t = Robot(m, seed=1).say("hi")
+    assert t.reply == "You said hi" and t.style_applied is False
+    assert Robot(stub_models(kb), seed=1).say("hi").style_applied is True
+
+
 def test_praise_and_sentiment_move_the_mood(kb):
     calm = Robot(stub_models(kb, sentiment=lambda t: np.array([0.5])), seed=2)
     praised = Robot(stub_models(kb, sentiment=lambda t: np.array([0.5])), seed=2)
@@ -412,7 +420,8 @@ def test_robot_with_the_published_models():
     assert m.styler is not None and m.policy is not None and m.vqg is not None and m.classifier is not None
     t = r.say("i love talking to you, you are a great robot", mode="chitchat")
     assert t.encouraged and t.raw_reply == m.chitchat.reply([t.text])[0]
-    assert t.reply == pretty(m.styler([t.raw_reply], t.style)[0] or t.raw_reply)
+    styled = m.styler([t.raw_reply], t.style)[0]
+    assert t.reply == pretty(styled if t.style_applied else t.raw_reply)
     r.set_policy(True)
     twin = Body(m.env_config, seed=3)
     twin.chat_turn(t.emotion, True)

@@ -178,6 +178,7 @@ class Turn:
     mood_value: float
     drives: dict[str, float]
     raw_reply: str | None = None  # the chit-chat model's answer before style transfer (as the model writes it)
+    style_applied: bool | None = None  # False: the rewrite had no word left, the raw reply was said
     category: str | None = None  # QA function
     detector: str | None = None  # "keywords", "classifier" or "default"
     keywords: list[str] = field(default_factory=list)
@@ -275,8 +276,10 @@ class Robot:
                 with self.models.lock:
                     raw = self.models.chitchat.reply([text])[0]
                     styled = self.models.styler([raw], mood)[0] if self.models.styler is not None else raw
-                reply = pretty(styled.strip() or raw)
-                turn_kw = {"style": mood, "raw_reply": raw}
+                # a rewrite left without a single word (the translator can turn "hi" into "!") is not said
+                applied = bool(re.search(r"[A-Za-z]", styled))
+                reply = pretty(styled if applied else raw)
+                turn_kw = {"style": mood, "raw_reply": raw, "style_applied": applied}
             else:
                 self.context.mood = mood
                 with self.models.lock:
