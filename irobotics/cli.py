@@ -35,11 +35,13 @@ def output_dir() -> Path:
 def main(cfg: DictConfig, mode: str) -> dict:
     """Validate, build the run directory, dispatch to the task (``train(cfg, run)`` or
     ``evaluate(cfg, run, checkpoint=cfg.checkpoint)``); one-line errors on stderr for bad input."""
+    from irobotics.agents.common.device import resolve_device
     from irobotics.tasks import get_task
 
     try:
         typed: RunConfig = validate(cfg)
         task = get_task(typed.task)
+        resolve_device(typed.device)  # device=cuda without CUDA: a config error before anything is written
     except ConfigError as exc:
         sys.stderr.write(f"config error: {exc}\n")
         sys.exit(2)

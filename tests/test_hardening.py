@@ -440,3 +440,52 @@ def test_sb3_scalars_follow_log_every(tmp_path):
     steps = _tb_steps(tmp_path / "tb")
     assert steps["train/loss"] == [120, 180, 240, 300], steps  # training starts after learning_starts=100
     assert steps["rollout/exploration_rate"] == [60, 120, 180, 240, 300]
+
+
+# -- device -------------------------------------------------------------------------------------------
+def test_device_setting_resolves_or_fails_clearly(monkeypatch):
+    from irobotics.agents.common.device import cpu_only, resolve_device
+
+    assert resolve_device("cpu") == torch.device("cpu")
+    monkeypatch.setattr(torch.cuda, "is_available", lambda: False)
+    assert resolve_device("auto") == torch.device("cpu")
+    for name in ("cuda", "cuda:0"):
+        with pytest.raises(ConfigError, match=rf"^device: {name} requested but CUDA is not available"):
+            resolve_device(name)
+    monkeypatch.setattr(torch.cuda, "is_available", lambda: True)
+    monkeypatch.setattr(torch.cuda, "device_count", lambda: 1)
+    assert resolve_device("auto") == torch.device("cuda", 0) and resolve_device("cuda") == torch.device("cuda", 0)
+    with pytest.raises(ConfigError, match=r"cuda:1 requested but only 1 CUDA device"):
+        resolve_device("cuda:1")
+    assert cpu_only("auto", "VQG") == torch.device("cpu")  # the CPU-only trainers: auto is the CPU, cuda is refused
+    with pytest.raises(ConfigError, match=r"^device: the VQG trainer runs on the CPU only"):
+        cpu_only("cuda", "VQG")
+
+
+@pytest.mark.skipif(torch.cuda.is_available(), reason="checks the error of a machine without CUDA")
+def test_device_cuda_without_cuda_is_a_config_error_before_anything_is_written(tmp_path, cli):
+    from tests.conftest import TINY_DDQN
+
+    proc = cli("train.py", *TINY_DDQN, f"paths.run_root={tmp_path}", "device=cuda", check=False)
+    assert proc.returncode == 2 and proc.stderr.strip() == (
+        "config error: device: cuda requested but CUDA is not available (this torch was built without CUDA); use device=cpu or device=auto"
+        if torch.version.cuda is None else
+        "config error: device: cuda requested but CUDA is not available (no CUDA device is visible); use device=cpu or device=auto"), proc.stderr
+    assert not list(tmp_path.glob("*/*/config.yaml")) and not list(tmp_path.glob("*/*/checkpoint"))  # the run wrote nothing
+
+
+def test_the_rl_trainers_build_their_models_on_the_device():
+    from irobotics.agents.dqn.baselines import make_sb3_dqn
+    from irobotics.agents.dqn.config import DuelingDQNConfig, SB3DQNConfig
+    from irobotics.agents.dqn.train import DuelingDQNTrainer
+    from irobotics.agents.residual.config import SACResidualConfig
+    from irobotics.agents.residual.train import make_sac
+    from irobotics.envs.homeostatic.config import HomeostaticConfig
+    from irobotics.envs.omni.config import OmniConfig
+
+    device = "cuda" if torch.cuda.is_available() else "cpu"
+    ddqn = DuelingDQNTrainer(HomeostaticConfig(episode_steps=20), DuelingDQNConfig(num_envs=2, hidden=[8], head_hidden=4), 0, device=device)
+    assert {p.device.type for p in ddqn.loss.parameters()} == {device}
+    assert make_sb3_dqn(HomeostaticConfig(), SB3DQNConfig(**TINY_SB3), 0, device=device).device.type == device
+    sac = make_sac(OmniConfig(duration=0.3), SACResidualConfig(num_envs=2, net_arch=[8]), 0, device=device)
+    assert sac.device.type == device and {p.device.type for p in sac.policy.parameters()} == {device}

@@ -22,6 +22,7 @@ from pathlib import Path
 import numpy as np
 from tqdm import tqdm
 
+from irobotics.agents.common.device import cpu_only
 from irobotics.agents.fss_cnn.active import present_actively
 from irobotics.agents.fss_cnn.baselines import HammingClusterer, NearestNeighbour, predict_small_cnn, train_small_cnn
 from irobotics.agents.fss_cnn.config import FSSCNNConfig
@@ -90,6 +91,7 @@ def terrain_held_out(cfg: RunConfig) -> tuple[np.ndarray, np.ndarray]:
 # -- train -----------------------------------------------------------------------------------------
 def train(cfg: RunConfig, run: Run) -> dict:
     d = _check(cfg)
+    cpu_only(cfg.device, "FSS-CNN")
     if isinstance(d, DigitsDataConfig):
         data = digits_data(cfg)
         order = np.random.default_rng(cfg.seed).permutation(len(data["train_x"]))[: d.train_patterns]

@@ -47,7 +47,7 @@ def train(cfg: RunConfig, run: Run) -> dict:
 def _train_ddqn(cfg: RunConfig, run: Run) -> dict:
     from irobotics.agents.dqn.train import DuelingDQNTrainer
 
-    trainer = DuelingDQNTrainer(cfg.env, cfg.agent, cfg.seed)
+    trainer = DuelingDQNTrainer(cfg.env, cfg.agent, cfg.seed, device=str(resolve_device(cfg.device)))
     if cfg.resume:
         state = run.load_train_state()
         if state is None:
@@ -58,7 +58,7 @@ def _train_ddqn(cfg: RunConfig, run: Run) -> dict:
     def save(tr: DuelingDQNTrainer) -> None:
         # checkpoint/ first (the best-so-far policy), then train_state/: a kill between the two
         # resumes from the previous state and simply redoes the work.
-        best = tr.best_state if tr.best_state is not None else tr.network.state_dict()
+        best = tr.best_state if tr.best_state is not None else {k: v.cpu() for k, v in tr.network.state_dict().items()}
         save_checkpoint(run.checkpoint_dir, best, _checkpoint_config(cfg), kind="homeostatic_ddqn",
                         experiment=cfg.experiment, step=tr.frames, metrics={"dev": tr.result.best_dev},
                         extra_meta={"training": _training_summary(tr.result.episode_rewards, tr.result.episode_rsr, tr.result.dev_history)})

@@ -64,7 +64,10 @@ def _load_or_none(path: Path):
 
 # -- train -----------------------------------------------------------------------------------------
 def train(cfg: RunConfig, run: Run) -> dict:
+    from irobotics.agents.common.device import cpu_only
+
     d = _check(cfg)
+    cpu_only(cfg.device, "style-transfer")
     if isinstance(cfg.agent, StyleEvaluatorsConfig):
         return _train_evaluators(cfg, run)
     data = load_data(d)

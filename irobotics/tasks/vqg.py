@@ -133,10 +133,12 @@ def _fit_attribute_head(model: QuestionGenerator, head, fc1: torch.Tensor, graph
 
 
 def train(cfg: RunConfig, run: Run) -> dict:
+    from irobotics.agents.common.device import cpu_only
     from irobotics.agents.vqg.train import Trainer, attribute_accuracy, encode_questions
     from irobotics.datasets.questions import vocabulary
 
     a, d = _check(cfg)
+    cpu_only(cfg.device, "VQG")
     t_start = time.time()
     tr_data, val = split(d, "train"), split(d, "val")
     log.info("data: %d train / %d val scenes generated in %.1f s", len(tr_data["images"]), len(val["images"]), time.time() - t_start)

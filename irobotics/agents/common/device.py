@@ -13,7 +13,7 @@ def resolve_device(name: str = "cpu"):
 
     name = str(name)
     if name == "auto":
-        return torch.device("cuda" if torch.cuda.is_available() else "cpu")
+        return torch.device("cuda", 0) if torch.cuda.is_available() else torch.device("cpu")
     if name == "cpu":
         return torch.device("cpu")
     if name == "cuda" or name.startswith("cuda:"):
@@ -25,3 +25,19 @@ def resolve_device(name: str = "cpu"):
             raise ConfigError(f"device: {name} requested but only {torch.cuda.device_count()} CUDA device(s) exist")
         return torch.device("cuda", index)
     raise ConfigError(f"device: must be cpu, cuda, cuda:N or auto, got {name!r}")
+
+
+def cpu_only(name: str, trainer: str):
+    """For the trainers that run on the CPU only (the FSS-CNN's online learning, the style-transfer and VQG
+    stages): ``auto`` is the CPU (logged), ``cuda`` a :class:`ConfigError` rather than a setting silently ignored."""
+    import logging
+
+    import torch
+
+    device = resolve_device(name)
+    if device.type != "cpu":
+        if str(name) == "auto":
+            logging.getLogger(__name__).info("device=auto: the %s trainer runs on the CPU", trainer)
+            return torch.device("cpu")
+        raise ConfigError(f"device: the {trainer} trainer runs on the CPU only, got {name!r}; use device=cpu or device=auto")
+    return device

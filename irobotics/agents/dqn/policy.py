@@ -52,7 +52,7 @@ class DuelingDQNPolicy:
     @torch.no_grad()
     def q_values(self, obs: Any) -> np.ndarray:
         x, single = as_batch(obs, OBS_DIM)
-        q = self.network(x).numpy()
+        q = self.network(x.to(next(self.network.parameters()).device)).cpu().numpy()
         return q[0] if single else q
 
     def act(self, obs: Any):

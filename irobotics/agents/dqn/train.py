@@ -50,10 +50,11 @@ def dev_score(result: dict) -> tuple[float, float]:
 class DuelingDQNTrainer:
     def __init__(self, env_cfg: HomeostaticConfig, cfg: DuelingDQNConfig, seed: int, device: str = "cpu"):
         self.env_cfg, self.cfg, self.seed = env_cfg, cfg, seed
+        self.device = torch.device(device)  # the networks, the replay buffer and every batch; the env steps on the CPU
         torch.manual_seed(seed)
         self.env = HomeostaticTorchEnv(cfg.num_envs, env_cfg)
         self.env.set_seed(seed * 10_000)  # training seeds: robot i of run seed s uses s * 10000 + i
-        self.network = build_network(cfg.hidden, cfg.head_hidden)
+        self.network = build_network(cfg.hidden, cfg.head_hidden).to(self.device)
         self.actor = QValueActor(self.network, in_keys=["observation"], spec=self.env.action_spec_unbatched, action_space="categorical")
         anneal = max(1, int(cfg.eps_fraction * cfg.total_frames))
         self.explore = EGreedyModule(self.env.action_spec_unbatched, eps_init=cfg.eps_start, eps_end=cfg.eps_end, annealing_num_steps=anneal)
@@ -63,7 +64,7 @@ class DuelingDQNTrainer:
         self.loss.make_value_estimator(gamma=cfg.gamma)
         self.target = SoftUpdate(self.loss, tau=cfg.tau)
         self.optim = torch.optim.Adam(self.loss.parameters(), lr=cfg.lr)
-        self.buffer = TensorDictReplayBuffer(storage=LazyTensorStorage(cfg.buffer_size), batch_size=cfg.batch_size)
+        self.buffer = TensorDictReplayBuffer(storage=LazyTensorStorage(cfg.buffer_size, device=self.device), batch_size=cfg.batch_size)
         self.frames = 0
         self.td = self.env.reset()
         self.ep_return = np.zeros(cfg.num_envs)
@@ -79,7 +80,7 @@ class DuelingDQNTrainer:
         cfg = self.cfg
         for _ in range(cfg.steps_per_iter):
             with torch.no_grad():
-                self.td = self.policy(self.td)
+                self.td = self.policy(self.td.to(self.device)).to("cpu")
             out, self.td = self.env.step_and_maybe_reset(self.td)
             self.buffer.extend(out.select(*KEYS))
             self.explore.step(cfg.num_envs)
@@ -117,7 +118,7 @@ class DuelingDQNTrainer:
         self.result.dev_history.append(entry)
         if not self.result.best_dev or dev_score(entry) > dev_score(self.result.best_dev):
             self.result.best_dev = entry
-            self.best_state = {k: v.detach().clone() for k, v in self.network.state_dict().items()}
+            self.best_state = {k: v.detach().cpu().clone() for k, v in self.network.state_dict().items()}
         return entry
 
     def run(self, log: Callable[[str, float, int], None] | None = None, on_checkpoint: Callable[["DuelingDQNTrainer"], None] | None = None,
