@@ -235,7 +235,7 @@ def test_desktop_layout(server, browser):
     browser.set_window_size(1440, 900)
     try:
         assert browser.execute_script("return document.documentElement.scrollWidth <= innerWidth")
-        w = browser.execute_script("return document.querySelector('.robot').getBoundingClientRect().width")
+        w = browser.execute_script("return document.querySelector('.robot-panel').getBoundingClientRect().width")
         assert w == pytest.approx(340, abs=2)
     finally:
         browser.set_window_size(1024, 600)
