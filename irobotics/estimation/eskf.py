@@ -107,10 +107,11 @@ class ESKF:
     with N = 15, plus 1 with ``vo_scale_rw`` (the VO scale error ``s``: VO reports ``(1 + s)`` times the forward speed,
     ``s`` a random walk of that density per sqrt(s)) and plus 3 with ``gps_bias_rw`` (a random-walk bias ``b`` of the
     GPS fixes, ``z = p + b``: the slowly varying error of a consumer receiver, which white noise does not describe
-    and which keeps the position covariance honest)."""
+    and which keeps the position covariance honest) and plus 1 with ``compass_bias_rw`` (the compass offset ``c``:
+    it reads ``yaw + c``)."""
 
     def __init__(self, p0, v0, R0, P0, noise: ImuNoise = ImuNoise(), gravity: float = 9.8, ba0=None, bg0=None,
-                 vo_scale_rw: float | None = None, gps_bias_rw: float | None = None):
+                 vo_scale_rw: float | None = None, gps_bias_rw: float | None = None, compass_bias_rw: float | None = None):
         self.p = np.array(np.atleast_2d(p0), dtype=float)
         n = len(self.p)
         self.v = np.array(np.broadcast_to(np.atleast_2d(v0), (n, 3)), dtype=float)
@@ -128,7 +129,13 @@ class ESKF:
         if gps_bias_rw is not None:
             check(gps_bias_rw > 0, "gps_bias_rw", f"must be > 0 or None, got {gps_bias_rw}")
             self.GB, N = np.arange(N, N + 3), N + 3
+        self.CB = None
+        self.compass_bias_rw = compass_bias_rw
+        if compass_bias_rw is not None:
+            check(compass_bias_rw > 0, "compass_bias_rw", f"must be > 0 or None, got {compass_bias_rw}")
+            self.CB, N = N, N + 1
         self.dim = N
+        self.cb = np.zeros(n)
         self.scale = np.zeros(n)
         self.gb = np.zeros((n, 3))
         P0 = np.asarray(P0, dtype=float)
@@ -199,7 +206,8 @@ class ESKF:
             nz = self.noise
             q = np.concatenate([np.zeros(3), np.full(3, nz.acc ** 2), np.full(3, nz.gyro ** 2), np.full(3, nz.acc_bias ** 2),
                                 np.full(3, nz.gyro_bias ** 2)]) * T
-            extra = ([self.vo_scale_rw ** 2] if self.SC is not None else []) + ([self.gps_bias_rw ** 2] * 3 if self.GB is not None else [])
+            extra = (([self.vo_scale_rw ** 2] if self.SC is not None else []) + ([self.gps_bias_rw ** 2] * 3 if self.GB is not None else [])
+                     + ([self.compass_bias_rw ** 2] if self.CB is not None else []))
             Q = np.diag(np.concatenate([q, np.asarray(extra, dtype=float) * T]))
             Q[P_, P_] = _I3 * nz.acc ** 2 * T ** 3 / 3  # position picks up the integrated velocity noise
             Q[P_, V_] = Q[V_, P_] = _I3 * nz.acc ** 2 * T ** 2 / 2
@@ -245,6 +253,8 @@ class ESKF:
             self.scale += dx[:, self.SC]
         if self.GB is not None:
             self.gb += dx[:, self.GB]
+        if self.CB is not None:
+            self.cb += dx[:, self.CB]
 
     def _finite(self, z: np.ndarray) -> np.ndarray:
         ok = np.isfinite(z).all(axis=1)
@@ -290,7 +300,11 @@ class ESKF:
         R = self.R
         pitch = -np.arcsin(np.clip(R[:, 2, 0], -1, 1))
         roll = np.arctan2(R[:, 2, 1], R[:, 2, 2])
-        H = np.zeros((self.n, 1, 3))
+        H = np.zeros((self.n, 1, 3 if self.CB is None else 4))
         H[:, 0, 1], H[:, 0, 2] = np.sin(roll) / np.cos(pitch), np.cos(roll) / np.cos(pitch)
-        y = np.angle(np.exp(1j * (z[:, 0] - yaw_of(R))))[:, None]
-        return self._update(np.where(ok[:, None], y, 0.0), H, np.array([[sigma * sigma]]), gate, ok, np.r_[6:9])
+        cols = np.r_[6:9]
+        if self.CB is not None:  # the compass reads yaw + its offset
+            H[:, 0, 3] = 1.0
+            cols = np.r_[6:9, self.CB]
+        y = np.angle(np.exp(1j * (z[:, 0] - yaw_of(R) - self.cb)))[:, None]
+        return self._update(np.where(ok[:, None], y, 0.0), H, np.array([[sigma * sigma]]), gate, ok, cols)

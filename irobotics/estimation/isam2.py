@@ -4,7 +4,8 @@ Beyond Cai, Kao, Lin (iRobotics 2(3), 2019): a fixed-lag-free incremental smooth
 keyframe per GPS epoch (1 Hz): ``CombinedImuFactor`` (Forster et al. preintegration with bias random walks)
 between keyframes, a ``GPSFactor`` per fix with a Huber loss (multipath outliers are down-weighted, not
 gated), and two small Python ``CustomFactor`` s on the same VO and compass readings the filters use: the body
-velocity ``R^T v`` (VO forward speed, zero lateral / vertical) and the yaw of ``R``. The estimate reported is
+velocity ``R^T v`` (VO forward speed, zero lateral / vertical) and the yaw of ``R`` plus a constant compass offset
+(one variable for the drive, as the ESKF's compass-offset state). The estimate reported is
 the smoothed one after the last update (non-causal: it has seen the future of every epoch).
 
 Why GTSAM's shipped ``IMUKittiExampleGPS.py`` stops with ``IndeterminantLinearSystemException`` near ``x21``:
@@ -45,6 +46,7 @@ class Isam2Params:
     sigma_v0: float = 1.0
     sigma_ba0: float = 0.1
     sigma_bg0: float = 0.002
+    sigma_compass0: float = np.radians(3.0)  # prior on the compass offset (one constant per drive)
     relinearize_skip: int = 1
 
 
@@ -64,18 +66,21 @@ def _velocity_factor(gtsam, xk, vk, z, sigmas):
     return gtsam.CustomFactor(noise, [xk, vk], err)
 
 
-def _yaw_factor(gtsam, xk, z, sigma):
+def _yaw_factor(gtsam, xk, ck, z, sigma):
+    """Compass reading ``z`` = yaw of the pose + the compass offset (the 1-vector at ``ck``)."""
     noise = gtsam.noiseModel.Isotropic.Sigma(1, sigma)
 
     def err(this, values, H):
         R = values.atPose3(this.keys()[0]).rotation().matrix()
+        c = values.atVector(this.keys()[1])[0]
         pitch = -np.arcsin(np.clip(R[2, 0], -1, 1))
         roll = np.arctan2(R[2, 1], R[2, 2])
         if H is not None:
             H[0] = np.array([[0.0, np.sin(roll) / np.cos(pitch), np.cos(roll) / np.cos(pitch), 0.0, 0.0, 0.0]])
-        return np.array([np.angle(np.exp(1j * (yaw_of(R) - z)))])
+            H[1] = np.array([[1.0]])
+        return np.array([np.angle(np.exp(1j * (yaw_of(R) + c - z)))])
 
-    return gtsam.CustomFactor(noise, [xk], err)
+    return gtsam.CustomFactor(noise, [xk, ck], err)
 
 
 def run_isam2(drive: KittiDrive, sensors: Sensors, run: int = 0, params: Isam2Params = Isam2Params(),
@@ -117,6 +122,9 @@ def run_isam2(drive: KittiDrive, sensors: Sensors, run: int = 0, params: Isam2Pa
     values.insert(X(START), pose0)
     values.insert(V(START), vel0)
     values.insert(B(START), bias)
+    ck = gtsam.symbol("c", 0)
+    graph.addPriorVector(ck, np.zeros(1), gtsam.noiseModel.Isotropic.Sigma(1, pp.sigma_compass0))
+    values.insert(ck, np.zeros(1))
     gps_noise = gtsam.noiseModel.Robust.Create(gtsam.noiseModel.mEstimator.Huber.Create(pp.huber_k),
                                                gtsam.noiseModel.Diagonal.Sigmas(np.array([pp.gps_sigma_h] * 2 + [pp.gps_sigma_v])))
     vo_t = sensors.vo.t
@@ -138,7 +146,7 @@ def run_isam2(drive: KittiDrive, sensors: Sensors, run: int = 0, params: Isam2Pa
             graph.add(gtsam.GPSFactor(X(m), fixes[m], gps_noise))
         kv = int(np.clip(np.searchsorted(vo_t, drive.gps_t[m]), 0, len(vo_t) - 1))
         graph.add(_velocity_factor(gtsam, X(m), V(m), sensors.vo.body_v[run, kv], [pp.vo_sigma, pp.nhc_sigma, pp.nhc_sigma]))
-        graph.add(_yaw_factor(gtsam, X(m), float(sensors.heading[run, kv]), pp.heading_sigma))
+        graph.add(_yaw_factor(gtsam, X(m), ck, float(sensors.heading[run, kv]), pp.heading_sigma))
         isam.update(graph, values)
         graph.resize(0)
         values.clear()

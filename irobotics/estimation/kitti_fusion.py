@@ -31,7 +31,7 @@ class Sensors:
     gps: DegradedGps
     vo: VisualOdometry
     heading: np.ndarray  # (n, K) compass at the VO frame times
-    yaw_rate: np.ndarray  # (K,) mean gyroscope z over each VO frame interval
+    yaw_rate: np.ndarray  # (K,) or (n, K): mean gyroscope z over each VO frame interval
     map_box: np.ndarray  # (2, 2) [[xmin, ymin], [xmax, ymax]]: fixes outside are rejected
     gps_model: GpsModel
     vo_model: VoModel
@@ -138,26 +138,30 @@ class EskfParams:
     sigma_scale0: float = 0.02
     gps_bias_rw: float | None = 0.05  # m/sqrt(s); None: no GPS bias states
     sigma_gb0: float = 0.5
+    compass_bias_rw: float | None = 1e-5  # rad/sqrt(s); None: no compass offset state
+    sigma_cb0: float = np.radians(3.0)
 
 
 def run_eskf(drive: KittiDrive, sensors: Sensors, params: EskfParams = EskfParams(), progress=None) -> Track:
     init = initial_state(sensors)
     n = sensors.n
     i0 = np.searchsorted(drive.imu_t, drive.gps_t[START], side="right")
-    f0 = drive.acc[i0:i0 + 50].mean(0)
-    roll, pitch = np.arctan2(f0[1], f0[2]), np.arctan2(-f0[0], np.hypot(f0[1], f0[2]))
-    R0 = rot_zyx(init["yaw"], np.full(n, pitch), np.full(n, roll))
+    f0 = drive.acc[..., i0:i0 + 50, :].mean(-2)  # (3,), or (n, 3) for an IMU per run
+    roll, pitch = np.arctan2(f0[..., 1], f0[..., 2]), np.arctan2(-f0[..., 0], np.hypot(f0[..., 1], f0[..., 2]))
+    R0 = rot_zyx(init["yaw"], np.broadcast_to(pitch, (n,)), np.broadcast_to(roll, (n,)))
     v0 = np.stack([np.cos(init["yaw"]), np.sin(init["yaw"]), np.zeros(n)], 1) * init["speed"][:, None]
     pp = params
     d = np.concatenate([np.full(3, pp.sigma_p0 ** 2), np.full(3, pp.sigma_v0 ** 2), np.full(2, pp.sigma_tilt0 ** 2), [0.0],
                         np.full(3, pp.sigma_ba0 ** 2), np.full(3, pp.sigma_bg0 ** 2)]
                        + ([[pp.sigma_scale0 ** 2]] if pp.vo_scale_rw is not None else [])
-                       + ([np.full(3, pp.sigma_gb0 ** 2)] if pp.gps_bias_rw is not None else []))
+                       + ([np.full(3, pp.sigma_gb0 ** 2)] if pp.gps_bias_rw is not None else [])
+                       + ([[pp.sigma_cb0 ** 2]] if pp.compass_bias_rw is not None and pp.heading_sigma is not None else []))
     P0 = np.zeros((n, len(d), len(d)))
     P0[:] = np.diag(d)
     P0[:, 8, 8] = init["sigma_yaw"] ** 2
     P0[:, 2, 2] = pp.gps_sigma_v ** 2
-    f = ESKF(init["p"], v0, R0, P0, pp.noise, gravity=GRAVITY, vo_scale_rw=pp.vo_scale_rw, gps_bias_rw=pp.gps_bias_rw)
+    f = ESKF(init["p"], v0, R0, P0, pp.noise, gravity=GRAVITY, vo_scale_rw=pp.vo_scale_rw, gps_bias_rw=pp.gps_bias_rw,
+             compass_bias_rw=pp.compass_bias_rw if pp.heading_sigma is not None else None)
     fixes, outside = _screened_fixes(sensors)
     M = len(drive.gps_t)
     xyz = np.full((n, M, 3), np.nan)
@@ -181,10 +185,10 @@ def run_eskf(drive: KittiDrive, sensors: Sensors, params: EskfParams = EskfParam
     for t, kind, k in (progress(events) if progress else events):
         j1 = np.searchsorted(drive.imu_t, t, side="right")
         if j1 > j:
-            f.propagate(drive.acc[j:j1], drive.gyro[j:j1], drive.imu_dt[j:j1])
+            f.propagate(drive.acc[..., j:j1, :], drive.gyro[..., j:j1, :], drive.imu_dt[j:j1])
             j = j1
         if kind == 0:
-            lat = pp.nhc_sigma ** 2 + (sensors.yaw_rate[k] * pp.lever_sigma) ** 2
+            lat = pp.nhc_sigma ** 2 + (np.max(np.abs(sensors.yaw_rate[..., k])) * pp.lever_sigma) ** 2
             cov_vo[1, 1] = lat
             f.update_body_velocity(sensors.vo.body_v[:, k], cov_vo, pp.vo_gate)
             if pp.heading_sigma is not None:
@@ -252,7 +256,7 @@ def run_paper_ekf(drive: KittiDrive, sensors: Sensors, params: PaperEkfParams = 
                 f.update_speed(sensors.vo.speed[:, k], params.vo_sigma)
             if params.use_imu:
                 f.update_heading(sensors.heading[:, k], params.heading_sigma)
-                f.update_yaw_rate(sensors.yaw_rate[k], params.yaw_rate_sigma)
+                f.update_yaw_rate(sensors.yaw_rate[..., k], params.yaw_rate_sigma)
         else:
             if params.use_gps:
                 z = fixes[:, k, :2]

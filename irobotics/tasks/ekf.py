@@ -4,7 +4,7 @@
 
 * ``env=ekf_kitti`` (experiment ``ekf_kitti``): the KITTI drive of the gtsam wheel; ``eval.episodes`` Monte Carlo
   runs with the sensor degradation seeded by ``eval.seed`` (or ``eval.seed_base``) + i. Filters: ``gps_only``,
-  ``paper_ekf`` (Table I, eqs. (2)-(14)), ``eskf`` (15 states + VO scale + GPS bias, all runs batched) and
+  ``paper_ekf`` (Table I, eqs. (2)-(14)), ``eskf`` (15 states + VO scale + GPS bias + compass offset, all runs batched) and
   ``isam2`` (the smoother, on the first ``env.isam2_runs`` runs). ``metrics.json``: ``rms_m.FILTER``,
   ``max_outage_error_m.FILTER``, ``nees_in_bounds.FILTER``, ``ape_rmse_m.FILTER``, ``rpe_per_100m.FILTER``, the
   ratios the targets read (``rms_ratio.eskf_over_gps_only``, ``rms_ratio.eskf_over_isam2`` on the iSAM2 runs) and
@@ -31,7 +31,7 @@ from irobotics.run import Run
 log = logging.getLogger(__name__)
 
 FILTERS = ("gps_only", "paper_ekf", "eskf", "isam2")
-LABEL = {"gps_only": "GPS alone", "paper_ekf": "paper's EKF (6-D)", "eskf": "ESKF (15 + 4 states)", "isam2": "iSAM2 smoother",
+LABEL = {"gps_only": "GPS alone", "paper_ekf": "paper's EKF (6-D)", "eskf": "ESKF (15 + 5 states)", "isam2": "iSAM2 smoother",
          "imu_only": "EKF with IMU", "vo_imu": "EKF VO + IMU"}
 
 
