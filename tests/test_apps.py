@@ -7,6 +7,7 @@ import datetime as dt
 import io
 import json
 import math
+import re
 import shutil
 import wave
 from pathlib import Path
@@ -442,3 +443,16 @@ def test_praise_words(text, praise):
     from irobotics.apps.robot import PRAISE
 
     assert bool(PRAISE.search(text)) is praise
+
+
+def test_fallback_chitchat_retrieves_the_corpus_reply():
+    from irobotics.apps.fallback import NO_MATCH, CorpusChitChat, corpus_pairs
+
+    bot = CorpusChitChat([("what is your name", "my name is robot"), ("do you like music", "i love music")])
+    assert bot.reply(["Do you like MUSIC?", "name please", "qqq zzz"]) == ["i love music", "my name is robot", NO_MATCH]
+    with pytest.raises(TypeError):
+        bot.reply("hello")
+    pairs = corpus_pairs()
+    assert len(pairs) > 1000 and all(len(re.findall(r"[A-Za-z]+", b)) >= 2 for _, b in pairs)
+    prompt, reply = next((a, b) for a, b in pairs if a.lower().startswith("what is thermodynamics"))
+    assert CorpusChitChat(pairs).reply([prompt]) == [reply]
