@@ -7,7 +7,6 @@ import datetime as dt
 import io
 import json
 import math
-import re
 import shutil
 import wave
 from pathlib import Path
@@ -445,14 +444,14 @@ def test_praise_words(text, praise):
     assert bool(PRAISE.search(text)) is praise
 
 
-def test_fallback_chitchat_retrieves_the_corpus_reply():
-    from irobotics.apps.fallback import NO_MATCH, CorpusChitChat, corpus_pairs
+def test_fallback_chitchat_is_the_retrieval_baseline_over_the_corpus(tmp_path):
+    from irobotics.apps.fallback import NAME, fallback_chitchat
+    from irobotics.datasets.dialogue import read_pairs, tokenize
 
-    bot = CorpusChitChat([("what is your name", "my name is robot"), ("do you like music", "i love music")])
-    assert bot.reply(["Do you like MUSIC?", "name please", "qqq zzz"]) == ["i love music", "my name is robot", NO_MATCH]
-    with pytest.raises(TypeError):
-        bot.reply("hello")
-    pairs = corpus_pairs()
-    assert len(pairs) > 1000 and all(len(re.findall(r"[A-Za-z]+", b)) >= 2 for _, b in pairs)
-    prompt, reply = next((a, b) for a, b in pairs if a.lower().startswith("what is thermodynamics"))
-    assert CorpusChitChat(pairs).reply([prompt]) == [reply]
+    bot = fallback_chitchat()
+    p = next(p for p in read_pairs() if p.prompt.lower().startswith("what is thermodynamics"))
+    assert bot.reply([p.prompt]) == [" ".join(tokenize(p.reply))]
+    m = Models.load(RobotConfig(chitchat=str(tmp_path / "none"), style_transfer=None, policy=None, vqg=None, intent=None))
+    assert m.chitchat_name == NAME and m.styler is None and m.policy is None
+    t = Robot(m, seed=0).say(p.prompt)
+    assert t.raw_reply == bot.reply([p.prompt])[0] and t.style_applied is True

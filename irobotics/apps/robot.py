@@ -150,9 +150,9 @@ class Models:
         chit = _load(c.chitchat)
         name = f"seq2seq chit-chat ({c.chitchat})"
         if chit is None:
-            from irobotics.apps.fallback import CorpusChitChat
+            from irobotics.apps.fallback import NAME, fallback_chitchat
 
-            chit, name = CorpusChitChat(), CorpusChitChat.name
+            chit, name = fallback_chitchat(), NAME
             log.warning("no chit-chat checkpoint at %s: using %s", c.chitchat, name)
         translator = _load(c.style_transfer)
         styler = TranslatorStyler(translator) if translator is not None else None
