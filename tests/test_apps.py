@@ -21,6 +21,7 @@ from irobotics.agents.dialogue_intent.train import evaluate, read_tsv
 from irobotics.apps import nlp, speech
 from irobotics.apps.body import CHATTING, Body, Camera, describe_graph
 from irobotics.apps.knowledge import Article, KnowledgeBase, words
+from irobotics.apps.qa import FUNCTIONS as FUNCTIONS_ALL
 from irobotics.apps.qa import QABot, QAContext, TimeProvider, build_provider
 from irobotics.apps.robot import Models, Robot, RobotConfig, check_text
 from irobotics.datasets.scenes import ObjectGroup, SceneGraph
@@ -455,3 +456,16 @@ def test_fallback_chitchat_is_the_retrieval_baseline_over_the_corpus(tmp_path):
     assert m.chitchat_name == NAME and m.styler is None and m.policy is None
     t = Robot(m, seed=0).say(p.prompt)
     assert t.raw_reply == bot.reply([p.prompt])[0] and t.style_applied is True
+
+
+def test_any_text_gets_an_answer(kb, classifier):
+    """Random unicode (emoji, other scripts, control characters, markup) never breaks a turn in either mode."""
+    rng = np.random.default_rng(0)
+    alphabet = list("abc XYZ 123 ?!.,'\"<>/&;:-_()[]{}\t\n") + ["é", "ß", "日本", "語", "🤖", "\u202e", "\x01", "ﬁ", "\u0301"]
+    r = Robot(stub_models(kb, classifier), seed=0)
+    for i in range(200):
+        text = "".join(rng.choice(alphabet, size=int(rng.integers(1, 60))))
+        if not text.replace("\x00", "").strip():
+            continue
+        t = r.say(text, mode="qa" if i % 2 else "chitchat")
+        assert isinstance(t.reply, str) and t.reply and (t.category in FUNCTIONS_ALL if t.mode == "qa" else t.category is None)
