@@ -176,6 +176,28 @@ def test_serve_binds_to_loopback_by_default(monkeypatch):
         serve.main(["--provider", "weather"])
 
 
+def test_serve_reads_a_robot_config(monkeypatch, tmp_path):
+    import uvicorn
+
+    from irobotics.apps import serve
+
+    seen = {}
+    monkeypatch.setattr(uvicorn, "run", lambda app, **kw: seen.update(app=app))
+    monkeypatch.setattr("irobotics.apps.server.Models.load", classmethod(lambda cls, config=None: cls(
+        EchoChat(), None, None, None, None, None, KnowledgeBase.load(), None, "echo")))
+    cfg = tmp_path / "robot.yaml"
+    cfg.write_text("providers:\n  weather: tests.test_apps:FixedWeather\nsteps_per_turn: 0\n")
+    serve.main(["--config", str(cfg), "--provider", "news=tests.test_apps:FixedWeather"])
+    info = client(seen["app"]).get("/api/info").json()
+    assert info["providers"]["weather"] == info["providers"]["news"] == "FixedWeather"
+    cfg.write_text("colour: red\n")
+    with pytest.raises(SystemExit):
+        serve.main(["--config", str(cfg)])
+    cfg.write_bytes(b"\xff\xfe")
+    with pytest.raises(SystemExit):
+        serve.main(["--config", str(cfg)])
+
+
 def test_terminal_chat(monkeypatch, capsys):
     from irobotics.apps import chat
 

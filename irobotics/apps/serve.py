@@ -1,6 +1,8 @@
 """``python -m irobotics.apps.serve [--host 127.0.0.1] [--port 8000]``: the robot's touch-pad web app
 (:mod:`irobotics.apps.server`) under uvicorn, on the loopback address unless told otherwise.
 
+``--config robot.yaml`` reads the fields of :class:`irobotics.apps.robot.RobotConfig` (checkpoint paths,
+``providers: {weather: package.module:Class}``, ``policy_on``, ``steps_per_turn``, ...);
 ``--provider FUNCTION=package.module:Class`` replaces a QA function's provider (e.g. a real weather service),
 ``--policy`` starts with the robot's policy acting between turns, ``--seed`` fixes the robots' seeds.
 """
@@ -25,10 +27,25 @@ def parse_providers(items: list[str]) -> dict[str, str]:
     return out
 
 
+def read_config(path: str) -> dict:
+    """The mapping in a YAML file; a ``ConfigError`` names the file when it cannot be read or is not a mapping."""
+    import yaml
+
+    try:
+        with open(path, encoding="utf-8") as f:
+            values = yaml.safe_load(f) or {}
+    except (OSError, UnicodeDecodeError, yaml.YAMLError) as exc:
+        raise ConfigError(f"--config {path}: cannot read it: {exc}") from exc
+    if not isinstance(values, dict) or not isinstance(values.get("providers", {}), dict):
+        raise ConfigError(f"--config {path}: expected a mapping of RobotConfig fields (providers: a mapping)")
+    return values
+
+
 def main(argv: list[str] | None = None) -> None:
     ap = argparse.ArgumentParser(prog="python -m irobotics.apps.serve", description="Talk to the robot in a browser.")
     ap.add_argument("--host", default="127.0.0.1", help="address to bind (default: loopback only)")
     ap.add_argument("--port", type=int, default=8000)
+    ap.add_argument("--config", default=None, metavar="FILE.yaml", help="RobotConfig fields")
     ap.add_argument("--provider", action="append", default=[], metavar="FUNCTION=MODULE:CLASS")
     ap.add_argument("--policy", action="store_true", help="the policy acts between turns from the start")
     ap.add_argument("--seed", type=int, default=None)
@@ -38,12 +55,16 @@ def main(argv: list[str] | None = None) -> None:
     import torch
     import uvicorn
 
-    from irobotics.apps.robot import RobotConfig
+    from irobotics.apps.robot import robot_config
     from irobotics.apps.server import create_app
 
     torch.set_num_threads(1)
     try:
-        config = RobotConfig(providers=parse_providers(a.provider), policy_on=a.policy)
+        values = read_config(a.config) if a.config else {}
+        values["providers"] = {**values.get("providers", {}), **parse_providers(a.provider)}
+        if a.policy:
+            values["policy_on"] = True
+        config = robot_config(values)
         app = create_app(config, seed=a.seed)
     except ConfigError as exc:
         ap.error(str(exc))
