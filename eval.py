@@ -6,9 +6,11 @@ Without ``checkpoint=`` the published checkpoint ``checkpoints/NAME/`` is evalua
 import hydra
 from omegaconf import DictConfig
 
+from irobotics.config import register_resolvers
 from irobotics.schemas import register_all
 
 register_all()
+register_resolvers()
 
 
 @hydra.main(version_base="1.3", config_path="configs", config_name="eval")

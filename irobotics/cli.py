@@ -32,9 +32,66 @@ def output_dir() -> Path:
     return Path(HydraConfig.get().runtime.output_dir)
 
 
-def main(cfg: DictConfig, mode: str) -> dict:
+class Failure(Exception):
+    """A user-facing failure: one line on stderr and an exit code (2: bad input or files, 1: training diverged or the
+    machine failed us)."""
+
+    def __init__(self, message: str, code: int = 2):
+        super().__init__(message)
+        self.code = code
+
+
+ERROR_FILE = "error.txt"  # a failed sweep point's one-line error, in its folder (read by SweepReport)
+
+
+def _multirun() -> bool:
+    from hydra.core.hydra_config import HydraConfig
+    from hydra.types import RunMode
+
+    try:
+        return HydraConfig.get().mode == RunMode.MULTIRUN
+    except ValueError:  # no Hydra (called from Python)
+        return False
+
+
+def _os_error(exc: OSError, where: Path) -> Failure:
+    import errno
+
+    what = {errno.ENOSPC: "the disk is full", errno.EDQUOT: "the disk quota is exceeded", errno.EACCES: "permission denied",
+            errno.EPERM: "permission denied", errno.EROFS: "the file system is read-only"}.get(exc.errno, exc.strerror or str(exc))
+    name = exc.filename or where
+    return Failure(f"OSError: cannot write {name}: {what} (paths.run_root={where.parent.parent if where else '?'}; "
+                   f"free space or choose another folder with paths.run_root=...)")
+
+
+def main(cfg: DictConfig, mode: str) -> dict | None:
     """Validate, build the run directory, dispatch to the task (``train(cfg, run)`` or
-    ``evaluate(cfg, run, checkpoint=cfg.checkpoint)``); one-line errors on stderr for bad input."""
+    ``evaluate(cfg, run, checkpoint=cfg.checkpoint)``); one-line errors on stderr for bad input. In a sweep
+    (``-m``) a failing point writes its error into its folder (``error.txt``) and the sweep goes on;
+    :class:`SweepReport` lists the failed points at the end and exits non-zero."""
+    sweep = _multirun()
+    try:
+        return _main(cfg, mode)
+    except Failure as exc:
+        message, code = str(exc), exc.code
+    except Exception as exc:  # in a sweep, a bug in one point must not stop the others: logged with its traceback
+        if not sweep:
+            raise
+        log.exception("this sweep point failed")
+        message, code = f"{type(exc).__name__}: {' '.join(str(exc).split())}", 1
+    sys.stderr.write(message + "\n")
+    if not sweep:
+        sys.exit(code)
+    try:
+        out = output_dir()
+        out.mkdir(parents=True, exist_ok=True)
+        (out / ERROR_FILE).write_text(message + "\n")
+    except OSError:
+        log.error("could not write %s into the sweep point's folder", ERROR_FILE)
+    return None
+
+
+def _main(cfg: DictConfig, mode: str) -> dict:
     from irobotics.agents.common.device import resolve_device
     from irobotics.tasks import get_task
 
@@ -43,38 +100,63 @@ def main(cfg: DictConfig, mode: str) -> dict:
         task = get_task(typed.task)
         resolve_device(typed.device)  # device=cuda without CUDA: a config error before anything is written
     except ConfigError as exc:
-        sys.stderr.write(f"config error: {exc}\n")
-        sys.exit(2)
+        raise Failure(f"config error: {exc}") from exc
     import torch
 
     torch.set_num_threads(typed.num_threads)
     seed_everything(typed.seed)
     out = output_dir()
     if not typed.resume and (out / "config.yaml").exists():
-        sys.stderr.write(f"config error: hydra.run.dir: {out} already holds a run (its config.yaml); resume it with "
-                         f"resume={out} or choose another folder\n")
-        sys.exit(2)
+        raise Failure(f"config error: hydra.run.dir: {out} already holds a run (its config.yaml); resume it with "
+                      f"resume={out} or choose another folder")
     resolved = OmegaConf.to_container(cfg, resolve=True)
     if typed.resume and (out / "config.yaml").exists():  # checked before anything of the run is written
-        refused, budget = resume_changes(yaml.safe_load((out / "config.yaml").read_text()) or {}, resolved)
+        try:
+            saved = yaml.safe_load((out / "config.yaml").read_text()) or {}
+            if not isinstance(saved, dict):
+                raise ValueError(f"a mapping expected, got {type(saved).__name__}")
+        except (OSError, ValueError, yaml.YAMLError) as exc:
+            raise Failure(f"CheckpointError: resume={typed.resume}: {out / 'config.yaml'} is malformed: {' '.join(str(exc).split())}") from exc
+        refused, budget = resume_changes(saved, resolved)
         if refused:
-            sys.stderr.write(f"config error: resume={typed.resume}: a resumed run keeps its settings; these differ: "
-                             + "; ".join(refused) + "\n")
-            sys.exit(2)
+            raise Failure(f"config error: resume={typed.resume}: a resumed run keeps its settings; these differ: " + "; ".join(refused))
         for change in budget:
             log.info("resume with another budget: %s", change)
-    run = Run(out, resolved, tensorboard=typed.logger.enabled and typed.logger.name == "tensorboard", log_every=typed.logger.log_every)
+    try:
+        run = Run(out, resolved, tensorboard=typed.logger.enabled and typed.logger.name == "tensorboard", log_every=typed.logger.log_every)
+    except OSError as exc:
+        raise _os_error(exc, out) from exc
     try:
         metrics = task.train(typed, run) if mode == "train" else task.evaluate(typed, run, checkpoint=typed.checkpoint)
     except (ConfigError, CheckpointError, DataError) as exc:
-        sys.stderr.write(f"{type(exc).__name__}: {exc}\n")
-        sys.exit(2)
+        raise Failure(f"{type(exc).__name__}: {exc}") from exc
     except DivergenceError as exc:  # training diverged: nothing of the diverged model was saved
-        sys.stderr.write(f"{type(exc).__name__}: {exc}\n")
-        sys.exit(1)
+        raise Failure(f"{type(exc).__name__}: {exc}", code=1) from exc
+    except OSError as exc:  # the disk filled up, the folder became unwritable: nothing half-written is kept as done
+        raise _os_error(exc, out) from exc
     finally:
         run.close()
     log.info("run directory: %s", run.dir)
     if (run.dir / "report.md").exists():
         log.info("report: %s", run.dir / "report.md")
     return metrics
+
+
+class SweepReport:
+    """Hydra callback of ``train.py -m`` / ``eval.py -m``: at the end of a sweep, the points that failed (their
+    folders hold ``error.txt``), with their errors, and a non-zero exit when any did."""
+
+    def __init__(self, **_):
+        pass
+
+    def on_multirun_end(self, config: DictConfig, **kwargs) -> None:
+        root = Path(str(config.hydra.sweep.dir))
+        points = sorted(p.parent.parent for p in root.glob("**/.hydra/overrides.yaml"))
+        failed = [(p, (p / ERROR_FILE).read_text().strip()) for p in points if (p / ERROR_FILE).exists()]
+        if not failed:
+            log.info("sweep: all %d points finished (%s)", len(points), root)
+            return
+        lines = [f"sweep: {len(failed)} of {len(points)} points failed ({root}):"]
+        lines += [f"  {p.relative_to(root)}: {err}" for p, err in failed]
+        sys.stderr.write("\n".join(lines) + "\n")
+        sys.exit(1)

@@ -126,6 +126,46 @@ class RunConfig:
               f"must be cpu, cuda, cuda:N or auto, got {self.device!r}")
 
 
+def _swept_keys(sweep_dir: str) -> set[str] | None:
+    """The keys a sweep varies (``seed=0,1,2``, ``agent.lr=range(...)``), read from the sweep's ``multirun.yaml``
+    (written before any point starts, on every launcher); None when it cannot be read."""
+    from pathlib import Path
+
+    try:
+        from hydra.core.override_parser.overrides_parser import OverridesParser
+
+        saved = OmegaConf.load(Path(sweep_dir) / "multirun.yaml")
+        overrides = OverridesParser.create().parse_overrides(list(saved.hydra.overrides.task))
+        return {o.key_or_group for o in overrides if o.is_sweep_override()}
+    except Exception:
+        return None
+
+
+def sweep_subdir(num: Any, overrides: Any, sweep_dir: str, override_dirname: str, limit: int = 120) -> str:
+    """The folder of one sweep point: ``NUM_KEY=VALUE,...`` of the overrides the sweep varies (``seed=0,1,2`` gives
+    ``0_seed=0``, ``1_seed=1``, ...), else Hydra's ``hydra.job.override_dirname`` (the run plumbing excluded by
+    ``hydra.job.config.override_dirname.exclude_keys``); ``/`` made ``_``; names longer than ``limit`` keep their
+    start and a short hash of the whole."""
+    import hashlib
+
+    swept = _swept_keys(sweep_dir)
+    if swept:
+        items = sorted(str(o) for o in overrides if str(o).split("=", 1)[0].lstrip("+~") in swept)
+        name = ",".join(items)
+    else:
+        name = str(override_dirname)
+    name = name.replace("/", "_") or "default"
+    if len(name) > limit:
+        name = name[:limit] + "-" + hashlib.sha256(name.encode()).hexdigest()[:8]
+    return f"{num}_{name}"
+
+
+def register_resolvers() -> None:
+    """The resolvers of ``configs/train.yaml`` / ``eval.yaml`` defined here (``sweep_subdir``); idempotent."""
+    if not OmegaConf.has_resolver("sweep_subdir"):
+        OmegaConf.register_new_resolver("sweep_subdir", sweep_subdir)
+
+
 SCHEMAS: dict[tuple[str, str], type] = {}
 
 

@@ -12,7 +12,7 @@ def test_joblib_multirun_runs_every_seed(cli, tmp_path):
     proc = cli("train.py", "-m", "seed=0,1", "hydra/launcher=joblib", "hydra.launcher.n_jobs=2", *TINY_DDQN,
                f"paths.run_root={tmp_path}", timeout=600)
     runs = sorted(tmp_path.glob("homeostatic_ddqn/multirun_*/*_seed*"))
-    assert [r.name for r in runs] == ["0_seed0", "1_seed1"], proc.stdout[-2000:]
+    assert [r.name for r in runs] == ["0_seed=0", "1_seed=1"], proc.stdout[-2000:]  # named by the swept override
     metrics = [json.loads((r / "metrics.json").read_text()) for r in runs]
     assert all((r / "checkpoint" / "model.safetensors").is_file() for r in runs)
     assert metrics[0]["rsr"] != metrics[1]["rsr"] or metrics[0]["mean_reward"] != metrics[1]["mean_reward"]
