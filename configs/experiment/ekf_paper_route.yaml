@@ -20,5 +20,5 @@ eval:
     - {name: ekf_rms_le_0.5x_gps.scene2, metric: rms_ratio.scene2.paper_ekf_over_gps_only, op: "<=", value: 0.5}
     - {name: imu_only_drifts.scene1, metric: rms_ratio.scene1.imu_only_over_gps_only, op: ">", value: 1.0}
     - {name: imu_only_drifts.scene2, metric: rms_ratio.scene2.imu_only_over_gps_only, op: ">", value: 1.0}
-    - {name: vo_imu_drifts.scene1, metric: final_error_m.scene1.vo_imu, op: ">", ref: final_error_m.scene1.paper_ekf}
-    - {name: vo_imu_drifts.scene2, metric: final_error_m.scene2.vo_imu, op: ">", ref: final_error_m.scene2.paper_ekf}
+    - {name: vo_imu_drifts.scene1, metric: rms_m.scene1.vo_imu, op: ">", ref: rms_m.scene1.paper_ekf}
+    - {name: vo_imu_drifts.scene2, metric: rms_m.scene2.vo_imu, op: ">", ref: rms_m.scene2.paper_ekf}

@@ -5,7 +5,7 @@
   ``+9.8`` on ``accelZ`` at rest), with the biases of a consumer IMU ("biased"). The first row's ``dt`` is its
   absolute time (no previous sample) and the log has a 1.9 s gap after it: :func:`load_kitti` drops that row.
 * ``KittiGps_converted.txt``: ``Time,X,Y,Z`` (comma separated, one header line): the OXTS (RTK GPS/INS)
-  positions converted to local east-north-up metres, 471 epochs over 471 s, about 3.7 km.
+  positions converted to local east-north-up metres, 470 epochs over 471 s, about 3.7 km.
 
 The files come from the installed package (GTSAM, BSD license; the drive is from the KITTI raw data, CC BY-NC-SA
 3.0) and are verified against the SHA-256 digests in ``SHA256`` before they are parsed. :func:`read_imu` and
@@ -116,8 +116,8 @@ def _read_table(path: Path, header: tuple[str, ...], sep: str | None) -> np.ndar
     bad = np.flatnonzero(np.diff(arr[:, 0]) <= 0)
     if bad.size:
         i = int(bad[0])
-        raise DataError(f"{path}: time stamps must increase: row {i + 2} at {arr[i + 1, 0]!r} is not after "
-                        f"{arr[i, 0]!r} (the row before)")
+        raise DataError(f"{path}:{i + 3}: time stamps must increase: {float(arr[i + 1, 0])!r} is not after "
+                        f"{float(arr[i, 0])!r} (the row before)")
     return arr
 
 

@@ -130,7 +130,7 @@ class EkfRouteConfig:
     vo_rate_hz: float = 10.0
     vo_sigma: float = 0.03
     vo_scale_rw: float = 0.003
-    vo_lost_turn_rate: float = 0.6  # rad/s
+    vo_lost_turn_rate: float = 0.2  # rad/s
     # filters
     paper_R_t: list[float] = field(default_factory=lambda: [1.0, 1.0, 0.01, 0.5, 0.5, 0.3])
     gps_sigma_filter: float = 4.0

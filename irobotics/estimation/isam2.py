@@ -90,7 +90,7 @@ def run_isam2(drive: KittiDrive, sensors: Sensors, run: int = 0, params: Isam2Pa
     from gtsam.symbol_shorthand import B, V, X
 
     pp = params
-    init = initial_state(sensors)
+    init = initial_state(sensors, pp.heading_sigma)
     fixes, outside = _screened_fixes(sensors)
     fixes = fixes[run]
     M = len(drive.gps_t)

@@ -6,7 +6,8 @@ compass made from the OXTS truth by :mod:`irobotics.estimation.degradation`). :f
 GPS epochs (the times of the ground truth). All filters start at the second epoch (the first IMU sample after
 the log's 1.9 s gap) from the same causal initialization (:func:`initial_state`): the first fix as position,
 the heading of the first two fixes (its standard deviation from the fixes' noise over the distance between
-them), the first VO speed along it, level attitude from the first accelerometer samples.
+them) or the first compass reading where that is more certain (a slow robot), the first VO speed along it,
+level attitude from the first accelerometer samples.
 """
 
 from __future__ import annotations
@@ -99,14 +100,19 @@ def _screened_fixes(sensors: Sensors) -> tuple[np.ndarray, np.ndarray]:
     return xyz, out
 
 
-def initial_state(sensors: Sensors) -> dict:
-    """The causal initialization shared by every filter (see the module docstring)."""
+def initial_state(sensors: Sensors, compass_sigma: float | None = None) -> dict:
+    """The causal initialization shared by every filter (see the module docstring). With ``compass_sigma``, the
+    heading is the first compass reading when that is more certain than the heading of the first two fixes."""
     z = sensors.gps.xyz
     d = z[:, START, :2] - z[:, START - 1, :2]
     dist = np.linalg.norm(d, axis=1)
     yaw = np.arctan2(d[:, 1], d[:, 0])
     sig_yaw = np.clip(np.sqrt(2) * sensors.gps_model.sigma_h / np.maximum(dist, 1e-3), np.radians(2), np.pi)
-    speed = sensors.vo.speed[:, 0]
+    if compass_sigma is not None:
+        use = sig_yaw > compass_sigma
+        yaw = np.where(use, sensors.heading[:, 0], yaw)
+        sig_yaw = np.where(use, compass_sigma, sig_yaw)
+    speed = np.nan_to_num(sensors.vo.speed[:, 0])
     return {"p": z[:, START].copy(), "yaw": yaw, "sigma_yaw": sig_yaw, "speed": speed}
 
 
@@ -143,7 +149,7 @@ class EskfParams:
 
 
 def run_eskf(drive: KittiDrive, sensors: Sensors, params: EskfParams = EskfParams(), progress=None) -> Track:
-    init = initial_state(sensors)
+    init = initial_state(sensors, params.heading_sigma)
     n = sensors.n
     i0 = np.searchsorted(drive.imu_t, drive.gps_t[START], side="right")
     f0 = drive.acc[..., i0:i0 + 50, :].mean(-2)  # (3,), or (n, 3) for an IMU per run
@@ -225,7 +231,7 @@ class PaperEkfParams:
 
 
 def run_paper_ekf(drive: KittiDrive, sensors: Sensors, params: PaperEkfParams = PaperEkfParams(), progress=None) -> Track:
-    init = initial_state(sensors)
+    init = initial_state(sensors, params.heading_sigma if params.use_imu else None)
     n = sensors.n
     x0 = np.zeros((n, 6))
     x0[:, :2] = init["p"][:, :2]

@@ -1,0 +1,120 @@
+"""The paper's EKF (Cai, Kao, Lin): motion model (2)-(7) and G_t against finite differences and the closed form, a
+straight-line drive with a known answer, FilterPy's ExtendedKalmanFilter as the oracle, bad measurements."""
+
+import numpy as np
+import pytest
+from filterpy.kalman import ExtendedKalmanFilter
+
+from irobotics.errors import ConfigError
+from irobotics.estimation.paper_ekf import PAPER_R_T, PaperEKF, motion_jacobian, motion_model, speed, speed_jacobian, wrap
+
+
+@pytest.mark.parametrize("w", [0.4, -1.3, 1e-5, 0.0])
+def test_jacobian_matches_finite_differences(w):
+    s = np.array([1.0, -2.0, 0.7, 1.2, -0.4, w])
+    dt = 0.5
+    G = motion_jacobian(s, dt)
+    num = np.zeros((6, 6))
+    for j in range(6):
+        e = np.zeros(6)
+        e[j] = 1e-6
+        num[:, j] = (motion_model(s + e, dt) - motion_model(s - e, dt)) / 2e-6
+    np.testing.assert_allclose(G, num, atol=1e-8)
+    h = np.zeros(6)
+    for j in range(6):
+        e = np.zeros(6)
+        e[j] = 1e-6
+        h[j] = (speed(s + e) - speed(s - e)) / 2e-6
+    np.testing.assert_allclose(speed_jacobian(s), h, atol=1e-8)
+
+
+def test_motion_model_is_the_papers_closed_form():
+    x, y, th, w, dt = 3.0, 4.0, 0.3, 0.4, 0.7
+    v = 1.5
+    s = np.array([x, y, th, v * np.cos(th), v * np.sin(th), w])
+    out = motion_model(s, dt)
+    assert out[0] == pytest.approx(x - v / w * np.sin(th) + v / w * np.sin(th + w * dt), abs=1e-12)  # (2)
+    assert out[1] == pytest.approx(y + v / w * np.cos(th) - v / w * np.cos(th + w * dt), abs=1e-12)  # (3), guide reading
+    assert out[2] == pytest.approx(th + w * dt)  # (4)
+    assert out[3:5] == pytest.approx([v * np.cos(th + w * dt), v * np.sin(th + w * dt)])  # (5)-(6)
+    assert out[5] == w  # (7)
+
+
+def test_straight_line_drive_has_the_known_answer():
+    """1 m/s along 45 degrees for 20 s with exact GPS, heading and speed: the estimate is on the line."""
+    th = np.pi / 4
+    f = PaperEKF(np.array([[0, 0, th, np.cos(th), np.sin(th), 0.0]]), np.eye(6) * 0.01)
+    for k in range(1, 201):
+        f.predict(0.1)
+        f.update_speed(np.array([1.0]), 0.05)
+        f.update_heading(np.array([th]), 0.01)
+        if k % 10 == 0:
+            t = k * 0.1
+            f.update_gps(np.array([[t * np.cos(th), t * np.sin(th)]]), 1.0)
+    np.testing.assert_allclose(f.x[0, :2], [20 * np.cos(th), 20 * np.sin(th)], atol=1e-6)
+    assert f.x[0, 2] == pytest.approx(th, abs=1e-9)
+    assert np.all(np.linalg.eigvalsh(f.P[0]) > 0)
+
+
+class _Oracle(ExtendedKalmanFilter):
+    """FilterPy's EKF with the paper's nonlinear g (FilterPy's predict is linear unless predict_x is overridden)."""
+
+    def __init__(self, x0, P0, Q):
+        super().__init__(dim_x=6, dim_z=1)
+        self.x = x0.reshape(6, 1).copy()
+        self.P = P0.copy()
+        self.Q = Q
+        self.dt = 0.0
+
+    def predict_x(self, u=0):
+        self.x = motion_model(self.x[:, 0], self.dt).reshape(6, 1)
+
+
+def test_filterpy_oracle_gives_the_same_estimates():
+    rng = np.random.default_rng(0)
+    x0 = np.array([0.0, 0.0, 0.3, 0.5, 0.1, 0.05])
+    P0 = np.diag([4.0, 4.0, 0.1, 0.5, 0.5, 0.01])
+    Rt = np.diag(PAPER_R_T)
+    ours = PaperEKF(x0[None], P0, PAPER_R_T)
+    ref = _Oracle(x0, P0, Rt)
+    Hgps = np.zeros((2, 6))
+    Hgps[0, 0] = Hgps[1, 1] = 1
+    Himu = np.zeros((2, 6))
+    Himu[0, 2] = Himu[1, 5] = 1
+
+    def imu_residual(a, b):
+        r = a - b
+        r[0] = wrap(r[0])
+        return r
+
+    for k in range(300):
+        dt = 0.1 + 0.02 * rng.random()
+        ours.predict(dt)
+        ref.dt = dt
+        ref.F = motion_jacobian(ref.x[:, 0], dt)
+        ref.Q = Rt * dt
+        ref.predict()
+        v, th, w = 0.5 + 0.1 * rng.standard_normal(), 0.3 + 0.05 * k + 0.1 * rng.standard_normal(), 0.05 + 0.01 * rng.standard_normal()
+        ours.update_speed(np.array([v]), 0.1)
+        ref.update(np.array([[v]]), lambda x: speed_jacobian(x[:, 0])[None], lambda x: np.array([[speed(x[:, 0])]]), R=np.array([[0.01]]))
+        ours.update_heading(np.array([th]), 0.05)
+        ours.update_yaw_rate(np.array([w]), 0.02)
+        ref.update(np.array([[th], [w]]), lambda x: Himu, lambda x: Himu @ x, R=np.diag([0.05 ** 2, 0.02 ** 2]), residual=imu_residual)
+        if k % 10 == 0:
+            z = ours.x[0, :2] + rng.standard_normal(2) * 3
+            ours.update_gps(z[None], 3.0)
+            ref.update(z.reshape(2, 1), lambda x: Hgps, lambda x: Hgps @ x, R=np.eye(2) * 9.0)
+        np.testing.assert_allclose(ours.x[0], ref.x[:, 0], rtol=0, atol=1e-9)
+        np.testing.assert_allclose(ours.P[0], ref.P, rtol=0, atol=1e-9)
+
+
+def test_bad_measurements_are_rejected_and_counted():
+    f = PaperEKF(np.zeros((2, 6)), np.eye(6), gate=9.0)
+    f.predict(0.1)
+    f.update_gps(np.array([[np.nan, 1.0], [0.5, 0.5]]), 3.0)
+    assert f.rejected["nonfinite"] == 1
+    f.update_gps(np.array([[1e6, 0.0], [0.1, 0.1]]), 3.0)  # a fix far outside the map: gated
+    assert f.rejected["gate"] == 1
+    assert np.all(np.isfinite(f.x)) and abs(f.x[0, 0]) < 10
+    with pytest.raises(ConfigError, match="x0"):
+        PaperEKF(np.zeros((1, 5)), np.eye(6))
