@@ -20,6 +20,7 @@ from irobotics.datasets.config import DigitsDataConfig, TerrainDataConfig, VQGSc
 from irobotics.datasets.dialogue import DialogueDataConfig
 from irobotics.envs.arm.config import ArmForceConfig, ArmSurfaceConfig, ArmTeachingConfig
 from irobotics.envs.homeostatic.config import HomeostaticConfig
+from irobotics.envs.house.config import HouseConfig
 from irobotics.envs.omni.config import OmniConfig
 from irobotics.estimation.config import EkfKittiConfig, EkfRouteConfig
 from irobotics.run import resolve_run_dir
@@ -30,6 +31,7 @@ for _group, _name, _node in [
     ("env", "arm_surface", ArmSurfaceConfig),
     ("env", "arm_teaching", ArmTeachingConfig),
     ("env", "omni", OmniConfig),
+    ("env", "house", HouseConfig),
     ("env", "ekf_kitti", EkfKittiConfig),
     ("env", "ekf_route", EkfRouteConfig),
     ("agent", "ddqn", DuelingDQNConfig),

@@ -16,6 +16,7 @@ TASKS: dict[str, str] = {
     "arm": "irobotics.tasks.arm",
     "fss_cnn": "irobotics.tasks.fss_cnn",
     "omni": "irobotics.tasks.omni",
+    "ogm": "irobotics.tasks.ogm",
     "style_transfer": "irobotics.tasks.style_transfer",
     "vqg": "irobotics.tasks.vqg",
     "ekf": "irobotics.tasks.ekf",

@@ -55,7 +55,7 @@ class HouseConfig:
     octomap: bool = False  # also build a 3-D OctoMap of the slam run (pyoctomap), written as map_slam.bt
 
     def __post_init__(self) -> None:
-        check(self.house_length >= 9 and self.house_width >= 6, "env.house_length", "the 3 x 2 house needs >= 9 m x 6 m")
+        check(self.house_length >= 11 and self.house_width >= 7.5, "env.house_length", "the 3 x 2 house needs >= 11 m x 7.5 m")
         check((self.image_width, self.image_height) in RESOLUTIONS, "env.image_width",
               f"{self.image_width}x{self.image_height} is not a camera mode {RESOLUTIONS}")
         check((self.explore_width, self.explore_height) in RESOLUTIONS, "env.explore_width",

@@ -68,3 +68,27 @@ def ground_truth_grid(house: House, resolution: float = 0.05, z_min: float = 0.0
     interior = labels == labels[si, sj]
     surface = occ & ndimage.binary_dilation(interior, structure=np.ones((3, 3), bool))
     return GroundTruthGrid(occ, obst, interior, surface, resolution, origin)
+
+
+def visible_surface(gt: GroundTruthGrid, poses_xyyaw: np.ndarray, fov: float, range_max: float, rays: int = 160,
+                    every: int = 5) -> np.ndarray:
+    """Surface cells that a sensor with horizontal field of view ``fov`` (rad) and ``range_max`` sees from the
+    ground-truth poses (every ``every``-th): the first occupied cell along each of ``rays`` 2-D rays, traced
+    every half cell. The map metrics score recall on these (a map cannot mark what the tour never faced)."""
+    occ = gt.occupied
+    h, w = occ.shape
+    res = gt.resolution
+    steps = np.arange(1, int(range_max / (res / 2)) + 1) * (res / 2)
+    seen = np.zeros_like(occ)
+    rel = np.linspace(-fov / 2, fov / 2, rays)
+    for x, y, yaw in np.asarray(poses_xyyaw)[::every]:
+        ang = yaw + rel
+        px = x + np.cos(ang)[:, None] * steps
+        py = y + np.sin(ang)[:, None] * steps
+        j = np.clip(((px - gt.origin[0]) / res).astype(np.int64), 0, w - 1)
+        i = np.clip(((py - gt.origin[1]) / res).astype(np.int64), 0, h - 1)
+        blocked = occ[i, j]
+        first = np.argmax(blocked, axis=1)
+        has = blocked[np.arange(rays), first]
+        seen[i[has, first[has]], j[has, first[has]]] = True
+    return seen & gt.surface

@@ -115,8 +115,8 @@ def generate_house(seed: int, length: float = 15.0, width: float = 10.0, wall_th
                    wall_height: float = 2.5, door_width: float = 0.9, n_materials: int = 8,
                    furniture: bool = True) -> House:
     """The house of ``seed`` (deterministic)."""
-    if length < 9.0 or width < 6.0:
-        raise ConfigError(f"env.house_length/house_width: a 3 x 2 house needs at least 9 m x 6 m, got {length} x {width}")
+    if length < 11.0 or width < 7.5:
+        raise ConfigError(f"env.house_length/house_width: a 3 x 2 house needs at least 11 m x 7.5 m, got {length} x {width}")
     rng = np.random.default_rng(seed)
     t, h = wall_thickness, wall_height
     xs = [0.0, length / 3 + rng.uniform(-0.6, 0.6), 2 * length / 3 + rng.uniform(-0.6, 0.6), length]

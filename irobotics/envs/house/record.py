@@ -22,7 +22,7 @@ from irobotics.robots.diff_drive.depth_noise import DepthNoise
 from irobotics.robots.diff_drive.kinematics import base_matrix
 
 log = logging.getLogger(__name__)
-RENDER_VERSION = 1  # bump when the renderer or the scene changes what a frame looks like
+RENDER_VERSION = 3  # bump when the renderer or the scene changes what a frame looks like
 
 
 def tour_config(cfg: HouseConfig) -> TourConfig:

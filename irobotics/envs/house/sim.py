@@ -21,11 +21,11 @@ from irobotics.robots.diff_drive.depth_noise import DepthNoise  # noqa: E402
 class HouseSim:
     def __init__(self, house: House, cam: CameraIntrinsics, T_base_cam: np.ndarray, noise: DepthNoise | None = None,
                  lidar_beams: int = 360, lidar_range: float = 3.5, lidar_sigma: float = 0.01, seed: int = 0,
-                 rgb_sigma: float = 2.0):
+                 rgb_sigma: float = 2.0, px_per_m: float = 160.0):
         self.house, self.cam, self.T_base_cam = house, cam, T_base_cam
         self.noise = noise or DepthNoise()
         self.lidar_beams, self.lidar_range, self.lidar_sigma, self.rgb_sigma = lidar_beams, lidar_range, lidar_sigma, rgb_sigma
-        self.model = build_model(house, cam, T_base_cam, lidar_beams=lidar_beams, lidar_range=lidar_range)
+        self.model = build_model(house, cam, T_base_cam, lidar_beams=lidar_beams, lidar_range=lidar_range, px_per_m=px_per_m)
         self.data = mujoco.MjData(self.model)
         self.renderer = mujoco.Renderer(self.model, cam.height, cam.width)
         self.rng = np.random.default_rng([seed, 11])
@@ -48,7 +48,7 @@ class HouseSim:
         depth = self.renderer.render().copy()
         self.renderer.disable_depth_rendering()
         if noisy:
-            depth = self.noise.apply(depth, self.cam.fx, self.cam.baseline, self.rng)
+            depth = self.noise.apply(depth, self.rng)
             if self.rgb_sigma > 0:
                 rgb = np.clip(rgb + self.rng.normal(0, self.rgb_sigma, rgb.shape), 0, 255).astype(np.uint8)
         else:

@@ -1,6 +1,7 @@
 """Procedural textures for walls, floor and furniture: ORB finds almost nothing on flat colours, so every
 surface carries multi-octave value noise and a scatter of small rectangles, discs and strokes (like
-wallpaper patterns, posters, wood grain). Deterministic in the house seed."""
+wallpaper patterns, posters, wood grain). Every face of every part gets its own texture (no pattern repeats anywhere, so descriptors are not
+ambiguous and no two places look alike). Deterministic in the house seed."""
 
 from __future__ import annotations
 
@@ -8,31 +9,35 @@ import cv2
 import numpy as np
 
 
-def _value_noise(rng: np.random.Generator, size: int, octaves: int = 4) -> np.ndarray:
-    out = np.zeros((size, size), np.float32)
+def _value_noise(rng: np.random.Generator, size, octaves: int = 4) -> np.ndarray:
+    h, w = (size, size) if np.isscalar(size) else size
+    out = np.zeros((h, w), np.float32)
     amp, total = 1.0, 0.0
     for k in range(octaves):
         n = 4 * 2 ** k
-        base = rng.random((n, n)).astype(np.float32)
-        out += amp * cv2.resize(base, (size, size), interpolation=cv2.INTER_CUBIC)
+        base = rng.random((max(2, n * h // max(h, w)), max(2, n * w // max(h, w)))).astype(np.float32)
+        out += amp * cv2.resize(base, (w, h), interpolation=cv2.INTER_CUBIC)
         total += amp
         amp *= 0.5
     return out / total
 
 
-def texture(rng: np.random.Generator, size: int = 256, shapes: int = 90) -> np.ndarray:
-    """An RGB texture (size, size, 3) uint8."""
-    base = rng.uniform(70, 200, 3)
+def texture(rng: np.random.Generator, size=256, shapes: int = 90, base=None, max_shape: int | None = None) -> np.ndarray:
+    """An RGB texture (h, w, 3) uint8 (``size`` = h = w, or (h, w)) around the colour ``base``, with ``shapes``
+    shapes of up to ``max_shape`` px."""
+    h, w = (size, size) if np.isscalar(size) else size
+    base = rng.uniform(70, 200, 3) if base is None else np.asarray(base, dtype=float)
     tint = rng.uniform(-50, 50, 3)
-    n = _value_noise(rng, size)[..., None]
+    n = _value_noise(rng, (h, w))[..., None]
     img = np.clip(base + tint * (n - 0.5) * 2 + 40 * (n - 0.5), 0, 255).astype(np.uint8).copy()
+    scale = max_shape * 8 if max_shape else min(h, w)
     for _ in range(shapes):
         col = tuple(int(c) for c in rng.integers(0, 256, 3))
-        x, y = (int(v) for v in rng.integers(0, size, 2))
-        r = int(rng.integers(4, size // 8))
+        x, y = int(rng.integers(0, w)), int(rng.integers(0, h))
+        r = int(rng.integers(4, max(5, scale // 8)))
         kind = rng.integers(3)
         if kind == 0:
-            cv2.rectangle(img, (x, y), (x + r, y + int(rng.integers(3, size // 10))), col, -1)
+            cv2.rectangle(img, (x, y), (x + r, y + int(rng.integers(3, max(4, scale // 10)))), col, -1)
         elif kind == 1:
             cv2.circle(img, (x, y), r // 2 + 1, col, -1)
         else:
@@ -42,7 +47,7 @@ def texture(rng: np.random.Generator, size: int = 256, shapes: int = 90) -> np.n
 
 def floor_texture(rng: np.random.Generator, size: int = 256) -> np.ndarray:
     """Wood-like planks with grain and knots."""
-    img = texture(rng, size, shapes=25).astype(np.float32)
+    img = texture(rng, size, shapes=600, max_shape=size // 40).astype(np.float32)
     planks = 8
     for k in range(planks):
         img[k * size // planks: k * size // planks + 2] *= 0.5

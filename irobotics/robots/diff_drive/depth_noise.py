@@ -2,8 +2,10 @@
 
 - Axial noise growing with the square of depth: sigma_z(z) = a + b (z - 0.4)^2 (Nguyen, Izadi, Lovell, 3DIMPVT
   2012, measured on a Kinect: a = 0.0012 m, b = 0.0019 1/m).
-- Quantization of stereo depth: depth comes from a disparity d = f_x B / z measured in steps of
-  ``subpixel`` px, so z is quantized to f_x B / (round(d / subpixel) subpixel) (the step grows as z^2).
+- Quantization of stereo depth: depth comes from a disparity d = bf / z measured in steps of ``subpixel`` px,
+  so z is quantized to bf / (round(d / subpixel) subpixel) (the step grows as z^2); bf is the sensor's native
+  focal length times its baseline (Table XI: bf ~ 30.8 px m for the D435 at 640x480), whatever the resolution
+  the images are delivered at.
 - Dropouts: no depth beyond ``range_max`` or under ``range_min``, at depth edges (pixels whose 3x3
   neighbourhood spans more than ``edge_jump`` m lose their depth with probability ``edge_dropout``) and at
   random (``dropout``).
@@ -28,8 +30,9 @@ class DepthNoise:
     edge_dropout: float = 0.6
     dropout: float = 0.005
     enabled: bool = True
+    bf: float = 616.2 * 0.05  # native f_x (px) times baseline (m)
 
-    def apply(self, depth: np.ndarray, fx: float, baseline: float, rng: np.random.Generator) -> np.ndarray:
+    def apply(self, depth: np.ndarray, rng: np.random.Generator) -> np.ndarray:
         z = np.asarray(depth, dtype=np.float64).copy()
         valid = np.isfinite(z) & (z >= self.range_min) & (z <= self.range_max)
         if not self.enabled:
@@ -40,7 +43,7 @@ class DepthNoise:
         edge = (win.max(0) - win.min(0)) > self.edge_jump
         noisy = z + rng.normal(size=z.shape) * (self.a + self.b * (z - 0.4) ** 2)
         if self.subpixel > 0:
-            bf = fx * baseline
+            bf = self.bf
             disp = np.round(bf / np.maximum(noisy, 1e-3) / self.subpixel) * self.subpixel
             noisy = bf / np.maximum(disp, self.subpixel)
         drop = (edge & (rng.random(z.shape) < self.edge_dropout)) | (rng.random(z.shape) < self.dropout)

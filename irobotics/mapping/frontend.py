@@ -1,0 +1,303 @@
+"""RGB-D visual SLAM from kept parts, in the role of ORB-SLAM2 (Mur-Artal and Tardos 2017; Alban et al.,
+Section III-B, eqs. 1-3): ORB features (OpenCV), frame-to-keyframe tracking by PnP RANSAC, keyframes,
+relocalization, loop detection (:mod:`.place_recognition` + a geometric check) and pose-graph optimization
+(:mod:`.pose_graph`).
+
+Tracking. Every frame's ORB keypoints take the depth under them (kept within [depth_min, depth_max]; eq. 3's
+stereo coordinate is what an RGB-D camera provides this way). The frame's descriptors are matched to the
+current keyframe's (brute-force Hamming, Lowe's ratio test) and the keyframe's 3-D points with the frame's 2-D
+keypoints give the camera pose by PnP in RANSAC (OpenCV's AP3P minimal solver), refined on the inliers by
+Levenberg-Marquardt on the reprojection error (eq. 1 with the pinhole projection of eq. 2; a plain squared
+loss on the RANSAC inliers stands in for the Huber cost). A new keyframe is made when the inliers drop under
+``kf_min_inliers`` or under ``kf_inlier_ratio`` of those of the first frame tracked against the keyframe, or
+the camera moved ``kf_translation`` m / turned ``kf_rotation_deg`` since the keyframe;
+it is linked in the pose graph to the keyframe it was tracked from and, by PnP, to the two before it.
+
+Lost tracking (fewer than ``min_inliers`` inliers, or fewer features than that): the frame is matched against
+the latest keyframes and the best place-recognition candidates; with enough inliers tracking resumes from that
+keyframe (relocalized), else the frame is reported lost (:attr:`TrackResult.status` = ``"lost"``, no pose:
+never a silent jump).
+
+Loop closure. Every new keyframe queries the keyframe database; a candidate at least ``loop_min_gap``
+keyframes older that passes the geometric check (PnP RANSAC with ``loop_min_inliers`` inliers) adds a robust
+loop edge, and the pose graph is optimized. Frame poses are kept relative to their keyframe, so every frame
+follows its keyframe's correction (:meth:`RGBDSlam.trajectory`).
+"""
+
+from __future__ import annotations
+
+import logging
+from dataclasses import dataclass, field
+
+import cv2
+import numpy as np
+
+from irobotics.errors import DataError
+from irobotics.mapping.config import SlamConfig
+from irobotics.mapping.place_recognition import BinaryVocabulary, PlaceDatabase
+from irobotics.mapping.pose_graph import PoseGraph
+from irobotics.mapping.tf import inverse
+from irobotics.robots.diff_drive.camera import CameraIntrinsics
+
+log = logging.getLogger(__name__)
+
+
+@dataclass
+class Features:
+    kps: np.ndarray  # (N, 2) float32 pixel coordinates
+    desc: np.ndarray  # (N, 32) uint8
+    pts: np.ndarray  # (N, 3) optical-frame points (NaN without a valid depth)
+
+    @property
+    def has_depth(self) -> np.ndarray:
+        return np.isfinite(self.pts[:, 2])
+
+
+@dataclass
+class Keyframe:
+    key: int
+    frame: int
+    feats: Features
+    T_world: np.ndarray
+
+
+@dataclass
+class TrackResult:
+    status: str  # ok | new_keyframe | relocalized | lost | init
+    T_world_cam: np.ndarray | None
+    inliers: int
+    keyframe: int | None
+    loop: tuple[int, int] | None = None
+
+
+@dataclass
+class PnPResult:
+    T_cam_ref: np.ndarray  # maps the reference's frame into the camera's
+    inliers: int
+    inlier_idx: np.ndarray = field(default_factory=lambda: np.zeros(0, int))
+
+
+class RGBDSlam:
+    def __init__(self, cam: CameraIntrinsics, cfg: SlamConfig = SlamConfig(), T_world_cam0: np.ndarray | None = None):
+        self.cam, self.cfg = cam, cfg
+        self.K = cam.matrix()
+        self.orb = cv2.ORB_create(nfeatures=2 * cfg.n_features, scaleFactor=cfg.scale_factor, nlevels=cfg.n_levels,
+                                  fastThreshold=cfg.fast_threshold)
+        self.matcher = cv2.BFMatcher(cv2.NORM_HAMMING)
+        self.reproj = cfg.pnp_reproj_px * cam.width / 640.0
+        self.T0 = np.eye(4) if T_world_cam0 is None else np.asarray(T_world_cam0, dtype=float)
+        self.keyframes: dict[int, Keyframe] = {}
+        self.graph = PoseGraph()
+        self.frames: list[tuple[int, np.ndarray] | None] = []  # per frame: (keyframe, T_kf_cam) or None (lost)
+        self.ref: int | None = None
+        self.ref_inliers: int | None = None  # inliers of the first frame tracked against the current keyframe
+        self.voc: BinaryVocabulary | None = None
+        self.db: PlaceDatabase | None = None
+        self.loops: list[tuple[int, int, int]] = []  # (keyframe, matched older keyframe, inliers)
+        self.lost = 0
+        self.relocalized = 0
+        self.last_features: Features | None = None
+
+    # -- features ---------------------------------------------------------------------------------
+    def features(self, rgb: np.ndarray, depth: np.ndarray) -> Features:
+        rgb, depth = np.asarray(rgb), np.asarray(depth)
+        if rgb.ndim != 3 or rgb.shape[2] != 3:
+            raise DataError(f"rgb: expected an (H, W, 3) image, got shape {rgb.shape}")
+        if depth.shape != rgb.shape[:2]:
+            raise DataError(f"depth {depth.shape} and rgb {rgb.shape[:2]} differ in size")
+        if rgb.shape[:2] != (self.cam.height, self.cam.width):
+            raise DataError(f"rgb: {rgb.shape[1]}x{rgb.shape[0]} does not match the camera's {self.cam.width}x{self.cam.height}")
+        gray = cv2.cvtColor(np.ascontiguousarray(rgb, dtype=np.uint8), cv2.COLOR_RGB2GRAY)
+        kps = self._spread(self.orb.detect(gray, None))
+        kps, desc = self.orb.compute(gray, kps)
+        if desc is None or not kps:
+            return Features(np.zeros((0, 2), np.float32), np.zeros((0, 32), np.uint8), np.zeros((0, 3)))
+        uv = np.array([k.pt for k in kps], dtype=np.float32)
+        ui = np.clip(np.round(uv[:, 0]).astype(int), 0, self.cam.width - 1)
+        vi = np.clip(np.round(uv[:, 1]).astype(int), 0, self.cam.height - 1)
+        z = depth[vi, ui].astype(np.float64)
+        ok = np.isfinite(z) & (z >= self.cfg.depth_min) & (z <= self.cfg.depth_max)
+        pts = np.full((len(uv), 3), np.nan)
+        pts[ok] = np.stack([(uv[ok, 0] - self.cam.cx) * z[ok] / self.cam.fx, (uv[ok, 1] - self.cam.cy) * z[ok] / self.cam.fy, z[ok]], 1)
+        return Features(uv, desc, pts)
+
+    def _spread(self, kps) -> list:
+        """Keep the strongest keypoints per cell of an 8 x 6 grid, up to ``n_features`` in all (ORB-SLAM2
+        distributes its features over the image the same way, with a quadtree)."""
+        if len(kps) <= self.cfg.n_features:
+            return list(kps)
+        gx, gy = 8, 6
+        per = int(np.ceil(self.cfg.n_features / (gx * gy)))
+        cells: dict[tuple[int, int], list] = {}
+        for k in sorted(kps, key=lambda k: -k.response):
+            c = (int(k.pt[0] * gx / self.cam.width), int(k.pt[1] * gy / self.cam.height))
+            lst = cells.setdefault(c, [])
+            if len(lst) < per:
+                lst.append(k)
+        out = [k for lst in cells.values() for k in lst]
+        return sorted(out, key=lambda k: -k.response)[: self.cfg.n_features]
+
+    # -- geometry ---------------------------------------------------------------------------------
+    def match(self, cur: Features, ref: Features) -> tuple[np.ndarray, np.ndarray]:
+        """Indices (cur, ref) of ratio-test matches to reference features that have depth."""
+        rmask = ref.has_depth
+        if len(cur.desc) < 2 or rmask.sum() < 2:
+            return np.zeros(0, int), np.zeros(0, int)
+        ridx = np.nonzero(rmask)[0]
+        pairs = self.matcher.knnMatch(cur.desc, ref.desc[ridx], k=2)
+        ci, ri = [], []
+        for p in pairs:
+            if len(p) == 2 and p[0].distance < self.cfg.ratio * p[1].distance:
+                ci.append(p[0].queryIdx)
+                ri.append(ridx[p[0].trainIdx])
+        return np.array(ci, int), np.array(ri, int)
+
+    def pnp(self, cur: Features, ref: Features, guess: np.ndarray | None = None) -> PnPResult | None:
+        ci, ri = self.match(cur, ref)
+        if len(ci) < max(6, self.cfg.min_inliers):
+            return None
+        obj = ref.pts[ri].astype(np.float64)
+        img = cur.kps[ci].astype(np.float64)
+        ok, rvec, tvec, inl = cv2.solvePnPRansac(obj, img, self.K, None, iterationsCount=self.cfg.pnp_iterations,
+                                                 reprojectionError=self.reproj, confidence=0.999, flags=cv2.SOLVEPNP_AP3P)
+        if not ok or inl is None or len(inl) < 6:
+            return None
+        inl = inl.ravel()
+        rvec, tvec = cv2.solvePnPRefineLM(obj[inl], img[inl], self.K, None, rvec, tvec)
+        # re-score the refined pose on all matches
+        proj, _ = cv2.projectPoints(obj, rvec, tvec, self.K, None)
+        err = np.linalg.norm(proj.reshape(-1, 2) - img, axis=1)
+        inl = np.nonzero(err < self.reproj)[0]
+        if len(inl) >= 6:
+            rvec, tvec = cv2.solvePnPRefineLM(obj[inl], img[inl], self.K, None, rvec, tvec)
+        T = np.eye(4)
+        T[:3, :3] = cv2.Rodrigues(rvec)[0]
+        T[:3, 3] = tvec.ravel()
+        if not np.isfinite(T).all():
+            return None
+        return PnPResult(T, len(inl), ci[inl])
+
+    # -- the loop ---------------------------------------------------------------------------------
+    def _add_keyframe(self, frame: int, feats: Features, T_world: np.ndarray) -> int:
+        key = len(self.keyframes)
+        self.keyframes[key] = Keyframe(key, frame, feats, T_world.copy())
+        self.graph.add_node(key, T_world)
+        if self.db is not None:
+            self.db.add(key, feats.desc)
+        elif self.cfg.loop_closure and len(self.keyframes) >= self.cfg.vocabulary_keyframes:
+            self.voc = BinaryVocabulary(np.concatenate([k.feats.desc for k in self.keyframes.values()]), self.cfg.vocabulary_words)
+            self.db = PlaceDatabase(self.voc)
+            for k in self.keyframes.values():
+                self.db.add(k.key, k.feats.desc)
+        return key
+
+    def _link(self, key: int, feats: Features) -> None:
+        """Covisibility edges from a new keyframe to the two keyframes before its reference."""
+        c = self.cfg
+        for other in (key - 2, key - 3):
+            if other < 0 or other not in self.keyframes:
+                continue
+            r = self.pnp(feats, self.keyframes[other].feats)
+            if r is not None and r.inliers >= c.min_inliers:
+                self.graph.add_edge(other, key, inverse(r.T_cam_ref), c.odom_sigma_t, c.odom_sigma_r)
+
+    def _detect_loop(self, key: int, feats: Features) -> tuple[int, int] | None:
+        c = self.cfg
+        if self.db is None or key - c.loop_min_gap < 0:
+            return None
+        for cand, score in self.db.query(key, key - c.loop_min_gap, top=3, min_score=c.loop_min_score):
+            r = self.pnp(feats, self.keyframes[cand].feats)
+            if r is None or r.inliers < c.loop_min_inliers:
+                continue
+            self.graph.add_edge(cand, key, inverse(r.T_cam_ref), c.loop_sigma_t, c.loop_sigma_r, robust=True)
+            self.graph.optimize()
+            for k, T in self.graph.poses.items():
+                self.keyframes[k].T_world = T
+            self.loops.append((key, cand, r.inliers))
+            log.info("loop closure: keyframe %d <-> %d (score %.2f, %d inliers)", key, cand, score, r.inliers)
+            return key, cand
+        return None
+
+    def _relocalize(self, feats: Features) -> tuple[int, PnPResult] | None:
+        cands = sorted(self.keyframes)[-5:]
+        if self.db is not None:
+            tmp = PlaceDatabase(self.voc)
+            tmp.voc = self.voc
+            h = self.voc.histogram(feats.desc, add=False)
+            tmp.keys, tmp.hists = list(self.db.keys) + [-1], list(self.db.hists) + [h]
+            cands += [k for k, _ in tmp.query(-1, max(self.db.keys), top=4) if k >= 0]
+        best = None
+        for k in dict.fromkeys(cands):
+            r = self.pnp(feats, self.keyframes[k].feats)
+            if r is not None and r.inliers >= self.cfg.min_inliers and (best is None or r.inliers > best[1].inliers):
+                best = (k, r)
+        return best
+
+    def track(self, rgb: np.ndarray, depth: np.ndarray) -> TrackResult:
+        """Process the next frame."""
+        feats = self.features(rgb, depth)
+        self.last_features = feats
+        idx = len(self.frames)
+        c = self.cfg
+        if self.ref is None:
+            if feats.has_depth.sum() < c.min_inliers:
+                self.frames.append(None)
+                self.lost += 1
+                log.warning("frame %d: %d features with depth, too few to start", idx, int(feats.has_depth.sum()))
+                return TrackResult("lost", None, 0, None)
+            self.ref = self._add_keyframe(idx, feats, self.T0)
+            self.frames.append((self.ref, np.eye(4)))
+            return TrackResult("init", self.T0.copy(), len(feats.kps), self.ref)
+        kf = self.keyframes[self.ref]
+        r = self.pnp(feats, kf.feats) if len(feats.kps) >= c.min_inliers else None
+        status = "ok"
+        if r is None or r.inliers < c.min_inliers:
+            rel = self._relocalize(feats) if len(feats.kps) >= c.min_inliers else None
+            if rel is None:
+                self.frames.append(None)
+                self.lost += 1
+                log.warning("frame %d: tracking lost (%d inliers)", idx, 0 if r is None else r.inliers)
+                return TrackResult("lost", None, 0 if r is None else r.inliers, None)
+            self.ref, r = rel
+            self.ref_inliers = None
+            kf = self.keyframes[self.ref]
+            status = "relocalized"
+            self.relocalized += 1
+        T_kf_cam = inverse(r.T_cam_ref)
+        T_world = kf.T_world @ T_kf_cam
+        moved = np.linalg.norm(T_kf_cam[:3, 3])
+        turned = np.degrees(np.arccos(np.clip((np.trace(T_kf_cam[:3, :3]) - 1) / 2, -1, 1)))
+        loop = None
+        if self.ref_inliers is None:
+            self.ref_inliers = r.inliers
+        if (r.inliers < c.kf_min_inliers or r.inliers < c.kf_inlier_ratio * self.ref_inliers or moved > c.kf_translation
+                or turned > c.kf_rotation_deg):
+            self.ref_inliers = None
+            prev = self.ref
+            key = self._add_keyframe(idx, feats, T_world)
+            self.graph.add_edge(prev, key, T_kf_cam, c.odom_sigma_t, c.odom_sigma_r)
+            self._link(key, feats)
+            self.ref = key
+            self.frames.append((key, np.eye(4)))
+            loop = self._detect_loop(key, feats) if c.loop_closure else None
+            T_world = self.keyframes[key].T_world
+            return TrackResult("new_keyframe" if status == "ok" else status, T_world.copy(), r.inliers, key, loop)
+        self.frames.append((self.ref, T_kf_cam))
+        return TrackResult(status, T_world, r.inliers, self.ref)
+
+    def finish(self) -> None:
+        """Final pose-graph optimization over every edge."""
+        if len(self.keyframes) > 1:
+            self.graph.optimize()
+            for k, T in self.graph.poses.items():
+                self.keyframes[k].T_world = T
+
+    def trajectory(self) -> tuple[np.ndarray, np.ndarray]:
+        """(frame indices (M,), camera poses (M, 4, 4)) of the tracked frames, with the keyframes' current poses."""
+        idx, poses = [], []
+        for i, f in enumerate(self.frames):
+            if f is None:
+                continue
+            idx.append(i)
+            poses.append(self.keyframes[f[0]].T_world @ f[1])
+        return np.array(idx, int), np.array(poses).reshape(-1, 4, 4)

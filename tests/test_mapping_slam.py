@@ -1,0 +1,118 @@
+"""The visual SLAM pieces: PnP on synthetic correspondences with a known pose, pose-graph loop closure on a synthetic
+loop, place recognition, tracking loss and bad input."""
+
+import numpy as np
+import pytest
+
+from irobotics.errors import DataError
+from irobotics.mapping.config import SlamConfig
+from irobotics.mapping.frontend import Features, RGBDSlam
+from irobotics.mapping.place_recognition import BinaryVocabulary, PlaceDatabase
+from irobotics.mapping.pose_graph import PoseGraph
+from irobotics.mapping.tf import camera_to_base, inverse, planar
+from irobotics.robots.diff_drive.camera import camera_mount, intrinsics_for
+
+CAM = intrinsics_for(640, 480)
+
+
+def _rot(axis, a):
+    c, s = np.cos(a), np.sin(a)
+    i, j = [(1, 2), (0, 2), (0, 1)][axis]
+    R = np.eye(3)
+    R[i, i], R[i, j], R[j, i], R[j, j] = c, -s, s, c
+    return R
+
+
+def _T(R, t):
+    T = np.eye(4)
+    T[:3, :3], T[:3, 3] = R, t
+    return T
+
+
+def test_pnp_recovers_a_known_pose_with_outliers():
+    rng = np.random.default_rng(0)
+    n = 300
+    pts = np.stack([rng.uniform(-2, 2, n), rng.uniform(-1, 1, n), rng.uniform(1.5, 5, n)], 1)  # reference frame
+    T_cur_ref = _T(_rot(1, 0.08) @ _rot(0, -0.03), [0.12, -0.02, 0.2])
+    pc = pts @ T_cur_ref[:3, :3].T + T_cur_ref[:3, 3]
+    uv = CAM.project(pc) + rng.normal(0, 0.3, (n, 2))
+    uv[:90] = rng.uniform([0, 0], [640, 480], (90, 2))  # 30 % outliers
+    desc = rng.integers(0, 256, (n, 32), dtype=np.uint8)
+    ref = Features(np.zeros((n, 2), np.float32), desc, pts)
+    cur = Features(uv.astype(np.float32), desc.copy(), np.full((n, 3), np.nan))
+    slam = RGBDSlam(CAM, SlamConfig())
+    r = slam.pnp(cur, ref)
+    assert r is not None and 190 <= r.inliers <= 215
+    err = inverse(T_cur_ref) @ r.T_cam_ref
+    assert np.linalg.norm(err[:3, 3]) < 5e-3
+    assert np.degrees(np.arccos(np.clip((np.trace(err[:3, :3]) - 1) / 2, -1, 1))) < 0.1
+
+
+def test_pose_graph_closes_a_synthetic_loop():
+    # a square loop of 40 poses; odometry edges carry a yaw bias of 0.5 deg per step, one loop edge is exact
+    n = 40
+    true = []
+    for k in range(n):
+        a = 2 * np.pi * k / n
+        true.append(_T(_rot(2, a + np.pi / 2), [4 * np.cos(a), 4 * np.sin(a), 0]))
+    g = PoseGraph()
+    drift = _rot(2, np.radians(0.5))
+    est = true[0].copy()
+    for k in range(n):
+        g.add_node(k, est)
+        if k + 1 < n:
+            rel = inverse(true[k]) @ true[k + 1]
+            rel_noisy = _T(rel[:3, :3] @ drift, rel[:3, 3])
+            g.add_edge(k, k + 1, rel_noisy, 0.01, 0.01)
+            est = est @ rel_noisy
+    before = np.linalg.norm(g.poses[n - 1][:3, 3] - true[n - 1][:3, 3])
+    g.add_edge(0, n - 1, inverse(true[0]) @ true[n - 1], 0.01, 0.01, robust=True)
+    g.optimize()
+    after = np.linalg.norm(g.poses[n - 1][:3, 3] - true[n - 1][:3, 3])
+    mid = np.linalg.norm(g.poses[n // 2][:3, 3] - true[n // 2][:3, 3])
+    assert before > 1.0 and after < 0.05 * before and mid < 0.5 * before
+
+
+def test_place_recognition_finds_the_same_place():
+    rng = np.random.default_rng(2)
+    places = [rng.integers(0, 256, (300, 32), dtype=np.uint8) for _ in range(6)]
+    voc = BinaryVocabulary(np.concatenate(places), 64)
+    db = PlaceDatabase(voc)
+    for k, d in enumerate(places):
+        db.add(k, d)
+    revisit = places[2].copy()
+    flips = rng.random(revisit.shape) < 0.02
+    revisit[flips] ^= 1  # a few bits differ
+    db.add(10, revisit)
+    best = db.query(10, max_key=5, top=1)
+    assert best[0][0] == 2
+
+
+def test_tracking_lost_is_reported_never_a_silent_jump():
+    rng = np.random.default_rng(3)
+    slam = RGBDSlam(intrinsics_for(320, 240), SlamConfig())
+    tex = rng.integers(0, 256, (240, 320, 3), dtype=np.uint8)
+    depth = np.full((240, 320), 2.0, np.float32)
+    first = slam.track(tex, depth)
+    assert first.status == "init"
+    blank = slam.track(np.full((240, 320, 3), 128, np.uint8), depth)  # no features
+    assert blank.status == "lost" and blank.T_world_cam is None
+    idx, poses = slam.trajectory()
+    assert idx.tolist() == [0] and slam.lost == 1
+    no_depth = slam.track(tex, np.zeros((240, 320), np.float32))  # all-invalid depth: nothing to track against
+    assert no_depth.status in ("lost", "ok", "relocalized")
+    with pytest.raises(DataError, match="differ in size"):
+        slam.track(tex, np.zeros((120, 160), np.float32))
+    with pytest.raises(DataError, match="camera"):
+        slam.track(np.zeros((120, 160, 3), np.uint8), np.zeros((120, 160), np.float32))
+
+
+def test_tf_step_camera_to_base():
+    T_bc = camera_mount(0.05, 0.3)
+    base = _T(_rot(2, 0.7), [1.0, 2.0, 0.0])
+    cam = base @ T_bc
+    np.testing.assert_allclose(camera_to_base(cam, T_bc), base, atol=1e-12)
+    np.testing.assert_allclose(planar(base), [1.0, 2.0, 0.7], atol=1e-12)
+    # the optical axis (z) of the camera is the base's forward axis (x): ROS's x forward, y left, z up
+    np.testing.assert_allclose(T_bc[:3, 2], [1, 0, 0], atol=1e-12)
+    np.testing.assert_allclose(T_bc[:3, 0], [0, -1, 0], atol=1e-12)
