@@ -20,6 +20,7 @@ LOADERS: dict[str, str] = {
     "fss_cnn": "irobotics.agents.fss_cnn.online:FSSCNNClassifier",
     "dialogue_intent": "irobotics.agents.dialogue_intent.model:IntentClassifier",
     "omni_residual": "irobotics.agents.residual.policy:ResidualPolicy",
+    "arm_residual": "irobotics.agents.residual.arm:ArmResidualPolicy",
     "style_judge": "irobotics.agents.style_transfer.textcnn:StyleJudge",
     "style_lm": "irobotics.agents.style_transfer.lm:LanguageModel",
     "style_transfer": "irobotics.agents.style_transfer.translator:StyleTranslator",

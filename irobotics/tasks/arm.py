@@ -1,14 +1,21 @@
 """HIWIN RA605 task (Tsai et al., iRobotics 2(3), 2019): evaluate the analytic controllers in MuJoCo.
 
-The controllers are analytic (PI kinematic impedance control, eqs. 23-31; compliance teaching, Section
-VI), so there is nothing to train: ``train`` runs ``evaluate``, and ``evaluate`` takes no
-checkpoints (``eval.checkpoint_kind: null``: giving one is an error). One deterministic episode per scenario (``cfg.eval.episodes`` is accepted but the
+The paper's controllers are analytic (PI kinematic impedance control, eqs. 23-31; compliance teaching, Section
+VI): for those experiments ``train`` runs ``evaluate``, which takes no checkpoint (``eval.checkpoint_kind: null``:
+giving one is an error). The residual experiments (``arm_residual_force`` / ``arm_residual_surface``, agent
+``sac_residual``, ``eval.checkpoint_kind: arm_residual``) train an SB3 SAC residual on the batched env under the
+mismatch protocol and evaluate it against the paper's controller and ``analytic_best`` on held-out conditions
+(:func:`evaluate_residual`). One deterministic episode per scenario (``cfg.eval.episodes`` is accepted but the
 physics has no randomness). Each run writes ``metrics.json``, ``report.md`` and PNG figures next to the
 paper's numbers (its figures are not in the text; Figs. 6, 7, 9 and 10-11 are described, and
 Section VII-A / VIII-A give the numbers quoted here).
 """
 
 from __future__ import annotations
+
+import logging
+import time
+from dataclasses import asdict, replace
 
 import numpy as np
 
@@ -19,12 +26,27 @@ from irobotics.evaluation import NO_CHECKPOINT, checkpoint_path, score_targets, 
 from irobotics.report import figure, line_plot, markdown_table, save_figure, targets_table
 from irobotics.run import Run
 
+log = logging.getLogger(__name__)
+RESIDUAL_KIND = "arm_residual"
+CONTROLLERS = ("paper", "analytic_best", "residual")
+# env fields that define the residual's observation and what its action adds to (checked against the checkpoint)
+INTERFACE_FIELDS = ("base", "observe_controller", "action_scale", "decimation", "fl_kp", "fl_ki", "fl_kd", "fl_adapt",
+                    "fl_forget", "fl_tare", "fl_tangential", "fl_deriv_tau", "tare_time", "target_force")
+
+
+def _is_residual(cfg: RunConfig) -> bool:
+    return cfg.eval.checkpoint_kind == RESIDUAL_KIND
+
 
 def train(cfg: RunConfig, run: Run) -> dict:
+    if _is_residual(cfg):
+        return train_residual(cfg, run)
     return evaluate(cfg, run)
 
 
 def evaluate(cfg: RunConfig, run: Run, checkpoint=None) -> dict:
+    if _is_residual(cfg):
+        return evaluate_residual(cfg, run, checkpoint)
     checkpoint_path(cfg, checkpoint)  # analytic: refuses a checkpoint
     env = cfg.env
     if isinstance(env, ArmForceConfig):
@@ -205,3 +227,182 @@ def _teaching(cfg: RunConfig, run: Run):
               "features observation.state/velocity/tcp/wrench and action = next joint target), replayed by the joint PID.", "",
               "Paper: Figs. 10-11 show the real arm moved 'by one finger' / 'by hand with very light force'; no numbers.", ""]
     return m, "\n".join(report)
+
+
+# -- learned residual under the mismatch protocol ----------------------------------------------------
+def _check_residual(cfg: RunConfig, need_agent: bool) -> None:
+    from irobotics.agents.residual.config import SACResidualConfig
+
+    if not isinstance(cfg.env, (ArmForceConfig, ArmSurfaceConfig)):
+        raise ConfigError(f"env: the arm residual needs env=arm_force or arm_surface, got {type(cfg.env).__name__}")
+    if need_agent and not isinstance(cfg.agent, SACResidualConfig):
+        raise ConfigError(f"agent: the arm residual trains sac_residual, got {type(cfg.agent).__name__}")
+    if cfg.env.base != "analytic_best" or not cfg.env.observe_controller:
+        raise ConfigError("env.base / env.observe_controller: the arm residual rides on analytic_best and observes it "
+                          f"(got base={cfg.env.base!r}, observe_controller={cfg.env.observe_controller})")
+
+
+def train_residual(cfg: RunConfig, run: Run) -> dict:
+    """SB3 SAC residual on ``agent.num_envs`` batched arms under random training conditions (run seed < 1e6)."""
+    from irobotics.agents.residual.arm import train_sac_arm
+    from irobotics.checkpoint import save_checkpoint
+    from irobotics.envs.arm.batch import ArmBatch
+    from irobotics.errors import CheckpointError
+
+    _check_residual(cfg, need_agent=True)
+    if cfg.resume and not run.state_dir.exists():
+        raise CheckpointError(f"resume: nothing to resume in {run.dir} (no {run.state_dir.name}/)")
+    env = replace(cfg.env, mismatch=True)
+    t0 = time.perf_counter()
+    pol, summ = train_sac_arm(env, cfg.agent, cfg.seed, progress=cfg.progress, log=run.scalar, state_dir=run.state_dir / "residual",
+                              log_every=cfg.logger.log_every, tb_dir=run.tb_dir("sac_residual"))
+    r = np.asarray(summ.pop("episode_returns"), float)
+    n = len(r) // cfg.agent.num_envs
+    summ["batch_mean_returns"] = r[: n * cfg.agent.num_envs].reshape(n, cfg.agent.num_envs).mean(1).round(4).tolist() if n else []
+    training = {"wall_s_total": time.perf_counter() - t0, "residual": summ}
+    log.info("trained the arm residual: %d steps in %.1f min", summ["timesteps"], summ["wall_s"] / 60)
+    config = {"experiment": cfg.experiment, "seed": cfg.seed, "env": asdict(cfg.env), "agent": asdict(cfg.agent),
+              "obs_dim": ArmBatch.obs_dim_of(cfg.env)}
+    save_checkpoint(run.checkpoint_dir, pol.state_dict("residual"), config, kind=RESIDUAL_KIND, experiment=cfg.experiment,
+                    step=summ["timesteps"], metrics={}, extra_meta={"training": training})
+    return evaluate_residual(cfg, run, checkpoint=run.checkpoint_dir)
+
+
+def _load_residual(cfg: RunConfig, checkpoint):
+    from irobotics.agents.loading import load_checkpoint
+    from irobotics.checkpoint import read_meta
+    from irobotics.errors import CheckpointError
+
+    path = checkpoint_path(cfg, checkpoint)
+    pol = load_checkpoint(path)
+    if pol.kind != RESIDUAL_KIND:
+        raise CheckpointError(f"{path}: a {pol.kind} checkpoint, this experiment evaluates {RESIDUAL_KIND}")
+    trained = pol.config.get("env") or {}
+    differ = [f"env.{k}={trained.get(k)!r} in training, {getattr(cfg.env, k)!r} here" for k in INTERFACE_FIELDS
+              if trained.get(k) != getattr(cfg.env, k)]
+    if trained.get("name") != cfg.env.name:
+        differ.insert(0, f"env {trained.get('name')!r} in training, {cfg.env.name!r} here")
+    if differ:
+        raise CheckpointError(f"{path}: the residual does not fit this env ({'; '.join(differ)}): evaluate it with the "
+                              "env settings it was trained with")
+    return pol, str(path), read_meta(path).get("training")
+
+
+def controller_runs(env_cfg, conditions, policy=None, record: bool = False) -> dict:
+    """Per-condition metrics of the paper's controller, analytic_best and (with a policy) the residual."""
+    from irobotics.envs.arm.rollout import rollout
+
+    runs = {"paper": rollout(replace(env_cfg, base="paper"), conditions, record=record),
+            "analytic_best": rollout(replace(env_cfg, base="analytic_best"), conditions, record=record)}
+    if policy is not None:
+        runs["residual"] = rollout(replace(env_cfg, base="analytic_best"), conditions, policy=policy.act, record=record)
+    return runs
+
+
+def evaluate_residual(cfg: RunConfig, run: Run, checkpoint=None) -> dict:
+    """Held-out conditions ``eval.seed`` (or ``eval.seed_base``) + i, i < ``eval.episodes``, for the three controllers."""
+    from irobotics.envs.arm import mismatch
+
+    _check_residual(cfg, need_agent=False)
+    policy, source, training = _load_residual(cfg, checkpoint)
+    seeds = cfg.eval.episode_seeds()
+    conds = mismatch.conditions_from_seeds(cfg.env, seeds)
+    t0 = time.perf_counter()
+    runs = controller_runs(cfg.env, conds, policy, record=True)
+    log.info("held-out evaluation: %d conditions x %d controllers in %.0f s", len(conds), len(runs), time.perf_counter() - t0)
+    surface = isinstance(cfg.env, ArmSurfaceConfig)
+    m: dict = {"experiment": cfg.experiment, "checkpoint": source, "conditions": len(seeds), "eval_seeds": [seeds[0], seeds[-1]]}
+    for name, r in runs.items():
+        failed = r["ik_failed"]
+        rmse = np.where(failed, np.inf, r["force_rmse_N"])
+        m[f"force_rmse_N.{name}"] = float(rmse.mean())
+        m[f"force_rmse_worst_N.{name}"] = float(rmse.max())
+        m[f"peak_force_N.{name}"] = float(r["peak_force_N"].max())
+        m[f"peak_force_mean_N.{name}"] = float(r["peak_force_N"].mean())
+        m[f"ik_failures.{name}"] = int(failed.sum())
+        if surface:
+            m[f"position_rmse_mm.{name}"] = float(np.where(failed, np.inf, r["position_rmse_mm"]).mean())
+    best = np.where(runs["analytic_best"]["ik_failed"], np.inf, runs["analytic_best"]["force_rmse_N"])
+    for name in ("analytic_best", "residual"):
+        m[f"force_rmse_reduction_vs_paper.{name}"] = 1.0 - m[f"force_rmse_N.{name}"] / m["force_rmse_N.paper"]
+    m["force_rmse_reduction_vs_analytic_best.residual"] = 1.0 - m["force_rmse_N.residual"] / m["force_rmse_N.analytic_best"]
+    ratio = np.where(runs["residual"]["ik_failed"], np.inf, runs["residual"]["force_rmse_N"]) / best
+    m["worst_condition_ratio.residual"] = float(ratio.max())
+    m["worst_condition_ratio.analytic_best_vs_paper"] = float((best / runs["paper"]["force_rmse_N"]).max())
+    if training:
+        m["training_wall_min"] = float(training.get("wall_s_total", float("nan"))) / 60
+        m["training_timesteps"] = int((training.get("residual") or {}).get("timesteps", 0))
+    rows = score_targets(m, cfg.eval.targets)
+    m["targets"] = targets_met(rows)
+    m["per_condition"] = {name: {k: np.asarray(r[k]).round(6).tolist() for k in ("force_rmse_N", "peak_force_N", "position_rmse_mm")
+                                 if k in r} for name, r in runs.items()}
+    m["condition_list"] = [c.as_dict() for c in conds]
+    run.write_metrics(m)
+    hardest = int(np.argmax(best))
+    _residual_figures(run.dir, cfg, runs, conds, hardest, surface)
+    run.write_report(_residual_report(cfg, m, runs, conds, hardest, rows, source, training, surface))
+    return m
+
+
+def _residual_figures(d, cfg, runs, conds, hardest: int, surface: bool) -> None:
+    names = list(runs)
+    keys = ["force_rmse_N", "peak_force_N"] + (["position_rmse_mm"] if surface else [])
+    fig, axs = figure(len(keys), 1, figsize=(10, 2.8 * len(keys)), dpi=110, sharex=True)
+    n = len(conds)
+    w = 0.8 / len(names)
+    for ax, k in zip(axs, keys):
+        for j, name in enumerate(names):
+            ax.bar(np.arange(n) + j * w, runs[name][k], w, label=name)
+        ax.set_ylabel(k)
+        ax.set_yscale("log" if k == "force_rmse_N" else "linear")
+        ax.grid(alpha=0.3, axis="y")
+    axs[0].legend(fontsize=8)
+    axs[0].set_title("held-out conditions: per-condition figures")
+    axs[-1].set_xlabel("held-out condition")
+    save_figure(fig, d / "per_condition.png")
+    t = runs["paper"]["t"]
+    series = {name: runs[name]["force"][:, hardest] for name in names}
+    c = conds[hardest]
+    line_plot(d / "hardest_force.png", t, series, title=f"hardest held-out condition {hardest}: K_e {c.stiffness:.0f} N/m, "
+              f"damping {c.damping:.0f} N s/m", xlabel="time (s)", ylabel="true contact force (N)",
+              hlines={f"target {cfg.env.target_force} N": cfg.env.target_force})
+    if surface:
+        line_plot(d / "hardest_position.png", t, {name: runs[name]["xy_error_mm"][:, hardest] for name in names},
+                  title=f"hardest held-out condition {hardest}: in-plane error", xlabel="time (s)", ylabel="mm")
+
+
+def _residual_report(cfg, m, runs, conds, hardest, rows, source, training, surface) -> str:
+    e = cfg.env
+    scen = "surface tracking" if surface else "force regulation"
+    L = [f"# {cfg.experiment}: RA605 {scen} under unknown contact: paper vs analytic_best vs learned residual", "",
+         f"Checkpoint: `{source}`. {m['conditions']} held-out mismatch conditions, seeds {m['eval_seeds'][0]}..{m['eval_seeds'][1]} "
+         f"(`eval.seed` / `eval.seed_base`), never used in training or in the gain search (dev seeds 500,000+). Each draws "
+         f"stiffness {e.mm_stiffness[0]:.0f}-{e.mm_stiffness[1]:.0f} N/m (log-uniform), damping x{e.mm_damping[0]}-{e.mm_damping[1]}, "
+         f"tilt <= {e.mm_tilt_deg} deg, offset +-{e.mm_offset_mm} mm, friction {e.mm_friction}, payload {e.mm_payload_kg} kg, "
+         f"F/T bias +-{e.mm_ft_bias_N} N and noise {e.mm_ft_noise_N} N, joint friction x{e.mm_joint_friction}. "
+         "The controllers are given the nominal values.", "",
+         "* paper: the PI kinematic impedance controller (eqs. 23-31) with the nominal model.",
+         f"* analytic_best: plus F/T tare in free air, RLS stiffness / surface estimate (adapt={e.fl_adapt}, forgetting "
+         f"{e.fl_forget} s) and a PID force loop on the impedance set-point (k_p={e.fl_kp}, k_i={e.fl_ki} /s, k_d={e.fl_kd} s, "
+         f"in-plane impedance factor {e.fl_tangential}); gains from the dev-seed grid of `benchmarks/arm_analytic_grid.py`.",
+         f"* residual: analytic_best plus the SAC residual on x_d (|offset| <= {e.action_scale * 1e3:.2g} mm per axis).", ""]
+    hdr = (["controller", "force RMSE (N)", "worst-condition RMSE (N)", "peak force (N)", "mean peak (N)"]
+           + (["position RMSE (mm)"] if surface else []) + ["IK failures"])
+    tab = [[n, m[f"force_rmse_N.{n}"], m[f"force_rmse_worst_N.{n}"], m[f"peak_force_N.{n}"], m[f"peak_force_mean_N.{n}"]]
+           + ([m[f"position_rmse_mm.{n}"]] if surface else []) + [m[f"ik_failures.{n}"]] for n in runs]
+    L += ["## Held-out comparison (means over the conditions)", "", markdown_table(hdr, tab), "",
+          f"Residual vs analytic_best: force RMSE reduction {m['force_rmse_reduction_vs_analytic_best.residual']:.1%}, worst "
+          f"condition ratio {m['worst_condition_ratio.residual']:.3f}; vs paper: {m['force_rmse_reduction_vs_paper.residual']:.1%} "
+          f"(analytic_best vs paper: {m['force_rmse_reduction_vs_paper.analytic_best']:.1%}).", "",
+          "## Targets", "", targets_table(rows), ""]
+    if training:
+        L += [f"Training: {training.get('wall_s_total', float('nan')) / 60:.1f} min, "
+              f"{(training.get('residual') or {}).get('timesteps')} transitions.", ""]
+    c = conds[hardest]
+    L += ["## Figures", "", "![per condition](per_condition.png)", "",
+          f"Hardest held-out condition (largest analytic_best force RMSE): {hardest}, stiffness {c.stiffness:.0f} N/m, damping "
+          f"{c.damping:.0f} N s/m, offset {c.offset * 1e3:.2f} mm, payload {c.payload:.2f} kg, F/T noise {c.ft_noise:.2f} N.", "",
+          "![hardest force](hardest_force.png)", ""]
+    if surface:
+        L += ["![hardest position](hardest_position.png)", ""]
+    return "\n".join(L)

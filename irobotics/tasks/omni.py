@@ -182,6 +182,11 @@ def _derived(metrics: dict, per: dict, ctrls: dict) -> dict:
             metrics[f"worst_condition_ratio.{sc}.{name}"] = float(r.max())
             if name == "smc_residual":
                 ratios[sc] = r
+    if "smc_prior" in ctrls and "smc_residual" in ctrls:  # the learned part against the analytic priors alone
+        for sc in SCENARIOS:
+            r = per[(sc, "smc_residual")]["ise"] / per[(sc, "smc_prior")]["ise"]
+            metrics[f"worst_condition_ratio_vs_prior.{sc}"] = float(r.max())
+            metrics[f"ise_reduction_vs_prior.{sc}"] = float(1 - metrics[f"ise.{sc}.smc_residual"] / metrics[f"ise.{sc}.smc_prior"])
     return ratios
 
 

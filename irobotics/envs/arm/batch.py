@@ -81,6 +81,10 @@ class ArmBatch:
         self.t = 0.0
         self.step_count = 0
 
+    @staticmethod
+    def obs_dim_of(config) -> int:
+        return OBS_DIM + (N_EXTRA_OBS if config.observe_controller else 0)
+
     # -- reference -----------------------------------------------------------------------------
     def _ref(self, t: float):
         """(x_r (3,), press progress s, circling)."""
@@ -97,8 +101,11 @@ class ArmBatch:
         return np.array([cx + c.radius * math.cos(ang), cy + c.radius * math.sin(ang), self.z_goal]), 1.0, True
 
     # -- episode -------------------------------------------------------------------------------
-    def reset(self, conditions: list | None = None) -> np.ndarray:
-        """Start an episode of every arm under ``conditions`` (n of them; None: the nominal one). Returns obs (n, D)."""
+    def reset(self, conditions: list | None = None, loop_gains: dict | None = None) -> np.ndarray:
+        """Start an episode of every arm under ``conditions`` (n of them; None: the nominal one). Returns obs (n, D).
+
+        ``loop_gains``: per-arm overrides of the analytic_best loop (keys kp, ki, kd, adapt, tangential; scalars or
+        (n,) arrays), for a gain search in one batch."""
         c = self.config
         if conditions is None:
             conditions = [mismatch.nominal(c)] * self.n
@@ -114,6 +121,9 @@ class ArmBatch:
         self.layer = ContactLayer(c, self.conditions, self.steps_per_episode * c.decimation + 1,
                                   tool_weight=self.params.tool_mass * self.params.gravity, c_f=self.c_f, K_nom=self.K_nom,
                                   z_contact=self.contact_z, z_goal=self.z_goal, t_press_end=self.t_press_end)
+        if loop_gains:
+            self.layer.set_gains(**loop_gains)
+        self.ik_failed = np.zeros(n, bool)
         self.imp_state = np.zeros((2, n, 3))
         self.xi_int = np.zeros((n, 3))
         self.xi = np.zeros((n, 3))
@@ -174,8 +184,7 @@ class ArmBatch:
         Td[:, 3, 3] = 1.0
         qb, valid = ra605.ik(Td, P)
         q_new, found = ra605.closest_branch(qb, valid, self.q_d, P)
-        if not found.all():
-            raise ra605.IKError(f"no valid IK branch for arms {np.flatnonzero(~found).tolist()}")
+        self.ik_failed |= ~found  # such an arm keeps its previous command (the single env raises IKError)
         self.q_d = q_new
         # joint PID with prefilter (eqs. 30-31), gravity feed-forward
         r_prev = self.r
@@ -215,7 +224,7 @@ class ArmBatch:
         fd = c.target_force
         tracking = c.reward_mode == "tracking"
         if tracking:
-            reward = -((f - self.layer.f_ref) / fd) ** 2 - c.reward_effort * np.sum(a**2, axis=1)
+            reward = -((f - self.layer.f_ref) / c.reward_force_N) ** 2 - c.reward_effort * np.sum(a**2, axis=1)
         if self.force:
             if not tracking:
                 reward = -np.abs(f - fd) / fd

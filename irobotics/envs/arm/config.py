@@ -80,9 +80,11 @@ class ContactCommon(ArmCommon):
     mm_joint_friction: list[float] = field(default_factory=lambda: [0.5, 2.0])
     # residual interface: observe_controller adds 6 values to the observation (tared force error / f_d, its
     # filtered derivative x 0.1 s / f_d, log(K_hat / K_nom), the force-loop correction (mm), x_d - x along z (mm),
-    # the reference force / f_d); reward "tracking": -((f - f_ref) / f_d)^2 - effort |a|^2 (f the true force)
+    # the reference force / f_d); reward "tracking": -((f - f_ref) / reward_force_N)^2 - effort |a|^2 (f the true
+    # force; surface: also -(in-plane error / 1 mm)^2 on the circle)
     observe_controller: bool = False
     reward_mode: str = "paper"  # paper | tracking
+    reward_force_N: float = 1.0
     reward_effort: float = 0.0
 
     def _check_contact(self) -> None:
@@ -103,6 +105,7 @@ class ContactCommon(ArmCommon):
         check(self.mm_ft_bias_N >= 0, "env.mm_ft_bias_N", f"must be >= 0, got {self.mm_ft_bias_N}")
         check(self.reward_mode in ("paper", "tracking"), "env.reward_mode", f"must be paper or tracking, got {self.reward_mode!r}")
         check(self.reward_effort >= 0, "env.reward_effort", f"must be >= 0, got {self.reward_effort}")
+        check(self.reward_force_N > 0, "env.reward_force_N", f"must be > 0, got {self.reward_force_N}")
 
 
 @dataclass

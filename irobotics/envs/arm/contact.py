@@ -36,6 +36,21 @@ class ContactLayer:
         self.goal_corr = np.zeros(n)
         self.f_meas = np.zeros((n, 3))
         self.f_ref = 0.0
+        self.tangential = np.full(n, float(cfg.fl_tangential))
+
+    _GAINS = ("kp", "ki", "kd", "adapt", "tangential")
+
+    def set_gains(self, **gains) -> None:
+        """Per-arm analytic_best settings (kp, ki, kd, adapt, tangential), scalars or (N,) arrays."""
+        for k, v in gains.items():
+            if k not in self._GAINS:
+                raise ValueError(f"loop_gains: unknown key {k!r} (known: {', '.join(self._GAINS)})")
+            dtype = bool if k == "adapt" else float
+            arr = np.broadcast_to(np.asarray(v, dtype), (self.n,)).copy()
+            if k == "tangential":
+                self.tangential = arr
+            else:
+                setattr(self.loop, k, arr)
 
     def sense(self, k: int, R, f_sensor) -> np.ndarray:
         """Force on the environment (N, 3), base frame, from the F/T force reading (N, 3) in the flange frame R
@@ -73,7 +88,7 @@ class ContactLayer:
         x_r = x_r.copy()
         x_r[:, 2] += dz + self.goal_corr * s
         f_imp = f.copy()
-        f_imp[:, :2] *= cfg.fl_tangential
+        f_imp[:, :2] *= self.tangential[:, None]
         return x_r, f_imp
 
     def extra_obs(self, x_d, x) -> np.ndarray:

@@ -173,7 +173,7 @@ class _ImpedanceEnv(_ArmEnv):
         c = self.config
         if c.reward_mode != "tracking":
             return None
-        return float(-((f - self.layer.f_ref) / c.target_force) ** 2 - c.reward_effort * float(np.sum(np.square(a))))
+        return float(-((f - self.layer.f_ref) / c.reward_force_N) ** 2 - c.reward_effort * float(np.sum(np.square(a))))
 
     def _target_depth(self, K_e: float) -> float:
         """Reference depth of x_r below the unloaded surface giving the target force at steady state:

@@ -1,0 +1,80 @@
+"""Gain search of the RA605 ``analytic_best`` controller on the dev mismatch conditions (seeds 500,000 + i).
+
+Every candidate of the grid runs on the same dev conditions in one :class:`~irobotics.envs.arm.batch.ArmBatch`;
+the score is the mean force RMSE over the conditions (surface: plus the mean in-plane position RMSE in mm, one
+newton weighed as one millimetre), an IK failure scores infinity. The held-out evaluation seeds are never used.
+Writes ``benchmarks/results/arm_analytic_grid_{force,surface}.json`` (every candidate and its score, the best first);
+the chosen gains are those of ``configs/experiment/arm_residual_*.yaml``.
+
+    python benchmarks/arm_analytic_grid.py --scenario force    # ~10 min on 2 cores
+    python benchmarks/arm_analytic_grid.py --scenario surface
+"""
+
+from __future__ import annotations
+
+import argparse
+import itertools
+import json
+import logging
+import time
+from pathlib import Path
+
+import numpy as np
+
+from irobotics.envs.arm import mismatch
+from irobotics.envs.arm.config import ArmForceConfig, ArmSurfaceConfig
+from irobotics.envs.arm.rollout import rollout
+
+log = logging.getLogger("arm_analytic_grid")
+OUT = Path(__file__).parent / "results"
+
+GRIDS = {
+    "force": dict(kp=[0.0, 0.3, 1.0], ki=[0.3, 0.6, 1.0, 3.0, 10.0], kd=[0.0, 0.02], adapt=[False, True], tangential=[1.0]),
+    "surface": dict(kp=[0.3, 1.0], ki=[0.3, 1.0], kd=[0.0], adapt=[False], tangential=[1.0, 0.3, 0.0]),
+}
+
+
+def search(scenario: str, n_dev: int = 8, dev_seed: int = mismatch.DEV_SEED_BASE) -> list[dict]:
+    cfg = (ArmForceConfig if scenario == "force" else ArmSurfaceConfig)(base="analytic_best")
+    grid = GRIDS[scenario]
+    cands = [dict(zip(grid, v)) for v in itertools.product(*grid.values())]
+    conds = mismatch.conditions_from_seeds(cfg, range(dev_seed, dev_seed + n_dev))
+    all_conds = conds * len(cands)
+    gains = {k: np.repeat([c[k] for c in cands], n_dev) for k in grid}
+    t0 = time.perf_counter()
+    m = rollout(cfg, all_conds, loop_gains=gains)
+    log.info("%d candidates x %d dev conditions in %.0f s", len(cands), n_dev, time.perf_counter() - t0)
+    rows = []
+    for i, c in enumerate(cands):
+        sl = slice(i * n_dev, (i + 1) * n_dev)
+        failed = bool(m["ik_failed"][sl].any())
+        rmse = float(m["force_rmse_N"][sl].mean())
+        row = {**c, "force_rmse_N": rmse, "worst_force_rmse_N": float(m["force_rmse_N"][sl].max()),
+               "peak_force_N": float(m["peak_force_N"][sl].max()), "ik_failed": failed}
+        score = rmse
+        if "position_rmse_mm" in m:
+            row["position_rmse_mm"] = float(m["position_rmse_mm"][sl].mean())
+            score += row["position_rmse_mm"]
+        row["score"] = float("inf") if failed or not np.isfinite(score) else score
+        rows.append(row)
+    return sorted(rows, key=lambda r: r["score"])
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--scenario", choices=sorted(GRIDS), default="force")
+    ap.add_argument("--dev", type=int, default=8, help="dev conditions per candidate")
+    args = ap.parse_args()
+    logging.basicConfig(level=logging.INFO, format="%(message)s")
+    rows = search(args.scenario, args.dev)
+    OUT.mkdir(exist_ok=True)
+    path = OUT / f"arm_analytic_grid_{args.scenario}.json"
+    path.write_text(json.dumps({"scenario": args.scenario, "dev_seeds": [mismatch.DEV_SEED_BASE, mismatch.DEV_SEED_BASE + args.dev - 1],
+                                "grid": GRIDS[args.scenario], "candidates": rows}, indent=1))
+    for r in rows[:8]:
+        log.info("%s", {k: (round(v, 4) if isinstance(v, float) else v) for k, v in r.items()})
+    log.info("wrote %s", path)
+
+
+if __name__ == "__main__":
+    main()

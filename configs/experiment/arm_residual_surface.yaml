@@ -1,0 +1,31 @@
+# @package _global_
+# RA605 circle on a compliant surface (Section VII-B) under contact the controller does not know (irobotics/envs/arm/mismatch.py): the
+# paper's PI kinematic impedance controller, analytic_best (tare + stiffness RLS + PID force loop on the set-point,
+# gains from benchmarks/arm_analytic_grid.py on dev seeds) and an SB3 SAC residual on x_d on top of analytic_best.
+defaults:
+  - override /env: arm_surface
+  - override /agent: sac_residual_arm
+
+experiment: arm_residual_surface
+task: arm
+num_threads: 1
+env:
+  base: analytic_best
+  observe_controller: true
+  reward_mode: tracking
+  reward_effort: 0.01
+  action_scale: 0.0005  # 0.5 mm per axis: at 20 kN/m that is 10 N, at 1 kN/m 0.5 N
+  fl_kp: 0.3
+  fl_ki: 3.0
+  fl_kd: 0.02
+  fl_adapt: true
+eval:
+  checkpoint_kind: arm_residual
+  episodes: 16
+  seed_base: 1000000
+  targets:
+    - {name: rmse_50pct_below_paper, metric: force_rmse_reduction_vs_paper.residual, op: ">=", value: 0.5}
+    - {name: rmse_20pct_below_analytic_best, metric: force_rmse_reduction_vs_analytic_best.residual, op: ">=", value: 0.2}
+    - {name: no_condition_5pct_worse, metric: worst_condition_ratio.residual, op: "<=", value: 1.05}
+    - {name: peak_no_higher, metric: peak_force_N.residual, op: "<=", ref: peak_force_N.analytic_best}
+    - {name: position_no_worse, metric: position_rmse_mm.residual, op: "<=", ref: position_rmse_mm.analytic_best}

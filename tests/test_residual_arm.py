@@ -1,0 +1,142 @@
+"""The RA605 learned residual: zero residual = analytic_best exactly, bounds, checkpoint round trip, bad input."""
+
+from dataclasses import asdict, replace
+
+import numpy as np
+import pytest
+import torch
+
+from irobotics.agents.residual.arm import KIND, ArmResidualPolicy, build_arm_actor
+from irobotics.envs.arm import mismatch
+from irobotics.envs.arm.batch import ArmBatch
+from irobotics.envs.arm.config import ArmForceConfig
+from irobotics.envs.arm.rollout import rollout
+
+CFG = ArmForceConfig(base="analytic_best", observe_controller=True, reward_mode="tracking", press_time=0.8, hold_before=0.5,
+                     hold_after=0.4, steady_window=0.4, action_scale=0.0005)
+
+
+def _policy(zero: bool, seed: int = 0) -> ArmResidualPolicy:
+    torch.manual_seed(seed)
+    actor = build_arm_actor([16, 16], ArmBatch.obs_dim_of(CFG))
+    if zero:  # mean head at zero: the deterministic action tanh(0) = 0
+        with torch.no_grad():
+            actor.mu.weight.zero_()
+            actor.mu.bias.zero_()
+    return ArmResidualPolicy(actor, "residual", {"agent": {"net_arch": [16, 16]}, "env": asdict(CFG), "obs_dim": 26})
+
+
+def _save(tmp_path, pol):
+    from irobotics.checkpoint import save_checkpoint
+
+    config = {"experiment": "t", "seed": 0, "env": asdict(CFG), "agent": {"net_arch": [16, 16]}, "obs_dim": 26}
+    return save_checkpoint(tmp_path / "ck", pol.state_dict("residual"), config, kind=KIND, experiment="t", step=1)
+
+
+def test_zero_residual_reproduces_analytic_best_exactly(tmp_path):
+    import irobotics
+
+    pol = irobotics.load_checkpoint(_save(tmp_path, _policy(zero=True)))
+    conds = mismatch.conditions_from_seeds(CFG, range(2))
+    a = rollout(CFG, conds, policy=None, record=True)
+    b = rollout(CFG, conds, policy=pol.act, record=True)
+    np.testing.assert_array_equal(a["force"], b["force"])
+    assert a["force"].max() > 1.0  # contact was made
+
+
+def test_residual_moves_x_d_by_exactly_its_bound():
+    conds = mismatch.conditions_from_seeds(CFG, [0])
+    outs = []
+    for a in (np.zeros((1, 3)), np.ones((1, 3))):
+        b = ArmBatch(CFG, 1)
+        b.reset(conds)
+        x_r, s, _ = b._ref(b.t)
+        outs.append(b._tick(x_r, s, a * CFG.action_scale).copy())
+    np.testing.assert_allclose(outs[1] - outs[0], CFG.action_scale, atol=1e-15)
+
+
+def test_checkpoint_round_trip_and_bad_observations(tmp_path):
+    import irobotics
+
+    pol = _policy(zero=False, seed=3)
+    loaded = irobotics.load_checkpoint(_save(tmp_path, pol))
+    assert isinstance(loaded, ArmResidualPolicy) and loaded.kind == KIND
+    obs = np.random.default_rng(0).normal(size=(5, 26)).astype(np.float32)
+    np.testing.assert_array_equal(pol.act(obs), loaded.act(obs))
+    out = loaded.act(obs * 100)
+    assert np.all(np.abs(out) <= 1.0)
+    assert loaded.act(obs[0]).shape == (3,)
+    for bad, match in [(np.zeros(20), "shape"), (np.full(26, np.nan), "NaN")]:
+        with pytest.raises(ValueError, match=match):
+            loaded.act(bad)
+
+
+def test_checkpoint_without_weights_is_refused(tmp_path):
+    import irobotics
+    from irobotics.checkpoint import save_checkpoint
+    from irobotics.errors import CheckpointError
+
+    path = save_checkpoint(tmp_path / "ck", {"other.w": torch.zeros(2)}, {"agent": {"net_arch": [16, 16]}, "env": asdict(CFG),
+                                                                          "obs_dim": 26}, kind=KIND, experiment="t", step=1)
+    with pytest.raises((CheckpointError, ValueError), match="residual"):
+        irobotics.load_checkpoint(path)
+
+
+def test_eval_refuses_a_residual_trained_for_another_interface(tmp_path):
+    from irobotics.errors import CheckpointError
+    from irobotics.tasks import arm
+
+    class Cfg:  # the minimal RunConfig surface _load_residual reads
+        env = replace(CFG, fl_ki=CFG.fl_ki + 1.0)
+        eval = type("E", (), {"checkpoint_kind": KIND})()
+        experiment = "t"
+
+    path = _save(tmp_path, _policy(zero=True))
+    with pytest.raises(CheckpointError, match="fl_ki"):
+        arm._load_residual(Cfg, path)
+
+
+@pytest.mark.slow
+def test_tiny_training_improves_on_its_untrained_start(one_torch_thread):
+    """An unmodelled 0.3 kg payload under the paper's controller leaves a steady force error of ~2 N; the residual
+    learns the x_d offset that removes most of it."""
+    from irobotics.agents.residual.arm import train_sac_arm
+    from irobotics.agents.residual.config import SACResidualConfig
+
+    fixed = dict(mm_stiffness=[5000.0, 5000.0], mm_damping=[1.0, 1.0], mm_tilt_deg=0.0, mm_offset_mm=0.0, mm_friction=[0.0, 0.0],
+                 mm_payload_kg=[0.3, 0.3], mm_ft_bias_N=0.0, mm_ft_noise_N=[0.0, 0.0], mm_joint_friction=[1.0, 1.0])
+    env = replace(CFG, base="paper", m_d=5.0, b_d=150.0, k_d=2000.0, action_scale=0.002, press_time=0.6, hold_after=0.6, steady_window=0.5,
+                  reward_effort=0.0, mismatch=True, **fixed)  # a light, stiff impedance: short press, x_d offsets matter
+    agent = SACResidualConfig(total_timesteps=3000, num_envs=4, learning_starts=300, batch_size=128, gradient_steps=2, lr=1e-3, ent_coef="0.005",
+                              net_arch=[32, 32], buffer_size=5000, train_rl_only=False, save_every=100_000, time_limit_min=5)
+
+    def score(pol):
+        cond = mismatch.conditions_from_seeds(env, [0])[0]
+        return float(rollout(env, [cond, cond], policy=pol.act)["force_rmse_N"].mean())
+
+    torch.manual_seed(0)
+    untrained = ArmResidualPolicy(build_arm_actor([32, 32], 26), "residual")
+    pol, summary = train_sac_arm(env, agent, seed=0, progress=False)
+    assert summary["timesteps"] >= 3000
+    before, after = score(untrained), score(pol)
+    assert before > 1.5  # the payload leaves a clear force error
+    assert after < 0.7 * before, (before, after)
+
+
+@pytest.mark.parametrize("config", ["train", "eval"])
+@pytest.mark.parametrize("experiment", ["arm_residual_force", "arm_residual_surface"])
+def test_residual_experiments_compose(config, experiment):
+    from hydra import compose, initialize_config_dir
+
+    from irobotics.agents.residual.config import SACResidualConfig
+    from irobotics.config import validate
+    from irobotics.schemas import register_all
+
+    from .conftest import ROOT
+
+    register_all()
+    with initialize_config_dir(str(ROOT / "configs"), version_base="1.3"):
+        cfg = validate(compose(config_name=config, overrides=[f"experiment={experiment}"]))
+    assert cfg.task == "arm" and isinstance(cfg.agent, SACResidualConfig)
+    assert cfg.env.base == "analytic_best" and cfg.env.observe_controller and cfg.eval.checkpoint_kind == KIND
+    assert cfg.eval.base_seed() >= 1_000_000  # held out: training and the gain search use seeds below
