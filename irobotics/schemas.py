@@ -13,6 +13,7 @@ from irobotics.agents.chitchat.config import ChitChatConfig
 from irobotics.agents.dqn.config import DuelingDQNConfig, SB3DQNConfig
 from irobotics.agents.fss_cnn.config import FSSCNNConfig
 from irobotics.agents.residual.config import SACResidualConfig
+from irobotics.agents.social.config import SocialDDQNConfig
 from irobotics.agents.style_transfer.config import CrossAlignedConfig, MaskInfillConfig, StyleEvaluatorsConfig
 from irobotics.agents.vqg.config import VQGConfig
 from irobotics.config import SCHEMAS, RunConfig, register_schema
@@ -22,11 +23,13 @@ from irobotics.envs.arm.config import ArmForceConfig, ArmSurfaceConfig, ArmTeach
 from irobotics.envs.homeostatic.config import HomeostaticConfig
 from irobotics.envs.house.config import HouseConfig
 from irobotics.envs.omni.config import OmniConfig
+from irobotics.envs.social.config import SocialRobotConfig
 from irobotics.estimation.config import EkfKittiConfig, EkfRouteConfig
 from irobotics.run import resolve_run_dir
 
 for _group, _name, _node in [
     ("env", "homeostatic", HomeostaticConfig),
+    ("env", "social_robot", SocialRobotConfig),
     ("env", "arm_force", ArmForceConfig),
     ("env", "arm_surface", ArmSurfaceConfig),
     ("env", "arm_teaching", ArmTeachingConfig),
@@ -43,6 +46,7 @@ for _group, _name, _node in [
     ("agent", "mask_infill", MaskInfillConfig),
     ("agent", "vqg", VQGConfig),
     ("agent", "chitchat", ChitChatConfig),
+    ("agent", "social_ddqn", SocialDDQNConfig),
     ("dataset", "digits", DigitsDataConfig),
     ("dataset", "terrain", TerrainDataConfig),
     ("dataset", "yelp", YelpDataConfig),

@@ -26,6 +26,7 @@ LOADERS: dict[str, str] = {
     "style_transfer": "irobotics.agents.style_transfer.translator:StyleTranslator",
     "vqg": "irobotics.agents.vqg.generator:QuestionGenerator",
     "chitchat": "irobotics.agents.chitchat.bot:ChitChat",
+    "social_robot_ddqn": "irobotics.agents.social.dqn:SocialDQNPolicy",
 }
 
 

@@ -21,6 +21,7 @@ TASKS: dict[str, str] = {
     "vqg": "irobotics.tasks.vqg",
     "ekf": "irobotics.tasks.ekf",
     "chitchat": "irobotics.tasks.chitchat",
+    "social": "irobotics.tasks.social",
 }
 
 
