@@ -3,12 +3,14 @@ Section III-B, eqs. 1-3): ORB features (OpenCV), frame-to-keyframe tracking by P
 relocalization, loop detection (:mod:`.place_recognition` + a geometric check) and pose-graph optimization
 (:mod:`.pose_graph`).
 
-Tracking. Every frame's ORB keypoints take the depth under them (kept within [depth_min, depth_max]; eq. 3's
-stereo coordinate is what an RGB-D camera provides this way). The frame's descriptors are matched to the
-current keyframe's (brute-force Hamming, Lowe's ratio test) and the keyframe's 3-D points with the frame's 2-D
-keypoints give the camera pose by PnP in RANSAC (OpenCV's AP3P minimal solver), refined on the inliers by
-Levenberg-Marquardt on the reprojection error (eq. 1 with the pinhole projection of eq. 2; a plain squared
-loss on the RANSAC inliers stands in for the Huber cost). A new keyframe is made when the inliers drop under
+Tracking. Every frame's ORB keypoints (spread over an 8 x 6 grid) take the depth under them (kept within
+[depth_min, depth_max]; eq. 3's stereo coordinate is what an RGB-D camera provides this way). As in ORB-SLAM2,
+the current keyframe's 3-D points are projected with the constant-velocity prediction of the pose and matched
+to the keypoints near their projection (search by projection), and the pose is refined from the prediction by
+Levenberg-Marquardt on the reprojection error of the inliers (motion-only BA, eq. 1 with eq. 2's projection; a
+shrinking inlier gate stands in for the Huber cost). Without a prediction or when that fails, the descriptors
+are matched brute force (Hamming, Lowe's ratio test) and the pose comes from PnP in RANSAC (OpenCV's AP3P
+minimal solver), refined the same way. A new keyframe is made when the inliers drop under
 ``kf_min_inliers`` or under ``kf_inlier_ratio`` of those of the first frame tracked against the keyframe, or
 the camera moved ``kf_translation`` m / turned ``kf_rotation_deg`` since the keyframe;
 it is linked in the pose graph to the keyframe it was tracked from and, by PnP, to the two before it.
@@ -31,6 +33,7 @@ from dataclasses import dataclass, field
 
 import cv2
 import numpy as np
+from scipy.spatial import cKDTree
 
 from irobotics.errors import DataError
 from irobotics.mapping.config import SlamConfig
@@ -40,6 +43,7 @@ from irobotics.mapping.tf import inverse
 from irobotics.robots.diff_drive.camera import CameraIntrinsics
 
 log = logging.getLogger(__name__)
+POPCOUNT = np.array([bin(i).count("1") for i in range(256)], dtype=np.uint8)
 
 
 @dataclass
@@ -47,6 +51,7 @@ class Features:
     kps: np.ndarray  # (N, 2) float32 pixel coordinates
     desc: np.ndarray  # (N, 32) uint8
     pts: np.ndarray  # (N, 3) optical-frame points (NaN without a valid depth)
+    tree: object = None  # k-d tree of the keypoints (built on first use)
 
     @property
     def has_depth(self) -> np.ndarray:
@@ -90,6 +95,8 @@ class RGBDSlam:
         self.graph = PoseGraph()
         self.frames: list[tuple[int, np.ndarray] | None] = []  # per frame: (keyframe, T_kf_cam) or None (lost)
         self.ref: int | None = None
+        self.last_T: np.ndarray | None = None  # last tracked camera pose and the motion since the frame before
+        self.velocity = np.eye(4)
         self.ref_inliers: int | None = None  # inliers of the first frame tracked against the current keyframe
         self.voc: BinaryVocabulary | None = None
         self.db: PlaceDatabase | None = None
@@ -152,6 +159,79 @@ class RGBDSlam:
                 ri.append(ridx[p[0].trainIdx])
         return np.array(ci, int), np.array(ri, int)
 
+    def match_projection(self, cur: Features, ref: Features, T_cam_ref: np.ndarray, radius: float,
+                         max_dist: int = 64, ratio: float = 0.9) -> tuple[np.ndarray, np.ndarray]:
+        """ORB-SLAM's search by projection: the reference's 3-D points, projected with a predicted pose, match the
+        frame's keypoints within ``radius`` px (smallest Hamming distance, under ``max_dist``, ``ratio`` to the second;
+        each keypoint used once)."""
+        ridx = np.nonzero(ref.has_depth)[0]
+        if len(ridx) == 0 or len(cur.kps) == 0:
+            return np.zeros(0, int), np.zeros(0, int)
+        pc = ref.pts[ridx] @ T_cam_ref[:3, :3].T + T_cam_ref[:3, 3]
+        front = pc[:, 2] > 0.1
+        ridx, pc = ridx[front], pc[front]
+        uv = self.cam.project(pc)
+        inside = (uv[:, 0] >= 0) & (uv[:, 0] < self.cam.width) & (uv[:, 1] >= 0) & (uv[:, 1] < self.cam.height)
+        ridx, uv = ridx[inside], uv[inside]
+        if len(ridx) == 0:
+            return np.zeros(0, int), np.zeros(0, int)
+        if cur.tree is None:
+            cur.tree = cKDTree(cur.kps)
+        lists = cur.tree.query_ball_point(uv, radius)
+        counts = np.fromiter((len(x) for x in lists), int, len(lists))
+        if counts.sum() == 0:
+            return np.zeros(0, int), np.zeros(0, int)
+        pi = np.repeat(np.arange(len(lists)), counts)
+        ci = np.fromiter((c for x in lists for c in x), int, counts.sum())
+        d = POPCOUNT[ref.desc[ridx[pi]] ^ cur.desc[ci]].sum(1).astype(np.int32)
+        order = np.lexsort((d, pi))
+        pi, ci, d = pi[order], ci[order], d[order]
+        first = np.ones(len(pi), bool)
+        first[1:] = pi[1:] != pi[:-1]
+        second = np.full(len(pi), 10_000)
+        nxt = np.nonzero(first)[0] + 1
+        has2 = (nxt < len(pi)) & ~np.isin(nxt, np.nonzero(first)[0])
+        second[np.nonzero(first)[0][has2]] = d[nxt[has2]]
+        keep = first & (d < max_dist) & (d < ratio * second)
+        pi, ci, d = pi[keep], ci[keep], d[keep]
+        o = np.lexsort((d, ci))  # one reference point per keypoint: the closest in descriptor space
+        pi, ci = pi[o], ci[o]
+        uniq = np.ones(len(ci), bool)
+        uniq[1:] = ci[1:] != ci[:-1]
+        return ci[uniq], ridx[pi[uniq]]
+
+    def refine(self, cur: Features, ref: Features, ci: np.ndarray, ri: np.ndarray, T_cam_ref: np.ndarray) -> PnPResult | None:
+        """Motion-only refinement from a predicted pose (no RANSAC): inliers within 3x the threshold, LM, then the
+        inliers within the threshold, LM again."""
+        if len(ci) < max(6, self.cfg.min_inliers):
+            return None
+        obj, img = ref.pts[ri].astype(np.float64), cur.kps[ci].astype(np.float64)
+        rvec = cv2.Rodrigues(T_cam_ref[:3, :3])[0]
+        tvec = T_cam_ref[:3, 3].reshape(3, 1).astype(np.float64)
+        for th in (3 * self.reproj, self.reproj, self.reproj):
+            proj, _ = cv2.projectPoints(obj, rvec, tvec, self.K, None)
+            inl = np.nonzero(np.linalg.norm(proj.reshape(-1, 2) - img, axis=1) < th)[0]
+            if len(inl) < 6:
+                return None
+            rvec, tvec = cv2.solvePnPRefineLM(obj[inl], img[inl], self.K, None, rvec, tvec)
+        proj, _ = cv2.projectPoints(obj, rvec, tvec, self.K, None)
+        inl = np.nonzero(np.linalg.norm(proj.reshape(-1, 2) - img, axis=1) < self.reproj)[0]
+        T = np.eye(4)
+        T[:3, :3] = cv2.Rodrigues(rvec)[0]
+        T[:3, 3] = tvec.ravel()
+        if not np.isfinite(T).all():
+            return None
+        return PnPResult(T, len(inl), ci[inl])
+
+    def track_guided(self, cur: Features, ref: Features, T_cam_ref_pred: np.ndarray) -> PnPResult | None:
+        radius = 15.0 * self.cam.width / 640.0
+        ci, ri = self.match_projection(cur, ref, T_cam_ref_pred, radius)
+        r = self.refine(cur, ref, ci, ri, T_cam_ref_pred)
+        if r is None or r.inliers < self.cfg.min_inliers:
+            ci, ri = self.match_projection(cur, ref, T_cam_ref_pred, 3 * radius)  # a wider window
+            r = self.refine(cur, ref, ci, ri, T_cam_ref_pred)
+        return r
+
     def pnp(self, cur: Features, ref: Features, guess: np.ndarray | None = None) -> PnPResult | None:
         ci, ri = self.match(cur, ref)
         if len(ci) < max(6, self.cfg.min_inliers):
@@ -197,7 +277,8 @@ class RGBDSlam:
         for other in (key - 2, key - 3):
             if other < 0 or other not in self.keyframes:
                 continue
-            r = self.pnp(feats, self.keyframes[other].feats)
+            ref = self.keyframes[other]
+            r = self.track_guided(feats, ref.feats, inverse(self.keyframes[key].T_world) @ ref.T_world)
             if r is not None and r.inliers >= c.min_inliers:
                 self.graph.add_edge(other, key, inverse(r.T_cam_ref), c.odom_sigma_t, c.odom_sigma_r)
 
@@ -247,15 +328,23 @@ class RGBDSlam:
                 return TrackResult("lost", None, 0, None)
             self.ref = self._add_keyframe(idx, feats, self.T0)
             self.frames.append((self.ref, np.eye(4)))
+            self.last_T = self.T0.copy()
             return TrackResult("init", self.T0.copy(), len(feats.kps), self.ref)
         kf = self.keyframes[self.ref]
-        r = self.pnp(feats, kf.feats) if len(feats.kps) >= c.min_inliers else None
+        r = None
+        if len(feats.kps) >= c.min_inliers:
+            if self.last_T is not None:  # constant-velocity prediction, matched by projection
+                pred = self.last_T @ self.velocity
+                r = self.track_guided(feats, kf.feats, inverse(pred) @ kf.T_world)
+            if r is None or r.inliers < c.min_inliers:
+                r = self.pnp(feats, kf.feats)
         status = "ok"
         if r is None or r.inliers < c.min_inliers:
             rel = self._relocalize(feats) if len(feats.kps) >= c.min_inliers else None
             if rel is None:
                 self.frames.append(None)
                 self.lost += 1
+                self.last_T = None
                 log.warning("frame %d: tracking lost (%d inliers)", idx, 0 if r is None else r.inliers)
                 return TrackResult("lost", None, 0 if r is None else r.inliers, None)
             self.ref, r = rel
@@ -265,6 +354,8 @@ class RGBDSlam:
             self.relocalized += 1
         T_kf_cam = inverse(r.T_cam_ref)
         T_world = kf.T_world @ T_kf_cam
+        self.velocity = inverse(self.last_T) @ T_world if self.last_T is not None else np.eye(4)
+        self.last_T = T_world
         moved = np.linalg.norm(T_kf_cam[:3, 3])
         turned = np.degrees(np.arccos(np.clip((np.trace(T_kf_cam[:3, :3]) - 1) / 2, -1, 1)))
         loop = None

@@ -1,8 +1,8 @@
 """Descriptor-based place recognition for loop detection: a bag of binary words (Galvez-Lopez and Tardos,
 DBoW2, the vocabulary ORB-SLAM2 uses, here flat and learnt on line).
 
-The vocabulary is k-means (OpenCV) on the bits of the ORB descriptors of the first keyframes of the run (no
-ground truth, no other data); a keyframe is the tf-idf weighted histogram of its descriptors' nearest words,
+The vocabulary is k-means (OpenCV) on the bits of up to ``sample`` ORB descriptors of the first keyframes of the
+run (no ground truth, no other data); a keyframe is the tf-idf weighted histogram of its descriptors' nearest words,
 L2-normalized; two keyframes score the cosine of their vectors. Candidates for a loop are the best-scoring
 keyframes at least ``min_gap`` keyframes older; the geometric check (PnP RANSAC) is done by the caller
 (:class:`irobotics.mapping.frontend.RGBDSlam`).
@@ -19,11 +19,14 @@ def unpack(desc: np.ndarray) -> np.ndarray:
 
 
 class BinaryVocabulary:
-    def __init__(self, descriptors: np.ndarray, words: int, seed: int = 0):
+    def __init__(self, descriptors: np.ndarray, words: int, seed: int = 0, sample: int = 6000):
+        rng = np.random.default_rng(seed)
+        if len(descriptors) > sample:
+            descriptors = descriptors[rng.choice(len(descriptors), sample, replace=False)]
         x = unpack(descriptors)
         k = min(words, len(x))
         cv2.setRNGSeed(seed)
-        crit = (cv2.TERM_CRITERIA_EPS + cv2.TERM_CRITERIA_MAX_ITER, 15, 0.5)
+        crit = (cv2.TERM_CRITERIA_EPS + cv2.TERM_CRITERIA_MAX_ITER, 10, 0.5)
         _, _, centers = cv2.kmeans(x, k, None, crit, 1, cv2.KMEANS_PP_CENTERS)
         self.centers = centers.astype(np.float32)
         self.c2 = (self.centers ** 2).sum(1)
