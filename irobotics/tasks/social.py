@@ -65,8 +65,11 @@ def train(cfg: RunConfig, run: Run) -> dict:
     env_cfg = cfg.env
     utterances = utterance_pool(env_cfg.utterance_split)
     cache_path = run.dir / CACHE_FILE
-    if cache_path.exists():
+    if cache_path.exists():  # a resumed run: the cache it trained on, if its models are still the same
         cache = ModelCache.load(cache_path)
+        if cache.meta.get("models") != model_fingerprints(env_cfg):
+            raise CheckpointError(f"resume: {cache_path} was made with other model checkpoints than env.*_checkpoint now name "
+                                  f"({cache.meta.get('models')} vs {model_fingerprints(env_cfg)})")
     else:
         models = load_social_models(env_cfg)
         cache = build_cache(models, env_cfg, range(env_cfg.scene_seed, env_cfg.scene_seed + env_cfg.n_scenes), utterances, progress=cfg.progress)

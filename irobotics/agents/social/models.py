@@ -30,7 +30,8 @@ def load_social_models(cfg: SocialRobotConfig, record: bool = False) -> SocialMo
 
 
 def model_fingerprints(cfg: SocialRobotConfig) -> dict[str, str]:
-    """The weights' SHA-256 of each model checkpoint (stored in the cache, checked when it is used)."""
+    """The weights' SHA-256 of each model checkpoint (stored in the cache's meta; a resumed training refuses a cache
+    whose models have changed since)."""
     out = {}
     for name in ("vqg_checkpoint", "chitchat_checkpoint", "translator_checkpoint", "judge_checkpoint"):
         meta = read_meta(repo_path(getattr(cfg, name)))
