@@ -110,3 +110,18 @@ def test_nan_rows_are_skipped_and_reacquire_takes_a_far_fix():
     assert e.rejected["gate"] == 2
     e.update_position(far, np.eye(3), gate=0.999, reacquire=np.array([True, False]))
     assert e.p[0, 0] > 90 and abs(e.p[1, 0]) < 1
+
+
+def test_joint_velocity_heading_update_matches_the_two_updates():
+    def make():
+        return ESKF(np.zeros((1, 3)), np.array([5.0, 0.3, 0.1]), so3_exp(np.array([0.05, -0.02, 0.4])), np.eye(20) * 0.01,
+                    vo_scale_rw=1e-3, gps_bias_rw=0.05, compass_bias_rw=1e-5)
+    a, b = make(), make()
+    z, cov = np.array([[5.1, 0.1, -0.05]]), np.diag([0.01, 0.02, 0.02])
+    a.update_velocity_heading(z, cov, np.array([0.42]), 0.05)
+    b.update_body_velocity(z, cov)
+    b.update_heading(np.array([0.42]), 0.05)
+    # the same information; the sequential form relinearizes the heading row after the velocity step
+    np.testing.assert_allclose(a.v, b.v, atol=1e-3)
+    np.testing.assert_allclose(a.P, b.P, atol=1e-4)
+    assert np.abs(a.v - make().v).max() > 1e-2  # the update moved the state

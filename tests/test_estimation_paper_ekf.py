@@ -97,8 +97,11 @@ def test_filterpy_oracle_gives_the_same_estimates():
         v, th, w = 0.5 + 0.1 * rng.standard_normal(), 0.3 + 0.05 * k + 0.1 * rng.standard_normal(), 0.05 + 0.01 * rng.standard_normal()
         ours.update_speed(np.array([v]), 0.1)
         ref.update(np.array([[v]]), lambda x: speed_jacobian(x[:, 0])[None], lambda x: np.array([[speed(x[:, 0])]]), R=np.array([[0.01]]))
-        ours.update_heading(np.array([th]), 0.05)
-        ours.update_yaw_rate(np.array([w]), 0.02)
+        if k % 2:
+            ours.update_heading_rate(np.array([th]), np.array([w]), 0.05, 0.02)
+        else:
+            ours.update_heading(np.array([th]), 0.05)
+            ours.update_yaw_rate(np.array([w]), 0.02)
         ref.update(np.array([[th], [w]]), lambda x: Himu, lambda x: Himu @ x, R=np.diag([0.05 ** 2, 0.02 ** 2]), residual=imu_residual)
         if k % 10 == 0:
             z = ours.x[0, :2] + rng.standard_normal(2) * 3
@@ -118,3 +121,19 @@ def test_bad_measurements_are_rejected_and_counted():
     assert np.all(np.isfinite(f.x)) and abs(f.x[0, 0]) < 10
     with pytest.raises(ConfigError, match="x0"):
         PaperEKF(np.zeros((1, 5)), np.eye(6))
+
+
+def test_one_run_path_equals_the_batched_path():
+    rng = np.random.default_rng(4)
+    x0 = np.array([[0.0, 0.0, 0.3, 0.5, 0.1, 0.05], [1.0, -1.0, -0.2, 0.4, 0.0, -0.1]])
+    both = PaperEKF(x0, np.eye(6))
+    one = PaperEKF(x0[1:], np.eye(6))
+    for k in range(100):
+        z = rng.standard_normal(4)
+        for f in (both, one):
+            f.predict(0.1)
+            f.update_speed(np.full(f.n, 0.5 + 0.1 * z[0]), 0.1)
+            f.update_heading_rate(np.full(f.n, 0.2 * z[1] + 3.1), np.full(f.n, 0.05 * z[2]), 0.05, 0.02)  # near +-pi
+            f.update_gps(np.full((f.n, 2), z[3]), 3.0)
+    np.testing.assert_allclose(one.x[0], both.x[1], atol=1e-10)
+    np.testing.assert_allclose(one.P[0], both.P[1], atol=1e-10)

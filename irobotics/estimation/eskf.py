@@ -52,22 +52,26 @@ def _chi2_cached(prob: float, dof: int) -> float:
 
 def skew(v: np.ndarray) -> np.ndarray:
     """[v]x for vectors (..., 3) -> (..., 3, 3)."""
-    o = np.zeros(v.shape[:-1] + (3, 3))
-    o[..., 0, 1], o[..., 0, 2] = -v[..., 2], v[..., 1]
-    o[..., 1, 0], o[..., 1, 2] = v[..., 2], -v[..., 0]
-    o[..., 2, 0], o[..., 2, 1] = -v[..., 1], v[..., 0]
-    return o
+    x, y, z = v[..., 0], v[..., 1], v[..., 2]
+    o = np.zeros(v.shape[:-1] + (9,))
+    o[..., 1], o[..., 2], o[..., 3], o[..., 5], o[..., 6], o[..., 7] = -z, y, z, -x, -y, x
+    return o.reshape(v.shape[:-1] + (3, 3))
 
 
 def so3_exp(phi: np.ndarray) -> np.ndarray:
-    """Rodrigues: rotation vectors (..., 3) -> rotation matrices (..., 3, 3)."""
-    th = np.linalg.norm(phi, axis=-1)[..., None, None]
-    K = skew(phi)
-    small = th < 1e-8
-    ths = np.where(small, 1.0, th)
-    a = np.where(small, 1.0 - th ** 2 / 6, np.sin(ths) / ths)
-    b = np.where(small, 0.5 - th ** 2 / 24, (1 - np.cos(ths)) / ths ** 2)
-    return np.eye(3) + a * K + b * (K @ K)
+    """Rodrigues: rotation vectors (..., 3) -> rotation matrices (..., 3, 3), ``I + a K + b K^2`` with
+    ``K^2 = phi phi^T - |phi|^2 I``; series for tiny angles."""
+    th2 = (phi * phi).sum(-1)[..., None, None]
+    if np.all(th2 > 1e-16):
+        th = np.sqrt(th2)
+        a, b = np.sin(th) / th, (1 - np.cos(th)) / th2
+    else:
+        small = th2 < 1e-16
+        th = np.sqrt(np.where(small, 1.0, th2))
+        a = np.where(small, 1.0 - th2 / 6, np.sin(th) / th)
+        b = np.where(small, 0.5 - th2 / 24, (1 - np.cos(th)) / (th * th))
+    K2 = phi[..., :, None] * phi[..., None, :] - th2 * _I3
+    return _I3 + a * skew(phi) + b * K2
 
 
 def yaw_of(R: np.ndarray) -> np.ndarray:
@@ -153,6 +157,7 @@ class ESKF:
         self._I = np.eye(N)
         self._pos_cols = np.r_[0:3] if self.GB is None else np.r_[0:3, self.GB]
         self._vel_cols = np.r_[3:9] if self.SC is None else np.r_[3:9, self.SC]
+        self._vh_cols = np.r_[3:9, [] if self.SC is None else [self.SC], [] if self.CB is None else [self.CB]].astype(int)
 
     @property
     def n(self) -> int:
@@ -201,6 +206,7 @@ class ESKF:
             self.P[:, 8, 8] += qs[:, 2]
 
     def _Qd(self, T: float) -> np.ndarray:
+        T = round(T, 6)
         Q = self._qcache.get(T)
         if Q is None:
             nz = self.noise
@@ -211,8 +217,8 @@ class ESKF:
             Q = np.diag(np.concatenate([q, np.asarray(extra, dtype=float) * T]))
             Q[P_, P_] = _I3 * nz.acc ** 2 * T ** 3 / 3  # position picks up the integrated velocity noise
             Q[P_, V_] = Q[V_, P_] = _I3 * nz.acc ** 2 * T ** 2 / 2
-            if len(self._qcache) < 64:
-                self._qcache[round(T, 6)] = Q
+            if len(self._qcache) < 256:
+                self._qcache[T] = Q
         return Q
 
     # -- updates ----------------------------------------------------------------------------------------------
@@ -308,3 +314,40 @@ class ESKF:
             cols = np.r_[6:9, self.CB]
         y = np.angle(np.exp(1j * (z[:, 0] - yaw_of(R) - self.cb)))[:, None]
         return self._update(np.where(ok[:, None], y, 0.0), H, np.array([[sigma * sigma]]), gate, ok, cols)
+
+    def update_velocity_heading(self, z_v: np.ndarray, cov_v: np.ndarray, z_yaw: np.ndarray, sigma_yaw: float,
+                                gate: float | None = None) -> np.ndarray:
+        """:meth:`update_body_velocity` and :meth:`update_heading` as one 4-row update (the same result: the two
+        noises are independent; one factorization instead of two)."""
+        zv = np.broadcast_to(np.asarray(z_v, dtype=float), (self.n, 3))
+        zy = np.broadcast_to(np.asarray(z_yaw, dtype=float), (self.n,))
+        ok_v, ok_y = np.isfinite(zv).all(1), np.isfinite(zy)
+        if not (ok_v.all() and ok_y.all()):  # a missing reading: the two updates one after the other
+            self.update_body_velocity(zv, cov_v, gate)
+            return self.update_heading(zy, sigma_yaw, gate)
+        R = self.R
+        Rt = np.swapaxes(R, 1, 2)
+        vb = np.einsum("nij,nj->ni", Rt, self.v)
+        cols = self._vh_cols
+        H = np.zeros((self.n, 4, len(cols)))
+        H[:, :3, 0:3] = Rt
+        H[:, :3, 3:6] = skew(vb)
+        h = vb.copy()
+        if self.SC is not None:
+            k = 1.0 + self.scale
+            h[:, 0] *= k
+            H[:, 0, :6] *= k[:, None]
+            H[:, 0, 6] = vb[:, 0]
+        pitch = -np.arcsin(np.clip(R[:, 2, 0], -1, 1))
+        roll = np.arctan2(R[:, 2, 1], R[:, 2, 2])
+        H[:, 3, 4], H[:, 3, 5] = np.sin(roll) / np.cos(pitch), np.cos(roll) / np.cos(pitch)
+        if self.CB is not None:
+            H[:, 3, -1] = 1.0
+        y = np.empty((self.n, 4))
+        y[:, :3] = zv - h
+        y[:, 3] = np.angle(np.exp(1j * (zy - yaw_of(R) - self.cb)))
+        Rm = np.zeros((4, 4))
+        Rm[:3, :3] = cov_v
+        Rm[3, 3] = sigma_yaw ** 2
+        out = self._update(y, H, Rm, gate, ok_v, cols)
+        return out

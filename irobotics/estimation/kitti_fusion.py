@@ -196,9 +196,10 @@ def run_eskf(drive: KittiDrive, sensors: Sensors, params: EskfParams = EskfParam
         if kind == 0:
             lat = pp.nhc_sigma ** 2 + (np.max(np.abs(sensors.yaw_rate[..., k])) * pp.lever_sigma) ** 2
             cov_vo[1, 1] = lat
-            f.update_body_velocity(sensors.vo.body_v[:, k], cov_vo, pp.vo_gate)
             if pp.heading_sigma is not None:
-                f.update_heading(sensors.heading[:, k], pp.heading_sigma)
+                f.update_velocity_heading(sensors.vo.body_v[:, k], cov_vo, sensors.heading[:, k], pp.heading_sigma, pp.vo_gate)
+            else:
+                f.update_body_velocity(sensors.vo.body_v[:, k], cov_vo, pp.vo_gate)
         else:
             z = fixes[:, k]
             have = np.isfinite(z).all(1)
@@ -261,8 +262,7 @@ def run_paper_ekf(drive: KittiDrive, sensors: Sensors, params: PaperEkfParams = 
             if params.use_vo:
                 f.update_speed(sensors.vo.speed[:, k], params.vo_sigma)
             if params.use_imu:
-                f.update_heading(sensors.heading[:, k], params.heading_sigma)
-                f.update_yaw_rate(sensors.yaw_rate[..., k], params.yaw_rate_sigma)
+                f.update_heading_rate(sensors.heading[:, k], sensors.yaw_rate[..., k], params.heading_sigma, params.yaw_rate_sigma)
         else:
             if params.use_gps:
                 z = fixes[:, k, :2]

@@ -33,6 +33,8 @@ measurement whose normalized innovation squared exceeds it is rejected too (robo
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from irobotics.errors import check
@@ -106,6 +108,33 @@ def motion_jacobian(s: np.ndarray, dt: float) -> np.ndarray:
     return G
 
 
+def _step1(s: list, dt: float) -> tuple[list, np.ndarray]:
+    """:func:`motion_model` and :func:`motion_jacobian` of one state, in scalar arithmetic."""
+    x, y, th, vx, vy, w = s
+    c, sn = math.cos(th), math.sin(th)
+    v = vx * c + vy * sn
+    vp = -vx * sn + vy * c
+    a = w * dt
+    if abs(a) < 1e-4:
+        f1, f2, d1, d2 = 1 - a * a / 6, a / 2 - a ** 3 / 24, -a / 3 + a ** 3 / 30, 0.5 - a * a / 8
+    else:
+        ca, sa = math.cos(a), math.sin(a)
+        f1, f2 = sa / a, (1 - ca) / a
+        d1, d2 = (a * ca - sa) / (a * a), (a * sa - (1 - ca)) / (a * a)
+    px, py = c * f1 - sn * f2, sn * f1 + c * f2
+    th1 = th + a
+    c1, s1 = math.cos(th1), math.sin(th1)
+    vdt = v * dt
+    G = np.array([
+        [1.0, 0.0, dt * (vp * px - v * py), dt * c * px, dt * sn * px, vdt * dt * (c * d1 - sn * d2)],
+        [0.0, 1.0, dt * (vp * py + v * px), dt * c * py, dt * sn * py, vdt * dt * (sn * d1 + c * d2)],
+        [0.0, 0.0, 1.0, 0.0, 0.0, dt],
+        [0.0, 0.0, vp * c1 - v * s1, c * c1, sn * c1, -v * s1 * dt],
+        [0.0, 0.0, vp * s1 + v * c1, c * s1, sn * s1, v * c1 * dt],
+        [0.0, 0.0, 0.0, 0.0, 0.0, 1.0]])
+    return [x + vdt * px, y + vdt * py, th1, v * c1, v * s1, w], G
+
+
 def speed(s: np.ndarray) -> np.ndarray:
     """h of the VO measurement: the speed along the heading."""
     return s[..., VX] * np.cos(s[..., TH]) + s[..., VY] * np.sin(s[..., TH])
@@ -119,6 +148,10 @@ def speed_jacobian(s: np.ndarray) -> np.ndarray:
     H[..., VX] = c
     H[..., VY] = sn
     return H
+
+
+def _first(a) -> float:
+    return a if isinstance(a, float) else float(np.asarray(a).reshape(-1)[0])
 
 
 def wrap(a):
@@ -157,6 +190,11 @@ class PaperEKF:
         """Eqs. (9)-(10) over ``dt`` seconds."""
         if dt <= 0:
             return
+        if self.n == 1:  # one run: the same model in scalar arithmetic (numpy's per-call cost dominates 6-vectors)
+            x, G = _step1(self.x[0].tolist(), float(dt))
+            self.x = np.array([x])
+            self.P = (G @ self.P[0] @ G.T + self.R_t * dt)[None]
+            return
         G = motion_jacobian(self.x, dt)
         self.x = motion_model(self.x, dt)
         self.P = G @ self.P @ np.swapaxes(G, -1, -2) + self.R_t * dt
@@ -164,6 +202,8 @@ class PaperEKF:
     def _scalar(self, z: np.ndarray, hx: np.ndarray, H: np.ndarray | int, r: float, angle: bool = False) -> np.ndarray:
         """One scalar measurement per run: eqs. (11)-(13). ``H`` is a row (n, 6) or the index of the measured
         component. Returns the normalized innovation squared (NaN where not applied)."""
+        if self.n == 1 and self.gate is None:
+            return self._scalar1(_first(z), _first(hx), H, r, angle)
         z = np.broadcast_to(np.asarray(z, dtype=float), (self.n,))
         ok = np.isfinite(z)
         self.rejected["nonfinite"] += int((~ok).sum())
@@ -190,10 +230,59 @@ class PaperEKF:
         self.P = self.P - K[:, :, None] * PH[:, None, :]
         return nis
 
+    def _scalar1(self, z: float, hx: float, H, r: float, angle: bool) -> np.ndarray:
+        """:meth:`_scalar` for one run without a gate (the same arithmetic on the 6x6 matrix)."""
+        if not math.isfinite(z):
+            self.rejected["nonfinite"] += 1
+            return np.array([np.nan])
+        P = self.P[0]
+        if isinstance(H, (int, np.integer)):
+            PH = P[:, H].copy()
+            S = float(PH[H]) + r
+        else:
+            h = H.reshape(6)
+            PH = P @ h
+            S = float(h @ PH) + r
+        y = z - hx
+        if angle:
+            y = math.pi - (math.pi - y) % (2 * math.pi)
+        K = PH * (1.0 / S)
+        self.x[0] += K * y
+        P -= K[:, None] * PH
+        self.accepted += 1
+        return np.array([y * y / S])
+
+    def _linear1(self, i: int, j: int, yi: float, yj: float, ri: float, rj: float) -> None:
+        """Joint update of the components ``i``, ``j`` of one run (equal to the two scalar updates: a linear ``h``)."""
+        P = self.P[0]
+        Pc = P[:, (i, j)]
+        a, b, d = Pc[i, 0] + ri, Pc[i, 1], Pc[j, 1] + rj
+        det = a * d - b * b
+        K = Pc @ np.array([[d, -b], [-b, a]]) * (1.0 / det)
+        self.x[0] += K @ np.array([yi, yj])
+        P -= K @ Pc.T
+        self.accepted += 2
+
+    def update_heading_rate(self, z_theta, z_omega, sigma_theta: float, sigma_omega: float) -> None:
+        """:meth:`update_heading` and :meth:`update_yaw_rate` together."""
+        if self.n == 1 and self.gate is None:
+            zt, zw = _first(z_theta), _first(z_omega)
+            if math.isfinite(zt) and math.isfinite(zw):
+                x = self.x[0]
+                yt = zt - float(x[TH])
+                yt = math.pi - (math.pi - yt) % (2 * math.pi)
+                self._linear1(TH, W, yt, zw - float(x[W]), sigma_theta ** 2, sigma_omega ** 2)
+                return
+        self.update_heading(z_theta, sigma_theta)
+        self.update_yaw_rate(z_omega, sigma_omega)
+
     def update_gps(self, z_xy: np.ndarray, sigma) -> None:
         """GPS position (n, 2) with standard deviation ``sigma`` (metres; scalar or (2,))."""
         z_xy = np.atleast_2d(np.asarray(z_xy, dtype=float))
         sx, sy = np.broadcast_to(np.asarray(sigma, dtype=float), (2,))
+        if self.n == 1 and self.gate is None and np.isfinite(z_xy).all():
+            self._linear1(X, Y, float(z_xy[0, 0] - self.x[0, X]), float(z_xy[0, 1] - self.x[0, Y]), sx * sx, sy * sy)
+            return
         bad = ~np.isfinite(z_xy).all(axis=1)  # a fix with a missing coordinate is dropped whole
         z_xy = np.where(bad[:, None], np.nan, z_xy)
         self._scalar(z_xy[:, 0], self.x[:, X], X, sx * sx)
@@ -210,4 +299,9 @@ class PaperEKF:
 
     def update_speed(self, z_v, sigma: float) -> None:
         """Visual odometry (or any odometry) speed in m/s."""
+        if self.n == 1 and self.gate is None:
+            _, _, th, vx, vy, _ = self.x[0].tolist()
+            c, sn = math.cos(th), math.sin(th)
+            self._scalar1(_first(z_v), vx * c + vy * sn, np.array([0.0, 0.0, -vx * sn + vy * c, c, sn, 0.0]), sigma * sigma, False)
+            return
         self._scalar(z_v, speed(self.x), speed_jacobian(self.x), sigma * sigma)

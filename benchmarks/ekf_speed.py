@@ -1,0 +1,130 @@
+"""Localization filter speed on the KITTI drive (Cai, Kao, Lin and beyond), ratios measured in one run.
+
+    nice -n 10 python benchmarks/ekf_speed.py [--repeats 3] [--mc-runs 100] [--mc-slice 60] [--out benchmarks/results/ekf_speed.json]
+
+(a) The whole log (471 s: 46,967 IMU samples, 4,679 VO frames with compass, 469 GPS fixes) through the ESKF, one
+seed, one thread (target <= 2 s). (b) The paper's EKF against FilterPy's ``ExtendedKalmanFilter`` (the same
+model, noise and event sequence; its predict_x overridden with eq. (2)-(7)) on the same data, one seed; the
+estimates are checked equal (target: ours >= 5x faster). (c) ``--mc-runs`` Monte Carlo seeds through the ESKF
+batched in one call against the same seeds one after the other, on the first ``--mc-slice`` seconds of the drive
+(target >= 20x). Times are the best of ``--repeats``.
+"""
+
+from __future__ import annotations
+
+import os
+
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+os.environ.setdefault("OMP_NUM_THREADS", "1")
+
+import argparse
+import platform
+import time
+
+import numpy as np
+from _common import write_result  # benchmarks/ is on sys.path when a script runs
+
+from irobotics.estimation import kitti_fusion as kf
+from irobotics.estimation.config import EkfKittiConfig
+from irobotics.estimation.paper_ekf import motion_jacobian, motion_model, speed, speed_jacobian, wrap
+from irobotics.tasks.ekf import kitti_setup
+
+
+def best(fn, repeats: int) -> float:
+    out = float("inf")
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        fn()
+        out = min(out, time.perf_counter() - t0)
+    return out
+
+
+def run_filterpy(drive, sensors, params):
+    """run_paper_ekf's event loop with FilterPy's ExtendedKalmanFilter (one run)."""
+    from filterpy.kalman import ExtendedKalmanFilter
+
+    class Paper(ExtendedKalmanFilter):
+        def predict_x(self, u=0):
+            self.x = motion_model(self.x[:, 0], self.dt).reshape(6, 1)
+
+    init = kf.initial_state(sensors, params.heading_sigma)
+    f = Paper(dim_x=6, dim_z=1)
+    f.x = np.array([init["p"][0, 0], init["p"][0, 1], init["yaw"][0], init["speed"][0] * np.cos(init["yaw"][0]),
+                    init["speed"][0] * np.sin(init["yaw"][0]), 0.0]).reshape(6, 1)
+    f.P = np.diag([9.0, 9.0, init["sigma_yaw"][0] ** 2, 1.0, 1.0, 0.01])
+    Rt = np.diag(params.R_t)
+    Hg = np.zeros((2, 6))
+    Hg[0, 0] = Hg[1, 1] = 1
+    Hi = np.zeros((2, 6))
+    Hi[0, 2] = Hi[1, 5] = 1
+    Ri = np.diag([params.heading_sigma ** 2, params.yaw_rate_sigma ** 2])
+    Rg = np.eye(2) * params.gps_sigma ** 2
+
+    def res(a, b):
+        r = a - b
+        r[0] = wrap(r[0])
+        return r
+
+    fixes, _ = kf._screened_fixes(sensors)
+    out = np.full((len(drive.gps_t), 2), np.nan)
+    out[kf.START] = f.x[:2, 0]
+    t_prev = drive.gps_t[kf.START]
+    for t, kind, k in kf._events(drive, sensors):
+        f.dt = t - t_prev
+        t_prev = t
+        f.F = motion_jacobian(f.x[:, 0], f.dt)
+        f.Q = Rt * f.dt
+        f.predict()
+        if kind == 0:
+            f.update(np.array([[sensors.vo.speed[0, k]]]), lambda x: speed_jacobian(x[:, 0])[None],
+                     lambda x: np.array([[speed(x[:, 0])]]), R=np.array([[params.vo_sigma ** 2]]))
+            f.update(np.array([[sensors.heading[0, k]], [sensors.yaw_rate[k]]]), lambda x: Hi, lambda x: Hi @ x, R=Ri, residual=res)
+        else:
+            z = fixes[0, k, :2]
+            if np.isfinite(z).all():
+                f.update(z.reshape(2, 1), lambda x: Hg, lambda x: Hg @ x, R=Rg)
+            out[k] = f.x[:2, 0]
+    return out
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--repeats", type=int, default=3)
+    ap.add_argument("--mc-runs", type=int, default=100)
+    ap.add_argument("--mc-slice", type=float, default=60.0)
+    ap.add_argument("--out", default="benchmarks/results/ekf_speed.json")
+    args = ap.parse_args()
+    env = EkfKittiConfig()
+    drive, sensors, eskf, paper, _ = kitti_setup(env, [1000000])
+    t_eskf = best(lambda: kf.run_eskf(drive, sensors, eskf), args.repeats)
+    ours = kf.run_paper_ekf(drive, sensors, paper)
+    ref = run_filterpy(drive, sensors, paper)
+    diff = float(np.nanmax(np.abs(ours.xyz[0, kf.START:, :2] - ref[kf.START:])))
+    t_paper = best(lambda: kf.run_paper_ekf(drive, sensors, paper), args.repeats)
+    t_fp = best(lambda: run_filterpy(drive, sensors, paper), args.repeats)
+    env_mc = EkfKittiConfig(drive_slice_s=args.mc_slice)
+    seeds = list(range(1000000, 1000000 + args.mc_runs))
+    d_mc, s_mc, e_mc, _, _ = kitti_setup(env_mc, seeds)
+    t_batched = best(lambda: kf.run_eskf(d_mc, s_mc, e_mc), args.repeats)
+    singles = [kitti_setup(env_mc, [s])[1] for s in seeds]
+    t0 = time.perf_counter()
+    for s1 in singles:
+        kf.run_eskf(d_mc, s1, e_mc)
+    t_seq = time.perf_counter() - t0
+    result = {
+        "machine": {"python": platform.python_version(), "processor": platform.processor() or platform.machine(),
+                    "cpus": os.cpu_count(), "load_avg_1min": os.getloadavg()[0]},
+        "eskf_whole_log_s": t_eskf, "eskf_target_s": 2.0, "eskf_met": t_eskf <= 2.0,
+        "paper_ekf_s": t_paper, "filterpy_ekf_s": t_fp, "paper_over_filterpy_speedup": t_fp / t_paper, "speedup_target": 5.0,
+        "paper_ekf_met": t_fp / t_paper >= 5.0, "paper_vs_filterpy_max_position_diff_m": diff,
+        "mc_runs": args.mc_runs, "mc_slice_s": args.mc_slice, "mc_batched_s": t_batched, "mc_sequential_s": t_seq,
+        "mc_speedup": t_seq / t_batched, "mc_target": 20.0, "mc_met": t_seq / t_batched >= 20.0,
+    }
+    print(f"ESKF whole log: {t_eskf:.2f} s (target <= 2 s); paper EKF {t_paper:.2f} s vs FilterPy {t_fp:.2f} s: "
+          f"{t_fp / t_paper:.1f}x (>= 5x; max difference {diff:.2e} m); {args.mc_runs} MC runs batched {t_batched:.2f} s vs "
+          f"sequential {t_seq:.2f} s: {t_seq / t_batched:.1f}x (>= 20x); load {os.getloadavg()[0]:.1f}")
+    write_result(args.out, result)
+
+
+if __name__ == "__main__":
+    main()
