@@ -317,6 +317,19 @@ def test_chitchat_turn_is_styled_in_the_mood(kb):
     assert t.category is None and t.to_dict()["mode"] == "chitchat"
 
 
+def test_a_sad_person_is_cheered_up_whatever_the_mood(kb):
+    """Wu et al. III-C: "if the human has negative emotion, the robot can speak in a more positive way"."""
+    for p, emotion in ((0.05, -1), (0.5, 0)):
+        r = Robot(stub_models(kb, sentiment=lambda t, p=p: np.array([p])), seed=1)
+        r.body.state.drives[:] = 0.95  # a needy robot: negative mood
+        t = r.say("the sky is grey")
+        assert t.mood == "negative" and t.emotion == emotion
+        assert t.style == ("positive" if emotion < 0 else "negative") and t.reply.startswith(t.style.capitalize())
+    r = Robot(stub_models(kb, sentiment=lambda t: np.array([0.05])), RobotConfig(cheer_up=False), seed=1)
+    r.body.state.drives[:] = 0.95
+    assert r.say("the sky is grey").style == "negative"
+
+
 def test_a_rewrite_without_words_is_not_said(kb):
     m = stub_models(kb)
     m.styler = lambda sentences, style: ["!" for _ in sentences]

@@ -115,7 +115,8 @@ def test_chitchat_reply_is_styled_and_the_mood_changes(server, browser, tmp_path
     drives_before = [b.get_attribute("aria-valuenow") for b in browser.find_elements(By.CSS_SELECTOR, "#drives .drive-bar")]
     li = send(browser, "hello robot, how are you today?")
     assert li.get_attribute("data-mode") == "chitchat" and li.get_attribute("data-style") in ("positive", "negative")
-    assert f"in a {li.get_attribute('data-style')} mood" in li.text and len(li.text.splitlines()[0]) > 0
+    mood = browser.find_element(By.ID, "mood").text
+    assert f"chit-chat · {li.get_attribute('data-style')} style · mood {mood}" in li.text and len(li.text.splitlines()[0]) > 0
     assert browser.find_element(By.ID, "mood").text in ("positive", "negative")
     if shutil.which("espeak-ng"):  # the page offers the spoken reply
         voice = li.find_element(By.CSS_SELECTOR, "button.voice")

@@ -7,8 +7,9 @@
     robot.say("what time is it?", mode="qa").reply
 
 The person chooses the kind of dialogue (``mode``, the touch-pad buttons of the paper): ``"chitchat"`` passes
-the text to the chit-chat model, whose answer the style-transfer model rewrites in the robot's mood (eq. 4) and
-:func:`pretty` writes as a person would;
+the text to the chit-chat model, whose answer the style-transfer model rewrites in the style of the robot's mood
+(eq. 4; a person in a negative emotion is cheered up with the positive style, the paper's rule, as in
+:func:`irobotics.envs.social.speech.intended_style`) and :func:`pretty` writes as a person would;
 ``"qa"`` passes it through category detection and keyword extraction to the QA functions
 (:mod:`irobotics.apps.qa`). Each turn is also a step of the robot's life (:class:`irobotics.apps.body.Body`):
 chatting with a person present, whose emotion (the sentiment of what they said, by the style judge) and
@@ -38,6 +39,7 @@ from irobotics.apps.knowledge import DEFAULT_DIR, KnowledgeBase
 from irobotics.apps.qa import FUNCTIONS, QABot, QAContext
 from irobotics.checkpoint import repo_path
 from irobotics.envs.homeostatic.config import ACTIONS
+from irobotics.envs.social.speech import intended_style
 from irobotics.errors import ConfigError
 
 log = logging.getLogger(__name__)
@@ -94,6 +96,7 @@ class RobotConfig:
     steps_per_turn: int = 3
     tick_seconds: float = 2.0
     emotion_margin: float = 0.2  # |P(positive) - 0.5| above this counts as a positive / negative emotion
+    cheer_up: bool = True  # a person in a negative emotion gets the positive style whatever the mood (the paper's rule)
 
     def __post_init__(self) -> None:
         from irobotics.errors import check
@@ -173,7 +176,7 @@ class Turn:
     text: str
     mode: str
     reply: str
-    style: str | None  # the style the reply was spoken in (chit-chat), None for QA answers
+    style: str | None  # the style the reply was spoken in (chit-chat; the mood's, or positive to cheer a sad person up)
     mood: str
     mood_value: float
     drives: dict[str, float]
@@ -273,13 +276,14 @@ class Robot:
             mood = self.body.mood
             turn_kw: dict[str, Any] = {}
             if mode == "chitchat":
+                style = intended_style(self.body.mood_value(), emotion, self.body.config.mood_eta, self.config.cheer_up)
                 with self.models.lock:
                     raw = self.models.chitchat.reply([text])[0]
-                    styled = self.models.styler([raw], mood)[0] if self.models.styler is not None else raw
+                    styled = self.models.styler([raw], style)[0] if self.models.styler is not None else raw
                 # a rewrite left without a single word (the translator can turn "hi" into "!") is not said
                 applied = bool(re.search(r"[A-Za-z]", styled))
                 reply = pretty(styled if applied else raw)
-                turn_kw = {"style": mood, "raw_reply": raw, "style_applied": applied}
+                turn_kw = {"style": style, "raw_reply": raw, "style_applied": applied}
             else:
                 self.context.mood = mood
                 with self.models.lock:

@@ -102,7 +102,7 @@
     $("send").disabled = false;
     if (t.error) { addMessage("error", t.error); return; }
     const meta = t.mode === "qa" ? ("QA · " + t.category.replace(/_/g, " ") + (t.offline ? " · offline" : "") +
-      (t.keywords && t.keywords.length ? " · keywords: " + t.keywords.join(", ") : "")) : ("chit-chat · in a " + t.style + " mood");
+      (t.keywords && t.keywords.length ? " · keywords: " + t.keywords.join(", ") : "")) : ("chit-chat · " + t.style + " style · mood " + t.mood);
     const li = addMessage("robot" + (t.offline ? " offline" : ""), t.reply, meta, (node) => {
       if (t.image) { const img = el("img"); img.src = t.image; img.alt = "the robot's photo"; node.appendChild(img); }
       if (t.audio) { const au = el("audio"); au.controls = true; au.src = t.audio; node.appendChild(au); }
