@@ -209,7 +209,7 @@ class Robot:
         self.body = Body(models.env_config, seed=self.seed)
         self.camera = Camera(models.vqg, seed=self.seed)
         self.qa = QABot(models.kb, models.classifier, self.config.providers)
-        self.policy_on = bool(self.config.policy_on)
+        self.policy_on = bool(self.config.policy_on) and models.policy is not None
         self.context = QAContext(camera=self.camera, seed=self.seed)
         if clock is not None:
             self.context.now = clock
