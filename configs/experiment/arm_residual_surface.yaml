@@ -15,10 +15,13 @@ env:
   reward_mode: tracking
   reward_effort: 0.01
   action_scale: 0.0005  # 0.5 mm per axis: at 20 kN/m that is 10 N, at 1 kN/m 0.5 N
+  # analytic_best: the best of 12 candidates on dev seeds 500,000-500,005 (benchmarks/arm_analytic_grid.py --scenario
+  # surface --dev 6; results/arm_analytic_grid_surface.json): force RMSE 0.636 N + position RMSE 1.888 mm on the dev set
   fl_kp: 0.3
-  fl_ki: 3.0
-  fl_kd: 0.02
-  fl_adapt: true
+  fl_ki: 1.0
+  fl_kd: 0.0
+  fl_adapt: false
+  fl_tangential: 0.3
 eval:
   checkpoint_kind: arm_residual
   episodes: 16

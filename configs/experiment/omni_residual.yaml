@@ -37,3 +37,10 @@ eval:
     - {name: residual_ise_reduction_ge_30pct.tracking, metric: ise_reduction.tracking.smc_residual, op: ">=", value: 0.30}
     - {name: residual_no_condition_5pct_worse.tracking, metric: worst_condition_ratio.tracking.smc_residual, op: "<=", value: 1.05}
     - {name: residual_chattering_le_smc.tracking, metric: chattering.tracking.smc_residual, op: "<=", ref: chattering.tracking.smc}
+    # the learned part against the analytic priors alone (smc_prior)
+    - {name: learned_ise_15pct_below_prior.regulation, metric: ise_reduction_vs_prior.regulation, op: ">=", value: 0.15}
+    - {name: learned_no_condition_5pct_worse_than_prior.regulation, metric: worst_condition_ratio_vs_prior.regulation, op: "<=", value: 1.05}
+    - {name: learned_chattering_le_prior.regulation, metric: chattering.regulation.smc_residual, op: "<=", ref: chattering.regulation.smc_prior}
+    - {name: learned_ise_15pct_below_prior.tracking, metric: ise_reduction_vs_prior.tracking, op: ">=", value: 0.15}
+    - {name: learned_no_condition_5pct_worse_than_prior.tracking, metric: worst_condition_ratio_vs_prior.tracking, op: "<=", value: 1.05}
+    - {name: learned_chattering_le_prior.tracking, metric: chattering.tracking.smc_residual, op: "<=", ref: chattering.tracking.smc_prior}
