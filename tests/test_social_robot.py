@@ -111,3 +111,17 @@ def test_gym_make_uses_the_published_cache():
         obs, r, term, trunc, info = env.step(5)
         seen.setdefault("reply", info["reply"])
     assert seen["question"] and seen["reply"] is not None
+
+
+def test_held_out_scenes_must_not_overlap_the_training_scenes():
+    from irobotics.config import EvalConfig, RunConfig
+    from irobotics.errors import ConfigError
+    from irobotics.tasks.social import eval_env_config
+
+    env = SocialRobotConfig()
+    cfg = RunConfig(experiment="social_robot_ddqn", task="social", env=env, eval=EvalConfig(seed_base=1_000_000))
+    held = eval_env_config(cfg)
+    assert held.scene_seed == 1_000_000 and held.utterance_split == "test" and held.cache is None
+    assert held.episode_steps == env.episode_steps and held.chat_positive_if_positive == env.chat_positive_if_positive
+    with pytest.raises(ConfigError, match="overlap the training scenes"):
+        eval_env_config(RunConfig(experiment="social_robot_ddqn", task="social", env=env, eval=EvalConfig(seed=env.scene_seed + 3)))
