@@ -47,3 +47,10 @@ def test_map_scores_tolerance_and_false_occupied():
     assert s["f1"] == 0.0 and s["free_false_occupied"] > 0.01
     blank = np.full_like(perfect, -1)
     assert map_scores(blank, occ_gt, surface, obstacle, interior)["recall"] == 0.0
+
+
+def test_ate_of_a_turn_on_the_spot():
+    gt = np.tile(np.eye(4), (10, 1, 1))
+    est = gt.copy()
+    est[:, 0, 3] = 0.1
+    assert ate_rmse(gt, est) == pytest.approx(0.0, abs=1e-9)  # no spread to align rotations: centroids only

@@ -35,7 +35,14 @@ def ate_rmse(gt: np.ndarray, est: np.ndarray, align: bool = True) -> float:
     ref = PoseTrajectory3D(poses_se3=list(gt), timestamps=t)
     e = PoseTrajectory3D(poses_se3=list(est), timestamps=t)
     if align:
-        e.align(ref, correct_scale=False)
+        from evo.core.geometry import GeometryException
+
+        try:
+            e.align(ref, correct_scale=False)
+        except GeometryException:  # positions without spread (a turn on the spot): align the centroids only
+            shift = np.eye(4)
+            shift[:3, 3] = ref.positions_xyz.mean(0) - e.positions_xyz.mean(0)
+            e.transform(shift)
     ape = metrics.APE(metrics.PoseRelation.translation_part)
     ape.process_data((ref, e))
     return float(ape.get_statistic(metrics.StatisticsType.rmse))

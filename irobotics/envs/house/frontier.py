@@ -2,7 +2,9 @@
 frontier -- a known free cell next to an unknown one -- along the shortest path through known free space kept
 ``clearance`` m away from obstacles (breadth-first wavefront on the grid), with a turn-then-drive controller on
 a look-ahead point of the path. Replans when the goal is reached or stops being a frontier, or every
-``replan_every`` steps; spins on the spot when no frontier is reachable."""
+``replan_every`` steps; spins on the spot when no frontier is reachable. A step that did not move the robot
+although it drove forward (a bump against something the map does not show yet) marks the spot ahead as blocked
+for the planner."""
 
 from __future__ import annotations
 
@@ -22,6 +24,9 @@ class FrontierExplorer:
         self.path: list[np.ndarray] = []
         self.goal: tuple[int, int] | None = None
         self.steps = 0
+        self.virtual: set[tuple[int, int]] = set()  # cells found blocked by bumping (obstacles the map lacks)
+        self.last_pose: np.ndarray | None = None
+        self.last_v = 0.0
 
     def _cell(self, xy):
         return int((xy[1] - self.origin[1]) / self.res), int((xy[0] - self.origin[0]) / self.res)
@@ -40,7 +45,10 @@ class FrontierExplorer:
 
     def plan(self, codes: np.ndarray, pose) -> None:
         yy, xx = np.mgrid[-self.clear_cells:self.clear_cells + 1, -self.clear_cells:self.clear_cells + 1]
-        blocked = ndimage.binary_dilation(codes == 2, structure=(xx ** 2 + yy ** 2) <= self.clear_cells ** 2)
+        occ = codes == 2
+        for c in self.virtual:
+            occ[c] = True
+        blocked = ndimage.binary_dilation(occ, structure=(xx ** 2 + yy ** 2) <= self.clear_cells ** 2)
         free = (codes == 1) & ~blocked
         start = self._cell(pose[:2])
         h, w = codes.shape
@@ -80,6 +88,17 @@ class FrontierExplorer:
     def act(self, obs: dict) -> np.ndarray:
         codes, pose = obs["map"], np.asarray(obs["pose"], dtype=float)
         self.steps += 1
+        if self.last_pose is not None and self.last_v > 0 and np.allclose(pose, self.last_pose, atol=1e-6):
+            # bumped into something the map does not show: remember the spot ahead and replan
+            ahead = pose[:2] + (self.clear_cells + 1) * self.res * np.array([np.cos(pose[2]), np.sin(pose[2])])
+            self.virtual.add(self._cell(ahead))
+            self.path = []
+        self.last_pose = pose.copy()
+        a = self._act(codes, pose)
+        self.last_v = float(a[0])
+        return a
+
+    def _act(self, codes: np.ndarray, pose: np.ndarray) -> np.ndarray:
         stale = self.goal is None or codes[self.goal] != 1 or not self.frontiers(codes)[self.goal]
         if stale or self.steps % self.replan_every == 0 or not self.path:
             self.plan(codes, pose)
