@@ -313,3 +313,19 @@ def test_storyboard_is_written(tmp_path):
     assert "what kind of place is this?" in page or "how many cats are there?" in page
     assert (tmp_path / "sb" / "drives_mood.png").stat().st_size > 1000
     assert list((tmp_path / "sb").glob("scene_*.png"))
+
+
+def test_make_vec_builds_the_batched_env():
+    import gymnasium
+
+    import irobotics.envs  # noqa: F401
+
+    vec = gymnasium.make_vec("irobotics/SocialRobot-v0", num_envs=3, vectorization_mode="vector_entry_point", max_episode_steps=50,
+                             models=stub_models(), utterances=UTTS, render_mode="rgb_array")
+    obs, info = vec.reset(seed=0)
+    assert obs.shape == (3, 11) and info["_mood"].all()
+    truncated = False
+    for _ in range(50):
+        obs, r, term, truncated, info = vec.step(np.full(3, 4))
+    assert truncated.all() and info["_question"].all()  # the registration's 50 steps end the episodes
+    assert vec.render().shape == (3, 64, 64, 3)

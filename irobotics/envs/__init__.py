@@ -18,7 +18,11 @@ _ENVS = {
     "irobotics/ArmCompliantTeaching-v0": dict(entry_point="irobotics.envs.arm.envs:ArmCompliantTeachingEnv", disable_env_checker=True),
     "irobotics/OmniResidual-v0": dict(entry_point="irobotics.envs.omni.envs:OmniResidualEnv", max_episode_steps=200),
     "irobotics/HouseExplore-v0": dict(entry_point="irobotics.envs.house.explore:HouseExploreEnv", max_episode_steps=1000),
-    "irobotics/SocialRobot-v0": dict(entry_point="irobotics.envs.social.env:SocialRobotEnv", max_episode_steps=1000),
+    "irobotics/SocialRobot-v0": dict(
+        entry_point="irobotics.envs.social.env:SocialRobotEnv",
+        vector_entry_point="irobotics.envs.social.env:SocialRobotVectorEnv",
+        max_episode_steps=1000,
+    ),
 }
 
 for _env_id, _spec in _ENVS.items():

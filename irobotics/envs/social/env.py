@@ -308,14 +308,18 @@ class SocialRobotVectorEnv(VectorEnv):
     """N social robots stepped together, auto-resetting in the same step (like ``HomeostaticVectorEnv``); the text
     of each robot is in ``info[key]`` (object arrays) with the mask ``info["_" + key]``."""
 
-    metadata = {"render_modes": [], "autoreset_mode": AutoresetMode.SAME_STEP}
+    metadata = {"render_modes": ["rgb_array"], "autoreset_mode": AutoresetMode.SAME_STEP}
 
     def __init__(self, num_envs: int = 1, config: SocialRobotConfig | dict | None = None, models: SocialModels | None = None,
-                 cache: ModelCache | None = None, utterances: list[str] | None = None, text: bool = True, **overrides: Any):
+                 cache: ModelCache | None = None, utterances: list[str] | None = None, text: bool = True, render_mode: str | None = None,
+                 max_episode_steps: int | None = None, **overrides: Any):
         if int(num_envs) < 1:
             raise ValueError(f"num_envs must be >= 1, got {num_envs}")
         self.num_envs = int(num_envs)
+        self.render_mode = check_render_mode(render_mode, "SocialRobot-v0 (vector)")
         self.config = make_config(config, **overrides)
+        if max_episode_steps is not None:  # the registration's TimeLimit (gymnasium.make_vec passes it): the shorter wins
+            self.config = replace(self.config, episode_steps=min(self.config.episode_steps, int(max_episode_steps)))
         self.core = SocialCore(self.num_envs, self.config, models, cache, utterances)
         self.text = text
         self.single_observation_space, self.single_action_space = OBSERVATION_SPACE, ACTION_SPACE
@@ -350,3 +354,9 @@ class SocialRobotVectorEnv(VectorEnv):
             self.core.reset(truncated)
             obs = np.where(truncated[:, None], self.core.observation(), obs)
         return obs, out["reward"], np.zeros(self.num_envs, bool), truncated, with_masks(info, self.num_envs)
+
+    def render(self):
+        """The scenes in front of the N cameras, ``(N, 64, 64, 3)``, with ``render_mode="rgb_array"``, else ``None``."""
+        if self.render_mode != "rgb_array":
+            return None
+        return np.stack([self.core.image(int(self.core.scene_seeds[i])) for i in self.core.scene])
