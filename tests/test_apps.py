@@ -295,6 +295,16 @@ def test_chat_turn_satisfies_social_interaction_and_mood_follows_eq4():
         a.step(7)
 
 
+def test_social_observation():
+    b = Body(seed=2)
+    b.chat_turn(-1, False)
+    obs = b.observation(11)
+    np.testing.assert_array_equal(obs[:9], b.observation())
+    assert obs[9] == 0.0 and obs[10] == float(b.mood == "positive") and obs.dtype == np.float32
+    with pytest.raises(ValueError, match="dim"):
+        b.observation(10)
+
+
 def test_describe_graph():
     g = SceneGraph("table", [ObjectGroup("cup", "blue", 1, "small", 1), ObjectGroup("apple", "red", 3, "large", 0)])
     assert describe_graph(g) == "I see a dining table with three red apples and a blue cup."
@@ -442,7 +452,7 @@ def test_robot_with_the_published_models():
     t2 = r.say("what is a robot?", mode="qa")
     expect = []
     for _ in range(4):
-        a = int(m.policy.act(twin.observation()))
+        a = int(m.policy.act(twin.observation(11)))
         expect.append(a)
         twin.step(a)
     from irobotics.envs.homeostatic.config import ACTIONS

@@ -45,8 +45,16 @@ class Body:
         self.steps = 0
         self.last_action: int | None = None
 
-    def observation(self) -> np.ndarray:
-        return observation(self.state, self.params)[0]
+    def observation(self, dim: int = 9) -> np.ndarray:
+        """The homeostatic observation (9: motivations, stimuli); with ``dim=11`` that of ``SocialRobot-v0``, which adds
+        the person's emotion ``(e + 1) / 2`` and the mood (1 positive)."""
+        obs = observation(self.state, self.params)[0]
+        if dim == 9:
+            return obs
+        if dim != 11:
+            raise ValueError(f"dim: a policy observes 9 (Homeostatic-v0) or 11 (SocialRobot-v0) values, got {dim}")
+        extra = np.array([(float(self.state.emotion[0]) + 1) / 2, float(self.mood == "positive")], np.float32)
+        return np.concatenate([obs, extra])
 
     def step(self, action: int) -> None:
         if not (isinstance(action, (int, np.integer)) and 0 <= int(action) < len(ACTIONS)):

@@ -14,8 +14,9 @@ the text to the chit-chat model, whose answer the style-transfer model rewrites 
 (:mod:`irobotics.apps.qa`). Each turn is also a step of the robot's life (:class:`irobotics.apps.body.Body`):
 chatting with a person present, whose emotion (the sentiment of what they said, by the style judge) and
 encouragement (praise of the robot, :data:`PRAISE`) move the mood. With the policy on, the published
-Dueling DQN acts ``steps_per_turn`` times between turns (and, in the web app, once every ``tick_seconds``);
-when it chooses *asking question*, the robot asks the VQG's question about its current camera frame.
+Dueling DQN (the social robot's, ``checkpoints/social_robot_ddqn``, trained in ``SocialRobot-v0``; the
+``Homeostatic-v0`` one, ``checkpoints/homeostatic_ddqn``, works too) acts ``steps_per_turn`` times between
+turns (and, in the web app, once every ``tick_seconds``); when it chooses *asking question*, the robot asks the VQG's question about its current camera frame.
 
 The models are shared by every session (:class:`Models`); a :class:`Robot` is one person's conversation.
 Any model can be replaced by an object with the same method (tests inject stubs): ``chitchat.reply(list[str])
@@ -29,7 +30,7 @@ import datetime as dt
 import logging
 import re
 import threading
-from dataclasses import asdict, dataclass, field
+from dataclasses import asdict, dataclass, field, fields
 from typing import Any, Callable, Mapping, Sequence
 
 import numpy as np
@@ -38,7 +39,7 @@ from irobotics.apps.body import ASKING, FINDING, Body, Camera
 from irobotics.apps.knowledge import DEFAULT_DIR, KnowledgeBase
 from irobotics.apps.qa import FUNCTIONS, QABot, QAContext
 from irobotics.checkpoint import repo_path
-from irobotics.envs.homeostatic.config import ACTIONS
+from irobotics.envs.homeostatic.config import ACTIONS, HomeostaticConfig
 from irobotics.envs.social.speech import intended_style
 from irobotics.errors import ConfigError
 
@@ -87,7 +88,7 @@ class RobotConfig:
 
     chitchat: str | None = "checkpoints/chitchat"  # None or missing: the corpus retrieval fallback
     style_transfer: str | None = "checkpoints/style_transfer"
-    policy: str | None = "checkpoints/homeostatic_ddqn"
+    policy: str | None = "checkpoints/social_robot_ddqn"  # or checkpoints/homeostatic_ddqn (9 inputs)
     vqg: str | None = "checkpoints/vqg"
     intent: str | None = "checkpoints/dialogue_intent"
     knowledge_base: str = DEFAULT_DIR
@@ -161,10 +162,11 @@ class Models:
         styler = TranslatorStyler(translator) if translator is not None else None
         sentiment = (lambda texts: translator.judge.proba(list(texts))) if translator is not None else None
         policy = _load(c.policy)
-        env_config = dict(policy.config.get("env") or {}) if policy is not None and hasattr(policy, "config") else None
-        if env_config is not None:
-            env_config.pop("name", None)
-            env_config = {"name": "homeostatic", **env_config}
+        env_config = None
+        if policy is not None and isinstance(getattr(policy, "config", None), dict):
+            # the homeostatic part of the policy's env (SocialRobot-v0 adds scene, user and model fields)
+            known = {f.name for f in fields(HomeostaticConfig)} - {"name"}
+            env_config = {k: v for k, v in (policy.config.get("env") or {}).items() if k in known}
         return cls(chit, styler, sentiment, policy, _load(c.vqg), _load(c.intent), KnowledgeBase.load(c.knowledge_base),
                    env_config, name)
 
@@ -210,6 +212,7 @@ class Robot:
         self.camera = Camera(models.vqg, seed=self.seed)
         self.qa = QABot(models.kb, models.classifier, self.config.providers)
         self.policy_on = bool(self.config.policy_on) and models.policy is not None
+        self.policy_obs_dim = int(getattr(models.policy, "obs_dim", 9))
         self.context = QAContext(camera=self.camera, seed=self.seed)
         if clock is not None:
             self.context.now = clock
@@ -236,7 +239,7 @@ class Robot:
         with self.lock:
             for _ in range(int(n)):
                 with self.models.lock:
-                    a = int(self.models.policy.act(self.body.observation()))
+                    a = int(self.models.policy.act(self.body.observation(self.policy_obs_dim)))
                 self.body.step(a)
                 out.append(ACTIONS[a])
                 if a == FINDING:
