@@ -40,8 +40,9 @@ def _plot(path: Path, trace: dict, eta: float) -> None:
 
 
 def write_storyboard(directory: str | Path, trace: dict, *, eta: float = 0.44, title: str = "SocialRobot-v0 episode",
-                     max_entries: int = 60) -> Path:
-    """Write the storyboard of one traced episode into ``directory``; returns the path of ``index.html``."""
+                     max_entries: int | None = None) -> Path:
+    """Write the storyboard of one traced episode into ``directory`` (every ask / chat step, or the first
+    ``max_entries``); returns the path of ``index.html``."""
     import cv2
 
     d = Path(directory)
@@ -51,7 +52,7 @@ def write_storyboard(directory: str | Path, trace: dict, *, eta: float = 0.44, t
     for t, (a, txt) in enumerate(zip(trace["action"], trace["text"])):
         if a not in (4, 5) or not txt:
             continue
-        if len(rows) >= max_entries:
+        if max_entries is not None and len(rows) >= max_entries:
             break
         seed = int(trace["scene_seed"][t])
         mood = trace["mood"][t]
