@@ -64,7 +64,7 @@ def test_a_broken_reference_is_caught(tmp_path):
     assert name not in _definitions(ROOT / path)
 
 
-PAPERS = re.compile(r"Wu et al|Tsai|Yu and Chen|Hwang|Wang et al|Cai")
+PAPERS = re.compile(r"Wu et al|Tsai|Yu and Chen|Hwang|Wang et al|Cai|Alban")
 EQUATION = re.compile(r"\beqs?\. ?\(?\d")
 
 
@@ -79,7 +79,7 @@ def test_modules_that_cite_equations_name_their_paper():
 
 
 # the last numbered equation of each implemented paper in the journal text (../shared/papers)
-LAST_EQUATION = {"Wu": 8, "Tsai": 41, "Yu & Chen": 31, "Hwang": 3, "Cai": 14}
+LAST_EQUATION = {"Wu": 8, "Tsai": 41, "Yu & Chen": 31, "Hwang": 3, "Cai": 14, "Alban": 11}
 
 
 def _covered(text: str) -> dict[str, set[int]]:

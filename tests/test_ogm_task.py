@@ -23,7 +23,8 @@ def _cfg(*overrides):
 
 def test_experiments_compose_and_bad_values_are_refused():
     cfg = _cfg("experiment=ogm_house")
-    assert cfg.task == "ogm" and cfg.env.image_width == 640 and cfg.eval.checkpoint_kind is None
+    assert cfg.task == "ogm" and cfg.env.image_width == 320 and cfg.eval.checkpoint_kind is None
+    assert _cfg("experiment=ogm_house_vga").env.image_width == 640
     assert {t.metric for t in cfg.eval.targets} >= {"ate_rmse_m.slam", "map_f1.slam", "obstacle_recall.slam"}
     assert _cfg("experiment=ogm_house_quick").env.image_width == 320
     with pytest.raises(ConfigError, match="env.image_width"):

@@ -1,7 +1,8 @@
 # @package _global_
 # 2-D occupancy-grid mapping from RGB-D in the MuJoCo house (Alban, Chen, Lin 2019): our visual SLAM with the
 # height-band projection against Open3D's odometry, ground-truth poses and the 2-D LIDAR, on the tour of the
-# held-out house eval.seed_base (or eval.seed). Analytic: no checkpoint.
+# held-out house eval.seed_base (or eval.seed). Analytic: no checkpoint. Frames at the camera's 320x240 mode
+# (ogm_house_vga: 640x480; the speed at 640x480 is benchmarks/ogm_speed.py's).
 defaults:
   - override /env: house
   - override /agent: null
@@ -10,8 +11,8 @@ experiment: ogm_house
 task: ogm
 num_threads: 1
 env:
-  image_width: 640
-  image_height: 480
+  image_width: 320
+  image_height: 240
 eval:
   checkpoint_kind: null
   episodes: 1

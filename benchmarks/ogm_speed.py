@@ -1,0 +1,98 @@
+"""Occupancy-grid mapping speed: tracking + mapping frames per second at 640x480 (target: >= 30 on 2 cores,
+rendering excluded), against Open3D's RGB-D odometry on the same frames.
+
+    nice -n 10 python benchmarks/ogm_speed.py [--frames 300] [--seed 5] [--threads 2] [--out benchmarks/results/ogm_speed.json]
+
+The first ``--frames`` frames of house ``--seed``'s tour are rendered once (cached like the evaluation's), read
+into memory, then timed in one process: (a) the SLAM front end alone (ORB, tracking, keyframes, loop detection,
+the final pose-graph optimization); (b) the pipeline -- the front end plus, per frame, the map creator's Table VI
+gate and, for the scans it passes, the height-band projection and the log-odds update at the estimated pose;
+(c) Open3D's compute_rgbd_odometry between consecutive frames (the odometry peer). OpenCV and Open3D get
+``--threads`` threads.
+"""
+
+from __future__ import annotations
+
+import os
+
+os.environ.setdefault("MUJOCO_GL", "osmesa")
+
+import argparse  # noqa: E402
+import platform  # noqa: E402
+import time  # noqa: E402
+
+import cv2  # noqa: E402
+import numpy as np  # noqa: E402
+from _common import write_result  # noqa: E402  (benchmarks/ is on sys.path when a script runs)
+
+from irobotics.envs.house.config import HouseConfig  # noqa: E402
+from irobotics.envs.house.ground_truth import ground_truth_grid  # noqa: E402
+from irobotics.envs.house.record import record_tour  # noqa: E402
+from irobotics.mapping.frontend import RGBDSlam  # noqa: E402
+from irobotics.mapping.grid import MapCreator, OccupancyGrid  # noqa: E402
+from irobotics.mapping.odometry_peer import Open3DOdometry  # noqa: E402
+from irobotics.mapping.scan import band_scan  # noqa: E402
+from irobotics.mapping.tf import camera_to_base, planar  # noqa: E402
+from irobotics.robots.diff_drive.camera import intrinsics_for  # noqa: E402
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--frames", type=int, default=300)
+    ap.add_argument("--seed", type=int, default=5)
+    ap.add_argument("--threads", type=int, default=2)
+    ap.add_argument("--cache-dir", default="runs/.cache/house")
+    ap.add_argument("--out", default="benchmarks/results/ogm_speed.json")
+    a = ap.parse_args()
+    cv2.setNumThreads(a.threads)
+    cfg = HouseConfig(image_width=640, image_height=480, max_frames=a.frames, cache_dir=a.cache_dir)
+    rec = record_tour(cfg, a.seed, progress=True)
+    cam = intrinsics_for(640, 480)
+    frames = [rec.sequence.frame(k) for k in range(len(rec.sequence))]
+    stamps = rec.sequence.stamps
+    gt = ground_truth_grid(rec.house)
+    T0 = rec.sequence.groundtruth[0]
+
+    t0 = time.perf_counter()
+    slam = RGBDSlam(cam, cfg.slam, T0)
+    for rgb, depth in frames:
+        slam.track(rgb, depth)
+    slam.finish()
+    front = time.perf_counter() - t0
+
+    t0 = time.perf_counter()
+    slam = RGBDSlam(cam, cfg.slam, T0)
+    grid = OccupancyGrid(gt.occupied.shape, gt.origin, cfg.grid)
+    mc = MapCreator(grid)
+    sc = cfg.scan
+    for k, (rgb, depth) in enumerate(frames):
+        r = slam.track(rgb, depth)
+        if r.T_world_cam is None:
+            continue
+        base = planar(camera_to_base(r.T_world_cam, rec.T_base_cam))
+        if mc.due(float(stamps[k]), base):
+            s = band_scan(depth, cam, r.T_world_cam, sc.band_z_min, sc.band_z_max, sc.range_min, sc.range_max, sc.band_stride, cam.width // 2)
+            mc.add(float(stamps[k]), base, s.sensor_xy, s.ends_xy, s.hit)
+    slam.finish()
+    pipeline = time.perf_counter() - t0
+
+    t0 = time.perf_counter()
+    odo = Open3DOdometry(cam, T0)
+    for rgb, depth in frames:
+        odo.track(rgb, depth)
+    peer = time.perf_counter() - t0
+    n = len(frames)
+    result = {
+        "frames": n, "resolution": "640x480", "house_seed": a.seed, "threads": a.threads, "cpu_count": os.cpu_count(),
+        "platform": platform.platform(), "keyframes": len(slam.keyframes), "scans_integrated": mc.integrated,
+        "fps_frontend": n / front, "fps_pipeline": n / pipeline, "fps_open3d_odometry": n / peer,
+        "pipeline_vs_open3d": (n / pipeline) / (n / peer), "target_fps_pipeline": 30.0, "met": n / pipeline >= 30.0,
+        "ms_per_frame_pipeline": 1000 * pipeline / n,
+    }
+    print({k: (round(v, 2) if isinstance(v, float) else v) for k, v in result.items()})
+    write_result(a.out, result)
+
+
+if __name__ == "__main__":
+    np.set_printoptions(precision=3)
+    main()
