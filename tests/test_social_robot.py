@@ -125,3 +125,12 @@ def test_held_out_scenes_must_not_overlap_the_training_scenes():
     assert held.episode_steps == env.episode_steps and held.chat_positive_if_positive == env.chat_positive_if_positive
     with pytest.raises(ConfigError, match="overlap the training scenes"):
         eval_env_config(RunConfig(experiment="social_robot_ddqn", task="social", env=env, eval=EvalConfig(seed=env.scene_seed + 3)))
+
+
+def test_published_cache_matches_the_published_models(tmp_path):
+    if not (PUBLISHED / "model_cache.json").exists():
+        pytest.skip("checkpoints/social_robot_ddqn not published")
+    cache = ModelCache.load(PUBLISHED / "model_cache.json")
+    assert cache.stale_models() == []
+    cache.meta["models"]["vqg_checkpoint"] = "0" * 64  # as if the VQG had been retrained since
+    assert cache.stale_models() == ["vqg_checkpoint=checkpoints/vqg"]

@@ -32,6 +32,7 @@ emotion ``(e + 1) / 2`` (0 negative, 0.5 neutral or nobody there, 1 positive) an
 
 from __future__ import annotations
 
+import logging
 from dataclasses import fields, replace
 from typing import Any
 
@@ -65,6 +66,7 @@ from irobotics.envs.social.speech import intended_style
 from irobotics.envs.social.user import answer
 from irobotics.rng import mix64, seed_to_key, uniforms
 
+log = logging.getLogger(__name__)
 ASK, CHAT = 4, 5
 CURIOSITY = 5  # NCur
 OBS_DIM = 11
@@ -124,6 +126,10 @@ class SocialCore:
 
                 cache = ModelCache.load(repo_path(config.cache))
             cache.check_covers(self.scene_seeds, config.question_draws, self.utterances)
+            stale = cache.stale_models()
+            if stale:
+                log.warning("SocialRobot: the model cache was made with other weights than %s now hold; rebuild it "
+                            "(irobotics.agents.social.build_cache) to use the current models", ", ".join(stale))
         self.models, self.cache = models, cache
         self.oracle = models if models is not None else cache
         self.scene = np.zeros(self.n, np.int64)  # index into scene_seeds

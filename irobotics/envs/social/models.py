@@ -84,6 +84,21 @@ class ModelCache:
             raise DataError(f"model cache: utterance {utterance!r} is not cached (rebuild the cache for this env.utterance_split)")
         return e["raw"], e["styled"][style], e["judged"][style]
 
+    def stale_models(self) -> list[str]:
+        """The model checkpoints (``meta["checkpoints"]``) whose weights differ from those the cache was made with
+        (``meta["models"]``, their SHA-256), or that are gone; ``[]`` for a cache without that record."""
+        from irobotics.checkpoint import read_meta, repo_path
+
+        out = []
+        for name, path in (self.meta.get("checkpoints") or {}).items():
+            try:
+                sha = read_meta(repo_path(path))["sha256"]["model.safetensors"]
+            except Exception:  # noqa: BLE001 - a missing or unreadable checkpoint is reported as stale
+                sha = None
+            if sha != (self.meta.get("models") or {}).get(name):
+                out.append(f"{name}={path}")
+        return out
+
     def check_covers(self, scene_seeds: Sequence[int], draws: int, utterances: Sequence[str]) -> None:
         missing = [s for s in scene_seeds if int(s) not in self.scenes or len(self.scenes[int(s)]) < draws]
         if missing:
