@@ -82,3 +82,21 @@ def test_tum_refusals(tmp_path):
     (tmp_path / "g.txt").write_text("0 1 2 3 0 0 0 1\n1 nan 2 3 0 0 0 1\n")
     with pytest.raises(DataError, match="line 2"):
         read_trajectory(tmp_path / "g.txt")
+
+
+def test_octomap_of_a_wall(tmp_path):
+    from irobotics.mapping.octomap3d import build_octomap, save_octomap
+    from irobotics.robots.diff_drive.camera import intrinsics_for
+
+    cam = intrinsics_for(80, 60)
+
+    class Seq:  # one frame: a wall 2 m in front of the camera
+        def frame(self, k):
+            return np.zeros((60, 80, 3), np.uint8), np.full((60, 80), 2.0, np.float32)
+
+    tree = build_octomap(Seq(), cam, [0], [np.eye(4)], 0.05, every=1, stride=2)
+    assert tree.getNumLeafNodes() > 50
+    wall = tree.search(np.array([0.0, 0.0, 2.0]))
+    free = tree.search(np.array([0.0, 0.0, 1.0]))
+    assert tree.isNodeOccupied(wall) and not tree.isNodeOccupied(free)
+    assert save_octomap(tree, tmp_path / "m.bt").stat().st_size > 100

@@ -39,7 +39,7 @@ def test_evaluation_end_to_end(tmp_path):
     from irobotics.tasks import ogm
 
     cfg = _cfg("experiment=ogm_house", "env.image_width=320", "env.image_height=240", "env.max_frames=30",
-               f"env.cache_dir={tmp_path / 'cache'}", "progress=false", "eval.seed=3")
+               f"env.cache_dir={tmp_path / 'cache'}", "progress=false", "eval.seed=3", "env.octomap=true")
     run = Run(tmp_path / "run", {"experiment": "ogm_house"}, tensorboard=False)
     m = ogm.evaluate(cfg, run)
     for src in ("slam", "slam_no_loop", "open3d"):
@@ -50,9 +50,11 @@ def test_evaluation_end_to_end(tmp_path):
         assert (run.dir / f"map_{src}.pgm").is_file() and (run.dir / f"map_{src}.yaml").is_file()
     assert m["fps.pipeline"] > 0 and m["tracked_share.slam"] > 0.9
     assert m["ate_rmse_m.slam"] < 0.05  # 30 frames of the first turn on the spot
+    assert m["octomap_leaves.slam"] > 100 and (run.dir / "map_slam.bt").stat().st_size > 100
     for f in ("groundtruth.txt", "trajectory_slam.txt", "map_groundtruth.pgm", "report.md", "maps.png", "debug_image.png"):
         assert (run.dir / f).is_file(), f
     assert json.loads((run.dir / "metrics.json").read_text())["frames"] == 30
     # the cached rendering is reused: a second evaluation renders nothing and gives the same trajectory
+    cfg.env.octomap = False
     m2 = ogm.evaluate(cfg, Run(tmp_path / "run2", {"experiment": "ogm_house"}, tensorboard=False))
     assert m2["ate_rmse_m.slam"] == pytest.approx(m["ate_rmse_m.slam"])

@@ -147,6 +147,13 @@ def evaluate(cfg: RunConfig, run: Run, checkpoint=None) -> dict:
         metrics[f"free_false_occupied.{name}"] = s["free_false_occupied"]
         for k in ("precision", "recall", "f1_all", "recall_all", "obstacle_recall_all", "free_coverage"):
             metrics[f"map_{k}.{name}"] = s[k]
+    if env.octomap:
+        from irobotics.mapping.octomap3d import build_octomap, save_octomap
+
+        fi, T = trajectories["slam"]
+        tree = build_octomap(seq, cam, fi, T, env.grid.resolution)
+        save_octomap(tree, run.dir / "map_slam.bt")
+        metrics["octomap_leaves.slam"] = int(tree.getNumLeafNodes())
     gt_map = np.where(gt.occupied, 100, np.where(gt.interior, 0, -1)).astype(np.int8)
     save_map(run.dir / "map_groundtruth", gt_map, env.grid.resolution, (*origin, 0.0))
     metrics["fps.pipeline"] = sr.frames / max(sr.track_s + map_s, 1e-9)
