@@ -17,7 +17,8 @@ from irobotics.errors import ConfigError
 
 def _show(turn) -> str:
     extra = f"[{turn.category}{', offline' if turn.offline else ''}]" if turn.mode == "qa" else f"[{turn.style}]"
-    lines = [f"robot {extra}: {turn.reply}"]
+    lines = [f"(the robot acted: {', '.join(turn.actions)})"] if turn.actions else []
+    lines.append(f"robot {extra}: {turn.reply}")
     if turn.question:
         lines.append(f"robot asks: {turn.question}")
     if turn.wav:
