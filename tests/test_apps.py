@@ -492,3 +492,12 @@ def test_any_text_gets_an_answer(kb, classifier):
             continue
         t = r.say(text, mode="qa" if i % 2 else "chitchat")
         assert isinstance(t.reply, str) and t.reply and (t.category in FUNCTIONS_ALL if t.mode == "qa" else t.category is None)
+
+
+def test_qa_bot_detects_categories_as_evaluated(kb, classifier):
+    """The QA bot's own path (cue words, then the classifier) gives the published combined test accuracy."""
+    texts, labels = read_tsv("data/dialogue_intent/test.tsv")
+    bot = QABot(kb, classifier)
+    acc = np.mean([bot.question(t).category == y for t, y in zip(texts, labels)])
+    meta = json.loads((ROOT / "checkpoints/dialogue_intent/meta.json").read_text())
+    assert acc == pytest.approx(meta["metrics"]["test"]["combined"]) and acc >= 0.9
