@@ -7,7 +7,8 @@ seed, one thread (target <= 2 s). (b) The paper's EKF against FilterPy's ``Exten
 model, noise and event sequence; its predict_x overridden with eq. (2)-(7)) on the same data, one seed; the
 estimates are checked equal (target: ours >= 5x faster). (c) ``--mc-runs`` Monte Carlo seeds through the ESKF
 batched in one call against the same seeds one after the other, on the first ``--mc-slice`` seconds of the drive
-(target >= 20x). Times are the best of ``--repeats``.
+(target >= 20x). Times are the best of ``--repeats``, wall clock and the process's CPU time (the second is the
+one-core figure when other jobs share the machine).
 """
 
 from __future__ import annotations
@@ -29,13 +30,18 @@ from irobotics.estimation.config import EkfKittiConfig
 from irobotics.estimation.paper_ekf import motion_jacobian, motion_model, speed, speed_jacobian, wrap
 from irobotics.tasks.ekf import kitti_setup
 
+CPU = {}
 
-def best(fn, repeats: int) -> float:
-    out = float("inf")
+
+def best(fn, repeats: int, name: str = "") -> float:
+    """Best wall time of ``repeats`` calls; the best CPU time of this process (time.process_time: what one core
+    spends, less inflated than the wall time when other jobs share the cores) goes into ``CPU[name]``."""
+    out, cpu = float("inf"), float("inf")
     for _ in range(repeats):
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         fn()
-        out = min(out, time.perf_counter() - t0)
+        out, cpu = min(out, time.perf_counter() - t0), min(cpu, time.process_time() - c0)
+    CPU[name] = cpu
     return out
 
 
@@ -96,21 +102,21 @@ def main() -> None:
     args = ap.parse_args()
     env = EkfKittiConfig()
     drive, sensors, eskf, paper, _ = kitti_setup(env, [1000000])
-    t_eskf = best(lambda: kf.run_eskf(drive, sensors, eskf), args.repeats)
+    t_eskf = best(lambda: kf.run_eskf(drive, sensors, eskf), args.repeats, "eskf")
     ours = kf.run_paper_ekf(drive, sensors, paper)
     ref = run_filterpy(drive, sensors, paper)
     diff = float(np.nanmax(np.abs(ours.xyz[0, kf.START:, :2] - ref[kf.START:])))
-    t_paper = best(lambda: kf.run_paper_ekf(drive, sensors, paper), args.repeats)
-    t_fp = best(lambda: run_filterpy(drive, sensors, paper), args.repeats)
+    t_paper = best(lambda: kf.run_paper_ekf(drive, sensors, paper), args.repeats, "paper")
+    t_fp = best(lambda: run_filterpy(drive, sensors, paper), args.repeats, "filterpy")
     env_mc = EkfKittiConfig(drive_slice_s=args.mc_slice)
     seeds = list(range(1000000, 1000000 + args.mc_runs))
     d_mc, s_mc, e_mc, _, _ = kitti_setup(env_mc, seeds)
-    t_batched = best(lambda: kf.run_eskf(d_mc, s_mc, e_mc), args.repeats)
+    t_batched = best(lambda: kf.run_eskf(d_mc, s_mc, e_mc), args.repeats, "batched")
     singles = [kitti_setup(env_mc, [s])[1] for s in seeds]
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     for s1 in singles:
         kf.run_eskf(d_mc, s1, e_mc)
-    t_seq = time.perf_counter() - t0
+    t_seq, CPU["sequential"] = time.perf_counter() - t0, time.process_time() - c0
     result = {
         "machine": {"python": platform.python_version(), "processor": platform.processor() or platform.machine(),
                     "cpus": os.cpu_count(), "load_avg_1min": os.getloadavg()[0]},
@@ -119,10 +125,13 @@ def main() -> None:
         "paper_ekf_met": t_fp / t_paper >= 5.0, "paper_vs_filterpy_max_position_diff_m": diff,
         "mc_runs": args.mc_runs, "mc_slice_s": args.mc_slice, "mc_batched_s": t_batched, "mc_sequential_s": t_seq,
         "mc_speedup": t_seq / t_batched, "mc_target": 20.0, "mc_met": t_seq / t_batched >= 20.0,
+        "cpu_s": dict(CPU), "eskf_cpu_met": CPU["eskf"] <= 2.0,
+        "paper_over_filterpy_cpu_speedup": CPU["filterpy"] / CPU["paper"], "mc_cpu_speedup": CPU["sequential"] / CPU["batched"],
     }
     print(f"ESKF whole log: {t_eskf:.2f} s (target <= 2 s); paper EKF {t_paper:.2f} s vs FilterPy {t_fp:.2f} s: "
           f"{t_fp / t_paper:.1f}x (>= 5x; max difference {diff:.2e} m); {args.mc_runs} MC runs batched {t_batched:.2f} s vs "
-          f"sequential {t_seq:.2f} s: {t_seq / t_batched:.1f}x (>= 20x); load {os.getloadavg()[0]:.1f}")
+          f"sequential {t_seq:.2f} s: {t_seq / t_batched:.1f}x (>= 20x); load {os.getloadavg()[0]:.1f}; CPU seconds "
+          + ", ".join(f"{k} {v:.2f}" for k, v in CPU.items()))
     write_result(args.out, result)
 
 

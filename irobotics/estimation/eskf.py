@@ -17,7 +17,7 @@ local-error convention of sec. 7).
       d(dp)/dt = dv,   d(dv)/dt = -R [f - b_a]x dtheta - R db_a - R n_a,
       d(dtheta)/dt = -[w - b_g]x dtheta - db_g - n_g,   d(db_a)/dt = n_ba,   d(db_g)/dt = n_bg.
 
-* Updates (``P <- P - K S K^T``, symmetrized): GPS position (:meth:`ESKF.update_position`), VO body-frame velocity
+* Updates (``P <- P - K S K^T``; P is symmetrized at every propagation): GPS position (:meth:`ESKF.update_position`), VO body-frame velocity
   (:meth:`ESKF.update_body_velocity`: ``h = R^T v``, ``H = [0, R^T, [R^T v]x, 0, 0]``; the lateral and vertical
   components are the vehicle's non-holonomic constraint), compass heading (:meth:`ESKF.update_heading`, the
   paper's IMU heading). A measurement whose normalized innovation squared
@@ -153,7 +153,7 @@ class ESKF:
         self.g = np.array([0.0, 0.0, -gravity])
         self.rejected = {"nonfinite": 0, "gate": 0}
         self.accepted = 0
-        self._qcache: dict = {}
+        self._q123 = None
         self._I = np.eye(N)
         self._pos_cols = np.r_[0:3] if self.GB is None else np.r_[0:3, self.GB]
         self._vel_cols = np.r_[3:9] if self.SC is None else np.r_[3:9, self.SC]
@@ -198,7 +198,8 @@ class ESKF:
         FT[:, TH_, BG_] = -_I3 * T
         FT2 = FT @ FT
         Phi = self._I + FT + FT2 / 2 + FT2 @ FT / 6
-        self.P = Phi @ self.P @ np.swapaxes(Phi, 1, 2) + self._Qd(T)
+        P = Phi @ self.P @ np.swapaxes(Phi, 1, 2)
+        self.P = 0.5 * (P + np.swapaxes(P, 1, 2)) + self._Qd(T)
         if self.noise.gyro_scale > 0:
             qs = (self.noise.gyro_scale * wm) ** 2 * T
             self.P[:, 6, 6] += qs[:, 0]
@@ -206,20 +207,20 @@ class ESKF:
             self.P[:, 8, 8] += qs[:, 2]
 
     def _Qd(self, T: float) -> np.ndarray:
-        T = round(T, 6)
-        Q = self._qcache.get(T)
-        if Q is None:
+        """Discrete process noise of a block of ``T`` seconds: ``Q1 T + Q2 T^2 + Q3 T^3`` (the integrated
+        accelerometer noise adds the T^2 and T^3 position terms)."""
+        if self._q123 is None:
             nz = self.noise
-            q = np.concatenate([np.zeros(3), np.full(3, nz.acc ** 2), np.full(3, nz.gyro ** 2), np.full(3, nz.acc_bias ** 2),
-                                np.full(3, nz.gyro_bias ** 2)]) * T
             extra = (([self.vo_scale_rw ** 2] if self.SC is not None else []) + ([self.gps_bias_rw ** 2] * 3 if self.GB is not None else [])
                      + ([self.compass_bias_rw ** 2] if self.CB is not None else []))
-            Q = np.diag(np.concatenate([q, np.asarray(extra, dtype=float) * T]))
-            Q[P_, P_] = _I3 * nz.acc ** 2 * T ** 3 / 3  # position picks up the integrated velocity noise
-            Q[P_, V_] = Q[V_, P_] = _I3 * nz.acc ** 2 * T ** 2 / 2
-            if len(self._qcache) < 256:
-                self._qcache[T] = Q
-        return Q
+            q1 = np.concatenate([np.zeros(3), np.full(3, nz.acc ** 2), np.full(3, nz.gyro ** 2), np.full(3, nz.acc_bias ** 2),
+                                 np.full(3, nz.gyro_bias ** 2), np.asarray(extra, dtype=float)])
+            Q1, Q2, Q3 = np.diag(q1), np.zeros((self.dim, self.dim)), np.zeros((self.dim, self.dim))
+            Q2[P_, V_] = Q2[V_, P_] = _I3 * nz.acc ** 2 / 2
+            Q3[P_, P_] = _I3 * nz.acc ** 2 / 3
+            self._q123 = (Q1, Q2, Q3)
+        Q1, Q2, Q3 = self._q123
+        return Q1 * T + Q2 * (T * T) + Q3 * (T * T * T)
 
     # -- updates ----------------------------------------------------------------------------------------------
     def _update(self, y: np.ndarray, H: np.ndarray, Rm: np.ndarray, gate: float | None, ok: np.ndarray,
@@ -228,7 +229,8 @@ class ESKF:
         ``cols`` of the Jacobian, ``Rm`` (m, m). ``P = P - K S K^T`` (symmetrized). Returns the normalized
         innovation squared (NaN where not applied)."""
         m = y.shape[1]
-        y = np.where(ok[:, None], y, 0.0)
+        if not ok.all():
+            y = np.where(ok[:, None], y, 0.0)
         PHt = self.P[:, :, cols] @ np.swapaxes(H, 1, 2)  # (n, N, m)
         S = H @ PHt[:, cols, :] + Rm
         Sinv = np.linalg.inv(S)
@@ -244,8 +246,7 @@ class ESKF:
         K = PHt @ Sinv
         if not ok.all():
             K = np.where(ok[:, None, None], K, 0.0)
-        self.P = self.P - K @ np.swapaxes(PHt, 1, 2)
-        self.P = 0.5 * (self.P + np.swapaxes(self.P, 1, 2))
+        self.P = self.P - K @ np.swapaxes(PHt, 1, 2)  # symmetrized once per propagation
         self._inject((K @ y[..., None])[..., 0])
         return np.where(ok, nis, np.nan)
 
@@ -319,8 +320,8 @@ class ESKF:
                                 gate: float | None = None) -> np.ndarray:
         """:meth:`update_body_velocity` and :meth:`update_heading` as one 4-row update (the same result: the two
         noises are independent; one factorization instead of two)."""
-        zv = np.broadcast_to(np.asarray(z_v, dtype=float), (self.n, 3))
-        zy = np.broadcast_to(np.asarray(z_yaw, dtype=float), (self.n,))
+        zv = np.asarray(z_v, dtype=float).reshape(self.n, 3)
+        zy = np.asarray(z_yaw, dtype=float).reshape(self.n)
         ok_v, ok_y = np.isfinite(zv).all(1), np.isfinite(zy)
         if not (ok_v.all() and ok_y.all()):  # a missing reading: the two updates one after the other
             self.update_body_velocity(zv, cov_v, gate)

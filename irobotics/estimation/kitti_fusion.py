@@ -36,7 +36,6 @@ class Sensors:
     map_box: np.ndarray  # (2, 2) [[xmin, ymin], [xmax, ymax]]: fixes outside are rejected
     gps_model: GpsModel
     vo_model: VoModel
-    outside_map: np.ndarray = field(default=None)  # (n, M) fixes rejected as outside the map
 
     @property
     def n(self) -> int:
@@ -185,7 +184,6 @@ def run_eskf(drive: KittiDrive, sensors: Sensors, params: EskfParams = EskfParam
     cov_vo = np.diag([pp.vo_sigma ** 2, pp.nhc_sigma ** 2, pp.nhc_sigma ** 2])
     j = i0
     streak = np.zeros(n, dtype=int)  # GPS fixes rejected in a row, per run
-    streak_prev = streak.copy()
     reacquired = 0
     events = _events(drive, sensors)
     for t, kind, k in (progress(events) if progress else events):
@@ -205,12 +203,11 @@ def run_eskf(drive: KittiDrive, sensors: Sensors, params: EskfParams = EskfParam
             have = np.isfinite(z).all(1)
             if have.any():
                 f.rejected["nonfinite"] -= int((~have).sum())  # an outage is not a rejection
-                before = f.rejected["gate"]
-                nis = f.update_position(z, cov_gps, pp.gps_gate, reacquire=streak >= pp.gps_reacquire)
+                reacq = (streak >= pp.gps_reacquire) & have
+                nis = f.update_position(z, cov_gps, pp.gps_gate, reacquire=reacq)
                 nis_gps[:, k] = nis
+                reacquired += int(reacq.sum())
                 streak = np.where(have, np.where(np.isnan(nis), streak + 1, 0), streak)
-                reacquired += int((have & (streak == 0) & (streak_prev >= pp.gps_reacquire)).sum()) if f.rejected["gate"] >= before else 0
-                streak_prev = streak.copy()
             record(k)
     rej = dict(f.rejected)
     rej["outside_map"] = int(outside.sum())
