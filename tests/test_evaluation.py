@@ -51,7 +51,7 @@ def test_targets_against_values_and_other_metrics(caplog):
 def test_every_experiment_resolves_its_published_checkpoint_or_declares_none():
     for path in sorted((ROOT / "configs" / "experiment").glob("*.yaml")):
         cfg = config(path.stem)
-        if cfg.task == "arm" or path.stem == "omni_analytic":
+        if cfg.task in ("arm", "ekf") or path.stem == "omni_analytic":
             assert cfg.eval.checkpoint_kind is None and checkpoint_path(cfg) is None, path.stem
         elif path.stem != "style_evaluators":  # trains the two evaluators; its figures come from training
             assert checkpoint_path(cfg).resolve() == (ROOT / "checkpoints" / path.stem).resolve(), path.stem
