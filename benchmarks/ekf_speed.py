@@ -63,12 +63,12 @@ def run_filterpy(drive, sensors, params):
     Hg[0, 0] = Hg[1, 1] = 1
     Hi = np.zeros((2, 6))
     Hi[0, 2] = Hi[1, 5] = 1
-    Ri = np.diag([params.heading_sigma ** 2, params.yaw_rate_sigma ** 2])
+    Rvi = np.diag([params.vo_sigma ** 2, params.heading_sigma ** 2, params.yaw_rate_sigma ** 2])
     Rg = np.eye(2) * params.gps_sigma ** 2
 
-    def res(a, b):
+    def res3(a, b):
         r = a - b
-        r[0] = wrap(r[0])
+        r[1] = wrap(r[1])
         return r
 
     fixes, _ = kf._screened_fixes(sensors)
@@ -81,10 +81,10 @@ def run_filterpy(drive, sensors, params):
         f.F = motion_jacobian(f.x[:, 0], f.dt)
         f.Q = Rt * f.dt
         f.predict()
-        if kind == 0:
-            f.update(np.array([[sensors.vo.speed[0, k]]]), lambda x: speed_jacobian(x[:, 0])[None],
-                     lambda x: np.array([[speed(x[:, 0])]]), R=np.array([[params.vo_sigma ** 2]]))
-            f.update(np.array([[sensors.heading[0, k]], [sensors.yaw_rate[k]]]), lambda x: Hi, lambda x: Hi @ x, R=Ri, residual=res)
+        if kind == 0:  # VO speed, IMU heading and yaw rate in one update, as run_paper_ekf
+            z = np.array([[sensors.vo.speed[0, k]], [sensors.heading[0, k]], [sensors.yaw_rate[k]]])
+            f.update(z, lambda x: np.vstack([speed_jacobian(x[:, 0])[None], Hi]),
+                     lambda x: np.vstack([[[speed(x[:, 0])]], Hi @ x]), R=Rvi, residual=res3)
         else:
             z = fixes[0, k, :2]
             if np.isfinite(z).all():

@@ -137,3 +137,34 @@ def test_one_run_path_equals_the_batched_path():
             f.update_gps(np.full((f.n, 2), z[3]), 3.0)
     np.testing.assert_allclose(one.x[0], both.x[1], atol=1e-10)
     np.testing.assert_allclose(one.P[0], both.P[1], atol=1e-10)
+
+
+def test_joint_vo_imu_update_equals_filterpy_with_the_same_rows():
+    x0 = np.array([0.0, 0.0, 3.0, -0.5, 0.1, 0.05])
+    P0 = np.diag([4.0, 4.0, 0.1, 0.5, 0.5, 0.01])
+    ours = PaperEKF(x0[None], P0)
+    ref = _Oracle(x0, P0, np.diag(PAPER_R_T))
+    Himu = np.zeros((2, 6))
+    Himu[0, 2] = Himu[1, 5] = 1
+
+    def res(a, b):
+        r = a - b
+        r[1] = wrap(r[1])
+        return r
+
+    for k in range(50):
+        ours.predict(0.1)
+        ref.dt, ref.F, ref.Q = 0.1, motion_jacobian(ref.x[:, 0], 0.1), np.diag(PAPER_R_T) * 0.1
+        ref.predict()
+        z = np.array([0.5, -3.1 + 0.01 * k, 0.05])  # heading across +-pi
+        ours.update_vo_imu(z[:1], z[1:2], z[2:], 0.1, 0.05, 0.02)
+        ref.update(z.reshape(3, 1), lambda x: np.vstack([speed_jacobian(x[:, 0])[None], Himu]),
+                   lambda x: np.vstack([[[speed(x[:, 0])]], Himu @ x]), R=np.diag([0.01, 0.05 ** 2, 0.02 ** 2]), residual=res)
+        np.testing.assert_allclose(ours.x[0], ref.x[:, 0], atol=1e-9)
+        np.testing.assert_allclose(ours.P[0], ref.P, atol=1e-9)
+    both = PaperEKF(np.stack([x0, x0]), P0)  # the batched path (one reading at a time) agrees closely
+    one = PaperEKF(x0[None], P0)
+    for f in (both, one):
+        f.predict(0.1)
+        f.update_vo_imu(np.full(f.n, 0.5), np.full(f.n, 2.9), np.full(f.n, 0.05), 0.1, 0.05, 0.02)
+    np.testing.assert_allclose(both.x[0], one.x[0], atol=1e-3)

@@ -256,9 +256,12 @@ def run_paper_ekf(drive: KittiDrive, sensors: Sensors, params: PaperEkfParams = 
         f.predict(t - t_prev)
         t_prev = t
         if kind == 0:
-            if params.use_vo:
+            if params.use_vo and params.use_imu:
+                f.update_vo_imu(sensors.vo.speed[:, k], sensors.heading[:, k], sensors.yaw_rate[..., k], params.vo_sigma,
+                                params.heading_sigma, params.yaw_rate_sigma)
+            elif params.use_vo:
                 f.update_speed(sensors.vo.speed[:, k], params.vo_sigma)
-            if params.use_imu:
+            elif params.use_imu:
                 f.update_heading_rate(sensors.heading[:, k], sensors.yaw_rate[..., k], params.heading_sigma, params.yaw_rate_sigma)
         else:
             if params.use_gps:

@@ -276,6 +276,33 @@ class PaperEKF:
         self.update_heading(z_theta, sigma_theta)
         self.update_yaw_rate(z_omega, sigma_omega)
 
+    def update_vo_imu(self, z_v, z_theta, z_omega, sigma_v: float, sigma_theta: float, sigma_omega: float) -> None:
+        """VO speed, IMU heading and yaw rate as one 3-row update (eqs. (11)-(13) with h and H of all three at the
+        prior; FilterPy's update with the same rows gives the same result). A missing reading falls back to the
+        readings one at a time."""
+        if self.n == 1 and self.gate is None:
+            zv, zt, zw = _first(z_v), _first(z_theta), _first(z_omega)
+            if math.isfinite(zv) and math.isfinite(zt) and math.isfinite(zw):
+                _, _, th, vx, vy, w = self.x[0].tolist()
+                c, sn = math.cos(th), math.sin(th)
+                H = np.array([[0.0, 0.0, -vx * sn + vy * c, c, sn, 0.0], [0.0, 0.0, 1.0, 0.0, 0.0, 0.0], [0.0, 0.0, 0.0, 0.0, 0.0, 1.0]])
+                P = self.P[0]
+                PHt = P @ H.T
+                S = H @ PHt
+                S[0, 0] += sigma_v * sigma_v
+                S[1, 1] += sigma_theta * sigma_theta
+                S[2, 2] += sigma_omega * sigma_omega
+                K = PHt @ np.linalg.inv(S)
+                yt = zt - th
+                yt = math.pi - (math.pi - yt) % (2 * math.pi)
+                self.x[0] += K @ np.array([zv - (vx * c + vy * sn), yt, zw - w])
+                P -= K @ PHt.T
+                self.accepted += 3
+                return
+        self.update_speed(z_v, sigma_v)
+        self.update_heading(z_theta, sigma_theta)
+        self.update_yaw_rate(z_omega, sigma_omega)
+
     def update_gps(self, z_xy: np.ndarray, sigma) -> None:
         """GPS position (n, 2) with standard deviation ``sigma`` (metres; scalar or (2,))."""
         z_xy = np.atleast_2d(np.asarray(z_xy, dtype=float))
