@@ -8,6 +8,7 @@ falls outside them; ``test_random_counterpart_falls_outside_the_band`` keeps tha
 
 from __future__ import annotations
 
+import ast
 from dataclasses import dataclass
 from functools import lru_cache
 
@@ -374,12 +375,25 @@ def test_random_counterpart_falls_outside_the_band(case):
     assert outside(name, measured), f"{case} scored inside every band, so the test of {name} cannot fail: {measured}"
 
 
+# Checkpoints whose regression test lives with their system's tests (each fails for a random or untrained model).
+GUARDED_ELSEWHERE = {
+    "chitchat": "test_chitchat.py::test_published_checkpoint_beats_its_untrained_start",
+    "social_robot_ddqn": "test_social_robot.py::test_published_social_policy_beats_random_and_greedy_on_held_out_users",
+    "dialogue_intent": "test_apps.py::test_published_classifier_meets_its_figures_and_a_random_one_does_not",
+}
+
+
 def test_every_published_checkpoint_is_covered():
-    """Every model checkpoint of a headline system is tested (the ablations and evaluators are scored by their
-    parents' evaluations, not here)."""
+    """Every model checkpoint of a headline system is tested, here or by the test named in GUARDED_ELSEWHERE (the
+    ablations and evaluators are scored by their parents' evaluations, not here)."""
     ablations = {"style_transfer_no_style_ae", "style_transfer_shen", "vqg_no_d2", "vqg_no_latent", "style_evaluators"}
     present = {p.name for p in CHECKPOINTS.iterdir() if p.is_dir()}
-    assert present - ablations == set(HEADLINES)
+    assert present - ablations == set(HEADLINES) | set(GUARDED_ELSEWHERE)
+    for name, where in GUARDED_ELSEWHERE.items():
+        file, test = where.split("::")
+        tree = ast.parse((ROOT / "tests" / file).read_text())
+        tests = {node.name for node in ast.walk(tree) if isinstance(node, ast.FunctionDef)}
+        assert test in tests, f"{name}: its regression test {where} does not exist"
 
 
 @pytest.mark.parametrize("name, band", [("fss_cnn_terrain", FSS_TERRAIN_ACCURACY), ("fss_cnn_digits", FSS_DIGITS_ACCURACY)])
