@@ -193,11 +193,13 @@ class PaperEKF:
         if self.n == 1:  # one run: the same model in scalar arithmetic (numpy's per-call cost dominates 6-vectors)
             x, G = _step1(self.x[0].tolist(), float(dt))
             self.x = np.array([x])
-            self.P = (G @ self.P[0] @ G.T + self.R_t * dt)[None]
+            M = G @ self.P[0] @ G.T
+            self.P = (0.5 * (M + M.T) + self.R_t * dt)[None]
             return
         G = motion_jacobian(self.x, dt)
         self.x = motion_model(self.x, dt)
-        self.P = G @ self.P @ np.swapaxes(G, -1, -2) + self.R_t * dt
+        M = G @ self.P @ np.swapaxes(G, -1, -2)
+        self.P = 0.5 * (M + np.swapaxes(M, -1, -2)) + self.R_t * dt  # symmetric against round-off
 
     def _scalar(self, z: np.ndarray, hx: np.ndarray, H: np.ndarray | int, r: float, angle: bool = False) -> np.ndarray:
         """One scalar measurement per run: eqs. (11)-(13). ``H`` is a row (n, 6) or the index of the measured
@@ -297,6 +299,8 @@ class PaperEKF:
                 yt = math.pi - (math.pi - yt) % (2 * math.pi)
                 self.x[0] += K @ np.array([zv - (vx * c + vy * sn), yt, zw - w])
                 P -= K @ PHt.T
+                P += P.T  # round-off asymmetry grows through the tight heading row: keep P symmetric
+                P *= 0.5
                 self.accepted += 3
                 return
         self.update_speed(z_v, sigma_v)
