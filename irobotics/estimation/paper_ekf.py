@@ -19,12 +19,13 @@ finite differences). Prediction (9)-(10): ``s' = g(s)``, ``P' = G P G^T + R_t dt
 per second, scaled by the step (as robot_localization scales its ``process_noise_covariance``).
 
 Correction (11)-(13) (in (11) ``A_t`` is ``H_t``): ``K = P H^T (H P H^T + Q)^-1``, ``s += K (z - h(s))``,
-``P = (I - K H) P``. Measurements (Fig. 2): GPS position ``(x, y)``; the IMU's heading ``theta`` and yaw rate
-``omega``; visual odometry's speed ``v`` (its travelled distance over its frame interval). ``Q`` is diagonal
-(eq. (14)), so a measurement vector is processed one component at a time, which equals the joint update for a
-linear ``h`` (GPS, IMU) and is the only update for the scalar VO speed; a heading innovation is wrapped to
-(-pi, pi]. FilterPy's ``ExtendedKalmanFilter`` with the same model gives the same estimates to 1e-9
-(``tests/test_estimation_paper_ekf.py``) and is the speed peer (``benchmarks/ekf_speed.py``).
+``P = (I - K H) P`` (kept symmetric against round-off). Measurements (Fig. 2): GPS position ``(x, y)``; the
+IMU's heading ``theta`` and yaw rate ``omega``; visual odometry's speed ``v`` (its travelled distance over its
+frame interval); ``Q`` diagonal (eq. (14)); a heading innovation is wrapped to (-pi, pi]. One run is updated
+with the rows together (:meth:`PaperEKF.update_vo_imu`, :meth:`PaperEKF.update_gps`) in scalar-friendly
+arithmetic; a batch of runs one row at a time (equal for the linear rows). FilterPy's ``ExtendedKalmanFilter``
+with the same model and rows gives the same estimates to 1e-9 (``tests/test_estimation_paper_ekf.py``) and is the
+speed peer (``benchmarks/ekf_speed.py``).
 
 Bad measurements: a non-finite value is not applied (counted in ``rejected``); with ``gate`` set, a
 measurement whose normalized innovation squared exceeds it is rejected too (robot_localization's optional
