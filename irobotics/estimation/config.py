@@ -57,7 +57,7 @@ class EkfKittiConfig:
     eskf_gyro_noise: float = 0.01
     eskf_acc_bias_rw: float = 0.001
     eskf_gyro_bias_rw: float = 1e-5
-    eskf_gps_sigma_h: float = 3.5
+    eskf_gps_sigma_h: float = 3.0
     eskf_gps_sigma_v: float = 6.0
     eskf_gps_gate: Optional[float] = 0.999
     eskf_gps_reacquire: int = 5

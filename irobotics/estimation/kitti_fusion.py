@@ -125,7 +125,7 @@ def _events(drive: KittiDrive, sensors: Sensors):
 @dataclass(frozen=True)
 class EskfParams:
     noise: ImuNoise = ImuNoise()
-    gps_sigma_h: float = 3.5  # m, per horizontal axis: receiver noise plus the slowly varying bias
+    gps_sigma_h: float = 3.0  # m, per horizontal axis: the white part (the bias has its own states)
     gps_sigma_v: float = 6.0
     gps_gate: float | None = 0.999
     vo_sigma: float = 0.08  # m/s forward
@@ -142,7 +142,7 @@ class EskfParams:
     vo_scale_rw: float | None = 0.001  # per sqrt(s); None: no VO scale state
     sigma_scale0: float = 0.02
     gps_bias_rw: float | None = 0.05  # m/sqrt(s); None: no GPS bias states
-    sigma_gb0: float = 0.5
+    sigma_gb0: float = 0.3
     compass_bias_rw: float | None = 1e-5  # rad/sqrt(s); None: no compass offset state
     sigma_cb0: float = np.radians(3.0)
 
