@@ -115,3 +115,15 @@ def test_camera_intrinsics_and_depth_against_mujoco_ray_cast():
         ranges = sim.lidar(pose, noisy=False)
     assert len(errs) > 30 and np.median(errs) < 0.01  # pixel (u, v) at depth z is the ray cast's point
     assert np.isfinite(ranges).any()
+
+
+@pytest.mark.slow
+def test_lidar_has_no_phantom_returns_at_its_cutoff():
+    from irobotics.envs.house.config import HouseConfig
+    from irobotics.envs.house.record import lidar_scans
+
+    h = generate_house(4)
+    pose = np.array([*h.room((1, 0)).center, 0.0])
+    r = lidar_scans(HouseConfig(lidar_sigma=0.0), h, pose[None], 0)[0]
+    assert np.isinf(r).any() and np.isfinite(r).any()  # rooms are wider than 3.5 m: some beams see nothing
+    assert np.nanmax(np.where(np.isfinite(r), r, np.nan)) < 3.5

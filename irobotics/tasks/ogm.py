@@ -32,7 +32,7 @@ from irobotics.config import RunConfig  # noqa: E402
 from irobotics.datasets.tum_rgbd import write_trajectory  # noqa: E402
 from irobotics.envs.house.config import HouseConfig  # noqa: E402
 from irobotics.envs.house.ground_truth import ground_truth_grid, visible_surface  # noqa: E402
-from irobotics.envs.house.record import record_tour  # noqa: E402
+from irobotics.envs.house.record import lidar_scans, record_tour  # noqa: E402
 from irobotics.envs.house.tour import path_length  # noqa: E402
 from irobotics.errors import ConfigError  # noqa: E402
 from irobotics.evaluation import score_targets, targets_met  # noqa: E402
@@ -138,7 +138,7 @@ def evaluate(cfg: RunConfig, run: Run, checkpoint=None) -> dict:
         grids[name] = mr.grid.occupancy()
         if name == "slam":
             map_s, metrics["scans_integrated.slam"] = mr.map_s, mr.integrated
-    grids["lidar"] = _lidar_map(rec, env, shape, origin)
+    grids["lidar"] = _lidar_map(rec, lidar_scans(env, rec.house, rec.base_poses, seed), env, shape, origin)
     for name, occ in grids.items():
         save_map(run.dir / f"map_{name}", occ, env.grid.resolution, (*origin, 0.0))
         s = M.map_scores(occ, gt.occupied, gt.surface, gt.obstacle, gt.interior, visible)
@@ -166,7 +166,7 @@ def evaluate(cfg: RunConfig, run: Run, checkpoint=None) -> dict:
     return metrics
 
 
-def _lidar_map(rec, env: HouseConfig, shape, origin) -> np.ndarray:
+def _lidar_map(rec, scans: np.ndarray, env: HouseConfig, shape, origin) -> np.ndarray:
     from irobotics.mapping.grid import MapCreator, OccupancyGrid
     from irobotics.mapping.scan import lidar_world
 
@@ -174,7 +174,7 @@ def _lidar_map(rec, env: HouseConfig, shape, origin) -> np.ndarray:
     mc = MapCreator(grid)
     for k, pose in enumerate(rec.base_poses):
         if mc.due(float(rec.sequence.stamps[k]), pose):
-            s = lidar_world(rec.lidar[k], pose, env.lidar_range)
+            s = lidar_world(scans[k], pose, env.lidar_range)
             mc.add(float(rec.sequence.stamps[k]), pose, s.sensor_xy, s.ends_xy, s.hit)
     return grid.occupancy()
 

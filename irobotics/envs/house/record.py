@@ -1,7 +1,7 @@
 """Render the scripted tour of a house once and keep it as a TUM RGB-D sequence (:mod:`irobotics.datasets.tum_rgbd`)
 in a cache folder keyed by the house seed and every setting that changes the frames. Beside the TUM files the
-folder holds ``base_poses.npy`` (the base's ground truth, x y yaw per frame), ``lidar.npy`` (the LIDAR's ranges
-per frame) and ``key.json`` (what made it)."""
+folder holds ``base_poses.npy`` (the base's ground truth, x y yaw per frame) and ``key.json`` (what made it).
+The LIDAR's scans are cast by :func:`lidar_scans` at the recorded poses (no rendering needed)."""
 
 from __future__ import annotations
 
@@ -42,7 +42,6 @@ class Recording:
     house: House
     sequence: TUMSequence
     base_poses: np.ndarray  # (N, 3)
-    lidar: np.ndarray  # (N, beams)
     T_base_cam: np.ndarray
     path: Path
 
@@ -69,7 +68,6 @@ def record_tour(cfg: HouseConfig, seed: int, progress: bool = False) -> Recordin
             poses = poses[: cfg.max_frames]
         root.parent.mkdir(parents=True, exist_ok=True)
         writer = SequenceWriter(root)
-        lidar = []
         try:
             with HouseSim(house, cam, T_bc, depth_noise(cfg), cfg.lidar_beams, cfg.lidar_range, cfg.lidar_sigma, seed=seed,
                           rgb_sigma=cfg.rgb_sigma) as sim:
@@ -80,9 +78,8 @@ def record_tour(cfg: HouseConfig, seed: int, progress: bool = False) -> Recordin
                     it = tqdm(it, desc=f"render house {seed}", unit="frame")
                 for k in it:
                     rgb, depth = sim.render(poses[k])
-                    lidar.append(sim.lidar())
                     writer.add(k * cfg.tour_dt, rgb, depth, base_matrix(poses[k]) @ T_bc)
-            writer.close({"base_poses": poses, "lidar": np.array(lidar)})
+            writer.close({"base_poses": poses})
         except BaseException:
             writer.abort()
             raise
@@ -90,5 +87,14 @@ def record_tour(cfg: HouseConfig, seed: int, progress: bool = False) -> Recordin
         log.info("rendered %d frames of house %d into %s", len(poses), seed, root)
     seq = read_sequence(root)
     base = np.load(root / "base_poses.npy", allow_pickle=False)
-    lid = np.load(root / "lidar.npy", allow_pickle=False)
-    return Recording(house, seq, base, lid, T_bc, root)
+    return Recording(house, seq, base, T_bc, root)
+
+
+def lidar_scans(cfg: HouseConfig, house: House, poses: np.ndarray, seed: int) -> np.ndarray:
+    """The 2-D LIDAR's ranges (N, beams) at base poses (N, 3): MuJoCo rangefinders in the house (inf: no return)."""
+    from irobotics.envs.house.sim import HouseSim
+
+    cam = intrinsics_for(80, 60)
+    with HouseSim(house, cam, camera_mount(cfg.camera_x, cfg.camera_z, cfg.camera_pitch), None, cfg.lidar_beams, cfg.lidar_range,
+                  cfg.lidar_sigma, seed=seed, px_per_m=10.0) as sim:
+        return np.array([sim.lidar(p) for p in poses])

@@ -1,7 +1,7 @@
 """Offscreen rendering of the house (OSMesa: set ``MUJOCO_GL=osmesa`` before MuJoCo is imported, as the task
 and the tests do) and the robot's sensors at a base pose: RGB, depth (the renderer's exact z-depth, then the
 sensor's noise model :class:`irobotics.robots.diff_drive.depth_noise.DepthNoise`) and the LIDAR's ranges
-(MuJoCo rangefinders: -1, beyond the cutoff, becomes inf)."""
+(MuJoCo rangefinders: no hit (-1) and readings clamped at the cutoff become inf)."""
 
 from __future__ import annotations
 
@@ -60,7 +60,7 @@ class HouseSim:
         if pose is not None:
             self.set_pose(pose)
         r = self.data.sensordata[: self.lidar_beams].astype(np.float64).copy()
-        hit = r >= 0
+        hit = (r >= 0) & (r < self.lidar_range - 1e-9)  # MuJoCo clamps readings beyond the cutoff to the cutoff
         if noisy and self.lidar_sigma > 0:
             r[hit] += self.rng.normal(0, self.lidar_sigma, int(hit.sum()))
         r[~hit] = np.inf
