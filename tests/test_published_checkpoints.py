@@ -84,10 +84,18 @@ STYLE_TRANSFER_PAPER = {"accuracy": Band(0.9492, 0.03), "self_bleu": Band(3.1, 1
 VQG_SCENES = 50
 VQG = {"dm": Band(1.0, 0.01), "ri": Band(0.977, 0.02), "rs": Band(1.0, 0.01), "distinct_per_image": Band(17.5, 1.0)}
 
+# RA605 residuals under unknown contact: `python eval.py experiment=arm_residual_force` / `arm_residual_surface`, 16
+# held-out mismatch conditions (seeds 1000000-1000015), docs/arm.md. Slice: the first ARM_CONDITIONS of them (the
+# published figures below are the slice's, measured by this scoring, and reproduce to rounding: the physics is
+# deterministic); the bands are tighter than the distance to analytic_best alone (zero residual) and to a fresh actor.
+ARM_CONDITIONS = 2
+ARM_FORCE = {"force_rmse_N": Band(0.4239, 0.005)}
+
 HEADLINES = {
     "homeostatic_ddqn": {"rsr": DDQN_RSR},
     "homeostatic_sb3_dqn": {"rsr": SB3_DQN_RSR},
     "omni_residual": OMNI,
+    "arm_residual_force": ARM_FORCE,
     "fss_cnn_terrain": {"accuracy": FSS_TERRAIN_ACCURACY},
     "fss_cnn_digits": {"accuracy": FSS_DIGITS_ACCURACY},
     "style_transfer": STYLE_TRANSFER,
@@ -213,10 +221,23 @@ def score_vqg(name: str, model) -> dict:
     return {k: m[k] for k in VQG}
 
 
+def score_arm(name: str, policy) -> dict:
+    from irobotics.envs.arm import mismatch
+    from irobotics.envs.arm.config import ArmForceConfig, ArmSurfaceConfig
+    from irobotics.envs.arm.rollout import rollout
+
+    env_dict = dict(ckpt_config(name)["env"])
+    env = (ArmForceConfig if env_dict["name"] == "arm_force" else ArmSurfaceConfig)(**env_dict)
+    conds = mismatch.conditions_from_seeds(env, [eval_seed_base(name) + i for i in range(ARM_CONDITIONS)])
+    m = rollout(env, conds, policy=policy.act)
+    return {k: float(np.mean(m[k])) for k in HEADLINES[name]}
+
+
 SCORERS = {
     "homeostatic_ddqn": score_homeostatic,
     "homeostatic_sb3_dqn": score_homeostatic,
     "omni_residual": score_omni,
+    "arm_residual_force": score_arm,
     "fss_cnn_terrain": score_fss,
     "fss_cnn_digits": score_fss,
     "style_transfer": score_style,
@@ -344,6 +365,22 @@ def _fresh_vqg(verify: bool = True):
     return model.eval()
 
 
+def _fresh_arm(name: str):
+    from irobotics.agents.residual.arm import ArmResidualPolicy, build_arm_actor
+
+    cfg = ckpt_config(name)
+    torch.manual_seed(0)
+    return ArmResidualPolicy(build_arm_actor(list(cfg["agent"]["net_arch"]), int(cfg["obs_dim"])), "residual")
+
+
+class _ZeroArm:
+    """analytic_best alone: the residual's zero action."""
+
+    @staticmethod
+    def act(obs):
+        return np.zeros((len(obs), 3))
+
+
 COUNTERPARTS = {
     "homeostatic_ddqn/fresh_network": ("homeostatic_ddqn", _fresh_ddqn),
     "homeostatic_ddqn/random_policy": ("homeostatic_ddqn", _random_homeostatic_policy),
@@ -351,6 +388,8 @@ COUNTERPARTS = {
     "omni_residual/fresh_actors": ("omni_residual", _fresh_omni),
     "omni_residual/uniform_random_actions": ("omni_residual", _UniformOmni),
     "omni_residual/priors_without_learned_correction": ("omni_residual", _zero_residual),
+    "arm_residual_force/fresh_actor": ("arm_residual_force", lambda: _fresh_arm("arm_residual_force")),
+    "arm_residual_force/analytic_best_alone": ("arm_residual_force", _ZeroArm),
     "fss_cnn_terrain/fresh": ("fss_cnn_terrain", lambda: _fresh_fss("fss_cnn_terrain")),
     "fss_cnn_terrain/shuffled_labels": ("fss_cnn_terrain", _shuffled_labels_terrain),
     "fss_cnn_digits/fresh": ("fss_cnn_digits", lambda: _fresh_fss("fss_cnn_digits")),
