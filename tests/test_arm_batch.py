@@ -104,7 +104,11 @@ def test_nominal_condition_reproduces_the_paper_env():
 
 
 def test_batch_rejects_bad_actions_and_conditions():
+    from irobotics.envs.conventions import EpisodeOver
+
     b = ArmBatch(ArmForceConfig(**SHORT_FORCE), 2)
+    with pytest.raises(EpisodeOver, match="reset"):
+        b.step(np.zeros((2, 3)))
     b.reset()
     for bad, match in [(np.full((2, 3), 1.5), "outside"), (np.zeros((2, 4)), "shape"), (np.full((2, 3), np.nan), "NaN")]:
         with pytest.raises(ValueError, match=match):

@@ -26,6 +26,7 @@ from irobotics.envs.arm import mismatch
 from irobotics.envs.arm.config import ArmForceConfig, ArmSurfaceConfig
 from irobotics.envs.arm.contact import N_EXTRA_OBS, ContactLayer
 from irobotics.envs.arm.envs import OBS_DIM, min_jerk
+from irobotics.envs.conventions import check_step
 from irobotics.robots import ra605
 from irobotics.robots.ra605.fast import flange_and_gravity
 
@@ -80,6 +81,7 @@ class ArmBatch:
         self.conditions = [mismatch.nominal(c)] * n
         self.t = 0.0
         self.step_count = 0
+        self._over = None  # None: never reset; True: the episode ended (step() raises EpisodeOver)
 
     @staticmethod
     def obs_dim_of(config) -> int:
@@ -131,6 +133,7 @@ class ArmBatch:
         self.r = np.tile(self.q0, (n, 1))
         self.integral = np.zeros((n, 6))
         self.t, self.step_count, self._k = 0.0, 0, 0
+        self._over = False
         self.x_d = None
         q, qd = self._state()
         x = self._tcp(ra605.fk(q, check_limits=False))
@@ -205,6 +208,7 @@ class ArmBatch:
 
     def step(self, actions):
         """actions (n, 3) in [-1, 1] -> (obs (n, D), reward (n,), truncated (bool, all arms), info dict of arrays)."""
+        check_step(self._over, "ArmBatch")
         a = self.check_actions(actions)
         c = self.config
         residual = a * c.action_scale
@@ -234,7 +238,8 @@ class ArmBatch:
             reward = -(e_xy / 1e-3 + np.abs(f - fd) / fd) if not tracking else reward - (e_xy / 1e-3) ** 2 * float(circling)
             info = {"surface_N": f, "xy_error_m": e_xy}
         obs = self._obs(q, qd, x - x_r, f_e, f / fd, x_d, x)
-        return obs, reward.astype(float), self.step_count >= self.steps_per_episode, info
+        self._over = self.step_count >= self.steps_per_episode
+        return obs, reward.astype(float), self._over, info
 
     def _obs(self, q, qd, pos_err, force, scalar, x_d, x) -> np.ndarray:
         phase = np.full((self.n, 1), self.step_count / max(self.steps_per_episode, 1))
