@@ -151,8 +151,21 @@ def speed_jacobian(s: np.ndarray) -> np.ndarray:
     return H
 
 
+def _inv3(S: np.ndarray) -> np.ndarray:
+    """Inverse of a symmetric 3x3 matrix by its adjugate (cheaper than numpy's general inverse for one matrix)."""
+    (a, b, c), (_, d, e), (_, _, f) = S.tolist()
+    A, B, C = d * f - e * e, c * e - b * f, b * e - c * d
+    det = a * A + b * B + c * C
+    D, E, F = a * f - c * c, b * c - a * e, a * d - b * b
+    return np.array([[A, B, C], [B, D, E], [C, E, F]]) * (1.0 / det)
+
+
 def _first(a) -> float:
-    return a if isinstance(a, float) else float(np.asarray(a).reshape(-1)[0])
+    if isinstance(a, float):
+        return a
+    if isinstance(a, np.ndarray) and a.size == 1:
+        return a.item()
+    return float(np.asarray(a).reshape(-1)[0])
 
 
 def wrap(a):
@@ -194,8 +207,7 @@ class PaperEKF:
         if self.n == 1:  # one run: the same model in scalar arithmetic (numpy's per-call cost dominates 6-vectors)
             x, G = _step1(self.x[0].tolist(), float(dt))
             self.x = np.array([x])
-            M = G @ self.P[0] @ G.T
-            self.P = (0.5 * (M + M.T) + self.R_t * dt)[None]
+            self.P = (G @ self.P[0] @ G.T + self.R_t * dt)[None]  # kept symmetric by the updates
             return
         G = motion_jacobian(self.x, dt)
         self.x = motion_model(self.x, dt)
@@ -252,6 +264,8 @@ class PaperEKF:
         K = PH * (1.0 / S)
         self.x[0] += K * y
         P -= K[:, None] * PH
+        P += P.T
+        P *= 0.5
         self.accepted += 1
         return np.array([y * y / S])
 
@@ -264,6 +278,8 @@ class PaperEKF:
         K = Pc @ np.array([[d, -b], [-b, a]]) * (1.0 / det)
         self.x[0] += K @ np.array([yi, yj])
         P -= K @ Pc.T
+        P += P.T
+        P *= 0.5
         self.accepted += 2
 
     def update_heading_rate(self, z_theta, z_omega, sigma_theta: float, sigma_omega: float) -> None:
@@ -295,7 +311,7 @@ class PaperEKF:
                 S[0, 0] += sigma_v * sigma_v
                 S[1, 1] += sigma_theta * sigma_theta
                 S[2, 2] += sigma_omega * sigma_omega
-                K = PHt @ np.linalg.inv(S)
+                K = PHt @ _inv3(S)
                 yt = zt - th
                 yt = math.pi - (math.pi - yt) % (2 * math.pi)
                 self.x[0] += K @ np.array([zv - (vx * c + vy * sn), yt, zw - w])
