@@ -21,5 +21,7 @@ hydra:
       override_dirname:  # a sweep point's folder is named by its own settings, not by the run plumbing
         exclude_keys: [experiment, paths.run_root, paths.checkpoints, progress, num_threads, device, resume, checkpoint, logger.enabled]
   callbacks:
+    output_check:  # the run (or sweep) folder must be writable: one line naming it otherwise
+      _target_: irobotics.cli.OutputCheck
     sweep_report:  # a failing point does not stop the others; the failed ones are listed at the end (exit 1)
       _target_: irobotics.cli.SweepReport

@@ -221,9 +221,31 @@ def _read_meta(path: str | Path) -> tuple[Path, dict[str, Any]]:
         raise CheckpointError(f"{d / META} is not valid JSON (truncated or corrupt): {exc}") from exc
     if not isinstance(meta, dict) or meta.get("format") != FORMAT:
         raise CheckpointError(f"{d / META} is not an irobotics checkpoint (format={meta.get('format') if isinstance(meta, dict) else None!r})")
+    _check_meta_types(meta, d / META)
     if int(meta.get("format_version", -1)) > FORMAT_VERSION:
         raise CheckpointError(f"{d} has format_version {meta.get('format_version')}, newer than this irobotics ({FORMAT_VERSION})")
     return d, meta
+
+
+# the type of each field of meta.json that the loaders read (a field may be absent unless required)
+META_TYPES: dict[str, tuple[type, ...]] = {"format_version": (int,), "kind": (str,), "experiment": (str,), "step": (int,),
+                                           "metrics": (dict,), "sha256": (dict,)}
+META_REQUIRED = ("format_version", "kind", "sha256")
+
+
+def _check_meta_types(meta: dict[str, Any], where: Path) -> None:
+    """A ``CheckpointError`` naming the field when a field of ``meta.json`` has the wrong type (a crafted or
+    hand-edited file), instead of a ``KeyError`` / ``AttributeError`` deep in a loader."""
+    for key in META_REQUIRED:
+        if key not in meta:
+            raise CheckpointError(f"{where}: field {key!r} is missing")
+    for key, types in META_TYPES.items():
+        value = meta.get(key)
+        if key in meta and (not isinstance(value, types) or (int in types and isinstance(value, bool))):
+            raise CheckpointError(f"{where}: field {key!r} must be {' or '.join(t.__name__ for t in types)}, got {type(value).__name__} {value!r:.60}")
+    for name, digest in meta["sha256"].items():
+        if not isinstance(digest, str):
+            raise CheckpointError(f"{where}: field 'sha256.{name}' must be a hex string, got {type(digest).__name__}")
 
 
 def read_meta(path: str | Path) -> dict[str, Any]:
@@ -253,7 +275,9 @@ def read_checkpoint(path: str | Path) -> Checkpoint:
     try:
         config = yaml.safe_load((d / CONFIG).read_text()) or {}
     except yaml.YAMLError as exc:
-        raise CheckpointError(f"{d / CONFIG} is not valid YAML: {exc}") from exc
+        raise CheckpointError(f"{d / CONFIG} is not valid YAML: {' '.join(str(exc).split())}") from exc
+    if not isinstance(config, dict):
+        raise CheckpointError(f"{d / CONFIG} must hold a mapping (the run's settings), got {type(config).__name__}")
     return Checkpoint(d, tensors, config, meta)
 
 

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import logging
+import os
 import random
 import sys
 from pathlib import Path
@@ -57,11 +58,13 @@ def _multirun() -> bool:
 def _os_error(exc: OSError, where: Path) -> Failure:
     import errno
 
+    full = exc.errno in (errno.ENOSPC, errno.EDQUOT)
     what = {errno.ENOSPC: "the disk is full", errno.EDQUOT: "the disk quota is exceeded", errno.EACCES: "permission denied",
-            errno.EPERM: "permission denied", errno.EROFS: "the file system is read-only"}.get(exc.errno, exc.strerror or str(exc))
+            errno.EPERM: "permission denied", errno.EROFS: "the file system is read-only",
+            errno.ENOTDIR: "a part of the path is a file, not a folder"}.get(exc.errno, exc.strerror or str(exc))
     name = exc.filename or where
-    return Failure(f"OSError: cannot write {name}: {what} (paths.run_root={where.parent.parent if where else '?'}; "
-                   f"free space or choose another folder with paths.run_root=...)")
+    advice = "free some space or choose another folder" if full else "choose a writable folder"
+    return Failure(f"OSError: cannot write {name}: {what}; {advice} with paths.run_root=...")
 
 
 def main(cfg: DictConfig, mode: str) -> dict | None:
@@ -140,6 +143,33 @@ def _main(cfg: DictConfig, mode: str) -> dict:
     if (run.dir / "report.md").exists():
         log.info("report: %s", run.dir / "report.md")
     return metrics
+
+
+def _check_writable(folder: Path) -> None:
+    """Create ``folder`` and a file in it, or fail with one line naming it (before Hydra writes its own files)."""
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+        probe = folder / f".write-test-{os.getpid()}"
+        probe.write_bytes(b"")
+        probe.unlink()
+    except OSError as exc:
+        failure = _os_error(exc, folder)
+        sys.stderr.write(f"{failure}\n")
+        sys.exit(failure.code)
+
+
+class OutputCheck:
+    """Hydra callback: the run folder (or the sweep folder) must be writable; one line naming it otherwise, before
+    Hydra's own traceback would."""
+
+    def __init__(self, **_):
+        pass
+
+    def on_run_start(self, config: DictConfig, **kwargs) -> None:
+        _check_writable(Path(str(config.hydra.run.dir)))
+
+    def on_multirun_start(self, config: DictConfig, **kwargs) -> None:
+        _check_writable(Path(str(config.hydra.sweep.dir)))
 
 
 class SweepReport:

@@ -489,3 +489,116 @@ def test_the_rl_trainers_build_their_models_on_the_device():
     assert make_sb3_dqn(HomeostaticConfig(), SB3DQNConfig(**TINY_SB3), 0, device=device).device.type == device
     sac = make_sac(OmniConfig(duration=0.3), SACResidualConfig(num_envs=2, net_arch=[8]), 0, device=device)
     assert sac.device.type == device and {p.device.type for p in sac.policy.parameters()} == {device}
+
+
+# -- one-line errors ----------------------------------------------------------------------------------
+@pytest.mark.slow
+def test_an_unwritable_run_root_is_one_line(tmp_path, cli):
+    (tmp_path / "afile").write_text("")
+    proc = cli("eval.py", *SHORT_ARM, f"paths.run_root={tmp_path / 'afile' / 'runs'}", check=False)
+    assert proc.returncode == 2 and len(proc.stderr.strip().splitlines()) == 1, proc.stderr
+    assert re.match(rf"OSError: cannot write {tmp_path}/afile/runs/arm_force_regulation/eval_\S+: a part of the path is a file", proc.stderr)
+
+
+@pytest.mark.slow
+def test_a_full_disk_is_one_line(tmp_path):
+    """ENOSPC while the run writes its metrics (simulated by the writer) ends the run with one line naming the file."""
+    code = ("import errno, runpy, sys; import irobotics.run as R\n"
+            "def full(self, metrics, name='metrics.json'):\n"
+            "    raise OSError(errno.ENOSPC, 'No space left on device', str(self.dir / name))\n"
+            "R.Run.write_metrics = full\n"
+            "sys.argv = ['eval.py', *sys.argv[1:]]\n"
+            "runpy.run_path(sys.argv[0], run_name='__main__')\n")
+    env = dict(os.environ, PYTHONWARNINGS="ignore", HYDRA_FULL_ERROR="0")
+    proc = subprocess.run([sys.executable, "-c", code, *SHORT_ARM, f"paths.run_root={tmp_path}"], cwd=ROOT, capture_output=True, text=True,
+                          timeout=300, env=env)
+    assert proc.returncode == 2 and len(proc.stderr.strip().splitlines()) == 1, proc.stderr[-3000:]
+    assert re.match(r"OSError: cannot write \S+/metrics.json: the disk is full; free some space or choose another folder", proc.stderr)
+
+
+def _tamper_meta(path: Path, **changes) -> None:
+    meta = json.loads((path / META).read_text())
+    meta.update(changes)
+    (path / META).write_text(json.dumps(meta))
+
+
+@pytest.mark.parametrize("field, value, message", [
+    ("kind", 5, r"field 'kind' must be str, got int 5"),
+    ("step", "ten", r"field 'step' must be int, got str 'ten'"),
+    ("format_version", "1", r"field 'format_version' must be int, got str"),
+    ("sha256", ["x"], r"field 'sha256' must be dict, got list"),
+    ("metrics", 3.0, r"field 'metrics' must be dict, got float"),
+])
+def test_malformed_meta_json_types_are_named(tmp_path, field, value, message):
+    path = save_checkpoint(tmp_path / "c", {"w": torch.ones(2)}, {"a": 1}, kind="fss_cnn", experiment="x", step=1)
+    _tamper_meta(path, **{field: value})
+    with pytest.raises(CheckpointError, match=rf"meta.json: {message}"):
+        read_checkpoint(path)
+
+
+def test_a_checkpoint_config_that_is_not_a_mapping_is_refused(tmp_path):
+    path = save_checkpoint(tmp_path / "c", {"w": torch.ones(2)}, {"a": 1}, kind="fss_cnn", experiment="x", step=1)
+    (path / "config.yaml").write_text("- 1\n- 2\n")
+    _tamper_meta(path, sha256={**json.loads((path / META).read_text())["sha256"],
+                               "config.yaml": hashlib.sha256((path / "config.yaml").read_bytes()).hexdigest()})
+    with pytest.raises(CheckpointError, match=r"config.yaml must hold a mapping \(the run's settings\), got list"):
+        read_checkpoint(path)
+
+
+@pytest.mark.slow
+def test_a_malformed_run_config_on_resume_is_one_line(tmp_path, cli):
+    from tests.conftest import TINY_DDQN
+
+    run = tmp_path / "run"
+    (run / "train_state").mkdir(parents=True)
+    (run / "train_state" / "state.json").write_text("{}")
+    (run / "config.yaml").write_text("- just\n- a list\n")
+    proc = cli("train.py", *TINY_DDQN, f"resume={run}", check=False)
+    assert proc.returncode == 2 and len(proc.stderr.strip().splitlines()) == 1, proc.stderr
+    assert "config.yaml is malformed: a mapping expected, got list" in proc.stderr
+
+
+def test_empty_batches_give_empty_results():
+    import numpy as np
+
+    import irobotics
+
+    ddqn = irobotics.load_checkpoint(ROOT / "checkpoints" / "homeostatic_ddqn")
+    assert ddqn.act(np.zeros((0, 9), np.float32)).shape == (0,)
+    fss = irobotics.load_checkpoint(ROOT / "checkpoints" / "fss_cnn_terrain")
+    assert fss.predict(np.zeros((0, 19, 19), bool)).shape == (0,)
+    assert fss.predict_proba(np.zeros((0, 19, 19), bool)).shape == (0, 4)
+    omni = irobotics.load_checkpoint(ROOT / "checkpoints" / "omni_residual")
+    assert omni.act(np.zeros((0, omni.obs_dim), np.float32)).shape == (0, 3)
+    vqg = irobotics.load_checkpoint(ROOT / "checkpoints" / "vqg")
+    assert vqg.generate_batch([]) == [] and vqg.generate_batch(np.zeros((0, 64, 64, 3), np.uint8)) == []
+
+
+@pytest.mark.parametrize("images, error, message", [
+    ("float", ValueError, r"^images: dtype must be uint8 \(0..255 RGB\), got float32$"),
+    ("2d", ValueError, r"^images: expected shape \(B, H, W, 3\), got ndim 3"),
+    ("4ch", ValueError, r"^images\[0\]: expected 3 channels \(RGB\), got 4"),
+    ("mixed", ValueError, r"^images\[1\]: dtype must be uint8"),
+    ("strings", TypeError, r"^images\[0\]: expected a numpy uint8 array"),
+    ("none", TypeError, r"^images: expected a uint8 array \(B, H, W, 3\) or a list"),
+])
+def test_vqg_generate_batch_names_the_bad_image(images, error, message):
+    import numpy as np
+
+    import irobotics
+
+    vqg = irobotics.load_checkpoint(ROOT / "checkpoints" / "vqg")
+    bad = {"float": np.zeros((2, 64, 64, 3), np.float32), "2d": np.zeros((2, 64, 64), np.uint8), "4ch": np.zeros((2, 64, 64, 4), np.uint8),
+           "mixed": [np.zeros((64, 64, 3), np.uint8), np.zeros((64, 64, 3))], "strings": ["a"], "none": None}[images]
+    with pytest.raises(error, match=message):
+        vqg.generate_batch(bad, n=2)
+
+
+def test_vqg_generate_batch_resizes_like_generate():
+    import numpy as np
+
+    import irobotics
+
+    vqg = irobotics.load_checkpoint(ROOT / "checkpoints" / "vqg")
+    imgs = np.random.default_rng(0).integers(0, 256, (2, 40, 40, 3)).astype(np.uint8)
+    assert vqg.generate_batch(imgs, n=6) == vqg.generate_batch(list(imgs), n=6)

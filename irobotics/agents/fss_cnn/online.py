@@ -308,7 +308,7 @@ class FSSCNNClassifier:
     def scores(self, patterns: Any) -> np.ndarray:
         """C3 cell responses (N, C) in [0, 1]."""
         x, _ = check_patterns(patterns)
-        if self.stage3.size == 0:
+        if self.stage3.size == 0 or len(x) == 0:  # nothing learned yet, or an empty batch
             return np.zeros((len(x), len(self.classes)), np.float32)
         return self._recall(self._prepare(x))
 
@@ -321,7 +321,7 @@ class FSSCNNClassifier:
     def predict(self, patterns: Any) -> np.ndarray | int:
         """Class indices (N,) (an int for one (19, 19) pattern); -1 before anything was learned."""
         x, single = check_patterns(patterns)
-        if self.stage3.size == 0:
+        if self.stage3.size == 0 or len(x) == 0:  # nothing learned yet (-1), or an empty batch (an empty result)
             out = np.full(len(x), -1, np.int64)
         else:
             out = self._winners(self._recall(self._prepare(x), winners_only=True))

@@ -63,6 +63,32 @@ def check_image(image: Any, size: int) -> np.ndarray:
     return np.ascontiguousarray(image)
 
 
+def check_images(images: Any, size: int) -> np.ndarray:
+    """A batch of RGB uint8 images, ``(B, H, W, 3)`` or a sequence of ``(H, W, 3)`` arrays, each checked as by
+    :func:`check_image` and resized to ``size`` x ``size``; errors name the argument and the image index."""
+    if isinstance(images, np.ndarray):
+        if images.dtype != np.uint8:
+            raise ValueError(f"images: dtype must be uint8 (0..255 RGB), got {images.dtype}")
+        if images.ndim != 4:
+            raise ValueError(f"images: expected shape (B, H, W, 3), got ndim {images.ndim} (shape {images.shape})")
+        if images.shape[1:] == (size, size, 3):
+            return np.ascontiguousarray(images)
+        items = list(images)
+    elif isinstance(images, (list, tuple)):
+        items = list(images)
+    else:
+        raise TypeError(f"images: expected a uint8 array (B, H, W, 3) or a list of (H, W, 3) arrays, got {type(images).__name__}")
+    if not items:
+        return np.zeros((0, size, size, 3), np.uint8)
+    out = []
+    for i, img in enumerate(items):
+        try:
+            out.append(check_image(img, size))
+        except (TypeError, ValueError) as exc:
+            raise type(exc)(f"images[{i}]: {str(exc).removeprefix('image: ')}") from exc
+    return np.stack(out)
+
+
 def check_n(n: Any) -> int:
     if isinstance(n, bool) or not isinstance(n, (int, np.integer)):
         raise TypeError(f"n: expected an integer >= 1, got {n!r}")
@@ -178,8 +204,10 @@ class QuestionGenerator:
         return self._finish(img, raw, graphs[0], n)
 
     def generate_batch(self, images: np.ndarray, n: int = 100, seed: int | None = None, chunk: int = 50) -> list[list[str]]:
-        """:meth:`generate` for a batch (B, S, S, 3) of training-size images; same seed for every image."""
+        """:meth:`generate` for a batch of images (``(B, H, W, 3)`` uint8 or a list of ``(H, W, 3)``, resized to the
+        training size as by :meth:`generate`); same seed for every image; an empty batch gives an empty list."""
         n = check_n(n)
+        images = check_images(images, self.image_size)
         s = self.cfg.gen_seed if seed is None else seed
         out = []
         for i in range(0, len(images), chunk):
