@@ -21,6 +21,9 @@ ENVS = {
     "irobotics/Homeostatic-v0": ({"episode_steps": 6}, 6),
     "irobotics/TerrainPatrol-v0": ({"course_length": 6}, 2),  # 2 = stop: never a crash
     "irobotics/OmniResidual-v0": ({"duration": 0.3}, np.zeros(3, np.float32)),
+    "irobotics/ArmForceRegulation-v0": ({"press_time": 0.05, "hold_after": 0.02, "steady_window": 0.01}, np.zeros(3, np.float32)),
+    "irobotics/ArmSurfaceTracking-v0": ({"press_time": 0.05, "settle_time": 0.05}, np.zeros(3, np.float32)),
+    "irobotics/ArmCompliantTeaching-v0": ({"hold_time": 0.05, "release_time": 0.05}, np.zeros(6, np.float32)),
 }
 
 

@@ -13,9 +13,9 @@ _ENVS = {
         max_episode_steps=1000,
     ),
     "irobotics/TerrainPatrol-v0": dict(entry_point="irobotics.envs.terrain.env:TerrainPatrolEnv", max_episode_steps=50),
-    "irobotics/ArmForceRegulation-v0": dict(entry_point="irobotics.envs.arm.envs:ArmForceRegulationEnv", disable_env_checker=True),
-    "irobotics/ArmSurfaceTracking-v0": dict(entry_point="irobotics.envs.arm.envs:ArmSurfaceTrackingEnv", disable_env_checker=True),
-    "irobotics/ArmCompliantTeaching-v0": dict(entry_point="irobotics.envs.arm.envs:ArmCompliantTeachingEnv", disable_env_checker=True),
+    "irobotics/ArmForceRegulation-v0": dict(entry_point="irobotics.envs.arm.envs:ArmForceRegulationEnv", max_episode_steps=1050),
+    "irobotics/ArmSurfaceTracking-v0": dict(entry_point="irobotics.envs.arm.envs:ArmSurfaceTrackingEnv", max_episode_steps=1300),
+    "irobotics/ArmCompliantTeaching-v0": dict(entry_point="irobotics.envs.arm.envs:ArmCompliantTeachingEnv", max_episode_steps=740),
     "irobotics/OmniResidual-v0": dict(entry_point="irobotics.envs.omni.envs:OmniResidualEnv", max_episode_steps=200),
     "irobotics/HouseExplore-v0": dict(entry_point="irobotics.envs.house.explore:HouseExploreEnv", max_episode_steps=1000),
     "irobotics/SocialRobot-v0": dict(

@@ -35,6 +35,7 @@ from irobotics.control.arm import HOME, JointPID, PIDGains, PIImpedanceControlle
 from irobotics.envs.arm import mismatch
 from irobotics.envs.arm.config import ArmForceConfig, ArmSurfaceConfig, ArmTeachingConfig
 from irobotics.envs.arm.contact import N_EXTRA_OBS, ContactLayer
+from irobotics.envs.conventions import check_render_mode, check_seed, check_step
 from irobotics.robots import ra605
 
 OBS_DIM = 20
@@ -60,7 +61,8 @@ class _ArmEnv(gymnasium.Env):
 
     def __init__(self, config=None, render_mode: str | None = None, record: bool = False, **kwargs):
         self.config = _make_config(self.config_cls, config, kwargs)
-        self.render_mode = render_mode
+        self.render_mode = check_render_mode(render_mode, type(self).__name__)
+        self._over: bool | None = None  # None: not reset yet (irobotics.envs.conventions)
         self.record = record
         self.params = ra605.DEFAULT
         self.model = ra605.mujoco_model(self.params, self._contact(), timestep=self.config.dt)
@@ -253,7 +255,10 @@ class ArmForceRegulationEnv(_ImpedanceEnv):
         return self.contact_force()
 
     def reset(self, *, seed=None, options=None):
+        if seed is not None:
+            seed = check_seed(seed, type(self).__name__)
         super().reset(seed=seed)
+        self._over = False
         c = self.config
         tip = 0.0  # the TCP is the lowest point of the probe-tip sphere (tool_length below the flange)
         self.z_start = c.cell_position[2] + tip + c.start_height
@@ -262,6 +267,7 @@ class ArmForceRegulationEnv(_ImpedanceEnv):
         return obs, {"load_cell_N": 0.0}
 
     def step(self, action):
+        check_step(self._over, type(self).__name__)
         a = self._check_action(action)
         c = self.config
         residual = a * c.action_scale
@@ -280,6 +286,7 @@ class ArmForceRegulationEnv(_ImpedanceEnv):
         reward = self._reward(f, a)
         reward = -abs(f - c.target_force) / c.target_force if reward is None else reward
         trunc = self.step_count >= self.steps_per_episode
+        self._over = bool(trunc)
         return obs, float(reward), False, trunc, {"load_cell_N": f, "ft_force_N": float(-f_e[2])}
 
 
@@ -315,7 +322,10 @@ class ArmSurfaceTrackingEnv(_ImpedanceEnv):
         return 1.0 if self._ref(self.t)[1] else 0.0
 
     def reset(self, *, seed=None, options=None):
+        if seed is not None:
+            seed = check_seed(seed, type(self).__name__)
         super().reset(seed=seed)
+        self._over = False
         c = self.config
         tip = 0.0  # the TCP is the lowest point of the probe tip
         self.z_start = c.surface_position[2] + tip + 0.005
@@ -324,6 +334,7 @@ class ArmSurfaceTrackingEnv(_ImpedanceEnv):
         return obs, {"surface_N": 0.0}
 
     def step(self, action):
+        check_step(self._over, type(self).__name__)
         a = self._check_action(action)
         c = self.config
         residual = a * c.action_scale
@@ -344,6 +355,7 @@ class ArmSurfaceTrackingEnv(_ImpedanceEnv):
         reward = -(e_xy / 1e-3 + abs(f - c.target_force) / c.target_force) if reward is None else reward - (e_xy / 1e-3) ** 2 * self._circling_weight()
         obs = self._obs_full(q, qd, x - x_r, f_e, f / c.target_force, x_d, x)
         trunc = self.step_count >= self.steps_per_episode
+        self._over = bool(trunc)
         return obs, float(reward), False, trunc, {"surface_N": f, "xy_error_m": e_xy}
 
 
@@ -380,7 +392,10 @@ class ArmCompliantTeachingEnv(_ArmEnv):
         return self._cum[-1] / c.hand_speed + c.hold_time
 
     def reset(self, *, seed=None, options=None):
+        if seed is not None:
+            seed = check_seed(seed, type(self).__name__)
         super().reset(seed=seed)
+        self._over = False
         self.q0 = HOME.copy()
         self._reset_arm(self.q0)
         T = ra605.fk_scalar(self.q0, self.params)
@@ -395,6 +410,7 @@ class ArmCompliantTeachingEnv(_ArmEnv):
         return T[:3, 3] + self.params.tool_length * T[:3, 2]
 
     def step(self, action):
+        check_step(self._over, type(self).__name__)
         a = self._check_action(action)
         c = self.config
         residual = a * c.action_scale * 1000.0
@@ -426,5 +442,6 @@ class ArmCompliantTeachingEnv(_ArmEnv):
         err = float(np.linalg.norm(p - target))
         obs = self._obs(q, qd, p - target, self.hand_force, float(np.linalg.norm(self.hand_force)) / 10.0)
         trunc = self.step_count >= self.steps_per_episode
+        self._over = bool(trunc)
         return obs, float(-err / 0.01), False, trunc, {"hand_force_N": float(np.linalg.norm(self.hand_force)),
                                                        "holding": holding}
