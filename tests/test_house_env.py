@@ -37,6 +37,13 @@ def test_bad_actions_and_seeding(env):
         env.step(np.array([np.nan, 0.0]))
     with pytest.raises(ValueError, match="action"):
         env.step(np.zeros(3))
+    from irobotics.envs.conventions import EpisodeOver
+
+    fresh = env.unwrapped.__class__(house_seed=3)
+    with pytest.raises(EpisodeOver):
+        fresh.step(np.zeros(2))
+    assert fresh.render() is None
+    fresh.close()
     a, _ = env.reset(seed=5)
     b, _ = env.reset(seed=5)
     np.testing.assert_array_equal(a["pose"], b["pose"])

@@ -12,7 +12,8 @@ the base's (x, y, yaw) in the map frame. Action (2,) float32: the base's (v, ome
 Reward: the area (m^2) of cells that became known (free or occupied) in the step, minus 0.05 per collision.
 Terminated when the known share of the interior free space reaches ``done_coverage``; truncated by the
 registration's ``max_episode_steps``. The house is ``house_seed`` (one house per env; its MuJoCo model is built
-once); ``reset`` puts the robot at a random free spot of the first room with a random heading.
+once); ``reset`` puts the robot at a random free spot of the first room with a random heading. The env follows
+:mod:`irobotics.envs.conventions` (render modes, seed range, ``EpisodeOver``).
 """
 
 from __future__ import annotations
@@ -22,6 +23,7 @@ import numpy as np
 from gymnasium import spaces
 from scipy import ndimage
 
+from irobotics.envs.conventions import EpisodeOver, check_render_mode, check_seed
 from irobotics.envs.house.config import HouseConfig
 from irobotics.envs.house.ground_truth import ground_truth_grid
 from irobotics.envs.house.layout import generate_house
@@ -49,9 +51,7 @@ class HouseExploreEnv(gymnasium.Env):
 
         cfg = config or HouseConfig()
         self.config = replace(cfg, **kwargs) if kwargs else cfg
-        if render_mode not in (None, "rgb_array"):
-            raise ValueError(f"render_mode: only 'rgb_array' is supported, got {render_mode!r}")
-        self.render_mode = render_mode
+        self.render_mode = check_render_mode(render_mode, "HouseExplore-v0")
         c = self.config
         self.house = generate_house(house_seed, c.house_length, c.house_width, furniture=c.furniture)
         self.gt = ground_truth_grid(self.house, c.grid.resolution, c.scan.band_z_min, c.scan.band_z_max)
@@ -75,6 +75,7 @@ class HouseExploreEnv(gymnasium.Env):
         self.pose = np.zeros(3)
         self.grid = None
         self._last = None
+        self._over = True  # step() before reset() or after the end raises EpisodeOver
 
     def _sim(self):
         if self.sim is None:
@@ -110,7 +111,7 @@ class HouseExploreEnv(gymnasium.Env):
         return float(((self.grid.occupancy() != -1) & self.gt.interior).sum() / max(self.gt.interior.sum(), 1))
 
     def reset(self, *, seed=None, options=None):
-        super().reset(seed=seed)
+        super().reset(seed=None if seed is None else check_seed(seed, "HouseExplore-v0"))
         room = self.house.room((0, 0))
         for _ in range(1000):
             xy = np.array([self.np_random.uniform(room.x0 + 0.4, room.x1 - 0.4), self.np_random.uniform(room.y0 + 0.4, room.y1 - 0.4)])
@@ -120,9 +121,12 @@ class HouseExploreEnv(gymnasium.Env):
         self.pose = np.array([xy[0], xy[1], self.np_random.uniform(-np.pi, np.pi)])
         self._sim().rng = self.np_random
         obs = self._observe()
+        self._over = False
         return obs, {"coverage": self.coverage()}
 
     def step(self, action):
+        if self._over:
+            raise EpisodeOver("HouseExplore-v0: step() before reset() or after the episode ended")
         a = np.asarray(action, dtype=np.float64)
         if a.shape != (2,) or not np.isfinite(a).all():
             raise ValueError(f"action: expected 2 finite values (v, omega), got {a!r}")
@@ -136,10 +140,15 @@ class HouseExploreEnv(gymnasium.Env):
         gained = (self._known() - before) * self.config.grid.resolution ** 2
         cov = self.coverage()
         reward = float(gained - 0.05 * collision)
-        return obs, reward, bool(cov >= self.done_coverage), False, {"collision": bool(collision), "coverage": cov}
+        terminated = bool(cov >= self.done_coverage)
+        self._over = terminated
+        return obs, reward, terminated, False, {"collision": bool(collision), "coverage": cov}
 
     def render(self):
-        return None if self._last is None else self._last.copy()
+        """The camera's last RGB frame (``render_mode="rgb_array"``), else None."""
+        if self.render_mode is None or self._last is None:
+            return None
+        return self._last.copy()
 
     def close(self):
         if self.sim is not None:
