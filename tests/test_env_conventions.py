@@ -26,6 +26,9 @@ ENVS = {
     "irobotics/ArmCompliantTeaching-v0": ({"hold_time": 0.05, "release_time": 0.05}, np.zeros(6, np.float32)),
 }
 
+# the MuJoCo arms run whole episodes in some tests: seconds each, so those cases are slow
+WHOLE_EPISODE = [pytest.param(k, marks=pytest.mark.slow) if k.startswith("irobotics/Arm") else k for k in ENVS]
+
 
 def _raw(env_id, **kw):
     return gymnasium.spec(env_id).make(disable_env_checker=True, max_episode_steps=None, **kw).unwrapped
@@ -54,7 +57,7 @@ def test_every_env_takes_a_render_mode_and_draws_a_useful_picture(env_id):
         gymnasium.envs.registration.load_env_creator(gymnasium.spec(env_id).entry_point)(render_mode="human", **kw)
 
 
-@pytest.mark.parametrize("env_id", list(ENVS))
+@pytest.mark.parametrize("env_id", WHOLE_EPISODE)
 def test_registrations_carry_the_episode_length_and_keep_the_env_checker(env_id):
     from gymnasium.wrappers.common import PassiveEnvChecker, TimeLimit
 
@@ -76,7 +79,7 @@ def test_registrations_carry_the_episode_length_and_keep_the_env_checker(env_id)
     assert n == spec.max_episode_steps
 
 
-@pytest.mark.parametrize("env_id", list(ENVS))
+@pytest.mark.parametrize("env_id", WHOLE_EPISODE)
 def test_step_before_reset_and_after_the_end_is_one_clear_error(env_id):
     kw, action = ENVS[env_id]
     env = _raw(env_id, **kw)

@@ -462,6 +462,7 @@ def test_device_setting_resolves_or_fails_clearly(monkeypatch):
         cpu_only("cuda", "VQG")
 
 
+@pytest.mark.slow
 @pytest.mark.skipif(torch.cuda.is_available(), reason="checks the error of a machine without CUDA")
 def test_device_cuda_without_cuda_is_a_config_error_before_anything_is_written(tmp_path, cli):
     from tests.conftest import TINY_DDQN
