@@ -30,6 +30,9 @@ class SlamConfig:
     loop_min_gap: int = 12  # keyframes between a keyframe and its loop candidates
     loop_min_score: float = 0.25  # cosine similarity of tf-idf vectors
     loop_min_inliers: int = 60  # geometric check of a loop candidate (PnP RANSAC inliers)
+    loop_candidates: int = 3  # best-scoring candidates checked per keyframe
+    loop_max_edges: int = 1  # loop edges kept per keyframe (of the candidates that pass)
+    covisibility_links: int = 2  # edges from a new keyframe to the keyframes before its reference
     odom_sigma_t: float = 0.01  # pose-graph noise of keyframe-to-keyframe edges (m, rad)
     odom_sigma_r: float = 0.005
     loop_sigma_t: float = 0.02

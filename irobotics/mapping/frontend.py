@@ -13,7 +13,8 @@ are matched brute force (Hamming, Lowe's ratio test) and the pose comes from PnP
 minimal solver), refined the same way. A new keyframe is made when the inliers drop under
 ``kf_min_inliers`` or under ``kf_inlier_ratio`` of those of the first frame tracked against the keyframe, or
 the camera moved ``kf_translation`` m / turned ``kf_rotation_deg`` since the keyframe;
-it is linked in the pose graph to the keyframe it was tracked from and, by PnP, to the two before it.
+it is linked in the pose graph to the keyframe it was tracked from and, by guided matching, to the
+``covisibility_links`` keyframes before it.
 
 Lost tracking (fewer than ``min_inliers`` inliers, or fewer features than that): the frame is matched against
 the latest keyframes and the best place-recognition candidates; with enough inliers tracking resumes from that
@@ -22,7 +23,7 @@ never a silent jump).
 
 Loop closure. Every new keyframe queries the keyframe database; a candidate at least ``loop_min_gap``
 keyframes older that passes the geometric check (PnP RANSAC with ``loop_min_inliers`` inliers) adds a robust
-loop edge, and the pose graph is optimized. Frame poses are kept relative to their keyframe, so every frame
+loop edge (up to ``loop_max_edges`` per keyframe), and the pose graph is optimized. Frame poses are kept relative to their keyframe, so every frame
 follows its keyframe's correction (:meth:`RGBDSlam.trajectory`).
 """
 
@@ -274,7 +275,7 @@ class RGBDSlam:
     def _link(self, key: int, feats: Features) -> None:
         """Covisibility edges from a new keyframe to the two keyframes before its reference."""
         c = self.cfg
-        for other in (key - 2, key - 3):
+        for other in range(key - 2, key - 2 - c.covisibility_links, -1):
             if other < 0 or other not in self.keyframes:
                 continue
             ref = self.keyframes[other]
@@ -286,18 +287,22 @@ class RGBDSlam:
         c = self.cfg
         if self.db is None or key - c.loop_min_gap < 0:
             return None
-        for cand, score in self.db.query(key, key - c.loop_min_gap, top=3, min_score=c.loop_min_score):
+        found = None
+        for cand, score in self.db.query(key, key - c.loop_min_gap, top=c.loop_candidates, min_score=c.loop_min_score):
             r = self.pnp(feats, self.keyframes[cand].feats)
             if r is None or r.inliers < c.loop_min_inliers:
                 continue
             self.graph.add_edge(cand, key, inverse(r.T_cam_ref), c.loop_sigma_t, c.loop_sigma_r, robust=True)
+            self.loops.append((key, cand, r.inliers))
+            log.info("loop closure: keyframe %d <-> %d (score %.2f, %d inliers)", key, cand, score, r.inliers)
+            found = found or (key, cand)
+            if sum(1 for a, _, _ in self.loops if a == key) >= c.loop_max_edges:
+                break
+        if found:
             self.graph.optimize()
             for k, T in self.graph.poses.items():
                 self.keyframes[k].T_world = T
-            self.loops.append((key, cand, r.inliers))
-            log.info("loop closure: keyframe %d <-> %d (score %.2f, %d inliers)", key, cand, score, r.inliers)
-            return key, cand
-        return None
+        return found
 
     def _relocalize(self, feats: Features) -> tuple[int, PnPResult] | None:
         cands = sorted(self.keyframes)[-5:]
