@@ -48,11 +48,16 @@ def test_targets_against_values_and_other_metrics(caplog):
         TargetConfig(name="op", metric="rsr.ddqn", op="=>", value=1.0)
 
 
+ANALYTIC_TASKS = {"ekf", "ogm"}  # localization filters and mapping: nothing is learned
+ANALYTIC_EXPERIMENTS = {"omni_analytic", "arm_force_regulation", "arm_surface_tracking", "arm_compliant_teaching"}
+
+
 def test_every_experiment_resolves_its_published_checkpoint_or_declares_none():
     for path in sorted((ROOT / "configs" / "experiment").glob("*.yaml")):
         cfg = config(path.stem)
-        if cfg.task in ("arm", "ekf") or path.stem == "omni_analytic":
-            assert cfg.eval.checkpoint_kind is None and checkpoint_path(cfg) is None, path.stem
+        assert (cfg.eval.checkpoint_kind is None) == (cfg.task in ANALYTIC_TASKS or path.stem in ANALYTIC_EXPERIMENTS), path.stem
+        if cfg.eval.checkpoint_kind is None:  # analytic: nothing is learned, no checkpoint is looked for
+            assert checkpoint_path(cfg) is None, path.stem
         elif path.stem != "style_evaluators":  # trains the two evaluators; its figures come from training
             assert checkpoint_path(cfg).resolve() == (ROOT / "checkpoints" / path.stem).resolve(), path.stem
 
