@@ -24,6 +24,7 @@ ENVS = {
     "irobotics/ArmForceRegulation-v0": ({"press_time": 0.05, "hold_after": 0.02, "steady_window": 0.01}, np.zeros(3, np.float32)),
     "irobotics/ArmSurfaceTracking-v0": ({"press_time": 0.05, "settle_time": 0.05}, np.zeros(3, np.float32)),
     "irobotics/ArmCompliantTeaching-v0": ({"hold_time": 0.05, "release_time": 0.05}, np.zeros(6, np.float32)),
+    "irobotics/SocialRobot-v0": ({"episode_steps": 6}, 6),
 }
 
 # the MuJoCo arms run whole episodes in some tests: seconds each, so those cases are slow

@@ -210,7 +210,10 @@ def test_env_checkers():
     env = SocialRobotEnv(cfg, models=stub_models(), utterances=UTTS, render_mode="rgb_array")
     env.reset(seed=0)
     img = env.render()
-    assert img.shape == (64, 64, 3) and img.dtype == np.uint8
+    scene = render(scene_graph(int(env.core.scene_seeds[env.core.scene[0]])))
+    k = img.shape[0] // scene.shape[0]
+    assert img.dtype == np.uint8 and img.shape[0] == 240 and img.shape[1] > k * scene.shape[1]
+    assert np.array_equal(img[: k * scene.shape[0]: k, : k * scene.shape[1]: k], scene)  # the camera's scene, then the drive bars
 
 
 def test_bad_input_is_named():

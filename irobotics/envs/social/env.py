@@ -56,7 +56,7 @@ from irobotics.envs.homeostatic.drives import (
     reset_robots,
     step_robots,
 )
-from irobotics.envs.homeostatic.env import validate_actions
+from irobotics.envs.homeostatic.env import render_drives, validate_actions
 from irobotics.envs.homeostatic.metrics import is_secure
 from irobotics.envs.homeostatic.mood import is_positive, mood_value
 from irobotics.envs.homeostatic.reward import external_reward, internal_reward
@@ -304,10 +304,16 @@ class SocialRobotEnv(gym.Env):
         return out["obs"][0], float(out["reward"][0]), False, truncated, info
 
     def render(self):
-        """The scene in front of the camera (64 x 64 RGB) with ``render_mode="rgb_array"``, else ``None``."""
-        if self.render_mode == "rgb_array":
-            return self.core.image(int(self.core.scene_seeds[self.core.scene[0]])).copy()
-        return None
+        """With ``render_mode="rgb_array"``: the scene in front of the camera (scaled to the bars' height) beside the
+        drive and mood bars of ``Homeostatic-v0``, one uint8 RGB picture; else ``None``."""
+        if self.render_mode != "rgb_array":
+            return None
+        bars = render_drives(self.core.state.drives[0], float(self.core.mood_value()[0]))
+        scene = self.core.image(int(self.core.scene_seeds[self.core.scene[0]]))
+        k = max(1, bars.shape[0] // scene.shape[0])
+        scene = np.kron(scene, np.ones((k, k, 1), dtype=scene.dtype))  # nearest-neighbour upscaling
+        pad = np.full((bars.shape[0] - scene.shape[0], scene.shape[1], 3), 255, dtype=np.uint8)
+        return np.concatenate([np.concatenate([scene.astype(np.uint8), pad]), bars], axis=1)
 
 
 class SocialRobotVectorEnv(VectorEnv):
