@@ -90,12 +90,14 @@ VQG = {"dm": Band(1.0, 0.01), "ri": Band(0.977, 0.02), "rs": Band(1.0, 0.01), "d
 # deterministic); the bands are tighter than the distance to analytic_best alone (zero residual) and to a fresh actor.
 ARM_CONDITIONS = 2
 ARM_FORCE = {"force_rmse_N": Band(0.4239, 0.005)}
+ARM_SURFACE = {"force_rmse_N": Band(0.4287, 0.005), "position_rmse_mm": Band(1.9314, 0.02)}
 
 HEADLINES = {
     "homeostatic_ddqn": {"rsr": DDQN_RSR},
     "homeostatic_sb3_dqn": {"rsr": SB3_DQN_RSR},
     "omni_residual": OMNI,
     "arm_residual_force": ARM_FORCE,
+    "arm_residual_surface": ARM_SURFACE,
     "fss_cnn_terrain": {"accuracy": FSS_TERRAIN_ACCURACY},
     "fss_cnn_digits": {"accuracy": FSS_DIGITS_ACCURACY},
     "style_transfer": STYLE_TRANSFER,
@@ -238,6 +240,7 @@ SCORERS = {
     "homeostatic_sb3_dqn": score_homeostatic,
     "omni_residual": score_omni,
     "arm_residual_force": score_arm,
+    "arm_residual_surface": score_arm,
     "fss_cnn_terrain": score_fss,
     "fss_cnn_digits": score_fss,
     "style_transfer": score_style,
@@ -390,6 +393,8 @@ COUNTERPARTS = {
     "omni_residual/priors_without_learned_correction": ("omni_residual", _zero_residual),
     "arm_residual_force/fresh_actor": ("arm_residual_force", lambda: _fresh_arm("arm_residual_force")),
     "arm_residual_force/analytic_best_alone": ("arm_residual_force", _ZeroArm),
+    "arm_residual_surface/fresh_actor": ("arm_residual_surface", lambda: _fresh_arm("arm_residual_surface")),
+    "arm_residual_surface/analytic_best_alone": ("arm_residual_surface", _ZeroArm),
     "fss_cnn_terrain/fresh": ("fss_cnn_terrain", lambda: _fresh_fss("fss_cnn_terrain")),
     "fss_cnn_terrain/shuffled_labels": ("fss_cnn_terrain", _shuffled_labels_terrain),
     "fss_cnn_digits/fresh": ("fss_cnn_digits", lambda: _fresh_fss("fss_cnn_digits")),

@@ -1,0 +1,88 @@
+experiment: arm_residual_surface
+seed: 0
+env:
+  dt: 0.001
+  decimation: 10
+  wn: 60.0
+  zeta: 1.0
+  ki_ratio: 0.1
+  prefilter: true
+  gravity_ff: true
+  m_d: 100.0
+  b_d: 100.0
+  k_d: 100.0
+  compliance: 0.0
+  K_p: 0.75
+  K_i: 0.01
+  action_scale: 0.0005
+  base: analytic_best
+  fl_kp: 0.3
+  fl_ki: 1.0
+  fl_kd: 0.0
+  fl_adapt: false
+  fl_forget: 2.0
+  fl_tare: true
+  fl_deriv_tau: 0.02
+  fl_tangential: 0.3
+  tare_time: 0.4
+  mismatch: false
+  mm_stiffness:
+  - 1000.0
+  - 20000.0
+  mm_damping:
+  - 0.25
+  - 2.0
+  mm_tilt_deg: 3.0
+  mm_offset_mm: 3.0
+  mm_friction:
+  - 0.0
+  - 0.3
+  mm_payload_kg:
+  - 0.0
+  - 0.3
+  mm_ft_bias_N: 1.0
+  mm_ft_noise_N:
+  - 0.0
+  - 0.3
+  mm_joint_friction:
+  - 0.5
+  - 2.0
+  observe_controller: true
+  reward_mode: tracking
+  reward_force_N: 1.0
+  reward_effort: 0.01
+  name: arm_surface
+  target_force: 10.0
+  surface_position:
+  - 0.45
+  - 0.0
+  - 0.25
+  surface_stiffness: 3000.0
+  surface_damping: 50.0
+  surface_friction: 0.0
+  radius: 0.05
+  period: 3.0
+  laps: 2
+  press_time: 6.0
+  settle_time: 1.0
+agent:
+  name: sac_residual
+  total_timesteps: 3000000
+  num_envs: 64
+  lr: 0.0003
+  buffer_size: 500000
+  learning_starts: 20000
+  batch_size: 256
+  gamma: 0.98
+  tau: 0.01
+  train_freq: 1
+  gradient_steps: 1
+  ent_coef: auto_0.01
+  target_entropy: -3.0
+  net_arch:
+  - 128
+  - 128
+  train_rl_only: false
+  time_limit_min: 22.0
+  save_every: 256000
+obs_dim: 26
