@@ -140,3 +140,20 @@ def test_vec_env_passes_sb3_checks_and_redraws_conditions():
         obs, rew, done, infos = venv.step(np.zeros((2, 3)))
     assert "terminal_observation" in infos[0]
     assert venv.batch.conditions != first
+
+
+@pytest.mark.parametrize("env_cls, kw", [(ArmForceRegulationEnv, SHORT_FORCE), (ArmSurfaceTrackingEnv, SHORT_SURF)])
+def test_mismatch_envs_pass_the_checkers(env_cls, kw):
+    from gymnasium.utils.env_checker import check_env
+    from stable_baselines3.common.env_checker import check_env as sb3_check_env
+
+    env = env_cls(base="analytic_best", mismatch=True, observe_controller=True, reward_mode="tracking", **kw)
+    check_env(env, skip_render_check=True)
+    sb3_check_env(env, warn=True)
+    assert env.observation_space.shape == (26,)
+    env.reset(seed=5)
+    c1 = env.condition
+    env.reset(seed=5)
+    assert env.condition == c1  # the drawn condition follows the reset seed
+    env.reset(seed=6)
+    assert env.condition != c1
