@@ -97,7 +97,7 @@ def main(argv: list[str] | None = None) -> dict:
     clf = fit(tr_x, tr_y, l2=a.l2, seed=a.seed)
     metrics = {"train": evaluate(clf, tr_x, tr_y), "test": evaluate(clf, te_x, te_y)}
     clf.save(repo_path(a.out), metrics=metrics)
-    print(json.dumps(metrics, indent=2))
+    log.info("metrics: %s", json.dumps(metrics, indent=2))
     return metrics
 
 
