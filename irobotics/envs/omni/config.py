@@ -60,6 +60,18 @@ class OmniConfig:
     mismatch_I_v: float = 0.3
     mismatch_c: list[float] = field(default_factory=lambda: [0.1, 10.0])  # c x log-uniform
     mismatch_r: float = 0.05
+    # -- condition family -------------------------------------------------------------------------------
+    # nominal: the mismatch and disturbance above; unmodelled: plus, per robot, the effects the model (11) and the
+    # residual's analytic priors leave out (irobotics/robots/omni/effects.py), each drawn uniformly from its range
+    # [lo, hi] (from the condition's generator, after the nominal draws: with every range [0, 0] the unmodelled
+    # family is the nominal one step for step)
+    family: str = "nominal"
+    unmodelled_delay: list[float] = field(default_factory=lambda: [0.01, 0.03])  # actuator delay, s
+    unmodelled_slip: list[float] = field(default_factory=lambda: [0.0, 0.3])  # share of traction lost at large commands
+    unmodelled_payload: list[float] = field(default_factory=lambda: [0.0, 0.4])  # extra mass / the robot's mass
+    unmodelled_com: list[float] = field(default_factory=lambda: [0.0, 0.08])  # centre-of-mass offset, m (random direction)
+    unmodelled_viscous: list[float] = field(default_factory=lambda: [0.0, 1.0])  # viscous friction per axis, 1/s
+    unmodelled_coulomb: list[float] = field(default_factory=lambda: [0.0, 0.4])  # Coulomb friction per axis
     # -- residual env (irobotics/OmniResidual-v0) ---------------------------------------------------
     base: str = "smc"  # smc | pdc | none (rl_only)
     residual_scale: float = 1.0  # |residual_k| <= residual_scale (base=none: u_max)
@@ -158,5 +170,11 @@ class OmniConfig:
             check(getattr(self, k) >= 0, f"env.{k}", f"must be >= 0, got {getattr(self, k)}")
         check(bool(self.train_scenarios) and all(s in ("regulation", "circle", "figure8") for s in self.train_scenarios),
               "env.train_scenarios", f"must be a non-empty subset of regulation, circle, figure8, got {self.train_scenarios}")
+        check(self.family in ("nominal", "unmodelled"), "env.family", f"must be nominal or unmodelled, got {self.family!r}")
+        for k, hi in (("unmodelled_delay", 0.2), ("unmodelled_slip", 0.9), ("unmodelled_payload", 2.0), ("unmodelled_com", 0.3),
+                      ("unmodelled_viscous", 20.0), ("unmodelled_coulomb", 5.0)):
+            v = getattr(self, k)
+            check(len(v) == 2 and all(isinstance(x, (int, float)) and math.isfinite(x) for x in v) and 0 <= v[0] <= v[1] <= hi,
+                  f"env.{k}", f"needs [lo, hi] with 0 <= lo <= hi <= {hi}, got {v}")
         steps = self.duration / (self.dt * self.decimation)
         check(abs(steps - round(steps)) < 1e-6, "env.decimation", "duration must be a whole number of env steps")

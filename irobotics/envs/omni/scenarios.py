@@ -13,6 +13,10 @@ at U(0.1, 0.8) x duration (1-8 s), a sine of amplitude U(0, ``dist_sin_max``), f
 and Coulomb friction U(0, ``dist_coulomb_max``). Condition i of a set seeded ``seed_base`` uses
 ``numpy.random.default_rng(seed_base + i)``; evaluation seeds start at 1,000,000 (``eval.seed_base``),
 training draws from ``default_rng(seed)`` with seed < 1e6, so the held-out conditions are never trained on.
+
+``env.family=unmodelled`` adds per robot the unmodelled effects of :mod:`irobotics.robots.omni.effects` (actuator
+delay, wheel slip, payload shift, viscous + Coulomb friction), each uniform on its ``env.unmodelled_*`` range,
+drawn after the nominal family's draws (:func:`draw_effects`).
 """
 
 from __future__ import annotations
@@ -22,6 +26,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from irobotics.robots.omni.effects import Effects
 from irobotics.robots.omni.plant import BatchPlant, Disturbance, PlantParams, SumOfSines, perturbed
 
 SCENARIOS = ("regulation", "tracking")
@@ -34,6 +39,7 @@ class Conditions:
     ref: SumOfSines
     x0: np.ndarray  # (N, 3) initial velocities
     profile: list[str]  # per robot: regulation | circle | figure8
+    effects: Effects | None = None  # env.family=unmodelled: the unmodelled effects (None: the model (11) alone)
 
     @property
     def n(self) -> int:
@@ -91,10 +97,25 @@ def draw_disturbance(rng: np.random.Generator, cfg) -> Disturbance:
     return d
 
 
-def _assemble(cfg, params, dists, refs, x0, profiles) -> Conditions:
+def draw_effects(rng: np.random.Generator, cfg) -> Effects:
+    """One robot's unmodelled effects (env.family=unmodelled), each uniform on its env.unmodelled_* range."""
+    def u(name, size=None):
+        lo, hi = getattr(cfg, f"unmodelled_{name}")
+        return rng.uniform(lo, hi, size)
+
+    e = Effects.zero(1)
+    e.delay[0], e.slip[0], e.payload[0] = u("delay"), u("slip"), u("payload")
+    rho, ang = u("com"), rng.uniform(0, 2 * math.pi)
+    e.com[0] = rho * math.cos(ang), rho * math.sin(ang)
+    e.viscous[0], e.coulomb[0] = u("viscous", 3), u("coulomb", 3)
+    return e
+
+
+def _assemble(cfg, params, dists, refs, x0, profiles, effects=None) -> Conditions:
     nominal = PlantParams.from_config(cfg)
     return Conditions(BatchPlant.from_params(params, nominal), _cat(dists, Disturbance), _cat(refs, SumOfSines),
-                      np.asarray(x0, dtype=float).reshape(-1, 3), list(profiles))
+                      np.asarray(x0, dtype=float).reshape(-1, 3), list(profiles),
+                      Effects.cat(effects) if effects else None)
 
 
 def eval_conditions(cfg, scenario: str, seeds, *, nominal_only: bool = False) -> Conditions:
@@ -102,7 +123,8 @@ def eval_conditions(cfg, scenario: str, seeds, *, nominal_only: bool = False) ->
     if scenario not in SCENARIOS:
         raise ValueError(f"unknown scenario {scenario!r}; known: {SCENARIOS}")
     nominal = PlantParams.from_config(cfg)
-    params, dists, refs, x0, prof = [], [], [], [], []
+    params, dists, refs, x0, prof, effects = [], [], [], [], [], []
+    unmodelled = cfg.family == "unmodelled"
     for i, seed in enumerate(seeds):
         rng = np.random.default_rng(int(seed))
         params.append(nominal if nominal_only else draw_mismatch(rng, cfg, nominal))
@@ -111,7 +133,9 @@ def eval_conditions(cfg, scenario: str, seeds, *, nominal_only: bool = False) ->
         refs.append(reference(p, cfg))
         x0.append(cfg.regulation_x0 if p == "regulation" else [0.0, 0.0, 0.0])
         prof.append(p)
-    return _assemble(cfg, params, dists, refs, x0, prof)
+        if unmodelled:  # drawn after the nominal family's draws, which stay what they are
+            effects.append(Effects.zero(1) if nominal_only else draw_effects(rng, cfg))
+    return _assemble(cfg, params, dists, refs, x0, prof, effects)
 
 
 def train_conditions(cfg, rng: np.random.Generator, n: int) -> Conditions:
@@ -130,4 +154,6 @@ def train_conditions(cfg, rng: np.random.Generator, n: int) -> Conditions:
                                   phi_rate=rng.uniform(-0.8, 0.8)))
             x0.append(rng.uniform(-0.2, 0.2, 3))
         prof.append(p)
-    return _assemble(cfg, params, dists, refs, x0, prof)
+    # env.family=unmodelled: the batch's effects drawn after all of its nominal draws (the same first batch)
+    effects = [draw_effects(rng, cfg) for _ in range(n)] if cfg.family == "unmodelled" else None
+    return _assemble(cfg, params, dists, refs, x0, prof, effects)

@@ -48,6 +48,7 @@ import numpy as np
 from irobotics.control.omni.smc import FuzzySMC, sat
 from irobotics.control.omni.ts_fuzzy import PDCController, design_from_config, memberships
 from irobotics.envs.omni.scenarios import Conditions
+from irobotics.robots.omni.effects import EffectsState
 from irobotics.robots.omni.plant import PlantParams, check_finite, rk4_step
 
 OBS_DIM = 22  # without the disturbance prediction (env.dhat_lead = 0)
@@ -144,6 +145,7 @@ class ClosedLoop:
         self.u_prev = np.zeros((n, 3))
         self.dhat = np.zeros((n, 3))
         self.d_level, self.d_slope = np.zeros((n, 3)), np.zeros((n, 3))  # alpha-beta tracker of dhat (dhat_lead > 0)
+        self.effects = EffectsState(cond.effects, self.dt) if cond.effects is not None else None
         self.record, self.trace = False, None
         if record:
             self.start_recording()
@@ -226,7 +228,11 @@ class ClosedLoop:
                 tr["t"].append(t), tr["v"].append(v.copy()), tr["r"].append(r), tr["u"].append(u), tr["u_base"].append(ub)
                 tr["p"].append(self.S[:, 0:3].copy()), tr["p_ref"].append(cond.ref.integral(t))
                 tr["s"].append((v - r) + np.asarray(c.smc_K) * self.S[:, 6:9])
-            self.S = rk4_step(self.S, u, t, dt, cond.plant, cond.dist, cond.ref, self._cache)
+            if self.effects is None:
+                self.S = rk4_step(self.S, u, t, dt, cond.plant, cond.dist, cond.ref, self._cache)
+            else:  # env.family=unmodelled: what the plant receives differs from the command, and extra accelerations
+                ue = self.effects.input(u)
+                self.S = rk4_step(self.S, ue, t, dt, cond.plant, cond.dist, cond.ref, self._cache, self.effects.extra(ue))
             self.k += 1
         check_finite(self.S, "omni state")
         T = dt * self.dec

@@ -222,8 +222,11 @@ def accel(plant: BatchPlant, v: np.ndarray, u: np.ndarray, d: np.ndarray) -> np.
 
 
 def rk4_step(S: np.ndarray, u: np.ndarray, t: float, dt: float, plant: BatchPlant, dist: Disturbance | None,
-             ref: SumOfSines | None, cache: dict | None = None) -> np.ndarray:
+             ref: SumOfSines | None, cache: dict | None = None, extra=None) -> np.ndarray:
     """One RK4 step of S = [p, v, z] (N,9) with u held; p_dot = v, v_dot = (11), z_dot = v - r(t).
+
+    ``extra`` (optional, ``f(S) -> (N, 3)``): accelerations added to (11), the unmodelled effects of
+    :mod:`irobotics.robots.omni.effects`.
 
     ``cache`` (a dict kept by the caller across consecutive steps) reuses the time-dependent parts
     d(t), r(t) evaluated at the end of the previous step."""
@@ -270,6 +273,8 @@ def rk4_step(S: np.ndarray, u: np.ndarray, t: float, dt: float, plant: BatchPlan
             k[:, 3:6] += dtime
             if coul is not None:
                 k[:, 3:6] -= coul * np.clip(v * (1.0 / COULOMB_VEL), -1.0, 1.0)
+        if extra is not None:
+            k[:, 3:6] += extra(s)
         k[:, 6:9] = v if rr is None else v - rr
         return k
 
