@@ -33,6 +33,11 @@ class SlamConfig:
     loop_candidates: int = 3  # best-scoring candidates checked per keyframe
     loop_max_edges: int = 1  # loop edges kept per keyframe (of the candidates that pass)
     covisibility_links: int = 2  # edges from a new keyframe to the keyframes before its reference
+    ba_window: int = 5  # local bundle adjustment of the latest keyframes at each new keyframe (0: off) ...
+    ba_fixed: int = 2  # ... with this many keyframes before them held fixed
+    ba_sigma_px: float = 1.0  # pixel noise of the BA's stereo measurements at 640 px width (scaled with the width)
+    ba_baseline: float = 2.0  # virtual stereo baseline (m) that turns a feature's depth into a disparity
+    ba_iterations: int = 6
     odom_sigma_t: float = 0.01  # pose-graph noise of keyframe-to-keyframe edges (m, rad)
     odom_sigma_r: float = 0.005
     loop_sigma_t: float = 0.02
@@ -44,6 +49,10 @@ class SlamConfig:
         check(0 < self.ratio <= 1, "env.slam.ratio", f"must be in (0, 1], got {self.ratio}")
         check(self.min_inliers >= 6, "env.slam.min_inliers", f"PnP needs >= 6 points, got {self.min_inliers}")
         check(self.kf_min_inliers > self.min_inliers, "env.slam.kf_min_inliers", "must exceed env.slam.min_inliers")
+        check(self.ba_window >= 0, "env.slam.ba_window", f"must be >= 0, got {self.ba_window}")
+        check(self.ba_fixed >= 1, "env.slam.ba_fixed", f"must be >= 1, got {self.ba_fixed}")
+        check(self.ba_sigma_px > 0 and self.ba_baseline > 0, "env.slam.ba_sigma_px", "ba_sigma_px and ba_baseline must be > 0")
+        check(self.ba_iterations >= 1, "env.slam.ba_iterations", f"must be >= 1, got {self.ba_iterations}")
         check(self.vocabulary_words >= 8, "env.slam.vocabulary_words", f"must be >= 8, got {self.vocabulary_words}")
         for f in ("odom_sigma_t", "odom_sigma_r", "loop_sigma_t", "loop_sigma_r", "pnp_reproj_px", "kf_translation", "kf_rotation_deg"):
             check(getattr(self, f) > 0, f"env.slam.{f}", f"must be > 0, got {getattr(self, f)}")

@@ -16,6 +16,11 @@ the camera moved ``kf_translation`` m / turned ``kf_rotation_deg`` since the key
 it is linked in the pose graph to the keyframe it was tracked from and, by guided matching, to the
 ``covisibility_links`` keyframes before it.
 
+Local bundle adjustment (ORB-SLAM2's local mapping). At each new keyframe, the ``ba_window`` latest keyframes
+and the map points they share (their PnP inlier matches joined into tracks) are refined by
+:class:`.bundle_adjustment.LocalBundleAdjuster` with the ``ba_fixed`` keyframes before them held fixed; the
+keyframe-to-keyframe edges among them take the refined relative poses.
+
 Lost tracking (fewer than ``min_inliers`` inliers, or fewer features than that): the frame is matched against
 the latest keyframes and the best place-recognition candidates; with enough inliers tracking resumes from that
 keyframe (relocalized), else the frame is reported lost (:attr:`TrackResult.status` = ``"lost"``, no pose:
@@ -37,6 +42,7 @@ import numpy as np
 from scipy.spatial import cKDTree
 
 from irobotics.errors import DataError
+from irobotics.mapping.bundle_adjustment import LocalBundleAdjuster, Observation
 from irobotics.mapping.config import SlamConfig
 from irobotics.mapping.place_recognition import BinaryVocabulary, PlaceDatabase
 from irobotics.mapping.pose_graph import PoseGraph
@@ -81,6 +87,7 @@ class PnPResult:
     T_cam_ref: np.ndarray  # maps the reference's frame into the camera's
     inliers: int
     inlier_idx: np.ndarray = field(default_factory=lambda: np.zeros(0, int))
+    ref_idx: np.ndarray = field(default_factory=lambda: np.zeros(0, int))  # the inliers' features in the reference
 
 
 class RGBDSlam:
@@ -105,6 +112,9 @@ class RGBDSlam:
         self.lost = 0
         self.relocalized = 0
         self.last_features: Features | None = None
+        self.kf_matches: list[tuple[int, int, np.ndarray, np.ndarray]] = []  # (kf a, kf b, features in a, in b)
+        self.ba = (LocalBundleAdjuster(cam, cfg.ba_baseline, cfg.ba_sigma_px * cam.width / 640.0, iterations=cfg.ba_iterations)
+                   if cfg.ba_window > 0 else None)
 
     # -- features ---------------------------------------------------------------------------------
     def features(self, rgb: np.ndarray, depth: np.ndarray) -> Features:
@@ -222,7 +232,7 @@ class RGBDSlam:
         T[:3, 3] = tvec.ravel()
         if not np.isfinite(T).all():
             return None
-        return PnPResult(T, len(inl), ci[inl])
+        return PnPResult(T, len(inl), ci[inl], ri[inl])
 
     def track_guided(self, cur: Features, ref: Features, T_cam_ref_pred: np.ndarray) -> PnPResult | None:
         radius = 15.0 * self.cam.width / 640.0
@@ -256,7 +266,7 @@ class RGBDSlam:
         T[:3, 3] = tvec.ravel()
         if not np.isfinite(T).all():
             return None
-        return PnPResult(T, len(inl), ci[inl])
+        return PnPResult(T, len(inl), ci[inl], ri[inl])
 
     # -- the loop ---------------------------------------------------------------------------------
     def _add_keyframe(self, frame: int, feats: Features, T_world: np.ndarray) -> int:
@@ -282,6 +292,28 @@ class RGBDSlam:
             r = self.track_guided(feats, ref.feats, inverse(self.keyframes[key].T_world) @ ref.T_world)
             if r is not None and r.inliers >= c.min_inliers:
                 self.graph.add_edge(other, key, inverse(r.T_cam_ref), c.odom_sigma_t, c.odom_sigma_r)
+                self.kf_matches.append((other, key, r.ref_idx, r.inlier_idx))
+
+    def _local_ba(self, key: int) -> None:
+        """Local bundle adjustment (:class:`.bundle_adjustment.LocalBundleAdjuster`) of the ``ba_window`` latest
+        keyframes with the ``ba_fixed`` keyframes before them held fixed; the keyframe-to-keyframe edges among them
+        take the refined relative poses, so the pose graph (with and without loops) keeps the refinement."""
+        c = self.cfg
+        keys = [k for k in range(key - c.ba_window - c.ba_fixed + 1, key + 1) if k in self.keyframes]
+        if len(keys) < 2:
+            return
+        fixed = set(keys[: max(1, len(keys) - c.ba_window)])
+        lo = keys[0]
+        poses = {k: self.keyframes[k].T_world for k in keys}
+        obs = {k: Observation(self.keyframes[k].feats.kps, self.keyframes[k].feats.pts[:, 2]) for k in keys}
+        matches = [m for m in self.kf_matches[-8 * (c.ba_window + c.ba_fixed):] if m[0] >= lo and m[1] >= lo]
+        new = self.ba.optimize(poses, obs, matches, fixed)
+        for k in keys:
+            self.keyframes[k].T_world = new[k]
+            self.graph.poses[k] = new[k].copy()
+        for e in self.graph.edges:
+            if not e.robust and e.i in new and e.j in new and not (e.i in fixed and e.j in fixed):
+                e.T_ij = inverse(new[e.i]) @ new[e.j]
 
     def _detect_loop(self, key: int, feats: Features) -> tuple[int, int] | None:
         c = self.cfg
@@ -372,7 +404,11 @@ class RGBDSlam:
             prev = self.ref
             key = self._add_keyframe(idx, feats, T_world)
             self.graph.add_edge(prev, key, T_kf_cam, c.odom_sigma_t, c.odom_sigma_r)
+            self.kf_matches.append((prev, key, r.ref_idx, r.inlier_idx))
             self._link(key, feats)
+            if self.ba is not None:
+                self._local_ba(key)
+                self.last_T = self.keyframes[key].T_world.copy()
             self.ref = key
             self.frames.append((key, np.eye(4)))
             loop = self._detect_loop(key, feats) if c.loop_closure else None

@@ -1,0 +1,75 @@
+"""Local bundle adjustment (irobotics.mapping.bundle_adjustment) on synthetic keyframes with a known answer."""
+
+import numpy as np
+
+from irobotics.mapping.bundle_adjustment import LocalBundleAdjuster, Observation
+from irobotics.mapping.tf import inverse
+from irobotics.robots.diff_drive.camera import intrinsics_for
+
+
+def _rot_y(a):
+    c, s = np.cos(a), np.sin(a)
+    return np.array([[c, 0, s], [0, 1, 0], [-s, 0, c]])
+
+
+def _scene(rng, n_kf=6, n_pts=300):
+    cam = intrinsics_for(320, 240)
+    poses = {}
+    for k in range(n_kf):  # a camera moving sideways and turning a little, looking at a wall of points
+        T = np.eye(4)
+        T[:3, :3] = _rot_y(0.03 * k)
+        T[:3, 3] = [0.15 * k, 0.0, 0.02 * k]
+        poses[k] = T
+    pts = np.stack([rng.uniform(-1.5, 2.5, n_pts), rng.uniform(-1.0, 1.0, n_pts), rng.uniform(2.0, 4.0, n_pts)], 1)
+    obs, vis = {}, {}
+    for k, T in poses.items():
+        pc = (pts - T[:3, 3]) @ T[:3, :3]  # world -> camera: R^T (p - t)
+        uv = cam.project(pc) + rng.normal(0, 0.3, (n_pts, 2))
+        z = pc[:, 2] * (1 + rng.normal(0, 0.003, n_pts))
+        ok = (pc[:, 2] > 0.1) & (uv[:, 0] >= 0) & (uv[:, 0] < 320) & (uv[:, 1] >= 0) & (uv[:, 1] < 240)
+        z[~ok] = np.nan
+        obs[k], vis[k] = Observation(uv, z), ok
+    matches = []
+    for a in poses:  # every point seen in both keyframes, a few wrong matches among them
+        for b in range(a + 1, min(a + 3, n_kf)):
+            both = np.nonzero(vis[a] & vis[b])[0]
+            ib = both.copy()
+            wrong = rng.choice(len(both), len(both) // 20, replace=False)
+            ib[wrong] = rng.permutation(ib[wrong])
+            matches.append((a, b, both, ib))
+    return cam, poses, obs, matches
+
+
+def _perturb(T, rng, t=0.03, r=0.01):
+    d = np.eye(4)
+    w = rng.normal(0, r, 3)
+    th = np.linalg.norm(w)
+    K = np.array([[0, -w[2], w[1]], [w[2], 0, -w[0]], [-w[1], w[0], 0]]) / max(th, 1e-12)
+    d[:3, :3] = np.eye(3) + np.sin(th) * K + (1 - np.cos(th)) * K @ K
+    d[:3, 3] = rng.normal(0, t, 3)
+    return T @ d
+
+
+def _err(est, gt):
+    return float(np.sqrt(np.mean([np.sum((inverse(gt[k]) @ est[k])[:3, 3] ** 2) for k in gt])))
+
+
+def test_local_ba_reduces_pose_error_and_keeps_fixed_keyframes():
+    rng = np.random.default_rng(3)
+    cam, gt, obs, matches = _scene(rng)
+    noisy = {k: (T.copy() if k < 2 else _perturb(T, rng)) for k, T in gt.items()}
+    out = LocalBundleAdjuster(cam).optimize(noisy, obs, matches, fixed={0, 1})
+    before, after = _err(noisy, gt), _err(out, gt)
+    assert before > 0.02
+    assert after < 0.2 * before, (before, after)
+    assert after < 0.005
+    for k in (0, 1):
+        np.testing.assert_array_equal(out[k], noisy[k])
+
+
+def test_local_ba_without_shared_points_keeps_the_poses():
+    rng = np.random.default_rng(4)
+    cam, gt, obs, _ = _scene(rng, n_kf=3)
+    out = LocalBundleAdjuster(cam).optimize(gt, obs, [], fixed={0})
+    for k in gt:
+        np.testing.assert_array_equal(out[k], gt[k])
