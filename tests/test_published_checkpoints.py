@@ -62,6 +62,18 @@ OMNI = {
     "rl_only_ise.tracking": Band(1.058, 0.005),
 }
 
+# Omni robot on the unmodelled-effects family: `python eval.py experiment=omni_residual_unmodelled`, 20 held-out
+# conditions per scenario (seeds 1000000-1000019), docs/omni.md "Unmodelled effects": the residual's mean ISE and
+# chattering over those of its analytic priors alone (smc_prior): ISE 0.3681 / 0.4505 (regulation), 0.4072 / 0.5259
+# (tracking); TV of u 59.90 / 60.57, 73.75 / 77.30. The whole protocol is the slice (a few seconds);
+# the figures reproduce to 1e-4; the priors alone (ratios 1) and a fresh actor fall outside the bands.
+OMNI_UNMODELLED = {
+    "ise_vs_prior.regulation": Band(0.8172, 0.01),
+    "ise_vs_prior.tracking": Band(0.7742, 0.01),
+    "chattering_vs_prior.regulation": Band(0.9888, 0.005),
+    "chattering_vs_prior.tracking": Band(0.9541, 0.005),
+}
+
 # FSS-CNN: accuracy on the held-out patterns, checkpoints/fss_cnn_*/meta.json "metrics" (terrain: 2,000 patterns
 # generated from seed 1000000; digits: the vendored held-out split, images 6000-7999). Slices: 300 patterns from the
 # same generator and seed (0.977 measured), the first 500 held-out digits (0.908). Binomial sd on the slices is
@@ -96,6 +108,7 @@ HEADLINES = {
     "homeostatic_ddqn": {"rsr": DDQN_RSR},
     "homeostatic_sb3_dqn": {"rsr": SB3_DQN_RSR},
     "omni_residual": OMNI,
+    "omni_residual_unmodelled": OMNI_UNMODELLED,
     "arm_residual_force": ARM_FORCE,
     "arm_residual_surface": ARM_SURFACE,
     "fss_cnn_terrain": {"accuracy": FSS_TERRAIN_ACCURACY},
@@ -162,6 +175,35 @@ def score_omni(name: str, policy) -> dict:
         out[f"ise_reduction.{sc}"] = 1 - res["ise"].mean() / smc[sc]["ise"].mean()
         out[f"chattering_ratio.{sc}"] = res["chattering"].mean() / smc[sc]["chattering"].mean()
         out[f"rl_only_ise.{sc}"] = rl["ise"].mean()
+    return out
+
+
+@lru_cache(maxsize=None)
+def _omni_unmodelled_setup():
+    from irobotics.envs.omni import metrics as M
+    from irobotics.envs.omni.config import OmniConfig
+    from irobotics.envs.omni.scenarios import SCENARIOS, eval_conditions
+    from irobotics.envs.omni.sim import rollout
+
+    name = "omni_residual_unmodelled"
+    env = OmniConfig(**ckpt_config(name)["env"])
+    assert env.family == "unmodelled" and env.has_prior
+    seeds = [eval_seed_base(name) + i for i in range(OMNI_CONDITIONS)]
+    conds = {sc: eval_conditions(env, sc, seeds) for sc in SCENARIOS}
+    prior = {sc: M.summarize(rollout(env, conds[sc], "smc", policy=_ZeroArm.act), env.dt) for sc in SCENARIOS}
+    return env, conds, prior
+
+
+def score_omni_unmodelled(name: str, policy) -> dict:
+    from irobotics.envs.omni import metrics as M
+    from irobotics.envs.omni.sim import rollout
+
+    env, conds, prior = _omni_unmodelled_setup()
+    out = {}
+    for sc, cond in conds.items():
+        res = M.summarize(rollout(env, cond, "smc", policy=policy.act), env.dt)
+        out[f"ise_vs_prior.{sc}"] = res["ise"].mean() / prior[sc]["ise"].mean()
+        out[f"chattering_vs_prior.{sc}"] = res["chattering"].mean() / prior[sc]["chattering"].mean()
     return out
 
 
@@ -239,6 +281,7 @@ SCORERS = {
     "homeostatic_ddqn": score_homeostatic,
     "homeostatic_sb3_dqn": score_homeostatic,
     "omni_residual": score_omni,
+    "omni_residual_unmodelled": score_omni_unmodelled,
     "arm_residual_force": score_arm,
     "arm_residual_surface": score_arm,
     "fss_cnn_terrain": score_fss,
@@ -285,6 +328,14 @@ def _fresh_omni(seed: int = 0):
     torch.manual_seed(seed)
     res, rl = build_actor(arch, lead), build_actor(arch, lead)
     return ResidualPolicy(res, rl_only=ResidualPolicy(rl, "rl_only"))
+
+
+def _fresh_omni_unmodelled(seed: int = 0):
+    from irobotics.agents.residual.policy import ResidualPolicy, build_actor
+
+    cfg = ckpt_config("omni_residual_unmodelled")
+    torch.manual_seed(seed)
+    return ResidualPolicy(build_actor(list(cfg["agent"]["net_arch"]), float(cfg["env"]["dhat_lead"])))
 
 
 class _UniformOmni:
@@ -391,6 +442,8 @@ COUNTERPARTS = {
     "omni_residual/fresh_actors": ("omni_residual", _fresh_omni),
     "omni_residual/uniform_random_actions": ("omni_residual", _UniformOmni),
     "omni_residual/priors_without_learned_correction": ("omni_residual", _zero_residual),
+    "omni_residual_unmodelled/fresh_actor": ("omni_residual_unmodelled", _fresh_omni_unmodelled),
+    "omni_residual_unmodelled/priors_without_learned_correction": ("omni_residual_unmodelled", _ZeroArm),
     "arm_residual_force/fresh_actor": ("arm_residual_force", lambda: _fresh_arm("arm_residual_force")),
     "arm_residual_force/analytic_best_alone": ("arm_residual_force", _ZeroArm),
     "arm_residual_surface/fresh_actor": ("arm_residual_surface", lambda: _fresh_arm("arm_residual_surface")),
