@@ -63,8 +63,9 @@ class OmniConfig:
     # -- condition family -------------------------------------------------------------------------------
     # nominal: the mismatch and disturbance above; unmodelled: plus, per robot, the effects the model (11) and the
     # residual's analytic priors leave out (irobotics/robots/omni/effects.py), each drawn uniformly from its range
-    # [lo, hi] (from the condition's generator, after the nominal draws: with every range [0, 0] the unmodelled
-    # family is the nominal one step for step)
+    # [lo, hi] from the condition's generator after its nominal draws (held-out: per condition; training: after the
+    # batch's), so with every range [0, 0] the held-out set and an env's first episode are the nominal family's step
+    # for step
     family: str = "nominal"
     unmodelled_delay: list[float] = field(default_factory=lambda: [0.01, 0.03])  # actuator delay, s
     unmodelled_slip: list[float] = field(default_factory=lambda: [0.0, 0.3])  # share of traction lost at large commands

@@ -4,7 +4,8 @@ Action (3,) in [-1, 1]: u = sat_u_max(u_smc + ``residual_scale`` a) (``env.base=
 policy alone; ``env.base=pdc``: the residual rides on the PDC). Observation (22,) float32 ((25,) with
 ``env.dhat_lead > 0``: :func:`observation_space`) and reward: see
 :mod:`irobotics.envs.omni.sim`. Each episode draws a random training condition (plant mismatch,
-disturbance, reference among ``env.train_scenarios``) from the env's seeded generator; 10 s, 200 steps
+disturbance, reference among ``env.train_scenarios``; with ``env.family=unmodelled`` also its unmodelled effects)
+from the env's seeded generator; 10 s, 200 steps
 of 50 ms by default, truncated (never terminated). Bad actions (wrong shape, NaN, outside [-1, 1]):
 ``ValueError``. :class:`OmniResidualVecEnv` is N such robots stepped as one numpy batch, an SB3 ``VecEnv``
 (all robots share the episode clock, so they reset together).

@@ -17,7 +17,10 @@ and ``Phi2 = env.residual_soft_boundary``: a second prior that blends a wider bo
 switching term (less chattering, a little more error, which the first prior more than makes up). With
 ``env.residual_kp > 0`` the level also gains ``-residual_kp (y - r) / scale``: velocity-error feedback, the third
 prior. With ``env.residual_filter = tau > 0`` the action's part
-passes a first-order low-pass first, ``c <- c + T / (tau + T) (a - c)`` per env step. The same loop is the gymnasium env, the SB3 vector env
+passes a first-order low-pass first, ``c <- c + T / (tau + T) (a - c)`` per env step. With ``env.family=unmodelled`` the
+conditions carry unmodelled effects (:mod:`irobotics.robots.omni.effects`): the plant receives the delayed, slipped
+input and gains the payload's and friction's accelerations, while the controllers, the priors and the observation's
+disturbance estimate still use the commanded u and the model (11). The same loop is the gymnasium env, the SB3 vector env
 and the evaluation of all four controllers (PDC and SMC are the zero action), so what is trained is
 what is scored.
 
