@@ -21,8 +21,8 @@ env:
   residual_soft_boundary: 0.2
   residual_kp: 0.7
   obs_disturbance: tracked
-  # chosen on the dev seeds 500,000-500,019 among four SAC runs (docs/omni.md): effort weight 30 (omni_residual: 300)
-  # and a 0.1 s low-pass on the learned correction (against none, 0.2 s, and none with a TV weight of 5)
+  # chosen on the dev seeds 500,000-500,019 among five SAC runs (docs/omni.md): effort weight 30 (omni_residual: 300)
+  # and a 0.1 s low-pass on the learned correction (against none, 0.15 s, 0.2 s, and none with a TV weight of 5)
   reward_effort: 30.0
   residual_filter: 0.1
 agent:
