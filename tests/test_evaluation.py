@@ -55,7 +55,8 @@ ANALYTIC_EXPERIMENTS = {"omni_analytic", "arm_force_regulation", "arm_surface_tr
 def test_every_experiment_resolves_its_published_checkpoint_or_declares_none():
     for path in sorted((ROOT / "configs" / "experiment").glob("*.yaml")):
         cfg = config(path.stem)
-        assert (cfg.eval.checkpoint_kind is None) == (cfg.task in ANALYTIC_TASKS or path.stem in ANALYTIC_EXPERIMENTS), path.stem
+        analytic = cfg.task in ANALYTIC_TASKS or path.stem in ANALYTIC_EXPERIMENTS
+        assert (cfg.eval.checkpoint_kind is None) == (analytic or path.stem == "style_evaluators"), path.stem
         if cfg.eval.checkpoint_kind is None:  # analytic: nothing is learned, no checkpoint is looked for
             assert checkpoint_path(cfg) is None, path.stem
         elif path.stem != "style_evaluators":  # trains the two evaluators; its figures come from training
