@@ -52,9 +52,21 @@ class DuelingDQNTrainer:
         self.env_cfg, self.cfg, self.seed = env_cfg, cfg, seed
         self.device = torch.device(device)  # the networks, the replay buffer and every batch; the env steps on the CPU
         torch.manual_seed(seed)
-        self.env = HomeostaticTorchEnv(cfg.num_envs, env_cfg)
+        self.env = self.make_env()
         self.env.set_seed(seed * 10_000)  # training seeds: robot i of run seed s uses s * 10000 + i
-        self.network = build_network(cfg.hidden, cfg.head_hidden).to(self.device)
+        self.build_learner(self.make_network())
+
+    def make_env(self):
+        """The batched torchrl env the trainer collects from (subclasses train in another env)."""
+        return HomeostaticTorchEnv(self.cfg.num_envs, self.env_cfg)
+
+    def make_network(self) -> torch.nn.Module:
+        return build_network(self.cfg.hidden, self.cfg.head_hidden)
+
+    def build_learner(self, network: torch.nn.Module) -> None:
+        """The actor, exploration, double-DQN loss, target update, optimiser, replay buffer and counters on ``network``."""
+        cfg = self.cfg
+        self.network = network.to(self.device)
         self.actor = QValueActor(self.network, in_keys=["observation"], spec=self.env.action_spec_unbatched, action_space="categorical")
         anneal = max(1, int(cfg.eps_fraction * cfg.total_frames))
         self.explore = EGreedyModule(self.env.action_spec_unbatched, eps_init=cfg.eps_start, eps_end=cfg.eps_end, annealing_num_steps=anneal)

@@ -16,10 +16,6 @@ from typing import Any
 
 import numpy as np
 import torch
-from tensordict.nn import TensorDictSequential
-from torchrl.data import LazyTensorStorage, TensorDictReplayBuffer
-from torchrl.modules import EGreedyModule, QValueActor
-from torchrl.objectives import DQNLoss, SoftUpdate
 
 from irobotics.agents.dqn.config import DuelingDQNConfig
 from irobotics.agents.dqn.policy import DuelingDQNPolicy, as_batch, build_network
@@ -88,38 +84,19 @@ class SocialDQNTrainer(DuelingDQNTrainer):
     def __init__(self, env_cfg: SocialRobotConfig, cfg: DuelingDQNConfig, seed: int, cache: ModelCache, utterances: list[str],
                  init_from: dict[str, torch.Tensor] | None = None, dev_cache: ModelCache | None = None, dev_utterances: list[str] | None = None,
                  device: str = "cpu"):
-        # the parent's __init__ builds a Homeostatic env; this one builds the same pieces on the social env
-        self.env_cfg, self.cfg, self.seed = env_cfg, cfg, seed
-        self.device = torch.device(device)
-        self.cache, self.utterances = cache, utterances
+        self.cache, self.utterances, self.init_from = cache, utterances, init_from
         self.dev_cache = dev_cache or cache
         self.dev_utterances = dev_utterances or utterances
-        torch.manual_seed(seed)
-        self.env = SocialTorchEnv(cfg.num_envs, env_cfg, cache=cache, utterances=utterances)
-        self.env.set_seed(seed * 10_000)
-        self.network = build_network(cfg.hidden, cfg.head_hidden, obs_dim=OBS_DIM)
-        if init_from is not None:
-            self.network.load_state_dict(widen_homeostatic(init_from, self.network))
-        self.network = self.network.to(self.device)
-        self.actor = QValueActor(self.network, in_keys=["observation"], spec=self.env.action_spec_unbatched, action_space="categorical")
-        anneal = max(1, int(cfg.eps_fraction * cfg.total_frames))
-        self.explore = EGreedyModule(self.env.action_spec_unbatched, eps_init=cfg.eps_start, eps_end=cfg.eps_end, annealing_num_steps=anneal)
-        self.policy = TensorDictSequential(self.actor, self.explore)
-        self.loss = DQNLoss(self.actor, loss_function=cfg.loss_function, delay_value=True, double_dqn=True,
-                            action_space=self.env.action_spec_unbatched)
-        self.loss.make_value_estimator(gamma=cfg.gamma)
-        self.target = SoftUpdate(self.loss, tau=cfg.tau)
-        self.optim = torch.optim.Adam(self.loss.parameters(), lr=cfg.lr)
-        self.buffer = TensorDictReplayBuffer(storage=LazyTensorStorage(cfg.buffer_size, device=self.device), batch_size=cfg.batch_size)
-        self.frames = 0
-        self.td = self.env.reset()
-        self.ep_return = np.zeros(cfg.num_envs)
-        self.ep_secure = np.zeros(cfg.num_envs)
-        self.ep_len = np.zeros(cfg.num_envs)
-        self.result = TrainResult(policy=None, frames=0)  # type: ignore[arg-type]
-        self.best_state: dict[str, torch.Tensor] | None = None
-        self.next_checkpoint = cfg.checkpoint_every
-        self.next_dev = cfg.dev_every
+        super().__init__(env_cfg, cfg, seed, device)
+
+    def make_env(self):
+        return SocialTorchEnv(self.cfg.num_envs, self.env_cfg, cache=self.cache, utterances=self.utterances)
+
+    def make_network(self) -> torch.nn.Module:
+        network = build_network(self.cfg.hidden, self.cfg.head_hidden, obs_dim=OBS_DIM)
+        if self.init_from is not None:
+            network.load_state_dict(widen_homeostatic(self.init_from, network))
+        return network
 
     def evaluate_dev(self) -> dict:
         policy = SocialDQNPolicy(self.network)
