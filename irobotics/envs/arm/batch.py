@@ -253,63 +253,22 @@ def make_vec_env(config, num_envs: int, seed: int):
     """An SB3 VecEnv of ``num_envs`` arms in one :class:`ArmBatch`; each episode draws new training conditions
     from ``default_rng(seed)`` (``config.mismatch``; the nominal one otherwise). Imports SB3 lazily."""
     from gymnasium import spaces
-    from stable_baselines3.common.vec_env import VecEnv
 
-    class ArmBatchVecEnv(VecEnv):
+    from irobotics.envs.batched_vec import BatchedVecEnv
+
+    class ArmBatchVecEnv(BatchedVecEnv):
         def __init__(self):
             self.batch = ArmBatch(config, num_envs)
             super().__init__(num_envs, spaces.Box(-np.inf, np.inf, (self.batch.obs_dim,), np.float32),
-                             spaces.Box(-1.0, 1.0, (3,), np.float32))
-            self.rng = np.random.default_rng(seed)
-            self._actions = None
-            self._ret = np.zeros(num_envs)
+                             spaces.Box(-1.0, 1.0, (3,), np.float32), seed)
+            self.steps_per_episode = self.batch.steps_per_episode
 
-        def _draw(self):
-            if not config.mismatch:
-                return None
-            return [mismatch.draw(self.rng, config) for _ in range(self.num_envs)]
+        def reset_batch(self):
+            draws = [mismatch.draw(self.rng, config) for _ in range(self.num_envs)] if config.mismatch else None
+            return self.batch.reset(draws)
 
-        def reset(self):
-            self._ret[:] = 0.0
-            return self.batch.reset(self._draw())
-
-        def step_async(self, actions):
-            self._actions = np.clip(np.asarray(actions, dtype=float), -1.0, 1.0)
-
-        def step_wait(self):
-            obs, rew, done, _ = self.batch.step(self._actions)
-            self._ret += rew
-            infos = [{} for _ in range(self.num_envs)]
-            if done:
-                for i in range(self.num_envs):
-                    infos[i] = {"terminal_observation": obs[i], "TimeLimit.truncated": True,
-                                "episode": {"r": float(self._ret[i]), "l": self.batch.steps_per_episode}}
-                obs = self.reset()
-            return obs, rew.astype(np.float32), np.full(self.num_envs, done), infos
-
-        def close(self):
-            pass
-
-        def seed(self, seed=None):
-            if seed is not None:
-                self.rng = np.random.default_rng(seed)
-            return [seed] * self.num_envs
-
-        def get_attr(self, attr_name, indices=None):
-            return [getattr(self, attr_name)] * len(self._indices(indices))
-
-        def set_attr(self, attr_name, value, indices=None):
-            setattr(self, attr_name, value)
-
-        def env_method(self, method_name, *args, indices=None, **kwargs):
-            return [getattr(self, method_name)(*args, **kwargs)] * len(self._indices(indices))
-
-        def env_is_wrapped(self, wrapper_class, indices=None):
-            return [False] * len(self._indices(indices))
-
-        def _indices(self, indices):
-            if indices is None:
-                return range(self.num_envs)
-            return [indices] if isinstance(indices, int) else indices
+        def step_batch(self, actions):
+            obs, rew, done, _ = self.batch.step(actions)
+            return obs, rew, done
 
     return ArmBatchVecEnv()

@@ -92,62 +92,21 @@ class OmniResidualEnv(gymnasium.Env):
 
 def make_vec_env(config: OmniConfig, num_envs: int, seed: int):
     """An SB3 VecEnv of ``num_envs`` robots in one batch (imports SB3 lazily)."""
-    from stable_baselines3.common.vec_env import VecEnv
+    from irobotics.envs.batched_vec import BatchedVecEnv
 
-    class OmniResidualVecEnv(VecEnv):
+    class OmniResidualVecEnv(BatchedVecEnv):
         def __init__(self):
-            self.render_mode = None
-            super().__init__(num_envs, observation_space(config.dhat_lead), ACTION_SPACE)
+            super().__init__(num_envs, observation_space(config.dhat_lead), ACTION_SPACE, seed)
             self.config = config
             self.loop = ClosedLoop(config)
-            self.rng = np.random.default_rng(seed)
-            self._actions = None
-            self._ep_ret = np.zeros(num_envs)
+            self.steps_per_episode = self.loop.steps_per_episode
 
-        def reset(self):
-            self._ep_ret[:] = 0
+        def reset_batch(self):
             return self.loop.reset(train_conditions(self.config, self.rng, self.num_envs))
 
-        def step_async(self, actions):
-            self._actions = np.asarray(actions, dtype=float)
-
-        def step_wait(self):
-            obs, rew = self.loop.step(np.clip(self._actions, -1.0, 1.0))
-            self._ep_ret += rew
-            done = self.loop.done
-            infos = [{} for _ in range(self.num_envs)]
-            if done:
-                for i in range(self.num_envs):
-                    infos[i] = {"terminal_observation": obs[i], "TimeLimit.truncated": True,
-                                "episode": {"r": float(self._ep_ret[i]), "l": self.loop.steps_per_episode}}
-                obs = self.reset()
-            return obs, rew.astype(np.float32), np.full(self.num_envs, done), infos
-
-        def close(self):
-            pass
-
-        def seed(self, seed=None):
-            if seed is not None:
-                check_seed(seed, "OmniResidualVecEnv")
-                self.rng = np.random.default_rng(seed)
-            return [seed] * self.num_envs
-
-        def get_attr(self, attr_name, indices=None):
-            return [getattr(self, attr_name)] * len(self._indices(indices))
-
-        def set_attr(self, attr_name, value, indices=None):
-            setattr(self, attr_name, value)
-
-        def env_method(self, method_name, *args, indices=None, **kwargs):
-            return [getattr(self, method_name)(*args, **kwargs)] * len(self._indices(indices))
-
-        def env_is_wrapped(self, wrapper_class, indices=None):
-            return [False] * len(self._indices(indices))
-
-        def _indices(self, indices):
-            if indices is None:
-                return range(self.num_envs)
-            return [indices] if isinstance(indices, int) else indices
+        def step_batch(self, actions):
+            obs, rew = self.loop.step(actions)
+            return obs, rew, self.loop.done
 
     return OmniResidualVecEnv()
 
