@@ -33,8 +33,10 @@ def _check(cfg: RunConfig) -> None:
 
 def train(cfg: RunConfig, run: Run) -> dict:
     from irobotics.agents.chitchat.train import ChitChatTrainer
+    from irobotics.agents.common.device import cpu_only
 
     _check(cfg)
+    cpu_only(cfg.device, "chit-chat")  # a small LSTM on 858 pairs: the CPU; device=cuda is refused, not ignored
     data = load_pairs(cfg.data.directory, cfg.data.max_tokens)
     trainer = ChitChatTrainer(data["train"], data["dev"], cfg.agent, cfg.seed, min_count=cfg.data.min_count, max_tokens=cfg.data.max_tokens)
     if cfg.resume:

@@ -14,6 +14,7 @@ from pathlib import Path
 import numpy as np
 
 from irobotics.agents.common.bleu import corpus_bleu
+from irobotics.agents.common.device import resolve_device
 from irobotics.agents.dqn.baselines import GreedyPolicy, RandomPolicy
 from irobotics.agents.loading import load_checkpoint
 from irobotics.agents.social.config import SocialDDQNConfig
@@ -77,7 +78,7 @@ def train(cfg: RunConfig, run: Run) -> dict:
     init = None
     if cfg.agent.init_from:
         init = read_checkpoint(repo_path(cfg.agent.init_from)).tensors
-    trainer = SocialDQNTrainer(env_cfg, cfg.agent, cfg.seed, cache, utterances, init_from=init)
+    trainer = SocialDQNTrainer(env_cfg, cfg.agent, cfg.seed, cache, utterances, init_from=init, device=str(resolve_device(cfg.device)))
     if cfg.resume:
         state = run.load_train_state()
         if state is None:

@@ -121,10 +121,13 @@ class DuelingDQNTrainer:
         self.target.step()
         return value
 
+    def dev_rollout(self, seeds: list[int]) -> dict:
+        """The greedy policy of the current network on the dev seeds (``rsr``, ``mean_reward``)."""
+        return rollout(DuelingDQNPolicy(self.network).act, self.env_cfg, seeds, trace_episode=None)
+
     def evaluate_dev(self) -> dict:
-        policy = DuelingDQNPolicy(self.network)
         seeds = [self.cfg.dev_seed + i for i in range(self.cfg.dev_episodes)]
-        res = rollout(policy.act, self.env_cfg, seeds, trace_episode=None)
+        res = self.dev_rollout(seeds)
         self.network.train()
         entry = {"frames": self.frames, "rsr": res["rsr"], "mean_reward": res["mean_reward"]}
         self.result.dev_history.append(entry)

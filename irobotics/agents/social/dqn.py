@@ -19,7 +19,7 @@ import torch
 
 from irobotics.agents.dqn.config import DuelingDQNConfig
 from irobotics.agents.dqn.policy import DuelingDQNPolicy, as_batch, build_network
-from irobotics.agents.dqn.train import DuelingDQNTrainer, TrainResult, dev_score
+from irobotics.agents.dqn.train import DuelingDQNTrainer, TrainResult
 from irobotics.checkpoint import Checkpoint
 from irobotics.envs.social.config import SocialRobotConfig
 from irobotics.envs.social.env import OBS_DIM
@@ -98,17 +98,9 @@ class SocialDQNTrainer(DuelingDQNTrainer):
             network.load_state_dict(widen_homeostatic(self.init_from, network))
         return network
 
-    def evaluate_dev(self) -> dict:
-        policy = SocialDQNPolicy(self.network)
-        seeds = [self.cfg.dev_seed + i for i in range(self.cfg.dev_episodes)]
-        res = social_rollout(policy.act, self.env_cfg, seeds, cache=self.dev_cache, utterances=self.dev_utterances, trace_episode=None, text=False)
-        self.network.train()
-        entry = {"frames": self.frames, "rsr": res["rsr"], "mean_reward": res["mean_reward"]}
-        self.result.dev_history.append(entry)
-        if not self.result.best_dev or dev_score(entry) > dev_score(self.result.best_dev):
-            self.result.best_dev = entry
-            self.best_state = {k: v.detach().cpu().clone() for k, v in self.network.state_dict().items()}
-        return entry
+    def dev_rollout(self, seeds: list[int]) -> dict:
+        return social_rollout(SocialDQNPolicy(self.network).act, self.env_cfg, seeds, cache=self.dev_cache, utterances=self.dev_utterances,
+                              trace_episode=None, text=False)
 
     def finish(self) -> TrainResult:
         net = build_network(self.cfg.hidden, self.cfg.head_hidden, obs_dim=OBS_DIM)
