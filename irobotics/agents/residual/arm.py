@@ -21,6 +21,7 @@ import numpy as np
 
 from irobotics.agents.residual.config import SACResidualConfig
 from irobotics.agents.residual.policy import ResidualPolicy
+from irobotics.agents.residual.train import sac_on
 from irobotics.checkpoint import Checkpoint
 
 KIND = "arm_residual"
@@ -64,17 +65,9 @@ class ArmResidualPolicy(ResidualPolicy):
 
 def make_sac(env_cfg, agent: SACResidualConfig, seed: int, device: str = "cpu"):
     """A fresh SB3 SAC of ``agent``'s settings on ``agent.num_envs`` arms of ``env_cfg`` (an ArmBatch VecEnv)."""
-    from stable_baselines3 import SAC
-
     from irobotics.envs.arm.batch import make_vec_env
 
-    venv = make_vec_env(env_cfg, agent.num_envs, seed)
-    ent = agent.ent_coef if agent.ent_coef.startswith("auto") else float(agent.ent_coef)
-    return SAC("MlpPolicy", venv, learning_rate=agent.lr, buffer_size=agent.buffer_size,
-               learning_starts=agent.learning_starts, batch_size=agent.batch_size, gamma=agent.gamma, tau=agent.tau,
-               train_freq=agent.train_freq, gradient_steps=agent.gradient_steps, ent_coef=ent,
-               target_entropy=agent.target_entropy, policy_kwargs={"net_arch": list(agent.net_arch)}, seed=seed,
-               verbose=0, device=device)
+    return sac_on(make_vec_env(env_cfg, agent.num_envs, seed), agent, seed, device)
 
 
 def train_sac_arm(env_cfg, agent: SACResidualConfig, seed: int, progress: bool = True, log=None,

@@ -12,11 +12,15 @@ from irobotics.envs.omni.config import OmniConfig
 
 def make_sac(env_cfg: OmniConfig, agent: SACResidualConfig, seed: int, base: str = "smc", device: str = "cpu"):
     """A fresh SB3 SAC of ``agent``'s settings on ``agent.num_envs`` robots of ``env_cfg`` with ``env.base = base``."""
-    from stable_baselines3 import SAC
-
     from irobotics.envs.omni.envs import make_vec_env
 
-    venv = make_vec_env(replace(env_cfg, base=base), agent.num_envs, seed)
+    return sac_on(make_vec_env(replace(env_cfg, base=base), agent.num_envs, seed), agent, seed, device)
+
+
+def sac_on(venv, agent: SACResidualConfig, seed: int, device: str = "cpu"):
+    """A fresh SB3 SAC of ``agent``'s settings on the batched ``venv`` (the omni robots or the RA605 arms)."""
+    from stable_baselines3 import SAC
+
     ent = agent.ent_coef if agent.ent_coef.startswith("auto") else float(agent.ent_coef)
     return SAC("MlpPolicy", venv, learning_rate=agent.lr, buffer_size=agent.buffer_size,
                learning_starts=agent.learning_starts, batch_size=agent.batch_size, gamma=agent.gamma, tau=agent.tau,
