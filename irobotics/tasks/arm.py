@@ -244,6 +244,7 @@ def _check_residual(cfg: RunConfig, need_agent: bool) -> None:
 
 def train_residual(cfg: RunConfig, run: Run) -> dict:
     """SB3 SAC residual on ``agent.num_envs`` batched arms under random training conditions (run seed < 1e6)."""
+    from irobotics.agents.common.device import resolve_device
     from irobotics.agents.residual.arm import train_sac_arm
     from irobotics.checkpoint import save_checkpoint
     from irobotics.envs.arm.batch import ArmBatch
@@ -255,7 +256,7 @@ def train_residual(cfg: RunConfig, run: Run) -> dict:
     env = replace(cfg.env, mismatch=True)
     t0 = time.perf_counter()
     pol, summ = train_sac_arm(env, cfg.agent, cfg.seed, progress=cfg.progress, log=run.scalar, state_dir=run.state_dir / "residual",
-                              log_every=cfg.logger.log_every, tb_dir=run.tb_dir("sac_residual"))
+                              log_every=cfg.logger.log_every, tb_dir=run.tb_dir("sac_residual"), device=str(resolve_device(cfg.device)))
     r = np.asarray(summ.pop("episode_returns"), float)
     n = len(r) // cfg.agent.num_envs
     summ["batch_mean_returns"] = r[: n * cfg.agent.num_envs].reshape(n, cfg.agent.num_envs).mean(1).round(4).tolist() if n else []

@@ -71,8 +71,8 @@ def make_sac(env_cfg, agent: SACResidualConfig, seed: int, device: str = "cpu"):
 
 
 def train_sac_arm(env_cfg, agent: SACResidualConfig, seed: int, progress: bool = True, log=None,
-                  state_dir: Path | None = None, log_every: int = 1000, tb_dir=None) -> tuple[ArmResidualPolicy, dict]:
-    """Train the residual; snapshots every ``agent.save_every`` transitions in ``state_dir`` (resumable)."""
+                  state_dir: Path | None = None, log_every: int = 1000, tb_dir=None, device: str = "cpu") -> tuple[ArmResidualPolicy, dict]:
+    """Train the residual on ``device``; snapshots every ``agent.save_every`` transitions in ``state_dir`` (resumable)."""
     import torch
 
     from irobotics.agents.common.sb3 import learn_resumable, progress_callback
@@ -82,7 +82,7 @@ def train_sac_arm(env_cfg, agent: SACResidualConfig, seed: int, progress: bool =
     cb = progress_callback(agent.total_timesteps, "sac_arm_residual", progress, time_limit_s=agent.time_limit_min * 60, log=log,
                            log_every=log_every)
     try:
-        model, prog = learn_resumable(lambda: make_sac(env_cfg, agent, seed), agent.total_timesteps, state_dir, callback=cb,
+        model, prog = learn_resumable(lambda: make_sac(env_cfg, agent, seed, device), agent.total_timesteps, state_dir, callback=cb,
                                       save_every=agent.save_every, extra_state=cb.state, on_resume=cb.restore, tb_dir=tb_dir)
     finally:
         cb.close()
