@@ -113,6 +113,14 @@ class OmniConfig:
     reward_effort: float = 0.01  # weight of |a|^2 dt
     reward_smooth: float = 0.1  # weight of |a - a_prev|^2
     reward_tv: float = 1.5  # weight of the total variation of the applied u over the env step (chattering)
+    # > 0: the reward is relative to the analytic priors alone (smc_prior: the base + priors, zero action) on the same
+    # condition, rolled out at each reset: the error term becomes reward_error x w (err - err_prior) and the TV term
+    # reward_tv (TV - TV_prior), per env step, with w = reward_relative / max(ISE_prior, 0.1 reward_relative) per
+    # robot, so an episode's error term is reward_error x reward_relative x (ISE / ISE_prior - 1): every condition
+    # weighs by its ratio to the priors (the targets' measure), not by its absolute ISE, which leaves the conditions
+    # the priors already handle well nearly unweighted. The subtracted prior terms do not depend on the actions
+    # (variance reduction only). 0 = off (absolute reward)
+    reward_relative: float = 0.0
     train_scenarios: list[str] = field(default_factory=lambda: ["regulation", "circle", "figure8"])
 
     @property
@@ -167,8 +175,10 @@ class OmniConfig:
         check(len(self.mismatch_c) == 2 and 0 < self.mismatch_c[0] <= self.mismatch_c[1], "env.mismatch_c", f"needs 0 < lo <= hi, got {self.mismatch_c}")
         for k in ("mismatch_m", "mismatch_I_v", "mismatch_r"):
             check(0 <= getattr(self, k) < 1, f"env.{k}", f"must be in [0, 1), got {getattr(self, k)}")
-        for k in ("dist_step_max", "dist_sin_max", "dist_coulomb_max", "reward_error", "reward_effort", "reward_smooth", "reward_tv"):
+        for k in ("dist_step_max", "dist_sin_max", "dist_coulomb_max", "reward_error", "reward_effort", "reward_smooth", "reward_tv",
+                  "reward_relative"):
             check(getattr(self, k) >= 0, f"env.{k}", f"must be >= 0, got {getattr(self, k)}")
+        check(math.isfinite(self.reward_relative), "env.reward_relative", f"must be finite, got {self.reward_relative}")
         check(bool(self.train_scenarios) and all(s in ("regulation", "circle", "figure8") for s in self.train_scenarios),
               "env.train_scenarios", f"must be a non-empty subset of regulation, circle, figure8, got {self.train_scenarios}")
         check(self.family in ("nominal", "unmodelled"), "env.family", f"must be nominal or unmodelled, got {self.family!r}")

@@ -39,12 +39,16 @@ a residual needs to see a disturbance and the reference):
 Reward per env step: -(w_e int |r - y|^2 dt + w_u |a|^2 T + w_du |a - a_prev|^2 + w_tv TV(u)), T = decimation
 dt, TV(u) the total variation of the applied u over the step: summed over an episode the first term is
 w_e times the ISE of eq. (31) and the last w_tv times the chattering metric (a: the policy's residual
-level, without the analytic priors).
+level, without the analytic priors). With ``env.reward_relative = I0 > 0`` the error and TV terms are relative to the
+analytic priors alone (the base + priors, zero action) on the same condition, rolled out at each reset:
+-(w_e w (int |r - y|^2 dt - its prior value) + ... + w_tv (TV(u) - TV_prior)), w = I0 / max(ISE_prior, I0 / 10) per
+robot, so that each episode's error term is w_e I0 (ISE / ISE_prior - 1), the per-condition ratio the targets score.
 """
 
 from __future__ import annotations
 
 import functools
+from dataclasses import replace
 
 import numpy as np
 
@@ -150,9 +154,27 @@ class ClosedLoop:
         self.d_level, self.d_slope = np.zeros((n, 3)), np.zeros((n, 3))  # alpha-beta tracker of dhat (dhat_lead > 0)
         self.effects = EffectsState(cond.effects, self.dt) if cond.effects is not None else None
         self.record, self.trace = False, None
+        self.relative = self._prior_reference(cond) if self.cfg.reward_relative > 0 else None
         if record:
             self.start_recording()
         return self.obs()
+
+    def _prior_reference(self, cond: Conditions) -> dict:
+        """env.reward_relative > 0: the analytic priors alone (this base + priors, zero action) on ``cond``, per env step:
+        their error ``err`` and TV ``tv`` (steps, N), and the per-robot weight ``w`` of the error term."""
+        if getattr(self, "_ref_loop", None) is None:
+            self._ref_loop = ClosedLoop(replace(self.cfg, reward_relative=0.0), base=self.base_name, scale=self.scale,
+                                        prior=self.has_prior)
+        ref = self._ref_loop
+        ref.reset(cond)
+        zero = np.zeros((cond.n, 3))
+        err, tv = [], []
+        while not ref.done:
+            ref.step(zero)
+            err.append(ref.last_step["ise"]), tv.append(ref.last_step["chattering"])
+        err, tv = np.asarray(err), np.asarray(tv)
+        i0 = self.cfg.reward_relative
+        return {"err": err, "tv": tv, "w": i0 / np.maximum(err.sum(0), 0.1 * i0)}
 
     def start_recording(self) -> None:
         """Record the traces (``traces()``) from the next control period on."""
@@ -245,8 +267,13 @@ class ClosedLoop:
             p = self.d_level + self.d_slope * T
             q = self.dhat - p
             self.d_level, self.d_slope = p + g * q, self.d_slope + h * q / T
-        reward = -(c.reward_error * err + c.reward_effort * (corr**2).sum(1) * T + c.reward_smooth * ((corr - self.corr_prev) ** 2).sum(1)
-                   + c.reward_tv * tv)
+        err_term, tv_term = err, tv
+        if self.relative is not None:  # relative to the priors alone on the same condition (env.reward_relative)
+            step = self.k // self.dec - 1
+            err_term = self.relative["w"] * (err - self.relative["err"][step])
+            tv_term = tv - self.relative["tv"][step]
+        reward = -(c.reward_error * err_term + c.reward_effort * (corr**2).sum(1) * T
+                   + c.reward_smooth * ((corr - self.corr_prev) ** 2).sum(1) + c.reward_tv * tv_term)
         self.a_prev, self.corr_prev, self.u_prev = a, corr, u
         # this step's share of the episode metrics (irobotics.envs.omni.metrics): their sums over the steps
         self.last_step = {"ise": err, "energy": energy, "chattering": tv}
@@ -293,7 +320,7 @@ class ClosedLoop:
 def rollout(cfg, cond: Conditions, base: str, policy=None, scale: float | None = None) -> dict:
     """Run a whole episode; ``policy(obs (N, obs_dim(cfg.dhat_lead))) -> (N, 3)`` or None (the base controller
     alone: zero action and no residual prior). Returns the traces."""
-    loop = ClosedLoop(cfg, base=base, scale=scale, prior=policy is not None)
+    loop = ClosedLoop(replace(cfg, reward_relative=0.0), base=base, scale=scale, prior=policy is not None)  # reward unused
     obs = loop.reset(cond, record=True)
     zero = np.zeros((cond.n, 3))
     while not loop.done:
