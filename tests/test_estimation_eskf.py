@@ -2,6 +2,7 @@
 nominal-state functions, a synthetic circle drive with known answer, batching, gating, NaN rows, re-acquisition."""
 
 import numpy as np
+import pytest
 import scipy.linalg as sl
 
 from irobotics.estimation.eskf import ESKF, ImuNoise, rot_zyx, skew, so3_exp, yaw_of
@@ -125,3 +126,24 @@ def test_joint_velocity_heading_update_matches_the_two_updates():
     np.testing.assert_allclose(a.v, b.v, atol=1e-3)
     np.testing.assert_allclose(a.P, b.P, atol=1e-4)
     assert np.abs(a.v - make().v).max() > 1e-2  # the update moved the state
+
+
+@pytest.mark.slow
+def test_compiled_kernels_equal_the_numpy_reference_on_the_drive():
+    """run_eskf with the numba kernels and with ESKF's numpy methods: the same estimates, covariances and gate
+    decisions (a slice of the KITTI drive, two seeds with outliers, every extra state, rate-dependent noise)."""
+    import dataclasses
+
+    from irobotics.estimation import kitti_fusion as kf
+    from irobotics.estimation.config import EkfKittiConfig
+    from irobotics.tasks.ekf import kitti_setup
+
+    drive, sensors, params, _, _ = kitti_setup(EkfKittiConfig(drive_slice_s=30, gps_outlier_rate=0.2), [21, 22])
+    params = dataclasses.replace(params, noise=dataclasses.replace(params.noise, gyro_scale=0.05))
+    a = kf.run_eskf(drive, sensors, params)
+    b = kf.run_eskf(drive, sensors, dataclasses.replace(params, compiled=False))
+    np.testing.assert_allclose(a.xyz[:, 1:], b.xyz[:, 1:], rtol=0, atol=1e-9)
+    np.testing.assert_allclose(a.cov_xy[:, 1:], b.cov_xy[:, 1:], rtol=0, atol=1e-9)
+    np.testing.assert_allclose(a.extra["bias"][:, 1:], b.extra["bias"][:, 1:], rtol=0, atol=1e-9)
+    assert np.array_equal(np.isnan(a.extra["nis_gps"]), np.isnan(b.extra["nis_gps"]))
+    assert a.rejected == b.rejected and a.rejected["gate"] > 0

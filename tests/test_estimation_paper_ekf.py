@@ -168,3 +168,99 @@ def test_joint_vo_imu_update_equals_filterpy_with_the_same_rows():
         f.predict(0.1)
         f.update_vo_imu(np.full(f.n, 0.5), np.full(f.n, 2.9), np.full(f.n, 0.05), 0.1, 0.05, 0.02)
     np.testing.assert_allclose(both.x[0], one.x[0], atol=1e-3)
+
+
+def _log(seed=5, K=400, nan_every=37):
+    """A synthetic log: VO frames at 10 Hz with IMU heading (across +-pi) and yaw rate, GPS at 1 Hz with an outage
+    and a fix with a missing coordinate; a few NaN readings."""
+    rng = np.random.default_rng(seed)
+    t_vo = 0.1 * np.arange(1, K + 1) + 0.003 * rng.random(K)
+    v = 0.5 + 0.1 * rng.standard_normal(K)
+    th = wrap(2.8 + 0.01 * np.arange(K) + 0.05 * rng.standard_normal(K))
+    w = 0.1 + 0.02 * rng.standard_normal(K)
+    v[::nan_every] = np.nan
+    th[5::nan_every] = np.nan
+    t_gps = np.arange(1.0, K * 0.1, 1.0)
+    fixes = np.cumsum(rng.standard_normal((len(t_gps), 2)) * 0.5, axis=0) + rng.standard_normal((len(t_gps), 2)) * 3
+    fixes[10:16] = np.nan
+    fixes[20, 1] = np.nan
+    ev = sorted([(t, 0, k) for k, t in enumerate(t_vo)] + [(t, 1, m) for m, t in enumerate(t_gps)])
+    return ev, v, th, w, fixes
+
+
+def _reference_loop(f, ev, v, th, w, fixes, sv=0.1, st=0.05, sw=0.02, sg=3.0):
+    """The numpy step methods, event by event (the readable reference of PaperEKF.filter_log)."""
+    out = np.full((f.n, len(fixes), 2), np.nan)
+    cov = np.full((f.n, len(fixes), 2, 2), np.nan)
+    t_prev = 0.0
+    for t, kind, k in ev:
+        f.predict(t - t_prev)
+        t_prev = t
+        if kind == 0:
+            f.update_vo_imu(np.full(f.n, v[k]), np.full(f.n, th[k]), np.full(f.n, w[k]), sv, st, sw)
+        else:
+            f.update_gps(np.tile(fixes[k], (f.n, 1)), sg)
+            out[:, k], cov[:, k] = f.x[:, :2], f.P[:, :2, :2]
+    return out, cov
+
+
+def _compiled(f, ev, v, th, w, fixes, sv=0.1, st=0.05, sw=0.02, sg=3.0):
+    ev_t, ev_kind, ev_idx = (np.array([e[i] for e in ev]) for i in range(3))
+    xy, _, cov = f.filter_log(0.0, ev_t, ev_kind, ev_idx, np.tile(v, (f.n, 1)), np.tile(th, (f.n, 1)), w,
+                              np.tile(fixes, (f.n, 1, 1)), sv, st, sw, sg)
+    return xy, cov
+
+
+def test_compiled_log_equals_the_numpy_reference_and_filterpy():
+    ev, v, th, w, fixes = _log()
+    x0 = np.array([0.0, 0.0, 2.8, -0.4, 0.15, 0.1])
+    P0 = np.diag([9.0, 9.0, 0.05, 1.0, 1.0, 0.01])
+    comp, ref = PaperEKF(x0[None], P0), PaperEKF(x0[None], P0)
+    xy_c, cov_c = _compiled(comp, ev, v, th, w, fixes)
+    xy_r, cov_r = _reference_loop(ref, ev, v, th, w, fixes)
+    have = np.isfinite(xy_r)
+    assert have.sum() > 50 and np.array_equal(have, np.isfinite(xy_c))
+    np.testing.assert_allclose(xy_c[have], xy_r[have], rtol=0, atol=1e-9)
+    np.testing.assert_allclose(comp.P, ref.P, rtol=0, atol=1e-9)
+    assert comp.rejected == ref.rejected and comp.rejected["nonfinite"] > 0 and comp.accepted == ref.accepted
+    # FilterPy with the same rows (a missing reading: the rows that are there, one at a time, as ours)
+    fp = _Oracle(x0, P0, np.diag(PAPER_R_T))
+    Hg = np.zeros((2, 6))
+    Hg[0, 0] = Hg[1, 1] = 1
+    t_prev = 0.0
+    for t, kind, k in ev:
+        fp.dt = t - t_prev
+        t_prev = t
+        fp.F, fp.Q = motion_jacobian(fp.x[:, 0], fp.dt), np.diag(PAPER_R_T) * fp.dt
+        fp.predict()
+        if kind == 0:
+            rows = [(v[k], 0.1, lambda x: speed_jacobian(x[:, 0])[None], lambda x: np.array([[speed(x[:, 0])]]), False),
+                    (th[k], 0.05, lambda x: np.eye(6)[2:3], lambda x: x[2:3], True),
+                    (w[k], 0.02, lambda x: np.eye(6)[5:6], lambda x: x[5:6], False)]
+            ok = [r for r in rows if np.isfinite(r[0])]
+            if len(ok) == 3:
+                fp.update(np.array([[v[k]], [th[k]], [w[k]]]), lambda x: np.vstack([r[2](x) for r in rows]),
+                          lambda x: np.vstack([r[3](x) for r in rows]), R=np.diag([0.01, 0.05 ** 2, 0.02 ** 2]),
+                          residual=lambda a, b: np.vstack([a[0] - b[0], wrap(a[1] - b[1]), a[2] - b[2]]))
+            else:
+                for z, s, H, h, ang in ok:
+                    fp.update(np.array([[z]]), H, h, R=np.array([[s * s]]), residual=(lambda a, b: wrap(a - b)) if ang else np.subtract)
+        elif np.isfinite(fixes[k]).all():
+            fp.update(fixes[k].reshape(2, 1), lambda x: Hg, lambda x: Hg @ x, R=np.eye(2) * 9.0)
+            np.testing.assert_allclose(xy_c[0, k], fp.x[:2, 0], rtol=0, atol=1e-9)
+    np.testing.assert_allclose(comp.x[0], fp.x[:, 0], rtol=0, atol=1e-9)
+    np.testing.assert_allclose(comp.P[0], fp.P, rtol=0, atol=1e-9)
+
+
+def test_compiled_log_with_a_gate_equals_the_batched_reference():
+    ev, v, th, w, fixes = _log(seed=6)
+    fixes[30] += 80.0  # an outlier for the gate
+    x0 = np.array([[0.0, 0.0, 2.8, -0.4, 0.15, 0.1], [1.0, 2.0, 2.7, -0.5, 0.1, 0.0]])
+    P0 = np.diag([9.0, 9.0, 0.05, 1.0, 1.0, 0.01])
+    comp, ref = PaperEKF(x0, P0, gate=9.0), PaperEKF(x0, P0, gate=9.0)
+    xy_c, cov_c = _compiled(comp, ev, v, th, w, fixes)
+    xy_r, cov_r = _reference_loop(ref, ev, v, th, w, fixes)
+    have = np.isfinite(xy_r)
+    np.testing.assert_allclose(xy_c[have], xy_r[have], rtol=0, atol=1e-9)
+    np.testing.assert_allclose(cov_c[have.all(-1)], cov_r[have.all(-1)], rtol=0, atol=1e-9)
+    assert comp.rejected == ref.rejected and comp.rejected["gate"] >= 2

@@ -115,7 +115,8 @@ class ESKF:
     it reads ``yaw + c``)."""
 
     def __init__(self, p0, v0, R0, P0, noise: ImuNoise = ImuNoise(), gravity: float = 9.8, ba0=None, bg0=None,
-                 vo_scale_rw: float | None = None, gps_bias_rw: float | None = None, compass_bias_rw: float | None = None):
+                 vo_scale_rw: float | None = None, gps_bias_rw: float | None = None, compass_bias_rw: float | None = None,
+                 compiled: bool = True):
         self.p = np.array(np.atleast_2d(p0), dtype=float)
         n = len(self.p)
         self.v = np.array(np.broadcast_to(np.atleast_2d(v0), (n, 3)), dtype=float)
@@ -150,6 +151,8 @@ class ESKF:
         check(np.all(np.isfinite(self.p)) and np.all(np.isfinite(self.v)) and np.all(np.isfinite(self.R)), "x0",
               "the initial state must be finite")
         self.noise = noise
+        self.compiled = compiled  # numba kernels (eskf_compiled); False: the numpy reference below
+        self._owned = ()  # the state arrays last checked C-contiguous, writable float64
         self.g = np.array([0.0, 0.0, -gravity])
         self.rejected = {"nonfinite": 0, "gate": 0}
         self.accepted = 0
@@ -172,6 +175,16 @@ class ESKF:
             return
         acc = acc[None] if acc.ndim == 2 else acc
         gyro = gyro[None] if gyro.ndim == 2 else gyro
+        if self.compiled:
+            from irobotics.estimation import eskf_compiled as C
+
+            if self._q123 is None:
+                self._Qd(0.0)
+            self._own()
+            C.propagate(self.p, self.v, self.R, self.ba, self.bg, self.P, np.ascontiguousarray(acc, dtype=float),
+                        np.ascontiguousarray(gyro, dtype=float), np.ascontiguousarray(dt), self.g, *self._q123,
+                        float(self.noise.gyro_scale))
+            return
         dt3 = dt[None, :, None]
         w = gyro - self.bg[:, None, :]
         f = acc - self.ba[:, None, :]
@@ -222,7 +235,37 @@ class ESKF:
         Q1, Q2, Q3 = self._q123
         return Q1 * T + Q2 * (T * T) + Q3 * (T * T * T)
 
+    def _own(self) -> None:
+        """Make the state arrays contiguous and writable (the compiled kernels update them in place)."""
+        arrays = (self.p, self.v, self.R, self.ba, self.bg, self.P, self.scale, self.gb, self.cb)
+        if len(self._owned) == len(arrays) and all(a is b for a, b in zip(arrays, self._owned)):  # checked before
+            return
+        for k, a in zip(("p", "v", "R", "ba", "bg", "P", "scale", "gb", "cb"), arrays):
+            if not (a.flags.c_contiguous and a.flags.writeable and a.dtype == np.float64):
+                setattr(self, k, np.array(a, dtype=float, order="C"))
+        self._owned = (self.p, self.v, self.R, self.ba, self.bg, self.P, self.scale, self.gb, self.cb)
+
     # -- updates ----------------------------------------------------------------------------------------------
+    def _update_compiled(self, y: np.ndarray, H: np.ndarray, Rm: np.ndarray, gate: float | None, ok: np.ndarray,
+                         force: np.ndarray | None = None) -> np.ndarray:
+        """:meth:`_update` with full-width rows ``H`` (n, m, N), compiled (eskf_compiled.update)."""
+        from irobotics.estimation import eskf_compiled as C
+
+        self._own()
+        n, m = y.shape
+        thr = np.inf if gate is None else chi2_gate(gate, m)
+        counts = np.zeros(2, dtype=np.int64)
+        nis = np.empty(n)
+        force = np.zeros(n, dtype=bool) if force is None else np.ascontiguousarray(force, dtype=bool)
+        C.update(self.p, self.v, self.R, self.ba, self.bg, self.scale, self.gb, self.cb, self.P,
+                 np.ascontiguousarray(np.where(ok[:, None], y, 0.0)), np.ascontiguousarray(H, dtype=float),
+                 np.ascontiguousarray(Rm, dtype=float), thr, np.ascontiguousarray(ok, dtype=bool), force,
+                 -1 if self.SC is None else int(self.SC), -1 if self.GB is None else int(self.GB[0]),
+                 -1 if self.CB is None else int(self.CB), counts, nis)
+        self.rejected["gate"] += int(counts[0])
+        self.accepted += int(counts[1])
+        return nis
+
     def _update(self, y: np.ndarray, H: np.ndarray, Rm: np.ndarray, gate: float | None, ok: np.ndarray,
                 cols, force: np.ndarray | None = None) -> np.ndarray:
         """Kalman update of the runs where ``ok``; ``y`` (n, m) innovations, ``H`` (n, m, c) the nonzero columns
@@ -281,6 +324,10 @@ class ESKF:
             idx = np.flatnonzero(r)
             self.P[idx, 0:3, 0:3] += np.einsum("ni,ij->nij", y[idx] ** 2, _I3)
         H = np.broadcast_to(_I3 if self.GB is None else np.hstack([_I3, _I3]), (self.n, 3, len(self._pos_cols)))
+        if self.compiled:
+            Hf = np.zeros((self.n, 3, self.dim))
+            Hf[:, :, self._pos_cols] = H
+            return self._update_compiled(y, Hf, cov, gate, ok, force=reacquire)
         return self._update(y, H, cov, gate, ok, self._pos_cols, force=reacquire)
 
     def update_body_velocity(self, z: np.ndarray, cov: np.ndarray, gate: float | None = None) -> np.ndarray:
@@ -326,6 +373,16 @@ class ESKF:
         if not (ok_v.all() and ok_y.all()):  # a missing reading: the two updates one after the other
             self.update_body_velocity(zv, cov_v, gate)
             return self.update_heading(zy, sigma_yaw, gate)
+        Rm = np.zeros((4, 4))
+        Rm[:3, :3] = cov_v
+        Rm[3, 3] = sigma_yaw ** 2
+        if self.compiled:
+            from irobotics.estimation import eskf_compiled as C
+
+            self._own()
+            y, H = C.velocity_heading_rows(self.v, self.R, self.scale, self.cb, np.ascontiguousarray(zv), np.ascontiguousarray(zy),
+                                           self.dim, -1 if self.SC is None else int(self.SC), -1 if self.CB is None else int(self.CB))
+            return self._update_compiled(y, H, Rm, gate, ok_v)
         R = self.R
         Rt = np.swapaxes(R, 1, 2)
         vb = np.einsum("nij,nj->ni", Rt, self.v)
@@ -347,8 +404,5 @@ class ESKF:
         y = np.empty((self.n, 4))
         y[:, :3] = zv - h
         y[:, 3] = np.angle(np.exp(1j * (zy - yaw_of(R) - self.cb)))
-        Rm = np.zeros((4, 4))
-        Rm[:3, :3] = cov_v
-        Rm[3, 3] = sigma_yaw ** 2
         out = self._update(y, H, Rm, gate, ok_v, cols)
         return out

@@ -20,7 +20,7 @@ from scipy.interpolate import CubicSpline
 from irobotics.datasets.kitti import GRAVITY, KittiDrive
 from irobotics.errors import check
 from irobotics.estimation.degradation import DegradedGps, GpsModel, VisualOdometry, VoModel, compass, degrade_gps, visual_odometry
-from irobotics.estimation.eskf import ESKF, ImuNoise, rot_zyx
+from irobotics.estimation.eskf import ESKF, ImuNoise, chi2_gate, rot_zyx
 from irobotics.estimation.paper_ekf import PAPER_R_T, PaperEKF
 
 START = 1  # index of the first filtered epoch
@@ -145,6 +145,7 @@ class EskfParams:
     sigma_gb0: float = 0.3
     compass_bias_rw: float | None = 1e-5  # rad/sqrt(s); None: no compass offset state
     sigma_cb0: float = np.radians(3.0)
+    compiled: bool = True  # the numba kernels of eskf_compiled; False: ESKF's numpy reference (the same numbers)
 
 
 def run_eskf(drive: KittiDrive, sensors: Sensors, params: EskfParams = EskfParams(), progress=None) -> Track:
@@ -166,7 +167,7 @@ def run_eskf(drive: KittiDrive, sensors: Sensors, params: EskfParams = EskfParam
     P0[:, 8, 8] = init["sigma_yaw"] ** 2
     P0[:, 2, 2] = pp.gps_sigma_v ** 2
     f = ESKF(init["p"], v0, R0, P0, pp.noise, gravity=GRAVITY, vo_scale_rw=pp.vo_scale_rw, gps_bias_rw=pp.gps_bias_rw,
-             compass_bias_rw=pp.compass_bias_rw if pp.heading_sigma is not None else None)
+             compass_bias_rw=pp.compass_bias_rw if pp.heading_sigma is not None else None, compiled=pp.compiled)
     fixes, outside = _screened_fixes(sensors)
     M = len(drive.gps_t)
     xyz = np.full((n, M, 3), np.nan)
@@ -238,38 +239,24 @@ def run_paper_ekf(drive: KittiDrive, sensors: Sensors, params: PaperEkfParams = 
     P0 = np.zeros((n, 6, 6))
     P0[:] = np.diag([9.0, 9.0, 0.0, 1.0, 1.0, 0.01])
     P0[:, 2, 2] = init["sigma_yaw"] ** 2
-    f = PaperEKF(x0, P0, params.R_t, gate=params.gate)
+    gate = None if params.gate is None else chi2_gate(params.gate, 1)  # a chi-square probability, one row at a time
+    f = PaperEKF(x0, P0, params.R_t, gate=gate)
     fixes, outside = _screened_fixes(sensors)
     M = len(drive.gps_t)
     xyz = np.full((n, M, 3), np.nan)
-    yaw = np.full((n, M), np.nan)
-    cov = np.full((n, M, 2, 2), np.nan)
-
-    def record(m):
-        xyz[:, m, :2], xyz[:, m, 2] = f.x[:, :2], fixes[:, START, 2]
-        yaw[:, m], cov[:, m] = f.x[:, 2], f.P[:, :2, :2]
-
-    record(START)
-    t_prev = drive.gps_t[START]
-    events = _events(drive, sensors)
-    for t, kind, k in (progress(events) if progress else events):
-        f.predict(t - t_prev)
-        t_prev = t
-        if kind == 0:
-            if params.use_vo and params.use_imu:
-                f.update_vo_imu(sensors.vo.speed[:, k], sensors.heading[:, k], sensors.yaw_rate[..., k], params.vo_sigma,
-                                params.heading_sigma, params.yaw_rate_sigma)
-            elif params.use_vo:
-                f.update_speed(sensors.vo.speed[:, k], params.vo_sigma)
-            elif params.use_imu:
-                f.update_heading_rate(sensors.heading[:, k], sensors.yaw_rate[..., k], params.heading_sigma, params.yaw_rate_sigma)
-        else:
-            if params.use_gps:
-                z = fixes[:, k, :2]
-                have = np.isfinite(z).all(1)
-                f.update_gps(z, params.gps_sigma)
-                f.rejected["nonfinite"] -= int((~have).sum())
-            record(k)
+    ev = _events(drive, sensors)
+    ev_t = np.array([e[0] for e in ev])
+    ev_kind = np.array([e[1] for e in ev], dtype=np.int64)
+    ev_idx = np.array([e[2] for e in ev], dtype=np.int64)
+    nan = np.full(sensors.vo.speed.shape, np.nan)
+    xy, yaw, cov = f.filter_log(drive.gps_t[START], ev_t, ev_kind, ev_idx, sensors.vo.speed if params.use_vo else nan,
+                                sensors.heading if params.use_imu else nan, sensors.yaw_rate if params.use_imu else nan,
+                                fixes[..., :2], params.vo_sigma, params.heading_sigma, params.yaw_rate_sigma,
+                                params.gps_sigma, params.use_gps, params.use_vo, params.use_imu)
+    f.rejected["nonfinite"] -= int((~np.isfinite(fixes[:, START + 1:, :2]).all(-1)).sum()) if params.use_gps else 0  # outages
+    xy[:, START], yaw[:, START], cov[:, START] = x0[:, :2], x0[:, 2], P0[:, :2, :2]
+    xyz[..., :2] = xy
+    xyz[..., 2] = fixes[:, START, 2][:, None]
     R = rot_zyx(yaw.ravel(), np.zeros(yaw.size), np.zeros(yaw.size)).reshape(n, M, 3, 3)
     rej = dict(f.rejected)
     rej["outside_map"] = int(outside.sum())

@@ -324,6 +324,41 @@ class PaperEKF:
         self.update_heading(z_theta, sigma_theta)
         self.update_yaw_rate(z_omega, sigma_omega)
 
+    def filter_log(self, t0: float, ev_t, ev_kind, ev_idx, vo_speed, heading, yaw_rate, fixes, sigma_v: float,
+                   sigma_theta: float, sigma_omega: float, sigma_gps: float, use_gps: bool = True, use_vo: bool = True,
+                   use_imu: bool = True):
+        """A whole log through the compiled filter (:func:`irobotics.estimation.paper_ekf_compiled.filter_log`, the
+        same arithmetic as :meth:`predict` and the updates, microseconds per event): events ``ev_t``, ``ev_kind``
+        (0: VO frame with the IMU heading and yaw rate, 1: GPS epoch), ``ev_idx`` after ``t0``; readings
+        ``vo_speed``, ``heading`` (n, K), ``yaw_rate`` (K,) or (n, K), ``fixes`` (n, M, 2). Per GPS epoch: estimates
+        ``xy`` (n, M, 2), heading ``yaw`` (n, M), covariance ``cov`` (n, M, 2, 2) (NaN at epochs without an event).
+        The state, ``rejected`` and ``accepted`` are updated as by the step-by-step methods."""
+        from irobotics.estimation import paper_ekf_compiled as C
+
+        n = self.n
+        ev_t = np.ascontiguousarray(ev_t, dtype=float)
+        check(np.all(np.diff(ev_t) >= 0) and (len(ev_t) == 0 or ev_t[0] >= t0), "ev_t", "events must be time ordered after t0")
+        fixes = np.ascontiguousarray(np.broadcast_to(np.asarray(fixes, dtype=float)[..., :2], (n,) + np.shape(fixes)[-2:-1] + (2,)))
+        K = np.shape(vo_speed)[-1]
+
+        def runs(a):
+            return np.ascontiguousarray(np.broadcast_to(np.asarray(a, dtype=float), (n, K)))
+
+        M = fixes.shape[1]
+        xy, yaw, cov = np.full((n, M, 2), np.nan), np.full((n, M), np.nan), np.full((n, M, 2, 2), np.nan)
+        counts = np.zeros(3, dtype=np.int64)
+        x, P = np.ascontiguousarray(self.x), np.ascontiguousarray(self.P)
+        C.filter_log(x, P, np.ascontiguousarray(self.R_t, dtype=float), float(t0), ev_t,
+                     np.ascontiguousarray(ev_kind, dtype=np.int64), np.ascontiguousarray(ev_idx, dtype=np.int64),
+                     runs(vo_speed), runs(heading), runs(yaw_rate), fixes, bool(use_gps), bool(use_vo), bool(use_imu),
+                     float(sigma_v), float(sigma_theta), float(sigma_omega), float(sigma_gps),
+                     math.inf if self.gate is None else float(self.gate), xy, yaw, cov, counts)
+        self.x, self.P = x, P
+        self.rejected["nonfinite"] += int(counts[C.NONFINITE])
+        self.rejected["gate"] += int(counts[C.GATED])
+        self.accepted += int(counts[C.ACCEPTED])
+        return xy, yaw, cov
+
     def update_gps(self, z_xy: np.ndarray, sigma) -> None:
         """GPS position (n, 2) with standard deviation ``sigma`` (metres; scalar or (2,))."""
         z_xy = np.atleast_2d(np.asarray(z_xy, dtype=float))
