@@ -54,9 +54,10 @@ class EkfKittiConfig:
     drive_slice_s: Optional[float] = None  # evaluate only the first N seconds of the drive (null: all 471 s)
     # -- ESKF (kitti_fusion.EskfParams, eskf.ImuNoise) ---------------------------------------------------------------
     eskf_acc_noise: float = 0.5
-    eskf_gyro_noise: float = 0.01
+    eskf_gyro_noise: float = 0.005
     eskf_acc_bias_rw: float = 0.001
     eskf_gyro_bias_rw: float = 1e-5
+    eskf_gyro_scale: float = 0.1  # 1/sqrt(Hz): attitude noise proportional to the turn rate (scale-factor error, turns)
     eskf_gps_sigma_h: float = 3.0
     eskf_gps_sigma_v: float = 6.0
     eskf_gps_gate: Optional[float] = 0.999
@@ -67,6 +68,7 @@ class EkfKittiConfig:
     eskf_heading_sigma_deg: Optional[float] = 3.0
     eskf_vo_scale_rw: Optional[float] = 0.001
     eskf_gps_bias_rw: Optional[float] = 0.05
+    eskf_sigma_gps_bias0: float = 0.1  # m: prior standard deviation of the GPS bias states (the walk starts at the first fix)
     # -- the paper's EKF (kitti_fusion.PaperEkfParams) ----------------------------------------------------------------
     paper_R_t: list[float] = field(default_factory=lambda: [1.0, 1.0, 0.01, 0.5, 0.5, 0.3])
     paper_gps_sigma: float = 3.5
@@ -77,6 +79,7 @@ class EkfKittiConfig:
     # -- iSAM2 anchor (isam2.Isam2Params) ------------------------------------------------------------------------------
     isam2: bool = True
     isam2_runs: int = 3  # the first N evaluation seeds get the smoother (it runs one seed at a time)
+    isam2_gyro_noise: float = 0.01  # rad/s/sqrt(Hz): white only (preintegration has no turn-rate term)
 
     def __post_init__(self) -> None:
         _nonneg(self, "gps_sigma_h", "gps_sigma_v", "gps_bias_rw", "gps_outlier_min", "gps_outage_s", "gps_clean_start_s",
@@ -88,7 +91,7 @@ class EkfKittiConfig:
         _pos(self, "vo_rate_hz", "eskf_acc_noise", "eskf_gyro_noise", "eskf_acc_bias_rw", "eskf_gyro_bias_rw", "eskf_gps_sigma_h",
              "eskf_gps_sigma_v", "eskf_vo_sigma", "eskf_nhc_sigma", "paper_gps_sigma", "paper_heading_sigma_deg",
              "paper_yaw_rate_sigma", "paper_vo_sigma")
-        _nonneg(self, "eskf_lever_sigma")
+        _nonneg(self, "eskf_lever_sigma", "eskf_gyro_scale", "eskf_sigma_gps_bias0")
         _gate(self, "eskf_gps_gate", "paper_gate")
         check(self.eskf_gps_reacquire >= 1, "env.eskf_gps_reacquire", f"must be >= 1, got {self.eskf_gps_reacquire}")
         for n in ("eskf_heading_sigma_deg", "eskf_vo_scale_rw", "eskf_gps_bias_rw"):
@@ -99,6 +102,7 @@ class EkfKittiConfig:
         check(self.drive_slice_s is None or self.drive_slice_s >= 20, "env.drive_slice_s",
               f"must be >= 20 s or null, got {self.drive_slice_s}")
         check(self.isam2_runs >= 0, "env.isam2_runs", f"must be >= 0, got {self.isam2_runs}")
+        _pos(self, "isam2_gyro_noise")
 
 
 @dataclass

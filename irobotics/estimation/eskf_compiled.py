@@ -6,9 +6,10 @@ loops instead of numpy calls on 3-vectors and 20x20 matrices:
 
 * :func:`propagate` -- the IMU mechanization of a block of samples at the IMU rate (``R <- R Exp((w - b_g) dt)``,
   ``a = R (f - b_a) + g``, ``p <- p + v dt + a dt^2 / 2``, ``v <- v + a dt``) and the covariance over the block
-  (``Phi = I + F T + (F T)^2 / 2 + (F T)^3 / 6``, ``P <- Phi P Phi^T + Q_d``), the error dynamics of the module
-  docstring.
-* :func:`update` -- the Kalman update of ``m`` rows with a chi-square gate (``P <- P - K S K^T``) and the
+  (``Phi = I + F T + (F T)^2 / 2 + (F T)^3 / 6``, ``P <- Phi P Phi^T + Q_d``, using that only 9 rows of F are
+  not zero), the error dynamics of the module docstring.
+* :func:`update` -- the Kalman update of ``m`` rows with a chi-square gate (``P <- P - K S K^T``, ``S`` solved by
+  Cholesky) and the
   injection of the error into the nominal state; :func:`velocity_heading_rows` builds the VO body-velocity and
   compass rows of :meth:`ESKF.update_velocity_heading`.
 
@@ -44,6 +45,48 @@ def _exp(px, py, pz, out):
 
 
 @njit(cache=True)
+def _propagate_cov(P, FT, E, EP, N):
+    """``P <- Phi P Phi^T`` with ``Phi = I + E``, ``E = F T + (F T)^2 / 2 + (F T)^3 / 6``. ``F T`` (9, N) holds the
+    only rows of F that are not zero (position, velocity, attitude; the bias and extra states are random walks), so
+    ``E`` has 9 rows too and ``Phi P Phi^T = P + E P + (E P)^T + E P E^T`` costs a fraction of the dense product."""
+    # (F T)^2 = FT[:, :9] @ FT, (F T)^3 = FT[:, :9] @ (F T)^2 (F T's columns >= 9 meet zero rows)
+    for i in range(9):
+        for j in range(N):
+            a2 = 0.0
+            for k in range(9):
+                a2 += FT[i, k] * FT[k, j]
+            EP[i, j] = a2  # scratch: (F T)^2
+    for i in range(9):
+        for j in range(N):
+            a3 = 0.0
+            for k in range(9):
+                a3 += FT[i, k] * EP[k, j]
+            E[i, j] = FT[i, j] + 0.5 * EP[i, j] + a3 / 6.0
+    for i in range(9):
+        for j in range(N):
+            acc = 0.0
+            for k in range(N):
+                acc += E[i, k] * P[k, j]
+            EP[i, j] = acc
+    # P + E P + (E P)^T + E P E^T, then symmetrized
+    for i in range(9):
+        for j in range(9):
+            acc = 0.0
+            for k in range(N):
+                acc += EP[i, k] * E[j, k]
+            P[i, j] += acc
+    for i in range(9):
+        for j in range(N):
+            P[i, j] += EP[i, j]
+            P[j, i] += EP[i, j]
+    for i in range(N):
+        for j in range(i + 1, N):
+            m = 0.5 * (P[i, j] + P[j, i])
+            P[i, j] = m
+            P[j, i] = m
+
+
+@njit(cache=True)
 def propagate(p, v, R, ba, bg, P, acc, gyro, dt, g, Q1, Q2, Q3, gyro_scale):
     """Mechanize the samples ``acc``, ``gyro`` (n or 1, K, 3), ``dt`` (K,) and propagate ``P`` (n, N, N), in place."""
     n, N, K = p.shape[0], P.shape[1], dt.shape[0]
@@ -54,12 +97,17 @@ def propagate(p, v, R, ba, bg, P, acc, gyro, dt, g, Q1, Q2, Q3, gyro_scale):
     dR = np.empty((3, 3))
     Rn = np.empty((3, 3))
     Rm = np.empty((3, 3))
-    I = np.eye(N)
+    Rr = np.empty((3, 3))
+    fm = np.empty(3)
+    wm = np.empty(3)
+    FT = np.zeros((9, N))
+    E = np.empty((9, N))
+    EP = np.empty((9, N))
     for r in range(n):
         s = r if acc.shape[0] > 1 else 0
-        Rr = R[r].copy()
-        fm = np.zeros(3)
-        wm = np.zeros(3)
+        Rr[:, :] = R[r]
+        fm[:] = 0.0
+        wm[:] = 0.0
         for k in range(K):
             h = dt[k]
             wx, wy, wz = gyro[s, k, 0] - bg[r, 0], gyro[s, k, 1] - bg[r, 1], gyro[s, k, 2] - bg[r, 2]
@@ -82,30 +130,57 @@ def propagate(p, v, R, ba, bg, P, acc, gyro, dt, g, Q1, Q2, Q3, gyro_scale):
                     Rn[i, j] = Rr[i, 0] * dR[0, j] + Rr[i, 1] * dR[1, j] + Rr[i, 2] * dR[2, j]
             Rr[:, :] = Rn
         R[r] = Rr
-        fm /= T
-        wm /= T
-        FT = np.zeros((N, N))  # F T: p <- v; v <- -R [f]x dtheta - R dba; dtheta <- -[w]x dtheta - dbg
+        for i in range(3):
+            fm[i] /= T
+            wm[i] /= T
+        # F T: p <- v; v <- -R [f]x dtheta - R dba; dtheta <- -[w]x dtheta - dbg (rows 0..8; the rest are zero)
+        FT[:, :] = 0.0
         for i in range(3):
             FT[i, 3 + i] = T
             FT[6 + i, 12 + i] = -T
             for j in range(3):
                 FT[3 + i, 9 + j] = -Rm[i, j] * T
-        # -(Rm [fm]x) T, -[wm]x T
-        for i in range(3):
             FT[3 + i, 6 + 0] = -(Rm[i, 1] * fm[2] - Rm[i, 2] * fm[1]) * T
             FT[3 + i, 6 + 1] = -(-Rm[i, 0] * fm[2] + Rm[i, 2] * fm[0]) * T
             FT[3 + i, 6 + 2] = -(Rm[i, 0] * fm[1] - Rm[i, 1] * fm[0]) * T
         FT[6, 7], FT[6, 8] = wm[2] * T, -wm[1] * T
         FT[7, 6], FT[7, 8] = -wm[2] * T, wm[0] * T
         FT[8, 6], FT[8, 7] = wm[1] * T, -wm[0] * T
-        FT2 = FT @ FT
-        Phi = I + FT + FT2 / 2 + (FT2 @ FT) / 6
-        M = Phi @ P[r] @ Phi.T
-        Pr = 0.5 * (M + M.T) + Qd
+        Pr = P[r]
+        _propagate_cov(Pr, FT, E, EP, N)
+        for i in range(N):
+            for j in range(N):
+                Pr[i, j] += Qd[i, j]
         if gyro_scale > 0:
             for i in range(3):
                 Pr[6 + i, 6 + i] += (gyro_scale * wm[i]) ** 2 * T
-        P[r] = Pr
+
+
+@njit(cache=True)
+def _solve_spd(S, B, m, out):
+    """``out = B S^-1`` for a symmetric positive definite ``S`` (m, m) and rows ``B`` (c, m), by Cholesky."""
+    L = np.zeros((m, m))
+    for i in range(m):
+        for j in range(i + 1):
+            acc = S[i, j]
+            for k in range(j):
+                acc -= L[i, k] * L[j, k]
+            if i == j:
+                L[i, i] = math.sqrt(acc)
+            else:
+                L[i, j] = acc / L[j, j]
+    c = B.shape[0]
+    for r in range(c):  # solve x S = b  <=>  S x^T = b^T: L y = b, L^T x = y
+        for i in range(m):
+            acc = B[r, i]
+            for k in range(i):
+                acc -= L[i, k] * out[r, k]
+            out[r, i] = acc / L[i, i]
+        for i in range(m - 1, -1, -1):
+            acc = out[r, i]
+            for k in range(i + 1, m):
+                acc -= L[k, i] * out[r, k]
+            out[r, i] = acc / L[i, i]
 
 
 @njit(cache=True)
@@ -114,35 +189,64 @@ def update(p, v, R, ba, bg, scale, gb, cb, P, y, H, Rm, gate, ok, force, sc, gb0
     whose normalized innovation squared exceeds ``gate`` is rejected unless ``force``. The error is injected into
     the nominal state (``sc``, ``gb0``, ``cbi``: indices of the VO scale, first GPS bias and compass offset states,
     -1 when absent). ``counts`` += [gated, accepted]; ``nis_out`` (n,) NaN where not applied."""
-    n, m = y.shape[0], y.shape[1]
+    n, m, N = y.shape[0], y.shape[1], P.shape[1]
     dR = np.empty((3, 3))
+    Rn = np.empty((3, 3))
+    PHt = np.empty((N, m))
+    S = np.empty((m, m))
+    K = np.empty((N, m))
+    yr = np.empty((1, m))
+    Sy = np.empty((1, m))
+    dx = np.empty(N)
     for r in range(n):
         nis_out[r] = np.nan
         if not ok[r]:
             continue
-        Hr = H[r]
-        PHt = P[r] @ Hr.T
-        S = Hr @ PHt + Rm
-        Si = np.linalg.inv(S)
-        Siy = Si @ y[r]
+        Pr, Hr = P[r], H[r]
+        for i in range(N):
+            for a in range(m):
+                acc = 0.0
+                for k in range(N):
+                    acc += Pr[i, k] * Hr[a, k]
+                PHt[i, a] = acc
+        for a in range(m):
+            for b in range(m):
+                acc = Rm[a, b]
+                for k in range(N):
+                    acc += Hr[a, k] * PHt[k, b]
+                S[a, b] = acc
+        for a in range(m):
+            yr[0, a] = y[r, a]
+        _solve_spd(S, yr, m, Sy)
         nis = 0.0
-        for i in range(m):
-            nis += y[r, i] * Siy[i]
+        for a in range(m):
+            nis += y[r, a] * Sy[0, a]
         if nis > gate and not force[r]:
             counts[0] += 1
             continue
         counts[1] += 1
         nis_out[r] = nis
-        K = PHt @ Si
-        P[r] -= K @ PHt.T
-        dx = K @ y[r]
+        _solve_spd(S, PHt, m, K)  # K = P H^T S^-1
+        for i in range(N):
+            acc = 0.0
+            for a in range(m):
+                acc += K[i, a] * y[r, a]
+            dx[i] = acc
+            for j in range(N):
+                acc = 0.0
+                for a in range(m):
+                    acc += K[i, a] * PHt[j, a]
+                Pr[i, j] -= acc
         for i in range(3):
             p[r, i] += dx[i]
             v[r, i] += dx[3 + i]
             ba[r, i] += dx[9 + i]
             bg[r, i] += dx[12 + i]
         _exp(dx[6], dx[7], dx[8], dR)
-        R[r] = R[r] @ dR
+        for i in range(3):
+            for j in range(3):
+                Rn[i, j] = R[r, i, 0] * dR[0, j] + R[r, i, 1] * dR[1, j] + R[r, i, 2] * dR[2, j]
+        R[r] = Rn
         if sc >= 0:
             scale[r] += dx[sc]
         if gb0 >= 0:

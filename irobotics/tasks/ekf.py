@@ -74,16 +74,16 @@ def kitti_setup(env: EkfKittiConfig, seeds):
     vo = VoModel(env.vo_rate_hz, env.vo_sigma, env.vo_scale_rw, env.vo_sigma_lateral)
     sensors = kf.make_sensors(drive, seeds, gps, vo, np.radians(env.compass_sigma_deg), np.radians(env.compass_offset_deg),
                               env.map_margin_m)
-    noise = ImuNoise(env.eskf_acc_noise, env.eskf_gyro_noise, env.eskf_acc_bias_rw, env.eskf_gyro_bias_rw)
+    noise = ImuNoise(env.eskf_acc_noise, env.eskf_gyro_noise, env.eskf_acc_bias_rw, env.eskf_gyro_bias_rw, env.eskf_gyro_scale)
     hs = None if env.eskf_heading_sigma_deg is None else float(np.radians(env.eskf_heading_sigma_deg))
     eskf = kf.EskfParams(noise=noise, gps_sigma_h=env.eskf_gps_sigma_h, gps_sigma_v=env.eskf_gps_sigma_v,
                          gps_gate=env.eskf_gps_gate, vo_sigma=env.eskf_vo_sigma, nhc_sigma=env.eskf_nhc_sigma,
                          lever_sigma=env.eskf_lever_sigma, heading_sigma=hs, gps_reacquire=env.eskf_gps_reacquire,
-                         vo_scale_rw=env.eskf_vo_scale_rw, gps_bias_rw=env.eskf_gps_bias_rw)
+                         vo_scale_rw=env.eskf_vo_scale_rw, gps_bias_rw=env.eskf_gps_bias_rw, sigma_gb0=env.eskf_sigma_gps_bias0)
     paper = kf.PaperEkfParams(R_t=tuple(env.paper_R_t), gps_sigma=env.paper_gps_sigma,
                               heading_sigma=float(np.radians(env.paper_heading_sigma_deg)),
                               yaw_rate_sigma=env.paper_yaw_rate_sigma, vo_sigma=env.paper_vo_sigma, gate=env.paper_gate)
-    isam = Isam2Params(acc_noise=env.eskf_acc_noise, gyro_noise=env.eskf_gyro_noise, acc_bias_rw=env.eskf_acc_bias_rw,
+    isam = Isam2Params(acc_noise=env.eskf_acc_noise, gyro_noise=env.isam2_gyro_noise, acc_bias_rw=env.eskf_acc_bias_rw,
                        gyro_bias_rw=env.eskf_gyro_bias_rw, gps_sigma_h=env.eskf_gps_sigma_h, gps_sigma_v=env.eskf_gps_sigma_v,
                        vo_sigma=env.eskf_vo_sigma, heading_sigma=hs if hs is not None else float(np.radians(3.0)))
     return drive, sensors, eskf, paper, isam
