@@ -143,3 +143,46 @@ def test_policy_trained_with_the_disturbance_prediction_takes_25_values(tmp_path
         _load(other, published)
     with pytest.raises(CheckpointError, match=r"residual_soften.*residual_kp"):
         _load(no_fb, published)
+
+
+def test_ensemble_round_trip_averages_its_members(tmp_path):
+    """An ensemble residual (agent.ensemble_reward_relative) saves its members as residual.*, residual_1.*, ...;
+    loaded back, its action is the mean of the members' actions; a gap in the members or an unknown prefix is a
+    clear error; one member is the plain policy."""
+    from safetensors.torch import load_file
+
+    torch.manual_seed(3)
+    a, b, c = (build_actor([16, 16]) for _ in range(3))
+    ens = ResidualPolicy(a, members=[b, c])
+    tensors = ens.state_dict("residual")
+    assert {k.split(".")[0] for k in tensors} == {"residual", "residual_1", "residual_2"}
+    path = save_checkpoint(tmp_path / "ckpt", tensors, {"agent": {"net_arch": [16, 16]}}, kind="omni_residual",
+                           experiment="test", step=1)
+    p = irobotics.load_checkpoint(path)
+    obs = np.random.default_rng(4).normal(size=(8, 22)).astype(np.float32)
+    singles = [ResidualPolicy(m).act(obs) for m in (a, b, c)]
+    np.testing.assert_allclose(p.act(obs), np.mean(singles, axis=0), atol=1e-6)
+    assert len(p.members) == 3 and not np.allclose(singles[0], singles[1])
+    np.testing.assert_allclose(p.act(obs[0]), p.act(obs)[0], atol=1e-6)
+    assert np.all(np.abs(p.act(np.full((2, 22), 80.0, np.float32))) <= 1.0)
+    # a gap (residual_2 without residual_1) and an unknown prefix are rejected
+    for drop, add in (("residual_1", None), (None, "residual_x")):
+        bad = {k: v for k, v in load_file(str(path / "model.safetensors")).items() if not (drop and k.startswith(drop + "."))}
+        if add:
+            bad.update({f"{add}.{k}": v for k, v in a.state_dict().items()})
+        q = save_checkpoint(tmp_path / f"bad_{drop}_{add}", bad, {"agent": {"net_arch": [16, 16]}}, kind="omni_residual",
+                            experiment="test", step=1)
+        with pytest.raises(Exception, match="residual_"):
+            irobotics.load_checkpoint(q)
+
+
+def test_ensemble_settings_are_checked():
+    from irobotics.agents.residual.config import SACResidualConfig
+    from irobotics.errors import ConfigError
+
+    with pytest.raises(ConfigError, match="agent.ensemble_timesteps"):
+        SACResidualConfig(ensemble_reward_relative=[0.0, 0.4], ensemble_timesteps=[1000])
+    with pytest.raises(ConfigError, match="agent.ensemble_reward_relative"):
+        SACResidualConfig(ensemble_reward_relative=[-1.0], ensemble_timesteps=[1000])
+    with pytest.raises(ConfigError, match="agent.ensemble_timesteps"):
+        SACResidualConfig(ensemble_reward_relative=[0.0], ensemble_timesteps=[0])

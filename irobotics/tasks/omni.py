@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import logging
 import time
-from dataclasses import asdict
+from dataclasses import asdict, replace
 from pathlib import Path
 
 import numpy as np
@@ -68,16 +68,22 @@ def train(cfg: RunConfig, run: Run) -> dict:
     log.info("PDC: alpha_max = %.4f", design.alpha_max)
     t0 = time.perf_counter()
     policies, summaries = {}, {}
-    modes = [("residual", "smc", cfg.seed)] + ([("rl_only", "none", cfg.seed + 1)] if cfg.agent.train_rl_only else [])
-    for mode, base, seed in modes:
-        pol, summ = train_sac(cfg.env, cfg.agent, seed, base=base, progress=cfg.progress, log=run.scalar,
+    members = _members(cfg)
+    modes = members + ([("rl_only", "none", cfg.seed + 1, cfg.env, cfg.agent)] if cfg.agent.train_rl_only else [])
+    for mode, base, seed, env, agent in modes:
+        pol, summ = train_sac(env, agent, seed, base=base, progress=cfg.progress, log=run.scalar,
                               state_dir=run.state_dir / mode, device=str(resolve_device(cfg.device)),
                               log_every=cfg.logger.log_every, tb_dir=run.tb_dir(f"sac_{mode}"))
         if summ["resumed_at"]:
             log.info("%s: resumed from %s at %s steps", mode, run.state_dir / mode, summ["resumed_at"])
-        policies[mode], summaries[mode] = pol, _compact(summ, cfg.agent.num_envs)
+        policies[mode], summaries[mode] = pol, _compact(summ, agent.num_envs)
         log.info("trained %s: %d steps in %.1f min", mode, summ["timesteps"], summ["wall_s"] / 60)
     training = {"wall_s_total": time.perf_counter() - t0, **summaries}
+    if len(members) > 1:  # one residual policy averaging its members' actions
+        from irobotics.agents.residual.policy import ResidualPolicy
+
+        first, *rest = (policies.pop(m[0]) for m in members)
+        policies = {"residual": ResidualPolicy(first.actor, members=[p.actor for p in rest]), **policies}
     tensors = {}
     for mode, pol in policies.items():
         tensors.update(pol.state_dict(mode))
@@ -86,6 +92,17 @@ def train(cfg: RunConfig, run: Run) -> dict:
                     step=sum(s["timesteps"] for s in summaries.values()), metrics={"alpha_max": design.alpha_max},
                     extra_meta={"training": training})
     return evaluate(cfg, run, checkpoint=run.checkpoint_dir)
+
+
+def _members(cfg: RunConfig) -> list[tuple]:
+    """The residual's SAC runs (mode, base, seed, env, agent): one, or one per ensemble member (same seed, member k with
+    env.reward_relative = agent.ensemble_reward_relative[k] and agent.ensemble_timesteps[k] transitions)."""
+    a = cfg.agent
+    if not a.ensemble_reward_relative:
+        return [("residual", "smc", cfg.seed, cfg.env, a)]
+    return [(f"residual_{k}" if k else "residual", "smc", cfg.seed, replace(cfg.env, reward_relative=rel),
+             replace(a, total_timesteps=steps))
+            for k, (rel, steps) in enumerate(zip(a.ensemble_reward_relative, a.ensemble_timesteps))]
 
 
 def _compact(summ: dict, num_envs: int) -> dict:

@@ -26,6 +26,11 @@ class SACResidualConfig:
     train_rl_only: bool = True  # also train the RL policy alone (env.base=none) with the same budget
     time_limit_min: float = 14.0  # wall-clock cap per policy (minutes); training stops early if reached
     save_every: int = 40_000  # transitions between resumable snapshots (model + replay buffer) in train_state/
+    # omni: non-empty = the residual is an ensemble of len(...) SAC members (same seed), member k trained with
+    # env.reward_relative = ensemble_reward_relative[k] and ensemble_timesteps[k] transitions; its action is the mean
+    # of the members' (irobotics/agents/residual/policy.py); empty = one policy of total_timesteps
+    ensemble_reward_relative: list[float] = field(default_factory=list)
+    ensemble_timesteps: list[int] = field(default_factory=list)
 
     def __post_init__(self) -> None:
         for k in ("total_timesteps", "num_envs", "buffer_size", "batch_size", "train_freq", "gradient_steps"):
@@ -39,6 +44,12 @@ class SACResidualConfig:
         check(len(self.net_arch) >= 1 and all(h >= 1 for h in self.net_arch), "agent.net_arch", f"needs positive widths, got {self.net_arch}")
         check(self.time_limit_min > 0, "agent.time_limit_min", f"must be > 0, got {self.time_limit_min}")
         check(self.save_every >= 1, "agent.save_every", f"must be >= 1, got {self.save_every}")
+        check(len(self.ensemble_timesteps) == len(self.ensemble_reward_relative), "agent.ensemble_timesteps",
+              f"needs one entry per member of agent.ensemble_reward_relative ({len(self.ensemble_reward_relative)}), "
+              f"got {len(self.ensemble_timesteps)}")
+        check(all(t >= 1 for t in self.ensemble_timesteps), "agent.ensemble_timesteps", f"must be >= 1, got {self.ensemble_timesteps}")
+        check(all(r >= 0 for r in self.ensemble_reward_relative), "agent.ensemble_reward_relative",
+              f"must be >= 0 (0: the absolute reward), got {self.ensemble_reward_relative}")
 
 
 def _is_float(s: str) -> bool:
