@@ -23,6 +23,8 @@ import math
 import numpy as np
 from numba import njit
 
+_FAST = {"reassoc", "contract", "arcp"}  # reordered sums (vectorized); NaN and inf keep their meaning
+
 
 @njit(cache=True)
 def _exp(px, py, pz, out):
@@ -44,35 +46,38 @@ def _exp(px, py, pz, out):
     out[2, 2] = 1 + b * (pz * pz - th2)
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=_FAST)
 def _propagate_cov(P, FT, E, EP, N):
     """``P <- Phi P Phi^T`` with ``Phi = I + E``, ``E = F T + (F T)^2 / 2 + (F T)^3 / 6``. ``F T`` (9, N) holds the
     only rows of F that are not zero (position, velocity, attitude; the bias and extra states are random walks), so
     ``E`` has 9 rows too and ``Phi P Phi^T = P + E P + (E P)^T + E P E^T`` costs a fraction of the dense product."""
-    # (F T)^2 = FT[:, :9] @ FT, (F T)^3 = FT[:, :9] @ (F T)^2 (F T's columns >= 9 meet zero rows)
+    # F T is zero outside rows 0..8 and columns 3..14 (the extra states after 15 do not enter the dynamics), so
+    # (F T)^2 = FT[:, 3:9] @ FT[3:9, :] and (F T)^3 = FT[:, 3:9] @ (F T)^2[3:9, :]; E has the same support.
     for i in range(9):
         for j in range(N):
             a2 = 0.0
-            for k in range(9):
-                a2 += FT[i, k] * FT[k, j]
+            if 3 <= j < 15:
+                for k in range(3, 9):
+                    a2 += FT[i, k] * FT[k, j]
             EP[i, j] = a2  # scratch: (F T)^2
     for i in range(9):
         for j in range(N):
             a3 = 0.0
-            for k in range(9):
-                a3 += FT[i, k] * EP[k, j]
+            if 3 <= j < 15:
+                for k in range(3, 9):
+                    a3 += FT[i, k] * EP[k, j]
             E[i, j] = FT[i, j] + 0.5 * EP[i, j] + a3 / 6.0
     for i in range(9):
         for j in range(N):
             acc = 0.0
-            for k in range(N):
+            for k in range(3, 15):
                 acc += E[i, k] * P[k, j]
             EP[i, j] = acc
     # P + E P + (E P)^T + E P E^T, then symmetrized
     for i in range(9):
         for j in range(9):
             acc = 0.0
-            for k in range(N):
+            for k in range(3, 15):
                 acc += EP[i, k] * E[j, k]
             P[i, j] += acc
     for i in range(9):
@@ -86,7 +91,7 @@ def _propagate_cov(P, FT, E, EP, N):
             P[j, i] = m
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=_FAST)
 def propagate(p, v, R, ba, bg, P, acc, gyro, dt, g, Q1, Q2, Q3, gyro_scale):
     """Mechanize the samples ``acc``, ``gyro`` (n or 1, K, 3), ``dt`` (K,) and propagate ``P`` (n, N, N), in place."""
     n, N, K = p.shape[0], P.shape[1], dt.shape[0]
@@ -156,7 +161,7 @@ def propagate(p, v, R, ba, bg, P, acc, gyro, dt, g, Q1, Q2, Q3, gyro_scale):
                 Pr[6 + i, 6 + i] += (gyro_scale * wm[i]) ** 2 * T
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=_FAST)
 def _solve_spd(S, B, m, out):
     """``out = B S^-1`` for a symmetric positive definite ``S`` (m, m) and rows ``B`` (c, m), by Cholesky."""
     L = np.zeros((m, m))
@@ -183,13 +188,20 @@ def _solve_spd(S, B, m, out):
             out[r, i] = acc / L[i, i]
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=_FAST)
 def update(p, v, R, ba, bg, scale, gb, cb, P, y, H, Rm, gate, ok, force, sc, gb0, cbi, counts, nis_out):
     """Rows ``H`` (n, m, N) with innovations ``y`` (n, m), noise ``Rm`` (m, m) on the runs where ``ok``; a row set
     whose normalized innovation squared exceeds ``gate`` is rejected unless ``force``. The error is injected into
     the nominal state (``sc``, ``gb0``, ``cbi``: indices of the VO scale, first GPS bias and compass offset states,
     -1 when absent). ``counts`` += [gated, accepted]; ``nis_out`` (n,) NaN where not applied."""
     n, m, N = y.shape[0], y.shape[1], P.shape[1]
+    nz = np.zeros(N, dtype=np.bool_)  # the columns of H that are not zero in any run
+    for r in range(n):
+        for a in range(m):
+            for k in range(N):
+                if H[r, a, k] != 0.0:
+                    nz[k] = True
+    cols = np.flatnonzero(nz)
     dR = np.empty((3, 3))
     Rn = np.empty((3, 3))
     PHt = np.empty((N, m))
@@ -206,13 +218,13 @@ def update(p, v, R, ba, bg, scale, gb, cb, P, y, H, Rm, gate, ok, force, sc, gb0
         for i in range(N):
             for a in range(m):
                 acc = 0.0
-                for k in range(N):
+                for k in cols:
                     acc += Pr[i, k] * Hr[a, k]
                 PHt[i, a] = acc
         for a in range(m):
             for b in range(m):
                 acc = Rm[a, b]
-                for k in range(N):
+                for k in cols:
                     acc += Hr[a, k] * PHt[k, b]
                 S[a, b] = acc
         for a in range(m):
@@ -232,11 +244,13 @@ def update(p, v, R, ba, bg, scale, gb, cb, P, y, H, Rm, gate, ok, force, sc, gb0
             for a in range(m):
                 acc += K[i, a] * y[r, a]
             dx[i] = acc
-            for j in range(N):
+            for j in range(i, N):  # K S K^T = K (P H^T)^T is symmetric: one triangle, mirrored
                 acc = 0.0
                 for a in range(m):
                     acc += K[i, a] * PHt[j, a]
                 Pr[i, j] -= acc
+                if j != i:
+                    Pr[j, i] = Pr[i, j]
         for i in range(3):
             p[r, i] += dx[i]
             v[r, i] += dx[3 + i]

@@ -329,7 +329,8 @@ class PaperEKF:
                    use_imu: bool = True):
         """A whole log through the compiled filter (:func:`irobotics.estimation.paper_ekf_compiled.filter_log`, the
         same arithmetic as :meth:`predict` and the updates, microseconds per event): events ``ev_t``, ``ev_kind``
-        (0: VO frame with the IMU heading and yaw rate, 1: GPS epoch), ``ev_idx`` after ``t0``; readings
+        (0: VO frame with the IMU heading and yaw rate, 1: GPS epoch), ``ev_idx``, in time order from ``t0`` (an
+        event at or before the last time is applied without a prediction, as :meth:`predict` does); readings
         ``vo_speed``, ``heading`` (n, K), ``yaw_rate`` (K,) or (n, K), ``fixes`` (n, M, 2). Per GPS epoch: estimates
         ``xy`` (n, M, 2), heading ``yaw`` (n, M), covariance ``cov`` (n, M, 2, 2) (NaN at epochs without an event).
         The state, ``rejected`` and ``accepted`` are updated as by the step-by-step methods."""
@@ -337,7 +338,7 @@ class PaperEKF:
 
         n = self.n
         ev_t = np.ascontiguousarray(ev_t, dtype=float)
-        check(np.all(np.diff(ev_t) >= 0) and (len(ev_t) == 0 or ev_t[0] >= t0), "ev_t", "events must be time ordered after t0")
+        check(bool(np.all(np.diff(ev_t) >= 0)), "ev_t", "events must be in time order")  # one before t0: no prediction
         fixes = np.ascontiguousarray(np.broadcast_to(np.asarray(fixes, dtype=float)[..., :2], (n,) + np.shape(fixes)[-2:-1] + (2,)))
         K = np.shape(vo_speed)[-1]
 

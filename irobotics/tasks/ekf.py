@@ -143,6 +143,16 @@ def _kitti(cfg: RunConfig, run: Run) -> dict:
         per_run[name]["nees"] = nees
         metrics[f"nees_in_bounds.{name}"] = M.nees_in_bounds(nees)
         metrics[f"anees.{name}"] = float(np.nanmean(nees))
+        for size in (8, 20):  # robustness across seed banks: the NEES share of each bank of `size` consecutive runs
+            if n >= 2 * size:
+                shares = np.array([M.nees_in_bounds(nees[i:i + size]) for i in range(0, n - size + 1, size)])
+                metrics[f"nees_in_bounds_banks{size}.{name}"] = {
+                    "banks": len(shares), "mean": float(shares.mean()), "min": float(shares.min()),
+                    "share_of_banks_ge_0.9": float((shares >= 0.9).mean())}
+        if n >= 20:
+            om_run = per_run[name]["outage_max"]
+            metrics[f"outage_max_runs.{name}"] = {"runs_over_10m": int((om_run > 10).sum()), "runs_over_8m": int((om_run > 8).sum()),
+                                                  "p99_m": float(np.nanpercentile(om_run, 99))}
         ape = [M.ape_rmse(drive.gps_t[sl], tr.xyz[i, sl], tr.R[i, sl], truth[sl], truth_R[sl]) for i in range(n)]
         rpe = [M.rpe_per_100m(drive.gps_t[sl], tr.xyz[i, sl], tr.R[i, sl], truth[sl], truth_R[sl]) for i in range(n)]
         metrics[f"ape_rmse_m.{name}"] = float(np.mean(ape))
@@ -259,6 +269,15 @@ def _kitti_report(cfg, metrics, per_run, figs, target_rows, seeds, n_isam, wall)
                                             "evo RPE (m / 100 m)", "wall (s)"], rows), ""]
     L += [f"Ratios: ESKF / GPS alone {metrics['rms_ratio.eskf_over_gps_only']:.3f}; ESKF / iSAM2 on the same runs "
           f"{metrics['rms_ratio.eskf_over_isam2']:.3f}; paper's EKF / GPS alone {metrics['rms_ratio.paper_ekf_over_gps_only']:.3f}.", ""]
+    for size in (8, 20):
+        b = metrics.get(f"nees_in_bounds_banks{size}.eskf")
+        if b:
+            L += [f"ESKF NEES share by bank of {size} consecutive runs ({b['banks']} banks, the 95 % bounds of {size} runs): "
+                  f"mean {b['mean']:.3f}, worst {b['min']:.3f}, banks >= 0.9: {b['share_of_banks_ge_0.9']:.0%}.", ""]
+    if "outage_max_runs.eskf" in metrics:
+        o = metrics["outage_max_runs.eskf"]
+        L += [f"ESKF runs whose largest error inside an outage exceeds 10 m: {o['runs_over_10m']} of {metrics['runs']} "
+              f"(over 8 m: {o['runs_over_8m']}; 99th percentile {o['p99_m']:.1f} m).", ""]
     rej = [[LABEL[n], str(metrics[f"rejected.{n}"])] for n in FILTERS if f"rejected.{n}" in metrics]
     L += ["Measurements not applied (gate: chi-square gate; nonfinite: NaN rows; outside_map: fixes outside the map; "
           "reacquired: fixes taken after a run of rejections):", "", markdown_table(["filter", "counts"], rej), ""]
