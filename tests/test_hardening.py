@@ -444,7 +444,7 @@ def test_sb3_scalars_follow_log_every(tmp_path):
 
 # -- device -------------------------------------------------------------------------------------------
 def test_device_setting_resolves_or_fails_clearly(monkeypatch):
-    from irobotics.agents.common.device import cpu_only, resolve_device
+    from irobotics.agents.common.device import resolve_device
 
     assert resolve_device("cpu") == torch.device("cpu")
     monkeypatch.setattr(torch.cuda, "is_available", lambda: False)
@@ -457,9 +457,6 @@ def test_device_setting_resolves_or_fails_clearly(monkeypatch):
     assert resolve_device("auto") == torch.device("cuda", 0) and resolve_device("cuda") == torch.device("cuda", 0)
     with pytest.raises(ConfigError, match=r"cuda:1 requested but only 1 CUDA device"):
         resolve_device("cuda:1")
-    assert cpu_only("auto", "VQG") == torch.device("cpu")  # the CPU-only trainers: auto is the CPU, cuda is refused
-    with pytest.raises(ConfigError, match=r"^device: the VQG trainer runs on the CPU only"):
-        cpu_only("cuda", "VQG")
 
 
 @pytest.mark.slow

@@ -33,12 +33,13 @@ def _check(cfg: RunConfig) -> None:
 
 def train(cfg: RunConfig, run: Run) -> dict:
     from irobotics.agents.chitchat.train import ChitChatTrainer
-    from irobotics.agents.common.device import cpu_only
+    from irobotics.agents.common.device import resolve_device
 
     _check(cfg)
-    cpu_only(cfg.device, "chit-chat")  # a small LSTM on 858 pairs: the CPU; device=cuda is refused, not ignored
+    device = resolve_device(cfg.device)
     data = load_pairs(cfg.data.directory, cfg.data.max_tokens)
-    trainer = ChitChatTrainer(data["train"], data["dev"], cfg.agent, cfg.seed, min_count=cfg.data.min_count, max_tokens=cfg.data.max_tokens)
+    trainer = ChitChatTrainer(data["train"], data["dev"], cfg.agent, cfg.seed, min_count=cfg.data.min_count, max_tokens=cfg.data.max_tokens,
+                              device=device)
     if cfg.resume:
         state = run.load_train_state()
         if state is None:
@@ -58,11 +59,13 @@ def train(cfg: RunConfig, run: Run) -> dict:
 
 
 def evaluate(cfg: RunConfig, run: Run, checkpoint: Path | str | None = None) -> dict:
+    from irobotics.agents.common.device import resolve_device
     from irobotics.checkpoint import read_meta
 
     _check(cfg)
+    device = resolve_device(cfg.device)
     path = checkpoint_path(cfg, checkpoint)
-    bot = load_checkpoint(path)
+    bot = load_checkpoint(path).to(device)
     data = load_pairs(cfg.data.directory, cfg.data.max_tokens)
     prompts, refs = grouped(data["test"])
     retrieval = RetrievalBot([p.prompt for p in data["train"]], [p.reply for p in data["train"]], cfg.data.max_tokens)

@@ -22,7 +22,7 @@ from pathlib import Path
 import numpy as np
 from tqdm import tqdm
 
-from irobotics.agents.common.device import cpu_only
+from irobotics.agents.common.device import resolve_device
 from irobotics.agents.fss_cnn.active import present_actively
 from irobotics.agents.fss_cnn.baselines import HammingClusterer, NearestNeighbour, predict_small_cnn, train_small_cnn
 from irobotics.agents.fss_cnn.config import FSSCNNConfig
@@ -91,11 +91,11 @@ def terrain_held_out(cfg: RunConfig) -> tuple[np.ndarray, np.ndarray]:
 # -- train -----------------------------------------------------------------------------------------
 def train(cfg: RunConfig, run: Run) -> dict:
     d = _check(cfg)
-    cpu_only(cfg.device, "FSS-CNN")
+    device = resolve_device(cfg.device)
     if isinstance(d, DigitsDataConfig):
         data = digits_data(cfg)
         order = np.random.default_rng(cfg.seed).permutation(len(data["train_x"]))[: d.train_patterns]
-        clf = FSSCNNClassifier(DIGITS, cfg.agent, seed=cfg.seed)
+        clf = FSSCNNClassifier(DIGITS, cfg.agent, seed=cfg.seed).to(device)
         clf.fit_online(data["train_x"][order], data["train_y"][order])
         acc = float((clf.predict(data["test_x"]) == data["test_y"]).mean())
         info = {"presented": d.train_patterns, "test_source": data["test_source"], "test_accuracy": acc}
@@ -104,7 +104,7 @@ def train(cfg: RunConfig, run: Run) -> dict:
 
         px, py = paper_set()
         rx, ry = terrain_train_patterns(cfg, cfg.seed, d.train_patterns - len(px))
-        clf = FSSCNNClassifier(CLASSES, cfg.agent, seed=cfg.seed)
+        clf = FSSCNNClassifier(CLASSES, cfg.agent, seed=cfg.seed).to(device)
         clf.fit_online(np.concatenate([px, rx]), np.concatenate([py, ry]))
         hx, hy = terrain_held_out(cfg)
         acc = float((clf.predict(hx) == hy).mean())
@@ -118,11 +118,13 @@ def train(cfg: RunConfig, run: Run) -> dict:
 # -- evaluate --------------------------------------------------------------------------------------
 def evaluate(cfg: RunConfig, run: Run, checkpoint=None) -> dict:
     d = _check(cfg)
+    device = resolve_device(cfg.device)
     path = checkpoint_path(cfg, checkpoint)
     clf = load_checkpoint(path)
+    clf = clf.to(device) if clf is not None else None
     if isinstance(d, DigitsDataConfig):
-        return _evaluate_digits(cfg, run, clf, path)
-    return _evaluate_terrain(cfg, run, clf, path)
+        return _evaluate_digits(cfg, run, clf, path, device)
+    return _evaluate_terrain(cfg, run, clf, path, device)
 
 
 def _summ(curves: dict[int, list[float]]) -> dict:
@@ -150,7 +152,7 @@ def _curve_plot(path: Path, budgets, series: dict[str, tuple[np.ndarray, np.ndar
     save_figure(fig, path)
 
 
-def _evaluate_digits(cfg: RunConfig, run: Run, clf, path: Path) -> dict:
+def _evaluate_digits(cfg: RunConfig, run: Run, clf, path: Path, device) -> dict:
     d: DigitsDataConfig = cfg.data
     data = digits_data(cfg)
     tx, ty = data["test_x"], data["test_y"]
@@ -160,7 +162,7 @@ def _evaluate_digits(cfg: RunConfig, run: Run, clf, path: Path) -> dict:
     for s in range(d.seeds):
         order = np.random.default_rng(cfg.seed + s).permutation(len(data["train_x"]))[: d.budgets[-1]]
         x, y = data["train_x"][order], data["train_y"][order]
-        fss = FSSCNNClassifier(DIGITS, cfg.agent, seed=cfg.seed + s)
+        fss = FSSCNNClassifier(DIGITS, cfg.agent, seed=cfg.seed + s).to(device)
         ham = HammingClusterer(10, cfg.agent.vigilance[2], seed=cfg.seed + s, maxnet_eta_scale=cfg.agent.maxnet_eta_scale,
                                prune_eta=cfg.agent.prune_eta, prune_min=cfg.agent.prune_min)
         done = 0
@@ -171,8 +173,8 @@ def _evaluate_digits(cfg: RunConfig, run: Run, clf, path: Path) -> dict:
             done = b
             curves["fss_cnn"][b].append(float((fss.predict(tx) == ty).mean()))
             curves["hamming_maxnet"][b].append(float((ham.predict(tx) == ty).mean()))
-            curves["nearest_neighbour"][b].append(float((NearestNeighbour(x[:b], y[:b]).predict(tx) == ty).mean()))
-            net = train_small_cnn(x[:b], y[:b], 10, seed=cfg.seed + s, steps=d.cnn_steps)
+            curves["nearest_neighbour"][b].append(float((NearestNeighbour(x[:b], y[:b]).predict(tx, device=device) == ty).mean()))
+            net = train_small_cnn(x[:b], y[:b], 10, seed=cfg.seed + s, steps=d.cnn_steps, device=device)
             curves["small_cnn"][b].append(float((predict_small_cnn(net, tx) == ty).mean()))
             clusters[b].append(list(fss.n_clusters))
         log.info("seed %d: %s", s, ", ".join(f"{m} {curves[m][d.budgets[-1]][-1]:.3f}" for m in models))
@@ -229,7 +231,7 @@ def _digits_report(cfg: RunConfig, m: dict, models, target_rows: list[dict]) -> 
 
 
 # -- terrain ---------------------------------------------------------------------------------------
-def _evaluate_terrain(cfg: RunConfig, run: Run, clf, path: Path) -> dict:
+def _evaluate_terrain(cfg: RunConfig, run: Run, clf, path: Path, device) -> dict:
     from irobotics.datasets.laser_patterns import CLASSES, paper_set, test_set
 
     d: TerrainDataConfig = cfg.data
@@ -239,17 +241,17 @@ def _evaluate_terrain(cfg: RunConfig, run: Run, clf, path: Path) -> dict:
     active_curves = {b: [] for b in d.budgets}
     for s in tqdm(range(d.seeds), desc="terrain learning curves", unit="seed", mininterval=5):
         x, y = terrain_train_patterns(cfg, cfg.seed + s, d.budgets[-1])
-        fss = FSSCNNClassifier(CLASSES, cfg.agent, seed=cfg.seed + s)
+        fss = FSSCNNClassifier(CLASSES, cfg.agent, seed=cfg.seed + s).to(device)
         done = 0
         for b in d.budgets:
             for i in range(done, b):
                 fss.learn(x[i], int(y[i]))
             done = b
             curves[b].append(float((fss.predict(hx) == hy).mean()))
-            nn_curves[b].append(float((NearestNeighbour(x[:b], y[:b]).predict(hx) == hy).mean()))
+            nn_curves[b].append(float((NearestNeighbour(x[:b], y[:b]).predict(hx, device=device) == hy).mean()))
         if d.active_pool:
             pool_x, pool_y = terrain_train_patterns(cfg, cfg.seed + s, d.active_pool)
-            act = FSSCNNClassifier(CLASSES, cfg.agent, seed=cfg.seed + s)
+            act = FSSCNNClassifier(CLASSES, cfg.agent, seed=cfg.seed + s).to(device)
             for n, _, _ in present_actively(act, pool_x, pool_y, d.budgets[-1]):
                 if n in active_curves:
                     active_curves[n].append(float((act.predict(hx) == hy).mean()))
@@ -257,7 +259,7 @@ def _evaluate_terrain(cfg: RunConfig, run: Run, clf, path: Path) -> dict:
     active_summary = _summ(active_curves) if d.active_pool else None
     # Simulation 1 on the paper set
     px, py = paper_set()
-    sim = FSSCNNClassifier(CLASSES, cfg.agent, seed=cfg.seed)
+    sim = FSSCNNClassifier(CLASSES, cfg.agent, seed=cfg.seed).to(device)
     snaps = []
     for i in range(12):
         sim.learn(px[i], int(py[i]))

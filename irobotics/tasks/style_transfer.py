@@ -56,31 +56,31 @@ def build_vocab(d: YelpDataConfig, train):
     return Vocab.build(train.sentences, min_count=d.min_count, max_len=d.max_len)
 
 
-def _load_or_none(path: Path):
+def _load_or_none(path: Path, device):
     from irobotics.agents.loading import load_checkpoint
 
-    return load_checkpoint(path) if (path / "meta.json").exists() else None
+    return load_checkpoint(path).to(device) if (path / "meta.json").exists() else None
 
 
 # -- train -----------------------------------------------------------------------------------------
 def train(cfg: RunConfig, run: Run) -> dict:
-    from irobotics.agents.common.device import cpu_only
+    from irobotics.agents.common.device import resolve_device
 
     d = _check(cfg)
-    cpu_only(cfg.device, "style-transfer")
+    device = resolve_device(cfg.device)
     if isinstance(cfg.agent, StyleEvaluatorsConfig):
-        return _train_evaluators(cfg, run)
+        return _train_evaluators(cfg, run, device)
     data = load_data(d)
     vocab = build_vocab(d, data["train"])
     t0 = time.time()
     if isinstance(cfg.agent, CrossAlignedConfig):
         from irobotics.agents.style_transfer.cross_aligned import train_cross_aligned
 
-        translator, info = train_cross_aligned(vocab, data, cfg.agent, d, seed=cfg.seed, run=run, progress=cfg.progress)
+        translator, info = train_cross_aligned(vocab, data, cfg.agent, d, seed=cfg.seed, run=run, progress=cfg.progress, device=device)
     else:
         from irobotics.agents.style_transfer.infill import train_mask_infill
 
-        translator, info = train_mask_infill(vocab, data, cfg.agent, d, seed=cfg.seed, run=run, progress=cfg.progress)
+        translator, info = train_mask_infill(vocab, data, cfg.agent, d, seed=cfg.seed, run=run, progress=cfg.progress, device=device)
     info["wall_clock_s_this_process"] = time.time() - t0
     info["num_threads"] = cfg.num_threads
     translator.save(run.checkpoint_dir, experiment=cfg.experiment, extra_meta={"training": info})
@@ -88,7 +88,7 @@ def train(cfg: RunConfig, run: Run) -> dict:
     return evaluate(cfg, run, checkpoint=run.checkpoint_dir)
 
 
-def _train_evaluators(cfg: RunConfig, run: Run) -> dict:
+def _train_evaluators(cfg: RunConfig, run: Run, device) -> dict:
     from irobotics.agents.style_transfer.lm import train_lm
     from irobotics.agents.style_transfer.textcnn import train_judge
 
@@ -98,20 +98,20 @@ def _train_evaluators(cfg: RunConfig, run: Run) -> dict:
     vocab = build_vocab(d, train_c)
     log.info("vocabulary: %d types (min count %d); train %d dev %d", len(vocab), d.min_count, len(train_c), len(dev))
     info = {}
-    judge = _load_or_none(run.dir / "judge")
+    judge = _load_or_none(run.dir / "judge", device)
     if judge is None:
         judge, info["judge"] = train_judge(vocab, train_c.sentences, train_c.labels, a.judge, seed=cfg.seed, run=run,
-                                           progress=cfg.progress, save_every=a.save_every, max_len=d.max_len)
+                                           progress=cfg.progress, save_every=a.save_every, max_len=d.max_len, device=device)
         info["judge"]["dev_accuracy"] = judge.accuracy(dev.sentences, dev.labels)
         judge.save(run.dir / "judge", experiment=cfg.experiment, metrics={"dev_accuracy": info["judge"]["dev_accuracy"]},
                    extra_meta={"training": info["judge"]})
     else:
         info["judge"] = {"dev_accuracy": judge.accuracy(dev.sentences, dev.labels), "resumed": True}
     log.info("judge dev accuracy %.4f", info["judge"]["dev_accuracy"])
-    lm = _load_or_none(run.dir / "lm")
+    lm = _load_or_none(run.dir / "lm", device)
     if lm is None:
         lm, info["lm"] = train_lm(vocab, train_c.sentences, a.lm, seed=cfg.seed + 1, run=run, progress=cfg.progress,
-                                  save_every=a.save_every, max_len=d.max_len)
+                                  save_every=a.save_every, max_len=d.max_len, device=device)
         info["lm"]["dev_perplexity"] = lm.perplexity(dev.sentences)
         lm.save(run.dir / "lm", experiment=cfg.experiment, metrics={"dev_perplexity": info["lm"]["dev_perplexity"]},
                 extra_meta={"training": info["lm"]})
@@ -203,17 +203,20 @@ def _meta(path: Path) -> dict:
 def evaluate(cfg: RunConfig, run: Run, checkpoint=None) -> dict:
     import torch
 
+    from irobotics.agents.common.device import resolve_device
     from irobotics.agents.loading import load_checkpoint
     from irobotics.datasets.yelp import read_references
 
     d = _check(cfg)
+    device = resolve_device(cfg.device)
     if isinstance(cfg.agent, StyleEvaluatorsConfig):
         raise ConfigError(f"experiment {cfg.experiment}: the evaluators' figures come from training (python train.py "
                           f"experiment={cfg.experiment}); evaluate a style transfer experiment instead")
     main = checkpoint_path(cfg, checkpoint)
     torch.manual_seed(cfg.eval.base_seed())
     corpus = test_corpus(d)
-    judge, lm = _evaluator(d.judge_checkpoint, "judge_checkpoint"), _evaluator(d.lm_checkpoint, "lm_checkpoint")
+    judge = _evaluator(d.judge_checkpoint, "judge_checkpoint").to(device)
+    lm = _evaluator(d.lm_checkpoint, "lm_checkpoint").to(device)
     references = read_references(d.reference_file) if d.reference_file else None
     paths = {cfg.experiment: main}
     for name, p in cfg.eval.baseline_checkpoints.items():
@@ -224,7 +227,7 @@ def evaluate(cfg: RunConfig, run: Run, checkpoint=None) -> dict:
         if not (p / "meta.json").exists():
             missing.append(name)
             continue
-        tr = load_checkpoint(p)
+        tr = load_checkpoint(p).to(device)
         outs, speed = transfer_corpus(tr, corpus, d.batch_size)
         m = score_outputs(corpus.sentences, corpus.labels, outs, judge, lm, references)
         meta = _meta(p)

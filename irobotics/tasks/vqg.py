@@ -133,17 +133,17 @@ def _fit_attribute_head(model: QuestionGenerator, head, fc1: torch.Tensor, graph
 
 
 def train(cfg: RunConfig, run: Run) -> dict:
-    from irobotics.agents.common.device import cpu_only
+    from irobotics.agents.common.device import resolve_device
     from irobotics.agents.vqg.train import Trainer, attribute_accuracy, encode_questions
     from irobotics.datasets.questions import vocabulary
 
     a, d = _check(cfg)
-    cpu_only(cfg.device, "VQG")
+    device = resolve_device(cfg.device)
     t_start = time.time()
     tr_data, val = split(d, "train"), split(d, "val")
     log.info("data: %d train / %d val scenes generated in %.1f s", len(tr_data["images"]), len(val["images"]), time.time() - t_start)
     model = QuestionGenerator(a, vocabulary(), d.image_size)
-    trainer = Trainer(model, cfg.seed)
+    trainer = Trainer(model, cfg.seed, device=device)
     trainer.scalar, trainer.scalar_every = run.scalar, cfg.logger.log_every
     if a.verify:
         model.head = trainer.head  # the perception check reads E_I's attribute head (trained with E_I)
@@ -209,9 +209,12 @@ def _timing(model: QuestionGenerator, images: np.ndarray, n: int, reps: int = 30
 
 
 def evaluate(cfg: RunConfig, run: Run, checkpoint=None) -> dict:
+    from irobotics.agents.common.device import resolve_device
+
     a, d = _check(cfg)
+    device = resolve_device(cfg.device)
     path = checkpoint_path(cfg, checkpoint)
-    model = load_checkpoint(path)
+    model = load_checkpoint(path).to(device)
     n, seed = a.n_samples, cfg.eval.base_seed()
     test = split(d, "test")
     gen = model.generate_batch(test["images"], n, seed)
@@ -234,7 +237,7 @@ def evaluate(cfg: RunConfig, run: Run, checkpoint=None) -> dict:
             missing[name] = str(p)
             log.warning("ablation %s: no checkpoint at %s (train it with: python train.py experiment=%s); skipped", name, p, name)
             continue
-        other = load_checkpoint(p)
+        other = load_checkpoint(p).to(device)
         s = score_images(other.generate_batch(test["images"], n, seed), test["graphs"], test["questions"])
         ablations[name] = {"checkpoint": str(p), "decode": other.cfg.decode, "temperature": other.cfg.temperature,
                            "min_logprob": other.cfg.min_logprob,

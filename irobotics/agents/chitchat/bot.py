@@ -17,6 +17,7 @@ import torch
 
 from irobotics.agents.chitchat.config import ChitChatConfig
 from irobotics.agents.chitchat.model import Seq2Seq
+from irobotics.agents.common.device import module_device
 from irobotics.agents.common.vocab import Vocab
 from irobotics.datasets.dialogue import tokenize
 
@@ -32,7 +33,14 @@ class ChitChat:
         self.model.eval()
 
     def encode(self, utterances: Sequence[str]) -> tuple[torch.Tensor, torch.Tensor]:
-        return self.vocab.batch([tokenize(u, self.max_tokens) for u in utterances])
+        """Padded ids (on the model's device) and lengths (CPU, as ``pack_padded_sequence`` reads them)."""
+        ids, lens = self.vocab.batch([tokenize(u, self.max_tokens) for u in utterances])
+        return ids.to(module_device(self.model)), lens
+
+    def to(self, device) -> "ChitChat":
+        """Run the model on ``device`` (a ``torch.device`` or its name); replies are the same strings."""
+        self.model.to(device)
+        return self
 
     @torch.no_grad()
     def reply(self, utterances: Sequence[str]) -> list[str]:
@@ -61,7 +69,7 @@ class ChitChat:
         ids, a = self.model.greedy(src, lens, self.vocab.bos, self.vocab.eos, self.cfg.max_reply_tokens,
                                    banned=(self.vocab.unk, self.vocab.pad, self.vocab.bos))
         words = self.vocab.words(ids[0].tolist())
-        return tokenize(utterance, self.max_tokens), words, a[0, :len(words), :max(int(lens[0]), 1)]
+        return tokenize(utterance, self.max_tokens), words, a[0, :len(words), :max(int(lens[0]), 1)].cpu()
 
     # -- checkpoint -----------------------------------------------------------------------------
     def save(self, directory, experiment: str, step: int, metrics: dict | None = None, extra_meta: dict | None = None) -> Path:

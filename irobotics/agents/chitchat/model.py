@@ -70,15 +70,16 @@ class Seq2Seq(nn.Module):
         keys = self.attn(enc)
         B = src.shape[0]
         feed = enc.new_zeros(B, self.hidden)
-        word = torch.full((B,), bos, dtype=torch.long)
+        word = torch.full((B,), bos, dtype=torch.long, device=src.device)
         out, attn = [], []
-        done = torch.zeros(B, dtype=torch.bool)
+        done = torch.zeros(B, dtype=torch.bool, device=src.device)
+        rows = torch.arange(B, device=src.device)
         for t in range(max_len):
             lg, feed, state, a = self._step(word, feed, state, enc, keys, mask)
             for b in banned:
                 lg[:, b] = float("-inf")
             if t >= 1:  # never the same word twice in a row
-                lg[torch.arange(B), out[-1]] = float("-inf")
+                lg[rows, out[-1]] = float("-inf")
             word = lg.argmax(-1)
             word = torch.where(done, torch.full_like(word, eos), word)
             out.append(word)

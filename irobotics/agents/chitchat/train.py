@@ -10,7 +10,6 @@ train state (weights, best weights, optimiser, scheduler, torch RNG, counters) i
 
 from __future__ import annotations
 
-import copy
 import logging
 from typing import Callable, Sequence
 
@@ -19,6 +18,7 @@ import torch
 from irobotics.agents.chitchat.bot import ChitChat
 from irobotics.agents.chitchat.config import ChitChatConfig
 from irobotics.agents.chitchat.metrics import score_replies
+from irobotics.agents.common.device import cpu_state, rng_state, set_rng_state
 from irobotics.agents.common.training import Batcher, train_loop, window_means
 from irobotics.agents.common.vocab import Vocab
 from irobotics.datasets.dialogue import Pair, grouped, tokenize
@@ -33,11 +33,14 @@ def build_vocab(pairs: Sequence[Pair], min_count: int, max_tokens: int) -> Vocab
 
 class ChitChatTrainer:
     def __init__(self, train: Sequence[Pair], dev: Sequence[Pair], cfg: ChitChatConfig, seed: int, *, min_count: int = 1,
-                 max_tokens: int = 30):
+                 max_tokens: int = 30, device: "torch.device | str" = "cpu"):
         self.cfg, self.seed = cfg, int(seed)
+        self.device = torch.device(device)
         torch.manual_seed(self.seed)
         self.vocab = build_vocab(train, min_count, max_tokens)
         self.bot = ChitChat(self.vocab, cfg, max_tokens=max_tokens)
+        self.best_state = cpu_state(self.bot.model)  # the untrained weights, until a dev score beats -inf
+        self.bot.to(self.device)  # initialised on the CPU (the same weights on every device), then moved
         v = self.vocab
         self.src, self.src_len = v.batch([tokenize(p.prompt, max_tokens) for p in train])
         tgt, _ = v.batch([tokenize(p.reply, max_tokens) for p in train], bos=True, eos=True)
@@ -51,13 +54,12 @@ class ChitChatTrainer:
         self.seconds = 0.0
         self.best_bleu = float("-inf")
         self.best_step = 0
-        self.best_state = copy.deepcopy(self.bot.model.state_dict())
         self.history: list[dict] = []
 
     # -- state ---------------------------------------------------------------------------------
     def state_dict(self) -> dict:
         return {"model": self.bot.model.state_dict(), "best": self.best_state, "opt": self.opt.state_dict(),
-                "sched": self.sched.state_dict(), "rng": torch.get_rng_state(), "step": self.step, "seconds": self.seconds,
+                "sched": self.sched.state_dict(), "rng": rng_state(self.device), "step": self.step, "seconds": self.seconds,
                 "best_bleu": self.best_bleu, "best_step": self.best_step, "history": self.history, "vocab": self.vocab.to_list()}
 
     def load_state_dict(self, s: dict) -> None:
@@ -67,7 +69,7 @@ class ChitChatTrainer:
         self.best_state = s["best"]
         self.opt.load_state_dict(s["opt"])
         self.sched.load_state_dict(s["sched"])
-        torch.set_rng_state(s["rng"])
+        set_rng_state(s["rng"], self.device)
         self.step, self.seconds = int(s["step"]), float(s["seconds"])
         self.best_bleu, self.best_step, self.history = float(s["best_bleu"]), int(s["best_step"]), list(s["history"])
 
@@ -76,11 +78,12 @@ class ChitChatTrainer:
         m = self.bot.model
         m.train()
         idx = torch.from_numpy(self.batcher.indices(step))
-        src, lens = self.src[idx], self.src_len[idx]
+        src, lens = self.src[idx], self.src_len[idx]  # cut on the CPU, then moved (lengths stay: packing reads them there)
         T = int(lens.max())
         tin, tout = self.tgt_in[idx], self.tgt_out[idx]
         U = int((tout != self.vocab.pad).sum(1).max())
-        loss = m.loss(src[:, :T], lens, tin[:, :U], tout[:, :U], self.cfg.label_smoothing)
+        dev = self.device
+        loss = m.loss(src[:, :T].to(dev), lens, tin[:, :U].to(dev), tout[:, :U].to(dev), self.cfg.label_smoothing)
         self.opt.zero_grad()
         loss.backward()
         torch.nn.utils.clip_grad_norm_(m.parameters(), self.cfg.grad_clip)
@@ -111,7 +114,7 @@ class ChitChatTrainer:
                     scalar("chitchat/dev_bleu", d["bleu"], done)
                 if d["bleu"] > self.best_bleu:
                     self.best_bleu, self.best_step = d["bleu"], done
-                    self.best_state = copy.deepcopy(self.bot.model.state_dict())
+                    self.best_state = cpu_state(self.bot.model)
                 log.info("step %d: dev BLEU %.2f, distinct-2 %.3f, accepted %.3f", done, d["bleu"], d["distinct_2"], d["accept_share"])
 
         def do_save(done: int, seconds: float) -> None:

@@ -1,10 +1,22 @@
 """The ``device`` setting of every trainer: ``cpu``, ``cuda`` / ``cuda:N`` (a clear error when CUDA is absent) or
-``auto`` (the first GPU when there is one, else the CPU). Trainers build their models on the resolved device and
-move every batch there; checkpoints are always written from CPU tensors."""
+``auto`` (the first GPU when there is one, else the CPU). Trainers build their models on the CPU (so a seed gives
+the same initial weights on every device), move them to the resolved device and move every batch there;
+checkpoints and train states are always written from CPU tensors, so what a GPU run saves loads on a CPU-only
+machine. The inference objects (chit-chat, style judge / LM / translators, the VQG generator) run where their
+weights are (``.to(device)``) and hand back CPU results.
+
+The torch random state of a run is the CPU generator's plus, on a GPU, the CUDA generator's of that device
+(:func:`rng_state` / :func:`set_rng_state`): a resumed run draws what an uninterrupted one would.
+"""
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING, Any
+
 from irobotics.errors import ConfigError
+
+if TYPE_CHECKING:
+    import torch
 
 
 def resolve_device(name: str = "cpu"):
@@ -27,17 +39,42 @@ def resolve_device(name: str = "cpu"):
     raise ConfigError(f"device: must be cpu, cuda, cuda:N or auto, got {name!r}")
 
 
-def cpu_only(name: str, trainer: str):
-    """For the trainers that run on the CPU only (the FSS-CNN's online learning, the style-transfer and VQG
-    stages): ``auto`` is the CPU (logged), ``cuda`` a :class:`ConfigError` rather than a setting silently ignored."""
-    import logging
-
+def module_device(module: "torch.nn.Module") -> "torch.device":
+    """The device of a module's first parameter (or buffer); the CPU for a module without any."""
     import torch
 
-    device = resolve_device(name)
-    if device.type != "cpu":
-        if str(name) == "auto":
-            logging.getLogger(__name__).info("device=auto: the %s trainer runs on the CPU", trainer)
-            return torch.device("cpu")
-        raise ConfigError(f"device: the {trainer} trainer runs on the CPU only, got {name!r}; use device=cpu or device=auto")
-    return device
+    for t in module.parameters():
+        return t.device
+    for t in module.buffers():
+        return t.device
+    return torch.device("cpu")
+
+
+def rng_state(device: "torch.device | str | None" = None) -> dict[str, Any]:
+    """The torch random state a train state records: the CPU generator's and, on a CUDA device, that device's."""
+    import torch
+
+    out = {"cpu": torch.get_rng_state()}
+    device = torch.device(device) if device is not None else None
+    if device is not None and device.type == "cuda":
+        out["cuda"] = torch.cuda.get_rng_state(device)
+    return out
+
+
+def set_rng_state(state: Any, device: "torch.device | str | None" = None) -> None:
+    """Restore :func:`rng_state` (or a bare CPU state of older train states). A CUDA state is restored only on a
+    CUDA device (a GPU run resumed on the CPU keeps its CPU stream)."""
+    import torch
+
+    if not isinstance(state, dict):
+        torch.set_rng_state(state)
+        return
+    torch.set_rng_state(state["cpu"])
+    device = torch.device(device) if device is not None else None
+    if "cuda" in state and device is not None and device.type == "cuda":
+        torch.cuda.set_rng_state(state["cuda"], device)
+
+
+def cpu_state(module: "torch.nn.Module") -> dict[str, "torch.Tensor"]:
+    """A CPU copy of ``module.state_dict()`` (a "best weights so far" snapshot that holds no GPU memory)."""
+    return {k: v.detach().to("cpu", copy=True) for k, v in module.state_dict().items()}

@@ -24,14 +24,14 @@ class NearestNeighbour:
         self.x = np.asarray(x, bool).reshape(len(x), -1)
         self.y = np.asarray(y, np.int64)
 
-    def predict(self, x: np.ndarray, batch: int = 512) -> np.ndarray:
-        t = torch.from_numpy(self.x.astype(np.float32))
+    def predict(self, x: np.ndarray, batch: int = 512, device="cpu") -> np.ndarray:
+        t = torch.from_numpy(self.x.astype(np.float32)).to(device)
         out = []
         for i in range(0, len(x), batch):
-            q = torch.from_numpy(np.asarray(x[i: i + batch], np.float32).reshape(-1, self.x.shape[1]))
+            q = torch.from_numpy(np.asarray(x[i: i + batch], np.float32).reshape(-1, self.x.shape[1])).to(device)
             # HD = |q| + |t| - 2 q.t
             hd = q.sum(1, keepdim=True) + t.sum(1)[None] - 2 * q @ t.T
-            out.append(self.y[hd.argmin(1).numpy()])
+            out.append(self.y[hd.argmin(1).cpu().numpy()])
         return np.concatenate(out) if out else np.zeros(0, np.int64)
 
 
@@ -84,17 +84,19 @@ class SmallCNN(nn.Module):
 
 
 def train_small_cnn(x: np.ndarray, y: np.ndarray, n_classes: int, seed: int, steps: int = 300, lr: float = 3e-3,
-                    batch: int = 64) -> SmallCNN:
+                    batch: int = 64, device="cpu") -> SmallCNN:
+    """The small CNN trained on ``device`` (initialised on the CPU, then moved; the batches are drawn on the CPU
+    from ``seed`` and moved)."""
     g = torch.Generator().manual_seed(seed)
     torch.manual_seed(seed)
-    net = SmallCNN(n_classes)
+    net = SmallCNN(n_classes).to(device)
     opt = torch.optim.Adam(net.parameters(), lr=lr, weight_decay=1e-4)
     xt = torch.from_numpy(np.asarray(x, np.float32))[:, None]
     yt = torch.from_numpy(np.asarray(y, np.int64))
     net.train()
     for step in range(steps):
         idx = torch.randint(0, len(xt), (min(batch, len(xt)),), generator=g)
-        loss = nn.functional.cross_entropy(net(xt[idx]), yt[idx])
+        loss = nn.functional.cross_entropy(net(xt[idx].to(device)), yt[idx].to(device))
         check_finite_values({"loss": loss.detach()}, "small_cnn", step + 1)
         opt.zero_grad()
         loss.backward()
@@ -104,5 +106,6 @@ def train_small_cnn(x: np.ndarray, y: np.ndarray, n_classes: int, seed: int, ste
 
 
 def predict_small_cnn(net: SmallCNN, x: np.ndarray) -> np.ndarray:
+    dev = next(net.parameters()).device
     with torch.no_grad():
-        return net(torch.from_numpy(np.asarray(x, np.float32))[:, None]).argmax(1).numpy()
+        return net(torch.from_numpy(np.asarray(x, np.float32))[:, None].to(dev)).argmax(1).cpu().numpy()

@@ -111,7 +111,7 @@ def cosines(x: torch.Tensor, kernels: torch.Tensor) -> torch.Tensor:
     b, _, h, w = x.shape
     p, k = kernels.shape[0], kernels.shape[-1]
     u = F.unfold(x, k, padding=k // 2)  # (B, C*k*k, H*W)
-    patch_norm = F.conv2d(x * x, torch.ones(1, x.shape[1], k, k, dtype=x.dtype), padding=k // 2).sqrt_().add_(1e-9)
+    patch_norm = F.conv2d(x * x, torch.ones(1, x.shape[1], k, k, dtype=x.dtype, device=x.device), padding=k // 2).sqrt_().add_(1e-9)
     unit = kernels.reshape(p, -1) / kernels.reshape(p, -1).norm(dim=1, keepdim=True).clamp_min(1e-12)
     cos = torch.matmul(u.transpose(1, 2), unit.T).div_(patch_norm.view(b, h * w, 1))
     return cos.view(b, h, w, p).permute(0, 3, 1, 2)
@@ -137,12 +137,14 @@ def c_cells(s: torch.Tensor) -> torch.Tensor:
 
 
 class FSSNet:
-    """The S/C-cell stages as plain tensors (no autograd: the SOS is the only teacher)."""
+    """The S/C-cell stages as plain tensors (no autograd: the SOS is the only teacher), on :attr:`device`
+    (:meth:`to`; the CPU by default): the patterns are moved there, :meth:`features` hands back NumPy."""
 
     def __init__(self, seed_cell: int = 5, window2: int = 3, theta1: float = 0.7, theta2: float = 0.5, c2_weight: float = 0.5,
                  global_weight: float = 0.0, c1_weight: float = 1.0):
         self.seed_cell, self.window2, self.theta1, self.theta2 = seed_cell, window2, theta1, theta2
         self.c1_weight, self.c2_weight, self.global_weight = c1_weight, c2_weight, global_weight
+        self.device = torch.device("cpu")
         self.k1 = torch.zeros(0, 1, seed_cell, seed_cell, dtype=torch.float32)
         self.k2 = torch.zeros(0, 0, window2, window2, dtype=torch.float32)
         self.on1 = self.on2 = np.zeros(0, np.int64)
@@ -156,14 +158,21 @@ class FSSNet:
         p1 = w1.shape[0]
         w2 = np.asarray(w2, np.float32).reshape(-1, p1, self.window2, self.window2) if len(w2) else np.zeros((0, p1, self.window2, self.window2), np.float32)
         w2 = w2 * np.asarray(active2, np.float32)[:, None, None, None]
-        self.k1, self.k2 = torch.from_numpy(np.ascontiguousarray(w1)), torch.from_numpy(np.ascontiguousarray(w2))
+        k1, k2 = torch.from_numpy(np.ascontiguousarray(w1)), torch.from_numpy(np.ascontiguousarray(w2))
         # the active planes only: a pruned plane's responses are exactly 0, so the feature vector is computed
         # over these and the zeros are implied (``features(..., compact=True)``, ``feature_columns``)
         self.on1 = np.flatnonzero(np.asarray(active1, bool)[:p1])
         self.on2 = np.flatnonzero(np.asarray(active2, bool)[: len(w2)])
-        self._k1_on = self.k1[torch.from_numpy(self.on1)].contiguous()
-        self._k2_on = self.k2[torch.from_numpy(self.on2)][:, torch.from_numpy(self.on1)].contiguous()
+        k1_on = k1[torch.from_numpy(self.on1)].contiguous()
+        k2_on = k2[torch.from_numpy(self.on2)][:, torch.from_numpy(self.on1)].contiguous()
+        self.k1, self.k2, self._k1_on, self._k2_on = (t.to(self.device) for t in (k1, k2, k1_on, k2_on))
         self._cols = self._column_index()
+
+    def to(self, device) -> "FSSNet":
+        """Compute the S/C cells on ``device`` (a ``torch.device`` or its name)."""
+        self.device = torch.device(device)
+        self.k1, self.k2, self._k1_on, self._k2_on = (t.to(self.device) for t in (self.k1, self.k2, self._k1_on, self._k2_on))
+        return self
 
     @property
     def feature_dim(self) -> int:
@@ -171,14 +180,14 @@ class FSSNet:
         return (k1 * 100 if self.c1_weight > 0 else 0) + (k2 * 25 if self.c2_weight > 0 else 0) + ((k1 + k2) if self.global_weight > 0 else 0)
 
     def c1(self, x: np.ndarray | torch.Tensor) -> torch.Tensor:
-        x = torch.as_tensor(np.asarray(x, np.float32))[:, None]
+        x = torch.as_tensor(np.asarray(x, np.float32))[:, None].to(self.device)
         if self.k1.shape[0] == 0:
-            return torch.zeros(x.shape[0], 0, 10, 10)
+            return torch.zeros(x.shape[0], 0, 10, 10, device=self.device)
         return s_and_c_cells(x, self.k1, self.theta1)[0]
 
     def c2(self, c1: torch.Tensor) -> torch.Tensor:
         if self.k2.shape[0] == 0 or c1.shape[1] == 0:
-            return torch.zeros(c1.shape[0], self.k2.shape[0], 5, 5)
+            return torch.zeros(c1.shape[0], self.k2.shape[0], 5, 5, device=c1.device)
         return s_and_c_cells(c1, self.k2, self.theta2)[0]
 
     def feature_columns(self) -> np.ndarray:
@@ -199,16 +208,16 @@ class FSSNet:
         return np.concatenate(cols).astype(np.int64) if cols else np.zeros(0, np.int64)
 
     def iter_features(self, x: np.ndarray, batch: int = 256):
-        """(start, float32 tensor) per batch of :meth:`features` with ``compact=True``."""
+        """(start, float32 tensor on :attr:`device`) per batch of :meth:`features` with ``compact=True``."""
         def unit(v, w):
             return w * v / v.norm(dim=1, keepdim=True).clamp_min(1e-9)
 
         n_cols = len(self.feature_columns())
         with torch.no_grad():
             for i in range(0, len(x), batch):
-                xb = torch.as_tensor(np.asarray(x[i: i + batch], np.float32))[:, None]
+                xb = torch.as_tensor(np.asarray(x[i: i + batch], np.float32))[:, None].to(self.device)
                 if len(self.on1) == 0:
-                    yield i, torch.zeros(len(xb), n_cols)
+                    yield i, torch.zeros(len(xb), n_cols, device=self.device)
                     continue
                 whole = self.global_weight > 0
                 c1, g1 = s_and_c_cells(xb, self._k1_on, self.theta1, whole)
@@ -216,7 +225,7 @@ class FSSNet:
                     c2, g2 = s_and_c_cells(c1, self._k2_on, self.theta2, whole)
                     c2 = c2.flatten(1)
                 else:
-                    c2, g2 = torch.zeros(len(xb), 0), torch.zeros(len(xb), 0) if whole else None
+                    c2, g2 = torch.zeros(len(xb), 0, device=self.device), torch.zeros(len(xb), 0, device=self.device) if whole else None
                 g = torch.cat([g1, g2], 1) if whole else None
                 parts = [unit(v, w) for v, w in ((c1.flatten(1), self.c1_weight), (c2, self.c2_weight), (g, self.global_weight)) if w > 0]
                 yield i, torch.cat(parts, 1)
@@ -232,7 +241,7 @@ class FSSNet:
         cols = self.feature_columns()
         out = np.zeros((len(x), len(cols) if compact else self.feature_dim), dtype)
         for i, f in self.iter_features(x, batch):
-            f = f.numpy()
+            f = f.cpu().numpy()
             if compact:
                 out[i: i + len(f)] = f
             else:

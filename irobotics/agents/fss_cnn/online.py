@@ -155,6 +155,17 @@ class FSSCNNClassifier:
         raise ValueError(f"label {label!r} is not one of the known classes {self.classes} (or their indices)")
 
     @property
+    def device(self) -> torch.device:
+        return self.net.device
+
+    def to(self, device) -> "FSSCNNClassifier":
+        """Compute the S/C cells and the batched recall (``predict``, ``scores``, the top-stage rebuild) on
+        ``device`` (a ``torch.device`` or its name). The SOS clusters stay NumPy arrays on the host: online
+        learning presents one pattern at a time."""
+        self.net.to(device)
+        return self
+
+    @property
     def n_clusters(self) -> tuple[int, int, int]:
         return self.stage1.size, self.stage2.size, self.stage3.size
 
@@ -218,7 +229,8 @@ class FSSCNNClassifier:
         self._pn_on[rows] = self._pn[rows][:, self._pn_cols]
 
     def _class_scores(self, feats: np.ndarray) -> np.ndarray:
-        """C3 responses (N, C) of full feature vectors: per class, the best match (Pearson, clipped at 0) of its S3 cells."""
+        """C3 responses (N, C) of full feature vectors: per class, the best match (Pearson, clipped at 0) of its S3 cells
+        (on the CPU: learn() asks for one row at a time, next to its NumPy caches)."""
         proto, _, _ = self._prototypes()
         f = torch.from_numpy(np.ascontiguousarray(feats[:, self._pn_cols], np.float32))
         return self._c3(f, torch.from_numpy(self._prototypes_on()), torch.from_numpy(self._pn_sum[: len(proto)]), proto.shape[1])
@@ -237,22 +249,22 @@ class FSSCNNClassifier:
         recomputed in float32. So the winners (not the responses) equal the float32 path's, row for row."""
         _, labels, _ = self._prototypes()
         s3, sq, inv = self._s3(f, total, dim)
-        lab = torch.from_numpy(np.asarray(labels, np.int64))
+        lab = torch.from_numpy(np.asarray(labels, np.int64)).to(f.device)
 
         def responses(prod: torch.Tensor, rows=slice(None)) -> np.ndarray:
             s = s3(prod, rows)
-            out = torch.zeros((len(s), len(self.classes)))
+            out = torch.zeros((len(s), len(self.classes)), device=s.device)
             out.scatter_reduce_(1, lab[None].expand(len(s), -1), s, reduce="amax", include_self=True)
-            return out.numpy()
+            return out.cpu().numpy()
 
         if proto_bf16 is None:
             return responses(f @ proto.T)
         out = responses((f.bfloat16() @ proto_bf16.T).float())
-        err = (bf16_dot_error(f.shape[1]) * sq.sqrt().float() * inv).squeeze(1).numpy() + 1e-6
+        err = (bf16_dot_error(f.shape[1]) * sq.sqrt().float() * inv).squeeze(1).cpu().numpy() + 1e-6
         top2 = np.partition(out, -2, axis=1)
         redo = np.flatnonzero(top2[:, -1] - top2[:, -2] <= 2 * err)
         if len(redo):
-            rows = torch.from_numpy(redo)
+            rows = torch.from_numpy(redo).to(f.device)
             out[redo] = responses(f[rows] @ proto.T, rows)
         return out
 
@@ -266,7 +278,7 @@ class FSSCNNClassifier:
         mean = fsum / dim
         inv = (sq - fsum * mean).clamp_(min=0).sqrt_().clamp_(min=1e-12).reciprocal_().float()
         mean_total = mean.float() * total[None]
-        inactive = None if active.all() else torch.from_numpy(~active)
+        inactive = None if active.all() else torch.from_numpy(~active).to(f.device)
 
         def s3(prod: torch.Tensor, rows=slice(None)) -> torch.Tensor:
             s = prod.sub_(mean_total[rows]).mul_(inv[rows]).clamp_(min=0)
@@ -282,6 +294,8 @@ class FSSCNNClassifier:
         float32 recomputations of near-tied rows cost what the bfloat16 product saves."""
         if self.bf16_top is not None:
             return bool(self.bf16_top)
+        if self.net.device.type != "cpu":  # the error bound and the timing are the CPU's: float32 elsewhere
+            return False
         size = len(self.stage3.weights) * len(self.net.feature_columns())
         return size >= BF16_MIN_TOP and bf16_matmul_is_faster()
 
@@ -289,12 +303,14 @@ class FSSCNNClassifier:
         """C3 responses (N, C) of centred patterns, batch by batch over the active planes' columns only.
         ``winners_only``: only the winning class of each row must be exact (the bfloat16 top stage of
         :meth:`_c3`, if :attr:`bf16_top` allows). The batches run one after the other on torch's intra-op
-        threads, as many as the caller set (``torch.set_num_threads``); nothing here changes that setting."""
+        threads, as many as the caller set (``torch.set_num_threads``); nothing here changes that setting. The
+        batches run on the device of the S/C cells (:meth:`to`)."""
         proto, _, _ = self._prototypes()
-        on = torch.from_numpy(self._prototypes_on())
+        dev = self.net.device
+        on = torch.from_numpy(self._prototypes_on()).to(dev)
         use_bf16 = winners_only and self.uses_bf16_top()
         on_bf16 = on.bfloat16() if use_bf16 else None
-        total = torch.from_numpy(self._pn_sum[: len(proto)])
+        total = torch.from_numpy(self._pn_sum[: len(proto)]).to(dev)
         out = np.zeros((len(x), len(self.classes)), np.float32)
 
         def recall_batch(lo: int) -> None:
@@ -442,7 +458,7 @@ class FSSCNNClassifier:
             self.stage1.present(f)
         self._grow_stage2_inputs()
         self._set_kernels()
-        c1 = self.net.c1(x[None])[0].numpy()
+        c1 = self.net.c1(x[None])[0].cpu().numpy()
         for f in decompose_c1(c1, self.config.window2):
             self.stage2.present(f)
         self._set_kernels()

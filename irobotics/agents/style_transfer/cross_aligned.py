@@ -35,6 +35,7 @@ import torch.nn.functional as F
 from torch import nn
 
 from irobotics.agents.common.bleu import corpus_bleu
+from irobotics.agents.common.device import cpu_state, module_device
 from irobotics.agents.common.gumbel import gumbel_softmax
 from irobotics.agents.common.textcnn import TextCNN
 from irobotics.agents.common.training import Batcher
@@ -104,10 +105,11 @@ class CrossAlignedNet(nn.Module):
     def greedy(self, h0: torch.Tensor, max_len: int) -> torch.Tensor:
         B = h0.shape[0]
         h, c = h0.unsqueeze(0), torch.zeros_like(h0).unsqueeze(0)
-        tok = torch.full((B, 1), BOS_ID, dtype=torch.long)
+        dev = h0.device
+        tok = torch.full((B, 1), BOS_ID, dtype=torch.long, device=dev)
         out_ids = []
-        done = torch.zeros(B, dtype=torch.bool)
-        banned = torch.zeros(self.proj.out_features, dtype=torch.bool)
+        done = torch.zeros(B, dtype=torch.bool, device=dev)
+        banned = torch.zeros(self.proj.out_features, dtype=torch.bool, device=dev)
         banned[[PAD_ID, BOS_ID, SPECIALS.index("<mask>")]] = True
         for _ in range(max_len):
             out, (h, c) = self.G(self.emb(tok), (h, c))
@@ -120,7 +122,7 @@ class CrossAlignedNet(nn.Module):
             tok = nxt.unsqueeze(1)
             if bool(done.all()):
                 break
-        return torch.stack(out_ids, 1) if out_ids else torch.zeros((B, 0), dtype=torch.long)
+        return torch.stack(out_ids, 1) if out_ids else torch.zeros((B, 0), dtype=torch.long, device=dev)
 
 
 class Discriminators(nn.Module):
@@ -144,9 +146,11 @@ class Discriminators(nn.Module):
         for s in (0, 1):
             real, fake = rec_style == s, tsf_style == s
             if real.any():
-                loss = loss + F.binary_cross_entropy_with_logits(self.d[s].logit(h_rec[real], rec_len[real]), torch.ones(int(real.sum())))
+                r = self.d[s].logit(h_rec[real], rec_len[real])
+                loss = loss + F.binary_cross_entropy_with_logits(r, torch.ones_like(r))
             if fake.any():
-                loss = loss + F.binary_cross_entropy_with_logits(self.d[s].logit(h_tsf[fake], tsf_len[fake]), torch.zeros(int(fake.sum())))
+                f = self.d[s].logit(h_tsf[fake], tsf_len[fake])
+                loss = loss + F.binary_cross_entropy_with_logits(f, torch.zeros_like(f))
         return loss
 
     def g_loss(self, h_tsf: torch.Tensor, tsf_len, tsf_style: torch.Tensor) -> torch.Tensor:
@@ -157,7 +161,8 @@ class Discriminators(nn.Module):
         for s in (0, 1):
             fake = tsf_style == s
             if fake.any():
-                loss = loss + F.binary_cross_entropy_with_logits(self.d[s].logit(h_tsf[fake], tsf_len[fake]), torch.ones(int(fake.sum())))
+                g = self.d[s].logit(h_tsf[fake], tsf_len[fake])
+                loss = loss + F.binary_cross_entropy_with_logits(g, torch.ones_like(g))
         return loss
 
     def classify(self, h: torch.Tensor, lengths) -> torch.Tensor:
@@ -168,9 +173,9 @@ class Discriminators(nn.Module):
 def decoder_io(ids: torch.Tensor, lengths: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
     """Teacher-forcing input ``<bos> x`` and target ``x <eos>`` (padded) of a batch of padded token ids."""
     B = ids.shape[0]
-    dec_in = torch.cat([torch.full((B, 1), BOS_ID, dtype=torch.long), ids], 1)
-    tgt = torch.cat([ids, torch.full((B, 1), PAD_ID, dtype=torch.long)], 1)
-    tgt[torch.arange(B), lengths] = EOS_ID
+    dec_in = torch.cat([torch.full((B, 1), BOS_ID, dtype=torch.long, device=ids.device), ids], 1)
+    tgt = torch.cat([ids, torch.full((B, 1), PAD_ID, dtype=torch.long, device=ids.device)], 1)
+    tgt[torch.arange(B, device=ids.device), lengths.to(ids.device)] = EOS_ID
     return dec_in, tgt
 
 
@@ -234,7 +239,7 @@ def pretrain_losses(net: CrossAlignedNet, ids: torch.Tensor, lengths: torch.Tens
     _, seq = net.encode_emb(net.emb(dec_in), lengths + 1, y, return_seq=True)
     le = net.enc_lm_head(net.drop(seq))
     enc = F.cross_entropy(le.reshape(-1, le.shape[-1]), tgt.reshape(-1), ignore_index=PAD_ID)
-    dec = token_nll(net, net.teacher_force(torch.cat([torch.zeros(B, net.dim_z), y], 1), dec_in)[:, 1:], tgt)
+    dec = token_nll(net, net.teacher_force(torch.cat([torch.zeros(B, net.dim_z, device=y.device), y], 1), dec_in)[:, 1:], tgt)
     return {"enc_lm": enc, "dec_lm": dec, "g": enc + dec}
 
 
@@ -247,10 +252,17 @@ class CrossAligned:
     def __init__(self, vocab: Vocab, net: CrossAlignedNet, cfg: dict, max_len: int = 15):
         self.vocab, self.net, self.cfg, self.max_len = vocab, net.eval(), dict(cfg), max_len
 
+    def to(self, device) -> "CrossAligned":
+        """Translate on ``device`` (a ``torch.device`` or its name)."""
+        self.net.to(device)
+        return self
+
     @torch.no_grad()
     def transfer_ids(self, ids: torch.Tensor, lengths: torch.Tensor, target: int) -> torch.Tensor:
         B = ids.shape[0]
-        src = torch.full((B,), 1 - target, dtype=torch.long)
+        dev = module_device(self.net)
+        ids = ids.to(dev)
+        src = torch.full((B,), 1 - target, dtype=torch.long, device=dev)
         z = self.net.encode(ids, lengths, self.net.style(src))
         return self.net.greedy(torch.cat([z, self.net.style(1 - src)], 1), self.cfg["max_gen_len"])
 
@@ -286,8 +298,10 @@ class CrossAligned:
         return cls(vocab, net, cfg, config["max_len"])
 
 
-def train_cross_aligned(vocab: Vocab, data: dict, cfg, d, *, seed: int, run=None, progress: bool = True):
-    """LM pretraining, then cross-aligned training with dev-set selection; returns (StyleTranslator, info).
+def train_cross_aligned(vocab: Vocab, data: dict, cfg, d, *, seed: int, run=None, progress: bool = True,
+                        device: "torch.device | str" = "cpu"):
+    """LM pretraining, then cross-aligned training with dev-set selection on ``device`` (the networks are
+    initialised on the CPU, then moved; batches are cut on the CPU and moved); returns (StyleTranslator, info).
 
     Between the two, ``ae_steps`` steps train the auto-encoder alone (L_rec + L_styleAE; not in the paper: with
     700 cross-aligned steps and no warm-up the reconstruction stayed at 5.4 nats per token and the model ignored
@@ -297,7 +311,6 @@ def train_cross_aligned(vocab: Vocab, data: dict, cfg, d, *, seed: int, run=None
     (``gm``: the geometric mean of accuracy in % and self-BLEU; ``accuracy``: accuracy alone, which picks a
     collapsed model that writes one stock sentence per style).
     """
-    import copy
 
 
     # Subnormal floats appear in the LSTM/TextCNN gradients as training goes on and slowed the CPU backward
@@ -319,13 +332,15 @@ def train_cross_aligned(vocab: Vocab, data: dict, cfg, d, *, seed: int, run=None
     c = asdict(cfg)
     net = CrossAlignedNet(len(vocab), cfg.emb_dim, cfg.dim_y, cfg.dim_z, cfg.dropout)
     disc = Discriminators(cfg.discriminator, cfg.dim_z + cfg.dim_y, cfg.d_filters, cfg.d_widths)
+    net.to(device)
+    disc.to(device)
     g_params = [p for n, p in net.named_parameters() if not n.startswith("enc_lm_head.")]
     batchers = [Batcher(len(by_style[s]), cfg.batch_size, seed + 17 * s) for s in (0, 1)]
 
     def batch(k: int):
         idx = torch.cat([by_style[s][torch.as_tensor(batchers[s].indices(k))] for s in (0, 1)])
         L = len_all[idx]
-        return ids_all[idx, : int(L.max())], L, lab_all[idx]
+        return ids_all[idx, : int(L.max())].to(device), L.to(device), lab_all[idx].to(device)
 
     info: dict = {"stages": {}}
     prior = run.load_train_state() if run is not None else None
@@ -378,7 +393,7 @@ def train_cross_aligned(vocab: Vocab, data: dict, cfg, d, *, seed: int, run=None
     opt_g = torch.optim.Adam(g_params, lr=cfg.lr, betas=(0.5, 0.999))
     opt_d = torch.optim.Adam(disc.parameters(), lr=cfg.d_lr, betas=(0.5, 0.999))
     selection = {"best_step": 0, "best_acc": -1.0, "best_score": -1.0, "select_by": cfg.select_by, "history": []}
-    best_state = {"net": copy.deepcopy(net.state_dict())}
+    best_state = {"net": cpu_state(net)}
 
     def dev_score(step: int) -> None:
         net.eval()
@@ -395,7 +410,7 @@ def train_cross_aligned(vocab: Vocab, data: dict, cfg, d, *, seed: int, run=None
         score = acc if cfg.select_by == "accuracy" else float(np.sqrt(max(acc, 0.0) * 100 * max(bleu, 0.0)))
         if score > selection["best_score"]:
             selection.update(best_step=step, best_acc=acc, best_bleu=bleu, best_score=score)
-            best_state["net"] = copy.deepcopy(net.state_dict())
+            best_state["net"] = cpu_state(net)
         net.train()
         disc.train()
 

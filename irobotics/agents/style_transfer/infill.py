@@ -34,6 +34,7 @@ import torch
 import torch.nn.functional as F
 from torch import nn
 
+from irobotics.agents.common.device import module_device
 from irobotics.agents.common.training import Batcher
 from irobotics.agents.style_transfer.training import from_storage, quantize_, run_stage, to_storage
 from irobotics.agents.style_transfer.translator import StyleTranslator, register_model
@@ -219,6 +220,13 @@ class MaskInfill:
         sal = [table.salience(np.arange(len(vocab))[:, None], 1, s)[:, 0] for s in (0, 1)]
         self.boost = [torch.from_numpy(np.clip(np.log(x), 0.0, 3.0)).float() * float(cfg.get("style_boost", 0.0)) for x in sal]
 
+    def to(self, device) -> "MaskInfill":
+        """Infill on ``device`` (a ``torch.device`` or its name); the n-gram table stays in NumPy."""
+        self.net.to(device)
+        self.banned = [b.to(device) for b in self.banned]
+        self.boost = [b.to(device) for b in self.boost]
+        return self
+
     # -- masking ------------------------------------------------------------------------------------
     def candidates(self, seqs: Sequence[np.ndarray], source: int) -> list[list[np.ndarray]]:
         """Per sentence, its distinct mask sets (bool arrays), fewest masks first: the ``top_k_edits`` most
@@ -275,6 +283,8 @@ class MaskInfill:
         for i, (s, m) in enumerate(zip(seqs, masks)):
             ids[i, : len(s)] = torch.from_numpy(s.astype(np.int64))
             todo[i, : len(s)] = torch.from_numpy(m)
+        dev = module_device(self.net)
+        ids, todo = ids.to(dev), todo.to(dev)
         ids[todo] = MASK_ID
         banned = self.banned[1 - target]
         passes = self.cfg["fill_passes"]
@@ -283,7 +293,7 @@ class MaskInfill:
             if len(active) == 0:
                 break
             sub, sub_todo = ids[active], todo[active]
-            h = self.net.hidden(sub, torch.full((len(active),), target, dtype=torch.long))
+            h = self.net.hidden(sub, torch.full((len(active),), target, dtype=torch.long, device=dev))
             rows, cols = sub_todo.nonzero(as_tuple=True)
             logits = self.net.logits(h[rows, cols])
             logits = logits.log_softmax(-1) + self.boost[target]
@@ -297,16 +307,17 @@ class MaskInfill:
             conf, best = logits.max(-1)
             if p < passes - 1:  # this pass fills the most confident ceil(left / passes_left) masks of each sentence
                 left = sub_todo.sum(1)
-                c = torch.full(sub.shape, -float("inf"))
+                c = torch.full(sub.shape, -float("inf"), device=dev)
                 c[rows, cols] = conf
                 order = c.argsort(1, descending=True)
                 rank = torch.empty_like(order)
-                rank.scatter_(1, order, torch.arange(T).expand(len(active), T).contiguous())
+                rank.scatter_(1, order, torch.arange(T, device=dev).expand(len(active), T).contiguous())
                 need = (left + passes - p - 1) // (passes - p)
                 take = rank[rows, cols] < need[rows]
                 rows, cols, best = rows[take], cols[take], best[take]
             ids[active[rows], cols] = best
             todo[active[rows], cols] = False
+        ids = ids.cpu()
         return [ids[i, : len(s)].numpy() for i, s in enumerate(seqs)]
 
     def transfer_tokens(self, token_lists: Sequence[Sequence[str]], target: int) -> list[list[str]]:
@@ -376,8 +387,10 @@ def _training_masks(table: NgramTable, seqs: Sequence[np.ndarray], labels: Seque
     return out
 
 
-def train_mask_infill(vocab: Vocab, data: dict, cfg, d, *, seed: int, run=None, progress: bool = True):
-    """Build the n-gram table, train the style-conditioned MLM; return (StyleTranslator, info)."""
+def train_mask_infill(vocab: Vocab, data: dict, cfg, d, *, seed: int, run=None, progress: bool = True,
+                      device: "torch.device | str" = "cpu"):
+    """Build the n-gram table, train the style-conditioned MLM on ``device`` (initialised on the CPU, then moved;
+    batches are built on the CPU and moved); return (StyleTranslator, info)."""
     import time
 
 
@@ -393,7 +406,7 @@ def train_mask_infill(vocab: Vocab, data: dict, cfg, d, *, seed: int, run=None, 
              masks[:, -1].any(-1).mean(), prep)
     torch.manual_seed(seed)
     c = asdict(cfg)
-    net = MaskInfill.build_net(len(vocab), c, d.max_len)
+    net = MaskInfill.build_net(len(vocab), c, d.max_len).to(device)
     opt = torch.optim.AdamW(net.parameters(), lr=cfg.lr, weight_decay=0.01)
     sched = torch.optim.lr_scheduler.LambdaLR(
         opt, lambda k: min(1.0, (k + 1) / max(1, cfg.warmup)) * max(0.05, 1 - k / max(1, cfg.steps)))
@@ -417,10 +430,11 @@ def train_mask_infill(vocab: Vocab, data: dict, cfg, d, *, seed: int, run=None, 
                 mk[rng.integers(len(q))] = True
             ids[j, : len(q)] = torch.from_numpy(q)
             m[j, : len(q)] = torch.from_numpy(mk)
+        ids, m = ids.to(device), m.to(device)
         target = ids[m]
         inp = ids.clone()
         inp[m] = MASK_ID
-        style = torch.as_tensor(labels[idx], dtype=torch.long)
+        style = torch.as_tensor(labels[idx], dtype=torch.long).to(device)
         h = net.hidden(inp, style)
         logits = net.logits(h[m])
         loss = F.cross_entropy(logits, target)
@@ -434,7 +448,7 @@ def train_mask_infill(vocab: Vocab, data: dict, cfg, d, *, seed: int, run=None, 
     info = run_stage("mlm", run, {"mlm": net}, {"mlm": opt}, cfg.steps, step, save_every=save_every, progress=progress,
                      extra=lambda: {"sched": sched.state_dict()}, restore_extra=lambda e: sched.load_state_dict(e["sched"]))
     quantize_(net.eval())
-    model = MaskInfill(vocab, table, net, c, d.max_len)
+    model = MaskInfill(vocab, table, net, c, d.max_len).to(device)
     info = {"stages": {"mlm": info}, "prep_seconds": prep, "seconds_total": prep + info["seconds"],
             "ngram_entries": int(len(table.keys))}
     return StyleTranslator(vocab, model, judge_checkpoint=d.judge_checkpoint, max_tokens=d.max_tokens), info

@@ -17,6 +17,7 @@ import torch
 import torch.nn.functional as F
 from torch import nn
 
+from irobotics.agents.common.device import module_device
 from irobotics.agents.common.training import Batcher
 from irobotics.agents.style_transfer.training import from_storage, quantize_, run_stage, to_storage
 from irobotics.agents.style_transfer.vocab import PAD_ID, Vocab, tokenize
@@ -50,15 +51,21 @@ class LanguageModel:
         self.vocab, self.net, self.config = vocab, net.eval(), dict(config)
         self.max_tokens, self.batch_size = max_tokens, batch_size
 
+    def to(self, device) -> "LanguageModel":
+        """Score on ``device`` (a ``torch.device`` or its name)."""
+        self.net.to(device)
+        return self
+
     @torch.no_grad()
     def sentence_nll(self, sentences: Sequence[str]) -> tuple[np.ndarray, np.ndarray]:
         nlls, counts = [], []
+        dev = module_device(self.net)
         for i in range(0, len(sentences), self.batch_size):
             toks = [tokenize(s, self.max_tokens) for s in sentences[i:i + self.batch_size]]
             ids, _ = self.vocab.batch(toks, bos=True, eos=True)
-            n, c = nll_sum(self.net, ids)
-            nlls.append(n.numpy())
-            counts.append(c.numpy())
+            n, c = nll_sum(self.net, ids.to(dev))
+            nlls.append(n.cpu().numpy())
+            counts.append(c.cpu().numpy())
         return (np.concatenate(nlls), np.concatenate(counts)) if nlls else (np.zeros(0), np.zeros(0))
 
     def perplexity(self, sentences: Sequence[str]) -> float:
@@ -85,22 +92,22 @@ class LanguageModel:
 
 
 def train_lm(vocab: Vocab, sentences: Sequence[str], cfg, *, seed: int, run=None, progress: bool = True, save_every: int = 200,
-             max_len: int = 15) -> tuple[LanguageModel, dict]:
-    """Train the LSTM LM on ``sentences`` (cfg: :class:`~irobotics.agents.style_transfer.config.LMConfig`); a train
-    state every ``save_every`` steps."""
+             max_len: int = 15, device: "torch.device | str" = "cpu") -> tuple[LanguageModel, dict]:
+    """Train the LSTM LM on ``sentences`` (cfg: :class:`~irobotics.agents.style_transfer.config.LMConfig`) on
+    ``device`` (initialised on the CPU, then moved); a train state every ``save_every`` steps."""
     from dataclasses import asdict
 
     torch.manual_seed(seed)
     c = asdict(cfg)
     c.pop("steps"), c.pop("lr"), c.pop("batch_size")
-    lm = LanguageModel.build(vocab, c)
+    lm = LanguageModel.build(vocab, c).to(device)
     ids, lengths = vocab.batch([tokenize(s, max_len) for s in sentences], bos=True, eos=True)
     opt = torch.optim.Adam(lm.net.parameters(), lr=cfg.lr)
     batcher = Batcher(len(sentences), cfg.batch_size, seed)
 
     def step(k: int) -> dict:
         idx = torch.as_tensor(batcher.indices(k))
-        b = ids[idx, : int(lengths[idx].max())]
+        b = ids[idx, : int(lengths[idx].max())].to(device)
         n, cnt = nll_sum(lm.net, b)
         loss = n.sum() / cnt.sum()
         opt.zero_grad()

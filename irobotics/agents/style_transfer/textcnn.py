@@ -15,6 +15,7 @@ import torch
 import torch.nn.functional as F
 from torch import nn
 
+from irobotics.agents.common.device import module_device
 from irobotics.agents.common.textcnn import TextCNN
 from irobotics.agents.common.training import Batcher
 from irobotics.agents.style_transfer.training import from_storage, quantize_, run_stage, to_storage
@@ -41,14 +42,20 @@ class StyleJudge:
         self.vocab, self.net, self.config = vocab, net.eval(), dict(config)
         self.max_tokens, self.batch_size = max_tokens, batch_size
 
+    def to(self, device) -> "StyleJudge":
+        """Score on ``device`` (a ``torch.device`` or its name)."""
+        self.net.to(device)
+        return self
+
     @torch.no_grad()
     def proba(self, sentences: Sequence[str]) -> np.ndarray:
         """P(positive) per sentence (an empty sentence scores as the all-padding input)."""
         out = []
+        dev = module_device(self.net)
         for i in range(0, len(sentences), self.batch_size):
             toks = [tokenize(s, self.max_tokens) for s in sentences[i:i + self.batch_size]]
             ids, lengths = self.vocab.batch(toks)
-            out.append(torch.softmax(self.net(ids, lengths), -1)[:, 1].numpy())
+            out.append(torch.softmax(self.net(ids.to(dev), lengths.to(dev)), -1)[:, 1].cpu().numpy())
         return np.concatenate(out) if out else np.zeros(0)
 
     def predict(self, sentences: Sequence[str]) -> np.ndarray:
@@ -83,15 +90,15 @@ class StyleJudge:
 
 
 def train_judge(vocab: Vocab, sentences: Sequence[str], labels: Sequence[int], cfg, *, seed: int, run=None, progress: bool = True,
-                save_every: int = 200, max_len: int = 15) -> tuple[StyleJudge, dict]:
-    """Train the TextCNN judge on ``sentences`` (cfg: :class:`~irobotics.agents.style_transfer.config.JudgeConfig`);
-    a train state every ``save_every`` steps."""
+                save_every: int = 200, max_len: int = 15, device: "torch.device | str" = "cpu") -> tuple[StyleJudge, dict]:
+    """Train the TextCNN judge on ``sentences`` (cfg: :class:`~irobotics.agents.style_transfer.config.JudgeConfig`)
+    on ``device`` (initialised on the CPU, then moved); a train state every ``save_every`` steps."""
     from dataclasses import asdict
 
     torch.manual_seed(seed)
     c = asdict(cfg)
     c.pop("steps"), c.pop("lr"), c.pop("batch_size")
-    judge = StyleJudge.build(vocab, c)
+    judge = StyleJudge.build(vocab, c).to(device)
     ids, lengths = vocab.batch([tokenize(s, max_len) for s in sentences])
     y = torch.as_tensor(np.asarray(labels), dtype=torch.long)
     opt = torch.optim.Adam(judge.net.parameters(), lr=cfg.lr)
@@ -100,12 +107,13 @@ def train_judge(vocab: Vocab, sentences: Sequence[str], labels: Sequence[int], c
     def step(k: int) -> dict:
         idx = torch.as_tensor(batcher.indices(k))
         L = lengths[idx]
-        logits = judge.net(ids[idx, : int(L.max())], L)
-        loss = F.cross_entropy(logits, y[idx])
+        yb = y[idx].to(device)
+        logits = judge.net(ids[idx, : int(L.max())].to(device), L.to(device))
+        loss = F.cross_entropy(logits, yb)
         opt.zero_grad()
         loss.backward()
         opt.step()
-        return {"loss": loss.item(), "acc": (logits.argmax(-1) == y[idx]).float().mean().item()}
+        return {"loss": loss.item(), "acc": (logits.argmax(-1) == yb).float().mean().item()}
 
     info = run_stage("judge", run, {"judge": judge.net}, {"judge": opt}, cfg.steps, step,
                      save_every=save_every, progress=progress)

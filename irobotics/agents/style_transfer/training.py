@@ -4,7 +4,8 @@ fp16 storage.
 * :func:`run_stage`: one training stage (judge, LM, pretraining, ...) on the shared loop of
   :mod:`irobotics.agents.common.training`; it saves a train state (weights, optimizer, torch RNG, step) every
   ``save_every`` steps through :meth:`irobotics.run.Run.save_train_state` and continues from it after a kill.
-  Its batches come from :class:`~irobotics.agents.common.training.Batcher`.
+  Its batches come from :class:`~irobotics.agents.common.training.Batcher`, cut on the CPU and moved to the
+  device of the stage's modules (``device``, :mod:`irobotics.agents.common.device`).
 * :func:`to_storage` / :func:`quantize_`: checkpoints store float16 weights (small published folders); the
   trained model is rounded to float16 before it is evaluated, so the published model is the evaluated one and a
   save/load round trip is exact.
@@ -18,6 +19,7 @@ from typing import Callable, Mapping
 import torch
 from torch import nn
 
+from irobotics.agents.common.device import module_device, rng_state, set_rng_state
 from irobotics.agents.common.training import train_loop, window_means
 
 log = logging.getLogger(__name__)
@@ -50,13 +52,14 @@ def run_stage(name: str, run, modules: Mapping[str, nn.Module], optimizers: Mapp
     up the wall-clock of every (resumed) piece of the stage.
     """
     start, seconds = 0, 0.0
+    device = module_device(next(iter(modules.values())))  # the stage's device: its random state is recorded too
     state = run.load_train_state() if run is not None else None
     if state is not None and state.get("stage") == name:
         for k, m in modules.items():
             m.load_state_dict(state["modules"][k])
         for k, o in optimizers.items():
             o.load_state_dict(state["optimizers"][k])
-        torch.set_rng_state(state["torch_rng"])
+        set_rng_state(state["torch_rng"], device)
         start, seconds = int(state["step"]), float(state["seconds"])
         if restore_extra is not None:
             restore_extra(state.get("extra", {}))
@@ -66,7 +69,7 @@ def run_stage(name: str, run, modules: Mapping[str, nn.Module], optimizers: Mapp
         run.save_train_state({"stage": name, "step": step, "seconds": spent,
                               "modules": {k: m.state_dict() for k, m in modules.items()},
                               "optimizers": {k: o.state_dict() for k, o in optimizers.items()},
-                              "torch_rng": torch.get_rng_state(), "extra": extra() if extra else {}})
+                              "torch_rng": rng_state(device), "extra": extra() if extra else {}})
 
     last: dict[str, float] = {}
 

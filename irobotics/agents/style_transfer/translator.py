@@ -52,6 +52,11 @@ class StyleTranslator:
     def name(self) -> str:
         return self.model.model
 
+    def to(self, device) -> "StyleTranslator":
+        """Translate on ``device`` (a ``torch.device`` or its name); the sentences are the same."""
+        self.model.to(device)
+        return self
+
     def transfer(self, sentences: Sequence[str], to_style: str) -> list[str]:
         target = style_label(to_style)
         if isinstance(sentences, str):

@@ -26,6 +26,7 @@ from typing import Any, Sequence
 import numpy as np
 import torch
 
+from irobotics.agents.common.device import module_device
 from irobotics.agents.vqg.attributes import attribute_head
 from irobotics.agents.vqg.config import VQGConfig
 from irobotics.agents.vqg.model import Generator, ImageEncoder, LatentEncoder, Vocab, prior_sample
@@ -126,6 +127,17 @@ class QuestionGenerator:
             m.eval()
         return self
 
+    @property
+    def device(self) -> torch.device:
+        return module_device(self.encoder)
+
+    def to(self, device) -> "QuestionGenerator":
+        """Generate on ``device`` (a ``torch.device`` or its name). The noise is drawn on the CPU from the seed, so
+        a seed asks the same questions wherever the model runs (up to the device's floating-point rounding)."""
+        for m in self.modules().values():
+            m.to(device)
+        return self
+
     def tensors(self) -> dict[str, torch.Tensor]:
         return {f"{name}.{k}": v for name, m in self.modules().items() for k, v in m.state_dict().items()}
 
@@ -181,9 +193,12 @@ class QuestionGenerator:
         B = feat.shape[0]
         f = feat.repeat_interleave(n, 0)
         z = prior_sample(B * n, c.latent_vars, c.latent_classes, g, tau=None if c.hard_z else c.tau_end) if c.latent else None
+        if z is not None:
+            z = z.to(f.device)
         ids, score = self.gen.decode(z, f, c.max_len, self.vocab.bos, self.vocab.eos, sample=c.decode == "sample",
                                      temperature=c.temperature, generator=g)
         texts = [self.vocab.decode(r) for r in ids.tolist()]
+        score = score.cpu()
         out = []
         for i in range(B):
             t, sc = texts[i * n:(i + 1) * n], score[i * n:(i + 1) * n]

@@ -70,7 +70,9 @@ class ImageEncoder(nn.Module):
         self.image_size = image_size
 
     def fc1_features(self, x: torch.Tensor) -> torch.Tensor:
-        """uint8 (B, H, W, 3) or float (B, 3, H, W) in [0, 1] -> fc1 activations (B, fc1)."""
+        """uint8 (B, H, W, 3) or float (B, 3, H, W) in [0, 1] -> fc1 activations (B, fc1), on the encoder's device
+        (the images are moved there first)."""
+        x = x.to(self.fc1.weight.device)
         if x.dtype == torch.uint8:
             x = x.permute(0, 3, 1, 2).float() / 255.0
         return F.relu(self.fc1(self.features(x - 0.5).flatten(1)))
@@ -136,7 +138,7 @@ class LatentEncoder(nn.Module):
     def forward(self, tokens: torch.Tensor, lengths: torch.Tensor, feat: torch.Tensor) -> torch.Tensor:
         h0, c0 = torch.tanh(self.init(feat)).chunk(2, -1)
         out, _ = self.lstm(self.emb(tokens), (h0[None].contiguous(), c0[None].contiguous()))
-        last = out[torch.arange(len(tokens)), lengths - 1]
+        last = out[torch.arange(len(tokens), device=out.device), lengths.to(out.device) - 1]
         return self.out(last).view(-1, self.k, self.c)
 
 
@@ -198,16 +200,19 @@ class Generator(nn.Module):
         """Discrete decoding (argmax or sampling): token ids (B, T) and the mean log-probability per
         token (end token included) of each decoded question under G, shape (B,)."""
         (h, c), ctx = self._start(z, feat)
-        tok = torch.full((len(feat),), bos, dtype=torch.long)
+        dev = feat.device
+        tok = torch.full((len(feat),), bos, dtype=torch.long, device=dev)
         out = []
-        done = torch.zeros(len(feat), dtype=torch.bool)
-        logp = torch.zeros(len(feat))
-        n = torch.zeros(len(feat))
+        done = torch.zeros(len(feat), dtype=torch.bool, device=dev)
+        logp = torch.zeros(len(feat), device=dev)
+        n = torch.zeros(len(feat), device=dev)
         for _ in range(steps):
             h, c = self.cell(torch.cat([self.emb(tok), ctx], -1), (h, c))
             lg = self.out(h)
-            if sample:
-                tok = torch.multinomial(F.softmax(lg / temperature, -1), 1, generator=generator).squeeze(1)
+            if sample:  # drawn where the generator lives (the CPU for a seeded one: the same draws on every device)
+                p = F.softmax(lg / temperature, -1)
+                where = generator.device if generator is not None else dev
+                tok = torch.multinomial(p.to(where), 1, generator=generator).squeeze(1).to(dev)
             else:
                 tok = lg.argmax(-1)
             lp = F.log_softmax(lg, -1).gather(1, tok[:, None]).squeeze(1)

@@ -31,6 +31,7 @@ import numpy as np
 import torch
 from torch.nn import functional as F
 
+from irobotics.agents.common.device import rng_state, set_rng_state
 from irobotics.agents.common.gumbel import gumbel_softmax
 from irobotics.agents.common.training import Batcher, train_loop, window_means
 from irobotics.agents.vqg.attributes import attribute_head, attribute_loss, attribute_targets
@@ -48,7 +49,7 @@ def attribute_accuracy(enc, head, images: np.ndarray, graphs, batch: int = 250) 
     enc.eval()
     head.eval()
     t = attribute_targets(graphs)
-    outs = [head(enc.fc1_features(torch.from_numpy(images[i:i + batch]))) for i in range(0, len(images), batch)]
+    outs = [[o.cpu() for o in head(enc.fc1_features(torch.from_numpy(images[i:i + batch])))] for i in range(0, len(images), batch)]
     s, p, col, cnt, slot = (torch.cat([o[k] for o in outs]) for k in range(5))
     acc = {"scene": float((s.argmax(-1) == t["scene"]).float().mean()),
            "present": float(((p > 0).float() == t["present"]).float().mean()),
@@ -82,16 +83,19 @@ def encode_questions(vocab, questions: Sequence[Sequence[str]], max_len: int, fr
 
 
 class Trainer:
-    """Owns the generator, the discriminators, the optimisers and the counters of both phases."""
+    """Owns the generator, the discriminators, the optimisers and the counters of both phases. Every module is
+    initialised on the CPU, then moved to ``device`` with ``model`` (batches are cut on the CPU and moved)."""
 
-    def __init__(self, model: QuestionGenerator, seed: int):
+    def __init__(self, model: QuestionGenerator, seed: int, device: "torch.device | str" = "cpu"):
         self.model = model
         c = model.cfg
         self.cfg, self.seed = c, int(seed)
+        self.device = torch.device(device)
         V = len(model.vocab)
-        self.head = attribute_head(c)
-        self.d1 = sequence_discriminator(c.hidden, c.d_filters) if c.use_d1 else None
-        self.d2 = RelatednessD(V, c.embed, c.d_filters, c.d_hidden, c.fc1) if c.use_d2 else None
+        self.head = attribute_head(c).to(self.device)
+        self.d1 = sequence_discriminator(c.hidden, c.d_filters).to(self.device) if c.use_d1 else None
+        self.d2 = RelatednessD(V, c.embed, c.d_filters, c.d_hidden, c.fc1).to(self.device) if c.use_d2 else None
+        model.to(self.device)
         self.pre_opt = torch.optim.Adam(list(model.encoder.features.parameters()) + list(model.encoder.fc1.parameters())
                                         + list(self.head.parameters()), lr=c.pretrain_lr)
         g_params = list(model.encoder.fc.parameters()) + list(model.gen.parameters()) + (list(model.ez.parameters()) if model.ez else [])
@@ -123,7 +127,7 @@ class Trainer:
         return {"modules": {k: m.state_dict() for k, m in self._modules().items()},
                 "opt": {"pre": self.pre_opt.state_dict(), "g": self.g_opt.state_dict(), "d": self.d_opt.state_dict() if self.d_opt else {}},
                 "pre_step": self.pre_step, "step": self.step, "elapsed": dict(self.elapsed), "history": list(self.history),
-                "info": dict(self.info), "torch_rng": torch.get_rng_state()}
+                "info": dict(self.info), "torch_rng": rng_state(self.device)}
 
     def load(self, st: dict) -> None:
         for k, m in self._modules().items():
@@ -135,7 +139,7 @@ class Trainer:
         self.pre_step, self.step = int(st["pre_step"]), int(st["step"])
         self.elapsed = {k: float(v) for k, v in st["elapsed"].items()}
         self.history, self.info = list(st["history"]), dict(st["info"])
-        torch.set_rng_state(st["torch_rng"])
+        set_rng_state(st["torch_rng"], self.device)
 
     # -- phase 1 -------------------------------------------------------------------------------
     def pretrain_steps(self, n_images: int) -> int:
@@ -158,7 +162,7 @@ class Trainer:
             for grp in self.pre_opt.param_groups:  # cosine decay, a pure function of the step (exact resume)
                 grp["lr"] = c.pretrain_lr * 0.5 * (1 + math.cos(math.pi * k / total))
             out = head(enc.fc1_features(torch.from_numpy(images[idx])))
-            loss, parts = attribute_loss(out, {n: v[idx] for n, v in targets.items()})
+            loss, parts = attribute_loss(out, {n: v[idx].to(self.device) for n, v in targets.items()})
             self.pre_opt.zero_grad()
             loss.backward()
             self.pre_opt.step()
@@ -194,12 +198,17 @@ class Trainer:
     def train_step(self, fc1: torch.Tensor, tok: torch.Tensor, lens: torch.Tensor, fc1_other: torch.Tensor,
                    ez_tok: torch.Tensor | None = None, ez_lens: torch.Tensor | None = None) -> dict:
         c, m = self.cfg, self.model
+        dev = self.device
+        fc1, tok, lens, fc1_other = fc1.to(dev), tok.to(dev), lens.to(dev), fc1_other.to(dev)
+        ez_tok = ez_tok.to(dev) if ez_tok is not None else None
+        ez_lens = ez_lens.to(dev) if ez_lens is not None else None
         B, T = tok.shape
         vocab = m.vocab
         feat = m.encoder.project(fc1)
-        inputs = torch.cat([torch.full((B, 1), vocab.bos, dtype=torch.long), tok[:, :-1]], 1)
+        bos = torch.full((B, 1), vocab.bos, dtype=torch.long, device=dev)
+        inputs = torch.cat([bos, tok[:, :-1]], 1)
         if c.word_dropout > 0:
-            drop = torch.rand(B, T) < c.word_dropout
+            drop = torch.rand(B, T, device=dev) < c.word_dropout
             drop[:, 0] = False
             inputs = torch.where(drop, torch.full_like(inputs, vocab.unk), inputs)
         logs = {}
@@ -217,14 +226,14 @@ class Trainer:
         logs.update(rec=float(rec.detach()), kl=float(kl.detach()))
         adversarial = self.d_opt is not None and self.step >= c.adv_start * c.steps
         if adversarial:
-            zp = prior_sample(B, c.latent_vars, c.latent_classes, tau=None if c.hard_z else self.tau()) if m.ez is not None else None
+            zp = prior_sample(B, c.latent_vars, c.latent_classes, tau=None if c.hard_z else self.tau()).to(dev) if m.ez is not None else None
             _, p_fr, h_fr = m.gen.free_running(zp, feat, T, vocab.bos, c.soft_tau, c.straight_through)
             p_eos = p_fr[..., vocab.eos]
-            alive = torch.cat([torch.ones(B, 1), torch.cumprod(1 - p_eos, 1)[:, :-1]], 1)  # 1 until the end token
-            real_mask = (torch.arange(T)[None] < lens[:, None]).float()
+            alive = torch.cat([torch.ones(B, 1, device=dev), torch.cumprod(1 - p_eos, 1)[:, :-1]], 1)  # 1 until the end token
+            real_mask = (torch.arange(T, device=dev)[None] < lens[:, None]).float()
             if c.word_dropout > 0 and self.d1 is not None:  # D1's real sequences: teacher forcing on the clean words
                 with torch.no_grad():
-                    _, h_tf = m.gen.teacher_forced(torch.cat([torch.full((B, 1), vocab.bos, dtype=torch.long), tok[:, :-1]], 1), z, feat)
+                    _, h_tf = m.gen.teacher_forced(torch.cat([bos, tok[:, :-1]], 1), z, feat)
             # discriminator step
             d_loss = torch.zeros(())
             if self.d1 is not None:

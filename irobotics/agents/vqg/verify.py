@@ -74,7 +74,7 @@ def fit_head(head, fc1: torch.Tensor, graphs: Sequence[SceneGraph], *, steps: in
     parts: dict[str, float] = {}
     for _ in range(steps):
         idx = torch.randint(0, fc1.shape[0], (batch,), generator=g)
-        loss, parts = attribute_loss(head(fc1[idx]), {k: v[idx] for k, v in targets.items()})
+        loss, parts = attribute_loss(head(fc1[idx.to(fc1.device)]), {k: v[idx].to(fc1.device) for k, v in targets.items()})
         opt.zero_grad()
         loss.backward()
         opt.step()
