@@ -25,17 +25,21 @@ ENVS = {
     "irobotics/ArmSurfaceTracking-v0": ({"press_time": 0.05, "settle_time": 0.05}, np.zeros(3, np.float32)),
     "irobotics/ArmCompliantTeaching-v0": ({"hold_time": 0.05, "release_time": 0.05}, np.zeros(6, np.float32)),
     "irobotics/SocialRobot-v0": ({"episode_steps": 6}, 6),
+    # the house robot turning on the spot; its camera at the smallest mode, 80x60 (every step renders a MuJoCo frame)
+    "irobotics/HouseExplore-v0": ({"episode_steps": 6}, np.array([0.0, 1.0], np.float32)),
 }
 
-# the MuJoCo arms run whole episodes in some tests: seconds each, so those cases are slow
-WHOLE_EPISODE = [pytest.param(k, marks=pytest.mark.slow) if k.startswith("irobotics/Arm") else k for k in ENVS]
+# the MuJoCo arms and the house run whole episodes in some tests: seconds each, so those cases are slow
+WHOLE_EPISODE = [pytest.param(k, marks=pytest.mark.slow) if k.startswith(("irobotics/Arm", "irobotics/House")) else k for k in ENVS]
+# the house builds its MuJoCo scene per env (seconds): all its cases are slow
+EVERY_ENV = [pytest.param(k, marks=pytest.mark.slow) if k.startswith("irobotics/House") else k for k in ENVS]
 
 
 def _raw(env_id, **kw):
     return gymnasium.spec(env_id).make(disable_env_checker=True, max_episode_steps=None, **kw).unwrapped
 
 
-@pytest.mark.parametrize("env_id", list(ENVS))
+@pytest.mark.parametrize("env_id", EVERY_ENV)
 def test_every_env_takes_a_render_mode_and_draws_a_useful_picture(env_id):
     from gymnasium.utils.env_checker import check_env
 
@@ -111,7 +115,7 @@ def test_terrain_crash_ends_the_episode_too():
         env.step(2)
 
 
-@pytest.mark.parametrize("env_id", list(ENVS))
+@pytest.mark.parametrize("env_id", EVERY_ENV)
 def test_one_seed_range_in_every_env(env_id):
     kw, _ = ENVS[env_id]
     env = _raw(env_id, **kw)

@@ -10,9 +10,9 @@ the base's (x, y, yaw) in the map frame. Action (2,) float32: the base's (v, ome
 (``DiffDrive.radius``) into an obstacle of the ground-truth grid is refused (the robot stays, ``info["collision"]``).
 
 Reward: the area (m^2) of cells that became known (free or occupied) in the step, minus 0.05 per collision.
-Terminated when the known share of the interior free space reaches ``done_coverage``; truncated by the
-registration's ``max_episode_steps``. The house is ``house_seed`` (one house per env; its MuJoCo model is built
-once); ``reset`` puts the robot at a random free spot of the first room with a random heading. The env follows
+Terminated when the known share of the interior free space reaches ``done_coverage``; truncated after
+``episode_steps`` steps (the registration's ``max_episode_steps``, 1000). The house is ``house_seed`` (one house
+per env; its MuJoCo model is built once); ``reset`` puts the robot at a random free spot of the first room with a random heading. The env follows
 :mod:`irobotics.envs.conventions` (render modes, seed range, ``EpisodeOver``).
 """
 
@@ -23,7 +23,7 @@ import numpy as np
 from gymnasium import spaces
 from scipy import ndimage
 
-from irobotics.envs.conventions import EpisodeOver, check_render_mode, check_seed
+from irobotics.envs.conventions import check_render_mode, check_seed, check_step
 from irobotics.envs.house.config import HouseConfig
 from irobotics.envs.house.ground_truth import ground_truth_grid
 from irobotics.envs.house.layout import generate_house
@@ -46,7 +46,7 @@ class HouseExploreEnv(gymnasium.Env):
     metadata = {"render_modes": ["rgb_array"], "render_fps": 4}
 
     def __init__(self, config: HouseConfig | None = None, house_seed: int = 0, done_coverage: float = 0.9,
-                 render_mode: str | None = None, **kwargs):
+                 render_mode: str | None = None, episode_steps: int = 1000, **kwargs):
         from dataclasses import replace
 
         cfg = config or HouseConfig()
@@ -62,6 +62,10 @@ class HouseExploreEnv(gymnasium.Env):
         self.cam = intrinsics_for(c.explore_width, c.explore_height)
         self.T_bc = camera_mount(c.camera_x, c.camera_z, c.camera_pitch)
         self.done_coverage = float(done_coverage)
+        if isinstance(episode_steps, bool) or not isinstance(episode_steps, (int, np.integer)) or episode_steps < 1:
+            raise ValueError(f"HouseExplore-v0: episode_steps must be an int >= 1, got {episode_steps!r}")
+        self.episode_steps = int(episode_steps)
+        self._t = 0
         self.sim = None
         h, w = self.gt.occupied.shape
         self.observation_space = spaces.Dict({
@@ -75,7 +79,7 @@ class HouseExploreEnv(gymnasium.Env):
         self.pose = np.zeros(3)
         self.grid = None
         self._last = None
-        self._over = True  # step() before reset() or after the end raises EpisodeOver
+        self._over = None  # None before reset(), True after the end: step() then raises EpisodeOver
 
     def _sim(self):
         if self.sim is None:
@@ -121,12 +125,11 @@ class HouseExploreEnv(gymnasium.Env):
         self.pose = np.array([xy[0], xy[1], self.np_random.uniform(-np.pi, np.pi)])
         self._sim().rng = self.np_random
         obs = self._observe()
-        self._over = False
+        self._over, self._t = False, 0
         return obs, {"coverage": self.coverage()}
 
     def step(self, action):
-        if self._over:
-            raise EpisodeOver("HouseExplore-v0: step() before reset() or after the episode ended")
+        check_step(self._over, "HouseExplore-v0")
         a = np.asarray(action, dtype=np.float64)
         if a.shape != (2,) or not np.isfinite(a).all():
             raise ValueError(f"action: expected 2 finite values (v, omega), got {a!r}")
@@ -140,9 +143,11 @@ class HouseExploreEnv(gymnasium.Env):
         gained = (self._known() - before) * self.config.grid.resolution ** 2
         cov = self.coverage()
         reward = float(gained - 0.05 * collision)
+        self._t += 1
         terminated = bool(cov >= self.done_coverage)
-        self._over = terminated
-        return obs, reward, terminated, False, {"collision": bool(collision), "coverage": cov}
+        truncated = not terminated and self._t >= self.episode_steps
+        self._over = terminated or truncated
+        return obs, reward, terminated, truncated, {"collision": bool(collision), "coverage": cov}
 
     def render(self):
         """The camera's last RGB frame (``render_mode="rgb_array"``), else None."""
