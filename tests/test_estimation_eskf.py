@@ -2,7 +2,6 @@
 nominal-state functions, a synthetic circle drive with known answer, batching, gating, NaN rows, re-acquisition."""
 
 import numpy as np
-import pytest
 import scipy.linalg as sl
 
 from irobotics.estimation.eskf import ESKF, ImuNoise, rot_zyx, skew, so3_exp, yaw_of
@@ -128,7 +127,6 @@ def test_joint_velocity_heading_update_matches_the_two_updates():
     assert np.abs(a.v - make().v).max() > 1e-2  # the update moved the state
 
 
-@pytest.mark.slow
 def test_compiled_kernels_equal_the_numpy_reference_on_the_drive():
     """run_eskf with the numba kernels and with ESKF's numpy methods: the same estimates, covariances and gate
     decisions (a slice of the KITTI drive, two seeds with outliers, every extra state, rate-dependent noise)."""
