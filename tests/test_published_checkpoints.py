@@ -63,15 +63,18 @@ OMNI = {
 }
 
 # Omni robot on the unmodelled-effects family: `python eval.py experiment=omni_residual_unmodelled`, 20 held-out
-# conditions per scenario (seeds 1000000-1000019), docs/omni.md "Unmodelled effects": the residual's mean ISE and
-# chattering over those of its analytic priors alone (smc_prior): ISE 0.3681 / 0.4505 (regulation), 0.4072 / 0.5259
-# (tracking); TV of u 59.90 / 60.57, 73.75 / 77.30. The whole protocol is the slice (a few seconds);
-# the figures reproduce to 1e-4; the priors alone (ratios 1) and a fresh actor fall outside the bands.
+# conditions per scenario (seeds 1000000-1000019), docs/omni.md "Unmodelled effects": the residual (an ensemble of two
+# SAC members) over its analytic priors alone (smc_prior): mean ISE 0.3729 / 0.4505 (regulation), 0.4067 / 0.5259
+# (tracking); TV of u 57.76 / 60.57, 71.91 / 77.30; worst per-condition ISE ratio 0.933 / 0.884. The whole protocol is
+# the slice (a few seconds); the figures reproduce to 1e-4; the priors alone (ratios 1), a fresh actor and each member
+# alone fall outside the bands.
 OMNI_UNMODELLED = {
-    "ise_vs_prior.regulation": Band(0.8172, 0.01),
-    "ise_vs_prior.tracking": Band(0.7742, 0.01),
-    "chattering_vs_prior.regulation": Band(0.9888, 0.005),
-    "chattering_vs_prior.tracking": Band(0.9541, 0.005),
+    "ise_vs_prior.regulation": Band(0.8278, 0.01),
+    "ise_vs_prior.tracking": Band(0.7733, 0.01),
+    "chattering_vs_prior.regulation": Band(0.9536, 0.005),
+    "chattering_vs_prior.tracking": Band(0.9303, 0.005),
+    "worst_vs_prior.regulation": Band(0.933, 0.01),
+    "worst_vs_prior.tracking": Band(0.884, 0.01),
 }
 
 # FSS-CNN: accuracy on the held-out patterns, checkpoints/fss_cnn_*/meta.json "metrics" (terrain: 2,000 patterns
@@ -204,6 +207,7 @@ def score_omni_unmodelled(name: str, policy) -> dict:
         res = M.summarize(rollout(env, cond, "smc", policy=policy.act), env.dt)
         out[f"ise_vs_prior.{sc}"] = res["ise"].mean() / prior[sc]["ise"].mean()
         out[f"chattering_vs_prior.{sc}"] = res["chattering"].mean() / prior[sc]["chattering"].mean()
+        out[f"worst_vs_prior.{sc}"] = (res["ise"] / prior[sc]["ise"]).max()
     return out
 
 
@@ -338,6 +342,13 @@ def _fresh_omni_unmodelled(seed: int = 0):
     return ResidualPolicy(build_actor(list(cfg["agent"]["net_arch"]), float(cfg["env"]["dhat_lead"])))
 
 
+def _omni_unmodelled_member(j: int):
+    """One member of the published ensemble residual alone."""
+    from irobotics.agents.residual.policy import ResidualPolicy
+
+    return ResidualPolicy(published("omni_residual_unmodelled").members[j])
+
+
 class _UniformOmni:
     """Uniformly random actions in [-1, 1] for the residual and for the RL-alone policy."""
 
@@ -444,6 +455,8 @@ COUNTERPARTS = {
     "omni_residual/priors_without_learned_correction": ("omni_residual", _zero_residual),
     "omni_residual_unmodelled/fresh_actor": ("omni_residual_unmodelled", _fresh_omni_unmodelled),
     "omni_residual_unmodelled/priors_without_learned_correction": ("omni_residual_unmodelled", _ZeroArm),
+    "omni_residual_unmodelled/first_member_alone": ("omni_residual_unmodelled", lambda: _omni_unmodelled_member(0)),
+    "omni_residual_unmodelled/second_member_alone": ("omni_residual_unmodelled", lambda: _omni_unmodelled_member(1)),
     "arm_residual_force/fresh_actor": ("arm_residual_force", lambda: _fresh_arm("arm_residual_force")),
     "arm_residual_force/analytic_best_alone": ("arm_residual_force", _ZeroArm),
     "arm_residual_surface/fresh_actor": ("arm_residual_surface", lambda: _fresh_arm("arm_residual_surface")),

@@ -92,6 +92,7 @@ env:
   reward_effort: 30.0
   reward_smooth: 0.1
   reward_tv: 1.5
+  reward_relative: 0.0
   train_scenarios:
   - regulation
   - circle
@@ -114,5 +115,11 @@ agent:
   - 128
   - 128
   train_rl_only: false
-  time_limit_min: 14.0
+  time_limit_min: 45.0
   save_every: 40000
+  ensemble_reward_relative:
+  - 0.0
+  - 0.4
+  ensemble_timesteps:
+  - 160000
+  - 480000

@@ -27,6 +27,13 @@ env:
   residual_filter: 0.1
 agent:
   train_rl_only: false  # the learned part is measured against smc_prior; the RL policy alone is omni_residual's
+  # the residual is an ensemble of two SAC members whose actions are averaged, chosen on the dev seeds 500,000-500,199
+  # (docs/omni.md): one trained 160,000 transitions on the absolute reward (it errs on the conditions the priors
+  # already handle well), one 480,000 transitions on the reward relative to the priors alone (env.reward_relative 0.4:
+  # each condition weighs by its ISE ratio to smc_prior; it errs on a few large persistent disturbances)
+  ensemble_reward_relative: [0.0, 0.4]
+  ensemble_timesteps: [160000, 480000]
+  time_limit_min: 45.0  # per member, a cap only (the 480,000-transition member took 26 min with other jobs running)
 eval:
   checkpoint_kind: omni_residual
   episodes: 20
