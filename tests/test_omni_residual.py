@@ -69,6 +69,22 @@ def test_train_and_eval_cli_tiny(cli, tmp_path):
 
 
 @pytest.mark.slow
+def test_ensemble_train_cli_tiny(cli, tmp_path):
+    """experiment=omni_residual_unmodelled trains one SAC member per agent.ensemble_* entry (each with its own reward
+    and budget) into one checkpoint whose policy averages them; the evaluation scores it against smc_prior."""
+    args = ["experiment=omni_residual_unmodelled", f"paths.run_root={tmp_path}", "progress=false", "logger.enabled=false",
+            "env.duration=1.0", "env.alpha_tol=0.05", "agent.ensemble_timesteps=[160,320]", "agent.learning_starts=64",
+            "agent.num_envs=16", "agent.batch_size=32", "agent.net_arch=[16,16]", "eval.episodes=2"]
+    run = run_dir_of(cli("train.py", *args, timeout=400))
+    meta = json.loads((run / "checkpoint" / "meta.json").read_text())
+    assert {k: v["timesteps"] for k, v in meta["training"].items() if isinstance(v, dict)} == {"residual": 160, "residual_1": 320}
+    p = irobotics.load_checkpoint(run / "checkpoint")
+    assert len(p.members) == 2 and p.rl_only is None
+    m = json.loads((run / "metrics.json").read_text())
+    assert np.isfinite(m["ise_reduction_vs_prior.regulation"]) and np.isfinite(m["worst_condition_ratio_vs_prior.tracking"])
+
+
+@pytest.mark.slow
 def test_sac_training_resumes_from_its_snapshot(tmp_path):
     """A run stopped after its first snapshot continues from it: same weights at the resume point, the
     replay buffer kept, only the remaining transitions trained; a corrupt snapshot is a clear error."""
