@@ -8,7 +8,7 @@ For each member of the checkpoint's residual (``residual.*``, ``residual_1.*``, 
 rolls out both scenarios on the conditions ``seed + i``, i < ``conditions`` (by default the dev seeds 500,000-500,199,
 never the evaluation seeds), and reports against the priors alone (``smc_prior``, zero action): the mean ISE reduction,
 the chattering ratio, the worst per-condition ISE ratio, the share of conditions more than 5 % worse, the correlation
-of the per-condition ratio with the priors' ISE (where a member errs), and the share of 5,000 random 20-condition
+of the per-condition ratio with the priors' ISE and with each unmodelled effect's draw (where a member errs), and the share of 5,000 random 20-condition
 subsets (what one evaluation set holds) on which no condition is more than 5 % worse (``p_worst20_le_1.05``).
 """
 
@@ -31,6 +31,16 @@ from irobotics.envs.omni.sim import rollout
 log = logging.getLogger("omni_residual_members")
 
 
+def _effect_corr(r: np.ndarray, cond) -> dict:
+    """Correlation of the per-condition ratio with each unmodelled effect's draw (empty on the nominal family)."""
+    e = cond.effects
+    if e is None:
+        return {}
+    draws = {"delay": e.delay, "slip": e.slip, "payload": e.payload, "com": np.hypot(*e.com.T),
+             "viscous": e.viscous.sum(1), "coulomb": e.coulomb.sum(1)}
+    return {k: float(np.corrcoef(r, x)[0, 1]) for k, x in draws.items()}
+
+
 def score(env: OmniConfig, conds: dict, prior: dict, act, rng_seed: int = 0) -> dict:
     out = {}
     for sc in SCENARIOS:
@@ -42,6 +52,7 @@ def score(env: OmniConfig, conds: dict, prior: dict, act, rng_seed: int = 0) -> 
                    "chattering_vs_prior": float(res["chattering"].mean() / prior[sc]["chattering"].mean()),
                    "worst_condition_ratio_vs_prior": float(r.max()), "share_over_1.05": float((r > 1.05).mean()),
                    "corr_ratio_prior_ise": float(np.corrcoef(r, prior[sc]["ise"])[0, 1]),
+                   "corr_ratio_effects": _effect_corr(r, conds[sc]),
                    "p_worst20_le_1.05": float((worst20 <= 1.05).mean())}
     return out
 
