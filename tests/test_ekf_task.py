@@ -76,3 +76,32 @@ def test_far_fix_and_nan_rows_are_rejected_not_nan_states():
     for tr in (kf.run_eskf(drive, sensors, eskf), kf.run_paper_ekf(drive, sensors, paper)):
         assert np.all(np.isfinite(tr.xyz[0, 1:])) and tr.rejected["outside_map"] == 1
         assert np.abs(tr.xyz[0, 10, :2] - drive.gps_xyz[10, :2]).max() < 20
+
+
+def test_isam2_gps_bias_factor_jacobians_match_finite_differences():
+    import gtsam
+
+    from irobotics.estimation.isam2 import _gps_bias_factor
+
+    xk, gk = gtsam.symbol("x", 1), gtsam.symbol("g", 1)
+    pose = gtsam.Pose3(gtsam.Rot3.RzRyRx(0.1, -0.2, 0.7), np.array([3.0, -1.0, 0.5]))
+    b = np.array([0.3, -0.2, 0.1])
+    z = np.array([2.0, 0.0, 1.0])
+    f = _gps_bias_factor(gtsam, xk, gk, z, gtsam.noiseModel.Isotropic.Sigma(3, 1.0))
+    v = gtsam.Values()
+    v.insert(xk, pose)
+    v.insert(gk, b)
+    np.testing.assert_allclose(f.unwhitenedError(v), pose.translation() + b - z, atol=1e-12)
+    A = f.linearize(v).jacobian()[0]  # [d/d pose (6), d/d bias (3)], whitened with sigma 1
+    num = np.zeros((3, 9))
+    for j in range(9):
+        d = np.zeros(9)
+        d[j] = 1e-6
+        out = []
+        for s in (1, -1):
+            w = gtsam.Values()
+            w.insert(xk, pose.retract(s * d[:6]))
+            w.insert(gk, b + s * d[6:])
+            out.append(f.unwhitenedError(w))
+        num[:, j] = (out[0] - out[1]) / 2e-6
+    np.testing.assert_allclose(A, num, atol=1e-6)

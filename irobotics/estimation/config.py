@@ -80,6 +80,8 @@ class EkfKittiConfig:
     isam2: bool = True
     isam2_runs: int = 3  # the first N evaluation seeds get the smoother (it runs one seed at a time)
     isam2_gyro_noise: float = 0.01  # rad/s/sqrt(Hz): white only (preintegration has no turn-rate term)
+    isam2_gps_bias_rw: Optional[float] = 0.05  # m/sqrt(s): GPS-bias variables as the ESKF's states (null: white GPS only)
+    isam2_compass_all_frames: bool = True  # every compass reading, carried to its keyframe by the gyroscope (false: one per keyframe)
 
     def __post_init__(self) -> None:
         _nonneg(self, "gps_sigma_h", "gps_sigma_v", "gps_bias_rw", "gps_outlier_min", "gps_outage_s", "gps_clean_start_s",
@@ -103,6 +105,8 @@ class EkfKittiConfig:
               f"must be >= 20 s or null, got {self.drive_slice_s}")
         check(self.isam2_runs >= 0, "env.isam2_runs", f"must be >= 0, got {self.isam2_runs}")
         _pos(self, "isam2_gyro_noise")
+        check(self.isam2_gps_bias_rw is None or self.isam2_gps_bias_rw > 0, "env.isam2_gps_bias_rw",
+              f"must be > 0 or null, got {self.isam2_gps_bias_rw}")
 
 
 @dataclass

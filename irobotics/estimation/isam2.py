@@ -2,11 +2,14 @@
 
 Beyond Cai, Kao, Lin (iRobotics 2(3), 2019): a fixed-lag-free incremental smoother over the whole drive, one
 keyframe per GPS epoch (1 Hz): ``CombinedImuFactor`` (Forster et al. preintegration with bias random walks)
-between keyframes, a ``GPSFactor`` per fix with a Huber loss (multipath outliers are down-weighted, not
-gated), and two small Python ``CustomFactor`` s on the same VO and compass readings the filters use: the body
-velocity ``R^T v`` (VO forward speed, zero lateral / vertical) and the yaw of ``R`` plus a constant compass offset
-(one variable for the drive, as the ESKF's compass-offset state). The estimate reported is
-the smoothed one after the last update (non-causal: it has seen the future of every epoch).
+between keyframes, a GPS factor per fix with a Huber loss (multipath outliers are down-weighted, not gated), and
+small Python ``CustomFactor`` s on the same VO and compass readings the filters use: the body velocity ``R^T v``
+(VO forward speed, zero lateral / vertical; the VO frame at the keyframe) and the yaw of ``R`` plus a constant
+compass offset (one variable for the drive, as the ESKF's compass-offset state). With ``gps_bias_rw`` the fixes
+measure position plus a GPS-bias variable per keyframe, a random walk (``BetweenFactorVector``), the ESKF's
+model; with ``compass_all_frames`` every compass reading of the interval enters, carried to the keyframe by the
+integrated gyroscope and averaged (one factor with ``sigma / sqrt(n)``). The estimate reported is the smoothed one
+after the last update (non-causal: it has seen the future of every epoch).
 
 Why GTSAM's shipped ``IMUKittiExampleGPS.py`` stops with ``IndeterminantLinearSystemException`` near ``x21``:
 its priors and GPS "pose" factors carry zero precision on rotation (``Precisions([0, 0, 0, 1, 1, 1])``), every
@@ -48,6 +51,9 @@ class Isam2Params:
     sigma_bg0: float = 0.002
     sigma_compass0: float = np.radians(3.0)  # prior on the compass offset (one constant per drive)
     relinearize_skip: int = 1
+    gps_bias_rw: float | None = None  # m/sqrt(s): a random-walk GPS bias variable per keyframe (None: white GPS only)
+    sigma_gb0: float = 0.1  # m: prior of the first GPS bias
+    compass_all_frames: bool = False  # every compass reading of the interval (carried to the keyframe by the gyroscope)
 
 
 def _velocity_factor(gtsam, xk, vk, z, sigmas):
@@ -81,6 +87,41 @@ def _yaw_factor(gtsam, xk, ck, z, sigma):
         return np.array([np.angle(np.exp(1j * (yaw_of(R) + c - z)))])
 
     return gtsam.CustomFactor(noise, [xk, ck], err)
+
+
+def _gps_bias_factor(gtsam, xk, gk, z, noise):
+    """GPS fix ``z`` = position of the pose + the GPS bias (the 3-vector at ``gk``), the ESKF's model."""
+
+    def err(this, values, H):
+        pose = values.atPose3(this.keys()[0])
+        b = values.atVector(this.keys()[1])
+        R = pose.rotation().matrix()
+        if H is not None:
+            H[0] = np.hstack([np.zeros((3, 3)), R])
+            H[1] = np.eye(3)
+        return pose.translation() + b - z
+
+    return gtsam.CustomFactor(noise, [xk, gk], err)
+
+
+def _compass_at(sensors: Sensors, drive: KittiDrive, run: int, t0: float, t1: float, sigma: float):
+    """The compass readings of (t0, t1] carried to t1 by the integrated gyroscope z (heading change over less than a
+    second) and averaged: one reading with ``sigma / sqrt(n)`` (the readings' noise is white). None without any."""
+    vo_t = sensors.vo.t
+    ks = np.flatnonzero((vo_t > t0) & (vo_t <= t1 + 1e-9))
+    z = sensors.heading[run, ks]
+    ok = np.isfinite(z)
+    if not ok.any():
+        return None
+    ks, z = ks[ok], z[ok]
+    cs = np.concatenate([[0.0], np.cumsum(drive.gyro[:, 2] * drive.imu_dt)])
+    i1 = np.searchsorted(drive.imu_t, t1, side="right")
+    ik = np.searchsorted(drive.imu_t, vo_t[ks], side="right")
+    dpsi = cs[i1] - cs[ik]
+    zc = z + dpsi
+    ref = zc[-1]
+    mean = ref + np.mean(np.angle(np.exp(1j * (zc - ref))))
+    return float(mean), sigma / np.sqrt(len(zc))
 
 
 def run_isam2(drive: KittiDrive, sensors: Sensors, run: int = 0, params: Isam2Params = Isam2Params(),
@@ -128,6 +169,11 @@ def run_isam2(drive: KittiDrive, sensors: Sensors, run: int = 0, params: Isam2Pa
     gps_noise = gtsam.noiseModel.Robust.Create(gtsam.noiseModel.mEstimator.Huber.Create(pp.huber_k),
                                                gtsam.noiseModel.Diagonal.Sigmas(np.array([pp.gps_sigma_h] * 2 + [pp.gps_sigma_v])))
     vo_t = sensors.vo.t
+    G = gtsam.symbol_shorthand.G if hasattr(gtsam.symbol_shorthand, "G") else (lambda k: gtsam.symbol("g", k))
+    if pp.gps_bias_rw is not None:
+        graph.addPriorVector(G(START), np.zeros(3), gtsam.noiseModel.Isotropic.Sigma(3, pp.sigma_gb0))
+        values.insert(G(START), np.zeros(3))
+        gb = np.zeros(3)
     state = gtsam.NavState(pose0, vel0)
     j = i0
     steps = range(START + 1, M)
@@ -142,17 +188,29 @@ def run_isam2(drive: KittiDrive, sensors: Sensors, run: int = 0, params: Isam2Pa
         values.insert(X(m), pred.pose())
         values.insert(V(m), pred.velocity())
         values.insert(B(m), bias)
-        if np.isfinite(fixes[m]).all():
+        if pp.gps_bias_rw is not None:
+            dtm = float(drive.gps_t[m] - drive.gps_t[m - 1])
+            graph.add(gtsam.BetweenFactorVector(G(m - 1), G(m), np.zeros(3),
+                                                gtsam.noiseModel.Isotropic.Sigma(3, pp.gps_bias_rw * np.sqrt(dtm))))
+            values.insert(G(m), gb)
+            if np.isfinite(fixes[m]).all():
+                graph.add(_gps_bias_factor(gtsam, X(m), G(m), fixes[m], gps_noise))
+        elif np.isfinite(fixes[m]).all():
             graph.add(gtsam.GPSFactor(X(m), fixes[m], gps_noise))
         kv = int(np.clip(np.searchsorted(vo_t, drive.gps_t[m]), 0, len(vo_t) - 1))
         graph.add(_velocity_factor(gtsam, X(m), V(m), sensors.vo.body_v[run, kv], [pp.vo_sigma, pp.nhc_sigma, pp.nhc_sigma]))
-        graph.add(_yaw_factor(gtsam, X(m), ck, float(sensors.heading[run, kv]), pp.heading_sigma))
+        zc = (_compass_at(sensors, drive, run, drive.gps_t[m - 1], drive.gps_t[m], pp.heading_sigma) if pp.compass_all_frames
+              else (float(sensors.heading[run, kv]), pp.heading_sigma))
+        if zc is not None:
+            graph.add(_yaw_factor(gtsam, X(m), ck, zc[0], zc[1]))
         isam.update(graph, values)
         graph.resize(0)
         values.clear()
         est = isam.calculateEstimate()
         state = gtsam.NavState(est.atPose3(X(m)), est.atVector(V(m)))
         bias = est.atConstantBias(B(m))
+        if pp.gps_bias_rw is not None:
+            gb = est.atVector(G(m))
     est = isam.calculateEstimate()
     xyz = np.full((1, M, 3), np.nan)
     Rs = np.full((1, M, 3, 3), np.nan)

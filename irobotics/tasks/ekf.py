@@ -85,7 +85,9 @@ def kitti_setup(env: EkfKittiConfig, seeds):
                               yaw_rate_sigma=env.paper_yaw_rate_sigma, vo_sigma=env.paper_vo_sigma, gate=env.paper_gate)
     isam = Isam2Params(acc_noise=env.eskf_acc_noise, gyro_noise=env.isam2_gyro_noise, acc_bias_rw=env.eskf_acc_bias_rw,
                        gyro_bias_rw=env.eskf_gyro_bias_rw, gps_sigma_h=env.eskf_gps_sigma_h, gps_sigma_v=env.eskf_gps_sigma_v,
-                       vo_sigma=env.eskf_vo_sigma, heading_sigma=hs if hs is not None else float(np.radians(3.0)))
+                       vo_sigma=env.eskf_vo_sigma, heading_sigma=hs if hs is not None else float(np.radians(3.0)),
+                       gps_bias_rw=env.isam2_gps_bias_rw, sigma_gb0=env.eskf_sigma_gps_bias0,
+                       compass_all_frames=env.isam2_compass_all_frames)
     return drive, sensors, eskf, paper, isam
 
 
