@@ -40,6 +40,7 @@ def test_the_priors_alone_score_zero_at_every_step():
         np.testing.assert_array_equal(r, 0.0)
 
 
+@pytest.mark.slow
 def test_episode_error_term_is_the_ratio_to_the_priors():
     """Effort, smoothness and TV weights off: the return is -reward_error I0 (ISE / ISE_prior - 1) per robot, with
     both ISEs from independent evaluation rollouts (the published metric of eq. 31)."""

@@ -151,15 +151,20 @@ def evaluate(cfg: RunConfig, run: Run, checkpoint=None) -> dict:
     ctrls = _controllers(policy, env)
     seeds = cfg.eval.episode_seeds()
     per: dict = {}
+    hardest: dict = {}  # per scenario: the ISE curves of every controller on the hardest held-out condition
     metrics: dict = {"experiment": cfg.experiment, "checkpoint": source, "conditions": len(seeds),
                      "eval_seeds": [seeds[0], seeds[-1]], "alpha_max": design.alpha_max, "alpha_design": design.alpha}
     for sc in SCENARIOS:
         cond = eval_conditions(env, sc, seeds)
+        curves = {}
         for name, (base, pol) in ctrls.items():
-            m = M.summarize(rollout(env, cond, base, policy=pol), env.dt)
+            tr = rollout(env, cond, base, policy=pol)
+            m = M.summarize(tr, env.dt)
+            curves[name] = (tr["t"], M.ise_curve(tr["r"] - tr["v"], env.dt))
             per[(sc, name)] = m
             metrics[f"ise.{sc}.{name}"] = float(m["ise"].mean())
             metrics[f"chattering.{sc}.{name}"] = float(m["chattering"].mean())
+        hardest[sc] = _hardest(sc, per, ctrls, curves)
         for name in ctrls:
             m = per[(sc, name)]
             metrics[f"energy.{sc}.{name}"] = float(m["energy"].mean())
@@ -180,7 +185,7 @@ def evaluate(cfg: RunConfig, run: Run, checkpoint=None) -> dict:
     if training:
         metrics["training_wall_min"] = float(training.get("wall_s_total", float("nan"))) / 60
     run.write_metrics(metrics)
-    figs = _figures(run.dir, env, nominal, per, ctrls)
+    figs = _figures(run.dir, env, nominal, per, ctrls, hardest, seeds)
     run.write_report(_report(cfg, metrics, per, ctrls, ratios, figs, source, training, target_rows))
     return metrics
 
@@ -207,6 +212,16 @@ def _derived(metrics: dict, per: dict, ctrls: dict) -> dict:
     return ratios
 
 
+def _hardest(sc: str, per: dict, ctrls: dict, curves: dict) -> tuple[int, str, dict]:
+    """The held-out condition on which the learned residual does worst against its reference (smc_prior if the
+    experiment has priors, else smc; smc if there is no residual): (index, reference, the ISE curves there)."""
+    ref = "smc_prior" if "smc_prior" in ctrls else "smc"
+    num = "smc_residual" if "smc_residual" in ctrls else ref
+    ratio = per[(sc, num)]["ise"] / per[(sc, ref)]["ise"] if num != ref else per[(sc, ref)]["ise"]
+    i = int(np.argmax(ratio))
+    return i, ref, {name: (t, c[:, i]) for name, (t, c) in curves.items()}
+
+
 def _lmi_summary(design) -> dict:
     v = design.verify()
     return {"alpha_max": design.alpha_max, "alpha": design.alpha, "status": design.status, "mu": design.mu,
@@ -231,7 +246,8 @@ LABEL = {"pdc": "T-S fuzzy PDC", "smc": "T-S fuzzy SMC", "smc_prior": "fuzzy SMC
          "smc_residual": "fuzzy SMC + SAC residual", "rl_only": "SAC alone"}
 
 
-def _figures(d: Path, env: OmniConfig, nominal: dict, per: dict, ctrls: dict) -> list[tuple[str, str]]:
+def _figures(d: Path, env: OmniConfig, nominal: dict, per: dict, ctrls: dict, hardest: dict,
+             seeds) -> list[tuple[str, str]]:
 
     figs = []
 
@@ -295,6 +311,18 @@ def _figures(d: Path, env: OmniConfig, nominal: dict, per: dict, ctrls: dict) ->
         ax.set_xlabel("condition")
     axs[0].legend(fontsize=7)
     _save(fig, d, "heldout_ise.png", "ISE per held-out condition", figs)
+    fig, axs = figure(1, 2, figsize=(10, 3.6), dpi=110)
+    for ax, sc in zip(axs, SCENARIOS):
+        i, ref, curves = hardest[sc]
+        for name, (t, c) in curves.items():
+            ax.plot(t, c, label=LABEL[name], lw=1.2)
+        ax.set_yscale("log")
+        ax.set_title(f"hardest held-out {sc} condition (seed {seeds[i]}, vs {ref})", fontsize=9)
+        ax.set_xlabel("time (s)")
+        ax.set_ylabel("ISE (31) so far")
+        ax.grid(alpha=0.3)
+    axs[0].legend(fontsize=7)
+    _save(fig, d, "heldout_hardest_ise.png", "ISE traces of the hardest held-out condition (the residual's largest ratio)", figs)
     return figs
 
 
