@@ -4,11 +4,13 @@ rendering excluded), against Open3D's RGB-D odometry on the same frames.
     nice -n 10 python benchmarks/ogm_speed.py [--frames 300] [--seed 5] [--threads 2] [--out benchmarks/results/ogm_speed.json]
 
 The first ``--frames`` frames of house ``--seed``'s tour are rendered once (cached like the evaluation's), read
-into memory, then timed in one process: (a) the SLAM front end alone (ORB, tracking, keyframes, loop detection,
-the final pose-graph optimization); (b) the pipeline -- the front end plus, per frame, the map creator's Table VI
-gate and, for the scans it passes, the height-band projection and the log-odds update at the estimated pose;
-(c) Open3D's compute_rgbd_odometry between consecutive frames (the odometry peer). OpenCV and Open3D get
-``--threads`` threads.
+into memory, then timed in one process: (a) the SLAM front end alone with the local BA inline (ORB, tracking,
+keyframes, local BA, loop detection, the final pose-graph optimization); (b) the pipeline -- the front end plus,
+per frame, the map creator's Table VI gate and, for the scans it passes, the height-band projection and the
+log-odds update at the estimated pose -- with the local BA inline and in its worker process (``ba_worker``; the
+two trajectories must be equal); (c) Open3D's compute_rgbd_odometry between consecutive frames (the odometry
+peer). OpenCV and Open3D get ``--threads`` threads. Wall time, CPU time per frame (this process and the BA
+worker) and the load average at the start are recorded: on a shared machine other jobs slow the wall time.
 """
 
 from __future__ import annotations
@@ -18,7 +20,9 @@ import os
 os.environ.setdefault("MUJOCO_GL", "osmesa")
 
 import argparse  # noqa: E402
+import dataclasses  # noqa: E402
 import platform  # noqa: E402
+import resource  # noqa: E402
 import time  # noqa: E402
 
 import cv2  # noqa: E402
@@ -34,6 +38,30 @@ from irobotics.mapping.odometry_peer import Open3DOdometry  # noqa: E402
 from irobotics.mapping.scan import band_scan  # noqa: E402
 from irobotics.mapping.tf import camera_to_base, planar  # noqa: E402
 from irobotics.robots.diff_drive.camera import intrinsics_for  # noqa: E402
+
+
+def _cpu() -> float:
+    """CPU seconds of this process and of its finished children (the local-BA worker, joined at finish)."""
+    self_, kids = resource.getrusage(resource.RUSAGE_SELF), resource.getrusage(resource.RUSAGE_CHILDREN)
+    return self_.ru_utime + self_.ru_stime + kids.ru_utime + kids.ru_stime
+
+
+def pipeline(frames, stamps, cam, slam_cfg, cfg, gt, T0, T_base_cam) -> tuple[RGBDSlam, MapCreator]:
+    slam = RGBDSlam(cam, slam_cfg, T0)
+    grid = OccupancyGrid(gt.occupied.shape, gt.origin, cfg.grid)
+    mc = MapCreator(grid)
+    sc = cfg.scan
+    for k, (rgb, depth) in enumerate(frames):
+        r = slam.track(rgb, depth)
+        if r.T_world_cam is None:
+            continue
+        base = planar(camera_to_base(r.T_world_cam, T_base_cam))
+        if mc.due(float(stamps[k]), base):
+            s = band_scan(depth, cam, r.T_world_cam, sc.band_z_min, sc.band_z_max, sc.range_min, sc.band_range_max, sc.band_stride,
+                          cam.width // 2)
+            mc.add(float(stamps[k]), base, s.sensor_xy, s.ends_xy, s.hit)
+    slam.finish()
+    return slam, mc
 
 
 def main() -> None:
@@ -52,6 +80,8 @@ def main() -> None:
     stamps = rec.sequence.stamps
     gt = ground_truth_grid(rec.house)
     T0 = rec.sequence.groundtruth[0]
+    n = len(frames)
+    load = os.getloadavg()
 
     t0 = time.perf_counter()
     slam = RGBDSlam(cam, cfg.slam, T0)
@@ -60,34 +90,28 @@ def main() -> None:
     slam.finish()
     front = time.perf_counter() - t0
 
-    t0 = time.perf_counter()
-    slam = RGBDSlam(cam, cfg.slam, T0)
-    grid = OccupancyGrid(gt.occupied.shape, gt.origin, cfg.grid)
-    mc = MapCreator(grid)
-    sc = cfg.scan
-    for k, (rgb, depth) in enumerate(frames):
-        r = slam.track(rgb, depth)
-        if r.T_world_cam is None:
-            continue
-        base = planar(camera_to_base(r.T_world_cam, rec.T_base_cam))
-        if mc.due(float(stamps[k]), base):
-            s = band_scan(depth, cam, r.T_world_cam, sc.band_z_min, sc.band_z_max, sc.range_min, sc.range_max, sc.band_stride, cam.width // 2)
-            mc.add(float(stamps[k]), base, s.sensor_xy, s.ends_xy, s.hit)
-    slam.finish()
-    pipeline = time.perf_counter() - t0
+    timed = {}
+    for name, worker in (("inline", False), ("worker", True)):
+        c0, t0 = _cpu(), time.perf_counter()
+        slam, mc = pipeline(frames, stamps, cam, dataclasses.replace(cfg.slam, ba_worker=worker), cfg, gt, T0, rec.T_base_cam)
+        timed[name] = (time.perf_counter() - t0, _cpu() - c0, slam.trajectory()[1])
+    same = bool(np.array_equal(timed["inline"][2], timed["worker"][2]))
 
     t0 = time.perf_counter()
     odo = Open3DOdometry(cam, T0)
     for rgb, depth in frames:
         odo.track(rgb, depth)
     peer = time.perf_counter() - t0
-    n = len(frames)
+    wall, cpu, _ = timed["worker"]
     result = {
         "frames": n, "resolution": "640x480", "house_seed": a.seed, "threads": a.threads, "cpu_count": os.cpu_count(),
-        "platform": platform.platform(), "keyframes": len(slam.keyframes), "scans_integrated": mc.integrated,
-        "fps_frontend": n / front, "fps_pipeline": n / pipeline, "fps_open3d_odometry": n / peer,
-        "pipeline_vs_open3d": (n / pipeline) / (n / peer), "target_fps_pipeline": 30.0, "met": n / pipeline >= 30.0,
-        "ms_per_frame_pipeline": 1000 * pipeline / n,
+        "platform": platform.platform(), "load_average_1_5_15": [round(x, 2) for x in load],
+        "keyframes": len(slam.keyframes), "scans_integrated": mc.integrated,
+        "fps_frontend_inline_ba": n / front, "fps_pipeline": n / wall, "fps_pipeline_inline_ba": n / timed["inline"][0],
+        "cpu_ms_per_frame_pipeline": 1000 * cpu / n, "cpu_ms_per_frame_pipeline_inline_ba": 1000 * timed["inline"][1] / n,
+        "ms_per_frame_pipeline": 1000 * wall / n, "worker_equals_inline": same,
+        "fps_open3d_odometry": n / peer, "pipeline_vs_open3d": (n / wall) / (n / peer), "target_fps_pipeline": 30.0,
+        "met": n / wall >= 30.0,
     }
     print({k: (round(v, 2) if isinstance(v, float) else v) for k, v in result.items()})
     write_result(a.out, result)

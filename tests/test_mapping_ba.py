@@ -73,3 +73,21 @@ def test_local_ba_without_shared_points_keeps_the_poses():
     out = LocalBundleAdjuster(cam).optimize(gt, obs, [], fixed={0})
     for k in gt:
         np.testing.assert_array_equal(out[k], gt[k])
+
+
+def test_the_worker_process_gives_the_inline_result():
+    import multiprocessing as mp
+    from concurrent.futures import ProcessPoolExecutor
+
+    from irobotics.mapping.bundle_adjustment import run_local_ba
+
+    rng = np.random.default_rng(5)
+    cam, gt, obs, matches = _scene(rng, n_kf=4, n_pts=150)
+    noisy = {k: (T.copy() if k == 0 else _perturb(T, rng)) for k, T in gt.items()}
+    params = (cam, 2.0, 1.0, 2.8, 6)
+    inline = LocalBundleAdjuster(*params).optimize(noisy, obs, matches, {0})
+    with ProcessPoolExecutor(1, mp_context=mp.get_context("spawn")) as pool:
+        remote = pool.submit(run_local_ba, params, noisy, obs, matches, {0}).result()
+    for k in gt:
+        np.testing.assert_array_equal(remote[k], inline[k])
+

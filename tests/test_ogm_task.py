@@ -54,7 +54,12 @@ def test_evaluation_end_to_end(tmp_path):
     for f in ("groundtruth.txt", "trajectory_slam.txt", "map_groundtruth.pgm", "report.md", "maps.png", "debug_image.png"):
         assert (run.dir / f).is_file(), f
     assert json.loads((run.dir / "metrics.json").read_text())["frames"] == 30
-    # the cached rendering is reused: a second evaluation renders nothing and gives the same trajectory
+    assert m["keyframes"] >= 3  # the local BA ran
+    # the cached rendering is reused: a second evaluation renders nothing and gives the same trajectory, with the
+    # local BA in its worker process as inline (its result is applied at the next keyframe either way)
     cfg.env.octomap = False
-    m2 = ogm.evaluate(cfg, Run(tmp_path / "run2", {"experiment": "ogm_house"}, tensorboard=False))
-    assert m2["ate_rmse_m.slam"] == pytest.approx(m["ate_rmse_m.slam"])
+    cfg.env.slam.ba_worker = not cfg.env.slam.ba_worker
+    run2 = Run(tmp_path / "run2", {"experiment": "ogm_house"}, tensorboard=False)
+    m2 = ogm.evaluate(cfg, run2)
+    assert m2["ate_rmse_m.slam"] == m["ate_rmse_m.slam"]
+    assert (run2.dir / "trajectory_slam.txt").read_text() == (run.dir / "trajectory_slam.txt").read_text()

@@ -13,6 +13,8 @@ num_threads: 1
 env:
   image_width: 320
   image_height: 240
+  slam:
+    ba_worker: true  # the local BA in a worker process beside the tracking (the same results as inline)
 eval:
   checkpoint_kind: null
   episodes: 1

@@ -84,26 +84,57 @@ class LocalBundleAdjuster:
         tracks: dict = {}
         for node in list(parent):
             tracks.setdefault(_find(parent, node), []).append(node)
-        fx, b = self.cam.fx, self.baseline
-        meas = []  # (keyframe, point, StereoPoint2)
+        return self._optimize_tracks(poses, obs, list(tracks.values()), fixed)
+
+    def _optimize_tracks(self, poses, obs, tracks, fixed):
+        cam, fx, b = self.cam, self.cam.fx, self.baseline
+        ks, iis, js = [], [], []
+        for t, members in enumerate(tracks):
+            for k, i in members:
+                ks.append(k)
+                iis.append(i)
+                js.append(t)
+        if not ks:
+            return {k: T.copy() for k, T in poses.items()}
+        ks, iis, js = np.array(ks), np.array(iis), np.array(js)
+        z = np.empty(len(ks))
+        uv = np.empty((len(ks), 2))
+        pw = np.empty((len(ks), 3))
+        for k in np.unique(ks):  # per keyframe: its features' depth and world points
+            m = ks == k
+            z[m] = obs[k].z[iis[m]]
+            uv[m] = obs[k].uv[iis[m]]
+        valid = np.isfinite(z) & (z > 0)
+        ks, iis, js, z, uv, pw = ks[valid], iis[valid], js[valid], z[valid], uv[valid], pw[valid]
+        for k in np.unique(ks):
+            m = ks == k
+            pc = np.stack([(uv[m, 0] - cam.cx) * z[m] / cam.fx, (uv[m, 1] - cam.cy) * z[m] / cam.fy, z[m]], 1)
+            pw[m] = pc @ poses[k][:3, :3].T + poses[k][:3, 3]
+        # tracks seen by fewer than two keyframes are left out (a track holds a keyframe at most once)
+        n_obs = np.bincount(js, minlength=len(tracks))
+        keep = n_obs[js] >= 2
+        ks, js, z, uv, pw = ks[keep], js[keep], z[keep], uv[keep], pw[keep]
+        if len(ks) == 0:
+            return {k: T.copy() for k, T in poses.items()}
+        _, js = np.unique(js, return_inverse=True)  # points numbered 0..n-1 in order of their tracks
+        n_pts = int(js.max()) + 1
+        # each point starts at the median of its observations (per coordinate)
+        counts = np.bincount(js, minlength=n_pts)
+        start = np.r_[0, np.cumsum(counts)[:-1]]
+        med = np.empty((n_pts, 3))
+        for c in range(3):
+            o = np.lexsort((pw[:, c], js))
+            v = pw[o, c]
+            lo, hi = start + (counts - 1) // 2, start + counts // 2
+            med[:, c] = 0.5 * (v[lo] + v[hi])
+        meas = [(int(k), int(j), gtsam.StereoPoint2(float(u), float(u - fx * b / zz), float(v)))
+                for k, j, (u, v), zz in zip(ks, js, uv, z)]
         init = gtsam.Values()
-        j = 0
-        for members in tracks.values():
-            valid = [(k, i) for k, i in members if np.isfinite(obs[k].z[i]) and obs[k].z[i] > 0]
-            if len({k for k, _ in valid}) < 2:
-                continue
-            pts = []
-            for k, i in valid:
-                z = float(obs[k].z[i])
-                u, v = (float(c) for c in obs[k].uv[i])
-                pc = np.array([(u - self.cam.cx) * z / self.cam.fx, (v - self.cam.cy) * z / self.cam.fy, z])
-                pts.append(poses[k][:3, :3] @ pc + poses[k][:3, 3])
-                meas.append((k, j, gtsam.StereoPoint2(u, u - fx * b / z, v)))
-            init.insert(L(j), gtsam.Point3(*np.median(np.array(pts), axis=0)))
-            j += 1
-        used = {k for k, _, _ in meas}
+        for j in range(n_pts):
+            init.insert(L(j), gtsam.Point3(*med[j]))
+        used = {int(k) for k in np.unique(ks)}
         free = used - fixed
-        if j == 0 or not free:
+        if not free:
             return {k: T.copy() for k, T in poses.items()}
         for k in used:
             init.insert(X(k), gtsam.Pose3(poses[k]))
@@ -113,26 +144,18 @@ class LocalBundleAdjuster:
         if result is None:
             return {k: T.copy() for k, T in poses.items()}
         # ORB-SLAM2's second pass: observations beyond the Huber threshold are left out, then optimize again
-        keep = []
-        for k, jj, m in meas:
-            try:
-                p = gtsam.StereoCamera(result.atPose3(X(k)), self.K).project(result.atPoint3(L(jj)))
-            except RuntimeError:  # behind the camera
-                continue
-            r = np.array([p.uL() - m.uL(), p.uR() - m.uR(), p.v() - m.v()]) / self.sigma_px
-            if r @ r < self.huber ** 2:
-                keep.append((k, jj, m))
-        seen: dict = {}
-        for k, jj, _ in keep:
-            seen.setdefault(jj, set()).add(k)
-        keep = [x for x in keep if len(seen[x[1]]) >= 2]
-        if {k for k, _, _ in keep} >= free | anchors:
+        r2 = self._residuals(result, ks, js, uv, z, n_pts)
+        ok = r2 < self.huber ** 2
+        seen = np.bincount(js[ok], minlength=n_pts)
+        ok &= seen[js] >= 2
+        keep_meas = [m for m, o in zip(meas, ok) if o]
+        if {m[0] for m in keep_meas} >= free | anchors:
             init2 = gtsam.Values()
-            for k in {k for k, _, _ in keep}:
+            for k in {m[0] for m in keep_meas}:
                 init2.insert(X(k), result.atPose3(X(k)))
-            for jj in {jj for _, jj, _ in keep}:
-                init2.insert(L(jj), result.atPoint3(L(jj)))
-            second = self._solve(keep, anchors, init2, self.iterations)
+            for jj in np.unique(js[ok]):
+                init2.insert(L(int(jj)), result.atPoint3(L(int(jj))))
+            second = self._solve(keep_meas, anchors, init2, self.iterations)
             result = result if second is None else second
         out = {k: T.copy() for k, T in poses.items()}
         for k in free:
@@ -140,6 +163,27 @@ class LocalBundleAdjuster:
             if np.isfinite(T).all():
                 out[k] = T
         return out
+
+    def _residuals(self, result, ks, js, uv, z, n_pts) -> np.ndarray:
+        """Squared whitened stereo reprojection errors of the observations (inf behind the camera)."""
+        cam, fx, b = self.cam, self.cam.fx, self.baseline
+        P = np.array([result.atPoint3(L(j)) for j in range(n_pts)]).reshape(-1, 3)
+        r2 = np.full(len(ks), np.inf)
+        for k in np.unique(ks):
+            m = ks == k
+            T = result.atPose3(X(int(k))).matrix()
+            pc = (P[js[m]] - T[:3, 3]) @ T[:3, :3]  # world -> camera
+            zc = pc[:, 2]
+            front = zc > 0
+            zc = np.where(front, zc, 1.0)
+            u = cam.fx * pc[:, 0] / zc + cam.cx
+            v = cam.fy * pc[:, 1] / zc + cam.cy
+            du = u - uv[m, 0]
+            dur = (u - fx * b / zc) - (uv[m, 0] - fx * b / z[m])
+            dv = v - uv[m, 1]
+            e = (du ** 2 + dur ** 2 + dv ** 2) / self.sigma_px ** 2
+            r2[m] = np.where(front, e, np.inf)
+        return r2
 
     def _solve(self, meas, anchors: set[int], init: gtsam.Values, iterations: int):
         graph = gtsam.NonlinearFactorGraph()
@@ -153,3 +197,15 @@ class LocalBundleAdjuster:
             return gtsam.LevenbergMarquardtOptimizer(graph, init, params).optimize()
         except RuntimeError:  # an indeterminate system (a point seen too little): keep the poses
             return None
+
+
+_ADJUSTERS: dict = {}
+
+
+def run_local_ba(params: tuple, poses, obs, matches, fixed) -> dict[int, np.ndarray]:
+    """:meth:`LocalBundleAdjuster.optimize` with the adjuster of ``params`` (cam, baseline, sigma_px, huber,
+    iterations), kept per process: what :class:`irobotics.mapping.frontend.RGBDSlam`'s worker process runs."""
+    ba = _ADJUSTERS.get(params)
+    if ba is None:
+        ba = _ADJUSTERS[params] = LocalBundleAdjuster(*params)
+    return ba.optimize(poses, obs, matches, fixed)

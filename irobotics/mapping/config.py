@@ -21,9 +21,9 @@ class SlamConfig:
     pnp_iterations: int = 200
     min_inliers: int = 30  # fewer PnP inliers: tracking lost (relocalize against the keyframes or report)
     kf_min_inliers: int = 80  # a new keyframe when the inliers against the current one drop under this ...
-    kf_inlier_ratio: float = 0.35  # ... or under this share of the keyframe's first tracked frame's inliers ...
-    kf_translation: float = 0.4  # ... or the camera moved this far (m) ...
-    kf_rotation_deg: float = 20.0  # ... or turned this much since the keyframe
+    kf_inlier_ratio: float = 0.6  # ... or under this share of the keyframe's first tracked frame's inliers ...
+    kf_translation: float = 0.25  # ... or the camera moved this far (m) ...
+    kf_rotation_deg: float = 12.0  # ... or turned this much since the keyframe
     loop_closure: bool = True
     vocabulary_words: int = 256  # words of the bag of binary words (k-means on the first keyframes' descriptors)
     vocabulary_keyframes: int = 15
@@ -38,6 +38,9 @@ class SlamConfig:
     ba_sigma_px: float = 1.0  # pixel noise of the BA's stereo measurements at 640 px width (scaled with the width)
     ba_baseline: float = 2.0  # virtual stereo baseline (m) that turns a feature's depth into a disparity
     ba_iterations: int = 6
+    global_ba: bool = True  # after loop closures: a full BA of every keyframe and map point at the end of the run
+    global_ba_iterations: int = 10
+    ba_worker: bool = False  # run the local BA in a worker process beside the tracking (same results as inline)
     odom_sigma_t: float = 0.01  # pose-graph noise of keyframe-to-keyframe edges (m, rad)
     odom_sigma_r: float = 0.005
     loop_sigma_t: float = 0.02
@@ -69,12 +72,14 @@ class ScanConfig:
     band_z_min: float = 0.05  # height band (world z, m) whose points are obstacles; below it: floor (free space)
     band_z_max: float = 0.8
     band_stride: int = 4  # every stride-th row and column of the depth image enters the height band
+    band_range_max: float = 3.5  # the height band uses depth points within this range (m) of the camera
     projection: str = "band"  # band | row: what the SLAM map uses
 
     def __post_init__(self) -> None:
         check(self.scan_height >= 1, "env.scan.scan_height", f"must be >= 1, got {self.scan_height}")
         check(0 <= self.range_min < self.range_max, "env.scan.range_min", "needs 0 <= range_min < range_max")
         check(self.band_z_min < self.band_z_max, "env.scan.band_z_min", "needs band_z_min < band_z_max")
+        check(self.range_min < self.band_range_max, "env.scan.band_range_max", "needs range_min < band_range_max")
         check(self.band_stride >= 1, "env.scan.band_stride", f"must be >= 1, got {self.band_stride}")
         check(self.projection in ("band", "row"), "env.scan.projection", f"must be band or row, got {self.projection!r}")
 
@@ -85,7 +90,7 @@ class GridConfig:
 
     resolution: float = 0.05  # m per cell
     p_prior: float = 0.5  # p(m_i), eq. (11): l_0
-    p_occ: float = 0.7  # inverse sensor model at the hit, eq. (10)
+    p_occ: float = 0.8  # inverse sensor model at the hit, eq. (10)
     p_free: float = 0.4  # inverse sensor model along the beam
     l_min: float = -4.0  # clamping of the log-odds
     l_max: float = 4.0

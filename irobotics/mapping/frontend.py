@@ -19,7 +19,14 @@ it is linked in the pose graph to the keyframe it was tracked from and, by guide
 Local bundle adjustment (ORB-SLAM2's local mapping). At each new keyframe, the ``ba_window`` latest keyframes
 and the map points they share (their PnP inlier matches joined into tracks) are refined by
 :class:`.bundle_adjustment.LocalBundleAdjuster` with the ``ba_fixed`` keyframes before them held fixed; the
-keyframe-to-keyframe edges among them take the refined relative poses.
+keyframe-to-keyframe edges among them take the refined relative poses. The adjustment of keyframe k is applied
+when keyframe k + 1 is made (or at :meth:`RGBDSlam.finish`): it can run in a worker process beside the tracking
+(``ba_worker``; GTSAM holds Python's GIL, so a thread would not run beside it) and the results are the same
+whether it runs there or inline, never dependent on timing.
+
+Global bundle adjustment. After a run with loop closures, :meth:`RGBDSlam.finish` refines every keyframe and
+map point (tracking, covisibility and loop matches) from the pose graph's solution (ORB-SLAM2's full BA after a
+loop closure; ``global_ba``).
 
 Lost tracking (fewer than ``min_inliers`` inliers, or fewer features than that): the frame is matched against
 the latest keyframes and the best place-recognition candidates; with enough inliers tracking resumes from that
@@ -36,13 +43,14 @@ from __future__ import annotations
 
 import logging
 from dataclasses import dataclass, field
+from itertools import chain
 
 import cv2
 import numpy as np
 from scipy.spatial import cKDTree
 
 from irobotics.errors import DataError
-from irobotics.mapping.bundle_adjustment import LocalBundleAdjuster, Observation
+from irobotics.mapping.bundle_adjustment import LocalBundleAdjuster, Observation, run_local_ba
 from irobotics.mapping.config import SlamConfig
 from irobotics.mapping.place_recognition import BinaryVocabulary, PlaceDatabase
 from irobotics.mapping.pose_graph import PoseGraph
@@ -113,8 +121,11 @@ class RGBDSlam:
         self.relocalized = 0
         self.last_features: Features | None = None
         self.kf_matches: list[tuple[int, int, np.ndarray, np.ndarray]] = []  # (kf a, kf b, features in a, in b)
-        self.ba = (LocalBundleAdjuster(cam, cfg.ba_baseline, cfg.ba_sigma_px * cam.width / 640.0, iterations=cfg.ba_iterations)
-                   if cfg.ba_window > 0 else None)
+        self.loop_matches: list[tuple[int, int, np.ndarray, np.ndarray]] = []  # the same, of the loop closures
+        self.ba_params = (cam, cfg.ba_baseline, cfg.ba_sigma_px * cam.width / 640.0, 2.8, cfg.ba_iterations)
+        self.ba = LocalBundleAdjuster(*self.ba_params) if cfg.ba_window > 0 else None
+        self._ba_pending = None  # (keys, fixed, result or future) of the local BA not yet applied
+        self._ba_pool = None  # the worker process (env.slam.ba_worker)
 
     # -- features ---------------------------------------------------------------------------------
     def features(self, rgb: np.ndarray, depth: np.ndarray) -> Features:
@@ -146,14 +157,17 @@ class RGBDSlam:
             return list(kps)
         gx, gy = 8, 6
         per = int(np.ceil(self.cfg.n_features / (gx * gy)))
-        cells: dict[tuple[int, int], list] = {}
-        for k in sorted(kps, key=lambda k: -k.response):
-            c = (int(k.pt[0] * gx / self.cam.width), int(k.pt[1] * gy / self.cam.height))
-            lst = cells.setdefault(c, [])
-            if len(lst) < per:
-                lst.append(k)
-        out = [k for lst in cells.values() for k in lst]
-        return sorted(out, key=lambda k: -k.response)[: self.cfg.n_features]
+        resp = np.fromiter((k.response for k in kps), np.float64, len(kps))
+        uv = cv2.KeyPoint_convert(kps)
+        order = np.argsort(-resp, kind="stable")  # strongest first
+        cell = ((uv[order, 0] * gx / self.cam.width).astype(np.int64) * gy + (uv[order, 1] * gy / self.cam.height).astype(np.int64))
+        by_cell = np.argsort(cell, kind="stable")  # within a cell: strongest first
+        c_sorted = cell[by_cell]
+        start = np.r_[0, np.nonzero(c_sorted[1:] != c_sorted[:-1])[0] + 1]
+        rank = np.empty(len(order), np.int64)
+        rank[by_cell] = np.arange(len(order)) - np.repeat(start, np.diff(np.r_[start, len(order)]))
+        keep = order[rank < per][: self.cfg.n_features]
+        return [kps[i] for i in keep]
 
     # -- geometry ---------------------------------------------------------------------------------
     def match(self, cur: Features, ref: Features) -> tuple[np.ndarray, np.ndarray]:
@@ -189,11 +203,11 @@ class RGBDSlam:
         if cur.tree is None:
             cur.tree = cKDTree(cur.kps)
         lists = cur.tree.query_ball_point(uv, radius)
-        counts = np.fromiter((len(x) for x in lists), int, len(lists))
+        counts = np.fromiter(map(len, lists), int, len(lists))
         if counts.sum() == 0:
             return np.zeros(0, int), np.zeros(0, int)
         pi = np.repeat(np.arange(len(lists)), counts)
-        ci = np.fromiter((c for x in lists for c in x), int, counts.sum())
+        ci = np.fromiter(chain.from_iterable(lists), int, counts.sum())
         d = POPCOUNT[ref.desc[ridx[pi]] ^ cur.desc[ci]].sum(1).astype(np.int32)
         order = np.lexsort((d, pi))
         pi, ci, d = pi[order], ci[order], d[order]
@@ -296,24 +310,56 @@ class RGBDSlam:
 
     def _local_ba(self, key: int) -> None:
         """Local bundle adjustment (:class:`.bundle_adjustment.LocalBundleAdjuster`) of the ``ba_window`` latest
-        keyframes with the ``ba_fixed`` keyframes before them held fixed; the keyframe-to-keyframe edges among them
-        take the refined relative poses, so the pose graph (with and without loops) keeps the refinement."""
+        keyframes with the ``ba_fixed`` keyframes before them held fixed, on a snapshot of their poses and matches.
+        Its result is applied by :meth:`_apply_ba` when the next keyframe is made (or at :meth:`finish`), whether it
+        ran inline or in the worker process (``ba_worker``): the result never depends on timing."""
         c = self.cfg
         keys = [k for k in range(key - c.ba_window - c.ba_fixed + 1, key + 1) if k in self.keyframes]
         if len(keys) < 2:
             return
         fixed = set(keys[: max(1, len(keys) - c.ba_window)])
         lo = keys[0]
-        poses = {k: self.keyframes[k].T_world for k in keys}
+        poses = {k: self.keyframes[k].T_world.copy() for k in keys}
         obs = {k: Observation(self.keyframes[k].feats.kps, self.keyframes[k].feats.pts[:, 2]) for k in keys}
         matches = [m for m in self.kf_matches[-8 * (c.ba_window + c.ba_fixed):] if m[0] >= lo and m[1] >= lo]
-        new = self.ba.optimize(poses, obs, matches, fixed)
+        if c.ba_worker:
+            if self._ba_pool is None:
+                import multiprocessing as mp
+                from concurrent.futures import ProcessPoolExecutor
+
+                self._ba_pool = ProcessPoolExecutor(1, mp_context=mp.get_context("spawn"))
+            result = self._ba_pool.submit(run_local_ba, self.ba_params, poses, obs, matches, fixed)
+        else:
+            result = self.ba.optimize(poses, obs, matches, fixed)
+        self._ba_pending = (keys, fixed, result)
+
+    def _apply_ba(self) -> None:
+        """Apply the pending local BA: its keyframes take the refined poses and the keyframe-to-keyframe edges among
+        them the refined relative poses, so the pose graph (with and without loops) keeps the refinement."""
+        if self._ba_pending is None:
+            return
+        keys, fixed, new = self._ba_pending
+        self._ba_pending = None
+        if not isinstance(new, dict):
+            new = new.result()
         for k in keys:
             self.keyframes[k].T_world = new[k]
             self.graph.poses[k] = new[k].copy()
         for e in self.graph.edges:
             if not e.robust and e.i in new and e.j in new and not (e.i in fixed and e.j in fixed):
                 e.T_ij = inverse(new[e.i]) @ new[e.j]
+
+    def close(self) -> None:
+        """Apply the pending BA and stop the worker process (if any)."""
+        self._apply_ba()
+        if self._ba_pool is not None:
+            self._ba_pool.shutdown()
+            self._ba_pool = None
+
+    def __del__(self):
+        pool = getattr(self, "_ba_pool", None)
+        if pool is not None:
+            pool.shutdown(wait=False, cancel_futures=True)
 
     def _detect_loop(self, key: int, feats: Features) -> tuple[int, int] | None:
         c = self.cfg
@@ -326,6 +372,7 @@ class RGBDSlam:
                 continue
             self.graph.add_edge(cand, key, inverse(r.T_cam_ref), c.loop_sigma_t, c.loop_sigma_r, robust=True)
             self.loops.append((key, cand, r.inliers))
+            self.loop_matches.append((cand, key, r.ref_idx, r.inlier_idx))
             log.info("loop closure: keyframe %d <-> %d (score %.2f, %d inliers)", key, cand, score, r.inliers)
             found = found or (key, cand)
             if sum(1 for a, _, _ in self.loops if a == key) >= c.loop_max_edges:
@@ -402,27 +449,47 @@ class RGBDSlam:
                 or turned > c.kf_rotation_deg):
             self.ref_inliers = None
             prev = self.ref
+            self._apply_ba()  # the previous keyframe's local BA, then this keyframe from its refined reference
+            T_world = self.keyframes[prev].T_world @ T_kf_cam
             key = self._add_keyframe(idx, feats, T_world)
             self.graph.add_edge(prev, key, T_kf_cam, c.odom_sigma_t, c.odom_sigma_r)
             self.kf_matches.append((prev, key, r.ref_idx, r.inlier_idx))
             self._link(key, feats)
-            if self.ba is not None:
-                self._local_ba(key)
-                self.last_T = self.keyframes[key].T_world.copy()
             self.ref = key
             self.frames.append((key, np.eye(4)))
             loop = self._detect_loop(key, feats) if c.loop_closure else None
+            if self.ba is not None:
+                self._local_ba(key)
             T_world = self.keyframes[key].T_world
+            self.last_T = T_world.copy()
             return TrackResult("new_keyframe" if status == "ok" else status, T_world.copy(), r.inliers, key, loop)
         self.frames.append((self.ref, T_kf_cam))
         return TrackResult(status, T_world, r.inliers, self.ref)
 
     def finish(self) -> None:
-        """Final pose-graph optimization over every edge."""
+        """The pending local BA, then the final pose-graph optimization over every edge and, after loop closures,
+        the global bundle adjustment (``global_ba``)."""
+        self.close()
         if len(self.keyframes) > 1:
             self.graph.optimize()
             for k, T in self.graph.poses.items():
                 self.keyframes[k].T_world = T
+            if self.cfg.global_ba and self.loops and self.ba is not None:
+                self.global_ba()
+
+    def global_ba(self) -> None:
+        """ORB-SLAM2's full BA after a loop closure (Mur-Artal and Tardos 2017, Section IV-C): every keyframe and
+        every map point of the tracking, covisibility and loop matches, from the pose graph's solution, with the
+        first keyframe held fixed. The keyframes take the refined poses; the pose graph's edges are left as they
+        are (the trajectory without loop closures does not see the loops through them)."""
+        keys = sorted(self.keyframes)
+        poses = {k: self.keyframes[k].T_world for k in keys}
+        obs = {k: Observation(self.keyframes[k].feats.kps, self.keyframes[k].feats.pts[:, 2]) for k in keys}
+        ba = LocalBundleAdjuster(self.cam, self.cfg.ba_baseline, self.ba_params[2], iterations=self.cfg.global_ba_iterations)
+        new = ba.optimize(poses, obs, self.kf_matches + self.loop_matches, {keys[0]})
+        for k in keys:
+            self.keyframes[k].T_world = new[k]
+            self.graph.poses[k] = new[k].copy()
 
     def trajectory(self) -> tuple[np.ndarray, np.ndarray]:
         """(frame indices (M,), camera poses (M, 4, 4)) of the tracked frames, with the keyframes' current poses."""

@@ -73,7 +73,7 @@ def build_map(seq, cam: CameraIntrinsics, frame_idx: np.ndarray, T_world_cams: n
         _, depth = seq.frame(int(k))
         t0 = time.perf_counter()
         if mode == "band":
-            s = band_scan(depth, cam, T, scan.band_z_min, scan.band_z_max, scan.range_min, scan.range_max, scan.band_stride,
+            s = band_scan(depth, cam, T, scan.band_z_min, scan.band_z_max, scan.range_min, scan.band_range_max, scan.band_stride,
                           cam.width // 2)
         else:
             s = row_scan_world(depth, cam, T, scan.scan_height, scan.range_min, scan.range_max, cam.width // 2)
