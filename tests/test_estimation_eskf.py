@@ -145,3 +145,33 @@ def test_compiled_kernels_equal_the_numpy_reference_on_the_drive():
     np.testing.assert_allclose(a.extra["bias"][:, 1:], b.extra["bias"][:, 1:], rtol=0, atol=1e-9)
     assert np.array_equal(np.isnan(a.extra["nis_gps"]), np.isnan(b.extra["nis_gps"]))
     assert a.rejected == b.rejected and a.rejected["gate"] > 0
+
+
+def test_batched_runs_equal_the_runs_one_at_a_time():
+    """run_eskf on a batch (the compiled log over threads) gives each run the numbers it gets alone (to 1e-9),
+    also where one run has a missing VO frame and another a missing compass reading (rows skipped per run)."""
+    import copy
+
+    from irobotics.estimation import kitti_fusion as kf
+    from irobotics.estimation.config import EkfKittiConfig
+    from irobotics.tasks.ekf import kitti_setup
+
+    env = EkfKittiConfig(drive_slice_s=30, gps_outlier_rate=0.2)
+    seeds = [31, 32, 33]
+    drive, sensors, params, _, _ = kitti_setup(env, seeds)
+    sensors = copy.deepcopy(sensors)
+    sensors.vo.body_v[0, 50:53] = np.nan
+    sensors.heading[1, 80] = np.nan
+    batch = kf.run_eskf(drive, sensors, params)
+    assert batch.rejected["nonfinite"] == 4 and batch.rejected["gate"] > 0
+    gate = 0
+    for i, s in enumerate(seeds):
+        one = copy.deepcopy(kitti_setup(env, [s])[1])
+        one.vo.body_v[0] = sensors.vo.body_v[i]
+        one.heading[0] = sensors.heading[i]
+        tr = kf.run_eskf(drive, one, params)
+        np.testing.assert_allclose(batch.xyz[i, 1:], tr.xyz[0, 1:], rtol=0, atol=1e-9)
+        np.testing.assert_allclose(batch.cov_xy[i, 1:], tr.cov_xy[0, 1:], rtol=0, atol=1e-9)
+        assert np.array_equal(np.isnan(batch.extra["nis_gps"][i]), np.isnan(tr.extra["nis_gps"][0]))
+        gate += tr.rejected["gate"]
+    assert gate == batch.rejected["gate"]

@@ -149,6 +149,9 @@ class EskfParams:
 
 
 def run_eskf(drive: KittiDrive, sensors: Sensors, params: EskfParams = EskfParams(), progress=None) -> Track:
+    """The ESKF on every run of ``sensors``. Compiled (the default), the whole log is one numba call
+    (:func:`irobotics.estimation.eskf_compiled.run_log`, a batch over threads); ``progress`` (a wrapper of the
+    event iterable, e.g. tqdm) is used by the numpy reference loop only."""
     init = initial_state(sensors, params.heading_sigma)
     n = sensors.n
     i0 = np.searchsorted(drive.imu_t, drive.gps_t[START], side="right")
@@ -183,10 +186,22 @@ def run_eskf(drive: KittiDrive, sensors: Sensors, params: EskfParams = EskfParam
     record(START)
     cov_gps = np.diag([pp.gps_sigma_h ** 2, pp.gps_sigma_h ** 2, pp.gps_sigma_v ** 2])
     cov_vo = np.diag([pp.vo_sigma ** 2, pp.nhc_sigma ** 2, pp.nhc_sigma ** 2])
-    j = i0
-    streak = np.zeros(n, dtype=int)  # GPS fixes rejected in a row, per run
-    reacquired = 0
     events = _events(drive, sensors)
+    if pp.compiled:
+        reacquired = _run_eskf_compiled(f, drive, sensors, pp, events, i0, fixes, cov_gps, cov_vo, xyz, Rs, cov, bias, nis_gps)
+    else:
+        reacquired = _run_eskf_loop(f, drive, sensors, pp, events, i0, fixes, cov_gps, cov_vo, record, nis_gps, progress)
+    rej = dict(f.rejected)
+    rej["outside_map"] = int(outside.sum())
+    rej["reacquired"] = reacquired
+    return Track(drive.gps_t, xyz, Rs, cov, rej, {"bias": bias, "nis_gps": nis_gps})
+
+
+def _run_eskf_loop(f, drive, sensors, pp, events, i0, fixes, cov_gps, cov_vo, record, nis_gps, progress) -> int:
+    """run_eskf's event loop with ESKF's numpy methods (the readable reference of eskf_compiled.run_log)."""
+    j = i0
+    streak = np.zeros(f.n, dtype=int)  # GPS fixes rejected in a row, per run
+    reacquired = 0
     for t, kind, k in (progress(events) if progress else events):
         j1 = np.searchsorted(drive.imu_t, t, side="right")
         if j1 > j:
@@ -210,10 +225,46 @@ def run_eskf(drive: KittiDrive, sensors: Sensors, params: EskfParams = EskfParam
                 reacquired += int(reacq.sum())
                 streak = np.where(have, np.where(np.isnan(nis), streak + 1, 0), streak)
             record(k)
-    rej = dict(f.rejected)
-    rej["outside_map"] = int(outside.sum())
-    rej["reacquired"] = reacquired
-    return Track(drive.gps_t, xyz, Rs, cov, rej, {"bias": bias, "nis_gps": nis_gps})
+    return reacquired
+
+
+def _run_eskf_compiled(f, drive, sensors, pp, events, i0, fixes, cov_gps, cov_vo, xyz, Rs, cov, bias, nis_gps) -> int:
+    """run_eskf's event loop in one compiled call, every run in it: eskf_compiled.run_log_parallel (the runs over
+    numba's threads, ``NUMBA_NUM_THREADS`` / ``numba.set_num_threads``) for a batch, run_log for one run."""
+    import numba
+
+    from irobotics.estimation import eskf_compiled as C
+
+    ev_t = np.array([e[0] for e in events])
+    ev_kind = np.array([e[1] for e in events], dtype=np.int64)
+    ev_idx = np.array([e[2] for e in events], dtype=np.int64)
+    ev_j1 = np.searchsorted(drive.imu_t, ev_t, side="right").astype(np.int64)
+    # the lateral VO variance of each frame (the largest yaw rate over the runs, as the reference loop)
+    lat_var = pp.nhc_sigma ** 2 + (np.abs(np.atleast_2d(sensors.yaw_rate)).max(0) * pp.lever_sigma) ** 2
+    use_heading = pp.heading_sigma is not None
+    heading_var = pp.heading_sigma ** 2 if use_heading else 1.0
+
+    def thr(gate, m):
+        return np.inf if gate is None else chi2_gate(gate, m)
+
+    if f._q123 is None:
+        f._Qd(0.0)
+    f._own()
+    acc = drive.acc if drive.acc.ndim == 3 else drive.acc[None]
+    gyro = drive.gyro if drive.gyro.ndim == 3 else drive.gyro[None]
+    counts = np.zeros((f.n, 3), dtype=np.int64)
+    kernel = C.run_log_parallel if f.n > 1 and numba.get_num_threads() > 1 else C.run_log
+    kernel(f.p, f.v, f.R, f.ba, f.bg, f.P, f.scale, f.gb, f.cb, np.ascontiguousarray(acc, dtype=float),
+              np.ascontiguousarray(gyro, dtype=float), np.ascontiguousarray(drive.imu_dt, dtype=float), int(i0), ev_j1,
+              ev_kind, ev_idx, f.g, *f._q123, float(pp.noise.gyro_scale), np.ascontiguousarray(sensors.vo.body_v, dtype=float),
+              np.ascontiguousarray(np.broadcast_to(sensors.heading, sensors.vo.body_v.shape[:2]), dtype=float), lat_var,
+              np.ascontiguousarray(cov_vo), float(heading_var), use_heading, thr(pp.vo_gate, 4), thr(pp.vo_gate, 3),
+              thr(pp.vo_gate, 1), np.ascontiguousarray(fixes, dtype=float), np.ascontiguousarray(cov_gps), thr(pp.gps_gate, 3),
+              int(pp.gps_reacquire), -1 if f.SC is None else int(f.SC), -1 if f.GB is None else int(f.GB[0]),
+              -1 if f.CB is None else int(f.CB), xyz, Rs, cov, bias, nis_gps, counts)
+    f.rejected["gate"] += int(counts[:, 0].sum())
+    f.rejected["nonfinite"] += int(counts[:, 1].sum())
+    return int(counts[:, 2].sum())
 
 
 @dataclass(frozen=True)
