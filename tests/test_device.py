@@ -171,7 +171,7 @@ def test_the_rl_trainers_train_on_the_resolved_device(name, tmp_path, on_meta):
 
 # -- device=auto trains (on the CPU here); what is saved loads on the CPU ----------------------------
 @pytest.mark.slow
-@pytest.mark.parametrize("name", ["chitchat", "style_evaluators", "style_transfer", "vqg", "fss_cnn_terrain"])
+@pytest.mark.parametrize("name", ["chitchat", "vqg", "fss_cnn_terrain"])  # (the style-transfer system tests train on the CPU)
 def test_device_auto_trains_a_tiny_run_whose_checkpoint_loads_on_the_cpu(name, tmp_path):
     import irobotics
 
@@ -179,11 +179,10 @@ def test_device_auto_trains_a_tiny_run_whose_checkpoint_loads_on_the_cpu(name, t
     run = Run(tmp_path / "run", {}, tensorboard=False)
     metrics = get_task(cfg.task).train(cfg, run)
     assert metrics
-    saved = [run.dir / "judge", run.dir / "lm"] if name == "style_evaluators" else [run.checkpoint_dir]
-    for path in saved:
-        obj = irobotics.load_checkpoint(path)
-        nets = [m for m in vars(obj).values() if isinstance(m, torch.nn.Module)]
-        assert all(p.device.type == "cpu" for m in nets for p in m.parameters())
+    obj = irobotics.load_checkpoint(run.checkpoint_dir)
+    nets = [m for m in vars(obj).values() if isinstance(m, torch.nn.Module)]
+    assert all(p.device.type == "cpu" for m in nets for p in m.parameters())
+    assert nets or obj.device.type == "cpu"  # the FSS-CNN: its cells, no torch module
 
 
 def test_random_state_of_a_gpu_run_resumes_on_the_cpu(tmp_path):
