@@ -63,6 +63,7 @@ def _checkpoint_config(cfg: RunConfig) -> dict:
 # -- train -------------------------------------------------------------------------------------
 def train(cfg: RunConfig, run: Run) -> dict:
     _check(cfg)
+    device = str(resolve_device(cfg.device))  # device=cuda without CUDA fails here, before the caches are built
     env_cfg = cfg.env
     utterances = utterance_pool(env_cfg.utterance_split)
     cache_path = run.dir / CACHE_FILE
@@ -78,7 +79,7 @@ def train(cfg: RunConfig, run: Run) -> dict:
     init = None
     if cfg.agent.init_from:
         init = read_checkpoint(repo_path(cfg.agent.init_from)).tensors
-    trainer = SocialDQNTrainer(env_cfg, cfg.agent, cfg.seed, cache, utterances, init_from=init, device=str(resolve_device(cfg.device)))
+    trainer = SocialDQNTrainer(env_cfg, cfg.agent, cfg.seed, cache, utterances, init_from=init, device=device)
     if cfg.resume:
         state = run.load_train_state()
         if state is None:
