@@ -7,7 +7,9 @@ seed, one thread (target <= 2 s). (b) The paper's EKF against FilterPy's ``Exten
 model, noise and event sequence; its predict_x overridden with eq. (2)-(7)) on the same data, one seed; the
 estimates are checked equal (target: ours >= 5x faster). (c) ``--mc-runs`` Monte Carlo seeds through the ESKF
 batched in one call against the same seeds one after the other, on the first ``--mc-slice`` seconds of the drive
-(target >= 20x). Times are the best of ``--repeats``, wall clock and the process's CPU time (the second is the
+(target >= 20x). Both are compiled end to end (``eskf_compiled.run_log``: no Python per IMU block or measurement);
+the batch runs over numba's threads (``mc_threads``; also timed on one thread), a single run serially; the batched
+positions are checked equal to the single runs'. Times are the best of ``--repeats``, wall clock and the process's CPU time (the second is the
 one-core figure when other jobs share the machine), steady state: the numba kernels of both filters
 (``irobotics/estimation/*_compiled.py``, ``cache=True``) are compiled before the timing. (d) How long the first
 compile takes: a fresh process with an empty numba cache (``NUMBA_CACHE_DIR``) runs both filters on a 20 s slice
@@ -30,6 +32,7 @@ import sys
 import tempfile
 import time
 
+import numba
 import numpy as np
 from _common import write_result  # benchmarks/ is on sys.path when a script runs
 
@@ -153,12 +156,17 @@ def main() -> None:
     env_mc = EkfKittiConfig(drive_slice_s=args.mc_slice)
     seeds = list(range(1000000, 1000000 + args.mc_runs))
     d_mc, s_mc, e_mc, _, _ = kitti_setup(env_mc, seeds)
+    threads = numba.get_num_threads()
+    batch = kf.run_eskf(d_mc, s_mc, e_mc)
     t_batched = best(lambda: kf.run_eskf(d_mc, s_mc, e_mc), args.repeats, "batched")
+    numba.set_num_threads(1)
+    t_batched_1 = best(lambda: kf.run_eskf(d_mc, s_mc, e_mc), args.repeats, "batched_one_thread")
+    numba.set_num_threads(threads)
     singles = [kitti_setup(env_mc, [s])[1] for s in seeds]
     t0, c0 = time.perf_counter(), time.process_time()
-    for s1 in singles:
-        kf.run_eskf(d_mc, s1, e_mc)
+    seq = [kf.run_eskf(d_mc, s1, e_mc) for s1 in singles]
     t_seq, CPU["sequential"] = time.perf_counter() - t0, time.process_time() - c0
+    mc_diff = max(float(np.nanmax(np.abs(batch.xyz[i, kf.START:] - tr.xyz[0, kf.START:]))) for i, tr in enumerate(seq))
     compiled = compile_times()
     result = {
         "machine": {"python": platform.python_version(), "processor": platform.processor() or platform.machine(),
@@ -166,15 +174,20 @@ def main() -> None:
         "eskf_whole_log_s": t_eskf, "eskf_target_s": 2.0, "eskf_met": t_eskf <= 2.0,
         "paper_ekf_s": t_paper, "filterpy_ekf_s": t_fp, "paper_over_filterpy_speedup": t_fp / t_paper, "speedup_target": 5.0,
         "paper_ekf_met": t_fp / t_paper >= 5.0, "paper_vs_filterpy_max_position_diff_m": diff,
-        "mc_runs": args.mc_runs, "mc_slice_s": args.mc_slice, "mc_batched_s": t_batched, "mc_sequential_s": t_seq,
-        "mc_speedup": t_seq / t_batched, "mc_target": 20.0, "mc_met": t_seq / t_batched >= 20.0,
+        "mc_runs": args.mc_runs, "mc_slice_s": args.mc_slice, "mc_threads": threads, "mc_batched_s": t_batched,
+        "mc_batched_one_thread_s": t_batched_1, "mc_sequential_s": t_seq, "mc_batched_vs_sequential_max_diff_m": mc_diff,
+        "mc_speedup": t_seq / t_batched, "mc_speedup_one_thread": t_seq / t_batched_1, "mc_target": 20.0,
+        "mc_met": t_seq / t_batched >= 20.0,
         "cpu_s": dict(CPU), "eskf_cpu_met": CPU["eskf"] <= 2.0,
         "paper_over_filterpy_cpu_speedup": CPU["filterpy"] / CPU["paper"], "mc_cpu_speedup": CPU["sequential"] / CPU["batched"],
+        "mc_cpu_speedup_one_thread": CPU["sequential"] / CPU["batched_one_thread"],
+        "mc_cpu_met": CPU["sequential"] / CPU["batched"] >= 20.0,
         "numba_compile": compiled,
     }
     print(f"ESKF whole log: {t_eskf:.2f} s (target <= 2 s); paper EKF {t_paper:.2f} s vs FilterPy {t_fp:.2f} s: "
-          f"{t_fp / t_paper:.1f}x (>= 5x; max difference {diff:.2e} m); {args.mc_runs} MC runs batched {t_batched:.2f} s vs "
-          f"sequential {t_seq:.2f} s: {t_seq / t_batched:.1f}x (>= 20x); load {os.getloadavg()[0]:.1f}; CPU seconds "
+          f"{t_fp / t_paper:.1f}x (>= 5x; max difference {diff:.2e} m); {args.mc_runs} MC runs batched {t_batched:.2f} s "
+          f"({threads} threads; {t_batched_1:.2f} s on one) vs sequential {t_seq:.2f} s: {t_seq / t_batched:.1f}x (>= 20x; "
+          f"max difference {mc_diff:.1e} m); load {os.getloadavg()[0]:.1f}; CPU seconds "
           + ", ".join(f"{k} {v:.2f}" for k, v in CPU.items()))
     for label, res in compiled.items():
         print(f"numba, {label}: first call costs " + ", ".join(
