@@ -18,7 +18,9 @@ SHORT_SURF = dict(press_time=1.2, settle_time=0.1, period=0.3, laps=1, tare_time
                                                   (ArmSurfaceTrackingEnv, ArmSurfaceConfig, SHORT_SURF)])
 @pytest.mark.parametrize("base", ["paper", "analytic_best"])
 def test_batch_equals_n_single_envs_step_for_step(env_cls, cfg_cls, kw, base):
-    cfg = cfg_cls(base=base, observe_controller=True, reward_mode="tracking", reward_effort=0.01, **kw)
+    # paper: the residual on x_d; analytic_best: on the impedance force reference, low-passed, with in-plane authority
+    res = {} if base == "paper" else dict(residual_on="force_ref", residual_force_N=3.0, residual_force_xy_N=0.5, residual_tau=0.05)
+    cfg = cfg_cls(base=base, observe_controller=True, reward_mode="tracking", reward_effort=0.01, **kw, **res)
     conds = mismatch.conditions_from_seeds(cfg, range(3))
     batch = ArmBatch(cfg, 3)
     ob = batch.reset(conds)
@@ -120,7 +122,8 @@ def test_batch_rejects_bad_actions_and_conditions():
 
 
 @pytest.mark.parametrize("field, value", [("base", "pid"), ("fl_ki", -1.0), ("mm_stiffness", [5.0, 1.0]), ("mm_offset_mm", 9.0),
-                                          ("reward_mode", "x"), ("fl_tangential", 2.0)])
+                                          ("reward_mode", "x"), ("fl_tangential", 2.0), ("residual_on", "x_r"),
+                                          ("residual_force_N", -1.0), ("residual_tau", -0.1)])
 def test_bad_contact_config_names_the_field(field, value):
     with pytest.raises(ConfigError, match=f"env.{field}"):
         ArmForceConfig(**{field: value})
@@ -151,6 +154,7 @@ def test_mismatch_envs_pass_the_checkers(env_cls, kw):
     check_env(env, skip_render_check=True)
     sb3_check_env(env, warn=True)
     assert env.observation_space.shape == (26,)
+    assert env_cls(observe_controller=True, residual_on="force_ref", **kw).observation_space.shape == (33,)
     env.reset(seed=5)
     c1 = env.condition
     env.reset(seed=5)

@@ -1,4 +1,5 @@
-"""The RA605 learned residual: zero residual = analytic_best exactly, bounds, checkpoint round trip, bad input."""
+"""The RA605 learned residual: zero residual = analytic_best exactly (on x_d and on the force reference), bounds,
+checkpoint round trip, bad input."""
 
 from dataclasses import asdict, replace
 
@@ -14,34 +15,40 @@ from irobotics.envs.arm.rollout import rollout
 
 CFG = ArmForceConfig(base="analytic_best", observe_controller=True, reward_mode="tracking", press_time=0.8, hold_before=0.5,
                      hold_after=0.4, steady_window=0.4, action_scale=0.0005)
+# the published interface: a low-passed force on the impedance force reference
+CFG_F = replace(CFG, residual_on="force_ref", residual_force_N=3.0, residual_force_xy_N=0.5, residual_tau=0.2)
+OBS = ArmBatch.obs_dim_of(CFG)
 
 
-def _policy(zero: bool, seed: int = 0) -> ArmResidualPolicy:
+def _policy(zero: bool, seed: int = 0, cfg=CFG) -> ArmResidualPolicy:
     torch.manual_seed(seed)
-    actor = build_arm_actor([16, 16], ArmBatch.obs_dim_of(CFG))
+    actor = build_arm_actor([16, 16], ArmBatch.obs_dim_of(cfg))
     if zero:  # mean head at zero: the deterministic action tanh(0) = 0
         with torch.no_grad():
             actor.mu.weight.zero_()
             actor.mu.bias.zero_()
-    return ArmResidualPolicy(actor, "residual", {"agent": {"net_arch": [16, 16]}, "env": asdict(CFG), "obs_dim": 26})
+    return ArmResidualPolicy(actor, "residual", {"agent": {"net_arch": [16, 16]}, "env": asdict(cfg), "obs_dim": ArmBatch.obs_dim_of(cfg)})
 
 
-def _save(tmp_path, pol):
+def _save(tmp_path, pol, cfg=CFG):
     from irobotics.checkpoint import save_checkpoint
 
-    config = {"experiment": "t", "seed": 0, "env": asdict(CFG), "agent": {"net_arch": [16, 16]}, "obs_dim": 26}
+    config = {"experiment": "t", "seed": 0, "env": asdict(cfg), "agent": {"net_arch": [16, 16]}, "obs_dim": ArmBatch.obs_dim_of(cfg)}
     return save_checkpoint(tmp_path / "ck", pol.state_dict("residual"), config, kind=KIND, experiment="t", step=1)
 
 
-def test_zero_residual_reproduces_analytic_best_exactly(tmp_path):
+@pytest.mark.parametrize("cfg", [CFG, CFG_F], ids=["x_d", "force_ref"])
+def test_zero_residual_reproduces_analytic_best_exactly(tmp_path, cfg):
     import irobotics
 
-    pol = irobotics.load_checkpoint(_save(tmp_path, _policy(zero=True)))
-    conds = mismatch.conditions_from_seeds(CFG, range(2))
-    a = rollout(CFG, conds, policy=None, record=True)
-    b = rollout(CFG, conds, policy=pol.act, record=True)
+    pol = irobotics.load_checkpoint(_save(tmp_path, _policy(zero=True, cfg=cfg), cfg))
+    conds = mismatch.conditions_from_seeds(cfg, range(2))
+    a = rollout(replace(cfg, residual_on="x_d"), conds, policy=None, record=True)  # analytic_best without any residual
+    b = rollout(cfg, conds, policy=pol.act, record=True)
     np.testing.assert_array_equal(a["force"], b["force"])
     assert a["force"].max() > 1.0  # contact was made
+    c = rollout(cfg, conds, policy=_policy(zero=False, seed=1, cfg=cfg).act, record=True)
+    assert np.abs(c["force"] - a["force"]).max() > 0.01  # a non-zero residual does act
 
 
 def test_residual_moves_x_d_by_exactly_its_bound():
@@ -51,8 +58,28 @@ def test_residual_moves_x_d_by_exactly_its_bound():
         b = ArmBatch(CFG, 1)
         b.reset(conds)
         x_r, s, _ = b._ref(b.t)
-        outs.append(b._tick(x_r, s, a * CFG.action_scale).copy())
+        outs.append(b._tick(x_r, s, a).copy())
     np.testing.assert_allclose(outs[1] - outs[0], CFG.action_scale, atol=1e-15)
+
+
+def test_force_residual_is_bounded_low_passed_and_reaches_its_bound():
+    b = ArmBatch(CFG_F, 1)
+    b.reset(mismatch.conditions_from_seeds(CFG_F, [0]))
+    alpha = 1.0 - np.exp(-CFG_F.dt / CFG_F.residual_tau)
+    for k in range(1, 2001):
+        off_x, off_f = b.layer.residual(np.ones((1, 3)))
+        if k in (1, 200):  # first-order low pass: 1 - (1 - alpha)^k of the bound
+            np.testing.assert_allclose(off_f[0], (1 - (1 - alpha) ** k) * np.array([0.5, 0.5, 3.0]), rtol=1e-12)
+    np.testing.assert_array_equal(off_x, 0.0)  # nothing on x_d
+    np.testing.assert_allclose(off_f[0], [0.5, 0.5, 3.0], rtol=1e-4)  # 10 time constants: at the bound, never beyond
+    assert np.all(off_f[0] <= [0.5, 0.5, 3.0])
+    # the normal residual presses harder: +z raises the contact force (two arms on one condition, residual 0 and +1)
+    cfg = replace(CFG_F, press_time=3.0, hold_after=3.0, steady_window=1.0)  # long enough to settle in contact
+    cond = mismatch.conditions_from_seeds(cfg, [0])[0]
+    r = rollout(cfg, [cond, cond], policy=lambda o: np.array([[0.0, 0.0, 0.0], [0.0, 0.0, 1.0]]), record=True)
+    late = r["t"] > r["t"][-1] - 1.0
+    assert r["force"][late, 0].mean() > 5.0  # in contact
+    assert r["force"][late, 1].mean() > r["force"][late, 0].mean() + 1.0
 
 
 def test_checkpoint_round_trip_and_bad_observations(tmp_path):
@@ -61,12 +88,12 @@ def test_checkpoint_round_trip_and_bad_observations(tmp_path):
     pol = _policy(zero=False, seed=3)
     loaded = irobotics.load_checkpoint(_save(tmp_path, pol))
     assert isinstance(loaded, ArmResidualPolicy) and loaded.kind == KIND
-    obs = np.random.default_rng(0).normal(size=(5, 26)).astype(np.float32)
+    obs = np.random.default_rng(0).normal(size=(5, OBS)).astype(np.float32)
     np.testing.assert_array_equal(pol.act(obs), loaded.act(obs))
     out = loaded.act(obs * 100)
     assert np.all(np.abs(out) <= 1.0)
     assert loaded.act(obs[0]).shape == (3,)
-    for bad, match in [(np.zeros(20), "shape"), (np.full(26, np.nan), "NaN")]:
+    for bad, match in [(np.zeros(20), "shape"), (np.full(OBS, np.nan), "NaN")]:
         with pytest.raises(ValueError, match=match):
             loaded.act(bad)
 
@@ -77,7 +104,7 @@ def test_checkpoint_without_weights_is_refused(tmp_path):
     from irobotics.errors import CheckpointError
 
     path = save_checkpoint(tmp_path / "ck", {"other.w": torch.zeros(2)}, {"agent": {"net_arch": [16, 16]}, "env": asdict(CFG),
-                                                                          "obs_dim": 26}, kind=KIND, experiment="t", step=1)
+                                                                          "obs_dim": OBS}, kind=KIND, experiment="t", step=1)
     with pytest.raises((CheckpointError, ValueError), match="residual"):
         irobotics.load_checkpoint(path)
 
@@ -115,7 +142,7 @@ def test_tiny_training_improves_on_its_untrained_start(one_torch_thread):
         return float(rollout(env, [cond, cond], policy=pol.act)["force_rmse_N"].mean())
 
     torch.manual_seed(0)
-    untrained = ArmResidualPolicy(build_arm_actor([32, 32], 26), "residual")
+    untrained = ArmResidualPolicy(build_arm_actor([32, 32], OBS), "residual")
     pol, summary = train_sac_arm(env, agent, seed=0, progress=False)
     assert summary["timesteps"] >= 3000
     before, after = score(untrained), score(pol)

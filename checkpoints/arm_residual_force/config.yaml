@@ -14,7 +14,7 @@ env:
   compliance: 0.0
   K_p: 0.75
   K_i: 0.01
-  action_scale: 0.0005
+  action_scale: 0.002
   base: analytic_best
   fl_kp: 1.0
   fl_ki: 0.6
@@ -48,9 +48,14 @@ env:
   - 0.5
   - 2.0
   observe_controller: true
+  residual_on: force_ref
+  residual_force_N: 3.0
+  residual_force_xy_N: 0.0
+  residual_tau: 0.2
   reward_mode: tracking
   reward_force_N: 1.0
   reward_effort: 0.01
+  reward_press_weight: 0.05
   name: arm_force
   target_force: 19.61
   cell_position:
@@ -67,21 +72,23 @@ env:
 agent:
   name: sac_residual
   total_timesteps: 3000000
-  num_envs: 64
+  num_envs: 32
   lr: 0.0003
   buffer_size: 500000
   learning_starts: 20000
   batch_size: 256
-  gamma: 0.98
+  gamma: 0.99
   tau: 0.01
   train_freq: 1
-  gradient_steps: 1
+  gradient_steps: 8
   ent_coef: auto_0.01
-  target_entropy: -3.0
+  target_entropy: -6.0
   net_arch:
   - 128
   - 128
   train_rl_only: false
-  time_limit_min: 22.0
+  time_limit_min: 15.0
   save_every: 256000
-obs_dim: 26
+  ensemble_reward_relative: []
+  ensemble_timesteps: []
+obs_dim: 33

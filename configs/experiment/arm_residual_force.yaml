@@ -1,7 +1,8 @@
 # @package _global_
 # RA605 force regulation on a load cell (Section VIII-A) under contact the controller does not know (irobotics/envs/arm/mismatch.py): the
 # paper's PI kinematic impedance controller, analytic_best (tare + stiffness RLS + PID force loop on the set-point,
-# gains from benchmarks/arm_analytic_grid.py on dev seeds) and an SB3 SAC residual on x_d on top of analytic_best.
+# gains from benchmarks/arm_analytic_grid.py on dev seeds) and an SB3 SAC residual on the impedance force reference on top
+# of analytic_best.
 defaults:
   - override /env: arm_force
   - override /agent: sac_residual_arm
@@ -14,13 +15,25 @@ env:
   observe_controller: true
   reward_mode: tracking
   reward_effort: 0.01
-  action_scale: 0.0005  # 0.5 mm per axis: at 20 kN/m that is 10 N, at 1 kN/m 0.5 N
+  reward_press_weight: 0.05  # the press's force errors (contact onset under unknown offset and stiffness) would drown the window's
+  # the residual adds up to 3 N along the normal to the force the impedance filter sees (at steady state the contact
+  # force moves by 0.91-0.995 of it over 1-20 kN/m), low-passed over 0.2 s; no in-plane authority
+  residual_on: force_ref
+  residual_force_N: 3.0
+  residual_force_xy_N: 0.0
+  residual_tau: 0.2
   # analytic_best: the best of 60 candidates on dev seeds 500,000-500,007 (benchmarks/arm_analytic_grid.py --scenario force;
   # results/arm_analytic_grid_force.json): mean force RMSE 0.703 N on the dev conditions
   fl_kp: 1.0
   fl_ki: 0.6
   fl_kd: 0.0
   fl_adapt: false
+agent:
+  gamma: 0.99  # 1 s horizon: the impedance answers a force-reference change within about a second
+  gradient_steps: 8  # the sim is the cost: 8 updates per 32-arm step
+  target_entropy: -6.0  # exploration noise of a few hundredths of the bound per axis once learning starts
+  time_limit_min: 15.0
+  num_envs: 32
 eval:
   checkpoint_kind: arm_residual
   episodes: 16

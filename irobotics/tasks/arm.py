@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import logging
 import time
-from dataclasses import asdict, replace
+from dataclasses import asdict, fields, replace
 
 import numpy as np
 
@@ -31,7 +31,8 @@ RESIDUAL_KIND = "arm_residual"
 CONTROLLERS = ("paper", "analytic_best", "residual")
 # env fields that define the residual's observation and what its action adds to (checked against the checkpoint)
 INTERFACE_FIELDS = ("base", "observe_controller", "action_scale", "decimation", "fl_kp", "fl_ki", "fl_kd", "fl_adapt",
-                    "fl_forget", "fl_tare", "fl_tangential", "fl_deriv_tau", "tare_time", "target_force")
+                    "fl_forget", "fl_tare", "fl_tangential", "fl_deriv_tau", "tare_time", "target_force", "residual_on",
+                    "residual_force_N", "residual_force_xy_N", "residual_tau")
 
 
 def _is_residual(cfg: RunConfig) -> bool:
@@ -279,8 +280,9 @@ def _load_residual(cfg: RunConfig, checkpoint):
     if pol.kind != RESIDUAL_KIND:
         raise CheckpointError(f"{path}: a {pol.kind} checkpoint, this experiment evaluates {RESIDUAL_KIND}")
     trained = pol.config.get("env") or {}
-    differ = [f"env.{k}={trained.get(k)!r} in training, {getattr(cfg.env, k)!r} here" for k in INTERFACE_FIELDS
-              if trained.get(k) != getattr(cfg.env, k)]
+    defaults = {f.name: f.default for f in fields(type(cfg.env))}  # a field newer than the checkpoint: its default
+    differ = [f"env.{k}={trained.get(k, defaults.get(k))!r} in training, {getattr(cfg.env, k)!r} here" for k in INTERFACE_FIELDS
+              if trained.get(k, defaults.get(k)) != getattr(cfg.env, k)]
     if trained.get("name") != cfg.env.name:
         differ.insert(0, f"env {trained.get('name')!r} in training, {cfg.env.name!r} here")
     if differ:
@@ -386,7 +388,9 @@ def _residual_report(cfg, m, runs, conds, hardest, rows, source, training, surfa
          f"* analytic_best: plus F/T tare in free air, RLS stiffness / surface estimate (adapt={e.fl_adapt}, forgetting "
          f"{e.fl_forget} s) and a PID force loop on the impedance set-point (k_p={e.fl_kp}, k_i={e.fl_ki} /s, k_d={e.fl_kd} s, "
          f"in-plane impedance factor {e.fl_tangential}); gains from the dev-seed grid of `benchmarks/arm_analytic_grid.py`.",
-         f"* residual: analytic_best plus the SAC residual on x_d (|offset| <= {e.action_scale * 1e3:.2g} mm per axis).", ""]
+         (f"* residual: analytic_best plus the SAC residual on the force the impedance filter sees (<= {e.residual_force_N:.2g} N "
+          f"normal, {e.residual_force_xy_N:.2g} N in-plane, low-passed over {e.residual_tau:.2g} s)." if e.residual_on == "force_ref" else
+          f"* residual: analytic_best plus the SAC residual on x_d (|offset| <= {e.action_scale * 1e3:.2g} mm per axis)."), ""]
     hdr = (["controller", "force RMSE (N)", "worst-condition RMSE (N)", "peak force (N)", "mean peak (N)"]
            + (["position RMSE (mm)"] if surface else []) + ["IK failures"])
     tab = [[n, m[f"force_rmse_N.{n}"], m[f"force_rmse_worst_N.{n}"], m[f"peak_force_N.{n}"], m[f"peak_force_mean_N.{n}"]]

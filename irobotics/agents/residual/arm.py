@@ -3,14 +3,16 @@
 Paper: Tsai et al., iRobotics 2(3), 2019, Sections V and VIII (the PI kinematic impedance controller the
 residual rides on, here wrapped by the analytic_best force loop of :mod:`irobotics.control.arm.force_loop`).
 
-The policy sees the env's observation with the controller's internals (``env.observe_controller``: 26 values)
-and outputs an offset of the impedance output x_d (``env.action_scale`` metres per unit, in [-1, 1]); a zero
-action is the analytic controller exactly. :func:`train_sac_arm` trains it with SB3 SAC over
+The policy sees the env's observation with the controller's internals (``env.observe_controller``: 26 values, 33
+with ``env.residual_on=force_ref``) and outputs, in [-1, 1], an offset of the impedance output x_d
+(``env.action_scale`` metres per unit) or, with ``env.residual_on=force_ref``, a force added to the force the
+impedance filter sees (``env.residual_force_N`` normal / ``env.residual_force_xy_N`` in-plane per unit, low-passed
+over ``env.residual_tau``); a zero action is the analytic controller exactly. :func:`train_sac_arm` trains it with SB3 SAC over
 :func:`irobotics.envs.arm.batch.make_vec_env` (every arm draws a new mismatch condition per episode from the run
 seed's generator), resumable through :func:`irobotics.agents.common.sb3.learn_resumable`.
 
 A checkpoint of kind ``arm_residual`` holds ``residual.*`` (the SAC actor); ``irobotics.load_checkpoint`` returns an
-:class:`ArmResidualPolicy`: ``act(obs (26,) or (N, 26)) -> action (3,) or (N, 3)`` in [-1, 1] (the mean action).
+:class:`ArmResidualPolicy`: ``act(obs (D,) or (N, D)) -> action (3,) or (N, 3)`` in [-1, 1] (the mean action).
 """
 
 from __future__ import annotations

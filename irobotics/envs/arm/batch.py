@@ -24,7 +24,7 @@ import numpy as np
 from irobotics.control.arm import HOME, PIDGains, PIImpedanceController, joint_inertia
 from irobotics.envs.arm import mismatch
 from irobotics.envs.arm.config import ArmForceConfig, ArmSurfaceConfig
-from irobotics.envs.arm.contact import N_EXTRA_OBS, ContactLayer
+from irobotics.envs.arm.contact import ContactLayer, n_extra_obs
 from irobotics.envs.arm.envs import OBS_DIM, min_jerk
 from irobotics.envs.conventions import check_step
 from irobotics.robots import ra605
@@ -62,7 +62,7 @@ class ArmBatch:
                                     compliance=None if c.compliance == 0 else c.compliance, dt=c.dt)
         self.Ad, self.Bd, self.c_f = imp.filter.Ad, imp.filter.Bd, imp.filter.c_f
         self.steps_per_episode = int(round(c.duration / (c.dt * c.decimation)))
-        self.obs_dim = OBS_DIM + (N_EXTRA_OBS if c.observe_controller else 0)
+        self.obs_dim = OBS_DIM + (n_extra_obs(c) if c.observe_controller else 0)
         self.action_dim = 3
         if self.force:
             self.contact_z = c.cell_position[2]
@@ -85,7 +85,7 @@ class ArmBatch:
 
     @staticmethod
     def obs_dim_of(config) -> int:
-        return OBS_DIM + (N_EXTRA_OBS if config.observe_controller else 0)
+        return OBS_DIM + (n_extra_obs(config) if config.observe_controller else 0)
 
     # -- reference -----------------------------------------------------------------------------
     def _ref(self, t: float):
@@ -164,7 +164,8 @@ class ArmBatch:
             raise ValueError("actions: outside the action space [-1, 1]")
         return a
 
-    def _tick(self, x_r, s, residual):
+    def _tick(self, x_r, s, a):
+        """One 1 kHz control period with the residual action ``a`` (n, 3) in [-1, 1] (see ContactLayer.residual)."""
         c, P, g = self.config, self.params, self.gains
         q, qd = self._state()
         T, grav = flange_and_gravity(q, P)
@@ -173,13 +174,15 @@ class ArmBatch:
         f_s = np.array([d.sensordata[self._ft:self._ft + 3] for d in self.datas])
         f_e = self.layer.sense(self._k, R, f_s)
         xr, f_imp = self.layer.setpoint(self.t, np.broadcast_to(x_r, (self.n, 3)), s, f_e, x)
+        off_x, off_f = self.layer.residual(a)
+        f_imp = f_imp + off_f
         self._k += 1
         # impedance filter F(D) (eq. 24) and the PI loop (eqs. 25-26)
         self.imp_state = np.einsum("ij,jnk->ink", self.Ad, self.imp_state) + self.Bd[:, None, None] * f_imp[None]
         y = self.imp_state[0]
         self.xi = xr - x - y
         self.xi_int = self.xi_int + self.xi * c.dt
-        x_d = xr - y + c.K_p * self.xi + c.K_i * self.xi_int + residual
+        x_d = xr - y + c.K_p * self.xi + c.K_i * self.xi_int + off_x
         # IK (eq. 27), branch closest to the previous command
         Td = np.zeros((self.n, 4, 4))
         Td[:, :3, :3] = _R_DOWN
@@ -211,10 +214,9 @@ class ArmBatch:
         check_step(self._over, "ArmBatch")
         a = self.check_actions(actions)
         c = self.config
-        residual = a * c.action_scale
         for _ in range(c.decimation):
             x_r, s, _ = self._ref(self.t)
-            x_d = self._tick(x_r, s, residual)
+            x_d = self._tick(x_r, s, a)
             self.t += c.dt
         self.step_count += 1
         q, qd = self._state()
@@ -237,6 +239,8 @@ class ArmBatch:
             e_xy = np.linalg.norm((x - x_r)[:, :2], axis=1)
             reward = -(e_xy / 1e-3 + np.abs(f - fd) / fd) if not tracking else reward - (e_xy / 1e-3) ** 2 * float(circling)
             info = {"surface_N": f, "xy_error_m": e_xy}
+        if tracking:
+            reward = reward * self.layer.reward_weight(self.t)
         obs = self._obs(q, qd, x - x_r, f_e, f / fd, x_d, x)
         self._over = self.step_count >= self.steps_per_episode
         return obs, reward.astype(float), self._over, info

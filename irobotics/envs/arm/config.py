@@ -78,14 +78,25 @@ class ContactCommon(ArmCommon):
     mm_ft_bias_N: float = 1.0
     mm_ft_noise_N: list[float] = field(default_factory=lambda: [0.0, 0.3])
     mm_joint_friction: list[float] = field(default_factory=lambda: [0.5, 2.0])
-    # residual interface: observe_controller adds 6 values to the observation (tared force error / f_d, its
-    # filtered derivative x 0.1 s / f_d, log(K_hat / K_nom), the force-loop correction (mm), x_d - x along z (mm),
-    # the reference force / f_d); reward "tracking": -((f - f_ref) / reward_force_N)^2 - effort |a|^2 (f the true
+    # residual interface: observe_controller adds 6 values to the observation for residual_on=x_d (tared force
+    # error / f_d, its filtered derivative x 0.1 s / f_d, log(K_hat / K_nom) of the loop (0 without adaptation), the
+    # force-loop correction (mm), x_d - x along z (mm), the reference force / f_d) and 13 for residual_on=force_ref
+    # (the same with log(K_rls / K_nom) of the RLS stiffness estimate whether or not the loop adapts, then the RLS surface
+    # height offset (mm), the force error low-passed over 0.1 s / f_d, the loop's force-error integral / (f_d 1 s),
+    # the press progress, and the low-passed residual action (3)); reward "tracking": -((f - f_ref) / reward_force_N)^2 - effort |a|^2 (f the true
     # force; surface: also -(in-plane error / 1 mm)^2 on the circle)
     observe_controller: bool = False
+    # where the residual acts: x_d (an offset of the impedance output, action_scale m per unit) or force_ref (a force
+    # added to the force the impedance filter F(D) sees, residual_force_N along the normal z and residual_force_xy_N
+    # in the plane per unit; +z presses harder); residual_tau: first-order low pass (s) of the action (0: none)
+    residual_on: str = "x_d"
+    residual_force_N: float = 3.0
+    residual_force_xy_N: float = 0.0
+    residual_tau: float = 0.0
     reward_mode: str = "paper"  # paper | tracking
     reward_force_N: float = 1.0
     reward_effort: float = 0.0
+    reward_press_weight: float = 1.0  # tracking: factor on the reward before the regulation window (the press)
 
     def _check_contact(self) -> None:
         self._check_common()
@@ -103,8 +114,13 @@ class ContactCommon(ArmCommon):
         check(0 <= self.mm_tilt_deg <= 10, "env.mm_tilt_deg", f"must be in [0, 10], got {self.mm_tilt_deg}")
         check(0 <= self.mm_offset_mm <= 4, "env.mm_offset_mm", f"must be in [0, 4] (the probe starts 5 mm above), got {self.mm_offset_mm}")
         check(self.mm_ft_bias_N >= 0, "env.mm_ft_bias_N", f"must be >= 0, got {self.mm_ft_bias_N}")
+        check(self.residual_on in ("x_d", "force_ref"), "env.residual_on", f"must be x_d or force_ref, got {self.residual_on!r}")
+        check(self.residual_force_N >= 0 and self.residual_force_xy_N >= 0, "env.residual_force_N/residual_force_xy_N",
+              f"must be >= 0, got {self.residual_force_N}, {self.residual_force_xy_N}")
+        check(self.residual_tau >= 0, "env.residual_tau", f"must be >= 0 s, got {self.residual_tau}")
         check(self.reward_mode in ("paper", "tracking"), "env.reward_mode", f"must be paper or tracking, got {self.reward_mode!r}")
         check(self.reward_effort >= 0, "env.reward_effort", f"must be >= 0, got {self.reward_effort}")
+        check(0 <= self.reward_press_weight <= 1, "env.reward_press_weight", f"must be in [0, 1], got {self.reward_press_weight}")
         check(self.reward_force_N > 0, "env.reward_force_N", f"must be > 0, got {self.reward_force_N}")
 
 

@@ -1,5 +1,5 @@
 """What the single and the batched contact envs share: the sensed force under a condition, the analytic_best
-outer loop around the impedance controller, the force reference and the residual's extra observation.
+outer loop around the impedance controller, the force reference, where the residual acts and its extra observation.
 
 Everything is an array over ``N`` arms (``N = 1`` in the single envs), so the two envs run the same code here.
 Paper: Tsai et al., iRobotics 2(3), 2019, eqs. (23)-(27) (the impedance loop this wraps); the outer loop is
@@ -13,8 +13,17 @@ import numpy as np
 from irobotics.control.arm.force_loop import ForceLoop, ForceTare
 from irobotics.envs.arm.mismatch import Condition, ft_noise
 
-N_EXTRA_OBS = 6
+N_EXTRA_OBS = 13  # residual_on = force_ref; x_d: the first 6 (N_EXTRA_OBS_XD), with the loop's own K_hat
+
+
+def n_extra_obs(cfg) -> int:
+    """Length of the controller observation ``observe_controller`` adds for ``cfg.residual_on``."""
+    return N_EXTRA_OBS if cfg.residual_on == "force_ref" else N_EXTRA_OBS_XD
+
+
+N_EXTRA_OBS_XD = 6
 F_CONTACT = 2.0  # N of tared force above which the force loop integrates before the press ends (contact)
+ERR_TAU = 0.1  # s, low pass of the observed force error (the F/T noise is white at 1 kHz)
 
 
 class ContactLayer:
@@ -37,6 +46,15 @@ class ContactLayer:
         self.f_meas = np.zeros((n, 3))
         self.f_ref = 0.0
         self.tangential = np.full(n, float(cfg.fl_tangential))
+        self.s = 0.0
+        self.e_filt = np.zeros(n)
+        self.a_err = 1.0 - np.exp(-cfg.dt / ERR_TAU)
+        self.res = np.zeros((n, 3))  # the low-passed residual action (units of the action)
+        self.a_res = 1.0 - np.exp(-cfg.dt / cfg.residual_tau) if cfg.residual_tau > 0 else 1.0
+        if cfg.residual_on == "force_ref":
+            self.res_x, self.res_f = np.zeros(3), np.array([cfg.residual_force_xy_N, cfg.residual_force_xy_N, cfg.residual_force_N])
+        else:
+            self.res_x, self.res_f = np.full(3, float(cfg.action_scale)), np.zeros(3)
 
     _GAINS = ("kp", "ki", "kd", "adapt", "tangential")
 
@@ -70,8 +88,10 @@ class ContactLayer:
         """(x_r (N, 3), the force the impedance filter sees (N, 3)): paper: unchanged; analytic_best: tare, force
         loop and adapted goal on x_r's z, in-plane force scaled by ``fl_tangential``. ``s`` is the press progress."""
         self.f_ref = self.force_ref(t, float(x_r[0, 2]))
+        self.s = float(s)
         if not self.best:
             self.f_meas = f_e
+            self.e_filt = self.e_filt + self.a_err * ((self.f_ref + f_e[:, 2]) - self.e_filt)
             return x_r, f_e
         cfg = self.cfg
         if t < cfg.tare_time and cfg.fl_tare:
@@ -82,6 +102,7 @@ class ContactLayer:
         f = f_e - self.tare.bias
         self.f_meas = f
         fn = -f[:, 2]
+        self.e_filt = self.e_filt + self.a_err * ((self.f_ref - fn) - self.e_filt)
         active = ((fn > F_CONTACT) | (t >= self.t_press_end)) & (t >= cfg.tare_time)
         dz = self.loop.update(self.f_ref, fn, x[:, 2], active)
         self.goal_corr = self.loop.goal_correction()
@@ -91,10 +112,29 @@ class ContactLayer:
         f_imp[:, :2] *= self.tangential[:, None]
         return x_r, f_imp
 
+    def reward_weight(self, t: float) -> float:
+        """Factor on the tracking reward at time ``t``: ``reward_press_weight`` until the press ends, then 1."""
+        return 1.0 if t > self.t_press_end else float(self.cfg.reward_press_weight)
+
+    def residual(self, a) -> tuple[np.ndarray, np.ndarray]:
+        """One control tick of the residual action ``a`` (N, 3) in [-1, 1] (held over the env step): low-passed
+        (``residual_tau``), then (offset of x_d (N, 3) in m, force added to what F(D) sees (N, 3) in N), one of them
+        zero by ``residual_on``. A zero action gives exact zeros: the analytic controller unchanged."""
+        self.res = a if self.a_res == 1.0 else self.res + self.a_res * (a - self.res)
+        return self.res * self.res_x, self.res * self.res_f
+
     def extra_obs(self, x_d, x) -> np.ndarray:
-        """(N, 6) float64: see :class:`~irobotics.envs.arm.config.ContactCommon` ``observe_controller``."""
+        """(N, 13) float64 (x_d residual: (N, 6)): see :class:`~irobotics.envs.arm.config.ContactCommon`
+        ``observe_controller``."""
         fd = self.cfg.target_force
         fn = -self.f_meas[:, 2]
-        return np.stack([(self.f_ref - fn) / fd, -0.1 * self.loop.de / fd if self.best else np.zeros(self.n),
-                         np.log(self.loop.K_hat() / self.loop.K_nom), self.loop.dz * 1e3,
-                         (x_d[:, 2] - x[:, 2]) * 1e3, np.full(self.n, self.f_ref / fd)], axis=1)
+        rls = self.loop.rls
+        zero = np.zeros(self.n)
+        if self.cfg.residual_on != "force_ref":
+            return np.stack([(self.f_ref - fn) / fd, -0.1 * self.loop.de / fd if self.best else zero,
+                             np.log(self.loop.K_hat() / self.loop.K_nom), self.loop.dz * 1e3,
+                             (x_d[:, 2] - x[:, 2]) * 1e3, np.full(self.n, self.f_ref / fd)], axis=1)
+        return np.concatenate([np.stack([
+            (self.f_ref - fn) / fd, -0.1 * self.loop.de / fd if self.best else zero, np.log(rls.K / self.loop.K_nom),
+            self.loop.dz * 1e3, (x_d[:, 2] - x[:, 2]) * 1e3, np.full(self.n, self.f_ref / fd), (rls.x_e - rls.z_nom) * 1e3,
+            self.e_filt / fd, self.loop.integral / fd, np.full(self.n, self.s)], axis=1), self.res], axis=1)

@@ -9,7 +9,9 @@ action is a *residual* on top of it (zero action = the paper's controller), so t
 can be added later without touching the controller:
 
 * ``irobotics/ArmForceRegulation-v0`` and ``irobotics/ArmSurfaceTracking-v0``: action (3,) in [-1, 1],
-  an offset of the impedance output x_d in metres (times ``action_scale``, default 2 mm).
+  an offset of the impedance output x_d in metres (times ``action_scale``, default 2 mm), or with
+  ``env.residual_on=force_ref`` a force added to the force the impedance filter sees (``residual_force_N`` /
+  ``residual_force_xy_N`` per unit), optionally low-passed (``residual_tau``).
 * ``irobotics/ArmCompliantTeaching-v0``: action (6,) in [-1, 1], extra joint torques
   (``1000 * action_scale`` N m, default 2 N m).
 
@@ -34,7 +36,7 @@ from gymnasium import spaces
 from irobotics.control.arm import HOME, JointPID, PIDGains, PIImpedanceController, TeachingController, joint_inertia
 from irobotics.envs.arm import mismatch
 from irobotics.envs.arm.config import ArmForceConfig, ArmSurfaceConfig, ArmTeachingConfig
-from irobotics.envs.arm.contact import N_EXTRA_OBS, ContactLayer
+from irobotics.envs.arm.contact import ContactLayer, n_extra_obs
 from irobotics.envs.conventions import check_render_mode, check_seed, check_step
 from irobotics.robots import ra605
 
@@ -150,7 +152,7 @@ class _ImpedanceEnv(_ArmEnv):
         super().__init__(config, render_mode, record, **kwargs)
         self._handles = mismatch.ModelHandles.of(self.model, self.params)
         if self.config.observe_controller:
-            self.observation_space = spaces.Box(-np.inf, np.inf, (OBS_DIM + N_EXTRA_OBS,), np.float32)
+            self.observation_space = spaces.Box(-np.inf, np.inf, (OBS_DIM + n_extra_obs(self.config),), np.float32)
         self.condition = mismatch.nominal(self.config)
 
     def _condition(self, options) -> "mismatch.Condition":
@@ -217,14 +219,15 @@ class _ImpedanceEnv(_ArmEnv):
     def _progress(self, t: float) -> float:
         return 1.0
 
-    def _tick(self, x_r, residual) -> tuple:
+    def _tick(self, x_r, a) -> tuple:
         q, qd, T = self._state()
         x = (T[:3, 3] + self.params.tool_length * T[:3, 2])
         f_e = self.layer.sense(self._k, T[None, :3, :3], self._ft()[0][None])
         x_r2, f_imp = self.layer.setpoint(self.t, x_r[None], self._progress(self.t), f_e, x[None])
+        off_x, off_f = self.layer.residual(a[None])
         self._k += 1
         f_e = f_e[0]
-        x_d = self.ctrl.update(x_r2[0], x, f_imp[0]) + residual
+        x_d = self.ctrl.update(x_r2[0], x, f_imp[0] + off_f[0]) + off_x[0]
         self.q_d = PIImpedanceController.joint_target(x_d, self.R_d, self.q_d, self.params)
         self.data.ctrl[:6] = self.pid.torque(self.q_d, q, qd)
         mujoco.mj_step(self.model, self.data)
@@ -270,10 +273,9 @@ class ArmForceRegulationEnv(_ImpedanceEnv):
         check_step(self._over, type(self).__name__)
         a = self._check_action(action)
         c = self.config
-        residual = a * c.action_scale
         for _ in range(c.decimation):
             x_r = self._ref(self.t)
-            q, qd, x, f_e, x_d = self._tick(x_r, residual)
+            q, qd, x, f_e, x_d = self._tick(x_r, a)
             self.t += c.dt
             self._log(t=self.t, load_cell=self.load_cell_force(), ft_z=-f_e[2], x=x, x_r=x_r, x_d=x_d,
                       xi=self.ctrl.xi, tau=self.data.ctrl[:6])
@@ -284,7 +286,7 @@ class ArmForceRegulationEnv(_ImpedanceEnv):
         f_e = self.layer.sense(self._k, T[None, :3, :3], self._ft()[0][None])[0]
         obs = self._obs_full(q, qd, x - self._ref(self.t), f_e, f / c.target_force, x_d, x)
         reward = self._reward(f, a)
-        reward = -abs(f - c.target_force) / c.target_force if reward is None else reward
+        reward = -abs(f - c.target_force) / c.target_force if reward is None else reward * self.layer.reward_weight(self.t)
         trunc = self.step_count >= self.steps_per_episode
         self._over = bool(trunc)
         return obs, float(reward), False, trunc, {"load_cell_N": f, "ft_force_N": float(-f_e[2])}
@@ -337,10 +339,9 @@ class ArmSurfaceTrackingEnv(_ImpedanceEnv):
         check_step(self._over, type(self).__name__)
         a = self._check_action(action)
         c = self.config
-        residual = a * c.action_scale
         for _ in range(c.decimation):
             x_r, circling = self._ref(self.t)
-            q, qd, x, f_e, x_d = self._tick(x_r, residual)
+            q, qd, x, f_e, x_d = self._tick(x_r, a)
             self.t += c.dt
             self._log(t=self.t, circling=float(circling), x=x, x_r=x_r, x_d=x_d, xi=self.ctrl.xi,
                       force=self.surface_force(), ft_z=-f_e[2])
@@ -352,7 +353,8 @@ class ArmSurfaceTrackingEnv(_ImpedanceEnv):
         f_e = self.layer.sense(self._k, T[None, :3, :3], self._ft()[0][None])[0]
         e_xy = float(np.linalg.norm((x - x_r)[:2]))
         reward = self._reward(f, a)
-        reward = -(e_xy / 1e-3 + abs(f - c.target_force) / c.target_force) if reward is None else reward - (e_xy / 1e-3) ** 2 * self._circling_weight()
+        reward = (-(e_xy / 1e-3 + abs(f - c.target_force) / c.target_force) if reward is None else
+                  (reward - (e_xy / 1e-3) ** 2 * self._circling_weight()) * self.layer.reward_weight(self.t))
         obs = self._obs_full(q, qd, x - x_r, f_e, f / c.target_force, x_d, x)
         trunc = self.step_count >= self.steps_per_episode
         self._over = bool(trunc)
