@@ -123,7 +123,9 @@ def test_batch_rejects_bad_actions_and_conditions():
 
 @pytest.mark.parametrize("field, value", [("base", "pid"), ("fl_ki", -1.0), ("mm_stiffness", [5.0, 1.0]), ("mm_offset_mm", 9.0),
                                           ("reward_mode", "x"), ("fl_tangential", 2.0), ("residual_on", "x_r"),
-                                          ("residual_force_N", -1.0), ("residual_tau", -0.1)])
+                                          ("residual_force_N", -1.0), ("residual_tau", -0.1), ("reward_relative", 1),
+                                          ("residual_gate_K", [5000.0]), ("residual_gate_K", [8000.0, 2000.0]),
+                                          ("residual_gate_K", [0.0, 2000.0]), ("residual_gate_K", [2000.0, 8000.0])])
 def test_bad_contact_config_names_the_field(field, value):
     with pytest.raises(ConfigError, match=f"env.{field}"):
         ArmForceConfig(**{field: value})

@@ -167,3 +167,59 @@ def test_residual_experiments_compose(config, experiment):
     assert cfg.task == "arm" and isinstance(cfg.agent, SACResidualConfig)
     assert cfg.env.base == "analytic_best" and cfg.env.observe_controller and cfg.eval.checkpoint_kind == KIND
     assert cfg.eval.base_seed() >= 1_000_000  # held out: training and the gain search use seeds below
+
+
+# the relative reward (env.reward_relative) and the stiffness gate (env.residual_gate_K) on the force-reference residual
+CFG_R = replace(CFG_F, reward_relative=True, reward_effort=0.01, residual_gate_K=[2000.0, 8000.0])
+
+
+def test_zero_residual_with_the_gate_reproduces_analytic_best_exactly():
+    conds = mismatch.conditions_from_seeds(CFG_R, range(2))
+    a = rollout(replace(CFG, residual_on="x_d"), conds, policy=None, record=True)
+    b = rollout(CFG_R, conds, policy=lambda o: np.zeros((len(o), 3)), record=True)
+    np.testing.assert_array_equal(a["force"], b["force"])
+
+
+def test_relative_reward_batch_equals_single_envs_and_doing_nothing_scores_zero():
+    from irobotics.envs.arm.envs import ArmForceRegulationEnv
+
+    conds = mismatch.conditions_from_seeds(CFG_R, [1, 3])  # two whose IK holds in this short press (the single env raises)
+    for action in ("random", "zero"):
+        batch, absolute = ArmBatch(CFG_R, 2), ArmBatch(replace(CFG_R, reward_relative=False), 2)
+        shadow = ArmBatch(replace(CFG_R, reward_relative=False), 2)  # what the relative reward subtracts
+        ob = batch.reset(conds)
+        absolute.reset(conds)
+        shadow.reset(conds)
+        envs = [ArmForceRegulationEnv(CFG_R) for _ in conds]
+        os_ = np.array([e.reset(seed=0, options={"condition": c})[0] for e, c in zip(envs, conds)])
+        np.testing.assert_allclose(ob, os_, atol=1e-9)
+        rng = np.random.default_rng(0)
+        done, total = False, np.zeros(2)
+        while not done:
+            a = np.zeros((2, 3))
+            if action == "random":  # in-plane jitter and a normal residual that presses up to 2.4 N less
+                a[:, :2], a[:, 2] = rng.uniform(-0.3, 0.3, (2, 2)), -0.8
+            ob, rb, done, _ = batch.step(a)
+            ra, rs = absolute.step(a)[1], shadow.step(np.zeros((2, 3)))[1]
+            outs = [e.step(a[i]) for i, e in enumerate(envs)]
+            np.testing.assert_allclose(ob, np.array([o[0] for o in outs]), atol=1e-7, rtol=1e-7)
+            np.testing.assert_allclose(rb, [o[1] for o in outs], atol=1e-7, rtol=1e-7)
+            np.testing.assert_allclose(rb, ra - rs, atol=1e-12)
+            if action == "zero":
+                np.testing.assert_array_equal(rb, 0.0)  # analytic_best alone scores exactly 0
+            total += rb
+        if action == "random":
+            assert np.all(total > 1.0), total  # the 0.8 s press overshoots by far: pressing less scores above analytic_best
+
+
+def test_gate_scales_the_residual_force_by_the_stiffness_estimate():
+    b = ArmBatch(CFG_R, 3)
+    b.reset(mismatch.conditions_from_seeds(CFG_R, range(3)))
+    b.layer.loop.rls.samples[:] = 10_000  # the estimate is ready
+    b.layer.loop.rls.theta[:, 1] = [1000.0, 4000.0, 20000.0]
+    np.testing.assert_allclose(b.layer.authority(), [1.0, 0.5, 0.0], atol=1e-12)
+    b.layer.res[:] = 0.0
+    b.layer.a_res = 1.0
+    _, off_f = b.layer.residual(np.ones((3, 3)))
+    np.testing.assert_allclose(off_f[:, 2], [3.0, 1.5, 0.0], atol=1e-12)
+    assert np.all(b.layer.res == 1.0)  # the observed low-passed action is the policy's, not the gated force

@@ -17,6 +17,7 @@ share the episode clock. Observations, rewards and actions are those of the sing
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 
 import mujoco
 import numpy as np
@@ -34,9 +35,13 @@ _R_DOWN = np.diag([-1.0, 1.0, -1.0])
 
 
 class ArmBatch:
-    """``n`` arms of one contact scenario (``config`` an ArmForceConfig or ArmSurfaceConfig)."""
+    """``n`` arms of one contact scenario (``config`` an ArmForceConfig or ArmSurfaceConfig).
 
-    def __init__(self, config, n: int):
+    With ``config.reward_relative`` (and ``shadow`` not False) the batch keeps a shadow batch of the same ``n`` arms
+    with zero residual on the same conditions (same F/T noise) and rewards each arm its reward minus its shadow's;
+    ``shadow=False`` leaves the shadow out (the reward is then the absolute one: for rollouts that only score)."""
+
+    def __init__(self, config, n: int, shadow: bool | None = None):
         if not isinstance(config, (ArmForceConfig, ArmSurfaceConfig)):
             raise TypeError(f"config: ArmForceConfig or ArmSurfaceConfig, got {type(config).__name__}")
         if n < 1:
@@ -82,6 +87,8 @@ class ArmBatch:
         self.t = 0.0
         self.step_count = 0
         self._over = None  # None: never reset; True: the episode ended (step() raises EpisodeOver)
+        use_shadow = getattr(config, "reward_relative", False) if shadow is None else bool(shadow) and config.reward_relative
+        self.shadow = ArmBatch(replace(config, reward_relative=False), n) if use_shadow else None
 
     @staticmethod
     def obs_dim_of(config) -> int:
@@ -125,6 +132,8 @@ class ArmBatch:
                                   z_contact=self.contact_z, z_goal=self.z_goal, t_press_end=self.t_press_end)
         if loop_gains:
             self.layer.set_gains(**loop_gains)
+        if self.shadow is not None:
+            self.shadow.reset(self.conditions, loop_gains=loop_gains)
         self.ik_failed = np.zeros(n, bool)
         self.imp_state = np.zeros((2, n, 3))
         self.xi_int = np.zeros((n, 3))
@@ -241,6 +250,8 @@ class ArmBatch:
             info = {"surface_N": f, "xy_error_m": e_xy}
         if tracking:
             reward = reward * self.layer.reward_weight(self.t)
+        if self.shadow is not None:  # relative to the base controller alone on the same condition
+            reward = reward - self.shadow.step(np.zeros((self.n, self.action_dim)))[1]
         obs = self._obs(q, qd, x - x_r, f_e, f / fd, x_d, x)
         self._over = self.step_count >= self.steps_per_episode
         return obs, reward.astype(float), self._over, info

@@ -97,6 +97,14 @@ class ContactCommon(ArmCommon):
     reward_force_N: float = 1.0
     reward_effort: float = 0.0
     reward_press_weight: float = 1.0  # tracking: factor on the reward before the regulation window (the press)
+    # reward relative to analytic_best (or the paper's controller, by base) on the same condition: every arm runs beside
+    # a shadow copy with zero residual (same condition, same F/T noise sequence) and is rewarded its reward minus the
+    # shadow's, so that doing nothing scores exactly 0 and harming a contact the base handles well costs directly
+    # (tracking: -w ((e_res / reward_force_N)^2 - (e_base / reward_force_N)^2) - w effort |a|^2). Doubles the simulation.
+    reward_relative: bool = False
+    # safety gate on the residual's authority from the RLS stiffness estimate the policy observes: [K_full, K_zero] N/m,
+    # full authority up to K_full, none from K_zero on, linear in log K between ([]: no gate; residual_on=force_ref only)
+    residual_gate_K: list[float] = field(default_factory=list)
 
     def _check_contact(self) -> None:
         self._check_common()
@@ -122,6 +130,11 @@ class ContactCommon(ArmCommon):
         check(self.reward_effort >= 0, "env.reward_effort", f"must be >= 0, got {self.reward_effort}")
         check(0 <= self.reward_press_weight <= 1, "env.reward_press_weight", f"must be in [0, 1], got {self.reward_press_weight}")
         check(self.reward_force_N > 0, "env.reward_force_N", f"must be > 0, got {self.reward_force_N}")
+        check(isinstance(self.reward_relative, bool), "env.reward_relative", f"must be true or false, got {self.reward_relative!r}")
+        g = list(self.residual_gate_K)
+        check(not g or (len(g) == 2 and 0 < g[0] < g[1]), "env.residual_gate_K",
+              f"needs [] (no gate) or [K_full, K_zero] with 0 < K_full < K_zero (N/m), got {g}")
+        check(not g or self.residual_on == "force_ref", "env.residual_gate_K", "needs env.residual_on=force_ref")
 
 
 @dataclass

@@ -55,6 +55,8 @@ class ContactLayer:
             self.res_x, self.res_f = np.zeros(3), np.array([cfg.residual_force_xy_N, cfg.residual_force_xy_N, cfg.residual_force_N])
         else:
             self.res_x, self.res_f = np.full(3, float(cfg.action_scale)), np.zeros(3)
+        gate = list(getattr(cfg, "residual_gate_K", []) or [])
+        self.gate = (float(np.log(gate[0])), float(np.log(gate[1]))) if gate else None
 
     _GAINS = ("kp", "ki", "kd", "adapt", "tangential")
 
@@ -121,7 +123,17 @@ class ContactLayer:
         (``residual_tau``), then (offset of x_d (N, 3) in m, force added to what F(D) sees (N, 3) in N), one of them
         zero by ``residual_on``. A zero action gives exact zeros: the analytic controller unchanged."""
         self.res = a if self.a_res == 1.0 else self.res + self.a_res * (a - self.res)
-        return self.res * self.res_x, self.res * self.res_f
+        if self.gate is None:
+            return self.res * self.res_x, self.res * self.res_f
+        return self.res * self.res_x, self.res * self.res_f * self.authority()[:, None]
+
+    def authority(self) -> np.ndarray:
+        """(N,) factor on the residual force of ``residual_gate_K`` = [K_full, K_zero]: 1 while the RLS stiffness
+        estimate is at most K_full, 0 from K_zero on, linear in log K between (all ones without a gate)."""
+        if self.gate is None:
+            return np.ones(self.n)
+        lo, hi = self.gate
+        return np.clip((hi - np.log(self.loop.rls.K)) / (hi - lo), 0.0, 1.0)
 
     def extra_obs(self, x_d, x) -> np.ndarray:
         """(N, 13) float64 (x_d residual: (N, 6)): see :class:`~irobotics.envs.arm.config.ContactCommon`

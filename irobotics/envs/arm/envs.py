@@ -26,7 +26,7 @@ Actions that are not finite, of the wrong shape, or outside [-1, 1]: ``ValueErro
 from __future__ import annotations
 
 import math
-from dataclasses import asdict
+from dataclasses import asdict, replace
 
 import gymnasium
 import mujoco
@@ -154,6 +154,14 @@ class _ImpedanceEnv(_ArmEnv):
         if self.config.observe_controller:
             self.observation_space = spaces.Box(-np.inf, np.inf, (OBS_DIM + n_extra_obs(self.config),), np.float32)
         self.condition = mismatch.nominal(self.config)
+        # env.reward_relative: a shadow env with zero residual on the same condition (see ContactCommon)
+        self._shadow = type(self)(replace(self.config, reward_relative=False)) if self.config.reward_relative else None
+
+    def _relative(self, reward: float) -> float:
+        """``reward`` minus the shadow's reward of the same step (zero residual, same condition); unchanged without one."""
+        if self._shadow is None:
+            return reward
+        return float(reward - self._shadow.step(np.zeros(self.action_dim, np.float32))[1])
 
     def _condition(self, options) -> "mismatch.Condition":
         cond = (options or {}).get("condition")
@@ -190,6 +198,8 @@ class _ImpedanceEnv(_ArmEnv):
         applied to the model, arm at rest: the first observation."""
         self.condition = self._condition(options)
         mismatch.apply(self.model, self._handles, self.condition)
+        if self._shadow is not None:
+            self._shadow.reset(options={"condition": self.condition})
         self._setup_controllers(tcp0)
         self.z_goal = contact_z - self._target_depth(stiffness)
         c = self.config
@@ -287,6 +297,7 @@ class ArmForceRegulationEnv(_ImpedanceEnv):
         obs = self._obs_full(q, qd, x - self._ref(self.t), f_e, f / c.target_force, x_d, x)
         reward = self._reward(f, a)
         reward = -abs(f - c.target_force) / c.target_force if reward is None else reward * self.layer.reward_weight(self.t)
+        reward = self._relative(reward)
         trunc = self.step_count >= self.steps_per_episode
         self._over = bool(trunc)
         return obs, float(reward), False, trunc, {"load_cell_N": f, "ft_force_N": float(-f_e[2])}
@@ -355,6 +366,7 @@ class ArmSurfaceTrackingEnv(_ImpedanceEnv):
         reward = self._reward(f, a)
         reward = (-(e_xy / 1e-3 + abs(f - c.target_force) / c.target_force) if reward is None else
                   (reward - (e_xy / 1e-3) ** 2 * self._circling_weight()) * self.layer.reward_weight(self.t))
+        reward = self._relative(reward)
         obs = self._obs_full(q, qd, x - x_r, f_e, f / c.target_force, x_d, x)
         trunc = self.step_count >= self.steps_per_episode
         self._over = bool(trunc)

@@ -24,7 +24,7 @@ def rollout(config, conditions: list, policy: Callable | None = None, loop_gains
     """One episode of ``len(conditions)`` arms. ``policy(obs (N, D)) -> actions (N, 3)`` (None: zero residual).
     Returns a dict of (N,) metric arrays, plus ``t`` (T,) and ``force`` / ``xy_error_mm`` (T, N) when ``record``."""
     n = len(conditions)
-    b = batch if batch is not None and batch.n == n else ArmBatch(config, n)
+    b = batch if batch is not None and batch.n == n else ArmBatch(config, n, shadow=False)  # scores only: no relative reward
     obs = b.reset(conditions, loop_gains=loop_gains)
     force_env = isinstance(config, ArmForceConfig)
     F, E, T = [], [], []
