@@ -18,9 +18,14 @@ from __future__ import annotations
 import os
 
 os.environ.setdefault("MUJOCO_GL", "osmesa")
+for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+    # numpy's BLAS on one thread: its threads would spin on the BA's and the PnP's small products and take the core
+    # that the ORB thread needs (set before numpy loads)
+    os.environ.setdefault(_var, "1")
 
 import argparse  # noqa: E402
 import dataclasses  # noqa: E402
+import logging  # noqa: E402
 import platform  # noqa: E402
 import resource  # noqa: E402
 import time  # noqa: E402
@@ -39,6 +44,8 @@ from irobotics.mapping.scan import band_scan  # noqa: E402
 from irobotics.mapping.tf import camera_to_base, planar  # noqa: E402
 from irobotics.robots.diff_drive.camera import intrinsics_for  # noqa: E402
 
+log = logging.getLogger("ogm_speed")
+
 
 def _cpu() -> float:
     """CPU seconds of this process and of its finished children (the local-BA worker, joined at finish)."""
@@ -51,13 +58,12 @@ def pipeline(frames, stamps, cam, slam_cfg, cfg, gt, T0, T_base_cam) -> tuple[RG
     grid = OccupancyGrid(gt.occupied.shape, gt.origin, cfg.grid)
     mc = MapCreator(grid)
     sc = cfg.scan
-    for k, (rgb, depth) in enumerate(frames):
-        r = slam.track(rgb, depth)
+    for k, r in enumerate(slam.track_stream(frames)):
         if r.T_world_cam is None:
             continue
         base = planar(camera_to_base(r.T_world_cam, T_base_cam))
         if mc.due(float(stamps[k]), base):
-            s = band_scan(depth, cam, r.T_world_cam, sc.band_z_min, sc.band_z_max, sc.range_min, sc.band_range_max, sc.band_stride,
+            s = band_scan(frames[k][1], cam, r.T_world_cam, sc.band_z_min, sc.band_z_max, sc.range_min, sc.band_range_max, sc.band_stride,
                           cam.width // 2)
             mc.add(float(stamps[k]), base, s.sensor_xy, s.ends_xy, s.hit)
     slam.finish()
@@ -83,40 +89,57 @@ def main() -> None:
     n = len(frames)
     load = os.getloadavg()
 
+    base_cfg = dataclasses.replace(cfg.slam, ba_worker=False)
     t0 = time.perf_counter()
-    slam = RGBDSlam(cam, cfg.slam, T0)
-    for rgb, depth in frames:
-        slam.track(rgb, depth)
+    slam = RGBDSlam(cam, base_cfg, T0)
+    for _ in slam.track_stream(frames):
+        pass
     slam.finish()
     front = time.perf_counter() - t0
 
+    variants = {  # the configured pipeline first, then one change each
+        "default": base_cfg,
+        "no_feature_thread": dataclasses.replace(base_cfg, feature_thread=False),
+        "ba_worker": dataclasses.replace(base_cfg, ba_worker=True),
+        "gtsam_ba": dataclasses.replace(base_cfg, ba_solver="gtsam"),
+    }
     timed = {}
-    for name, worker in (("inline", False), ("worker", True)):
+    for name, scfg in variants.items():
         c0, t0 = _cpu(), time.perf_counter()
-        slam, mc = pipeline(frames, stamps, cam, dataclasses.replace(cfg.slam, ba_worker=worker), cfg, gt, T0, rec.T_base_cam)
+        slam, mc = pipeline(frames, stamps, cam, scfg, cfg, gt, T0, rec.T_base_cam)
         timed[name] = (time.perf_counter() - t0, _cpu() - c0, slam.trajectory()[1])
-    same = bool(np.array_equal(timed["inline"][2], timed["worker"][2]))
+        log.info("%s: %.1f frames/s", name, n / timed[name][0])
+    traj = {k: v[2] for k, v in timed.items()}
+    same_thread = bool(np.array_equal(traj["default"], traj["no_feature_thread"]))
+    same_worker = bool(np.array_equal(traj["default"], traj["ba_worker"]))
+    gtsam_gap = (float(np.abs(traj["default"][:, :3, 3] - traj["gtsam_ba"][:, :3, 3]).max())
+                 if traj["default"].shape == traj["gtsam_ba"].shape else float("inf"))
 
     t0 = time.perf_counter()
     odo = Open3DOdometry(cam, T0)
     for rgb, depth in frames:
         odo.track(rgb, depth)
     peer = time.perf_counter() - t0
-    wall, cpu, _ = timed["worker"]
+    wall, cpu, _ = timed["default"]
     result = {
         "frames": n, "resolution": "640x480", "house_seed": a.seed, "threads": a.threads, "cpu_count": os.cpu_count(),
         "platform": platform.platform(), "load_average_1_5_15": [round(x, 2) for x in load],
         "keyframes": len(slam.keyframes), "scans_integrated": mc.integrated,
-        "fps_frontend_inline_ba": n / front, "fps_pipeline": n / wall, "fps_pipeline_inline_ba": n / timed["inline"][0],
-        "cpu_ms_per_frame_pipeline": 1000 * cpu / n, "cpu_ms_per_frame_pipeline_inline_ba": 1000 * timed["inline"][1] / n,
-        "ms_per_frame_pipeline": 1000 * wall / n, "worker_equals_inline": same,
+        "fps_frontend": n / front, "fps_pipeline": n / wall, "cpu_ms_per_frame_pipeline": 1000 * cpu / n,
+        "ms_per_frame_pipeline": 1000 * wall / n,
+        **{f"fps_pipeline_{k}": n / v[0] for k, v in timed.items() if k != "default"},
+        **{f"cpu_ms_per_frame_pipeline_{k}": 1000 * v[1] / n for k, v in timed.items() if k != "default"},
+        "feature_thread_equals_sequential": same_thread, "worker_equals_inline": same_worker,
+        "schur_vs_gtsam_ba_max_position_gap_m": gtsam_gap,
+        "pipeline_vs_gtsam_ba": timed["gtsam_ba"][0] / wall,
         "fps_open3d_odometry": n / peer, "pipeline_vs_open3d": (n / wall) / (n / peer), "target_fps_pipeline": 30.0,
         "met": n / wall >= 30.0,
     }
-    print({k: (round(v, 2) if isinstance(v, float) else v) for k, v in result.items()})
+    log.info("%s", {k: (round(v, 4) if isinstance(v, float) else v) for k, v in result.items()})
     write_result(a.out, result)
 
 
 if __name__ == "__main__":
+    logging.basicConfig(level=logging.INFO, format="%(message)s")
     np.set_printoptions(precision=3)
     main()

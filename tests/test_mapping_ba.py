@@ -91,3 +91,43 @@ def test_the_worker_process_gives_the_inline_result():
     for k in gt:
         np.testing.assert_array_equal(remote[k], inline[k])
 
+
+
+def test_schur_lm_reaches_gtsams_minimum():
+    """The compiled Schur-complement LM (irobotics.mapping.schur_lm) against GTSAM's LM on the same problems, with
+    wrong matches among the observations (the Huber cost and the second pass both act)."""
+    for seed in (3, 8):
+        rng = np.random.default_rng(seed)
+        cam, gt, obs, matches = _scene(rng, n_kf=7, n_pts=500)
+        noisy = {k: (T.copy() if k < 2 else _perturb(T, rng)) for k, T in gt.items()}
+        for iters in (6, 20):
+            a = LocalBundleAdjuster(cam, 2.0, 1.0, 2.8, iters, solver="schur").optimize(noisy, obs, matches, {0, 1})
+            b = LocalBundleAdjuster(cam, 2.0, 1.0, 2.8, iters, solver="gtsam").optimize(noisy, obs, matches, {0, 1})
+            assert _err(a, gt) < 0.2 * _err(noisy, gt)
+            for k in gt:
+                np.testing.assert_allclose(a[k], b[k], atol=1e-7)
+
+
+def test_tracks_refuse_a_join_that_sees_a_point_twice_in_one_keyframe():
+    from irobotics.mapping.schur_lm import union_tracks
+
+    # nodes: 0 = (kf 0, f0), 1 = (kf 1, f0), 2 = (kf 2, f0), 3 = (kf 0, f1); matches 0-1, 1-2, then 2-3 would put
+    # two features of keyframe 0 into one track
+    roots = union_tracks(np.array([0, 1, 2]), np.array([1, 2, 3]), np.array([0, 1, 2, 0]), 3)
+    assert roots[0] == roots[1] == roots[2] != roots[3]
+    # more than 64 keyframes: the keyframe sets span several words
+    n = 130
+    roots = union_tracks(np.arange(n - 1), np.arange(1, n), np.arange(n), n)
+    assert len(set(roots.tolist())) == 1
+
+
+def test_bad_solver_name_is_refused():
+    import pytest
+
+    from irobotics.errors import ConfigError
+    from irobotics.mapping.config import SlamConfig
+
+    with pytest.raises(ValueError, match="ba_solver"):
+        LocalBundleAdjuster(intrinsics_for(320, 240), solver="ceres")
+    with pytest.raises(ConfigError, match="env.slam.ba_solver"):
+        SlamConfig(ba_solver="ceres")

@@ -116,3 +116,75 @@ def test_tf_step_camera_to_base():
     # the optical axis (z) of the camera is the base's forward axis (x): ROS's x forward, y left, z up
     np.testing.assert_allclose(T_bc[:3, 2], [1, 0, 0], atol=1e-12)
     np.testing.assert_allclose(T_bc[:3, 0], [0, -1, 0], atol=1e-12)
+
+
+def _reference_search(uv, ref_desc, kps, desc, radius, max_dist=64, ratio=0.9):
+    """The search by projection written with SciPy's k-d tree and numpy sorts (what the compiled kernel replaces)."""
+    from itertools import chain
+
+    from scipy.spatial import cKDTree
+
+    pop = np.array([bin(i).count("1") for i in range(256)], dtype=np.uint8)
+    lists = cKDTree(kps).query_ball_point(uv, radius)
+    counts = np.fromiter(map(len, lists), int, len(lists))
+    if counts.sum() == 0:
+        return np.zeros(0, int), np.zeros(0, int)
+    pi = np.repeat(np.arange(len(lists)), counts)
+    ci = np.fromiter(chain.from_iterable(lists), int, counts.sum())
+    d = pop[ref_desc[pi] ^ desc[ci]].sum(1).astype(np.int32)
+    order = np.lexsort((d, pi))
+    pi, ci, d = pi[order], ci[order], d[order]
+    first = np.ones(len(pi), bool)
+    first[1:] = pi[1:] != pi[:-1]
+    second = np.full(len(pi), 10_000)
+    nxt = np.nonzero(first)[0] + 1
+    has2 = (nxt < len(pi)) & ~np.isin(nxt, np.nonzero(first)[0])
+    second[np.nonzero(first)[0][has2]] = d[nxt[has2]]
+    keep = first & (d < max_dist) & (d < ratio * second)
+    pi, ci, d = pi[keep], ci[keep], d[keep]
+    o = np.lexsort((d, ci))
+    pi, ci = pi[o], ci[o]
+    uniq = np.ones(len(ci), bool)
+    uniq[1:] = ci[1:] != ci[:-1]
+    return ci[uniq], pi[uniq]
+
+
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_compiled_search_by_projection_equals_the_scipy_formulation(seed):
+    from irobotics.mapping.matching import POPCOUNT, search_by_projection
+
+    rng = np.random.default_rng(seed)
+    n_kp, n_pt = 1200, 900
+    kps = rng.uniform([0, 0], [640, 480], (n_kp, 2)).astype(np.float32)
+    desc = rng.integers(0, 256, (n_kp, 32), dtype=np.uint8)
+    src = rng.integers(0, n_kp, n_pt)  # projections near a keypoint, with its descriptor a few bits off
+    uv = kps[src].astype(np.float64) + rng.normal(0, 4, (n_pt, 2))
+    uv = np.clip(uv, 0, [639.9, 479.9])
+    ref_desc = desc[src] ^ (rng.random((n_pt, 32)) < 0.05).astype(np.uint8) * rng.integers(1, 256, (n_pt, 32), dtype=np.uint8)
+    ref_desc[: n_pt // 4] = rng.integers(0, 256, (n_pt // 4, 32), dtype=np.uint8)  # and some with no true match
+    for radius in (8.0, 15.0, 45.0):
+        ci, pi = search_by_projection(uv, ref_desc, kps, desc, radius, 64, 0.9, 640, 480, POPCOUNT)
+        ci_ref, pi_ref = _reference_search(uv, ref_desc, kps, desc, radius)
+        assert len(ci) > 100
+        np.testing.assert_array_equal(ci, ci_ref)
+        np.testing.assert_array_equal(pi, pi_ref)
+
+
+def test_track_stream_with_the_feature_thread_equals_frame_by_frame():
+    import cv2
+
+    rng = np.random.default_rng(7)
+    tex = cv2.GaussianBlur(rng.integers(0, 256, (520, 760), dtype=np.uint8), (0, 0), 1.5)
+    tex = cv2.normalize(tex, None, 0, 255, cv2.NORM_MINMAX)
+    depth = np.full((480, 640), 2.0, np.float32)
+    frames = [(np.repeat(tex[20:500, 3 * k:3 * k + 640, None], 3, axis=2), depth) for k in range(12)]  # a wall passing by
+    runs = {}
+    for thread in (True, False):
+        slam = RGBDSlam(CAM, SlamConfig(feature_thread=thread, loop_closure=False))
+        statuses = [r.status for r in slam.track_stream(frames)]
+        slam.finish()
+        runs[thread] = (statuses, slam.trajectory())
+    assert runs[True][0] == runs[False][0] and "lost" not in runs[True][0]
+    np.testing.assert_array_equal(runs[True][1][0], runs[False][1][0])
+    np.testing.assert_array_equal(runs[True][1][1], runs[False][1][1])
+    assert abs(runs[True][1][1][-1][0, 3] - 33 * 2.0 / CAM.fx) < 0.01  # 33 px at 2 m: the camera moved along +x

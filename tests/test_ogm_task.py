@@ -56,9 +56,11 @@ def test_evaluation_end_to_end(tmp_path):
     assert json.loads((run.dir / "metrics.json").read_text())["frames"] == 30
     assert m["keyframes"] >= 3  # the local BA ran
     # the cached rendering is reused: a second evaluation renders nothing and gives the same trajectory, with the
-    # local BA in its worker process as inline (its result is applied at the next keyframe either way)
+    # local BA in its worker process as inline (its result is applied at the next keyframe either way), and the
+    # ORB features extracted in the tracking thread as in their own
     cfg.env.octomap = False
     cfg.env.slam.ba_worker = not cfg.env.slam.ba_worker
+    cfg.env.slam.feature_thread = not cfg.env.slam.feature_thread
     run2 = Run(tmp_path / "run2", {"experiment": "ogm_house"}, tensorboard=False)
     m2 = ogm.evaluate(cfg, run2)
     assert m2["ate_rmse_m.slam"] == m["ate_rmse_m.slam"]

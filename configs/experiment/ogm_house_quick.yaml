@@ -12,7 +12,7 @@ env:
   image_width: 320
   image_height: 240
   slam:
-    ba_worker: true  # the local BA in a worker process beside the tracking (the same results as inline)
+    ba_worker: false  # the local BA inline (a worker process gives the same results, slower: benchmarks/ogm_speed.py)
   max_frames: 600
 eval:
   checkpoint_kind: null

@@ -14,7 +14,7 @@ env:
   image_width: 640
   image_height: 480
   slam:
-    ba_worker: true  # the local BA in a worker process beside the tracking (the same results as inline)
+    ba_worker: false  # the local BA inline (a worker process gives the same results, slower: benchmarks/ogm_speed.py)
 eval:
   checkpoint_kind: null
   episodes: 1

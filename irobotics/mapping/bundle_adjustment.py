@@ -18,6 +18,7 @@ from dataclasses import dataclass
 import gtsam
 import numpy as np
 
+from irobotics.mapping.schur_lm import StereoBAProblem, union_tracks
 from irobotics.robots.diff_drive.camera import CameraIntrinsics
 
 
@@ -35,15 +36,6 @@ def L(j: int) -> int:
     return gtsam.symbol("l", j)
 
 
-def _find(parent: dict, x):
-    root = x
-    while parent.setdefault(root, root) != root:
-        root = parent[root]
-    while parent[x] != root:
-        parent[x], x = root, parent[x]
-    return root
-
-
 class LocalBundleAdjuster:
     """Bundle adjustment of a window of keyframes over the map points they share.
 
@@ -52,8 +44,10 @@ class LocalBundleAdjuster:
     three degrees of freedom)."""
 
     def __init__(self, cam: CameraIntrinsics, baseline: float = 0.08, sigma_px: float = 1.0, huber: float = 2.8,
-                 iterations: int = 10):
-        self.cam = cam
+                 iterations: int = 10, solver: str = "schur"):
+        if solver not in ("schur", "gtsam"):
+            raise ValueError(f"env.slam.ba_solver: expected 'schur' or 'gtsam', got {solver!r}")
+        self.cam, self.solver = cam, solver
         self.baseline, self.iterations = baseline, iterations
         self.sigma_px, self.huber = sigma_px, huber
         self.K = gtsam.Cal3_S2Stereo(cam.fx, cam.fy, 0.0, cam.cx, cam.cy, baseline)
@@ -66,37 +60,35 @@ class LocalBundleAdjuster:
 
         ``matches``: (keyframe a, keyframe b, feature indices in a, feature indices in b) of matched features,
         both with depth. Returns the input poses when too little is shared to constrain them."""
-        parent: dict = {}
-        kfs_of: dict = {}  # root -> keyframes in its track: a merge that would see one point twice in a keyframe is refused
-        for a, b, ia, ib in matches:
-            if a not in poses or b not in poses:
-                continue
-            for x, y in zip(ia.tolist(), ib.tolist()):
-                ra, rb = _find(parent, (a, x)), _find(parent, (b, y))
-                if ra == rb:
-                    continue
-                ka, kb = kfs_of.get(ra, {ra[0]}), kfs_of.get(rb, {rb[0]})
-                if ka & kb:
-                    continue
-                parent[ra] = rb
-                kfs_of[rb] = ka | kb
-                kfs_of.pop(ra, None)
-        tracks: dict = {}
-        for node in list(parent):
-            tracks.setdefault(_find(parent, node), []).append(node)
-        return self._optimize_tracks(poses, obs, list(tracks.values()), fixed)
-
-    def _optimize_tracks(self, poses, obs, tracks, fixed):
-        cam, fx, b = self.cam, self.cam.fx, self.baseline
-        ks, iis, js = [], [], []
-        for t, members in enumerate(tracks):
-            for k, i in members:
-                ks.append(k)
-                iis.append(i)
-                js.append(t)
-        if not ks:
+        used = [(a, b, np.asarray(ia, np.int64), np.asarray(ib, np.int64)) for a, b, ia, ib in matches
+                if a in poses and b in poses and len(ia)]
+        if not used:
             return {k: T.copy() for k, T in poses.items()}
-        ks, iis, js = np.array(ks), np.array(iis), np.array(js)
+        kf_list = sorted({m[0] for m in used} | {m[1] for m in used})
+        slot = {k: i for i, k in enumerate(kf_list)}
+        span = 1 + max(int(max(ia.max(), ib.max())) for _, _, ia, ib in used)
+        # the matched features as nodes, numbered in order of first appearance (a's feature, then b's, pair by pair)
+        keys = np.concatenate([np.stack([slot[a] * span + ia, slot[b] * span + ib], 1).ravel() for a, b, ia, ib in used])
+        uniq, first, inv = np.unique(keys, return_index=True, return_inverse=True)
+        rank = np.empty(len(uniq), np.int64)
+        rank[np.argsort(first, kind="stable")] = np.arange(len(uniq))
+        node = rank[inv]  # node id of each entry of keys
+        node_key = np.empty(len(uniq), np.int64)
+        node_key[rank] = uniq
+        roots = union_tracks(node[0::2], node[1::2], node_key // span, len(kf_list))
+        # tracks in order of their first node, members in node order (a track holds a keyframe at most once)
+        _, track_first, track = np.unique(roots, return_index=True, return_inverse=True)
+        order = np.empty(len(track_first), np.int64)
+        order[np.argsort(track_first, kind="stable")] = np.arange(len(track_first))
+        track = order[track]
+        by_track = np.argsort(track, kind="stable")
+        ks = np.asarray(kf_list, np.int64)[node_key[by_track] // span]
+        return self._optimize_tracks(poses, obs, ks, node_key[by_track] % span, track[by_track], fixed)
+
+    def _optimize_tracks(self, poses, obs, ks, iis, js, fixed):
+        """``ks``, ``iis``, ``js``: keyframe, feature index and track of each member of a track."""
+        cam, fx, b = self.cam, self.cam.fx, self.baseline
+        n_tracks = int(js.max()) + 1
         z = np.empty(len(ks))
         uv = np.empty((len(ks), 2))
         pw = np.empty((len(ks), 3))
@@ -111,7 +103,7 @@ class LocalBundleAdjuster:
             pc = np.stack([(uv[m, 0] - cam.cx) * z[m] / cam.fx, (uv[m, 1] - cam.cy) * z[m] / cam.fy, z[m]], 1)
             pw[m] = pc @ poses[k][:3, :3].T + poses[k][:3, 3]
         # tracks seen by fewer than two keyframes are left out (a track holds a keyframe at most once)
-        n_obs = np.bincount(js, minlength=len(tracks))
+        n_obs = np.bincount(js, minlength=n_tracks)
         keep = n_obs[js] >= 2
         ks, js, z, uv, pw = ks[keep], js[keep], z[keep], uv[keep], pw[keep]
         if len(ks) == 0:
@@ -127,15 +119,17 @@ class LocalBundleAdjuster:
             v = pw[o, c]
             lo, hi = start + (counts - 1) // 2, start + counts // 2
             med[:, c] = 0.5 * (v[lo] + v[hi])
+        used = {int(k) for k in np.unique(ks)}
+        free = used - fixed
+        if not free:
+            return {k: T.copy() for k, T in poses.items()}
+        if self.solver == "schur":
+            return self._optimize_schur(poses, ks, js, uv, z, med, used, fixed)
         meas = [(int(k), int(j), gtsam.StereoPoint2(float(u), float(u - fx * b / zz), float(v)))
                 for k, j, (u, v), zz in zip(ks, js, uv, z)]
         init = gtsam.Values()
         for j in range(n_pts):
             init.insert(L(j), gtsam.Point3(*med[j]))
-        used = {int(k) for k in np.unique(ks)}
-        free = used - fixed
-        if not free:
-            return {k: T.copy() for k, T in poses.items()}
         for k in used:
             init.insert(X(k), gtsam.Pose3(poses[k]))
         anchors = (used & fixed) or {min(used)}  # no anchor in the window: hold the oldest
@@ -160,6 +154,47 @@ class LocalBundleAdjuster:
         out = {k: T.copy() for k, T in poses.items()}
         for k in free:
             T = result.atPose3(X(k)).matrix()
+            if np.isfinite(T).all():
+                out[k] = T
+        return out
+
+    def _optimize_schur(self, poses, ks, js, uv, z, med, used, fixed):
+        """The same two passes as the GTSAM path with :class:`.schur_lm.StereoBAProblem`'s solver."""
+        anchors = (used & fixed) or {min(used)}
+        free = sorted(used - anchors)
+        order = free + sorted(anchors)
+        slot = {k: i for i, k in enumerate(order)}
+        ci = np.array([slot[int(k)] for k in ks])
+        meas = np.stack([uv[:, 0], uv[:, 0] - self.cam.fx * self.baseline / z, uv[:, 1]], 1)
+        R = np.array([poses[k][:3, :3] for k in order], float)
+        t = np.array([poses[k][:3, 3] for k in order], float)
+        cam = self.cam
+
+        def problem(m, pts):
+            _, pj = np.unique(pts, return_inverse=True)
+            return StereoBAProblem(cam.fx, cam.fy, cam.cx, cam.cy, self.baseline, self.sigma_px, self.huber,
+                                   ci[m], pj, meas[m], len(free), int(pj.max()) + 1), np.unique(pts)
+
+        everything = np.ones(len(ci), bool)
+        prob, ids = problem(everything, js)
+        try:
+            R, t, P = prob.solve(R, t, med[ids], self.iterations // 2 + 1)
+        except FloatingPointError:
+            return {k: T.copy() for k, T in poses.items()}
+        # ORB-SLAM2's second pass: observations beyond the Huber threshold are left out, then optimize again
+        ok = prob.squared_errors(R, t, P) < self.huber ** 2
+        seen = np.bincount(js[ok], minlength=len(med))
+        ok &= seen[js] >= 2
+        if set(ci[ok].tolist()) >= set(range(len(order))):
+            prob2, ids2 = problem(ok, js[ok])
+            try:
+                R, t, _ = prob2.solve(R, t, P[ids2], self.iterations)
+            except FloatingPointError:
+                pass
+        out = {k: T.copy() for k, T in poses.items()}
+        for i, k in enumerate(free):
+            T = np.eye(4)
+            T[:3, :3], T[:3, 3] = R[i], t[i]
             if np.isfinite(T).all():
                 out[k] = T
         return out

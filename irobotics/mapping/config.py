@@ -41,6 +41,8 @@ class SlamConfig:
     global_ba: bool = True  # after loop closures: a full BA of every keyframe and map point at the end of the run
     global_ba_iterations: int = 10
     ba_worker: bool = False  # run the local BA in a worker process beside the tracking (same results as inline)
+    feature_thread: bool = True  # RGBDSlam.track_stream: the next frame's ORB features in a thread beside the tracking (same results)
+    ba_solver: str = "schur"  # the BA's LM: 'schur' (compiled Schur-complement LM, irobotics.mapping.schur_lm) or 'gtsam'
     odom_sigma_t: float = 0.01  # pose-graph noise of keyframe-to-keyframe edges (m, rad)
     odom_sigma_r: float = 0.005
     loop_sigma_t: float = 0.02
@@ -56,6 +58,7 @@ class SlamConfig:
         check(self.ba_fixed >= 1, "env.slam.ba_fixed", f"must be >= 1, got {self.ba_fixed}")
         check(self.ba_sigma_px > 0 and self.ba_baseline > 0, "env.slam.ba_sigma_px", "ba_sigma_px and ba_baseline must be > 0")
         check(self.ba_iterations >= 1, "env.slam.ba_iterations", f"must be >= 1, got {self.ba_iterations}")
+        check(self.ba_solver in ("schur", "gtsam"), "env.slam.ba_solver", f"must be 'schur' or 'gtsam', got {self.ba_solver!r}")
         check(self.vocabulary_words >= 8, "env.slam.vocabulary_words", f"must be >= 8, got {self.vocabulary_words}")
         for f in ("odom_sigma_t", "odom_sigma_r", "loop_sigma_t", "loop_sigma_r", "pnp_reproj_px", "kf_translation", "kf_rotation_deg"):
             check(getattr(self, f) > 0, f"env.slam.{f}", f"must be > 0, got {getattr(self, f)}")

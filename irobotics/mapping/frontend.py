@@ -42,16 +42,18 @@ follows its keyframe's correction (:meth:`RGBDSlam.trajectory`).
 from __future__ import annotations
 
 import logging
+from collections.abc import Iterable, Iterator
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
-from itertools import chain
 
 import cv2
 import numpy as np
-from scipy.spatial import cKDTree
 
 from irobotics.errors import DataError
 from irobotics.mapping.bundle_adjustment import LocalBundleAdjuster, Observation, run_local_ba
 from irobotics.mapping.config import SlamConfig
+from irobotics.mapping.matching import POPCOUNT as POPCOUNT32
+from irobotics.mapping.matching import search_by_projection
 from irobotics.mapping.place_recognition import BinaryVocabulary, PlaceDatabase
 from irobotics.mapping.pose_graph import PoseGraph
 from irobotics.mapping.tf import inverse
@@ -66,7 +68,6 @@ class Features:
     kps: np.ndarray  # (N, 2) float32 pixel coordinates
     desc: np.ndarray  # (N, 32) uint8
     pts: np.ndarray  # (N, 3) optical-frame points (NaN without a valid depth)
-    tree: object = None  # k-d tree of the keypoints (built on first use)
 
     @property
     def has_depth(self) -> np.ndarray:
@@ -122,7 +123,7 @@ class RGBDSlam:
         self.last_features: Features | None = None
         self.kf_matches: list[tuple[int, int, np.ndarray, np.ndarray]] = []  # (kf a, kf b, features in a, in b)
         self.loop_matches: list[tuple[int, int, np.ndarray, np.ndarray]] = []  # the same, of the loop closures
-        self.ba_params = (cam, cfg.ba_baseline, cfg.ba_sigma_px * cam.width / 640.0, 2.8, cfg.ba_iterations)
+        self.ba_params = (cam, cfg.ba_baseline, cfg.ba_sigma_px * cam.width / 640.0, 2.8, cfg.ba_iterations, cfg.ba_solver)
         self.ba = LocalBundleAdjuster(*self.ba_params) if cfg.ba_window > 0 else None
         self._ba_pending = None  # (keys, fixed, result or future) of the local BA not yet applied
         self._ba_pool = None  # the worker process (env.slam.ba_worker)
@@ -200,30 +201,9 @@ class RGBDSlam:
         ridx, uv = ridx[inside], uv[inside]
         if len(ridx) == 0:
             return np.zeros(0, int), np.zeros(0, int)
-        if cur.tree is None:
-            cur.tree = cKDTree(cur.kps)
-        lists = cur.tree.query_ball_point(uv, radius)
-        counts = np.fromiter(map(len, lists), int, len(lists))
-        if counts.sum() == 0:
-            return np.zeros(0, int), np.zeros(0, int)
-        pi = np.repeat(np.arange(len(lists)), counts)
-        ci = np.fromiter(chain.from_iterable(lists), int, counts.sum())
-        d = POPCOUNT[ref.desc[ridx[pi]] ^ cur.desc[ci]].sum(1).astype(np.int32)
-        order = np.lexsort((d, pi))
-        pi, ci, d = pi[order], ci[order], d[order]
-        first = np.ones(len(pi), bool)
-        first[1:] = pi[1:] != pi[:-1]
-        second = np.full(len(pi), 10_000)
-        nxt = np.nonzero(first)[0] + 1
-        has2 = (nxt < len(pi)) & ~np.isin(nxt, np.nonzero(first)[0])
-        second[np.nonzero(first)[0][has2]] = d[nxt[has2]]
-        keep = first & (d < max_dist) & (d < ratio * second)
-        pi, ci, d = pi[keep], ci[keep], d[keep]
-        o = np.lexsort((d, ci))  # one reference point per keypoint: the closest in descriptor space
-        pi, ci = pi[o], ci[o]
-        uniq = np.ones(len(ci), bool)
-        uniq[1:] = ci[1:] != ci[:-1]
-        return ci[uniq], ridx[pi[uniq]]
+        ci, pi = search_by_projection(np.ascontiguousarray(uv, np.float64), ref.desc[ridx], cur.kps, cur.desc, float(radius),
+                                      int(max_dist), float(ratio), self.cam.width, self.cam.height, POPCOUNT32)
+        return ci, ridx[pi]
 
     def refine(self, cur: Features, ref: Features, ci: np.ndarray, ri: np.ndarray, T_cam_ref: np.ndarray) -> PnPResult | None:
         """Motion-only refinement from a predicted pose (no RANSAC): inliers within 3x the threshold, LM, then the
@@ -398,9 +378,10 @@ class RGBDSlam:
                 best = (k, r)
         return best
 
-    def track(self, rgb: np.ndarray, depth: np.ndarray) -> TrackResult:
-        """Process the next frame."""
-        feats = self.features(rgb, depth)
+    def track(self, rgb: np.ndarray | None, depth: np.ndarray | None, features: Features | None = None) -> TrackResult:
+        """Process the next frame (``features``: its :meth:`features`, already extracted; then rgb and depth are
+        not read)."""
+        feats = self.features(rgb, depth) if features is None else features
         self.last_features = feats
         idx = len(self.frames)
         c = self.cfg
@@ -466,6 +447,25 @@ class RGBDSlam:
         self.frames.append((self.ref, T_kf_cam))
         return TrackResult(status, T_world, r.inliers, self.ref)
 
+    def track_stream(self, frames: Iterable[tuple[np.ndarray, np.ndarray]]) -> Iterator[TrackResult]:
+        """:meth:`track` over an iterable of (rgb, depth), one result per frame. With ``feature_thread``, the next
+        frame's ORB features are extracted in a thread while the current frame is tracked (OpenCV releases the GIL,
+        so on two cores the two overlap, as ORB-SLAM2's tracking and its feature extraction do); the results are
+        the same as frame by frame."""
+        if not self.cfg.feature_thread:
+            for rgb, depth in frames:
+                yield self.track(rgb, depth)
+            return
+        it = iter(frames)
+        with ThreadPoolExecutor(1, thread_name_prefix="orb") as pool:
+            nxt = next(it, None)
+            pending = None if nxt is None else pool.submit(self.features, *nxt)
+            while pending is not None:
+                feats = pending.result()
+                nxt = next(it, None)
+                pending = None if nxt is None else pool.submit(self.features, *nxt)
+                yield self.track(None, None, features=feats)
+
     def finish(self) -> None:
         """The pending local BA, then the final pose-graph optimization over every edge and, after loop closures,
         the global bundle adjustment (``global_ba``)."""
@@ -485,7 +485,8 @@ class RGBDSlam:
         keys = sorted(self.keyframes)
         poses = {k: self.keyframes[k].T_world for k in keys}
         obs = {k: Observation(self.keyframes[k].feats.kps, self.keyframes[k].feats.pts[:, 2]) for k in keys}
-        ba = LocalBundleAdjuster(self.cam, self.cfg.ba_baseline, self.ba_params[2], iterations=self.cfg.global_ba_iterations)
+        ba = LocalBundleAdjuster(self.cam, self.cfg.ba_baseline, self.ba_params[2], iterations=self.cfg.global_ba_iterations,
+                                 solver=self.cfg.ba_solver)
         new = ba.optimize(poses, obs, self.kf_matches + self.loop_matches, {keys[0]})
         for k in keys:
             self.keyframes[k].T_world = new[k]

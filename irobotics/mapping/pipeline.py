@@ -37,16 +37,20 @@ class SlamRun:
 
 def run_slam(seq, cam: CameraIntrinsics, cfg: SlamConfig, T_world_cam0: np.ndarray, progress: bool = False) -> SlamRun:
     slam = RGBDSlam(cam, cfg, T_world_cam0)
-    spent = 0.0
-    for k in _bar(range(len(seq)), progress, "slam"):
-        rgb, depth = seq.frame(k)
-        t0 = time.perf_counter()
-        slam.track(rgb, depth)
-        spent += time.perf_counter() - t0
+    reading = [0.0]
+
+    def frames():  # reading the frames from disk is not part of the tracking time
+        for k in _bar(range(len(seq)), progress, "slam"):
+            t0 = time.perf_counter()
+            f = seq.frame(k)
+            reading[0] += time.perf_counter() - t0
+            yield f
+
     t0 = time.perf_counter()
+    for _ in slam.track_stream(frames()):
+        pass
     slam.finish()
-    spent += time.perf_counter() - t0
-    return SlamRun(slam, spent, len(seq))
+    return SlamRun(slam, time.perf_counter() - t0 - reading[0], len(seq))
 
 
 @dataclass
