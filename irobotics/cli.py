@@ -10,6 +10,7 @@ from pathlib import Path
 
 import numpy as np
 import yaml
+from hydra.experimental.callback import Callback
 from omegaconf import DictConfig, OmegaConf
 
 from irobotics.config import RunConfig, validate
@@ -158,7 +159,7 @@ def _check_writable(folder: Path) -> None:
         sys.exit(failure.code)
 
 
-class OutputCheck:
+class OutputCheck(Callback):
     """Hydra callback: the run folder (or the sweep folder) must be writable; one line naming it otherwise, before
     Hydra's own traceback would."""
 
@@ -172,7 +173,7 @@ class OutputCheck:
         _check_writable(Path(str(config.hydra.sweep.dir)))
 
 
-class SweepReport:
+class SweepReport(Callback):
     """Hydra callback of ``train.py -m`` / ``eval.py -m``: at the end of a sweep, the points that failed (their
     folders hold ``error.txt``), with their errors, and a non-zero exit when any did."""
 

@@ -30,6 +30,15 @@ def test_a_failing_point_does_not_stop_the_sweep_and_is_reported(tmp_path):
     assert f"sweep: 1 of 3 points failed ({sweep}):\n  1_seed=-1: {error}" in proc.stderr
 
 
+@pytest.mark.slow
+def test_the_run_callbacks_implement_every_hook_hydra_calls(tmp_path):
+    env = {k: v for k, v in os.environ.items() if k != "PYTHONWARNINGS"}
+    proc = subprocess.run([sys.executable, str(ROOT / "eval.py"), *SHORT_ARM, f"paths.run_root={tmp_path}"],
+                          cwd=ROOT, capture_output=True, text=True, timeout=400, env=env)
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    assert "Callback" not in proc.stderr, proc.stderr[-3000:]  # Hydra warns for each hook a callback lacks
+
+
 def test_sweep_folder_names():
     assert sweep_subdir(3, ["seed=1", "agent.lr=0.1"], "/nonexistent", "agent.lr=0.1,seed=1") == "3_agent.lr=0.1,seed=1"
     assert sweep_subdir(0, [], "/nonexistent", "data.path=/a/b") == "0_data.path=_a_b"  # never a nested folder
