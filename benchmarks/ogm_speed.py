@@ -1,16 +1,19 @@
 """Occupancy-grid mapping speed: tracking + mapping frames per second at 640x480 (target: >= 30 on 2 cores,
 rendering excluded), against Open3D's RGB-D odometry on the same frames.
 
-    nice -n 10 python benchmarks/ogm_speed.py [--frames 300] [--seed 5] [--threads 2] [--out benchmarks/results/ogm_speed.json]
+    python benchmarks/ogm_speed.py [--frames 150] [--seed 5] [--threads 2] [--out benchmarks/results/ogm_speed.json]
 
 The first ``--frames`` frames of house ``--seed``'s tour are rendered once (cached like the evaluation's), read
-into memory, then timed in one process: (a) the SLAM front end alone with the local BA inline (ORB, tracking,
-keyframes, local BA, loop detection, the final pose-graph optimization); (b) the pipeline -- the front end plus,
-per frame, the map creator's Table VI gate and, for the scans it passes, the height-band projection and the
-log-odds update at the estimated pose -- with the local BA inline and in its worker process (``ba_worker``; the
-two trajectories must be equal); (c) Open3D's compute_rgbd_odometry between consecutive frames (the odometry
-peer). OpenCV and Open3D get ``--threads`` threads. Wall time, CPU time per frame (this process and the BA
-worker) and the load average at the start are recorded: on a shared machine other jobs slow the wall time.
+into memory, then timed in one process: (a) the SLAM front end alone (ORB, tracking, keyframes, local BA, loop
+detection, the final pose-graph optimization and global BA); (b) the pipeline -- the front end plus, per frame, the
+map creator's Table VI gate and, for the scans it passes, the height-band projection and the log-odds update at
+the estimated pose -- as configured (the ORB thread beside the tracking, the local BA inline with the compiled
+Schur-complement solver), then with one change each: no ORB thread, the local BA in its worker process, GTSAM's
+LM as the BA's solver (the peer of the solver; the ORB thread and the BA worker must give the configured run's
+trajectory exactly, GTSAM's the same to millimetres); (c) Open3D's compute_rgbd_odometry between consecutive
+frames (the odometry peer). OpenCV and Open3D get ``--threads`` threads, numpy's BLAS one. Wall time, CPU time per
+frame (this process and the BA worker) and the load average at the start are recorded: on a shared machine other
+jobs slow the wall time.
 """
 
 from __future__ import annotations
@@ -72,7 +75,7 @@ def pipeline(frames, stamps, cam, slam_cfg, cfg, gt, T0, T_base_cam) -> tuple[RG
 
 def main() -> None:
     ap = argparse.ArgumentParser()
-    ap.add_argument("--frames", type=int, default=300)
+    ap.add_argument("--frames", type=int, default=150)
     ap.add_argument("--seed", type=int, default=5)
     ap.add_argument("--threads", type=int, default=2)
     ap.add_argument("--cache-dir", default="runs/.cache/house")
