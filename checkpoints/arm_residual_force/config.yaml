@@ -56,6 +56,10 @@ env:
   reward_force_N: 1.0
   reward_effort: 0.01
   reward_press_weight: 0.05
+  reward_relative: false
+  residual_gate_K:
+  - 2000.0
+  - 3000.0
   name: arm_force
   target_force: 19.61
   cell_position:
@@ -87,7 +91,7 @@ agent:
   - 128
   - 128
   train_rl_only: false
-  time_limit_min: 15.0
+  time_limit_min: 25.0
   save_every: 256000
   ensemble_reward_relative: []
   ensemble_timesteps: []

@@ -22,6 +22,10 @@ env:
   residual_force_N: 3.0
   residual_force_xy_N: 0.0
   residual_tau: 0.2
+  # safety gate from the RLS stiffness estimate the policy observes: full authority up to 2 kN/m, none from 3 kN/m on
+  # (linear in log K between; chosen on dev seeds 500,016-500,047): the residual's gain is the soft contacts' offset,
+  # and on stiffer ones it pressed too hard
+  residual_gate_K: [2000.0, 3000.0]
   # analytic_best: the best of 60 candidates on dev seeds 500,000-500,007 (benchmarks/arm_analytic_grid.py --scenario force;
   # results/arm_analytic_grid_force.json): mean force RMSE 0.703 N on the dev conditions
   fl_kp: 1.0
@@ -32,7 +36,7 @@ agent:
   gamma: 0.99  # 1 s horizon: the impedance answers a force-reference change within about a second
   gradient_steps: 8  # the sim is the cost: 8 updates per 32-arm step
   target_entropy: -6.0  # exploration noise of a few hundredths of the bound per axis once learning starts
-  time_limit_min: 15.0
+  time_limit_min: 25.0
   num_envs: 32
 eval:
   checkpoint_kind: arm_residual
