@@ -1,0 +1,52 @@
+"""The stiffness gate (env.residual_gate_K) applied to a trained force-reference residual without retraining, on dev
+conditions: force RMSE of analytic_best and of the gated residual, worst per-condition ratio, peak force.
+
+    python benchmarks/arm_gate_probe.py --checkpoint checkpoints/arm_residual_force --first 500016 --last 500047 \
+        --gates none 2000,4000 1500,3000 2000,3000 1800,2500
+
+(docs/arm.md quotes it for the ungated residual published before the gate; seeds below 1,000,000 only.)
+"""
+
+from __future__ import annotations
+
+import argparse
+import logging
+from dataclasses import replace
+
+import numpy as np
+
+log = logging.getLogger("arm_gate_probe")
+
+
+def main() -> None:
+    import irobotics
+    from irobotics.envs.arm import mismatch
+    from irobotics.envs.arm.config import ArmForceConfig
+    from irobotics.envs.arm.rollout import rollout
+
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--checkpoint", default="checkpoints/arm_residual_force")
+    ap.add_argument("--first", type=int, default=500016)
+    ap.add_argument("--last", type=int, default=500047)
+    ap.add_argument("--gates", nargs="+", default=["none", "2000,3000"], help="K_full,K_zero in N/m, or none")
+    args = ap.parse_args()
+    if args.last >= 1_000_000:
+        ap.error("--last: dev seeds only (below 1,000,000: the held-out set starts there)")
+    pol = irobotics.load_checkpoint(args.checkpoint)
+    env = ArmForceConfig(**pol.config["env"])
+    conds = mismatch.conditions_from_seeds(env, list(range(args.first, args.last + 1)))
+    K = np.array([c.stiffness for c in conds])
+    ab = rollout(env, conds)
+    log.info("analytic_best: force RMSE %.4f N, peak %.2f N", ab["force_rmse_N"].mean(), ab["peak_force_N"].max())
+    for g in args.gates:
+        gate = [] if g == "none" else [float(v) for v in g.split(",")]
+        r = rollout(replace(env, residual_gate_K=gate), conds, policy=pol.act)
+        ratio = r["force_rmse_N"] / ab["force_rmse_N"]
+        log.info("gate %s: force RMSE %.4f N (%+.1f %%), worst ratio %.3f (K_e %.0f N/m), peak %.2f N", gate or "none",
+                 r["force_rmse_N"].mean(), 100 * (r["force_rmse_N"].mean() / ab["force_rmse_N"].mean() - 1), ratio.max(),
+                 K[ratio.argmax()], r["peak_force_N"].max())
+
+
+if __name__ == "__main__":
+    logging.basicConfig(level=logging.INFO, format="%(message)s")
+    main()
