@@ -52,15 +52,13 @@ import numpy as np
 from irobotics.errors import DataError
 from irobotics.mapping.bundle_adjustment import LocalBundleAdjuster, Observation, run_local_ba
 from irobotics.mapping.config import SlamConfig
-from irobotics.mapping.matching import POPCOUNT as POPCOUNT32
-from irobotics.mapping.matching import search_by_projection
+from irobotics.mapping.matching import POPCOUNT, search_by_projection
 from irobotics.mapping.place_recognition import BinaryVocabulary, PlaceDatabase
 from irobotics.mapping.pose_graph import PoseGraph
 from irobotics.mapping.tf import inverse
 from irobotics.robots.diff_drive.camera import CameraIntrinsics
 
 log = logging.getLogger(__name__)
-POPCOUNT = np.array([bin(i).count("1") for i in range(256)], dtype=np.uint8)
 
 
 @dataclass
@@ -202,7 +200,7 @@ class RGBDSlam:
         if len(ridx) == 0:
             return np.zeros(0, int), np.zeros(0, int)
         ci, pi = search_by_projection(np.ascontiguousarray(uv, np.float64), ref.desc[ridx], cur.kps, cur.desc, float(radius),
-                                      int(max_dist), float(ratio), self.cam.width, self.cam.height, POPCOUNT32)
+                                      int(max_dist), float(ratio), self.cam.width, self.cam.height, POPCOUNT)
         return ci, ridx[pi]
 
     def refine(self, cur: Features, ref: Features, ci: np.ndarray, ri: np.ndarray, T_cam_ref: np.ndarray) -> PnPResult | None:
