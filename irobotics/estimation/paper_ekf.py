@@ -109,33 +109,6 @@ def motion_jacobian(s: np.ndarray, dt: float) -> np.ndarray:
     return G
 
 
-def _step1(s: list, dt: float) -> tuple[list, np.ndarray]:
-    """:func:`motion_model` and :func:`motion_jacobian` of one state, in scalar arithmetic."""
-    x, y, th, vx, vy, w = s
-    c, sn = math.cos(th), math.sin(th)
-    v = vx * c + vy * sn
-    vp = -vx * sn + vy * c
-    a = w * dt
-    if abs(a) < 1e-4:
-        f1, f2, d1, d2 = 1 - a * a / 6, a / 2 - a ** 3 / 24, -a / 3 + a ** 3 / 30, 0.5 - a * a / 8
-    else:
-        ca, sa = math.cos(a), math.sin(a)
-        f1, f2 = sa / a, (1 - ca) / a
-        d1, d2 = (a * ca - sa) / (a * a), (a * sa - (1 - ca)) / (a * a)
-    px, py = c * f1 - sn * f2, sn * f1 + c * f2
-    th1 = th + a
-    c1, s1 = math.cos(th1), math.sin(th1)
-    vdt = v * dt
-    G = np.array([
-        [1.0, 0.0, dt * (vp * px - v * py), dt * c * px, dt * sn * px, vdt * dt * (c * d1 - sn * d2)],
-        [0.0, 1.0, dt * (vp * py + v * px), dt * c * py, dt * sn * py, vdt * dt * (sn * d1 + c * d2)],
-        [0.0, 0.0, 1.0, 0.0, 0.0, dt],
-        [0.0, 0.0, vp * c1 - v * s1, c * c1, sn * c1, -v * s1 * dt],
-        [0.0, 0.0, vp * s1 + v * c1, c * s1, sn * s1, v * c1 * dt],
-        [0.0, 0.0, 0.0, 0.0, 0.0, 1.0]])
-    return [x + vdt * px, y + vdt * py, th1, v * c1, v * s1, w], G
-
-
 def speed(s: np.ndarray) -> np.ndarray:
     """h of the VO measurement: the speed along the heading."""
     return s[..., VX] * np.cos(s[..., TH]) + s[..., VY] * np.sin(s[..., TH])
@@ -204,10 +177,12 @@ class PaperEKF:
         """Eqs. (9)-(10) over ``dt`` seconds."""
         if dt <= 0:
             return
-        if self.n == 1:  # one run: the same model in scalar arithmetic (numpy's per-call cost dominates 6-vectors)
-            x, G = _step1(self.x[0].tolist(), float(dt))
-            self.x = np.array([x])
-            self.P = (G @ self.P[0] @ G.T + self.R_t * dt)[None]  # kept symmetric by the updates
+        if self.n == 1:  # one run: the compiled kernel of filter_log (numpy's per-call cost dominates 6-vectors)
+            from irobotics.estimation import paper_ekf_compiled as C
+
+            x, P = self.x[0].copy(), self.P[0].copy()
+            C.predict(x, P, np.ascontiguousarray(self.R_t, dtype=float), float(dt))  # kept symmetric by the updates
+            self.x, self.P = x[None], P[None]
             return
         G = motion_jacobian(self.x, dt)
         self.x = motion_model(self.x, dt)
