@@ -171,9 +171,9 @@ class LocalBundleAdjuster:
         cam = self.cam
 
         def problem(m, pts):
-            _, pj = np.unique(pts, return_inverse=True)
+            ids, pj = np.unique(pts, return_inverse=True)
             return StereoBAProblem(cam.fx, cam.fy, cam.cx, cam.cy, self.baseline, self.sigma_px, self.huber,
-                                   ci[m], pj, meas[m], len(free), int(pj.max()) + 1), np.unique(pts)
+                                   ci[m], pj, meas[m], len(free), len(ids)), ids
 
         everything = np.ones(len(ci), bool)
         prob, ids = problem(everything, js)
