@@ -57,7 +57,7 @@ def _cpu() -> float:
 
 
 def pipeline(frames, stamps, cam, slam_cfg, cfg, gt, T0, T_base_cam) -> tuple[RGBDSlam, MapCreator]:
-    slam = RGBDSlam(cam, slam_cfg, T0)
+    slam = RGBDSlam(cam, slam_cfg, T0, T_base_cam)
     grid = OccupancyGrid(gt.occupied.shape, gt.origin, cfg.grid)
     mc = MapCreator(grid)
     sc = cfg.scan
@@ -94,7 +94,7 @@ def main() -> None:
 
     base_cfg = dataclasses.replace(cfg.slam, ba_worker=False)
     t0 = time.perf_counter()
-    slam = RGBDSlam(cam, base_cfg, T0)
+    slam = RGBDSlam(cam, base_cfg, T0, rec.T_base_cam)
     for _ in slam.track_stream(frames):
         pass
     slam.finish()

@@ -188,3 +188,94 @@ def test_track_stream_with_the_feature_thread_equals_frame_by_frame():
     np.testing.assert_array_equal(runs[True][1][0], runs[False][1][0])
     np.testing.assert_array_equal(runs[True][1][1], runs[False][1][1])
     assert abs(runs[True][1][1][-1][0, 3] - 33 * 2.0 / CAM.fx) < 0.01  # 33 px at 2 m: the camera moved along +x
+
+
+def _base_tangent_pose(B0, T_bc, delta):
+    """The camera pose whose base is B0 moved by ``delta`` (roll, pitch, yaw, x, y, z) in B0's frame."""
+    import gtsam
+
+    return (gtsam.Pose3(B0) * gtsam.Pose3.Expmap(np.asarray(delta, float))).matrix() @ T_bc
+
+
+def test_planar_prior_penalizes_height_roll_and_pitch_of_the_base_only():
+    import gtsam
+
+    T_bc = camera_mount(0.05, 0.3, 0.1)
+    g = PoseGraph()
+    g.set_plane(T_bc, 0.0, 0.01, np.radians(0.5))
+    B0 = _T(_rot(2, 0.9), [2.0, -1.0, 0.0])
+    X0 = B0 @ T_bc
+    np.testing.assert_allclose(g.planar_target(X0), X0, atol=1e-12)
+    factor = gtsam.PriorFactorPose3(0, gtsam.Pose3(g.planar_target(X0)), g._plane_noise())
+
+    def err(delta):
+        v = gtsam.Values()
+        v.insert(0, gtsam.Pose3(_base_tangent_pose(B0, T_bc, delta)))
+        return factor.error(v)
+
+    for i in (2, 3, 4):  # yaw, x, y of the base: free
+        d = np.zeros(6)
+        d[i] = 0.3
+        assert err(d) < 1e-6
+    for i, sigma in ((0, np.radians(0.5)), (1, np.radians(0.5)), (5, 0.01)):  # roll, pitch, height: 1 sigma = 0.5
+        d = np.zeros(6)
+        d[i] = sigma
+        assert err(d) == pytest.approx(0.5, rel=1e-3)
+    # the target of a tilted, lifted pose is its projection on the floor, same x, y and yaw
+    X = _base_tangent_pose(B0, T_bc, [0.02, -0.03, 0.0, 0.0, 0.0, 0.2])
+    Bt = g.planar_target(X) @ inverse(T_bc)
+    np.testing.assert_allclose(Bt[:3, 2], [0, 0, 1], atol=1e-12)
+    assert Bt[2, 3] == 0.0
+    np.testing.assert_allclose(planar(Bt)[2], planar(X @ inverse(T_bc))[2], atol=1e-12)
+
+
+def _chain(T_bc, n, pitch_bias_deg, yaw_bias_deg):
+    """A planar tour of the base (0.2 m steps, turning), its camera-frame odometry with biased pitch and yaw."""
+    true, est = [], []
+    B = np.eye(4)
+    for k in range(n):
+        true.append(B @ T_bc)
+        B = B @ _T(_rot(2, 0.05 if (k // 10) % 2 else -0.03), [0.2, 0.0, 0.0])
+    g = PoseGraph()
+    bias = _T(_rot(0, np.radians(pitch_bias_deg)) @ _rot(1, np.radians(yaw_bias_deg)), [0, 0, 0])  # optical x = pitch, y = yaw
+    cur = true[0].copy()
+    for k in range(n):
+        g.add_node(k, cur)
+        est.append(cur)
+        if k + 1 < n:
+            rel = inverse(true[k]) @ true[k + 1] @ bias
+            g.add_edge(k, k + 1, rel, 0.01, 0.005)
+            cur = cur @ rel
+    return g, true
+
+
+def test_planar_prior_removes_height_drift_and_leaves_the_planar_motion_alone():
+    T_bc = camera_mount(0.05, 0.3, 0.0)
+    g, true = _chain(T_bc, 60, 0.3, 0.0)  # pitch drift: the base climbs
+    g.optimize()
+    z_free = max(abs((T @ inverse(T_bc))[2, 3]) for T in g.poses.values())
+    g2, _ = _chain(T_bc, 60, 0.3, 0.0)
+    g2.set_plane(T_bc, 0.0, 0.01, np.radians(0.5))
+    g2.optimize()
+    bases = [T @ inverse(T_bc) for T in g2.poses.values()]
+    assert z_free > 0.5
+    assert max(abs(B[2, 3]) for B in bases) < 0.03
+    assert max(np.degrees(np.arccos(np.clip(B[2, 2], -1, 1))) for B in bases) < 1.0
+    truth = [T @ inverse(T_bc) for T in true]
+    xy_err = max(np.linalg.norm(B[:2, 3] - Bt[:2, 3]) for B, Bt in zip(bases, truth))
+    assert xy_err < 0.05  # the x-y path stays the planar odometry's (here exact in x-y)
+    # a planar chain with yaw drift: the prior changes nothing (x, y and yaw are free)
+    g3, _ = _chain(T_bc, 60, 0.0, 0.4)
+    g3.optimize()
+    g4, _ = _chain(T_bc, 60, 0.0, 0.4)
+    g4.set_plane(T_bc, 0.0, 0.01, np.radians(0.5))
+    g4.optimize()
+    for k in g3.poses:
+        np.testing.assert_allclose(g4.poses[k], g3.poses[k], atol=1e-6)
+
+
+def test_planar_prior_needs_the_camera_mounting():
+    with pytest.raises(ValueError, match="planar_sigma_z"):
+        RGBDSlam(CAM, SlamConfig(planar_sigma_z=0.01))
+    with pytest.raises(Exception, match="planar_sigma_z"):
+        SlamConfig(planar_sigma_z=-1.0)

@@ -24,6 +24,8 @@ def _cfg(*overrides):
 def test_experiments_compose_and_bad_values_are_refused():
     cfg = _cfg("experiment=ogm_house")
     assert cfg.task == "ogm" and cfg.env.image_width == 320 and cfg.eval.checkpoint_kind is None
+    assert cfg.env.slam.planar_sigma_z == 0.01  # the house's robot drives on a flat floor: the planar prior is on
+    assert _cfg("experiment=ogm_house", "env.slam.planar_sigma_z=0").env.slam.planar_sigma_z == 0.0
     assert _cfg("experiment=ogm_house_vga").env.image_width == 640
     assert {t.metric for t in cfg.eval.targets} >= {"ate_rmse_m.slam", "map_f1.slam", "obstacle_recall.slam"}
     assert _cfg("experiment=ogm_house_quick").env.image_width == 320

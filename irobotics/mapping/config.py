@@ -43,6 +43,8 @@ class SlamConfig:
     ba_worker: bool = False  # run the local BA in a worker process beside the tracking (same results as inline)
     feature_thread: bool = True  # RGBDSlam.track_stream: the next frame's ORB features in a thread beside the tracking (same results)
     ba_solver: str = "schur"  # the BA's LM: 'schur' (compiled Schur-complement LM, irobotics.mapping.schur_lm) or 'gtsam'
+    planar_sigma_z: float = 0.0  # ground robot on a flat floor: keyframes' base height held within this (m) in the pose graph (0: off) ...
+    planar_sigma_tilt_deg: float = 0.5  # ... and their roll and pitch within this (deg); needs the camera's mounting
     odom_sigma_t: float = 0.01  # pose-graph noise of keyframe-to-keyframe edges (m, rad)
     odom_sigma_r: float = 0.005
     loop_sigma_t: float = 0.02
@@ -60,6 +62,8 @@ class SlamConfig:
         check(self.ba_iterations >= 1, "env.slam.ba_iterations", f"must be >= 1, got {self.ba_iterations}")
         check(self.ba_solver in ("schur", "gtsam"), "env.slam.ba_solver", f"must be 'schur' or 'gtsam', got {self.ba_solver!r}")
         check(self.vocabulary_words >= 8, "env.slam.vocabulary_words", f"must be >= 8, got {self.vocabulary_words}")
+        check(self.planar_sigma_z >= 0, "env.slam.planar_sigma_z", f"must be >= 0 (0: off), got {self.planar_sigma_z}")
+        check(self.planar_sigma_tilt_deg > 0, "env.slam.planar_sigma_tilt_deg", f"must be > 0, got {self.planar_sigma_tilt_deg}")
         for f in ("odom_sigma_t", "odom_sigma_r", "loop_sigma_t", "loop_sigma_r", "pnp_reproj_px", "kf_translation", "kf_rotation_deg"):
             check(getattr(self, f) > 0, f"env.slam.{f}", f"must be > 0, got {getattr(self, f)}")
 

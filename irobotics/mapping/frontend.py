@@ -37,6 +37,10 @@ Loop closure. Every new keyframe queries the keyframe database; a candidate at l
 keyframes older that passes the geometric check (PnP RANSAC with ``loop_min_inliers`` inliers) adds a robust
 loop edge (up to ``loop_max_edges`` per keyframe), and the pose graph is optimized. Frame poses are kept relative to their keyframe, so every frame
 follows its keyframe's correction (:meth:`RGBDSlam.trajectory`).
+
+Planar prior (``planar_sigma_z`` > 0, with the camera's mounting ``T_base_cam``): for a robot on a flat floor, the
+pose graph holds every keyframe's base to the first keyframe's height with no roll or pitch
+(:meth:`.pose_graph.PoseGraph.set_plane`); x, y and yaw stay free. Off by default (a hand-held camera).
 """
 
 from __future__ import annotations
@@ -98,8 +102,12 @@ class PnPResult:
 
 
 class RGBDSlam:
-    def __init__(self, cam: CameraIntrinsics, cfg: SlamConfig = SlamConfig(), T_world_cam0: np.ndarray | None = None):
+    def __init__(self, cam: CameraIntrinsics, cfg: SlamConfig = SlamConfig(), T_world_cam0: np.ndarray | None = None,
+                 T_base_cam: np.ndarray | None = None):
+        if cfg.planar_sigma_z > 0 and T_base_cam is None:
+            raise ValueError("env.slam.planar_sigma_z: the planar prior needs the camera's mounting T_base_cam")
         self.cam, self.cfg = cam, cfg
+        self.T_base_cam = None if T_base_cam is None else np.asarray(T_base_cam, dtype=float)
         self.K = cam.matrix()
         self.orb = cv2.ORB_create(nfeatures=2 * cfg.n_features, scaleFactor=cfg.scale_factor, nlevels=cfg.n_levels,
                                   fastThreshold=cfg.fast_threshold)
@@ -265,6 +273,9 @@ class RGBDSlam:
         key = len(self.keyframes)
         self.keyframes[key] = Keyframe(key, frame, feats, T_world.copy())
         self.graph.add_node(key, T_world)
+        if key == 0 and self.cfg.planar_sigma_z > 0:
+            z0 = float((T_world @ inverse(self.T_base_cam))[2, 3])
+            self.graph.set_plane(self.T_base_cam, z0, self.cfg.planar_sigma_z, np.radians(self.cfg.planar_sigma_tilt_deg))
         if self.db is not None:
             self.db.add(key, feats.desc)
         elif self.cfg.loop_closure and len(self.keyframes) >= self.cfg.vocabulary_keyframes:
@@ -490,12 +501,25 @@ class RGBDSlam:
             self.keyframes[k].T_world = new[k]
             self.graph.poses[k] = new[k].copy()
 
-    def trajectory(self) -> tuple[np.ndarray, np.ndarray]:
-        """(frame indices (M,), camera poses (M, 4, 4)) of the tracked frames, with the keyframes' current poses."""
+    def poses_without_loops(self) -> dict[int, np.ndarray]:
+        """The keyframe poses of the pose graph optimized without its loop edges (what a run with loop closure off
+        gives: tracking never depends on the loops, and frames are kept relative to their keyframes)."""
+        g = PoseGraph()
+        for k, kf in self.keyframes.items():
+            g.add_node(k, kf.T_world)
+        g.plane = self.graph.plane
+        g.edges = [e for e in self.graph.edges if not e.robust]
+        g.optimize()
+        return g.poses
+
+    def trajectory(self, keyframe_poses: dict[int, np.ndarray] | None = None) -> tuple[np.ndarray, np.ndarray]:
+        """(frame indices (M,), camera poses (M, 4, 4)) of the tracked frames, with the keyframes' current poses (or
+        ``keyframe_poses``, e.g. :meth:`poses_without_loops`)."""
         idx, poses = [], []
         for i, f in enumerate(self.frames):
             if f is None:
                 continue
             idx.append(i)
-            poses.append(self.keyframes[f[0]].T_world @ f[1])
+            T_kf = self.keyframes[f[0]].T_world if keyframe_poses is None else keyframe_poses[f[0]]
+            poses.append(T_kf @ f[1])
         return np.array(idx, int), np.array(poses).reshape(-1, 4, 4)

@@ -35,8 +35,10 @@ class SlamRun:
     frames: int
 
 
-def run_slam(seq, cam: CameraIntrinsics, cfg: SlamConfig, T_world_cam0: np.ndarray, progress: bool = False) -> SlamRun:
-    slam = RGBDSlam(cam, cfg, T_world_cam0)
+def run_slam(seq, cam: CameraIntrinsics, cfg: SlamConfig, T_world_cam0: np.ndarray, progress: bool = False,
+             T_base_cam: np.ndarray | None = None) -> SlamRun:
+    """:class:`RGBDSlam` over ``seq`` (``T_base_cam``: the camera's mounting, which the planar prior needs)."""
+    slam = RGBDSlam(cam, cfg, T_world_cam0, T_base_cam)
     reading = [0.0]
 
     def frames():  # reading the frames from disk is not part of the tracking time

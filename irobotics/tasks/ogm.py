@@ -60,21 +60,6 @@ def _check(cfg: RunConfig) -> HouseConfig:
     return cfg.env
 
 
-def _no_loop_poses(slam) -> dict[int, np.ndarray]:
-    from irobotics.mapping.pose_graph import PoseGraph
-
-    g = PoseGraph()
-    init = {}
-    # initial values: chain the tracking edges (keyframe k from its reference) as recorded at creation
-    for k, kf in slam.keyframes.items():
-        g.add_node(k, kf.T_world)
-    loops = {(b, a) for a, b, _ in slam.loops}
-    g.edges = [e for e in slam.graph.edges if not e.robust and (e.i, e.j) not in loops]
-    g.optimize()
-    init.update(g.poses)
-    return init
-
-
 def evaluate(cfg: RunConfig, run: Run, checkpoint=None) -> dict:
     env = _check(cfg)
     seed = cfg.eval.base_seed()
@@ -91,13 +76,12 @@ def evaluate(cfg: RunConfig, run: Run, checkpoint=None) -> dict:
     write_trajectory(run.dir / "groundtruth.txt", seq.stamps, gt_base)
 
     # -- ours -------------------------------------------------------------------------------------
-    sr = run_slam(seq, cam, env.slam, gt_cam[0], progress=cfg.progress)
+    sr = run_slam(seq, cam, env.slam, gt_cam[0], progress=cfg.progress, T_base_cam=T_bc)
     slam = sr.slam
     idx, cams = slam.trajectory()
     trajectories = {"slam": (idx, cams)}
     if slam.loops:
-        nl = _no_loop_poses(slam)
-        trajectories["slam_no_loop"] = (idx, np.array([nl[slam.frames[i][0]] @ slam.frames[i][1] for i in idx]).reshape(-1, 4, 4))
+        trajectories["slam_no_loop"] = slam.trajectory(slam.poses_without_loops())
     else:
         trajectories["slam_no_loop"] = (idx, cams)
     if env.open3d_peer:

@@ -48,7 +48,8 @@ class HouseConfig:
     explore_omega_max: float = 1.0
     explore_map_cells: int = 0  # 0: the map at env.grid.resolution over the whole house
     # the pipeline
-    slam: SlamConfig = field(default_factory=SlamConfig)
+    # the robot drives on a flat floor: the pose graph holds its base to the floor plane (SlamConfig.planar_sigma_z)
+    slam: SlamConfig = field(default_factory=lambda: SlamConfig(planar_sigma_z=0.01))
     scan: ScanConfig = field(default_factory=ScanConfig)
     grid: GridConfig = field(default_factory=GridConfig)
     open3d_peer: bool = True
