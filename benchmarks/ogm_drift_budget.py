@@ -40,16 +40,11 @@ log = logging.getLogger("ogm_drift_budget")
 
 def budget(gt: np.ndarray, est: np.ndarray, segment: float = 5.0, step: int = 5) -> dict[str, float]:
     """Mean shares (%) of the segment error: total (the drift), along, across, height; mean |yaw error| (deg)."""
-    d = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(gt[:, :3, 3], axis=0), axis=1))])
     rows = []
-    for i in range(0, len(gt), step):
-        j = int(np.searchsorted(d, d[i] + segment))
-        if j >= len(gt):
-            break
+    for i, j, length in M.segments(gt, segment, step):
         rel_g = np.linalg.inv(gt[i]) @ gt[j]
         rel_e = np.linalg.inv(est[i]) @ est[j]
         dt = rel_e[:3, 3] - rel_g[:3, 3]
-        length = d[j] - d[i]
         u = rel_g[:3, 3] / np.linalg.norm(rel_g[:3, 3])
         along = dt @ u
         across = np.linalg.norm(dt[:2] - along * u[:2])

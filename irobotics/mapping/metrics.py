@@ -48,20 +48,29 @@ def ate_rmse(gt: np.ndarray, est: np.ndarray, align: bool = True) -> float:
     return float(ape.get_statistic(metrics.StatisticsType.rmse))
 
 
-def drift_pct(gt: np.ndarray, est: np.ndarray, segment: float = 5.0, step: int = 5) -> float:
-    """Mean translational error per distance travelled (%) over sub-trajectories of ``segment`` m."""
+def segments(gt: np.ndarray, segment: float = 5.0, step: int = 5) -> list[tuple[int, int, float]]:
+    """(i, j, path length) of the sub-trajectories that start every ``step``-th pose and end at the first pose
+    ``segment`` m of path further on (KITTI's odometry protocol)."""
     if len(gt) < 2:
-        return float("nan")
+        return []
     d = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(gt[:, :3, 3], axis=0), axis=1))])
-    errs = []
+    out = []
     for i in range(0, len(gt), step):
         j = int(np.searchsorted(d, d[i] + segment))
         if j >= len(gt):
             break
+        out.append((i, j, float(d[j] - d[i])))
+    return out
+
+
+def drift_pct(gt: np.ndarray, est: np.ndarray, segment: float = 5.0, step: int = 5) -> float:
+    """Mean translational error per distance travelled (%) over sub-trajectories of ``segment`` m."""
+    errs = []
+    for i, j, length in segments(gt, segment, step):
         rel_gt = np.linalg.inv(gt[i]) @ gt[j]
         rel_est = np.linalg.inv(est[i]) @ est[j]
         err = np.linalg.inv(rel_gt) @ rel_est
-        errs.append(np.linalg.norm(err[:3, 3]) / (d[j] - d[i]))
+        errs.append(np.linalg.norm(err[:3, 3]) / length)
     return float(100 * np.mean(errs)) if errs else float("nan")
 
 
