@@ -8,10 +8,11 @@ sum ||log(T_ij^-1 T_i^-1 T_j)||^2_Sigma over the edges (GTSAM's tangent order: r
 
 Planar prior (:meth:`PoseGraph.set_plane`, a ground robot on a flat floor): each keyframe's base pose
 T_world_base = T_world_cam T_base_cam^-1 gets a unary factor that holds its height to ``z0`` and its roll and pitch
-to zero within ``sigma_z`` and ``sigma_tilt``, leaving x, y and yaw free -- the SE(2)-constrained pose of
-ground-vehicle visual SLAM (Zheng and Liu, "SE(2)-constrained visual odometry", 2019). It is a
+to zero within ``sigma_z`` and ``sigma_tilt``, leaving x, y and yaw free -- the soft SE(2) constraint of
+ground-vehicle visual SLAM (cf. Zheng and Liu, "Visual-odometric localization and mapping for ground vehicles
+using SE(2)-XYZ constraints", ICRA 2019). It is a
 ``PriorFactorPose3`` on the camera pose at the planar projection of the current pose, with the information
-Ad^T diag(1/sigma_tilt^2, 1/sigma_tilt^2, 0, 0, 0, 1/sigma_z^2) Ad (Ad the adjoint of T_base_cam, which maps the
+Ad^T diag(1/sigma_tilt^2, 1/sigma_tilt^2, ~0, ~0, ~0, 1/sigma_z^2) Ad (Ad the adjoint of T_base_cam, which maps the
 camera's tangent space to the base's); the targets are re-projected and the graph solved once more.
 """
 
