@@ -507,7 +507,8 @@ class RGBDSlam:
         g = PoseGraph()
         for k, kf in self.keyframes.items():
             g.add_node(k, kf.T_world)
-        g.plane = self.graph.plane
+        if self.graph.plane is not None:
+            g.set_plane(*self.graph.plane)
         g.edges = [e for e in self.graph.edges if not e.robust]
         g.optimize()
         return g.poses

@@ -23,6 +23,8 @@ from dataclasses import dataclass
 import gtsam
 import numpy as np
 
+from irobotics.mapping.tf import inverse
+
 
 @dataclass
 class Edge:
@@ -47,11 +49,12 @@ class PoseGraph:
         if not (sigma_z > 0 and sigma_tilt > 0):
             raise ValueError(f"pose graph: planar sigmas must be > 0, got {sigma_z}, {sigma_tilt}")
         self.plane = (np.asarray(T_base_cam, float).copy(), float(z0), float(sigma_z), float(sigma_tilt))
+        self._T_cam_base = inverse(self.plane[0])
 
     def planar_target(self, T_world_cam: np.ndarray) -> np.ndarray:
         """The camera pose whose base has the x, y and yaw of ``T_world_cam``'s base, height z0, no roll or pitch."""
         T_bc, z0 = self.plane[0], self.plane[1]
-        B = T_world_cam @ np.linalg.inv(T_bc)
+        B = T_world_cam @ self._T_cam_base
         yaw = np.arctan2(B[1, 0], B[0, 0])
         c, s = np.cos(yaw), np.sin(yaw)
         B0 = np.array([[c, -s, 0.0, B[0, 3]], [s, c, 0.0, B[1, 3]], [0.0, 0.0, 1.0, z0], [0.0, 0.0, 0.0, 1.0]])
