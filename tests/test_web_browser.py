@@ -104,6 +104,13 @@ def send(drv, text):
     return robot_messages(drv)[n]
 
 
+def _drive_values(browser):
+    """The drive bars' values read in one script call (the page re-renders the bars when the state arrives, so
+    reading them element by element can meet a bar that was just replaced)."""
+    return browser.execute_script(
+        'return Array.from(document.querySelectorAll("#drives .drive-bar"), b => b.getAttribute("aria-valuenow"))')
+
+
 def test_chitchat_reply_is_styled_and_the_mood_changes(server, browser, tmp_path):
     from selenium.webdriver.common.by import By
 
@@ -112,7 +119,7 @@ def test_chitchat_reply_is_styled_and_the_mood_changes(server, browser, tmp_path
     assert not browser.find_element(By.ID, "chips").is_displayed()  # the QA shortcuts belong to the QA mode
     assert len(browser.find_elements(By.CSS_SELECTOR, "#drives .drive-bar")) == 6
     mood_before = browser.find_element(By.ID, "mood-value").text
-    drives_before = [b.get_attribute("aria-valuenow") for b in browser.find_elements(By.CSS_SELECTOR, "#drives .drive-bar")]
+    drives_before = _drive_values(browser)
     li = send(browser, "hello robot, how are you today?")
     assert li.get_attribute("data-mode") == "chitchat" and li.get_attribute("data-style") in ("positive", "negative")
     mood = browser.find_element(By.ID, "mood").text
@@ -129,7 +136,7 @@ def test_chitchat_reply_is_styled_and_the_mood_changes(server, browser, tmp_path
     assert browser.find_element(By.ID, "mood-value").text != mood_before
     v = float(browser.find_element(By.ID, "mood-bar").get_attribute("aria-valuenow"))
     assert browser.find_element(By.ID, "mood").text == ("positive" if v <= 0.44 else "negative")
-    assert [b.get_attribute("aria-valuenow") for b in browser.find_elements(By.CSS_SELECTOR, "#drives .drive-bar")] != drives_before
+    assert _drive_values(browser) != drives_before
     # the page fits the pad: no horizontal scrolling, the text box and the buttons are on screen
     assert browser.execute_script("return document.documentElement.scrollWidth <= innerWidth")
     for el_id in ("text", "send", "mode-qa", "policy"):
