@@ -125,7 +125,9 @@ def test_batch_rejects_bad_actions_and_conditions():
                                           ("reward_mode", "x"), ("fl_tangential", 2.0), ("residual_on", "x_r"),
                                           ("residual_force_N", -1.0), ("residual_tau", -0.1), ("reward_relative", 1),
                                           ("residual_gate_K", [5000.0]), ("residual_gate_K", [8000.0, 2000.0]),
-                                          ("residual_gate_K", [0.0, 2000.0]), ("residual_gate_K", [2000.0, 8000.0])])
+                                          ("residual_gate_K", [0.0, 2000.0]), ("residual_gate_K", [2000.0, 8000.0]),
+                                          ("residual_shield_N", [0.3]), ("residual_shield_N", [0.3, 0.1]),
+                                          ("residual_shield_N", [-0.1, 0.3]), ("residual_shield_N", [0.1, 0.3])])
 def test_bad_contact_config_names_the_field(field, value):
     with pytest.raises(ConfigError, match=f"env.{field}"):
         ArmForceConfig(**{field: value})

@@ -223,3 +223,52 @@ def test_gate_scales_the_residual_force_by_the_stiffness_estimate():
     _, off_f = b.layer.residual(np.ones((3, 3)))
     np.testing.assert_allclose(off_f[:, 2], [3.0, 1.5, 0.0], atol=1e-12)
     assert np.all(b.layer.res == 1.0)  # the observed low-passed action is the policy's, not the gated force
+
+
+# the sign shield (env.residual_shield_N) on the normal residual force, beside the gate
+CFG_S = replace(CFG_F, residual_gate_K=[2000.0, 8000.0], residual_shield_N=[0.1, 0.3])
+
+
+def test_shield_scales_only_a_residual_that_pushes_away_from_the_reference():
+    b = ArmBatch(CFG_S, 5)
+    b.reset(mismatch.conditions_from_seeds(CFG_S, range(5)))
+    b.layer.loop.rls.samples[:] = 10_000
+    b.layer.loop.rls.theta[:, 1] = 1000.0  # full authority from the gate
+    b.layer.a_res = 1.0
+    # observed error f_ref - f: a 1 N deficit twice, inside e_full, 0.2 N of excess, 1 N of excess
+    b.layer.e_filt[:] = [1.0, 1.0, 0.05, -0.2, -1.0]
+    a = np.zeros((5, 3))
+    a[:, 2] = [1.0, -1.0, -1.0, 1.0, -1.0]  # +z presses harder
+    a[:, 0] = 1.0
+    _, off_f = b.layer.residual(a)
+    np.testing.assert_allclose(off_f[:, 2], [3.0, 0.0, -3.0, 1.5, -3.0], atol=1e-12)
+    np.testing.assert_allclose(off_f[:, 0], 0.5, atol=1e-12)  # the in-plane residual is not shielded
+    np.testing.assert_array_equal(b.layer.res, a)  # the observed low-passed action is the policy's
+
+
+def test_zero_residual_with_gate_and_shield_reproduces_analytic_best_exactly():
+    conds = mismatch.conditions_from_seeds(CFG_S, range(2))
+    a = rollout(replace(CFG, residual_on="x_d"), conds, policy=None, record=True)
+    b = rollout(CFG_S, conds, policy=lambda o: np.zeros((len(o), 3)), record=True)
+    np.testing.assert_array_equal(a["force"], b["force"])
+
+
+@pytest.mark.slow
+def test_shield_keeps_a_policy_that_pulls_away_from_the_force_in_the_hold_close_to_analytic_best():
+    # a residual that presses 3 N less once the press is over, on soft contacts (full gate authority): unshielded it
+    # leaves a deficit of newtons; shielded it may pull only while the observed error is small
+    cfg = ArmForceConfig(base="analytic_best", observe_controller=True, reward_mode="tracking", residual_on="force_ref",
+                         residual_force_N=3.0, residual_tau=0.2, residual_gate_K=[30000.0, 40000.0], residual_shield_N=[0.1, 0.3])
+    conds = [replace(c, stiffness=1500.0, offset=0.0, ft_noise=0.0) for c in mismatch.conditions_from_seeds(cfg, [1, 3])]
+    s_col = ArmBatch.obs_dim_of(cfg) - 4  # the press progress (then the low-passed action)
+
+    def pull(o):
+        a = np.zeros((len(o), 3))
+        a[:, 2] = np.where(o[:, s_col] >= 1.0, -1.0, 0.0)
+        return a
+
+    base = rollout(cfg, conds, policy=None)["force_rmse_N"]
+    free = rollout(replace(cfg, residual_shield_N=[]), conds, policy=pull)["force_rmse_N"]
+    shielded = rollout(cfg, conds, policy=pull)["force_rmse_N"]
+    assert np.all(free > base + 1.0), (free, base)
+    assert np.all(shielded < base + 0.05), (shielded, base)  # here the deficit alone keeps it shut

@@ -26,6 +26,10 @@ env:
   # (linear in log K between; chosen on dev seeds 500,016-500,047): the residual's gain is the soft contacts' offset,
   # and on stiffer ones it pressed too hard
   residual_gate_K: [2000.0, 3000.0]
+  # sign shield from the observed force error e (low-passed over 0.1 s): a residual pushing the force away from the
+  # reference keeps full authority while |e| <= 0.1 N and none from 0.3 N on (chosen on dev seeds 500,100-500,195);
+  # on soft contacts whose RLS estimates are off the unshielded policy pulled away from a deficit
+  residual_shield_N: [0.1, 0.3]
   # analytic_best: the best of 60 candidates on dev seeds 500,000-500,007 (benchmarks/arm_analytic_grid.py --scenario force;
   # results/arm_analytic_grid_force.json): mean force RMSE 0.703 N on the dev conditions
   fl_kp: 1.0

@@ -244,7 +244,9 @@ def _check_residual(cfg: RunConfig, need_agent: bool) -> None:
 
 
 def train_residual(cfg: RunConfig, run: Run) -> dict:
-    """SB3 SAC residual on ``agent.num_envs`` batched arms under random training conditions (run seed < 1e6)."""
+    """SB3 SAC residual on ``agent.num_envs`` batched arms under random training conditions (run seed < 1e6). The
+    sign shield (``env.residual_shield_N``) guards the deployed policy and is off in training; the checkpoint's
+    config keeps it, as the evaluation applies it."""
     from irobotics.agents.common.device import resolve_device
     from irobotics.agents.residual.arm import train_sac_arm
     from irobotics.checkpoint import save_checkpoint
@@ -254,7 +256,7 @@ def train_residual(cfg: RunConfig, run: Run) -> dict:
     _check_residual(cfg, need_agent=True)
     if cfg.resume and not run.state_dir.exists():
         raise CheckpointError(f"resume: nothing to resume in {run.dir} (no {run.state_dir.name}/)")
-    env = replace(cfg.env, mismatch=True)
+    env = replace(cfg.env, mismatch=True, residual_shield_N=[])
     t0 = time.perf_counter()
     pol, summ = train_sac_arm(env, cfg.agent, cfg.seed, progress=cfg.progress, log=run.scalar, state_dir=run.state_dir / "residual",
                               log_every=cfg.logger.log_every, tb_dir=run.tb_dir("sac_residual"), device=str(resolve_device(cfg.device)))

@@ -105,6 +105,11 @@ class ContactCommon(ArmCommon):
     # safety gate on the residual's authority from the RLS stiffness estimate the policy observes: [K_full, K_zero] N/m,
     # full authority up to K_full, none from K_zero on, linear in log K between ([]: no gate; residual_on=force_ref only)
     residual_gate_K: list[float] = field(default_factory=list)
+    # sign shield on the residual's normal force from the observed force error e (f_ref minus the tared force,
+    # low-passed over 0.1 s): [e_full, e_zero] N; a residual that would push the force further from the reference
+    # (sign opposite to e) keeps full authority while |e| <= e_full, none from e_zero on, linear between ([]: no
+    # shield; residual_on=force_ref only). A residual pushing toward the reference is never scaled.
+    residual_shield_N: list[float] = field(default_factory=list)
 
     def _check_contact(self) -> None:
         self._check_common()
@@ -135,6 +140,10 @@ class ContactCommon(ArmCommon):
         check(not g or (len(g) == 2 and 0 < g[0] < g[1]), "env.residual_gate_K",
               f"needs [] (no gate) or [K_full, K_zero] with 0 < K_full < K_zero (N/m), got {g}")
         check(not g or self.residual_on == "force_ref", "env.residual_gate_K", "needs env.residual_on=force_ref")
+        sh = list(self.residual_shield_N)
+        check(not sh or (len(sh) == 2 and 0 <= sh[0] < sh[1]), "env.residual_shield_N",
+              f"needs [] (no shield) or [e_full, e_zero] with 0 <= e_full < e_zero (N), got {sh}")
+        check(not sh or self.residual_on == "force_ref", "env.residual_shield_N", "needs env.residual_on=force_ref")
 
 
 @dataclass

@@ -57,6 +57,8 @@ class ContactLayer:
             self.res_x, self.res_f = np.full(3, float(cfg.action_scale)), np.zeros(3)
         gate = list(getattr(cfg, "residual_gate_K", []) or [])
         self.gate = (float(np.log(gate[0])), float(np.log(gate[1]))) if gate else None
+        shield = list(getattr(cfg, "residual_shield_N", []) or [])
+        self.shield = (float(shield[0]), float(shield[1])) if shield else None
 
     _GAINS = ("kp", "ki", "kd", "adapt", "tangential")
 
@@ -123,9 +125,20 @@ class ContactLayer:
         (``residual_tau``), then (offset of x_d (N, 3) in m, force added to what F(D) sees (N, 3) in N), one of them
         zero by ``residual_on``. A zero action gives exact zeros: the analytic controller unchanged."""
         self.res = a if self.a_res == 1.0 else self.res + self.a_res * (a - self.res)
-        if self.gate is None:
+        if self.gate is None and self.shield is None:
             return self.res * self.res_x, self.res * self.res_f
-        return self.res * self.res_x, self.res * self.res_f * self.authority()[:, None]
+        f = self.res * self.res_f * self.authority()[:, None]
+        if self.shield is not None:
+            f[:, 2] *= self.shield_factor(f[:, 2])
+        return self.res * self.res_x, f
+
+    def shield_factor(self, f_z) -> np.ndarray:
+        """(N,) factor of ``residual_shield_N`` = [e_full, e_zero] on a normal residual force ``f_z`` (N,): 1 when it
+        presses toward the reference (same sign as the observed error e_filt = f_ref - f, +z presses harder) or while
+        |e_filt| <= e_full, 0 from e_zero on, linear between."""
+        lo, hi = self.shield
+        against = f_z * self.e_filt < 0.0
+        return np.where(against, np.clip((hi - np.abs(self.e_filt)) / (hi - lo), 0.0, 1.0), 1.0)
 
     def authority(self) -> np.ndarray:
         """(N,) factor on the residual force of ``residual_gate_K`` = [K_full, K_zero]: 1 while the RLS stiffness
