@@ -4,9 +4,10 @@ shielded residual, worst per-condition ratio, conditions more than 5 % worse, pe
 
     python benchmarks/arm_gate_probe.py --checkpoint checkpoints/arm_residual_force --first 500016 --last 500047 \
         --gates none 2000,4000 1500,3000 2000,3000 1800,2500
-    python benchmarks/arm_gate_probe.py --first 500100 --last 500195 --gates 2000,3000 --shields none 0.25,0.5
+    python benchmarks/arm_gate_probe.py --first 500100 --last 500195 --gates 2000,3000 --shields none 0.25,0.5 0.1,0.3 0.5,1.0
 
-(docs/arm.md quotes it for the ungated residual published before the gate; seeds below 1,000,000 only.)
+(docs/arm.md quotes it for the gate's corners, on the ungated residual published before the gate, and for the
+shield's, on the published gated residual; seeds below 1,000,000 only.)
 """
 
 from __future__ import annotations
