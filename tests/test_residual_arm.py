@@ -225,6 +225,50 @@ def test_gate_scales_the_residual_force_by_the_stiffness_estimate():
     assert np.all(b.layer.res == 1.0)  # the observed low-passed action is the policy's, not the gated force
 
 
+def test_gate_with_an_open_time_closes_at_once_and_reopens_over_that_time():
+    # env.residual_gate_open_s: the gate reads a peak hold of log K that falls across the gate's width in T s
+    cfg = replace(CFG_F, residual_gate_K=[2000.0, 8000.0], residual_gate_open_s=0.5)
+    b = ArmBatch(cfg, 1)
+    b.reset(mismatch.conditions_from_seeds(cfg, [0]))
+    rls, layer = b.layer.loop.rls, b.layer
+    layer.a_res = 1.0
+    rls.samples[:] = 10_000
+
+    def ticks(K, n):
+        rls.theta[:, 1] = K
+        for _ in range(n):
+            _, f = layer.residual(np.ones((1, 3)))
+        return f[0, 2] / 3.0
+
+    assert ticks(8000.0, 1) == 0.0  # an estimate at K_zero closes it at once
+    assert ticks(1000.0, 1) < 0.01  # a soft estimate does not open it at once
+    np.testing.assert_allclose(ticks(1000.0, 249), 0.5, atol=1e-9)  # half the gate's width in half the open time
+    np.testing.assert_allclose(ticks(1000.0, 250), 1.0, atol=1e-9)
+    assert ticks(20000.0, 1) == 0.0  # a stiff estimate closes it again at once
+    instant = ArmBatch(replace(cfg, residual_gate_open_s=0.0), 1)
+    instant.reset(mismatch.conditions_from_seeds(cfg, [0]))
+    instant.layer.loop.rls.samples[:], instant.layer.loop.rls.theta[:, 1], instant.layer.a_res = 10_000, 1000.0, 1.0
+    assert instant.layer.residual(np.ones((1, 3)))[1][0, 2] == 3.0  # without an open time it follows the estimate
+
+
+def test_gate_hold_keeps_the_press_end_estimate_through_the_hold():
+    cfg = replace(CFG_F, residual_gate_K=[2000.0, 8000.0], residual_gate_hold=True)
+    b = ArmBatch(cfg, 1)
+    b.reset(mismatch.conditions_from_seeds(cfg, [0]))
+    rls, layer = b.layer.loop.rls, b.layer
+    layer.a_res, rls.samples[:] = 1.0, 10_000
+    rls.theta[:, 1] = 4000.0
+    layer.s = 0.5  # pressing: the gate follows the estimate
+    assert layer.residual(np.ones((1, 3)))[1][0, 2] == pytest.approx(1.5)
+    layer.s, rls.theta[:, 1] = 1.0, 20000.0  # the hold: the estimate drifts, the gate does not
+    assert layer.residual(np.ones((1, 3)))[1][0, 2] == pytest.approx(1.5)
+    follow = ArmBatch(replace(cfg, residual_gate_hold=False), 1)
+    follow.reset(mismatch.conditions_from_seeds(cfg, [0]))
+    follow.layer.a_res, follow.layer.loop.rls.samples[:], follow.layer.loop.rls.theta[:, 1] = 1.0, 10_000, 20000.0
+    follow.layer.s = 1.0
+    assert follow.layer.residual(np.ones((1, 3)))[1][0, 2] == 0.0
+
+
 # the sign shield (env.residual_shield_N) on the normal residual force, beside the gate
 CFG_S = replace(CFG_F, residual_gate_K=[2000.0, 8000.0], residual_shield_N=[0.1, 0.3])
 
@@ -249,8 +293,9 @@ def test_shield_scales_only_a_residual_that_pushes_away_from_the_reference():
 def test_zero_residual_with_gate_and_shield_reproduces_analytic_best_exactly():
     conds = mismatch.conditions_from_seeds(CFG_S, range(2))
     a = rollout(replace(CFG, residual_on="x_d"), conds, policy=None, record=True)
-    b = rollout(CFG_S, conds, policy=lambda o: np.zeros((len(o), 3)), record=True)
-    np.testing.assert_array_equal(a["force"], b["force"])
+    for cfg in (CFG_S, replace(CFG_S, residual_gate_open_s=0.25, residual_gate_hold=True)):
+        b = rollout(cfg, conds, policy=lambda o: np.zeros((len(o), 3)), record=True)
+        np.testing.assert_array_equal(a["force"], b["force"])
 
 
 @pytest.mark.slow

@@ -60,6 +60,11 @@ env:
   residual_gate_K:
   - 2000.0
   - 3000.0
+  residual_gate_open_s: 0.25
+  residual_gate_hold: true
+  residual_shield_N:
+  - 0.1
+  - 0.3
   name: arm_force
   target_force: 19.61
   cell_position:

@@ -26,6 +26,11 @@ env:
   # (linear in log K between; chosen on dev seeds 500,016-500,047): the residual's gain is the soft contacts' offset,
   # and on stiffer ones it pressed too hard
   residual_gate_K: [2000.0, 3000.0]
+  # the gate closes at once and opens over 0.25 s across that width (chosen on dev seeds 500,100-500,195): the first
+  # estimates of a stiff contact, a few tenths of a second below 3 kN/m, leave it shut
+  residual_gate_open_s: 0.25
+  # and it keeps its press-end reading through the hold, where the RLS estimate drifts (the probe barely moves)
+  residual_gate_hold: true
   # sign shield from the observed force error e (low-passed over 0.1 s): a residual pushing the force away from the
   # reference keeps full authority while |e| <= 0.1 N and none from 0.3 N on (chosen on dev seeds 500,100-500,195);
   # on soft contacts whose RLS estimates are off the unshielded policy pulled away from a deficit

@@ -245,8 +245,8 @@ def _check_residual(cfg: RunConfig, need_agent: bool) -> None:
 
 def train_residual(cfg: RunConfig, run: Run) -> dict:
     """SB3 SAC residual on ``agent.num_envs`` batched arms under random training conditions (run seed < 1e6). The
-    sign shield (``env.residual_shield_N``) guards the deployed policy and is off in training; the checkpoint's
-    config keeps it, as the evaluation applies it."""
+    sign shield (``env.residual_shield_N``) guards the deployed policy and is off in training (the stiffness gate,
+    its open time and its hold are on); the checkpoint's config keeps it, as the evaluation applies it."""
     from irobotics.agents.common.device import resolve_device
     from irobotics.agents.residual.arm import train_sac_arm
     from irobotics.checkpoint import save_checkpoint

@@ -105,6 +105,13 @@ class ContactCommon(ArmCommon):
     # safety gate on the residual's authority from the RLS stiffness estimate the policy observes: [K_full, K_zero] N/m,
     # full authority up to K_full, none from K_zero on, linear in log K between ([]: no gate; residual_on=force_ref only)
     residual_gate_K: list[float] = field(default_factory=list)
+    # how the gate follows the estimate: 0 at once; T > 0: it closes at once and opens no faster than across its
+    # width (log K_zero to log K_full) in T s, so a dip of the estimate (the first samples of a stiff contact)
+    # shorter than that leaves it closed
+    residual_gate_open_s: float = 0.0
+    # keep what the gate reads at its press-end value through the hold (the RLS estimate drifts there, where the probe
+    # barely moves and the regressor carries no information on the stiffness); false: follow it throughout
+    residual_gate_hold: bool = False
     # sign shield on the residual's normal force from the observed force error e (f_ref minus the tared force,
     # low-passed over 0.1 s): [e_full, e_zero] N; a residual that would push the force further from the reference
     # (sign opposite to e) keeps full authority while |e| <= e_full, none from e_zero on, linear between ([]: no
@@ -140,6 +147,10 @@ class ContactCommon(ArmCommon):
         check(not g or (len(g) == 2 and 0 < g[0] < g[1]), "env.residual_gate_K",
               f"needs [] (no gate) or [K_full, K_zero] with 0 < K_full < K_zero (N/m), got {g}")
         check(not g or self.residual_on == "force_ref", "env.residual_gate_K", "needs env.residual_on=force_ref")
+        check(self.residual_gate_open_s >= 0, "env.residual_gate_open_s", f"must be >= 0 s, got {self.residual_gate_open_s}")
+        check(not self.residual_gate_open_s or g, "env.residual_gate_open_s", "needs env.residual_gate_K")
+        check(isinstance(self.residual_gate_hold, bool), "env.residual_gate_hold", f"must be true or false, got {self.residual_gate_hold!r}")
+        check(not self.residual_gate_hold or g, "env.residual_gate_hold", "needs env.residual_gate_K")
         sh = list(self.residual_shield_N)
         check(not sh or (len(sh) == 2 and 0 <= sh[0] < sh[1]), "env.residual_shield_N",
               f"needs [] (no shield) or [e_full, e_zero] with 0 <= e_full < e_zero (N), got {sh}")

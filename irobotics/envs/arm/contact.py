@@ -57,6 +57,9 @@ class ContactLayer:
             self.res_x, self.res_f = np.full(3, float(cfg.action_scale)), np.zeros(3)
         gate = list(getattr(cfg, "residual_gate_K", []) or [])
         self.gate = (float(np.log(gate[0])), float(np.log(gate[1]))) if gate else None
+        self.gate_open_s = float(getattr(cfg, "residual_gate_open_s", 0.0) or 0.0)
+        self.gate_hold = bool(getattr(cfg, "residual_gate_hold", False))
+        self.gate_logK = np.full(n, np.log(K_nom))  # what the gate reads (the RLS reports K_nom until it is ready)
         shield = list(getattr(cfg, "residual_shield_N", []) or [])
         self.shield = (float(shield[0]), float(shield[1])) if shield else None
 
@@ -127,6 +130,8 @@ class ContactLayer:
         self.res = a if self.a_res == 1.0 else self.res + self.a_res * (a - self.res)
         if self.gate is None and self.shield is None:
             return self.res * self.res_x, self.res * self.res_f
+        if self.gate is not None and (self.gate_open_s > 0 or self.gate_hold):
+            self._follow_gate()
         f = self.res * self.res_f * self.authority()[:, None]
         if self.shield is not None:
             f[:, 2] *= self.shield_factor(f[:, 2])
@@ -140,13 +145,27 @@ class ContactLayer:
         against = f_z * self.e_filt < 0.0
         return np.where(against, np.clip((hi - np.abs(self.e_filt)) / (hi - lo), 0.0, 1.0), 1.0)
 
+    def _follow_gate(self) -> None:
+        """One tick of what the gate reads: the RLS log K, through the peak hold of ``residual_gate_open_s``; left
+        as it is from the end of the press on with ``residual_gate_hold``."""
+        if self.gate_hold and self.s >= 1.0:
+            return
+        logK = np.log(self.loop.rls.K)
+        if self.gate_open_s > 0:
+            lo, hi = self.gate
+            logK = np.maximum(logK, self.gate_logK - (hi - lo) * self.cfg.dt / self.gate_open_s)
+        self.gate_logK = logK
+
     def authority(self) -> np.ndarray:
-        """(N,) factor on the residual force of ``residual_gate_K`` = [K_full, K_zero]: 1 while the RLS stiffness
-        estimate is at most K_full, 0 from K_zero on, linear in log K between (all ones without a gate)."""
+        """(N,) factor on the residual force of ``residual_gate_K`` = [K_full, K_zero]: 1 while the stiffness the
+        gate reads is at most K_full, 0 from K_zero on, linear in log K between (all ones without a gate). The gate
+        reads the RLS estimate, or with ``residual_gate_open_s`` its peak hold as of the last :meth:`residual` tick,
+        kept at its press-end value through the hold with ``residual_gate_hold``."""
         if self.gate is None:
             return np.ones(self.n)
         lo, hi = self.gate
-        return np.clip((hi - np.log(self.loop.rls.K)) / (hi - lo), 0.0, 1.0)
+        logK = self.gate_logK if self.gate_open_s > 0 or self.gate_hold else np.log(self.loop.rls.K)
+        return np.clip((hi - logK) / (hi - lo), 0.0, 1.0)
 
     def extra_obs(self, x_d, x) -> np.ndarray:
         """(N, 13) float64 (x_d residual: (N, 6)): see :class:`~irobotics.envs.arm.config.ContactCommon`
