@@ -59,6 +59,7 @@ class ContactLayer:
         self.gate = (float(np.log(gate[0])), float(np.log(gate[1]))) if gate else None
         self.gate_open_s = float(getattr(cfg, "residual_gate_open_s", 0.0) or 0.0)
         self.gate_hold = bool(getattr(cfg, "residual_gate_hold", False))
+        self.gate_tracked = self.gate is not None and (self.gate_open_s > 0 or self.gate_hold)  # reads gate_logK
         self.gate_logK = np.full(n, np.log(K_nom))  # what the gate reads (the RLS reports K_nom until it is ready)
         shield = list(getattr(cfg, "residual_shield_N", []) or [])
         self.shield = (float(shield[0]), float(shield[1])) if shield else None
@@ -130,7 +131,7 @@ class ContactLayer:
         self.res = a if self.a_res == 1.0 else self.res + self.a_res * (a - self.res)
         if self.gate is None and self.shield is None:
             return self.res * self.res_x, self.res * self.res_f
-        if self.gate is not None and (self.gate_open_s > 0 or self.gate_hold):
+        if self.gate_tracked:
             self._follow_gate()
         f = self.res * self.res_f * self.authority()[:, None]
         if self.shield is not None:
@@ -164,7 +165,7 @@ class ContactLayer:
         if self.gate is None:
             return np.ones(self.n)
         lo, hi = self.gate
-        logK = self.gate_logK if self.gate_open_s > 0 or self.gate_hold else np.log(self.loop.rls.K)
+        logK = self.gate_logK if self.gate_tracked else np.log(self.loop.rls.K)
         return np.clip((hi - logK) / (hi - lo), 0.0, 1.0)
 
     def extra_obs(self, x_d, x) -> np.ndarray:
