@@ -38,6 +38,7 @@ def main() -> None:
     ap.add_argument("--gates", nargs="+", default=["none", "2000,3000"], help="K_full,K_zero in N/m, or none")
     ap.add_argument("--shields", nargs="+", default=["none"], help="e_full,e_zero in N, or none")
     ap.add_argument("--opens", nargs="+", type=float, default=[0.0], help="gate open times in s (0: at once)")
+    ap.add_argument("--windows", nargs="+", type=int, default=[1], help="env.residual_gate_window values (ticks)")
     args = ap.parse_args()
     if args.last >= 1_000_000:
         ap.error("--last: dev seeds only (below 1,000,000: the held-out set starts there)")
@@ -47,16 +48,16 @@ def main() -> None:
     K = np.array([c.stiffness for c in conds])
     ab = rollout(env, conds)
     log.info("analytic_best: force RMSE %.4f N, peak %.2f N", ab["force_rmse_N"].mean(), ab["peak_force_N"].max())
-    for g, sh, t_open in itertools.product(args.gates, args.shields, args.opens):
+    for g, sh, t_open, w in itertools.product(args.gates, args.shields, args.opens, args.windows):
         gate = [] if g == "none" else [float(v) for v in g.split(",")]
         shield = [] if sh == "none" else [float(v) for v in sh.split(",")]
-        if t_open and not gate:
-            continue  # an open time needs a gate
-        r = rollout(replace(env, residual_gate_K=gate, residual_gate_open_s=t_open, residual_shield_N=shield), conds,
-                    policy=pol.act)
+        if (t_open or w > 1) and not gate:
+            continue  # an open time or a window needs a gate
+        r = rollout(replace(env, residual_gate_K=gate, residual_gate_open_s=t_open, residual_shield_N=shield,
+                            residual_gate_window=w), conds, policy=pol.act)
         ratio = r["force_rmse_N"] / ab["force_rmse_N"]
-        log.info("gate %s, open %g s, shield %s: force RMSE %.4f N (%+.1f %%), worst ratio %.3f (K_e %.0f N/m), %d of %d "
-                 "more than 5 %% worse, peak %.2f N", gate or "none", t_open, shield or "none", r["force_rmse_N"].mean(),
+        log.info("gate %s, open %g s, window %d, shield %s: force RMSE %.4f N (%+.1f %%), worst ratio %.3f (K_e %.0f N/m), %d of %d "
+                 "more than 5 %% worse, peak %.2f N", gate or "none", t_open, w, shield or "none", r["force_rmse_N"].mean(),
                  100 * (r["force_rmse_N"].mean() / ab["force_rmse_N"].mean() - 1), ratio.max(), K[ratio.argmax()],
                  int((ratio > 1.05).sum()), len(conds), r["peak_force_N"].max())
 

@@ -1,7 +1,9 @@
 """How far the RLS stiffness estimate (irobotics/control/arm/force_loop.py:StiffnessRLS) is from the true K_e at the
 end of the press, on dev conditions of force regulation under analytic_best: the ratio per condition, and its
 correlation (of the log ratio) with each drawn mismatch (stiffness, damping, surface offset, payload, friction, tilt,
-F/T noise and bias, joint friction).
+F/T noise and bias, joint friction). It then asks where the bias comes from: over the press (true contact force above
+1 N), the least-squares slope of the sensed normal force (F/T, tared) on the true contact force (the platen spring's),
+per condition, with the same correlations. A slope below 1 is a stiffness estimate biased low before any regression.
 
     python benchmarks/arm_rls_bias.py --first 500100 --last 500195
 
@@ -39,11 +41,14 @@ def main() -> None:
     b = ArmBatch(env, len(conds), shadow=False)
     b.reset(conds)
     zero = np.zeros((len(conds), 3))
-    done, K_press = False, None
+    done, K_press, sensed, true = False, None, [], []
     while not done:
-        _, _, done, _ = b.step(zero)
-        if K_press is None and b.layer.s >= 1.0:
-            K_press = b.layer.loop.rls.K.copy()
+        _, _, done, info = b.step(zero)
+        if K_press is None:
+            sensed.append(info["ft_force_N"] + b.layer.tare.bias[:, 2])
+            true.append(info["load_cell_N"])
+            if b.layer.s >= 1.0:
+                K_press = b.layer.loop.rls.K.copy()
     K = np.array([c.stiffness for c in conds])
     ratio = K_press / K
     log.info("RLS estimate / K_e at the end of the press, %d conditions: median %.3f, 5-95 %% %.3f-%.3f, min %.3f",
@@ -56,6 +61,16 @@ def main() -> None:
     }
     for name, v in drawn.items():
         log.info("correlation of log(ratio) with %-14s %+.2f", name, np.corrcoef(np.log(ratio), np.asarray(v, float))[0, 1])
+    sensed, true = np.array(sensed), np.array(true)  # (steps of the press, N)
+    slope = np.empty(len(conds))
+    for i in range(len(conds)):
+        m = true[:, i] > 1.0
+        slope[i] = np.polyfit(true[m, i], sensed[m, i], 1)[0]
+    log.info("slope of the sensed normal force on the true contact force over the press: median %.3f, 5-95 %% %.3f-%.3f,"
+             " min %.3f; correlation with log(ratio) %+.2f", np.median(slope), *np.percentile(slope, [5, 95]), slope.min(),
+             np.corrcoef(np.log(ratio), slope)[0, 1])
+    for name, v in drawn.items():
+        log.info("correlation of the slope with %-14s %+.2f", name, np.corrcoef(slope, np.asarray(v, float))[0, 1])
 
 
 if __name__ == "__main__":

@@ -129,7 +129,9 @@ def test_batch_rejects_bad_actions_and_conditions():
                                           ("residual_shield_N", [0.3]), ("residual_shield_N", [0.3, 0.1]),
                                           ("residual_shield_N", [-0.1, 0.3]), ("residual_shield_N", [0.1, 0.3]),
                                           ("residual_gate_open_s", -0.1), ("residual_gate_open_s", 0.25),
-                                          ("residual_gate_hold", True), ("residual_gate_hold", 1)])
+                                          ("residual_gate_hold", True), ("residual_gate_hold", 1),
+                                          ("residual_gate_window", 10), ("residual_gate_window", 0),
+                                          ("residual_gate_window", 2.5), ("residual_gate_window", True)])
 def test_bad_contact_config_names_the_field(field, value):
     with pytest.raises(ConfigError, match=f"env.{field}"):
         ArmForceConfig(**{field: value})

@@ -317,3 +317,37 @@ def test_shield_keeps_a_policy_that_pulls_away_from_the_force_in_the_hold_close_
     shielded = rollout(cfg, conds, policy=pull)["force_rmse_N"]
     assert np.all(free > base + 1.0), (free, base)
     assert np.all(shielded < base + 0.05), (shielded, base)  # here the deficit alone keeps it shut
+
+
+def test_gate_window_reads_its_own_rls_on_window_means_and_leaves_the_loop_alone():
+    # env.residual_gate_window = w: a second RLS, updated every w ticks with the w-tick means of force and height
+    cfg = replace(CFG_F, residual_gate_K=[2000.0, 8000.0], residual_gate_window=10)
+    conds = mismatch.conditions_from_seeds(cfg, [0])
+    b, ref = ArmBatch(cfg, 1), ArmBatch(replace(cfg, residual_gate_window=1), 1)
+    b.reset(conds)
+    ref.reset(conds)
+    assert ref.layer.gate_rls is None and b.layer.gate_rls.min_samples == 20  # 200 ticks of the loop's start
+    fs, zs = [], []
+    orig = b.layer.loop.update
+
+    def spy(f_ref, fn, z, active):
+        fs.append(fn.copy())
+        zs.append(z.copy())
+        return orig(f_ref, fn, z, active)
+
+    b.layer.loop.update = spy
+    done = False
+    while not done:
+        _, _, done, _ = b.step(np.zeros((1, 3)))
+        ref.step(np.zeros((1, 3)))
+    np.testing.assert_array_equal(b.layer.loop.rls.theta, ref.layer.loop.rls.theta)  # the loop is untouched
+    from irobotics.control.arm.force_loop import StiffnessRLS
+
+    lam = np.exp(-cfg.dt * 10 / cfg.fl_forget)
+    oracle = StiffnessRLS(1, b.layer.loop.K_nom, b.layer.loop.z_nom, np.full(1, lam), min_samples=20)
+    f, z = np.array(fs), np.array(zs)
+    for k in range(0, len(f) - len(f) % 10, 10):
+        oracle.update(z[k:k + 10].mean(0), f[k:k + 10].mean(0))
+    np.testing.assert_allclose(b.layer.gate_rls.theta, oracle.theta, rtol=1e-12)
+    assert np.all(b.layer.gate_K() == b.layer.gate_rls.K) and np.all(ref.layer.gate_K() == ref.layer.loop.rls.K)
+    assert not np.allclose(b.layer.gate_K(), ref.layer.gate_K())

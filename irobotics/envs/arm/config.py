@@ -112,6 +112,11 @@ class ContactCommon(ArmCommon):
     # keep what the gate reads at its press-end value through the hold (the RLS estimate drifts there, where the probe
     # barely moves and the regressor carries no information on the stiffness); false: follow it throughout
     residual_gate_hold: bool = False
+    # control ticks the gate's own stiffness estimate averages the tared normal force and the probe height over before
+    # each update of its RLS (same forgetting time and start as the loop's): 1 reads the loop's RLS (per-tick samples);
+    # n > 1 a second RLS on n-tick means, which removes the stiff probe-platen contact's ringing at ~450 Hz from the
+    # F/T reading (zero mean, tens of newtons) that biases the per-tick estimate low. The policy observes the loop's RLS
+    residual_gate_window: int = 1
     # sign shield on the residual's normal force from the observed force error e (f_ref minus the tared force,
     # low-passed over 0.1 s): [e_full, e_zero] N; a residual that would push the force further from the reference
     # (sign opposite to e) keeps full authority while |e| <= e_full, none from e_zero on, linear between ([]: no
@@ -151,6 +156,10 @@ class ContactCommon(ArmCommon):
         check(not self.residual_gate_open_s or g, "env.residual_gate_open_s", "needs env.residual_gate_K")
         check(isinstance(self.residual_gate_hold, bool), "env.residual_gate_hold", f"must be true or false, got {self.residual_gate_hold!r}")
         check(not self.residual_gate_hold or g, "env.residual_gate_hold", "needs env.residual_gate_K")
+        w = self.residual_gate_window
+        check(isinstance(w, int) and not isinstance(w, bool) and w >= 1, "env.residual_gate_window",
+              f"must be an integer >= 1 (control ticks), got {w!r}")
+        check(w == 1 or g, "env.residual_gate_window", "needs env.residual_gate_K")
         sh = list(self.residual_shield_N)
         check(not sh or (len(sh) == 2 and 0 <= sh[0] < sh[1]), "env.residual_shield_N",
               f"needs [] (no shield) or [e_full, e_zero] with 0 <= e_full < e_zero (N), got {sh}")

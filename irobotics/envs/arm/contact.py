@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from irobotics.control.arm.force_loop import ForceLoop, ForceTare
+from irobotics.control.arm.force_loop import ForceLoop, ForceTare, StiffnessRLS
 from irobotics.envs.arm.mismatch import Condition, ft_noise
 
 N_EXTRA_OBS = 13  # residual_on = force_ref; x_d: the first 6 (N_EXTRA_OBS_XD), with the loop's own K_hat
@@ -61,6 +61,12 @@ class ContactLayer:
         self.gate_hold = bool(getattr(cfg, "residual_gate_hold", False))
         self.gate_tracked = self.gate is not None and (self.gate_open_s > 0 or self.gate_hold)  # reads gate_logK
         self.gate_logK = np.full(n, np.log(K_nom))  # what the gate reads (the RLS reports K_nom until it is ready)
+        w = int(getattr(cfg, "residual_gate_window", 1) or 1)
+        self.gate_window, self.gate_rls = w, None
+        if self.gate is not None and w > 1:  # the gate's own RLS on w-tick means (same forgetting time and start)
+            lam = np.full(n, np.exp(-cfg.dt * w / cfg.fl_forget))
+            self.gate_rls = StiffnessRLS(n, K_nom, z_contact, lam, min_samples=-(-self.loop.rls.min_samples // w))
+            self._win_f, self._win_z, self._win_k = np.zeros(n), np.zeros(n), 0
         shield = list(getattr(cfg, "residual_shield_N", []) or [])
         self.shield = (float(shield[0]), float(shield[1])) if shield else None
 
@@ -113,12 +119,26 @@ class ContactLayer:
         self.e_filt = self.e_filt + self.a_err * ((self.f_ref - fn) - self.e_filt)
         active = ((fn > F_CONTACT) | (t >= self.t_press_end)) & (t >= cfg.tare_time)
         dz = self.loop.update(self.f_ref, fn, x[:, 2], active)
+        if self.gate_rls is not None:
+            self._window(fn, x[:, 2])
         self.goal_corr = self.loop.goal_correction()
         x_r = x_r.copy()
         x_r[:, 2] += dz + self.goal_corr * s
         f_imp = f.copy()
         f_imp[:, :2] *= self.tangential[:, None]
         return x_r, f_imp
+
+    def _window(self, fn, z) -> None:
+        self._win_f += fn
+        self._win_z += z
+        self._win_k += 1
+        if self._win_k == self.gate_window:
+            self.gate_rls.update(self._win_z / self._win_k, self._win_f / self._win_k)
+            self._win_f, self._win_z, self._win_k = np.zeros(self.n), np.zeros(self.n), 0
+
+    def gate_K(self) -> np.ndarray:
+        """(N,) the stiffness estimate the gate follows: the loop's RLS, or with ``residual_gate_window`` > 1 its own."""
+        return (self.gate_rls if self.gate_rls is not None else self.loop.rls).K
 
     def reward_weight(self, t: float) -> float:
         """Factor on the tracking reward at time ``t``: ``reward_press_weight`` until the press ends, then 1."""
@@ -151,7 +171,7 @@ class ContactLayer:
         as it is from the end of the press on with ``residual_gate_hold``."""
         if self.gate_hold and self.s >= 1.0:
             return
-        logK = np.log(self.loop.rls.K)
+        logK = np.log(self.gate_K())
         if self.gate_open_s > 0:
             lo, hi = self.gate
             logK = np.maximum(logK, self.gate_logK - (hi - lo) * self.cfg.dt / self.gate_open_s)
@@ -165,7 +185,7 @@ class ContactLayer:
         if self.gate is None:
             return np.ones(self.n)
         lo, hi = self.gate
-        logK = self.gate_logK if self.gate_tracked else np.log(self.loop.rls.K)
+        logK = self.gate_logK if self.gate_tracked else np.log(self.gate_K())
         return np.clip((hi - logK) / (hi - lo), 0.0, 1.0)
 
     def extra_obs(self, x_d, x) -> np.ndarray:
