@@ -104,7 +104,7 @@ VQG = {"dm": Band(1.0, 0.01), "ri": Band(0.977, 0.02), "rs": Band(1.0, 0.01), "d
 # published figures below are the slice's, measured by this scoring, and reproduce to rounding: the physics is
 # deterministic); the bands are tighter than the distance to analytic_best alone (zero residual) and to a fresh actor.
 ARM_CONDITIONS = 2
-ARM_FORCE = {"force_rmse_N": Band(0.3809, 0.005)}
+ARM_FORCE = {"force_rmse_N": Band(0.3215, 0.005)}
 ARM_SURFACE = {"force_rmse_N": Band(0.4287, 0.005), "position_rmse_mm": Band(1.9314, 0.02)}
 
 HEADLINES = {

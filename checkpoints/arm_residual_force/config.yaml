@@ -62,6 +62,7 @@ env:
   - 3000.0
   residual_gate_open_s: 0.25
   residual_gate_hold: true
+  residual_gate_window: 10
   residual_shield_N:
   - 0.1
   - 0.3

@@ -31,6 +31,11 @@ env:
   residual_gate_open_s: 0.25
   # and it keeps its press-end reading through the hold, where the RLS estimate drifts (the probe barely moves)
   residual_gate_hold: true
+  # and it reads its own RLS estimate, updated on 10-tick means of the tared force and the probe height: the per-tick
+  # F/T reading rings with the stiff probe-platen contact, which biases the loop's estimate low by payload, friction and
+  # tilt (benchmarks/arm_rls_bias.py); added to the published residual without retraining (its training gate read the
+  # per-tick estimate), chosen on dev seeds 500,016-500,047 and 500,100-500,195 (benchmarks/arm_gate_probe.py --windows)
+  residual_gate_window: 10
   # sign shield from the observed force error e (low-passed over 0.1 s): a residual pushing the force away from the
   # reference keeps full authority while |e| <= 0.1 N and none from 0.3 N on (chosen on dev seeds 500,100-500,195);
   # on soft contacts whose RLS estimates are off the unshielded policy pulled away from a deficit
