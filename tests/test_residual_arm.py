@@ -351,3 +351,14 @@ def test_gate_window_reads_its_own_rls_on_window_means_and_leaves_the_loop_alone
     np.testing.assert_allclose(b.layer.gate_rls.theta, oracle.theta, rtol=1e-12)
     assert np.all(b.layer.gate_K() == b.layer.gate_rls.K) and np.all(ref.layer.gate_K() == ref.layer.loop.rls.K)
     assert not np.allclose(b.layer.gate_K(), ref.layer.gate_K())
+
+
+def test_training_env_drops_only_the_deployment_guards():
+    from irobotics.tasks.arm import training_env
+
+    deployed = replace(CFG_F, residual_gate_K=[2000.0, 3000.0], residual_gate_open_s=0.25, residual_gate_hold=True,
+                       residual_gate_window=10, residual_shield_N=[0.1, 0.3])
+    trained = training_env(deployed)
+    assert trained.mismatch and trained.residual_shield_N == [] and trained.residual_gate_window == 1
+    assert (trained.residual_gate_K, trained.residual_gate_open_s, trained.residual_gate_hold) == ([2000.0, 3000.0], 0.25, True)
+    assert replace(trained, mismatch=deployed.mismatch, residual_shield_N=[0.1, 0.3], residual_gate_window=10) == deployed

@@ -243,10 +243,16 @@ def _check_residual(cfg: RunConfig, need_agent: bool) -> None:
                           f"(got base={cfg.env.base!r}, observe_controller={cfg.env.observe_controller})")
 
 
+def training_env(env):
+    """The env config a residual trains in: mismatch on; the deployment guards off, the sign shield
+    (``env.residual_shield_N``) and the gate's estimate window (``env.residual_gate_window``: the gate reads the
+    loop's per-tick estimate); the stiffness gate, its open time and its hold stay on."""
+    return replace(env, mismatch=True, residual_shield_N=[], residual_gate_window=1)
+
+
 def train_residual(cfg: RunConfig, run: Run) -> dict:
-    """SB3 SAC residual on ``agent.num_envs`` batched arms under random training conditions (run seed < 1e6). The
-    sign shield (``env.residual_shield_N``) guards the deployed policy and is off in training (the stiffness gate,
-    its open time and its hold are on); the checkpoint's config keeps it, as the evaluation applies it."""
+    """SB3 SAC residual on ``agent.num_envs`` batched arms under random training conditions (run seed < 1e6), in
+    :func:`training_env`; the checkpoint's config keeps the deployment guards, as the evaluation applies them."""
     from irobotics.agents.common.device import resolve_device
     from irobotics.agents.residual.arm import train_sac_arm
     from irobotics.checkpoint import save_checkpoint
@@ -256,7 +262,7 @@ def train_residual(cfg: RunConfig, run: Run) -> dict:
     _check_residual(cfg, need_agent=True)
     if cfg.resume and not run.state_dir.exists():
         raise CheckpointError(f"resume: nothing to resume in {run.dir} (no {run.state_dir.name}/)")
-    env = replace(cfg.env, mismatch=True, residual_shield_N=[])
+    env = training_env(cfg.env)
     t0 = time.perf_counter()
     pol, summ = train_sac_arm(env, cfg.agent, cfg.seed, progress=cfg.progress, log=run.scalar, state_dir=run.state_dir / "residual",
                               log_every=cfg.logger.log_every, tb_dir=run.tb_dir("sac_residual"), device=str(resolve_device(cfg.device)))
