@@ -8,6 +8,7 @@ the chosen gains are those of ``configs/experiment/arm_residual_*.yaml``.
 
     python benchmarks/arm_analytic_grid.py --scenario force    # ~10 min on 2 cores
     python benchmarks/arm_analytic_grid.py --scenario surface
+    python benchmarks/arm_analytic_grid.py --scenario surface --dev 6 --plane   # with the online plane fit (env.fl_plane)
 """
 
 from __future__ import annotations
@@ -34,8 +35,8 @@ GRIDS = {
 }
 
 
-def search(scenario: str, n_dev: int = 8, dev_seed: int = mismatch.DEV_SEED_BASE) -> list[dict]:
-    cfg = (ArmForceConfig if scenario == "force" else ArmSurfaceConfig)(base="analytic_best")
+def search(scenario: str, n_dev: int = 8, dev_seed: int = mismatch.DEV_SEED_BASE, plane: bool = False) -> list[dict]:
+    cfg = (ArmForceConfig if scenario == "force" else ArmSurfaceConfig)(base="analytic_best", **({"fl_plane": True} if plane else {}))
     grid = GRIDS[scenario]
     cands = [dict(zip(grid, v)) for v in itertools.product(*grid.values())]
     conds = mismatch.conditions_from_seeds(cfg, range(dev_seed, dev_seed + n_dev))
@@ -64,13 +65,14 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--scenario", choices=sorted(GRIDS), default="force")
     ap.add_argument("--dev", type=int, default=8, help="dev conditions per candidate")
+    ap.add_argument("--plane", action="store_true", help="surface: with the online plane fit of env.fl_plane")
     args = ap.parse_args()
     logging.basicConfig(level=logging.INFO, format="%(message)s")
-    rows = search(args.scenario, args.dev)
+    rows = search(args.scenario, args.dev, plane=args.plane)
     OUT.mkdir(exist_ok=True)
-    path = OUT / f"arm_analytic_grid_{args.scenario}.json"
+    path = OUT / f"arm_analytic_grid_{args.scenario}{'_plane' if args.plane else ''}.json"
     path.write_text(json.dumps({"scenario": args.scenario, "dev_seeds": [mismatch.DEV_SEED_BASE, mismatch.DEV_SEED_BASE + args.dev - 1],
-                                "grid": GRIDS[args.scenario], "candidates": rows}, indent=1))
+                                "grid": GRIDS[args.scenario], "fl_plane": args.plane, "candidates": rows}, indent=1))
     for r in rows[:8]:
         log.info("%s", {k: (round(v, 4) if isinstance(v, float) else v) for k, v in r.items()})
     log.info("wrote %s", path)

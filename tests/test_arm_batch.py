@@ -42,6 +42,45 @@ def test_batch_equals_n_single_envs_step_for_step(env_cls, cfg_cls, kw, base):
     assert pressed > 1.0  # the probe was in contact
 
 
+@pytest.mark.slow
+def test_batch_equals_single_envs_with_the_plane_feedforward():
+    cfg = ArmSurfaceConfig(base="analytic_best", observe_controller=True, fl_plane=True, fl_plane_window=5,
+                           **(SHORT_SURF | dict(press_time=2.0, settle_time=0.2, period=1.0)))
+    conds = mismatch.conditions_from_seeds(cfg, range(2))
+    batch = ArmBatch(cfg, 2)
+    ob = batch.reset(conds)
+    envs = [ArmSurfaceTrackingEnv(cfg) for _ in conds]
+    np.testing.assert_allclose(ob, [e.reset(seed=0, options={"condition": c})[0] for e, c in zip(envs, conds)], atol=1e-9)
+    done, ff = False, 0.0
+    while not done:
+        ob, rb, done, _ = batch.step(np.zeros((2, 3)))
+        outs = [e.step(np.zeros(3)) for e in envs]
+        np.testing.assert_allclose(ob, [o[0] for o in outs], atol=1e-7, rtol=1e-7)
+        np.testing.assert_allclose(rb, [o[1] for o in outs], atol=1e-7, rtol=1e-7)
+        np.testing.assert_allclose(batch.layer.plane_ff, [e.layer.plane_ff[0] for e in envs], atol=1e-12)
+        ff = max(ff, float(np.abs(batch.layer.plane_ff).max()))
+    assert ff > 1e-5  # the feed-forward acted
+
+
+@pytest.mark.slow
+def test_plane_feedforward_finds_the_tilt_and_cuts_the_force_error():
+    # one soft and one stiff dev condition, the full circle: the slope within 10 % of the true gradient, less error
+    from dataclasses import replace
+
+    from irobotics.envs.arm.rollout import rollout
+
+    cfg = ArmSurfaceConfig(base="analytic_best", fl_kp=0.3, fl_ki=1.0, fl_adapt=False, fl_tangential=0.3, fl_plane=True)
+    conds = mismatch.conditions_from_seeds(cfg, [500004, 500007])
+    assert conds[0].stiffness < 2000 < 15000 < conds[1].stiffness
+    b = ArmBatch(cfg, 2, shadow=False)
+    with_plane = rollout(cfg, conds, batch=b)
+    g_true = np.array([[-np.tan(c.tilt[1]), np.tan(c.tilt[0])] for c in conds])  # platen tilted about x, then y
+    err = np.linalg.norm(b.layer.plane.slope - g_true, axis=1) / np.linalg.norm(g_true, axis=1)
+    assert np.all(err < 0.1), err
+    without = rollout(replace(cfg, fl_plane=False), conds)
+    assert np.all(with_plane["force_rmse_N"] < 0.9 * without["force_rmse_N"]), (with_plane, without)
+
+
 def test_mismatch_sampler_is_seeded_and_respects_its_ranges():
     cfg = ArmForceConfig()
     a = mismatch.conditions_from_seeds(cfg, range(200))
@@ -131,7 +170,9 @@ def test_batch_rejects_bad_actions_and_conditions():
                                           ("residual_gate_open_s", -0.1), ("residual_gate_open_s", 0.25),
                                           ("residual_gate_hold", True), ("residual_gate_hold", 1),
                                           ("residual_gate_window", 10), ("residual_gate_window", 0),
-                                          ("residual_gate_window", 2.5), ("residual_gate_window", True)])
+                                          ("residual_gate_window", 2.5), ("residual_gate_window", True),
+                                          ("fl_plane", True), ("fl_plane", 1), ("fl_plane_forget", 0.0),
+                                          ("fl_plane_window", 0), ("fl_plane_window", 2.5)])
 def test_bad_contact_config_names_the_field(field, value):
     with pytest.raises(ConfigError, match=f"env.{field}"):
         ArmForceConfig(**{field: value})

@@ -25,6 +25,9 @@ env:
   fl_deriv_tau: 0.02
   fl_tangential: 0.3
   tare_time: 0.4
+  fl_plane: true
+  fl_plane_forget: 10.0
+  fl_plane_window: 20
   mismatch: false
   mm_stiffness:
   - 1000.0
@@ -48,9 +51,20 @@ env:
   - 0.5
   - 2.0
   observe_controller: true
+  residual_on: x_d
+  residual_force_N: 3.0
+  residual_force_xy_N: 0.0
+  residual_tau: 0.0
   reward_mode: tracking
   reward_force_N: 1.0
   reward_effort: 0.01
+  reward_press_weight: 1.0
+  reward_relative: false
+  residual_gate_K: []
+  residual_gate_open_s: 0.0
+  residual_gate_hold: false
+  residual_gate_window: 1
+  residual_shield_N: []
   name: arm_surface
   target_force: 10.0
   surface_position:
@@ -85,4 +99,6 @@ agent:
   train_rl_only: false
   time_limit_min: 22.0
   save_every: 256000
+  ensemble_reward_relative: []
+  ensemble_timesteps: []
 obs_dim: 26

@@ -22,6 +22,11 @@ env:
   fl_kd: 0.0
   fl_adapt: false
   fl_tangential: 0.3
+  # the surface's tilt fed forward from an online plane fit (irobotics/control/arm/force_loop.py:PlaneRLS); forgetting
+  # time from {10, 30} s on dev seeds 500,000-500,015 (benchmarks/arm_plane_feedforward.py)
+  fl_plane: true
+  fl_plane_forget: 10.0
+  fl_plane_window: 20
 eval:
   checkpoint_kind: arm_residual
   episodes: 16

@@ -31,7 +31,7 @@ RESIDUAL_KIND = "arm_residual"
 CONTROLLERS = ("paper", "analytic_best", "residual")
 # env fields that define the residual's observation and what its action adds to (checked against the checkpoint)
 INTERFACE_FIELDS = ("base", "observe_controller", "action_scale", "decimation", "fl_kp", "fl_ki", "fl_kd", "fl_adapt",
-                    "fl_forget", "fl_tare", "fl_tangential", "fl_deriv_tau", "tare_time", "target_force", "residual_on",
+                    "fl_forget", "fl_tare", "fl_tangential", "fl_deriv_tau", "fl_plane", "fl_plane_forget", "fl_plane_window", "tare_time", "target_force", "residual_on",
                     "residual_force_N", "residual_force_xy_N", "residual_tau", "residual_gate_K")
 
 
@@ -395,7 +395,10 @@ def _residual_report(cfg, m, runs, conds, hardest, rows, source, training, surfa
          "* paper: the PI kinematic impedance controller (eqs. 23-31) with the nominal model.",
          f"* analytic_best: plus F/T tare in free air, RLS stiffness / surface estimate (adapt={e.fl_adapt}, forgetting "
          f"{e.fl_forget} s) and a PID force loop on the impedance set-point (k_p={e.fl_kp}, k_i={e.fl_ki} /s, k_d={e.fl_kd} s, "
-         f"in-plane impedance factor {e.fl_tangential}); gains from the dev-seed grid of `benchmarks/arm_analytic_grid.py`.",
+         f"in-plane impedance factor {e.fl_tangential})"
+         + (f", and the surface's tilt fed forward from an online plane fit (forgetting {e.fl_plane_forget} s, "
+            f"{e.fl_plane_window}-tick samples)" if getattr(e, "fl_plane", False) else "")
+         + "; gains from the dev-seed grid of `benchmarks/arm_analytic_grid.py`.",
          (f"* residual: analytic_best plus the SAC residual on the force the impedance filter sees (<= {e.residual_force_N:.2g} N "
           f"normal, {e.residual_force_xy_N:.2g} N in-plane, low-passed over {e.residual_tau:.2g} s)." if e.residual_on == "force_ref" else
           f"* residual: analytic_best plus the SAC residual on x_d (|offset| <= {e.action_scale * 1e3:.2g} mm per axis)."), ""]

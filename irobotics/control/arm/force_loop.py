@@ -12,6 +12,9 @@ adds the textbook corrections (none of them is in the paper):
   ``f = K_e (x_e - z)`` (parameters ``K_e delta`` and ``K_e``, ``delta = x_e - z_nominal``): online estimates of
   the environment stiffness ``K_e`` and the surface height ``x_e``, used for the goal depth of the press and
   for the force loop's gain.
+* :class:`PlaneRLS` - on a surface the probe slides over, the same law with a tilted surface in the regressor,
+  ``f = K_e (h_0 + g . (xy - xy_0) - z)``: its slope ``g`` gives the surface's rise along the path ahead, fed
+  forward on the set-point (a tilted surface otherwise reaches the force only through the force loop's lag).
 * :class:`ForceLoop` - an outer PID force loop on the impedance set-point ``x_r`` (normal axis):
   ``dz_r = -(k_p e + k_i int e dt + k_d de/dt) / K_hat``, ``e = f_ref - f_meas`` (filtered derivative). Above
   the impedance's 1 rad/s the arm follows ``x_r`` stiffly, so the force answers a set-point change with the
@@ -92,6 +95,51 @@ class StiffnessRLS:
     def x_e(self) -> np.ndarray:
         off = np.clip(self.theta[:, 0] / np.maximum(self.theta[:, 1], self.K_lo), -self.offset_max, self.offset_max)
         return self.z_nom + np.where(self.ready, off, 0.0)
+
+
+class PlaneRLS:
+    """RLS estimate of the surface height as a plane ``h(xy) = h_0 + g . (xy - xy_0)`` per arm, forgetting ``lam``.
+
+    Samples are the contact heights ``z + f / K`` (probe height plus the contact's deflection under a stiffness
+    estimate ``K``) at the probe's ``xy``, taken where the measured force exceeds ``f_min``. Regressor
+    ``phi = (1, x - x_0, y - y_0)``, parameters ``theta = (h_0 - z_nom, g_x, g_y)``, prior ``theta = 0`` with
+    standard deviations ``h_std`` (m) and ``g_std`` for a sample noise of ``sigma`` (m). The slope is clipped to
+    ``+-g_max``.
+    """
+
+    def __init__(self, n: int, xy0, z_nom: float, lam, f_min: float = 2.0, sigma: float = 1e-3, h_std: float = 5e-3,
+                 g_std: float = 0.1, g_max: float = 0.2):
+        self.xy0 = np.broadcast_to(np.asarray(xy0, float), (n, 2)).copy()
+        self.z_nom, self.lam, self.f_min, self.g_max = float(z_nom), lam, float(f_min), float(g_max)
+        self.theta = np.zeros((n, 3))
+        self.P = np.zeros((n, 3, 3))
+        self.P[:] = np.diag([h_std**2, g_std**2, g_std**2]) / sigma**2
+
+    def update(self, xy, z, f, K, active=True) -> None:
+        """``xy`` (N, 2) probe position, ``z`` (N,) height, ``f`` (N,) normal force (positive pressing), ``K`` (N,)
+        stiffness estimate, ``active`` (N,) bool or scalar: where to take the sample (also needs f > f_min)."""
+        m = (f > self.f_min) & np.asarray(active, bool)
+        if not np.any(m):
+            return
+        phi = np.concatenate([np.ones((len(z), 1)), xy - self.xy0], axis=1)
+        h = z + f / K - self.z_nom
+        lam = np.asarray(self.lam)
+        Pphi = np.einsum("nij,nj->ni", self.P, phi)
+        gain = Pphi / (lam + np.einsum("ni,ni->n", phi, Pphi))[:, None]
+        err = h - np.einsum("ni,ni->n", phi, self.theta)
+        theta = self.theta + gain * err[:, None]
+        P = (self.P - np.einsum("ni,nj->nij", gain, Pphi)) / np.reshape(lam, (-1, 1, 1))
+        self.theta = np.where(m[:, None], theta, self.theta)
+        self.P = np.where(m[:, None, None], P, self.P)
+
+    @property
+    def slope(self) -> np.ndarray:
+        """(N, 2) the height's gradient ``g`` (dimensionless), clipped to ``+-g_max``."""
+        return np.clip(self.theta[:, 1:], -self.g_max, self.g_max)
+
+    def rise(self, xy) -> np.ndarray:
+        """(N,) height of the plane at ``xy`` (N, 2) above its height at ``xy_0``: ``g . (xy - xy_0)``."""
+        return np.einsum("ni,ni->n", self.slope, xy - self.xy0)
 
 
 class ForceLoop:

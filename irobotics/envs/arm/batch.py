@@ -83,6 +83,7 @@ class ArmBatch:
             self.t_press_end = c.press_time + c.settle_time
         self.z_goal = self.contact_z - c.target_force * (self.c_f + 1.0 / self.K_nom)
         self.q0 = PIImpedanceController.joint_target(tcp0, _R_DOWN, HOME, P)
+        self.xy0 = tcp0[:2].copy()  # where the probe touches down
         self.conditions = [mismatch.nominal(c)] * n
         self.t = 0.0
         self.step_count = 0
@@ -129,7 +130,8 @@ class ArmBatch:
         n = self.n
         self.layer = ContactLayer(c, self.conditions, self.steps_per_episode * c.decimation + 1,
                                   tool_weight=self.params.tool_mass * self.params.gravity, c_f=self.c_f, K_nom=self.K_nom,
-                                  z_contact=self.contact_z, z_goal=self.z_goal, t_press_end=self.t_press_end)
+                                  z_contact=self.contact_z, z_goal=self.z_goal, t_press_end=self.t_press_end,
+                                  xy0=self.xy0)
         if loop_gains:
             self.layer.set_gains(**loop_gains)
         if self.shadow is not None:

@@ -67,6 +67,12 @@ class ContactCommon(ArmCommon):
     fl_deriv_tau: float = 0.02  # s, low pass of the force-error derivative
     fl_tangential: float = 1.0  # factor on the in-plane force fed to F(D) (1: the paper's full impedance)
     tare_time: float = 0.4  # s (must end before contact)
+    # surface tracking: the contact law with a tilted plane in the regressor, f = K_e (h_0 + g . (xy - xy_0) - z),
+    # fitted online by RLS with forgetting time fl_plane_forget (s); the plane's rise from the touch-down point to
+    # the reference point is added to the set-point's z (irobotics/control/arm/force_loop.py:PlaneRLS)
+    fl_plane: bool = False
+    fl_plane_forget: float = 10.0
+    fl_plane_window: int = 20  # control ticks averaged per sample (the F/T reading rings at ~450 Hz)
     # mismatch protocol: reset draws a condition from the env's generator (options={"condition": c} overrides)
     mismatch: bool = False
     mm_stiffness: list[float] = field(default_factory=lambda: [1000.0, 20000.0])  # N/m, log-uniform
@@ -131,6 +137,11 @@ class ContactCommon(ArmCommon):
         check(self.fl_forget > 0 and self.fl_deriv_tau >= 0, "env.fl_forget/fl_deriv_tau", "must be > 0 / >= 0")
         check(0 <= self.fl_tangential <= 1, "env.fl_tangential", f"must be in [0, 1], got {self.fl_tangential}")
         check(self.tare_time > 0, "env.tare_time", f"must be > 0, got {self.tare_time}")
+        check(isinstance(self.fl_plane, bool), "env.fl_plane", f"must be true or false, got {self.fl_plane!r}")
+        check(self.fl_plane_forget > 0, "env.fl_plane_forget", f"must be > 0 s, got {self.fl_plane_forget}")
+        w = self.fl_plane_window
+        check(isinstance(w, int) and not isinstance(w, bool) and w >= 1, "env.fl_plane_window",
+              f"must be an integer >= 1 (control ticks), got {w!r}")
         _pair(self, "mm_stiffness", 1e-9)
         _pair(self, "mm_damping", 1e-9)
         for k in ("mm_friction", "mm_payload_kg", "mm_ft_noise_N"):
@@ -184,6 +195,7 @@ class ArmForceConfig(ContactCommon):
         check(self.base == "paper" or not self.fl_tare or self.tare_time <= self.hold_before, "env.tare_time",
               f"must be <= env.hold_before = {self.hold_before} (free air, arm at rest), got {self.tare_time}")
         check(self.target_force > 0, "env.target_force", f"must be positive, got {self.target_force}")
+        check(not self.fl_plane, "env.fl_plane", "surface tracking only (the probe does not move in the plane here)")
         check(len(self.cell_position) == 3, "env.cell_position", f"needs x, y, z, got {self.cell_position}")
         check(self.cell_stiffness > 0, "env.cell_stiffness", f"must be positive, got {self.cell_stiffness}")
         check(self.cell_damping >= 0, "env.cell_damping", f"must be >= 0, got {self.cell_damping}")

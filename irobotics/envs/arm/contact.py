@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from irobotics.control.arm.force_loop import ForceLoop, ForceTare, StiffnessRLS
+from irobotics.control.arm.force_loop import ForceLoop, ForceTare, PlaneRLS, StiffnessRLS
 from irobotics.envs.arm.mismatch import Condition, ft_noise
 
 N_EXTRA_OBS = 13  # residual_on = force_ref; x_d: the first 6 (N_EXTRA_OBS_XD), with the loop's own K_hat
@@ -30,7 +30,7 @@ class ContactLayer:
     """Per-episode state of ``N`` arms: F/T bias and noise of their conditions, tare, force loop."""
 
     def __init__(self, cfg, conditions: list[Condition], ticks: int, *, tool_weight: float, c_f: float, K_nom: float,
-                 z_contact: float, z_goal: float, t_press_end: float):
+                 z_contact: float, z_goal: float, t_press_end: float, xy0=(0.0, 0.0)):
         n = len(conditions)
         self.cfg, self.n = cfg, n
         self.bias = np.array([c.ft_bias for c in conditions], float)
@@ -43,6 +43,12 @@ class ContactLayer:
         self.loop = ForceLoop(n, c_f=c_f, K_nom=K_nom, z_nom=z_contact, f_d=cfg.target_force, dt=cfg.dt, kp=cfg.fl_kp,
                               ki=cfg.fl_ki, kd=cfg.fl_kd, adapt=cfg.fl_adapt, forget=cfg.fl_forget, deriv_tau=cfg.fl_deriv_tau)
         self.goal_corr = np.zeros(n)
+        # fl_plane (surface): the plane estimate of the surface height, its rise along the reference fed forward
+        self.plane = PlaneRLS(n, xy0, z_contact, np.exp(-cfg.dt * cfg.fl_plane_window / cfg.fl_plane_forget)) \
+            if self.best and getattr(cfg, "fl_plane", False) else None
+        self.plane_ff = np.zeros(n)
+        self.plane_K = np.full(n, float(K_nom))  # the stiffness its samples use: the RLS estimate held at the press end
+        self._plane_sum, self._plane_k = np.zeros((n, 4)), 0
         self.f_meas = np.zeros((n, 3))
         self.f_ref = 0.0
         self.tangential = np.full(n, float(cfg.fl_tangential))
@@ -100,7 +106,8 @@ class ContactLayer:
 
     def setpoint(self, t: float, x_r, s: float, f_e, x):
         """(x_r (N, 3), the force the impedance filter sees (N, 3)): paper: unchanged; analytic_best: tare, force
-        loop and adapted goal on x_r's z, in-plane force scaled by ``fl_tangential``. ``s`` is the press progress."""
+        loop, adapted goal and (``fl_plane``) the surface plane's rise on x_r's z, in-plane force scaled by
+        ``fl_tangential``. ``s`` is the press progress."""
         self.f_ref = self.force_ref(t, float(x_r[0, 2]))
         self.s = float(s)
         if not self.best:
@@ -123,10 +130,27 @@ class ContactLayer:
             self._window(fn, x[:, 2])
         self.goal_corr = self.loop.goal_correction()
         x_r = x_r.copy()
-        x_r[:, 2] += dz + self.goal_corr * s
+        if self.plane is not None:
+            self._plane_step(t, x, fn)
+            self.plane_ff = self.plane.rise(x_r[:, :2])
+        x_r[:, 2] += dz + self.goal_corr * s + self.plane_ff
         f_imp = f.copy()
         f_imp[:, :2] *= self.tangential[:, None]
         return x_r, f_imp
+
+    def _plane_step(self, t: float, x, fn) -> None:
+        """One tick of the plane estimate: its stiffness is the loop's RLS estimate, held from the end of the press
+        on; over the circle it takes the ``fl_plane_window``-tick means of the probe position and the tared normal
+        force (the F/T reading rings at ~450 Hz; per-tick samples bias the slope on soft contacts)."""
+        circling = t >= self.t_press_end
+        if not circling:
+            self.plane_K = self.loop.rls.K
+        self._plane_sum += np.concatenate([x, fn[:, None]], axis=1)
+        self._plane_k += 1
+        if self._plane_k == self.cfg.fl_plane_window:
+            m = self._plane_sum / self._plane_k
+            self._plane_sum, self._plane_k = np.zeros((self.n, 4)), 0
+            self.plane.update(m[:, :2], m[:, 2], m[:, 3], self.plane_K, circling)
 
     def _window(self, fn, z) -> None:
         self._win_f += fn

@@ -205,7 +205,8 @@ class _ImpedanceEnv(_ArmEnv):
         c = self.config
         self.layer = ContactLayer(c, [self.condition], self.steps_per_episode * c.decimation + 1,
                                   tool_weight=self.params.tool_mass * self.params.gravity, c_f=self.ctrl.filter.c_f,
-                                  K_nom=stiffness, z_contact=contact_z, z_goal=self.z_goal, t_press_end=t_press_end)
+                                  K_nom=stiffness, z_contact=contact_z, z_goal=self.z_goal, t_press_end=t_press_end,
+                                  xy0=tcp0[:2])
         self._k = 0
         self._reset_arm(self.q0)
         self.q_d = self.q0.copy()
