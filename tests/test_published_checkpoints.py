@@ -105,7 +105,7 @@ VQG = {"dm": Band(1.0, 0.01), "ri": Band(0.977, 0.02), "rs": Band(1.0, 0.01), "d
 # deterministic); the bands are tighter than the distance to analytic_best alone (zero residual) and to a fresh actor.
 ARM_CONDITIONS = 2
 ARM_FORCE = {"force_rmse_N": Band(0.3215, 0.005)}
-ARM_SURFACE = {"force_rmse_N": Band(0.2192, 0.005), "position_rmse_mm": Band(1.9092, 0.02)}
+ARM_SURFACE = {"force_rmse_N": Band(0.1840, 0.005), "position_rmse_mm": Band(1.8682, 0.02)}
 
 HEADLINES = {
     "homeostatic_ddqn": {"rsr": DDQN_RSR},

@@ -51,20 +51,24 @@ env:
   - 0.5
   - 2.0
   observe_controller: true
-  residual_on: x_d
-  residual_force_N: 3.0
+  residual_on: force_ref
+  residual_force_N: 1.0
   residual_force_xy_N: 0.0
-  residual_tau: 0.0
+  residual_tau: 0.2
   reward_mode: tracking
   reward_force_N: 1.0
   reward_effort: 0.01
-  reward_press_weight: 1.0
+  reward_press_weight: 0.05
   reward_relative: false
-  residual_gate_K: []
-  residual_gate_open_s: 0.0
-  residual_gate_hold: false
-  residual_gate_window: 1
-  residual_shield_N: []
+  residual_gate_K:
+  - 2000.0
+  - 3000.0
+  residual_gate_open_s: 0.25
+  residual_gate_hold: true
+  residual_gate_window: 10
+  residual_shield_N:
+  - 0.1
+  - 0.3
   name: arm_surface
   target_force: 10.0
   surface_position:
@@ -82,17 +86,17 @@ env:
 agent:
   name: sac_residual
   total_timesteps: 3000000
-  num_envs: 64
+  num_envs: 32
   lr: 0.0003
   buffer_size: 500000
   learning_starts: 20000
   batch_size: 256
-  gamma: 0.98
+  gamma: 0.99
   tau: 0.01
   train_freq: 1
-  gradient_steps: 1
+  gradient_steps: 8
   ent_coef: auto_0.01
-  target_entropy: -3.0
+  target_entropy: -6.0
   net_arch:
   - 128
   - 128
@@ -101,4 +105,4 @@ agent:
   save_every: 256000
   ensemble_reward_relative: []
   ensemble_timesteps: []
-obs_dim: 26
+obs_dim: 33

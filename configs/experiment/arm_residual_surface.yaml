@@ -1,7 +1,8 @@
 # @package _global_
 # RA605 circle on a compliant surface (Section VII-B) under contact the controller does not know (irobotics/envs/arm/mismatch.py): the
-# paper's PI kinematic impedance controller, analytic_best (tare + stiffness RLS + PID force loop on the set-point,
-# gains from benchmarks/arm_analytic_grid.py on dev seeds) and an SB3 SAC residual on x_d on top of analytic_best.
+# paper's PI kinematic impedance controller, analytic_best (tare + stiffness RLS + PID force loop on the set-point +
+# the surface's tilt fed forward, gains from benchmarks/arm_analytic_grid.py on dev seeds) and an SB3 SAC residual on
+# the impedance force reference on top of analytic_best.
 defaults:
   - override /env: arm_surface
   - override /agent: sac_residual_arm
@@ -14,7 +15,22 @@ env:
   observe_controller: true
   reward_mode: tracking
   reward_effort: 0.01
-  action_scale: 0.0005  # 0.5 mm per axis: at 20 kN/m that is 10 N, at 1 kN/m 0.5 N
+  reward_press_weight: 0.05  # the press's force errors would drown the circle's
+  action_scale: 0.0005  # unused with residual_on=force_ref (the x_d residual: 0.5 mm per axis); part of the interface
+  # the residual adds up to 1 N along the normal to the force the impedance filter sees, low-passed over 0.2 s, no
+  # in-plane authority: what analytic_best leaves is the soft contacts' offset of -0.56 to -0.84 N
+  # (benchmarks/arm_error_budget.py --scenario surface); with 3 N it over-pressed them (dev seeds 500,000-500,023)
+  residual_on: force_ref
+  residual_force_N: 1.0
+  residual_force_xy_N: 0.0
+  residual_tau: 0.2
+  # the deployment guards of arm_residual_force, unchanged: stiffness gate (full authority up to 2 kN/m, none from
+  # 3 kN/m on, opening over 0.25 s, held from the end of the press, read on 10-tick means) and sign shield
+  residual_gate_K: [2000.0, 3000.0]
+  residual_gate_open_s: 0.25
+  residual_gate_hold: true
+  residual_gate_window: 10
+  residual_shield_N: [0.1, 0.3]
   # analytic_best: the best of 12 candidates on dev seeds 500,000-500,005 (benchmarks/arm_analytic_grid.py --scenario
   # surface --dev 6; results/arm_analytic_grid_surface.json): force RMSE 0.636 N + position RMSE 1.888 mm on the dev set
   fl_kp: 0.3
@@ -27,6 +43,12 @@ env:
   fl_plane: true
   fl_plane_forget: 10.0
   fl_plane_window: 20
+agent:
+  gamma: 0.99
+  gradient_steps: 8
+  target_entropy: -6.0
+  time_limit_min: 22.0
+  num_envs: 32
 eval:
   checkpoint_kind: arm_residual
   episodes: 16
