@@ -21,8 +21,8 @@ from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
-
 from arm_error_budget import experiment_env
+
 from irobotics.envs.arm import mismatch
 from irobotics.envs.arm.batch import ArmBatch
 from irobotics.envs.arm.rollout import rollout

@@ -31,7 +31,8 @@ RESIDUAL_KIND = "arm_residual"
 CONTROLLERS = ("paper", "analytic_best", "residual")
 # env fields that define the residual's observation and what its action adds to (checked against the checkpoint)
 INTERFACE_FIELDS = ("base", "observe_controller", "action_scale", "decimation", "fl_kp", "fl_ki", "fl_kd", "fl_adapt",
-                    "fl_forget", "fl_tare", "fl_tangential", "fl_deriv_tau", "fl_plane", "fl_plane_forget", "fl_plane_window", "tare_time", "target_force", "residual_on",
+                    "fl_forget", "fl_tare", "fl_tangential", "fl_deriv_tau", "fl_plane", "fl_plane_forget", "fl_plane_window",
+                    "tare_time", "target_force", "residual_on",
                     "residual_force_N", "residual_force_xy_N", "residual_tau", "residual_gate_K")
 
 
