@@ -9,6 +9,8 @@ the chosen gains are those of ``configs/experiment/arm_residual_*.yaml``.
     python benchmarks/arm_analytic_grid.py --scenario force    # ~10 min on 2 cores
     python benchmarks/arm_analytic_grid.py --scenario surface
     python benchmarks/arm_analytic_grid.py --scenario surface --dev 6 --plane   # with the online plane fit (env.fl_plane)
+    python benchmarks/arm_analytic_grid.py --scenario surface --dev 16 --plane --goal-hold   # and env.fl_goal_hold (~2 min)
+    python benchmarks/arm_analytic_grid.py --scenario force --dev 16 --goal-hold
 """
 
 from __future__ import annotations
@@ -33,11 +35,19 @@ GRIDS = {
     "force": dict(kp=[0.0, 0.3, 1.0], ki=[0.3, 0.6, 1.0, 3.0, 10.0], kd=[0.0, 0.02], adapt=[False, True], tangential=[1.0]),
     "surface": dict(kp=[0.3, 1.0], ki=[0.3, 1.0], kd=[0.0], adapt=[False], tangential=[1.0, 0.3, 0.0]),
 }
+# with --goal-hold: the gains around the best without it (the surface's in-plane factor settled there); the gain stays
+# on the nominal stiffness (after the press the live estimate drifts)
+GOAL_HOLD_GRIDS = {
+    "force": dict(kp=[0.3, 1.0], ki=[0.3, 0.6, 1.0, 2.0], kd=[0.0], adapt=[False], tangential=[1.0]),
+    "surface": dict(kp=[0.1, 0.3], ki=[0.3, 0.6, 1.0, 2.0], kd=[0.0], adapt=[False], tangential=[0.3]),
+}
 
 
-def search(scenario: str, n_dev: int = 8, dev_seed: int = mismatch.DEV_SEED_BASE, plane: bool = False) -> list[dict]:
-    cfg = (ArmForceConfig if scenario == "force" else ArmSurfaceConfig)(base="analytic_best", **({"fl_plane": True} if plane else {}))
-    grid = GRIDS[scenario]
+def search(scenario: str, n_dev: int = 8, dev_seed: int = mismatch.DEV_SEED_BASE, plane: bool = False,
+           goal_hold: bool = False) -> list[dict]:
+    extra = ({"fl_plane": True} if plane else {}) | ({"fl_goal_hold": True, "fl_adapt": False} if goal_hold else {})
+    cfg = (ArmForceConfig if scenario == "force" else ArmSurfaceConfig)(base="analytic_best", **extra)
+    grid = (GOAL_HOLD_GRIDS if goal_hold else GRIDS)[scenario]
     cands = [dict(zip(grid, v)) for v in itertools.product(*grid.values())]
     conds = mismatch.conditions_from_seeds(cfg, range(dev_seed, dev_seed + n_dev))
     all_conds = conds * len(cands)
@@ -66,13 +76,15 @@ def main() -> None:
     ap.add_argument("--scenario", choices=sorted(GRIDS), default="force")
     ap.add_argument("--dev", type=int, default=8, help="dev conditions per candidate")
     ap.add_argument("--plane", action="store_true", help="surface: with the online plane fit of env.fl_plane")
+    ap.add_argument("--goal-hold", action="store_true", help="with env.fl_goal_hold (goal depth from the press-end estimates)")
     args = ap.parse_args()
     logging.basicConfig(level=logging.INFO, format="%(message)s")
-    rows = search(args.scenario, args.dev, plane=args.plane)
+    rows = search(args.scenario, args.dev, plane=args.plane, goal_hold=args.goal_hold)
     OUT.mkdir(exist_ok=True)
-    path = OUT / f"arm_analytic_grid_{args.scenario}{'_plane' if args.plane else ''}.json"
+    path = OUT / f"arm_analytic_grid_{args.scenario}{'_plane' if args.plane else ''}{'_goal' if args.goal_hold else ''}.json"
     path.write_text(json.dumps({"scenario": args.scenario, "dev_seeds": [mismatch.DEV_SEED_BASE, mismatch.DEV_SEED_BASE + args.dev - 1],
-                                "grid": GRIDS[args.scenario], "fl_plane": args.plane, "candidates": rows}, indent=1))
+                                "grid": (GOAL_HOLD_GRIDS if args.goal_hold else GRIDS)[args.scenario], "fl_plane": args.plane,
+                                "fl_goal_hold": args.goal_hold, "candidates": rows}, indent=1))
     for r in rows[:8]:
         log.info("%s", {k: (round(v, 4) if isinstance(v, float) else v) for k, v in r.items()})
     log.info("wrote %s", path)

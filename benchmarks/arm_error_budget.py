@@ -17,6 +17,8 @@ reference for what the channel and the estimates alone give. Writes ``benchmarks
 
     python benchmarks/arm_error_budget.py --scenario force      # ~2 min on 2 cores
     python benchmarks/arm_error_budget.py --scenario surface
+    python benchmarks/arm_error_budget.py --scenario force --set fl_goal_hold=false fl_kp=1.0 --tag no_goal_hold
+    python benchmarks/arm_error_budget.py --scenario surface --set fl_goal_hold=false fl_ki=1.0 --tag no_goal_hold
 """
 
 from __future__ import annotations
@@ -40,10 +42,10 @@ ROOT = Path(__file__).resolve().parents[1]
 OUT = Path(__file__).parent / "results"
 
 
-def experiment_env(scenario: str):
-    """The env config of ``arm_residual_SCENARIO`` (its env: block over the schema defaults)."""
+def experiment_env(scenario: str, overrides: dict | None = None):
+    """The env config of ``arm_residual_SCENARIO`` (its env: block over the schema defaults), ``overrides`` on top."""
     env = (yaml.safe_load((ROOT / "configs" / "experiment" / f"arm_residual_{scenario}.yaml").read_text()) or {})["env"]
-    return (ArmForceConfig if scenario == "force" else ArmSurfaceConfig)(**env)
+    return (ArmForceConfig if scenario == "force" else ArmSurfaceConfig)(**(env | (overrides or {})))
 
 
 def rls_feedforward(env):
@@ -65,8 +67,8 @@ def rls_feedforward(env):
     return act
 
 
-def budget(scenario: str, n_dev: int = 16, dev_seed: int = mismatch.DEV_SEED_BASE) -> dict:
-    env = experiment_env(scenario)
+def budget(scenario: str, n_dev: int = 16, dev_seed: int = mismatch.DEV_SEED_BASE, overrides: dict | None = None) -> dict:
+    env = experiment_env(scenario, overrides)
     conds = mismatch.conditions_from_seeds(env, range(dev_seed, dev_seed + n_dev))
     t0 = time.perf_counter()
     r = rollout(env, conds, record=True)
@@ -106,19 +108,22 @@ def budget(scenario: str, n_dev: int = 16, dev_seed: int = mismatch.DEV_SEED_BAS
             summary |= {"rls_feedforward_position_rmse_mm": float(ff["position_rmse_mm"].mean())}
     if "position_rmse_mm" in r:
         summary["position_rmse_mm"] = float(r["position_rmse_mm"].mean())
-    return {"scenario": scenario, "dev_seeds": [dev_seed, dev_seed + n_dev - 1], "summary": summary, "conditions": rows}
+    return {"scenario": scenario, "dev_seeds": [dev_seed, dev_seed + n_dev - 1], "overrides": overrides or {}, "summary": summary,
+            "conditions": rows}
 
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--scenario", choices=["force", "surface"], default="force")
     ap.add_argument("--dev", type=int, default=16, help="number of dev conditions (seeds 500,000 + i)")
+    ap.add_argument("--set", nargs="*", metavar="KEY=VALUE", help="env fields over the experiment's (e.g. fl_goal_hold=false)")
+    ap.add_argument("--tag", default="", help="suffix of the result file: arm_error_budget_SCENARIO_TAG.json")
     args = ap.parse_args()
     logging.basicConfig(level=logging.INFO, format="%(message)s")
-    from _common import write_result
+    from _common import parse_sets, write_result
 
-    res = budget(args.scenario, args.dev)
-    path = write_result(OUT / f"arm_error_budget_{args.scenario}.json", res)
+    res = budget(args.scenario, args.dev, overrides=parse_sets(args.set))
+    path = write_result(OUT / f"arm_error_budget_{args.scenario}{'_' + args.tag if args.tag else ''}.json", res)
     for k, v in res["summary"].items():
         log.info("%-36s %.4f", k, v)
     log.info("wrote %s", path)

@@ -9,6 +9,7 @@ the fitted slope at the end of the episode against the true gradient of the draw
 
     python benchmarks/arm_plane_feedforward.py --first 500000 --last 500015 --forgets 10,30   # ~4 min on 2 cores
     python benchmarks/arm_plane_feedforward.py --first 500000 --last 500015 --windows 20,1    # per-tick samples
+    python benchmarks/arm_plane_feedforward.py --first 500000 --last 500015 --forgets 10,30 --set fl_ki=1.0 fl_goal_hold=false
 """
 
 from __future__ import annotations
@@ -42,9 +43,12 @@ def main() -> None:
     ap.add_argument("--last", type=int, default=mismatch.DEV_SEED_BASE + 15)
     ap.add_argument("--forgets", default="10", help="comma-separated forgetting times (s) of the plane fit")
     ap.add_argument("--windows", default="20", help="comma-separated sample windows (control ticks) of the plane fit")
+    ap.add_argument("--set", nargs="*", metavar="KEY=VALUE", help="env fields over the experiment's (e.g. fl_goal_hold=false)")
     args = ap.parse_args()
     logging.basicConfig(level=logging.INFO, format="%(message)s")
-    env = replace(experiment_env("surface"), fl_plane=False)
+    from _common import parse_sets
+
+    env = replace(experiment_env("surface", parse_sets(args.set)), fl_plane=False)
     seeds = list(range(args.first, args.last + 1))
     conds = mismatch.conditions_from_seeds(env, seeds)
     base = rollout(env, conds)
@@ -66,7 +70,7 @@ def main() -> None:
         log.info("%s", {k: round(v, 4) if isinstance(v, float) else v for k, v in row.items()})
     OUT.mkdir(exist_ok=True)
     out = OUT / f"arm_plane_feedforward{'' if args.windows == '20' else '_windows'}.json"
-    out.write_text(json.dumps({"dev_seeds": [args.first, args.last], "rows": rows}, indent=1) + "\n")
+    out.write_text(json.dumps({"dev_seeds": [args.first, args.last], "overrides": parse_sets(args.set), "rows": rows}, indent=1) + "\n")
     log.info("wrote %s", out)
 
 

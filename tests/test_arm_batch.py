@@ -43,8 +43,9 @@ def test_batch_equals_n_single_envs_step_for_step(env_cls, cfg_cls, kw, base):
 
 
 @pytest.mark.slow
-def test_batch_equals_single_envs_with_the_plane_feedforward():
-    cfg = ArmSurfaceConfig(base="analytic_best", observe_controller=True, fl_plane=True, fl_plane_window=5,
+def test_batch_equals_single_envs_with_the_plane_feedforward_and_the_held_goal():
+    cfg = ArmSurfaceConfig(base="analytic_best", observe_controller=True, fl_plane=True, fl_plane_window=5, fl_adapt=False,
+                           fl_goal_hold=True,
                            **(SHORT_SURF | dict(press_time=2.0, settle_time=0.2, period=1.0)))
     conds = mismatch.conditions_from_seeds(cfg, range(2))
     batch = ArmBatch(cfg, 2)
@@ -58,8 +59,10 @@ def test_batch_equals_single_envs_with_the_plane_feedforward():
         np.testing.assert_allclose(ob, [o[0] for o in outs], atol=1e-7, rtol=1e-7)
         np.testing.assert_allclose(rb, [o[1] for o in outs], atol=1e-7, rtol=1e-7)
         np.testing.assert_allclose(batch.layer.plane_ff, [e.layer.plane_ff[0] for e in envs], atol=1e-12)
+        np.testing.assert_allclose(batch.layer.goal_corr, [e.layer.goal_corr[0] for e in envs], atol=1e-12)
         ff = max(ff, float(np.abs(batch.layer.plane_ff).max()))
     assert ff > 1e-5  # the feed-forward acted
+    assert batch.layer.loop.held is not None and np.all(batch.layer.goal_corr != 0.0)  # the goal was held, and moved
 
 
 @pytest.mark.slow
@@ -79,6 +82,31 @@ def test_plane_feedforward_finds_the_tilt_and_cuts_the_force_error():
     assert np.all(err < 0.1), err
     without = rollout(replace(cfg, fl_plane=False), conds)
     assert np.all(with_plane["force_rmse_N"] < 0.9 * without["force_rmse_N"]), (with_plane, without)
+
+
+@pytest.mark.slow
+def test_held_goal_depth_removes_the_soft_contacts_offset():
+    # two soft dev conditions: the press-end stiffness estimate within 15 %, the goal frozen from then on, the force
+    # RMSE over the circle at least 40 % lower than with the nominal goal depth
+    from dataclasses import replace
+
+    from irobotics.envs.arm.rollout import rollout
+
+    cfg = ArmSurfaceConfig(base="analytic_best", fl_kp=0.3, fl_ki=0.6, fl_adapt=False, fl_tangential=0.3, fl_plane=True,
+                           fl_goal_hold=True)
+    conds = mismatch.conditions_from_seeds(cfg, [500004, 500005])
+    K_true = np.array([c.stiffness for c in conds])
+    assert np.all(K_true < 2000)
+    b = ArmBatch(cfg, 2, shadow=False)
+    held = rollout(cfg, conds, batch=b)
+    K_held, x_e_held = b.layer.loop.held
+    assert np.all(np.abs(K_held / K_true - 1.0) < 0.15), K_held
+    loop = b.layer.loop
+    expected = (x_e_held - loop.f_d * (loop.c_f + 1 / K_held)) - (loop.z_nom - loop.f_d * (loop.c_f + 1 / loop.K_nom))
+    np.testing.assert_allclose(b.layer.goal_corr, expected, atol=1e-12)  # what the circle used: the press-end values
+    assert not np.allclose(loop.rls.K, K_held)  # while the live estimate moved on
+    nominal = rollout(replace(cfg, fl_goal_hold=False), conds)
+    assert np.all(held["force_rmse_N"] < 0.6 * nominal["force_rmse_N"]), (held, nominal)
 
 
 def test_mismatch_sampler_is_seeded_and_respects_its_ranges():
@@ -172,7 +200,8 @@ def test_batch_rejects_bad_actions_and_conditions():
                                           ("residual_gate_window", 10), ("residual_gate_window", 0),
                                           ("residual_gate_window", 2.5), ("residual_gate_window", True),
                                           ("fl_plane", True), ("fl_plane", 1), ("fl_plane_forget", 0.0),
-                                          ("fl_plane_window", 0), ("fl_plane_window", 2.5)])
+                                          ("fl_plane_window", 0), ("fl_plane_window", 2.5), ("fl_goal_hold", True),
+                                          ("fl_goal_hold", 1)])
 def test_bad_contact_config_names_the_field(field, value):
     with pytest.raises(ConfigError, match=f"env.{field}"):
         ArmForceConfig(**{field: value})

@@ -2,7 +2,7 @@
 
 import numpy as np
 
-from irobotics.control.arm.force_loop import PlaneRLS, StiffnessRLS
+from irobotics.control.arm.force_loop import ForceLoop, PlaneRLS, StiffnessRLS
 
 
 def _circle(n_samples: int, rng, r: float = 0.05):
@@ -59,3 +59,28 @@ def test_plane_rls_takes_no_sample_out_of_contact_or_inactive_and_clips_the_slop
         xy = np.array([[np.cos(k / 10), np.sin(k / 10)]]) * 0.05
         plane.update(np.repeat(xy, 2, 0), 0.25 + 0.5 * xy[:, 0].repeat(2) - 0.01, np.full(2, 10.0), np.full(2, 1e3))
     assert np.all(plane.slope[:, 0] == 0.1) and np.all(np.abs(plane.theta[:, 1] - 0.5) < 1e-3)
+
+
+def test_held_goal_follows_the_estimates_until_hold_then_keeps_them_and_the_gain_stays_nominal():
+    c_f, K_nom, z_nom, f_d, K_true, x_e = 0.009, 5000.0, 0.25, 10.0, 1200.0, 0.2485
+    loop = ForceLoop(1, c_f=c_f, K_nom=K_nom, z_nom=z_nom, f_d=f_d, dt=1e-3, adapt=False, goal_hold=True)
+    plain = ForceLoop(1, c_f=c_f, K_nom=K_nom, z_nom=z_nom, f_d=f_d, dt=1e-3, adapt=False)
+
+    def goal(K, xe):
+        return (xe - f_d * (c_f + 1 / K)) - (z_nom - f_d * (c_f + 1 / K_nom))
+
+    for z in np.linspace(x_e - 0.001, x_e - 0.009, 400):  # a press into a soft surface 1.5 mm below the nominal
+        f = np.array([K_true * (x_e - z)])
+        loop.update(0.0, f, np.array([z]), np.array([True]))
+        plain.update(0.0, f, np.array([z]), np.array([True]))
+    assert loop.rls.ready.all()
+    np.testing.assert_allclose(loop.goal_correction(), goal(loop.rls.K, loop.rls.x_e), atol=1e-12)
+    np.testing.assert_allclose(loop.goal_correction(), goal(K_true, x_e), atol=1e-6)  # exact samples: the true law
+    np.testing.assert_array_equal(plain.goal_correction(), 0.0)  # no adaptation, no held goal: the nominal depth
+    np.testing.assert_array_equal(loop.K_hat(), K_nom)  # the gain stays nominal
+    loop.hold()
+    before = loop.goal_correction().copy()
+    for z in np.linspace(x_e - 0.009, x_e - 0.005, 3000):  # the estimates move on (here: a surface 3 mm higher)
+        loop.update(0.0, np.array([K_true * (x_e + 0.003 - z)]), np.array([z]), np.array([True]))
+    assert abs(loop.rls.x_e[0] - x_e) > 5e-4
+    np.testing.assert_array_equal(loop.goal_correction(), before)

@@ -104,8 +104,8 @@ VQG = {"dm": Band(1.0, 0.01), "ri": Band(0.977, 0.02), "rs": Band(1.0, 0.01), "d
 # published figures below are the slice's, measured by this scoring, and reproduce to rounding: the physics is
 # deterministic); the bands are tighter than the distance to analytic_best alone (zero residual) and to a fresh actor.
 ARM_CONDITIONS = 2
-ARM_FORCE = {"force_rmse_N": Band(0.3215, 0.005)}
-ARM_SURFACE = {"force_rmse_N": Band(0.1840, 0.005), "position_rmse_mm": Band(1.8682, 0.02)}
+ARM_FORCE = {"force_rmse_N": Band(0.3029, 0.005)}
+ARM_SURFACE = {"force_rmse_N": Band(0.1687, 0.005), "position_rmse_mm": Band(1.8585, 0.02)}
 
 HEADLINES = {
     "homeostatic_ddqn": {"rsr": DDQN_RSR},

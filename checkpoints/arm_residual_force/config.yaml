@@ -16,7 +16,7 @@ env:
   K_i: 0.01
   action_scale: 0.002
   base: analytic_best
-  fl_kp: 1.0
+  fl_kp: 0.3
   fl_ki: 0.6
   fl_kd: 0.0
   fl_adapt: false
@@ -25,6 +25,10 @@ env:
   fl_deriv_tau: 0.02
   fl_tangential: 1.0
   tare_time: 0.4
+  fl_plane: false
+  fl_plane_forget: 10.0
+  fl_plane_window: 20
+  fl_goal_hold: true
   mismatch: false
   mm_stiffness:
   - 1000.0

@@ -17,7 +17,7 @@ env:
   action_scale: 0.0005
   base: analytic_best
   fl_kp: 0.3
-  fl_ki: 1.0
+  fl_ki: 0.6
   fl_kd: 0.0
   fl_adapt: false
   fl_forget: 2.0
@@ -28,6 +28,7 @@ env:
   fl_plane: true
   fl_plane_forget: 10.0
   fl_plane_window: 20
+  fl_goal_hold: true
   mismatch: false
   mm_stiffness:
   - 1000.0
@@ -59,7 +60,7 @@ env:
   reward_force_N: 1.0
   reward_effort: 0.01
   reward_press_weight: 0.05
-  reward_relative: false
+  reward_relative: true
   residual_gate_K:
   - 2000.0
   - 3000.0

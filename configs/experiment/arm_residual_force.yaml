@@ -1,6 +1,6 @@
 # @package _global_
 # RA605 force regulation on a load cell (Section VIII-A) under contact the controller does not know (irobotics/envs/arm/mismatch.py): the
-# paper's PI kinematic impedance controller, analytic_best (tare + stiffness RLS + PID force loop on the set-point,
+# paper's PI kinematic impedance controller, analytic_best (tare + stiffness RLS for the goal depth + PID force loop on the set-point,
 # gains from benchmarks/arm_analytic_grid.py on dev seeds) and an SB3 SAC residual on the impedance force reference on top
 # of analytic_best.
 defaults:
@@ -40,12 +40,17 @@ env:
   # reference keeps full authority while |e| <= 0.1 N and none from 0.3 N on (chosen on dev seeds 500,100-500,195);
   # on soft contacts whose RLS estimates are off the unshielded policy pulled away from a deficit
   residual_shield_N: [0.1, 0.3]
-  # analytic_best: the best of 60 candidates on dev seeds 500,000-500,007 (benchmarks/arm_analytic_grid.py --scenario force;
-  # results/arm_analytic_grid_force.json): mean force RMSE 0.703 N on the dev conditions
-  fl_kp: 1.0
+  # analytic_best: stiffness adaptation and k_d from 60 candidates on dev seeds 500,000-500,007
+  # (benchmarks/arm_analytic_grid.py --scenario force; results/arm_analytic_grid_force.json: 0.703 N); k_p, k_i the best
+  # of 8 with the held goal depth on dev seeds 500,000-500,015 (--dev 16 --goal-hold; results/arm_analytic_grid_force_goal.json):
+  # mean force RMSE 0.335 N
+  fl_kp: 0.3
   fl_ki: 0.6
   fl_kd: 0.0
   fl_adapt: false
+  # the press's goal depth from the RLS estimates of K_e and x_e, held from the end of the press (through the hold they
+  # drift: the probe barely moves); without it the soft contacts keep a steady offset (benchmarks/arm_error_budget.py)
+  fl_goal_hold: true
 agent:
   gamma: 0.99  # 1 s horizon: the impedance answers a force-reference change within about a second
   gradient_steps: 8  # the sim is the cost: 8 updates per 32-arm step

@@ -1,7 +1,7 @@
 # @package _global_
 # RA605 circle on a compliant surface (Section VII-B) under contact the controller does not know (irobotics/envs/arm/mismatch.py): the
-# paper's PI kinematic impedance controller, analytic_best (tare + stiffness RLS + PID force loop on the set-point +
-# the surface's tilt fed forward, gains from benchmarks/arm_analytic_grid.py on dev seeds) and an SB3 SAC residual on
+# paper's PI kinematic impedance controller, analytic_best (tare + stiffness RLS for the goal depth + PID force loop on
+# the set-point + the surface's tilt fed forward, gains from benchmarks/arm_analytic_grid.py on dev seeds) and an SB3 SAC residual on
 # the impedance force reference on top of analytic_best.
 defaults:
   - override /env: arm_surface
@@ -16,10 +16,12 @@ env:
   reward_mode: tracking
   reward_effort: 0.01
   reward_press_weight: 0.05  # the press's force errors would drown the circle's
+  # the reward relative to a shadow analytic_best arm on the same condition (doing nothing scores 0): on dev seeds
+  # 500,000-500,023 it was +10.4 % worse than analytic_best, the absolute reward +19.7 % (docs/arm.md)
+  reward_relative: true
   action_scale: 0.0005  # unused with residual_on=force_ref (the x_d residual: 0.5 mm per axis); part of the interface
   # the residual adds up to 1 N along the normal to the force the impedance filter sees, low-passed over 0.2 s, no
-  # in-plane authority: what analytic_best leaves is the soft contacts' offset of -0.56 to -0.84 N
-  # (benchmarks/arm_error_budget.py --scenario surface); with 3 N it over-pressed them (dev seeds 500,000-500,023)
+  # in-plane authority (with 3 N it over-pressed soft contacts on dev seeds 500,000-500,023)
   residual_on: force_ref
   residual_force_N: 1.0
   residual_force_xy_N: 0.0
@@ -31,10 +33,12 @@ env:
   residual_gate_hold: true
   residual_gate_window: 10
   residual_shield_N: [0.1, 0.3]
-  # analytic_best: the best of 12 candidates on dev seeds 500,000-500,005 (benchmarks/arm_analytic_grid.py --scenario
-  # surface --dev 6; results/arm_analytic_grid_surface.json): force RMSE 0.636 N + position RMSE 1.888 mm on the dev set
+  # analytic_best: the in-plane factor from 12 candidates on dev seeds 500,000-500,005 (benchmarks/arm_analytic_grid.py
+  # --scenario surface --dev 6); k_p, k_i the best of 8 with the plane fit and the held goal depth on dev seeds
+  # 500,000-500,015 (--dev 16 --plane --goal-hold; results/arm_analytic_grid_surface_plane_goal.json): force RMSE
+  # 0.255 N + position RMSE 1.909 mm
   fl_kp: 0.3
-  fl_ki: 1.0
+  fl_ki: 0.6
   fl_kd: 0.0
   fl_adapt: false
   fl_tangential: 0.3
@@ -43,6 +47,10 @@ env:
   fl_plane: true
   fl_plane_forget: 10.0
   fl_plane_window: 20
+  # the press's goal depth from the RLS estimates of K_e and x_e, held from the end of the press (over the circle
+  # they drift); the gain stays nominal. Without it the soft contacts keep an offset of -0.45 to -0.76 N
+  # (benchmarks/arm_error_budget.py --scenario surface)
+  fl_goal_hold: true
 agent:
   gamma: 0.99
   gradient_steps: 8

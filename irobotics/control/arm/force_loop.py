@@ -19,7 +19,10 @@ adds the textbook corrections (none of them is in the paper):
   ``dz_r = -(k_p e + k_i int e dt + k_d de/dt) / K_hat``, ``e = f_ref - f_meas`` (filtered derivative). Above
   the impedance's 1 rad/s the arm follows ``x_r`` stiffly, so the force answers a set-point change with the
   environment's stiffness: dividing by ``K_hat`` makes the loop's crossover ``k_i`` rad/s whatever the
-  stiffness, and the gains dimensionless (k_p), per second (k_i) and seconds (k_d).
+  stiffness, and the gains dimensionless (k_p), per second (k_i) and seconds (k_d). The goal depth of the press
+  is the steady-state law solved for the estimates, ``x_e_hat - f_d (c_f + 1 / K_hat)``; with ``goal_hold`` it uses
+  them whatever the gain does and keeps their values from :meth:`ForceLoop.hold` on (surface tracking: the press
+  is static, the circle that follows is not).
 
 Every class is vectorized: one instance runs ``N`` arms (arrays of shape ``(N,)``); ``N = 1`` for a single
 env. Gains may be scalars or ``(N,)`` arrays (a grid search runs every candidate in one batch).
@@ -28,6 +31,19 @@ env. Gains may be scalars or ``(N,)`` arrays (a grid search runs every candidate
 from __future__ import annotations
 
 import numpy as np
+
+
+def rls_step(theta, P, phi, y, lam, mask):
+    """One recursive-least-squares update with forgetting factor ``lam`` (scalar or (N,)) of ``N`` independent fits:
+    parameters ``theta`` (N, p), covariance ``P`` (N, p, p), regressor ``phi`` (N, p), measurement ``y`` (N,); arms
+    where ``mask`` (N,) is false keep their state. Returns the new ``(theta, P)``."""
+    lam = np.asarray(lam)
+    Pphi = np.einsum("nij,nj->ni", P, phi)
+    gain = Pphi / (lam + np.einsum("ni,ni->n", phi, Pphi))[:, None]
+    err = y - np.einsum("ni,ni->n", phi, theta)
+    theta_new = theta + gain * err[:, None]
+    P_new = (P - np.einsum("ni,nj->nij", gain, Pphi)) / np.reshape(lam, (-1, 1, 1))
+    return np.where(mask[:, None], theta_new, theta), np.where(mask[:, None, None], P_new, P)
 
 
 class ForceTare:
@@ -72,15 +88,7 @@ class StiffnessRLS:
         if not m.any():
             return
         phi = np.stack([np.ones_like(z), -(z - self.z_nom)], axis=1)  # (N, 2)
-        lam = np.asarray(self.lam)
-        Pphi = np.einsum("nij,nj->ni", self.P, phi)
-        denom = lam + np.einsum("ni,ni->n", phi, Pphi)
-        gain = Pphi / denom[:, None]
-        err = f - np.einsum("ni,ni->n", phi, self.theta)
-        theta = self.theta + gain * err[:, None]
-        P = (self.P - np.einsum("ni,nj->nij", gain, Pphi)) / np.reshape(lam, (-1, 1, 1))
-        self.theta = np.where(m[:, None], theta, self.theta)
-        self.P = np.where(m[:, None, None], P, self.P)
+        self.theta, self.P = rls_step(self.theta, self.P, phi, f, self.lam, m)
         self.samples += m
 
     @property
@@ -123,14 +131,7 @@ class PlaneRLS:
             return
         phi = np.concatenate([np.ones((len(z), 1)), xy - self.xy0], axis=1)
         h = z + f / K - self.z_nom
-        lam = np.asarray(self.lam)
-        Pphi = np.einsum("nij,nj->ni", self.P, phi)
-        gain = Pphi / (lam + np.einsum("ni,ni->n", phi, Pphi))[:, None]
-        err = h - np.einsum("ni,ni->n", phi, self.theta)
-        theta = self.theta + gain * err[:, None]
-        P = (self.P - np.einsum("ni,nj->nij", gain, Pphi)) / np.reshape(lam, (-1, 1, 1))
-        self.theta = np.where(m[:, None], theta, self.theta)
-        self.P = np.where(m[:, None, None], P, self.P)
+        self.theta, self.P = rls_step(self.theta, self.P, phi, h, self.lam, m)
 
     @property
     def slope(self) -> np.ndarray:
@@ -152,7 +153,7 @@ class ForceLoop:
     """
 
     def __init__(self, n: int, *, c_f: float, K_nom: float, z_nom: float, f_d: float, dt: float, kp=0.0, ki=1.0, kd=0.0,
-                 adapt=True, forget: float = 2.0, deriv_tau: float = 0.02, i_max: float = 200.0):
+                 adapt=True, forget: float = 2.0, deriv_tau: float = 0.02, i_max: float = 200.0, goal_hold: bool = False):
         self.n, self.c_f, self.K_nom, self.z_nom, self.f_d, self.dt = n, float(c_f), float(K_nom), float(z_nom), float(f_d), float(dt)
         self.kp, self.ki, self.kd = (np.broadcast_to(np.asarray(g, float), (n,)).copy() for g in (kp, ki, kd))
         self.adapt = np.broadcast_to(np.asarray(adapt, bool), (n,)).copy()
@@ -160,6 +161,7 @@ class ForceLoop:
         self.rls = StiffnessRLS(n, K_nom, z_nom, lam)
         self.a_deriv = 1.0 - np.exp(-dt / deriv_tau) if deriv_tau > 0 else 1.0
         self.i_max = float(i_max)
+        self.goal_hold, self.held = bool(goal_hold), None
         self.integral = np.zeros(n)
         self.e_prev = None
         self.de = np.zeros(n)
@@ -168,10 +170,18 @@ class ForceLoop:
     def K_hat(self) -> np.ndarray:
         return np.where(self.adapt, self.rls.K, self.K_nom)
 
+    def hold(self) -> None:
+        """Keep the estimates the goal depth uses (``goal_hold``) at their present values from now on."""
+        self.held = (self.rls.K.copy(), self.rls.x_e.copy())
+
     def goal_correction(self) -> np.ndarray:
-        """Adapted goal depth minus the nominal one (0 where adaptation is off or not ready)."""
-        K = self.K_hat()
-        x_e = np.where(self.adapt, self.rls.x_e, self.z_nom)
+        """Adapted goal depth minus the nominal one (0 where adaptation is off or not ready). With ``goal_hold`` the
+        goal follows the RLS estimates whatever ``adapt`` says (which then sets the gain only), frozen by :meth:`hold`."""
+        if self.goal_hold:
+            K, x_e = self.held if self.held is not None else (self.rls.K, self.rls.x_e)
+        else:
+            K = self.K_hat()
+            x_e = np.where(self.adapt, self.rls.x_e, self.z_nom)
         return (x_e - self.f_d * (self.c_f + 1.0 / K)) - (self.z_nom - self.f_d * (self.c_f + 1.0 / self.K_nom))
 
     def update(self, f_ref, f_meas, z, active) -> np.ndarray:

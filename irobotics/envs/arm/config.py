@@ -73,6 +73,10 @@ class ContactCommon(ArmCommon):
     fl_plane: bool = False
     fl_plane_forget: float = 10.0
     fl_plane_window: int = 20  # control ticks averaged per sample (the F/T reading rings at ~450 Hz)
+    # with fl_adapt=false: the press's goal depth still follows the RLS estimates of K_e and x_e
+    # (x_e_hat - f_d (c_f + 1 / K_hat), ramped in with the press) and keeps their press-end values afterwards, where
+    # the estimates drift (the hold: no excitation; the circle: the tilted, moving surface); the gain stays nominal
+    fl_goal_hold: bool = False
     # mismatch protocol: reset draws a condition from the env's generator (options={"condition": c} overrides)
     mismatch: bool = False
     mm_stiffness: list[float] = field(default_factory=lambda: [1000.0, 20000.0])  # N/m, log-uniform
@@ -139,6 +143,9 @@ class ContactCommon(ArmCommon):
         check(self.tare_time > 0, "env.tare_time", f"must be > 0, got {self.tare_time}")
         check(isinstance(self.fl_plane, bool), "env.fl_plane", f"must be true or false, got {self.fl_plane!r}")
         check(self.fl_plane_forget > 0, "env.fl_plane_forget", f"must be > 0 s, got {self.fl_plane_forget}")
+        check(isinstance(self.fl_goal_hold, bool), "env.fl_goal_hold", f"must be true or false, got {self.fl_goal_hold!r}")
+        check(not (self.fl_goal_hold and self.fl_adapt), "env.fl_goal_hold",
+              "needs env.fl_adapt=false (fl_adapt already adapts the goal depth and the gain, live)")
         w = self.fl_plane_window
         check(isinstance(w, int) and not isinstance(w, bool) and w >= 1, "env.fl_plane_window",
               f"must be an integer >= 1 (control ticks), got {w!r}")

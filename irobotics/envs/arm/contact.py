@@ -41,7 +41,8 @@ class ContactLayer:
         self.tare = ForceTare(n)
         self.tared = False
         self.loop = ForceLoop(n, c_f=c_f, K_nom=K_nom, z_nom=z_contact, f_d=cfg.target_force, dt=cfg.dt, kp=cfg.fl_kp,
-                              ki=cfg.fl_ki, kd=cfg.fl_kd, adapt=cfg.fl_adapt, forget=cfg.fl_forget, deriv_tau=cfg.fl_deriv_tau)
+                              ki=cfg.fl_ki, kd=cfg.fl_kd, adapt=cfg.fl_adapt, forget=cfg.fl_forget, deriv_tau=cfg.fl_deriv_tau,
+                              goal_hold=getattr(cfg, "fl_goal_hold", False))
         self.goal_corr = np.zeros(n)
         # fl_plane (surface): the plane estimate of the surface height, its rise along the reference fed forward
         self.plane = PlaneRLS(n, xy0, z_contact, np.exp(-cfg.dt * cfg.fl_plane_window / cfg.fl_plane_forget)) \
@@ -125,6 +126,8 @@ class ContactLayer:
         fn = -f[:, 2]
         self.e_filt = self.e_filt + self.a_err * ((self.f_ref - fn) - self.e_filt)
         active = ((fn > F_CONTACT) | (t >= self.t_press_end)) & (t >= cfg.tare_time)
+        if self.loop.goal_hold and self.loop.held is None and t >= self.t_press_end:
+            self.loop.hold()
         dz = self.loop.update(self.f_ref, fn, x[:, 2], active)
         if self.gate_rls is not None:
             self._window(fn, x[:, 2])
