@@ -19,6 +19,7 @@ reference for what the channel and the estimates alone give. Writes ``benchmarks
     python benchmarks/arm_error_budget.py --scenario surface
     python benchmarks/arm_error_budget.py --scenario force --set fl_goal_hold=false fl_kp=1.0 --tag no_goal_hold
     python benchmarks/arm_error_budget.py --scenario surface --set fl_goal_hold=false fl_ki=1.0 --tag no_goal_hold
+    python benchmarks/arm_error_budget.py --scenario surface --set fl_plane=false fl_goal_hold=false fl_ki=1.0 --tag no_plane
 """
 
 from __future__ import annotations
