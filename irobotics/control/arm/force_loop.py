@@ -21,8 +21,8 @@ adds the textbook corrections (none of them is in the paper):
   environment's stiffness: dividing by ``K_hat`` makes the loop's crossover ``k_i`` rad/s whatever the
   stiffness, and the gains dimensionless (k_p), per second (k_i) and seconds (k_d). The goal depth of the press
   is the steady-state law solved for the estimates, ``x_e_hat - f_d (c_f + 1 / K_hat)``; with ``goal_hold`` it uses
-  them whatever the gain does and keeps their values from :meth:`ForceLoop.hold` on (surface tracking: the press
-  is static, the circle that follows is not).
+  them whatever the gain does and keeps their values from :meth:`ForceLoop.hold` on (the press moves the probe
+  along the normal at one point; the hold and the circle that follow it do not inform the flat-surface estimate).
 
 Every class is vectorized: one instance runs ``N`` arms (arrays of shape ``(N,)``); ``N = 1`` for a single
 env. Gains may be scalars or ``(N,)`` arrays (a grid search runs every candidate in one batch).
