@@ -11,6 +11,8 @@ the chosen gains are those of ``configs/experiment/arm_residual_*.yaml``.
     python benchmarks/arm_analytic_grid.py --scenario surface --dev 6 --plane   # with the online plane fit (env.fl_plane)
     python benchmarks/arm_analytic_grid.py --scenario surface --dev 16 --plane --goal-hold   # and env.fl_goal_hold (~2 min)
     python benchmarks/arm_analytic_grid.py --scenario force --dev 16 --goal-hold
+    python benchmarks/arm_analytic_grid.py --scenario force --dev 16 --goal-hold --after-press   # env.fl_integrate_press=false
+    python benchmarks/arm_analytic_grid.py --scenario surface --dev 16 --plane --goal-hold --after-press
 """
 
 from __future__ import annotations
@@ -42,12 +44,19 @@ GOAL_HOLD_GRIDS = {
     "surface": dict(kp=[0.1, 0.3], ki=[0.3, 0.6, 1.0, 2.0], kd=[0.0], adapt=[False], tangential=[0.3]),
 }
 
+# with --after-press (the integrator runs from the end of the press only): much faster integrators
+AFTER_PRESS_GRIDS = {
+    "force": dict(kp=[0.3, 0.6, 1.0, 1.5], ki=[10.0, 20.0, 40.0, 80.0, 160.0, 320.0], kd=[0.0], adapt=[False], tangential=[1.0]),
+    "surface": dict(kp=[0.3, 0.4, 0.5, 0.6, 0.7], ki=[5.0, 10.0, 20.0, 40.0, 80.0], kd=[0.0], adapt=[False], tangential=[0.3]),
+}
+
 
 def search(scenario: str, n_dev: int = 8, dev_seed: int = mismatch.DEV_SEED_BASE, plane: bool = False,
-           goal_hold: bool = False) -> list[dict]:
-    extra = ({"fl_plane": True} if plane else {}) | ({"fl_goal_hold": True, "fl_adapt": False} if goal_hold else {})
+           goal_hold: bool = False, after_press: bool = False) -> list[dict]:
+    extra = (({"fl_plane": True} if plane else {}) | ({"fl_goal_hold": True, "fl_adapt": False} if goal_hold else {})
+             | ({"fl_integrate_press": False} if after_press else {}))
     cfg = (ArmForceConfig if scenario == "force" else ArmSurfaceConfig)(base="analytic_best", **extra)
-    grid = (GOAL_HOLD_GRIDS if goal_hold else GRIDS)[scenario]
+    grid = grid_of(scenario, goal_hold, after_press)
     cands = [dict(zip(grid, v)) for v in itertools.product(*grid.values())]
     conds = mismatch.conditions_from_seeds(cfg, range(dev_seed, dev_seed + n_dev))
     all_conds = conds * len(cands)
@@ -71,20 +80,26 @@ def search(scenario: str, n_dev: int = 8, dev_seed: int = mismatch.DEV_SEED_BASE
     return sorted(rows, key=lambda r: r["score"])
 
 
+def grid_of(scenario: str, goal_hold: bool, after_press: bool) -> dict:
+    return (AFTER_PRESS_GRIDS if after_press else GOAL_HOLD_GRIDS if goal_hold else GRIDS)[scenario]
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--scenario", choices=sorted(GRIDS), default="force")
     ap.add_argument("--dev", type=int, default=8, help="dev conditions per candidate")
     ap.add_argument("--plane", action="store_true", help="surface: with the online plane fit of env.fl_plane")
     ap.add_argument("--goal-hold", action="store_true", help="with env.fl_goal_hold (goal depth from the press-end estimates)")
+    ap.add_argument("--after-press", action="store_true", help="with env.fl_integrate_press=false (integrator from the press end)")
     args = ap.parse_args()
     logging.basicConfig(level=logging.INFO, format="%(message)s")
-    rows = search(args.scenario, args.dev, plane=args.plane, goal_hold=args.goal_hold)
+    rows = search(args.scenario, args.dev, plane=args.plane, goal_hold=args.goal_hold, after_press=args.after_press)
     OUT.mkdir(exist_ok=True)
-    path = OUT / f"arm_analytic_grid_{args.scenario}{'_plane' if args.plane else ''}{'_goal' if args.goal_hold else ''}.json"
+    path = OUT / (f"arm_analytic_grid_{args.scenario}{'_plane' if args.plane else ''}{'_goal' if args.goal_hold else ''}"
+                  f"{'_after_press' if args.after_press else ''}.json")
     path.write_text(json.dumps({"scenario": args.scenario, "dev_seeds": [mismatch.DEV_SEED_BASE, mismatch.DEV_SEED_BASE + args.dev - 1],
-                                "grid": (GOAL_HOLD_GRIDS if args.goal_hold else GRIDS)[args.scenario], "fl_plane": args.plane,
-                                "fl_goal_hold": args.goal_hold, "candidates": rows}, indent=1))
+                                "grid": grid_of(args.scenario, args.goal_hold, args.after_press), "fl_plane": args.plane,
+                                "fl_goal_hold": args.goal_hold, "fl_integrate_press": not args.after_press, "candidates": rows}, indent=1))
     for r in rows[:8]:
         log.info("%s", {k: (round(v, 4) if isinstance(v, float) else v) for k, v in r.items()})
     log.info("wrote %s", path)

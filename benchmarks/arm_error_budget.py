@@ -17,9 +17,14 @@ reference for what the channel and the estimates alone give. Writes ``benchmarks
 
     python benchmarks/arm_error_budget.py --scenario force      # ~2 min on 2 cores
     python benchmarks/arm_error_budget.py --scenario surface
-    python benchmarks/arm_error_budget.py --scenario force --set fl_goal_hold=false fl_kp=1.0 --tag no_goal_hold
-    python benchmarks/arm_error_budget.py --scenario surface --set fl_goal_hold=false fl_ki=1.0 --tag no_goal_hold
-    python benchmarks/arm_error_budget.py --scenario surface --set fl_plane=false fl_goal_hold=false fl_ki=1.0 --tag no_plane
+    python benchmarks/arm_error_budget.py --scenario force --set fl_integrate_press=true fl_kp=0.3 fl_ki=0.6 --tag integrate_press
+    python benchmarks/arm_error_budget.py --scenario surface --set fl_integrate_press=true fl_kp=0.3 fl_ki=0.6 --tag integrate_press
+    python benchmarks/arm_error_budget.py --scenario force --set fl_goal_hold=false fl_integrate_press=true fl_kp=1.0 fl_ki=0.6 \
+        --tag no_goal_hold
+    python benchmarks/arm_error_budget.py --scenario surface --set fl_goal_hold=false fl_integrate_press=true fl_kp=0.3 fl_ki=1.0 \
+        --tag no_goal_hold
+    python benchmarks/arm_error_budget.py --scenario surface --set fl_plane=false fl_goal_hold=false fl_integrate_press=true \
+        fl_kp=0.3 fl_ki=1.0 --tag no_plane
 """
 
 from __future__ import annotations

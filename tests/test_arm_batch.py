@@ -45,7 +45,7 @@ def test_batch_equals_n_single_envs_step_for_step(env_cls, cfg_cls, kw, base):
 @pytest.mark.slow
 def test_batch_equals_single_envs_with_the_plane_feedforward_and_the_held_goal():
     cfg = ArmSurfaceConfig(base="analytic_best", observe_controller=True, fl_plane=True, fl_plane_window=5, fl_adapt=False,
-                           fl_goal_hold=True,
+                           fl_goal_hold=True, fl_integrate_press=False,
                            **(SHORT_SURF | dict(press_time=2.0, settle_time=0.2, period=1.0)))
     conds = mismatch.conditions_from_seeds(cfg, range(2))
     batch = ArmBatch(cfg, 2)
@@ -60,6 +60,9 @@ def test_batch_equals_single_envs_with_the_plane_feedforward_and_the_held_goal()
         np.testing.assert_allclose(rb, [o[1] for o in outs], atol=1e-7, rtol=1e-7)
         np.testing.assert_allclose(batch.layer.plane_ff, [e.layer.plane_ff[0] for e in envs], atol=1e-12)
         np.testing.assert_allclose(batch.layer.goal_corr, [e.layer.goal_corr[0] for e in envs], atol=1e-12)
+        np.testing.assert_allclose(batch.layer.loop.integral, [e.layer.loop.integral[0] for e in envs], atol=1e-9)
+        if batch.t < batch.t_press_end:
+            np.testing.assert_array_equal(batch.layer.loop.integral, 0.0)  # conditional integration: none in the press
         ff = max(ff, float(np.abs(batch.layer.plane_ff).max()))
     assert ff > 1e-5  # the feed-forward acted
     assert batch.layer.loop.held is not None and np.all(batch.layer.goal_corr != 0.0)  # the goal was held, and moved
@@ -107,6 +110,35 @@ def test_held_goal_depth_removes_the_soft_contacts_offset():
     assert not np.allclose(loop.rls.K, K_held)  # while the live estimate moved on
     nominal = rollout(replace(cfg, fl_goal_hold=False), conds)
     assert np.all(held["force_rmse_N"] < 0.6 * nominal["force_rmse_N"]), (held, nominal)
+
+
+@pytest.mark.slow
+def test_integrating_from_the_press_end_removes_the_windup_offset():
+    # the nominal contact (no mismatch) with the held goal: integrated through the press, the loop's integrator winds
+    # up on the press transient and the force sits well below f_d through the window; integrating from the press end
+    # on, the same gains bring the measured and the true force to within 0.05 N of f_d over the last second
+    from dataclasses import replace
+
+    cfg = ArmForceConfig(base="analytic_best", fl_kp=1.0, fl_ki=20.0, fl_adapt=False, fl_goal_hold=True,
+                         fl_integrate_press=False)
+    cond = [mismatch.nominal(cfg)]
+
+    def last_second(c):
+        b = ArmBatch(c, 1, shadow=False)
+        b.reset(cond)
+        done, true, meas, t = False, [], [], []
+        while not done:
+            _, _, done, _ = b.step(np.zeros((1, 3)))
+            true.append(b.contact_force()[0])
+            meas.append(-b.layer.f_meas[0, 2])
+            t.append(b.t)
+        w = np.array(t) > t[-1] - 1.0
+        return b, np.mean(np.array(true)[w]) - c.target_force, np.mean(np.array(meas)[w]) - c.target_force
+
+    b, true_off, meas_off = last_second(cfg)
+    assert abs(true_off) < 0.05 and abs(meas_off) < 0.05, (true_off, meas_off)
+    _, wound_true, _ = last_second(replace(cfg, fl_integrate_press=True))
+    assert wound_true < -0.1, wound_true
 
 
 def test_mismatch_sampler_is_seeded_and_respects_its_ranges():
@@ -201,7 +233,7 @@ def test_batch_rejects_bad_actions_and_conditions():
                                           ("residual_gate_window", 2.5), ("residual_gate_window", True),
                                           ("fl_plane", True), ("fl_plane", 1), ("fl_plane_forget", 0.0),
                                           ("fl_plane_window", 0), ("fl_plane_window", 2.5), ("fl_goal_hold", True),
-                                          ("fl_goal_hold", 1)])
+                                          ("fl_goal_hold", 1), ("fl_integrate_press", 0)])
 def test_bad_contact_config_names_the_field(field, value):
     with pytest.raises(ConfigError, match=f"env.{field}"):
         ArmForceConfig(**{field: value})

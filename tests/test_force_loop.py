@@ -84,3 +84,16 @@ def test_held_goal_follows_the_estimates_until_hold_then_keeps_them_and_the_gain
         loop.update(0.0, np.array([K_true * (x_e + 0.003 - z)]), np.array([z]), np.array([True]))
     assert abs(loop.rls.x_e[0] - x_e) > 5e-4
     np.testing.assert_array_equal(loop.goal_correction(), before)
+
+
+def test_conditional_integration_keeps_the_integrator_while_the_proportional_part_acts():
+    # integrate=False on one arm: its integral stays 0 while its set-point answers k_p e; the other arm integrates
+    dt, K_nom, kp, ki = 1e-3, 5000.0, 0.5, 4.0
+    loop = ForceLoop(2, c_f=0.01, K_nom=K_nom, z_nom=0.25, f_d=10.0, dt=dt, kp=kp, ki=ki, adapt=False)
+    f_ref, f_meas = np.array([10.0, 10.0]), np.array([8.0, 8.0])
+    for _ in range(100):
+        dz = loop.update(f_ref, f_meas, np.full(2, 0.245), np.array([True, True]), integrate=np.array([False, True]))
+    np.testing.assert_allclose(loop.integral, [0.0, 100 * 2.0 * dt])
+    np.testing.assert_allclose(dz, [-kp * 2.0 / K_nom, -(kp * 2.0 + ki * 0.2) / K_nom])
+    loop.update(f_ref, f_meas, np.full(2, 0.245), np.array([False, False]), integrate=True)  # not active: no integration
+    np.testing.assert_allclose(loop.integral, [0.0, 0.2])

@@ -330,10 +330,10 @@ def test_gate_window_reads_its_own_rls_on_window_means_and_leaves_the_loop_alone
     fs, zs = [], []
     orig = b.layer.loop.update
 
-    def spy(f_ref, fn, z, active):
+    def spy(f_ref, fn, z, active, **kw):
         fs.append(fn.copy())
         zs.append(z.copy())
-        return orig(f_ref, fn, z, active)
+        return orig(f_ref, fn, z, active, **kw)
 
     b.layer.loop.update = spy
     done = False

@@ -42,15 +42,19 @@ env:
   residual_shield_N: [0.1, 0.3]
   # analytic_best: stiffness adaptation and k_d from 60 candidates on dev seeds 500,000-500,007
   # (benchmarks/arm_analytic_grid.py --scenario force; results/arm_analytic_grid_force.json: 0.703 N); k_p, k_i the best
-  # of 8 with the held goal depth on dev seeds 500,000-500,015 (--dev 16 --goal-hold; results/arm_analytic_grid_force_goal.json):
-  # mean force RMSE 0.335 N
-  fl_kp: 0.3
-  fl_ki: 0.6
+  # of 24 with the held goal depth and the integrator from the press end on dev seeds 500,000-500,015 (--dev 16
+  # --goal-hold --after-press; results/arm_analytic_grid_force_goal_after_press.json): mean force RMSE 0.122 N
+  fl_kp: 0.6
+  fl_ki: 160.0
   fl_kd: 0.0
   fl_adapt: false
   # the press's goal depth from the RLS estimates of K_e and x_e, held from the end of the press (through the hold they
   # drift: the probe barely moves); without it the soft contacts keep a steady offset (benchmarks/arm_error_budget.py)
   fl_goal_hold: true
+  # the force loop integrates from the end of the press on (conditional integration): integrated through the press,
+  # the nominal force profile's transient winds the integrator up by tens of N s, and it unwinds only slowly through
+  # the compliant impedance, a steady offset of about -0.2 N even on the nominal contact (benchmarks/arm_error_budget.py)
+  fl_integrate_press: false
 agent:
   gamma: 0.99  # 1 s horizon: the impedance answers a force-reference change within about a second
   gradient_steps: 8  # the sim is the cost: 8 updates per 32-arm step

@@ -34,11 +34,11 @@ env:
   residual_gate_window: 10
   residual_shield_N: [0.1, 0.3]
   # analytic_best: the in-plane factor from 12 candidates on dev seeds 500,000-500,005 (benchmarks/arm_analytic_grid.py
-  # --scenario surface --dev 6); k_p, k_i the best of 8 with the plane fit and the held goal depth on dev seeds
-  # 500,000-500,015 (--dev 16 --plane --goal-hold; results/arm_analytic_grid_surface_plane_goal.json): force RMSE
-  # 0.255 N + position RMSE 1.909 mm
-  fl_kp: 0.3
-  fl_ki: 0.6
+  # --scenario surface --dev 6); k_p, k_i the best of 25 with the plane fit, the held goal depth and the integrator
+  # from the press end on dev seeds 500,000-500,015 (--dev 16 --plane --goal-hold --after-press;
+  # results/arm_analytic_grid_surface_plane_goal_after_press.json): force RMSE 0.146 N + position RMSE 1.911 mm
+  fl_kp: 0.4
+  fl_ki: 20.0
   fl_kd: 0.0
   fl_adapt: false
   fl_tangential: 0.3
@@ -51,6 +51,9 @@ env:
   # they drift); the gain stays nominal. Without it the soft contacts keep an offset of -0.45 to -0.76 N
   # (benchmarks/arm_error_budget.py --scenario surface)
   fl_goal_hold: true
+  # the force loop integrates from the end of the press on (conditional integration): integrated through the press,
+  # its transient winds the integrator up and the slow unwinding leaves an offset over the circle
+  fl_integrate_press: false
 agent:
   gamma: 0.99
   gradient_steps: 8

@@ -32,7 +32,7 @@ CONTROLLERS = ("paper", "analytic_best", "residual")
 # env fields that define the residual's observation and what its action adds to (checked against the checkpoint)
 INTERFACE_FIELDS = ("base", "observe_controller", "action_scale", "decimation", "fl_kp", "fl_ki", "fl_kd", "fl_adapt",
                     "fl_forget", "fl_tare", "fl_tangential", "fl_deriv_tau", "fl_plane", "fl_plane_forget", "fl_plane_window",
-                    "fl_goal_hold",
+                    "fl_goal_hold", "fl_integrate_press",
                     "tare_time", "target_force", "residual_on",
                     "residual_force_N", "residual_force_xy_N", "residual_tau", "residual_gate_K")
 
@@ -401,6 +401,7 @@ def _residual_report(cfg, m, runs, conds, hardest, rows, source, training, surfa
          + (f", and the surface's tilt fed forward from an online plane fit (forgetting {e.fl_plane_forget} s, "
             f"{e.fl_plane_window}-tick samples)" if getattr(e, "fl_plane", False) else "")
          + (", the press's goal depth from the RLS estimates held at the end of the press" if getattr(e, "fl_goal_hold", False) else "")
+         + (", the loop integrating from the end of the press" if not getattr(e, "fl_integrate_press", True) else "")
          + "; gains from the dev-seed grid of `benchmarks/arm_analytic_grid.py`.",
          (f"* residual: analytic_best plus the SAC residual on the force the impedance filter sees (<= {e.residual_force_N:.2g} N "
           f"normal, {e.residual_force_xy_N:.2g} N in-plane, low-passed over {e.residual_tau:.2g} s)." if e.residual_on == "force_ref" else

@@ -23,6 +23,9 @@ adds the textbook corrections (none of them is in the paper):
   is the steady-state law solved for the estimates, ``x_e_hat - f_d (c_f + 1 / K_hat)``; with ``goal_hold`` it uses
   them whatever the gain does and keeps their values from :meth:`ForceLoop.hold` on (the press moves the probe
   along the normal at one point; the hold and the circle that follow it do not inform the flat-surface estimate).
+  Conditional integration (``integrate`` of :meth:`ForceLoop.update`; ``env.fl_integrate_press=false`` runs the
+  integrator from the end of the press only) keeps the press's transient out of the integrator: wound up there, it
+  would unwind through the impedance's low-frequency gain ``1 / (c_f + 1 / K_e)``, far below ``K_e``.
 
 Every class is vectorized: one instance runs ``N`` arms (arrays of shape ``(N,)``); ``N = 1`` for a single
 env. Gains may be scalars or ``(N,)`` arrays (a grid search runs every candidate in one batch).
@@ -147,7 +150,8 @@ class ForceLoop:
     """Outer PID force loop on the normal axis of the impedance set-point, with optional stiffness adaptation.
 
     :meth:`update` takes the force reference ``f_ref`` (N,), the measured normal force ``f_meas`` (N,), the probe
-    height ``z`` (N,) and whether the loop may integrate (``active`` (N,) bool: in contact or past the press),
+    height ``z`` (N,), whether the loop acts (``active`` (N,) bool: in contact or past the press) and whether its
+    integrator runs (``integrate``),
     and returns the set-point correction ``dz`` (N,) (metres, added to x_r's z) and the goal-depth correction of
     the adapted model ``dgoal`` (N,) (the press then aims at ``x_e_hat - f_d (c_f + 1 / K_hat)``).
     """
@@ -184,13 +188,16 @@ class ForceLoop:
             x_e = np.where(self.adapt, self.rls.x_e, self.z_nom)
         return (x_e - self.f_d * (self.c_f + 1.0 / K)) - (self.z_nom - self.f_d * (self.c_f + 1.0 / self.K_nom))
 
-    def update(self, f_ref, f_meas, z, active) -> np.ndarray:
+    def update(self, f_ref, f_meas, z, active, integrate=True) -> np.ndarray:
+        """``integrate`` (N,) bool or scalar: where the integrator runs (it also needs ``active``); conditional
+        integration, e.g. only once the reference has reached its set value, keeps the press's transient out of it."""
         self.rls.update(z, f_meas)
         e = f_ref - f_meas
         raw = np.zeros(self.n) if self.e_prev is None else (e - self.e_prev) / self.dt
         self.e_prev = e
         self.de = self.de + self.a_deriv * (raw - self.de)
-        self.integral = np.clip(self.integral + np.where(active, e * self.dt, 0.0), -self.i_max, self.i_max)
+        self.integral = np.clip(self.integral + np.where(active & np.asarray(integrate, bool), e * self.dt, 0.0), -self.i_max,
+                                self.i_max)
         gain = 1.0 / self.K_hat()
         u = self.kp * e + self.ki * self.integral + self.kd * self.de
         self.dz = np.where(active, -gain * u, -gain * self.ki * self.integral)

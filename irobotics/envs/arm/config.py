@@ -77,6 +77,11 @@ class ContactCommon(ArmCommon):
     # (x_e_hat - f_d (c_f + 1 / K_hat), ramped in with the press) and keeps their press-end values afterwards, where
     # the estimates drift (the hold: no excitation; the circle: the tilted, moving surface); the gain stays nominal
     fl_goal_hold: bool = False
+    # false: the force loop's integrator runs only from the end of the press (conditional integration). During the
+    # press the reference is the nominal model's force profile, which the real contact's lags and leads; integrated,
+    # that transient winds the integrator up by tens of N s, and after the press it unwinds only at the slow
+    # low-frequency gain of the compliant impedance, leaving a steady offset through the regulation window
+    fl_integrate_press: bool = True
     # mismatch protocol: reset draws a condition from the env's generator (options={"condition": c} overrides)
     mismatch: bool = False
     mm_stiffness: list[float] = field(default_factory=lambda: [1000.0, 20000.0])  # N/m, log-uniform
@@ -146,6 +151,8 @@ class ContactCommon(ArmCommon):
         check(isinstance(self.fl_goal_hold, bool), "env.fl_goal_hold", f"must be true or false, got {self.fl_goal_hold!r}")
         check(not (self.fl_goal_hold and self.fl_adapt), "env.fl_goal_hold",
               "needs env.fl_adapt=false (fl_adapt already adapts the goal depth and the gain, live)")
+        check(isinstance(self.fl_integrate_press, bool), "env.fl_integrate_press",
+              f"must be true or false, got {self.fl_integrate_press!r}")
         w = self.fl_plane_window
         check(isinstance(w, int) and not isinstance(w, bool) and w >= 1, "env.fl_plane_window",
               f"must be an integer >= 1 (control ticks), got {w!r}")

@@ -44,6 +44,8 @@ class ContactLayer:
                               ki=cfg.fl_ki, kd=cfg.fl_kd, adapt=cfg.fl_adapt, forget=cfg.fl_forget, deriv_tau=cfg.fl_deriv_tau,
                               goal_hold=getattr(cfg, "fl_goal_hold", False))
         self.goal_corr = np.zeros(n)
+        # fl_integrate_press=false: conditional integration, the integrator runs from the end of the press on
+        self.integrate_press = bool(getattr(cfg, "fl_integrate_press", True))
         # fl_plane (surface): the plane estimate of the surface height, its rise along the reference fed forward
         self.plane = PlaneRLS(n, xy0, z_contact, np.exp(-cfg.dt * cfg.fl_plane_window / cfg.fl_plane_forget)) \
             if self.best and getattr(cfg, "fl_plane", False) else None
@@ -128,7 +130,7 @@ class ContactLayer:
         active = ((fn > F_CONTACT) | (t >= self.t_press_end)) & (t >= cfg.tare_time)
         if self.loop.goal_hold and self.loop.held is None and t >= self.t_press_end:
             self.loop.hold()
-        dz = self.loop.update(self.f_ref, fn, x[:, 2], active)
+        dz = self.loop.update(self.f_ref, fn, x[:, 2], active, integrate=self.integrate_press or t >= self.t_press_end)
         if self.gate_rls is not None:
             self._window(fn, x[:, 2])
         self.goal_corr = self.loop.goal_correction()
