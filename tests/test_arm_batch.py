@@ -133,11 +133,11 @@ def test_integrating_from_the_press_end_removes_the_windup_offset():
             meas.append(-b.layer.f_meas[0, 2])
             t.append(b.t)
         w = np.array(t) > t[-1] - 1.0
-        return b, np.mean(np.array(true)[w]) - c.target_force, np.mean(np.array(meas)[w]) - c.target_force
+        return np.mean(np.array(true)[w]) - c.target_force, np.mean(np.array(meas)[w]) - c.target_force
 
-    b, true_off, meas_off = last_second(cfg)
+    true_off, meas_off = last_second(cfg)
     assert abs(true_off) < 0.05 and abs(meas_off) < 0.05, (true_off, meas_off)
-    _, wound_true, _ = last_second(replace(cfg, fl_integrate_press=True))
+    wound_true, _ = last_second(replace(cfg, fl_integrate_press=True))
     assert wound_true < -0.1, wound_true
 
 

@@ -399,9 +399,9 @@ def _residual_report(cfg, m, runs, conds, hardest, rows, source, training, surfa
          f"{e.fl_forget} s) and a PID force loop on the impedance set-point (k_p={e.fl_kp}, k_i={e.fl_ki} /s, k_d={e.fl_kd} s, "
          f"in-plane impedance factor {e.fl_tangential})"
          + (f", and the surface's tilt fed forward from an online plane fit (forgetting {e.fl_plane_forget} s, "
-            f"{e.fl_plane_window}-tick samples)" if getattr(e, "fl_plane", False) else "")
-         + (", the press's goal depth from the RLS estimates held at the end of the press" if getattr(e, "fl_goal_hold", False) else "")
-         + (", the loop integrating from the end of the press" if not getattr(e, "fl_integrate_press", True) else "")
+            f"{e.fl_plane_window}-tick samples)" if e.fl_plane else "")
+         + (", the press's goal depth from the RLS estimates held at the end of the press" if e.fl_goal_hold else "")
+         + (", the loop integrating from the end of the press" if not e.fl_integrate_press else "")
          + "; gains from the dev-seed grid of `benchmarks/arm_analytic_grid.py`.",
          (f"* residual: analytic_best plus the SAC residual on the force the impedance filter sees (<= {e.residual_force_N:.2g} N "
           f"normal, {e.residual_force_xy_N:.2g} N in-plane, low-passed over {e.residual_tau:.2g} s)." if e.residual_on == "force_ref" else

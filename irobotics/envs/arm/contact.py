@@ -42,13 +42,13 @@ class ContactLayer:
         self.tared = False
         self.loop = ForceLoop(n, c_f=c_f, K_nom=K_nom, z_nom=z_contact, f_d=cfg.target_force, dt=cfg.dt, kp=cfg.fl_kp,
                               ki=cfg.fl_ki, kd=cfg.fl_kd, adapt=cfg.fl_adapt, forget=cfg.fl_forget, deriv_tau=cfg.fl_deriv_tau,
-                              goal_hold=getattr(cfg, "fl_goal_hold", False))
+                              goal_hold=cfg.fl_goal_hold)
         self.goal_corr = np.zeros(n)
         # fl_integrate_press=false: conditional integration, the integrator runs from the end of the press on
-        self.integrate_press = bool(getattr(cfg, "fl_integrate_press", True))
+        self.integrate_press = cfg.fl_integrate_press
         # fl_plane (surface): the plane estimate of the surface height, its rise along the reference fed forward
         self.plane = PlaneRLS(n, xy0, z_contact, np.exp(-cfg.dt * cfg.fl_plane_window / cfg.fl_plane_forget)) \
-            if self.best and getattr(cfg, "fl_plane", False) else None
+            if self.best and cfg.fl_plane else None
         self.plane_ff = np.zeros(n)
         self.plane_K = np.full(n, float(K_nom))  # the stiffness its samples use: the RLS estimate held at the press end
         self._plane_sum, self._plane_k = np.zeros((n, 4)), 0
@@ -64,19 +64,19 @@ class ContactLayer:
             self.res_x, self.res_f = np.zeros(3), np.array([cfg.residual_force_xy_N, cfg.residual_force_xy_N, cfg.residual_force_N])
         else:
             self.res_x, self.res_f = np.full(3, float(cfg.action_scale)), np.zeros(3)
-        gate = list(getattr(cfg, "residual_gate_K", []) or [])
+        gate = list(cfg.residual_gate_K)
         self.gate = (float(np.log(gate[0])), float(np.log(gate[1]))) if gate else None
-        self.gate_open_s = float(getattr(cfg, "residual_gate_open_s", 0.0) or 0.0)
-        self.gate_hold = bool(getattr(cfg, "residual_gate_hold", False))
+        self.gate_open_s = float(cfg.residual_gate_open_s)
+        self.gate_hold = cfg.residual_gate_hold
         self.gate_tracked = self.gate is not None and (self.gate_open_s > 0 or self.gate_hold)  # reads gate_logK
         self.gate_logK = np.full(n, np.log(K_nom))  # what the gate reads (the RLS reports K_nom until it is ready)
-        w = int(getattr(cfg, "residual_gate_window", 1) or 1)
+        w = cfg.residual_gate_window
         self.gate_window, self.gate_rls = w, None
         if self.gate is not None and w > 1:  # the gate's own RLS on w-tick means (same forgetting time and start)
             lam = np.full(n, np.exp(-cfg.dt * w / cfg.fl_forget))
             self.gate_rls = StiffnessRLS(n, K_nom, z_contact, lam, min_samples=-(-self.loop.rls.min_samples // w))
             self._win_f, self._win_z, self._win_k = np.zeros(n), np.zeros(n), 0
-        shield = list(getattr(cfg, "residual_shield_N", []) or [])
+        shield = list(cfg.residual_shield_N)
         self.shield = (float(shield[0]), float(shield[1])) if shield else None
 
     _GAINS = ("kp", "ki", "kd", "adapt", "tangential")
