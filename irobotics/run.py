@@ -180,6 +180,20 @@ class Run:
             STATE_JSON: json.dumps(skeleton).encode(),
         })
 
+    def resume_state(self) -> dict[str, Any]:
+        """The saved training state to resume from (``resume=true``); a one-line error when there is none."""
+        state = self.load_train_state()
+        if state is None:
+            raise CheckpointError(f"resume: nothing to resume in {self.dir}")
+        return state
+
+    def require_resumable(self, path: Path | None = None) -> None:
+        """For a trainer that keeps its own resumable state under ``path`` (default ``state_dir``): a one-line error
+        when ``resume=true`` finds none."""
+        path = self.state_dir if path is None else Path(path)
+        if not path.exists():
+            raise CheckpointError(f"resume: nothing to resume in {self.dir} (no {path.relative_to(self.dir)}/)")
+
     def load_train_state(self) -> dict[str, Any] | None:
         from safetensors.torch import load_file
 

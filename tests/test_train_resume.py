@@ -132,3 +132,16 @@ def test_resume_finds_the_sb3_snapshots_of_a_run_s_parts(tmp_path):
         resolve_run_dir(tmp_path)
     (tmp_path / "train_state" / "residual" / "progress.json").write_text("{}")
     assert resolve_run_dir(tmp_path / "checkpoint") == tmp_path
+
+
+def test_resume_without_saved_state_names_the_run_and_what_is_missing(tmp_path):
+    from irobotics.errors import CheckpointError
+
+    run = Run(tmp_path / "r", tensorboard=False)
+    with pytest.raises(CheckpointError, match=r"^resume: nothing to resume in .*r$"):
+        run.resume_state()
+    with pytest.raises(CheckpointError, match=r"nothing to resume in .*r \(no train_state/sb3_dqn/\)$"):
+        run.require_resumable(run.state_dir / "sb3_dqn")
+    run.save_train_state({"step": 3, "w": torch.ones(2)})
+    assert run.resume_state()["step"] == 3
+    run.require_resumable()  # train_state/ exists now

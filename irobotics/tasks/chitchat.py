@@ -16,7 +16,7 @@ from irobotics.agents.chitchat.retrieval import RetrievalBot
 from irobotics.agents.loading import load_checkpoint
 from irobotics.config import RunConfig
 from irobotics.datasets.dialogue import DialogueDataConfig, grouped, load_pairs
-from irobotics.errors import CheckpointError, ConfigError
+from irobotics.errors import ConfigError
 from irobotics.evaluation import checkpoint_path, score_targets, targets_met
 from irobotics.report import line_plot, markdown_table, targets_table
 from irobotics.run import Run
@@ -41,10 +41,7 @@ def train(cfg: RunConfig, run: Run) -> dict:
     trainer = ChitChatTrainer(data["train"], data["dev"], cfg.agent, cfg.seed, min_count=cfg.data.min_count, max_tokens=cfg.data.max_tokens,
                               device=device)
     if cfg.resume:
-        state = run.load_train_state()
-        if state is None:
-            raise CheckpointError(f"resume: nothing to resume in {run.dir}")
-        trainer.load_state_dict(state)
+        trainer.load_state_dict(run.resume_state())
         log.info("resumed from %s at step %d", run.state_dir, trainer.step)
 
     def save(tr: ChitChatTrainer) -> None:

@@ -18,7 +18,7 @@ from irobotics.checkpoint import read_meta, save_checkpoint
 from irobotics.config import RunConfig
 from irobotics.envs.homeostatic.config import ACTIONS, DRIVES, HomeostaticConfig
 from irobotics.envs.homeostatic.rollout import rollout
-from irobotics.errors import CheckpointError, ConfigError
+from irobotics.errors import ConfigError
 from irobotics.evaluation import checkpoint_path, score_targets, targets_met
 from irobotics.report import line_plot, markdown_table, targets_table
 from irobotics.run import Run
@@ -49,10 +49,7 @@ def _train_ddqn(cfg: RunConfig, run: Run) -> dict:
 
     trainer = DuelingDQNTrainer(cfg.env, cfg.agent, cfg.seed, device=str(resolve_device(cfg.device)))
     if cfg.resume:
-        state = run.load_train_state()
-        if state is None:
-            raise CheckpointError(f"resume: nothing to resume in {run.dir}")
-        trainer.load_state_dict(state)
+        trainer.load_state_dict(run.resume_state())
         log.info("resumed from %s at frame %d", run.state_dir, trainer.frames)
 
     def save(tr: DuelingDQNTrainer) -> None:
@@ -70,8 +67,8 @@ def _train_ddqn(cfg: RunConfig, run: Run) -> dict:
 
 def _train_sb3(cfg: RunConfig, run: Run) -> dict:
     state = run.state_dir / "sb3_dqn"
-    if cfg.resume and not state.exists():
-        raise CheckpointError(f"resume: nothing to resume in {run.dir} (no {run.state_dir.name}/sb3_dqn/)")
+    if cfg.resume:
+        run.require_resumable(state)
     policy, rewards = train_sb3_dqn(cfg.env, cfg.agent, cfg.seed, progress=cfg.progress, state_dir=state,
                                     tb_dir=str(run.dir / "tb") if cfg.logger.enabled and cfg.logger.name == "tensorboard" else None,
                                     device=str(resolve_device(cfg.device)), log_every=cfg.logger.log_every)

@@ -62,8 +62,8 @@ def train(cfg: RunConfig, run: Run) -> dict:
     from irobotics.checkpoint import save_checkpoint
 
     _check(cfg, need_agent=True)
-    if cfg.resume and not run.state_dir.exists():
-        raise CheckpointError(f"resume: nothing to resume in {run.dir} (no {run.state_dir.name}/)")
+    if cfg.resume:
+        run.require_resumable()
     design = pdc_design(cfg.env)
     log.info("PDC: alpha_max = %.4f", design.alpha_max)
     t0 = time.perf_counter()

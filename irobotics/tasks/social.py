@@ -81,10 +81,7 @@ def train(cfg: RunConfig, run: Run) -> dict:
         init = read_checkpoint(repo_path(cfg.agent.init_from)).tensors
     trainer = SocialDQNTrainer(env_cfg, cfg.agent, cfg.seed, cache, utterances, init_from=init, device=device)
     if cfg.resume:
-        state = run.load_train_state()
-        if state is None:
-            raise CheckpointError(f"resume: nothing to resume in {run.dir}")
-        trainer.load_state_dict(state)
+        trainer.load_state_dict(run.resume_state())
         log.info("resumed from %s at frame %d", run.state_dir, trainer.frames)
 
     def save(tr: SocialDQNTrainer) -> None:
