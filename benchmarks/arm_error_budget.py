@@ -13,14 +13,17 @@ regulation window into:
 
 It also runs a scripted (not learned) rule on the residual's channel (``env.residual_on=force_ref``): the normal force
 offset that the RLS stiffness and surface-height estimates predict at steady state, ramped in with the press, as a
-reference for what the channel and the estimates alone give. Writes ``benchmarks/results/arm_error_budget_SCENARIO.json``.
+reference for what the channel and the estimates alone give (not with ``env.fl_deficit_ff``, where analytic_best
+feeds the same deficit forward, through the same gate and shield). Writes ``benchmarks/results/arm_error_budget_SCENARIO.json``.
 
     python benchmarks/arm_error_budget.py --scenario force      # ~2 min on 2 cores
     python benchmarks/arm_error_budget.py --scenario surface
-    python benchmarks/arm_error_budget.py --scenario force --set fl_integrate_press=true fl_kp=0.3 fl_ki=0.6 --tag integrate_press
+    python benchmarks/arm_error_budget.py --scenario force --set fl_deficit_ff=false fl_kp=0.6 fl_ki=160 --tag no_deficit_ff
+    python benchmarks/arm_error_budget.py --scenario force --set fl_deficit_ff=false fl_integrate_press=true fl_kp=0.3 fl_ki=0.6 \
+        --tag integrate_press
     python benchmarks/arm_error_budget.py --scenario surface --set fl_integrate_press=true fl_kp=0.3 fl_ki=0.6 --tag integrate_press
-    python benchmarks/arm_error_budget.py --scenario force --set fl_goal_hold=false fl_integrate_press=true fl_kp=1.0 fl_ki=0.6 \
-        --tag no_goal_hold
+    python benchmarks/arm_error_budget.py --scenario force --set fl_deficit_ff=false fl_goal_hold=false fl_integrate_press=true \
+        fl_kp=1.0 fl_ki=0.6 --tag no_goal_hold
     python benchmarks/arm_error_budget.py --scenario surface --set fl_goal_hold=false fl_integrate_press=true fl_kp=0.3 fl_ki=1.0 \
         --tag no_goal_hold
     python benchmarks/arm_error_budget.py --scenario surface --set fl_plane=false fl_goal_hold=false fl_integrate_press=true \
@@ -79,7 +82,8 @@ def budget(scenario: str, n_dev: int = 16, dev_seed: int = mismatch.DEV_SEED_BAS
     t0 = time.perf_counter()
     r = rollout(env, conds, record=True)
     quiet = rollout(env, [replace(c, ft_noise=0.0) for c in conds], record=True)
-    ff = rollout(env, conds, policy=rls_feedforward(env)) if env.residual_on == "force_ref" else None
+    # the scripted rule on the residual's channel, unless analytic_best already feeds the same deficit forward
+    ff = rollout(env, conds, policy=rls_feedforward(env)) if env.residual_on == "force_ref" and not env.fl_deficit_ff else None
     log.info("%d dev conditions in %.0f s", n_dev, time.perf_counter() - t0)
     t = r["t"]
     t_end = env.hold_before + env.press_time if scenario == "force" else env.press_time + env.settle_time

@@ -141,6 +141,54 @@ def test_integrating_from_the_press_end_removes_the_windup_offset():
     assert wound_true < -0.1, wound_true
 
 
+@pytest.mark.slow
+def test_batch_equals_single_envs_with_the_deficit_feedforward():
+    # a gate open over the whole stiffness range, the shield on: the deficit force of each single env equals the batch's
+    gate = dict(residual_gate_K=[30000.0, 40000.0], residual_shield_N=[0.1, 0.3])
+    cfg = ArmForceConfig(base="analytic_best", observe_controller=True, residual_on="force_ref", fl_kp=0.6, fl_ki=160.0,
+                         fl_adapt=False, fl_goal_hold=True, fl_integrate_press=False, fl_deficit_ff=True, **gate,
+                         **(SHORT_FORCE | dict(press_time=1.5)))
+    conds = mismatch.conditions_from_seeds(cfg, range(2))
+    batch = ArmBatch(cfg, 2)
+    batch.reset(conds)
+    envs = [ArmForceRegulationEnv(cfg) for _ in conds]
+    for e, c in zip(envs, conds):
+        e.reset(seed=0, options={"condition": c})
+    done, ff = False, 0.0
+    rng = np.random.default_rng(1)
+    while not done:
+        a = rng.uniform(-0.2, 0.2, (2, 3))
+        ob, rb, done, _ = batch.step(a)
+        outs = [e.step(a[i]) for i, e in enumerate(envs)]
+        np.testing.assert_allclose(ob, [o[0] for o in outs], atol=1e-7, rtol=1e-7)
+        np.testing.assert_allclose(rb, [o[1] for o in outs], atol=1e-7, rtol=1e-7)
+        np.testing.assert_allclose(batch.layer.ff, [e.layer.ff[0] for e in envs], atol=1e-9)
+        ff = max(ff, float(np.abs(batch.layer.ff).max()))
+    assert ff > 0.05  # it acted
+
+
+@pytest.mark.slow
+def test_deficit_feedforward_speeds_the_soft_contacts_settling_and_leaves_the_gated_ones():
+    # the experiment's controller on a soft dev condition (1.1 kN/m) and a stiff one (19.8 kN/m) beyond the gate: the soft
+    # one's force RMSE at least 25 % lower with the deficit fed forward; the stiff one's unchanged to the last bit
+    from dataclasses import replace
+
+    from irobotics.envs.arm.rollout import rollout
+
+    cfg = ArmForceConfig(base="analytic_best", residual_on="force_ref", fl_kp=0.6, fl_ki=160.0, fl_adapt=False,
+                         fl_goal_hold=True, fl_integrate_press=False, fl_deficit_ff=True, residual_gate_K=[2000.0, 3000.0],
+                         residual_gate_open_s=0.25, residual_gate_hold=True, residual_gate_window=10,
+                         residual_shield_N=[0.1, 0.3])
+    conds = mismatch.conditions_from_seeds(cfg, [500005, 500007])
+    assert conds[0].stiffness < 2000 and conds[1].stiffness > 15000
+    b = ArmBatch(cfg, 2, shadow=False)
+    on = rollout(cfg, conds, batch=b)
+    assert b.layer.ff[0] != 0.0 and b.layer.ff[1] == 0.0
+    off = rollout(replace(cfg, fl_deficit_ff=False), conds)
+    assert on["force_rmse_N"][0] < 0.75 * off["force_rmse_N"][0], (on, off)
+    assert on["force_rmse_N"][1] == off["force_rmse_N"][1]
+
+
 def test_mismatch_sampler_is_seeded_and_respects_its_ranges():
     cfg = ArmForceConfig()
     a = mismatch.conditions_from_seeds(cfg, range(200))
@@ -233,7 +281,7 @@ def test_batch_rejects_bad_actions_and_conditions():
                                           ("residual_gate_window", 2.5), ("residual_gate_window", True),
                                           ("fl_plane", True), ("fl_plane", 1), ("fl_plane_forget", 0.0),
                                           ("fl_plane_window", 0), ("fl_plane_window", 2.5), ("fl_goal_hold", True),
-                                          ("fl_goal_hold", 1), ("fl_integrate_press", 0)])
+                                          ("fl_goal_hold", 1), ("fl_integrate_press", 0), ("fl_deficit_ff", 1)])
 def test_bad_contact_config_names_the_field(field, value):
     with pytest.raises(ConfigError, match=f"env.{field}"):
         ArmForceConfig(**{field: value})

@@ -104,7 +104,8 @@ VQG = {"dm": Band(1.0, 0.01), "ri": Band(0.977, 0.02), "rs": Band(1.0, 0.01), "d
 # published figures below are the slice's, measured by this scoring, and reproduce to rounding: the physics is
 # deterministic); the bands are tighter than the distance to analytic_best alone (zero residual) and to a fresh actor.
 ARM_CONDITIONS = 2
-ARM_FORCE = {"force_rmse_N": Band(0.0763, 0.005)}
+# the force residual is worse than analytic_best on the slice (analytic_best alone 0.1046 N, a fresh actor 0.1053 N)
+ARM_FORCE = {"force_rmse_N": Band(0.1156, 0.005)}
 # the surface residual barely acts on the slice's two contacts (3.4 and 2.8 kN/m): analytic_best alone is 0.0014 N
 # and 0.0054 mm from it, a fresh actor 0.0042 N
 ARM_SURFACE = {"force_rmse_N": Band(0.0587, 0.001), "position_rmse_mm": Band(1.8463, 0.002)}

@@ -362,3 +362,12 @@ def test_training_env_drops_only_the_deployment_guards():
     assert trained.mismatch and trained.residual_shield_N == [] and trained.residual_gate_window == 1
     assert (trained.residual_gate_K, trained.residual_gate_open_s, trained.residual_gate_hold) == ([2000.0, 3000.0], 0.25, True)
     assert replace(trained, mismatch=deployed.mismatch, residual_shield_N=[0.1, 0.3], residual_gate_window=10) == deployed
+
+
+def test_training_env_keeps_the_guards_that_the_deficit_feedforward_goes_through():
+    from irobotics.tasks.arm import training_env
+
+    deployed = replace(CFG_F, base="analytic_best", fl_adapt=False, fl_deficit_ff=True, residual_gate_K=[2000.0, 3000.0],
+                       residual_gate_window=10, residual_shield_N=[0.1, 0.3])
+    trained = training_env(deployed)
+    assert trained.mismatch and replace(trained, mismatch=deployed.mismatch) == deployed

@@ -16,8 +16,8 @@ env:
   K_i: 0.01
   action_scale: 0.002
   base: analytic_best
-  fl_kp: 0.6
-  fl_ki: 160.0
+  fl_kp: 0.45
+  fl_ki: 320.0
   fl_kd: 0.0
   fl_adapt: false
   fl_forget: 2.0
@@ -30,6 +30,7 @@ env:
   fl_plane_window: 20
   fl_goal_hold: true
   fl_integrate_press: false
+  fl_deficit_ff: true
   mismatch: false
   mm_stiffness:
   - 1000.0

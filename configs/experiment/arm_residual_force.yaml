@@ -41,11 +41,13 @@ env:
   # on soft contacts whose RLS estimates are off the unshielded policy pulled away from a deficit
   residual_shield_N: [0.1, 0.3]
   # analytic_best: stiffness adaptation and k_d from 60 candidates on dev seeds 500,000-500,007
-  # (benchmarks/arm_analytic_grid.py --scenario force; results/arm_analytic_grid_force.json: 0.703 N); k_p, k_i the best
-  # of 24 with the held goal depth and the integrator from the press end on dev seeds 500,000-500,015 (--dev 16
-  # --goal-hold --after-press; results/arm_analytic_grid_force_goal_after_press.json): mean force RMSE 0.122 N
-  fl_kp: 0.6
-  fl_ki: 160.0
+  # (benchmarks/arm_analytic_grid.py --scenario force; results/arm_analytic_grid_force.json: 0.703 N); k_p, k_i from 15
+  # candidates with the held goal depth, the integrator from the press end and the deficit feed-forward below, on dev
+  # seeds 500,000-500,015 and 500,100-500,115 (--dev 16 [--dev-seed 500100] --goal-hold --after-press --deficit-ff;
+  # results/arm_analytic_grid_force_goal_after_press_deficit_ff*.json): the lowest mean over both, ties within 1 % to the
+  # smaller worst condition: 0.068 / 0.069 N
+  fl_kp: 0.45
+  fl_ki: 320.0
   fl_kd: 0.0
   fl_adapt: false
   # the press's goal depth from the RLS estimates of K_e and x_e, held from the end of the press (through the hold they
@@ -55,6 +57,10 @@ env:
   # the nominal force profile's transient winds the integrator up by tens of N s, and it unwinds only slowly through
   # the compliant impedance, a steady offset of about -0.2 N even on the nominal contact (benchmarks/arm_error_budget.py)
   fl_integrate_press: false
+  # and the steady-state force deficit of the nominal press under the RLS estimates fed forward on the impedance's force
+  # input, through the gate and shield above, which it makes part of analytic_best (on dev seeds 500,000-500,015:
+  # 0.122 -> 0.086 N at k_p 0.6, k_i 160; the gains above then searched again with it)
+  fl_deficit_ff: true
 agent:
   gamma: 0.99  # 1 s horizon: the impedance answers a force-reference change within about a second
   gradient_steps: 8  # the sim is the cost: 8 updates per 32-arm step

@@ -32,7 +32,7 @@ CONTROLLERS = ("paper", "analytic_best", "residual")
 # env fields that define the residual's observation and what its action adds to (checked against the checkpoint)
 INTERFACE_FIELDS = ("base", "observe_controller", "action_scale", "decimation", "fl_kp", "fl_ki", "fl_kd", "fl_adapt",
                     "fl_forget", "fl_tare", "fl_tangential", "fl_deriv_tau", "fl_plane", "fl_plane_forget", "fl_plane_window",
-                    "fl_goal_hold", "fl_integrate_press",
+                    "fl_goal_hold", "fl_integrate_press", "fl_deficit_ff",
                     "tare_time", "target_force", "residual_on",
                     "residual_force_N", "residual_force_xy_N", "residual_tau", "residual_gate_K")
 
@@ -248,7 +248,11 @@ def _check_residual(cfg: RunConfig, need_agent: bool) -> None:
 def training_env(env):
     """The env config a residual trains in: mismatch on; the deployment guards off, the sign shield
     (``env.residual_shield_N``) and the gate's estimate window (``env.residual_gate_window``: the gate reads the
-    loop's per-tick estimate); the stiffness gate, its open time and its hold stay on."""
+    loop's per-tick estimate); the stiffness gate, its open time and its hold stay on. With ``env.fl_deficit_ff`` the
+    guards stay on too: analytic_best's deficit feed-forward goes through them, so they are part of the base the
+    residual is trained on."""
+    if env.fl_deficit_ff:
+        return replace(env, mismatch=True)
     return replace(env, mismatch=True, residual_shield_N=[], residual_gate_window=1)
 
 
@@ -259,11 +263,10 @@ def train_residual(cfg: RunConfig, run: Run) -> dict:
     from irobotics.agents.residual.arm import train_sac_arm
     from irobotics.checkpoint import save_checkpoint
     from irobotics.envs.arm.batch import ArmBatch
-    from irobotics.errors import CheckpointError
 
     _check_residual(cfg, need_agent=True)
-    if cfg.resume and not run.state_dir.exists():
-        raise CheckpointError(f"resume: nothing to resume in {run.dir} (no {run.state_dir.name}/)")
+    if cfg.resume:
+        run.require_resumable()
     env = training_env(cfg.env)
     t0 = time.perf_counter()
     pol, summ = train_sac_arm(env, cfg.agent, cfg.seed, progress=cfg.progress, log=run.scalar, state_dir=run.state_dir / "residual",
@@ -402,6 +405,8 @@ def _residual_report(cfg, m, runs, conds, hardest, rows, source, training, surfa
             f"{e.fl_plane_window}-tick samples)" if e.fl_plane else "")
          + (", the press's goal depth from the RLS estimates held at the end of the press" if e.fl_goal_hold else "")
          + (", the loop integrating from the end of the press" if not e.fl_integrate_press else "")
+         + (", the press's steady-state force deficit under the RLS estimates fed forward on the impedance's force input "
+            f"(gate {list(e.residual_gate_K)} N/m, shield {list(e.residual_shield_N)} N)" if e.fl_deficit_ff else "")
          + "; gains from the dev-seed grid of `benchmarks/arm_analytic_grid.py`.",
          (f"* residual: analytic_best plus the SAC residual on the force the impedance filter sees (<= {e.residual_force_N:.2g} N "
           f"normal, {e.residual_force_xy_N:.2g} N in-plane, low-passed over {e.residual_tau:.2g} s)." if e.residual_on == "force_ref" else

@@ -82,6 +82,12 @@ class ContactCommon(ArmCommon):
     # that transient winds the integrator up by tens of N s, and after the press it unwinds only at the slow
     # low-frequency gain of the compliant impedance, leaving a steady offset through the regulation window
     fl_integrate_press: bool = True
+    # analytic_best: the steady-state force deficit that the RLS estimates (K_hat, x_e_hat) predict for the nominal press,
+    # f_d - (f_d (c_f + 1 / K_nom) + x_e_hat - z_nom) / (c_f + 1 / K_hat), fed forward on the normal force the impedance
+    # filter F(D) sees (divided by its steady-state share c_f K_hat / (1 + c_f K_hat)), ramped in with the press; through
+    # the residual's safety gate (residual_gate_K, ..._open_s, ..._hold, ..._window) and sign shield (residual_shield_N),
+    # which are then part of analytic_best. On soft contacts it shortens the settling after the press
+    fl_deficit_ff: bool = False
     # mismatch protocol: reset draws a condition from the env's generator (options={"condition": c} overrides)
     mismatch: bool = False
     mm_stiffness: list[float] = field(default_factory=lambda: [1000.0, 20000.0])  # N/m, log-uniform
@@ -153,6 +159,7 @@ class ContactCommon(ArmCommon):
               "needs env.fl_adapt=false (fl_adapt already adapts the goal depth and the gain, live)")
         check(isinstance(self.fl_integrate_press, bool), "env.fl_integrate_press",
               f"must be true or false, got {self.fl_integrate_press!r}")
+        check(isinstance(self.fl_deficit_ff, bool), "env.fl_deficit_ff", f"must be true or false, got {self.fl_deficit_ff!r}")
         w = self.fl_plane_window
         check(isinstance(w, int) and not isinstance(w, bool) and w >= 1, "env.fl_plane_window",
               f"must be an integer >= 1 (control ticks), got {w!r}")

@@ -1,5 +1,7 @@
 """What the single and the batched contact envs share: the sensed force under a condition, the analytic_best
-outer loop around the impedance controller, the force reference, where the residual acts and its extra observation.
+outer loop around the impedance controller and its deficit feed-forward (``env.fl_deficit_ff``: the steady-state
+force deficit the RLS estimates predict, on the impedance's force input), the force reference, where the residual acts
+and its extra observation.
 
 Everything is an array over ``N`` arms (``N = 1`` in the single envs), so the two envs run the same code here.
 Paper: Tsai et al., iRobotics 2(3), 2019, eqs. (23)-(27) (the impedance loop this wraps); the outer loop is
@@ -46,6 +48,9 @@ class ContactLayer:
         self.goal_corr = np.zeros(n)
         # fl_integrate_press=false: conditional integration, the integrator runs from the end of the press on
         self.integrate_press = cfg.fl_integrate_press
+        # fl_deficit_ff: the steady-state deficit of the nominal press under the RLS estimates, fed forward on F(D)'s input
+        self.deficit_ff = self.best and cfg.fl_deficit_ff
+        self.ff = np.zeros(n)  # its normal force this tick, after the gate and the shield (N)
         # fl_plane (surface): the plane estimate of the surface height, its rise along the reference fed forward
         self.plane = PlaneRLS(n, xy0, z_contact, np.exp(-cfg.dt * cfg.fl_plane_window / cfg.fl_plane_forget)) \
             if self.best and cfg.fl_plane else None
@@ -176,16 +181,29 @@ class ContactLayer:
     def residual(self, a) -> tuple[np.ndarray, np.ndarray]:
         """One control tick of the residual action ``a`` (N, 3) in [-1, 1] (held over the env step): low-passed
         (``residual_tau``), then (offset of x_d (N, 3) in m, force added to what F(D) sees (N, 3) in N), one of them
-        zero by ``residual_on``. A zero action gives exact zeros: the analytic controller unchanged."""
+        zero by ``residual_on``; with ``fl_deficit_ff`` analytic_best's own deficit force is added to the second. A zero
+        action adds exactly nothing: the analytic controller unchanged."""
         self.res = a if self.a_res == 1.0 else self.res + self.a_res * (a - self.res)
-        if self.gate is None and self.shield is None:
-            return self.res * self.res_x, self.res * self.res_f
-        if self.gate_tracked:
-            self._follow_gate()
-        f = self.res * self.res_f * self.authority()[:, None]
-        if self.shield is not None:
-            f[:, 2] *= self.shield_factor(f[:, 2])
+        f = self.res * self.res_f
+        if self.gate is not None or self.shield is not None:
+            if self.gate_tracked:
+                self._follow_gate()
+            f = f * self.authority()[:, None]
+            if self.shield is not None:
+                f[:, 2] *= self.shield_factor(f[:, 2])
+        if self.deficit_ff:
+            self.ff = self.deficit_force()
+            f[:, 2] += self.ff
         return self.res * self.res_x, f
+
+    def deficit_force(self) -> np.ndarray:
+        """(N,) ``fl_deficit_ff``: the normal force fed to F(D) for the deficit that the RLS estimates predict for the
+        nominal press at steady state, times the press progress, through the gate and the shield."""
+        lp = self.loop
+        K, c_f, fd = lp.rls.K, lp.c_f, lp.f_d
+        deficit = fd - (fd * (c_f + 1.0 / lp.K_nom) + lp.rls.x_e - lp.z_nom) / (c_f + 1.0 / K)
+        u = deficit * (1.0 + c_f * K) / (c_f * K) * self.s * self.authority()
+        return u * self.shield_factor(u) if self.shield is not None else u
 
     def shield_factor(self, f_z) -> np.ndarray:
         """(N,) factor of ``residual_shield_N`` = [e_full, e_zero] on a normal residual force ``f_z`` (N,): 1 when it
