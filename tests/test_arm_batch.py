@@ -169,8 +169,9 @@ def test_batch_equals_single_envs_with_the_deficit_feedforward():
 
 @pytest.mark.slow
 def test_deficit_feedforward_speeds_the_soft_contacts_settling_and_leaves_the_gated_ones():
-    # the experiment's controller on a soft dev condition (1.1 kN/m) and a stiff one (19.8 kN/m) beyond the gate: the soft
-    # one's force RMSE at least 25 % lower with the deficit fed forward; the stiff one's unchanged to the last bit
+    # analytic_best with the experiment's guards (gains before the re-search) on a soft dev condition (1.1 kN/m) and a stiff
+    # one (19.8 kN/m) beyond the gate: the soft one's force RMSE at least 25 % lower with the deficit fed forward; the
+    # stiff one's unchanged to the last bit
     from dataclasses import replace
 
     from irobotics.envs.arm.rollout import rollout
