@@ -41,6 +41,7 @@ from pathlib import Path
 import numpy as np
 import yaml
 
+from irobotics.control.arm.force_loop import deficit_force
 from irobotics.envs.arm import mismatch
 from irobotics.envs.arm.config import ArmForceConfig, ArmSurfaceConfig
 from irobotics.envs.arm.envs import OBS_DIM
@@ -68,9 +69,8 @@ def rls_feedforward(env):
     def act(obs):
         K = K_nom * np.exp(obs[:, i_logk].astype(float))
         x_e = obs[:, i_xe].astype(float) * 1e-3
-        deficit = fd - (fd * (c_f + 1.0 / K_nom) + x_e) / (c_f + 1.0 / K)
         a = np.zeros((len(obs), 3))
-        a[:, 2] = np.clip(deficit / (scale * c_f * K / (1.0 + c_f * K)), -1.0, 1.0) * obs[:, i_s]
+        a[:, 2] = np.clip(deficit_force(K, x_e, fd, c_f, K_nom) / scale, -1.0, 1.0) * obs[:, i_s]
         return a
 
     return act

@@ -97,3 +97,17 @@ def test_conditional_integration_keeps_the_integrator_while_the_proportional_par
     np.testing.assert_allclose(dz, [-kp * 2.0 / K_nom, -(kp * 2.0 + ki * 0.2) / K_nom])
     loop.update(f_ref, f_meas, np.full(2, 0.245), np.array([False, False]), integrate=True)  # not active: no integration
     np.testing.assert_allclose(loop.integral, [0.0, 0.2])
+
+
+def test_deficit_force_is_zero_on_the_nominal_contact_and_restores_f_d_at_steady_state():
+    # a force u on F(D)'s input moves the steady state by c_f u of depth, which reaches the contact through the springs
+    # in series: f = (x_e_offset + f_d (c_f + 1/K_nom) + c_f u) / (c_f + 1/K) must equal f_d on every contact
+    from irobotics.control.arm.force_loop import deficit_force
+
+    f_d, c_f, K_nom = 20.0, 0.01, 5000.0
+    assert abs(deficit_force(K_nom, 0.0, f_d, c_f, K_nom)) < 1e-12
+    K = np.array([1000.0, 2500.0, 5000.0, 20000.0])[:, None]
+    off = np.array([-3e-3, 0.0, 2e-3])[None, :]
+    u = deficit_force(K, off, f_d, c_f, K_nom)
+    np.testing.assert_allclose((off + f_d * (c_f + 1 / K_nom) + c_f * u) / (c_f + 1 / K), f_d, rtol=1e-12)
+    assert np.all(u[0] > 0) and u[-1, 1] < 0  # a soft contact is short of force, a stiffer one than nominal over

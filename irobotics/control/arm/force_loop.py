@@ -146,6 +146,15 @@ class PlaneRLS:
         return np.einsum("ni,ni->n", self.slope, xy - self.xy0)
 
 
+def deficit_force(K, x_e_offset, f_d: float, c_f: float, K_nom: float):
+    """The force on the impedance filter's input that makes up, at steady state, the deficit of the nominal press on a
+    contact of stiffness ``K`` whose surface lies ``x_e_offset`` (m) above the nominal one (scalars or arrays): the
+    deficit ``f_d - (f_d (c_f + 1 / K_nom) + x_e_offset) / (c_f + 1 / K)`` over the share ``c_f K / (1 + c_f K)`` of
+    such a force that reaches the contact (``env.fl_deficit_ff``)."""
+    deficit = f_d - (f_d * (c_f + 1.0 / K_nom) + x_e_offset) / (c_f + 1.0 / K)
+    return deficit * (1.0 + c_f * K) / (c_f * K)
+
+
 class ForceLoop:
     """Outer PID force loop on the normal axis of the impedance set-point, with optional stiffness adaptation.
 

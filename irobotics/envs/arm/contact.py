@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from irobotics.control.arm.force_loop import ForceLoop, ForceTare, PlaneRLS, StiffnessRLS
+from irobotics.control.arm.force_loop import ForceLoop, ForceTare, PlaneRLS, StiffnessRLS, deficit_force
 from irobotics.envs.arm.mismatch import Condition, ft_noise
 
 N_EXTRA_OBS = 13  # residual_on = force_ref; x_d: the first 6 (N_EXTRA_OBS_XD), with the loop's own K_hat
@@ -200,9 +200,7 @@ class ContactLayer:
         """(N,) ``fl_deficit_ff``: the normal force fed to F(D) for the deficit that the RLS estimates predict for the
         nominal press at steady state, times the press progress, through the gate and the shield."""
         lp = self.loop
-        K, c_f, fd = lp.rls.K, lp.c_f, lp.f_d
-        deficit = fd - (fd * (c_f + 1.0 / lp.K_nom) + lp.rls.x_e - lp.z_nom) / (c_f + 1.0 / K)
-        u = deficit * (1.0 + c_f * K) / (c_f * K) * self.s * self.authority()
+        u = deficit_force(lp.rls.K, lp.rls.x_e - lp.z_nom, lp.f_d, lp.c_f, lp.K_nom) * self.s * self.authority()
         return u * self.shield_factor(u) if self.shield is not None else u
 
     def shield_factor(self, f_z) -> np.ndarray:
