@@ -40,11 +40,14 @@ system-deps:
 train: setup
 	$(PY) train.py experiment=homeostatic_ddqn
 
+# Both run the tests in parallel (pytest-xdist, one worker per core; --dist loadgroup keeps each xdist_group, tests
+# that share one expensive fixture, in one worker) and print the 25 slowest; plain `pytest` runs them one by one.
+XDIST := -n auto --dist loadgroup
 test: setup
-	$(PY) -m pytest -q -x --timeout=900
+	$(PY) -m pytest -q -x --timeout=900 $(XDIST) --durations=25
 
 test-fast: setup
-	$(PY) -m pytest -q -m "not slow"
+	$(PY) -m pytest -q -m "not slow" $(XDIST) --durations=25
 
 lint: setup
 	$(VENV)/bin/ruff check .

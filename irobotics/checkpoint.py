@@ -22,12 +22,14 @@ import subprocess
 import tempfile
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Mapping
+from typing import TYPE_CHECKING, Any, Mapping
 
-import torch
 import yaml
 
 from irobotics.errors import CheckpointError
+
+if TYPE_CHECKING:  # torch is imported where tensors are handled, so that hashing a data file does not load it
+    import torch
 
 FORMAT = "irobotics-checkpoint"
 FORMAT_VERSION = 1
@@ -133,6 +135,8 @@ def write_dir_atomically(target: Path, files: Mapping[str, bytes | Path | callab
 
 def check_finite(tensors: Mapping[str, torch.Tensor], where: str) -> None:
     """Raise :class:`CheckpointError` naming the first floating tensor with a NaN or an infinity."""
+    import torch
+
     for name, t in tensors.items():
         if t.is_floating_point() and not bool(torch.isfinite(t).all()):
             raise CheckpointError(f"{where}: tensor {name!r} holds non-finite values (NaN or inf): diverged weights are refused")
@@ -300,7 +304,7 @@ def _plain(obj: Any) -> Any:
         return obj.item()
     if isinstance(obj, np.ndarray):
         return obj.tolist()
-    if isinstance(obj, torch.Tensor):
+    if type(obj).__module__.startswith("torch") and hasattr(obj, "tolist"):  # a tensor (torch is not imported for this)
         return obj.tolist()
     if isinstance(obj, Path):
         return str(obj)

@@ -10,13 +10,15 @@ from __future__ import annotations
 import json
 from collections import OrderedDict
 from pathlib import Path
-from typing import Any, Mapping
+from typing import TYPE_CHECKING, Any, Mapping
 
-import torch
 import yaml
 
 from irobotics.checkpoint import _plain, recover_dir, write_dir_atomically
 from irobotics.errors import CheckpointError
+
+if TYPE_CHECKING:  # imported where states are split and joined: configuring a run does not load torch
+    import torch
 
 STATE_TENSORS, STATE_JSON = "state.safetensors", "state.json"
 
@@ -72,6 +74,8 @@ def resume_changes(saved: Mapping[str, Any], new: Mapping[str, Any]) -> tuple[li
 
 def split_state(obj: Any, prefix: str = "") -> tuple[dict[str, torch.Tensor], Any]:
     """Split a nested structure into (tensors, JSON skeleton with ``{"__tensor__": key}`` leaves)."""
+    import torch
+
     tensors: dict[str, torch.Tensor] = {}
 
     def walk(o: Any, key: str) -> Any:
@@ -98,6 +102,7 @@ def split_state(obj: Any, prefix: str = "") -> tuple[dict[str, torch.Tensor], An
 
 def join_state(tensors: Mapping[str, torch.Tensor], skeleton: Any) -> Any:
     """Inverse of :func:`split_state`."""
+    import torch
 
     def walk(o: Any) -> Any:
         if isinstance(o, dict):

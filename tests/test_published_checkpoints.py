@@ -272,16 +272,37 @@ def score_vqg(name: str, model) -> dict:
     return {k: m[k] for k in VQG}
 
 
-def score_arm(name: str, policy) -> dict:
+def score_arm(name: str, policy, conditions: int = ARM_CONDITIONS) -> dict:
+    """The arm's figures of ``policy`` alone (one batched episode over the slice's conditions)."""
+    return score_arm_together(name, {"policy": policy}, conditions)["policy"]
+
+
+def score_arm_together(name: str, policies: dict, conditions: int = ARM_CONDITIONS) -> dict:
+    """The figures of several policies in one batched episode: each policy drives its own copy of the slice's
+    conditions, side by side in one :class:`ArmBatch` (the arms do not interact; a batch of one policy gives the
+    same figures to the last digit, ``test_arm_policies_scored_together_score_as_alone``)."""
     from irobotics.envs.arm import mismatch
     from irobotics.envs.arm.config import ArmForceConfig, ArmSurfaceConfig
     from irobotics.envs.arm.rollout import rollout
 
     env_dict = dict(ckpt_config(name)["env"])
     env = (ArmForceConfig if env_dict["name"] == "arm_force" else ArmSurfaceConfig)(**env_dict)
-    conds = mismatch.conditions_from_seeds(env, [eval_seed_base(name) + i for i in range(ARM_CONDITIONS)])
-    m = rollout(env, conds, policy=policy.act)
-    return {k: float(np.mean(m[k])) for k in HEADLINES[name]}
+    conds = mismatch.conditions_from_seeds(env, [eval_seed_base(name) + i for i in range(conditions)])
+    labels, n = list(policies), conditions
+
+    def act(obs):
+        return np.concatenate([np.asarray(policies[k].act(obs[i * n:(i + 1) * n]), float) for i, k in enumerate(labels)])
+
+    m = rollout(env, conds * len(labels), policy=act)
+    return {k: {f: float(np.mean(m[f][i * n:(i + 1) * n])) for f in HEADLINES[name]} for i, k in enumerate(labels)}
+
+
+@lru_cache(maxsize=None)
+def arm_scores(name: str) -> dict:
+    """The published arm residual and its counterparts (:data:`COUNTERPARTS`), scored together once per session."""
+    policies = {"published": published(name)}
+    policies.update({case.split("/", 1)[1]: make() for case, (exp, make) in COUNTERPARTS.items() if exp == name})
+    return score_arm_together(name, policies)
 
 
 SCORERS = {
@@ -289,8 +310,8 @@ SCORERS = {
     "homeostatic_sb3_dqn": score_homeostatic,
     "omni_residual": score_omni,
     "omni_residual_unmodelled": score_omni_unmodelled,
-    "arm_residual_force": score_arm,
-    "arm_residual_surface": score_arm,
+    "arm_residual_force": lambda name, policy: arm_scores(name)["published"],  # with its counterparts, in one episode
+    "arm_residual_surface": lambda name, policy: arm_scores(name)["published"],
     "fss_cnn_terrain": score_fss,
     "fss_cnn_digits": score_fss,
     "style_transfer": score_style,
@@ -475,17 +496,34 @@ COUNTERPARTS = {
 
 
 # -- the tests ------------------------------------------------------------------------------------
-@pytest.mark.parametrize("name", list(HEADLINES))
+def _grouped(values, experiment_of=lambda v: v):
+    """Parameters; the arm experiments' in one pytest-xdist group each (their published policy and counterparts are
+    scored in one shared episode, :func:`arm_scores`, so they run in one worker)."""
+    return [pytest.param(v, marks=pytest.mark.xdist_group(experiment_of(v))) if experiment_of(v).startswith("arm_") else v
+            for v in values]
+
+
+@pytest.mark.parametrize("name", _grouped(HEADLINES))
 def test_published_checkpoint_reproduces_its_headline_figures(name):
     measured = SCORERS[name](name, published(name))
     assert not outside(name, measured), f"{name}: figures outside the band (measured, published, tolerance): {outside(name, measured)}"
 
 
-@pytest.mark.parametrize("case", list(COUNTERPARTS))
+@pytest.mark.parametrize("case", _grouped(COUNTERPARTS, lambda case: case.split("/")[0]))
 def test_random_counterpart_falls_outside_the_band(case):
     name, make = COUNTERPARTS[case]
-    measured = SCORERS[name](name, make())
+    measured = arm_scores(name)[case.split("/", 1)[1]] if name.startswith("arm_") else SCORERS[name](name, make())
     assert outside(name, measured), f"{case} scored inside every band, so the test of {name} cannot fail: {measured}"
+
+
+@pytest.mark.slow
+def test_arm_policies_scored_together_score_as_alone():
+    """Side by side in one batch, each arm policy's figures are those of its own episode (one condition: the force
+    scenario's published policy next to a fresh actor and the zero residual, then alone)."""
+    name = "arm_residual_force"
+    together = score_arm_together(name, {"published": published(name), "fresh": _fresh_arm(name), "zero": _ZeroArm}, 1)
+    assert together["published"] == score_arm(name, published(name), 1)
+    assert together["published"] != together["zero"]
 
 
 # Checkpoints whose regression test lives with their system's tests (each fails for a random or untrained model).

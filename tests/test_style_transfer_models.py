@@ -265,10 +265,12 @@ def test_resumed_cross_aligned_run_keeps_the_earlier_stages_records(tmp_path):
 
 
 def test_a_fresh_interpreter_knows_both_translator_models():
-    """The translator imports no model module; the package registers both, whichever module is imported first."""
+    """The translator imports no model module and still names both; each name resolves to its model class."""
     import subprocess
     import sys
 
-    code = ("import irobotics.agents.style_transfer.translator as t; "
-            "assert sorted(t.MODELS) == ['cross_aligned', 'mask_infill'], t.MODELS")
+    code = ("import sys; import irobotics.agents.style_transfer.translator as t; "
+            "assert sorted(t.MODELS) == ['cross_aligned', 'mask_infill'], t.MODELS; "
+            "assert not any(m.endswith(('cross_aligned', 'infill')) for m in sys.modules), 'a model module was imported'; "
+            "assert [t.model_class(n).model for n in sorted(t.MODELS)] == ['cross_aligned', 'mask_infill']")
     subprocess.run([sys.executable, "-c", code], check=True)

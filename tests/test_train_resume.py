@@ -51,7 +51,10 @@ def test_resumed_training_equals_uninterrupted_training(tmp_path):
 
 @pytest.mark.slow
 def test_train_writes_every_artefact_and_same_seed_gives_same_metrics(cli, tmp_path):
-    runs = [run_dir_of(cli("train.py", *TINY_DDQN, f"paths.run_root={tmp_path / str(i)}", "seed=5")) for i in range(2)]
+    """The default experiment end to end on the real command line (train, then eval of its checkpoint), and the same
+    run in the test process (as the other CLI tests run) gives the same metrics."""
+    runs = [run_dir_of(cli("train.py", *TINY_DDQN, f"paths.run_root={tmp_path / str(i)}", "seed=5", isolated=i == 0))
+            for i in range(2)]
     d = runs[0]
     for name in ("config.yaml", "metrics.json", "report.md", "training_reward.png", "episode_drives.png",
                  "episode_mood.png", "checkpoint/model.safetensors", "checkpoint/config.yaml", "checkpoint/meta.json",
@@ -64,6 +67,9 @@ def test_train_writes_every_artefact_and_same_seed_gives_same_metrics(cli, tmp_p
     assert set(m0["rsr"]) == {"ddqn", "greedy", "random", "sb3_dqn"}
     meta = json.loads((d / "checkpoint" / "meta.json").read_text())
     assert meta["step"] == 3200 and meta["experiment"] == "homeostatic_ddqn" and meta["git_commit"]
+    ev = run_dir_of(cli("eval.py", f"checkpoint={d / 'checkpoint'}", "eval.episodes=2", "progress=false", "num_threads=1",
+                        f"paths.run_root={tmp_path / 'eval'}", isolated=True))
+    assert set(json.loads((ev / "metrics.json").read_text())["rsr"]) >= {"ddqn", "greedy", "random"}
 
 
 @pytest.mark.slow

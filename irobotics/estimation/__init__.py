@@ -4,7 +4,12 @@ conversions (:mod:`~irobotics.estimation.geodesy`), seeded sensor degradation
 (:mod:`~irobotics.estimation.degradation`), the KITTI runs batched over Monte Carlo seeds
 (:mod:`~irobotics.estimation.kitti_fusion`) and trajectory metrics (:mod:`~irobotics.estimation.metrics`)."""
 
-from irobotics.estimation.eskf import ESKF, ImuNoise
-from irobotics.estimation.paper_ekf import PaperEKF
+from irobotics.lazy import lazy_exports
 
-__all__ = ["ESKF", "ImuNoise", "PaperEKF"]
+_EXPORTS = {
+    "ESKF": ".eskf",
+    "ImuNoise": ".eskf",
+    "PaperEKF": ".paper_ekf",
+}
+__getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)
+__all__ = sorted(_EXPORTS)

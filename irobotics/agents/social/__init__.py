@@ -2,6 +2,11 @@
 ``irobotics/SocialRobot-v0`` loaded from their checkpoints and the cache of their outputs
 (:mod:`~irobotics.agents.social.models`), and its Dueling DQN (:mod:`~irobotics.agents.social.dqn`)."""
 
-from irobotics.agents.social.models import build_cache, load_social_models
+from irobotics.lazy import lazy_exports
 
-__all__ = ["build_cache", "load_social_models"]
+_EXPORTS = {
+    "build_cache": ".models",
+    "load_social_models": ".models",
+}
+__getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)
+__all__ = sorted(_EXPORTS)

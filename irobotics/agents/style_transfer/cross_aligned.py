@@ -41,7 +41,7 @@ from irobotics.agents.common.textcnn import TextCNN
 from irobotics.agents.common.training import Batcher
 from irobotics.agents.style_transfer.infill import NgramTable
 from irobotics.agents.style_transfer.training import from_storage, quantize_, run_stage, to_storage
-from irobotics.agents.style_transfer.translator import StyleTranslator, register_model
+from irobotics.agents.style_transfer.translator import StyleTranslator
 from irobotics.agents.style_transfer.vocab import BOS_ID, EOS_ID, PAD_ID, SPECIALS, Vocab, tokenize
 from irobotics.errors import CheckpointError
 
@@ -243,7 +243,6 @@ def pretrain_losses(net: CrossAlignedNet, ids: torch.Tensor, lengths: torch.Tens
     return {"enc_lm": enc, "dec_lm": dec, "g": enc + dec}
 
 
-@register_model
 class CrossAligned:
     """The trained paper model: ``transfer_tokens(token_lists, target) -> token_lists`` (greedy decoding)."""
 

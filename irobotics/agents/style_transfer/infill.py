@@ -37,7 +37,7 @@ from torch import nn
 from irobotics.agents.common.device import module_device
 from irobotics.agents.common.training import Batcher
 from irobotics.agents.style_transfer.training import from_storage, quantize_, run_stage, to_storage
-from irobotics.agents.style_transfer.translator import StyleTranslator, register_model
+from irobotics.agents.style_transfer.translator import StyleTranslator
 from irobotics.agents.style_transfer.vocab import MASK_ID, PAD_ID, SPECIALS, Vocab, tokenize
 
 log = logging.getLogger(__name__)
@@ -203,7 +203,6 @@ class InfillMLM(nn.Module):
         return h @ self.emb.weight.t() + self.bias
 
 
-@register_model
 class MaskInfill:
     """The trained mask-and-infill model: ``transfer_tokens(token_lists, target) -> token_lists``."""
 

@@ -8,9 +8,8 @@ strings give ``""``, unknown / non-ASCII words map to ``<unk>`` inside the model
 through), long input is truncated to ``max_tokens``; an unknown style name raises :class:`ConfigError`.
 
 The translator wraps any model with ``transfer_tokens``, ``config``, ``tensors`` and ``from_tensors``; a
-checkpoint's ``model`` entry names the class in :data:`MODELS`, which the model modules fill with
-:func:`register_model` (:mod:`~irobotics.agents.style_transfer.cross_aligned`,
-:mod:`~irobotics.agents.style_transfer.infill`; the package imports both).
+checkpoint's ``model`` entry names its class in :data:`MODELS` (``"module:Class"``, imported when a checkpoint of
+that model is loaded, as :data:`irobotics.agents.loading.LOADERS` does for kinds).
 """
 
 from __future__ import annotations
@@ -30,13 +29,19 @@ def style_label(style) -> int:
     raise ConfigError(f"to_style: unknown style {style!r}; expected one of {list(STYLES)}")
 
 
-MODELS: dict[str, type] = {}  # a checkpoint's config["model"] -> the model class that loads it
+# a checkpoint's config["model"] -> "module:Class" of the model class that loads it (imported lazily)
+MODELS: dict[str, str] = {
+    "cross_aligned": "irobotics.agents.style_transfer.cross_aligned:CrossAligned",
+    "mask_infill": "irobotics.agents.style_transfer.infill:MaskInfill",
+}
 
 
-def register_model(cls: type) -> type:
-    """Class decorator: checkpoints whose config ``model`` is ``cls.model`` load with ``cls.from_tensors``."""
-    MODELS[cls.model] = cls
-    return cls
+def model_class(name: str) -> type:
+    """The model class of a checkpoint's ``model`` entry (:data:`MODELS`)."""
+    import importlib
+
+    module, attr = MODELS[name].split(":")
+    return getattr(importlib.import_module(module), attr)
 
 
 class StyleTranslator:
@@ -102,6 +107,6 @@ class StyleTranslator:
         if name not in MODELS:
             raise CheckpointError(f"{ckpt.path}: unknown style-transfer model {name!r}; known: {sorted(MODELS)}")
         vocab = Vocab(ckpt.config["vocab"])
-        model = MODELS[name].from_tensors(vocab, ckpt.config, ckpt.tensors)
+        model = model_class(name).from_tensors(vocab, ckpt.config, ckpt.tensors)
         return cls(vocab, model, ckpt.config.get("judge_checkpoint", "checkpoints/style_evaluators/judge"),
                    ckpt.config.get("max_tokens", 30))

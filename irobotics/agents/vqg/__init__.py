@@ -3,7 +3,11 @@ attribute pretraining pieces (``attributes``), the automatic DM / RI / RS metric
 check (``verify``), the ready generator (``generator``) and training (``train``), each importing only those
 before it. ``irobotics.load_checkpoint(path)`` returns a :class:`QuestionGenerator`."""
 
-from irobotics.agents.vqg.config import VQGConfig
-from irobotics.agents.vqg.generator import QuestionGenerator
+from irobotics.lazy import lazy_exports
 
-__all__ = ["VQGConfig", "QuestionGenerator"]
+_EXPORTS = {
+    "VQGConfig": ".config",
+    "QuestionGenerator": ".generator",
+}
+__getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)
+__all__ = sorted(_EXPORTS)

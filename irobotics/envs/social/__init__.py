@@ -10,7 +10,12 @@ and the frozen VQG / chit-chat / style-transfer models, in import order:
 * :mod:`~irobotics.envs.social.storyboard`: an episode as an HTML page (scenes, questions, replies, drives, mood).
 """
 
-from irobotics.envs.social.config import SocialRobotConfig
-from irobotics.envs.social.speech import intended_style, style_reply
+from irobotics.lazy import lazy_exports
 
-__all__ = ["SocialRobotConfig", "intended_style", "style_reply"]
+_EXPORTS = {
+    "SocialRobotConfig": ".config",
+    "intended_style": ".speech",
+    "style_reply": ".speech",
+}
+__getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)
+__all__ = sorted(_EXPORTS)
