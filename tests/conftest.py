@@ -38,3 +38,33 @@ def one_torch_thread():
     torch.set_num_threads(1)
     yield
     torch.set_num_threads(before)
+
+
+# -- the fast set's time budget ---------------------------------------------------------------------
+FAST_TEST_BUDGET_S = float(os.environ.get("IROBOTICS_FAST_TEST_BUDGET", "20"))
+
+
+def _over_budget(session) -> list[tuple[str, float]]:
+    reporter = session.config.pluginmanager.get_plugin("terminalreporter")
+    if reporter is None:
+        return []
+    out = []
+    for reports in reporter.stats.values():
+        for rep in reports:
+            if getattr(rep, "when", None) == "call" and "slow" not in getattr(rep, "keywords", {}) and rep.duration > FAST_TEST_BUDGET_S:
+                out.append((rep.nodeid, rep.duration))
+    return sorted(out, key=lambda x: -x[1])
+
+
+def pytest_sessionfinish(session, exitstatus):
+    """A test not marked ``slow`` whose call takes over the budget (20 s, ``IROBOTICS_FAST_TEST_BUDGET``) fails the
+    fast run (``-m "not slow"``, ``make test-fast``) and is named in every run: mark it slow or make it faster. (A
+    cold numba cache, in a fresh clone, adds its compile time once to the first test that runs a kernel.)"""
+    over = _over_budget(session)
+    if not over:
+        return
+    reporter = session.config.pluginmanager.get_plugin("terminalreporter")
+    lines = [f"{nodeid}: {d:.1f} s" for nodeid, d in over]
+    reporter.write_line(f"tests not marked slow over the {FAST_TEST_BUDGET_S:g} s budget: " + "; ".join(lines), red=True)
+    if "not slow" in (session.config.getoption("markexpr") or "") and session.exitstatus == 0:
+        session.exitstatus = 1

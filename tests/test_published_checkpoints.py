@@ -522,7 +522,8 @@ def test_arm_policies_scored_together_score_as_alone():
     scenario's published policy next to a fresh actor and the zero residual, then alone)."""
     name = "arm_residual_force"
     together = score_arm_together(name, {"published": published(name), "fresh": _fresh_arm(name), "zero": _ZeroArm}, 1)
-    assert together["published"] == score_arm(name, published(name), 1)
+    alone = score_arm(name, published(name), 1)
+    assert together["published"] == pytest.approx(alone, rel=1e-9)  # the same to the last digits (BLAS paths differ by batch size)
     assert together["published"] != together["zero"]
 
 
