@@ -9,6 +9,7 @@ tell apart. A CUDA device is never used here; the CUDA paths themselves run only
 """
 
 import re
+import sys
 from pathlib import Path
 
 import pytest
@@ -93,13 +94,21 @@ def on_meta(monkeypatch):
 
     # boolean-mask indexing on meta tensors gets a shape (all entries selected) instead of stopping there, so the
     # mask-and-infill model's masked batches reach the model
-    monkeypatch.setattr(device, "resolve_device", lambda name="cpu": META)
-    for t in TASK_MODULES:
-        mod = importlib.import_module(f"irobotics.tasks.{t}")
+    def fake(name="cpu"):
+        return META
+
+    original = device.resolve_device
+    tasks = [importlib.import_module(f"irobotics.tasks.{t}") for t in TASK_MODULES]  # before the patch: they bind the real one
+    monkeypatch.setattr(device, "resolve_device", fake)
+    for mod in tasks:
         if hasattr(mod, "resolve_device"):
-            monkeypatch.setattr(mod, "resolve_device", lambda name="cpu": META)
+            monkeypatch.setattr(mod, "resolve_device", fake)
     with fx_config.patch(meta_nonzero_assume_all_nonzero=True):
         yield
+    # a module first imported during the test bound the fake by name; later tests (and in-process CLI runs) get the real one
+    for name, mod in list(sys.modules.items()):
+        if name.startswith("irobotics") and getattr(mod, "resolve_device", None) is fake:
+            setattr(mod, "resolve_device", original)
 
 
 def run_on_meta(fn) -> Witness:
