@@ -1,9 +1,13 @@
-"""The touch-pad web app's HTTP API (irobotics.apps.server): sessions, bad input, local assets, loopback default."""
+"""The touch-pad web app's HTTP API (irobotics.apps.server): sessions and their expiry, bad input and content types,
+speech in (/api/listen) and out, the robot's own questions, local assets, loopback default."""
 
 from __future__ import annotations
 
+import io
 import re
+import shutil
 import threading
+import wave
 from pathlib import Path
 
 import numpy as np
@@ -13,6 +17,7 @@ from fastapi.testclient import TestClient
 from irobotics.apps.knowledge import KnowledgeBase
 from irobotics.apps.robot import Models, RobotConfig
 from irobotics.apps.server import COOKIE, STATIC, create_app
+from irobotics.apps.stt import Transcript, wav16
 from tests.test_apps import AlwaysAsk, EchoChat, StubVQG, tag_styler
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -24,9 +29,33 @@ def models():
                   None, "echo")
 
 
+class FakeTranscriber:
+    """Hears the text written after the WAV's samples (tests of the route, not of the recognizer)."""
+
+    def __init__(self):
+        self.calls = []
+
+    def transcribe(self, wav: bytes, mode: str = "qa") -> Transcript:
+        from irobotics.apps.stt import read_wav
+
+        pcm = read_wav(wav)
+        self.calls.append(mode)
+        return Transcript(SAID.get(len(pcm), ""), len(pcm) / 16000, 0.01)
+
+
+SAID: dict[int, str] = {}
+
+
+def spoken(text: str, seconds: float = 1.0) -> bytes:
+    """A WAV of noise whose length stands for ``text`` with the FakeTranscriber."""
+    n = int(16000 * seconds) + len(SAID)
+    SAID[n] = text
+    return wav16(np.random.default_rng(n).normal(0, 0.1, n).clip(-1, 1))
+
+
 @pytest.fixture(scope="module")
 def app(models):
-    return create_app(RobotConfig(steps_per_turn=1), models=models, seed=0)
+    return create_app(RobotConfig(steps_per_turn=1), models=models, seed=0, transcriber=FakeTranscriber())
 
 
 def client(app) -> TestClient:
@@ -150,15 +179,159 @@ def test_info_lists_the_functions_and_a_replaced_provider(models):
     app = create_app(RobotConfig(providers={"weather": "tests.test_apps:FixedWeather"}), models=models)
     info = client(app).get("/api/info").json()
     assert len(info["functions"]) == 8 and info["providers"]["weather"] == "FixedWeather"
-    assert info["providers"]["news"] == "OfflineProvider" and info["stt"] is False and info["stt_reason"]
+    assert info["providers"]["news"] == "OfflineProvider" and info["stt"] is True and info["stt_reason"] is None
     assert client(app).post("/api/say", json={"text": "weather in paris", "mode": "qa"}).json()["reply"] == "sunny in paris"
+    off = client(create_app(models=models, stt=False))
+    assert off.get("/api/info").json()["stt"] is False
+    r = off.post("/api/listen", content=spoken("hello"), headers={"content-type": "audio/wav"})
+    assert r.status_code == 503 and r.json()["error"].startswith("stt: speech to text is turned off")
 
 
-def test_old_sessions_are_dropped(models):
-    app = create_app(models=models, max_sessions=3)
-    for _ in range(5):
+class Clock:
+    def __init__(self):
+        self.t = 1000.0
+
+    def __call__(self) -> float:
+        return self.t
+
+
+def test_sessions_expire_by_inactivity_with_a_clear_reply(models):
+    clock = Clock()
+    app = create_app(models=models, session_ttl=600, clock=clock, transcriber=FakeTranscriber())
+    c = client(app)
+    assert c.post("/api/say", json={"text": "hello"}).status_code == 200
+    sid = c.cookies[COOKIE]
+    for _ in range(150):  # other people come and go: nobody's session is replaced for them
         client(app).get("/api/state")
-    assert len(app.state.sessions) == 3
+    clock.t += 599
+    assert c.post("/api/say", json={"text": "still here"}).status_code == 200 and c.cookies[COOKIE] == sid
+    clock.t += 601
+    r = c.post("/api/say", json={"text": "are you there?"})
+    assert r.status_code == 410 and r.json() == {
+        "error": "session: your session expired after 10 minutes without a request; a new one starts with your next request",
+        "expired": True}
+    assert COOKIE not in c.cookies  # cleared: the next request starts a new session
+    r = c.post("/api/say", json={"text": "hello again"})
+    assert r.status_code == 200 and c.cookies[COOKIE] != sid
+    assert [h.text for h in app.state.sessions[c.cookies[COOKIE]].robot.history] == ["hello again"]
+    # an id the server never held (it restarted) is said too, never silently swapped
+    r = client(app).get("/api/state", headers={"X-Session-Id": "not-a-session"})
+    assert r.status_code == 410 and "does not know your session" in r.json()["error"]
+
+
+def test_at_most_max_sessions_live_and_a_newcomer_is_told(models):
+    clock = Clock()
+    app = create_app(models=models, max_sessions=3, session_ttl=60, clock=clock)
+    people = [client(app) for _ in range(3)]
+    for c in people:
+        assert c.get("/api/state").status_code == 200
+    r = client(app).get("/api/state")
+    assert r.status_code == 503 and r.headers["retry-after"] == "60" and "3 people are talking" in r.json()["error"]
+    assert all(c.get("/api/state").status_code == 200 for c in people)  # none was dropped
+    clock.t += 61
+    assert client(app).get("/api/state").status_code == 200 and len(app.state.sessions) == 1
+
+
+def test_content_types_and_error_bodies(app):
+    c = client(app)
+    r = c.post("/api/say", content=b'{"text": "hi"}', headers={"content-type": "text/plain"})
+    assert r.status_code == 415 and r.json() == {"error": "content-type: expected application/json, got 'text/plain'"}
+    r = c.post("/api/policy", content=b'{"on": true}', headers={"content-type": "application/x-www-form-urlencoded"})
+    assert r.status_code == 415
+    r = c.post("/api/listen", json={"text": "hi"})
+    assert r.status_code == 415 and r.json()["error"] == "content-type: expected audio/wav (a WAV file), got 'application/json'"
+    r = c.get("/api/nothing")
+    assert r.status_code == 404 and r.json() == {"error": "path: no such page or route '/api/nothing'"}
+    r = c.get("/api/say")
+    assert r.status_code == 405 and r.json() == {"error": "method: GET is not allowed on /api/say"}
+    r = c.post("/api/listen?mode=poetry", content=spoken("hi"), headers={"content-type": "audio/wav"})
+    assert r.status_code == 400 and r.json()["error"].startswith("mode: unknown mode 'poetry'")
+
+
+@pytest.mark.parametrize("body,status,message", [
+    (b"not a wav file at all, just some text to fill forty-four bytes", 400, "audio: not a WAV file"),
+    (b"RIFF\x00\x00\x00\x00WAVEjunkjunkjunkjunkjunkjunkjunkjunkjunk", 400, "audio: unreadable WAV"),
+    (None, 400, "audio: 0.05 s is too short"),
+    (b"x" * (8 * 1024 * 1024 + 1), 413, "body: 8388609 bytes is over the limit of 8388608"),
+])
+def test_listen_refuses_bad_audio_and_changes_nothing(app, body, status, message):
+    c = client(app)
+    c.post("/api/say", json={"text": "hello"})
+    robot = app.state.sessions[c.cookies[COOKIE]].robot
+    before = robot.body.snapshot()
+    body = wav16(np.zeros(800)) if body is None else body
+    r = c.post("/api/listen?mode=qa", content=body, headers={"content-type": "audio/wav"})
+    assert r.status_code == status and r.json()["error"].startswith(message), r.json()
+    assert len(robot.history) == 1 and robot.body.snapshot() == before
+
+
+def test_listen_answers_as_say_does_with_what_it_heard(app):
+    c = client(app)
+    r = c.post("/api/listen?mode=qa", content=spoken("play a happy tune"), headers={"content-type": "audio/wav"})
+    t = r.json()
+    assert r.status_code == 200 and t["heard"] == "play a happy tune" and t["category"] == "music" and t["mode"] == "qa"
+    assert t["audio"].endswith(".wav") and t["audio_seconds"] == pytest.approx(1.0, abs=0.01)
+    r = c.post("/api/listen", content=spoken("nice to meet you"), headers={"content-type": "audio/x-wav"})
+    assert r.json()["heard"] == "nice to meet you" and r.json()["mode"] == "chitchat" and r.json()["style"]
+    robot = app.state.sessions[c.cookies[COOKIE]].robot
+    assert [h.text for h in robot.history] == ["play a happy tune", "nice to meet you"] and robot.person_present
+    r = c.post("/api/listen", content=spoken(""), headers={"content-type": "audio/wav"})
+    assert r.status_code == 400 and r.json()["error"].startswith("audio: no words recognized in 1.0 s")
+
+
+@pytest.mark.skipif(shutil.which("espeak-ng") is None, reason="needs espeak-ng")
+def test_spoken_reply_wav_header_gives_its_duration(app):
+    c = client(app)
+    t = c.post("/api/say", json={"text": "hello", "mode": "chitchat"}).json()
+    wav = c.get(t["speech"]).content
+    with wave.open(io.BytesIO(wav)) as w:
+        n, rate, width = w.getnframes(), w.getframerate(), w.getsampwidth()
+    assert n * width == len(wav) - 44 and 0.3 < n / rate < 5.0
+    assert int.from_bytes(wav[4:8], "little") == len(wav) - 8
+
+
+def test_audio_store_is_bounded_and_says_when_a_sound_is_gone(models):
+    app = create_app(models=models, audio_bytes=100_000)
+    c = client(app)
+    urls = [c.post("/api/say", json={"text": "play a tune", "mode": "qa"}).json()["audio"] for _ in range(4)]
+    assert app.state.audio.bytes <= 100_000 or len(app.state.audio.items) == 1
+    assert c.get(urls[-1]).status_code == 200
+    r = c.get(urls[0])
+    assert r.status_code == 410 and r.json()["error"].endswith("is no longer kept; ask again")
+
+
+def test_the_robots_own_question_reaches_the_state_with_its_speech(models):
+    clock = Clock()
+    app = create_app(RobotConfig(tick_seconds=2.0), models=models, seed=0, clock=clock)
+    c = client(app)
+    s = c.get("/api/state").json()
+    assert s["asks"] == 0 and s["question"] is None and s["question_speech"] is None
+    assert c.post("/api/policy", json={"on": True}).status_code == 200
+    clock.t += 2.1
+    s = c.get("/api/state").json()
+    assert s["acted"] == ["asking_question"] and s["asks"] == 1 and s["question"]
+    if shutil.which("espeak-ng"):
+        assert s["question_speech"].endswith(".wav") and c.get(s["question_speech"]).content[:4] == b"RIFF"
+    again = c.get("/api/state").json()  # no step due: the same question, the same sound
+    assert again["asks"] == 1 and again["question_speech"] == s["question_speech"]
+    clock.t += 4.1
+    assert c.get("/api/state").json()["asks"] == 3
+
+
+def test_a_person_who_spoke_counts_as_present_for_the_policy(models):
+    clock = Clock()
+    app = create_app(RobotConfig(tick_seconds=1.0, steps_per_turn=0), models=models, seed=0, clock=clock)
+    c = client(app)
+    c.post("/api/policy", json={"on": True})
+    c.post("/api/say", json={"text": "hello"})
+    robot = app.state.sessions[c.cookies[COOKIE]].robot
+    for _ in range(40):  # the env alone would let the person leave (w.p. 0.06 a step)
+        clock.t += 1.0
+        c.get("/api/state")
+        assert robot.body.state.human[0]
+    clock.t += 120  # a minute after the last turn the env's own presence takes over again
+    c.get("/api/state")
+    assert not robot.person_present
 
 
 def test_serve_binds_to_loopback_by_default(monkeypatch):

@@ -2,8 +2,9 @@
 as the web page).
 
 Type a line to say it in the current mode; commands: ``/chat`` and ``/qa`` switch the mode (the touch-pad
-buttons), ``/policy on|off`` lets the policy act between turns, ``/state`` shows drives and mood, ``/look`` turns
-the camera elsewhere, ``/quit`` ends. ``--say TEXT`` (repeatable) answers those lines and exits.
+buttons), ``/listen FILE.wav`` says what the WAV file holds (speech to text, :mod:`irobotics.apps.stt`, as the
+page's microphone does), ``/policy on|off`` lets the policy act between turns, ``/state`` shows drives and mood,
+``/look`` turns the camera elsewhere, ``/quit`` ends. ``--say TEXT`` (repeatable) answers those lines and exits.
 """
 
 from __future__ import annotations
@@ -28,6 +29,23 @@ def _show(turn) -> str:
     return "\n".join(lines)
 
 
+def _listen(path: str, mode: str) -> str:
+    """The transcript of the WAV file at ``path``; a ``ConfigError`` naming the file or what is wrong with it."""
+    from irobotics.apps.stt import shared_transcriber
+
+    if not path:
+        raise ConfigError("/listen: name a WAV file, e.g. /listen question.wav")
+    try:
+        with open(path, "rb") as f:
+            data = f.read()
+    except OSError as exc:
+        raise ConfigError(f"/listen {path}: cannot read it ({exc.strerror})") from exc
+    text = shared_transcriber().transcribe(data, mode).text
+    if not text:
+        raise ConfigError(f"/listen {path}: no words recognized")
+    return text
+
+
 def main(argv: list[str] | None = None) -> None:
     ap = argparse.ArgumentParser(prog="python -m irobotics.apps.chat", description=__doc__.split("\n\n")[0])
     ap.add_argument("--mode", default="chitchat", choices=["chitchat", "qa"])
@@ -45,7 +63,7 @@ def main(argv: list[str] | None = None) -> None:
     mode = a.mode
     lines = a.say or None
     if lines is None:
-        print(f"Talking to the robot ({mode}). /chat, /qa, /policy on|off, /state, /look, /quit")
+        print(f"Talking to the robot ({mode}). /chat, /qa, /listen FILE.wav, /policy on|off, /state, /look, /quit")
     source = iter(lines) if lines is not None else iter(lambda: input("you: "), None)
     while True:
         try:
@@ -74,6 +92,9 @@ def main(argv: list[str] | None = None) -> None:
             print("(the robot looks elsewhere)")
             continue
         try:
+            if line.startswith("/listen"):
+                line = _listen(line[len("/listen"):].strip(), mode)
+                print(f"(heard: {line})")
             print(_show(robot.say(line, mode)))
         except ConfigError as exc:
             print(f"error: {exc}", file=sys.stderr)

@@ -217,7 +217,8 @@ class Robot:
         if clock is not None:
             self.context.now = clock
         self.question: str | None = None
-        self.asks = 0
+        self.asks = 0  # the robot's own questions so far
+        self.person_present = False  # set by the app while a person uses the pad: SHum is then observed, not simulated
         self.history: list[Turn] = []
         self.lock = threading.RLock()
 
@@ -232,15 +233,21 @@ class Robot:
         self.policy_on = bool(on)
 
     def act(self, n: int = 1) -> list[str]:
-        """Let the policy act ``n`` steps (nothing when the policy is off); the actions' names."""
+        """Let the policy act ``n`` steps (nothing when the policy is off); the actions' names. While
+        :attr:`person_present` is set, the person's presence (SHum) is what the robot observes at every step, in place
+        of the environment's simulated arrivals and departures."""
         out = []
         if not self.policy_on or self.models.policy is None:
             return out
         with self.lock:
             for _ in range(int(n)):
+                if self.person_present:
+                    self.body.state.human[:] = True
                 with self.models.lock:
                     a = int(self.models.policy.act(self.body.observation(self.policy_obs_dim)))
                 self.body.step(a)
+                if self.person_present:
+                    self.body.state.human[:] = True
                 out.append(ACTIONS[a])
                 if a == FINDING:
                     self.camera.look_elsewhere()
@@ -306,7 +313,8 @@ class Robot:
         """What the page shows besides the conversation: drives, mood, policy, scene and the robot's question."""
         with self.lock:
             return {**self.body.snapshot(), "policy_on": self.policy_on, "policy_available": self.models.policy is not None,
-                    "scene": self.camera.data_url(), "frame": self.camera.frame.index, "question": self.question}
+                    "scene": self.camera.data_url(), "frame": self.camera.frame.index, "question": self.question,
+                    "asks": self.asks}
 
 
 def robot_config(values: Mapping[str, Any] | None = None) -> RobotConfig:

@@ -1,26 +1,38 @@
-"""The robot's touch-pad web app (Wu et al. 2019, Section III-C: "a webpage is made for human to choose different kinds
-of chatting, and it is shown on the touch pad mounted on the robot"): a FastAPI application over
-:class:`irobotics.apps.robot.Robot`, one robot conversation per browser session.
+"""The robot's touch-pad web app (Wu et al. 2019, Section III-C and Fig. 2: "a webpage is made for human to choose
+different kinds of chatting, and it is shown on the touch pad mounted on the robot"; speech to text -> dialogue
+manager -> QA bot or chit-chat -> text to speech): a FastAPI application over :class:`irobotics.apps.robot.Robot`,
+one robot conversation per browser session.
 
-HTTP API (JSON; the page itself uses it):
+HTTP API (the page itself uses it):
 
 | route | does |
 |---|---|
 | ``GET /`` | the page (``static/index.html``; its CSS and JS under ``/static``, nothing from the network) |
-| ``GET /api/info`` | modes, QA functions and their providers, the chit-chat model, speech in and out |
-| ``GET /api/state`` | drives, mood, policy toggle, the camera frame (PNG data URL), the robot's question |
-| ``POST /api/say`` | ``{"text": str, "mode": "chitchat" or "qa"}`` -> the turn (:class:`~irobotics.apps.robot.Turn`): ``reply``, |
-| | ``mode``, ``style``, ``mood``, ``mood_value``, ``drives``, the QA fields, ``audio`` / ``speech`` URLs |
+| ``GET /api/info`` | modes, QA functions and their providers, the chit-chat model, speech in (``stt``) and out (``tts``) |
+| ``GET /api/state`` | drives, mood, policy toggle, the camera frame (PNG data URL), the robot's own question (``question``, |
+| | ``asks``: how many it has asked, ``question_speech``: its spoken WAV) |
+| ``POST /api/say`` | ``application/json`` ``{"text": str, "mode": "chitchat" or "qa"}`` -> the turn |
+| | (:class:`~irobotics.apps.robot.Turn`): ``reply``, ``mode``, ``style``, ``mood``, ``drives``, the QA fields, ``audio`` / ``speech`` URLs |
+| ``POST /api/listen?mode=qa`` | ``audio/wav`` body (a WAV file of what the person said) -> speech to text, then the turn of |
+| | ``/api/say`` with ``heard`` (the transcript) and ``stt_seconds`` |
 | ``POST /api/policy`` | ``{"on": bool}``: the published DDQN acts between turns, or the robot keeps still |
 | ``POST /api/scene`` | the robot looks elsewhere (a new camera frame) |
-| ``GET /api/audio/{id}.wav`` | a tune or the spoken reply (eSpeak NG, synthesized on first request) |
+| ``GET /api/audio/{id}.wav`` | a tune or a spoken reply (eSpeak NG, synthesized on first request) |
 
-Sessions: a random ``irobotics_session`` cookie (HttpOnly, SameSite=Strict), or an ``X-Session-Id`` header for
-API clients; at most ``max_sessions`` are kept (the least recently used is dropped). Bad input gets HTTP 400 /
-413 / 415 with ``{"error": "<field>: <what is wrong>"}`` and never touches the session: a body that is not UTF-8
-JSON, a missing or empty ``text``, more than :data:`~irobotics.apps.robot.MAX_TEXT_CHARS` characters, an unknown
-``mode``. The page shows every text with ``textContent`` (never as HTML) under a Content-Security-Policy of
-``default-src 'self'``, so HTML or script in what a person types is shown as typed.
+Sessions: a random ``irobotics_session`` cookie (HttpOnly, SameSite=Strict), or an ``X-Session-Id`` header for API
+clients. A session lives until ``session_ttl`` seconds pass without a request from it; then, and for an id the server
+does not hold (it restarted), a request gets **410** ``{"error": "session: your session expired ...", "expired":
+true}``, its cookie is cleared and the next request starts a new session. At most ``max_sessions`` live at once: a new
+person beyond that gets **503** (``Retry-After``), no live session is ever dropped for a newcomer. Sounds are kept in
+one store of ``audio_bytes`` for all sessions (the oldest dropped first: a spoken reply is synthesized again, a tune
+dropped answers 410).
+
+Errors are ``{"error": "<field>: <what is wrong>"}`` and never touch the session: 400 (bad JSON, missing or empty
+``text``, an unknown ``mode``, a WAV without speech), 404 / 405 (no such route or method), 410 (expired session or
+sound), 413 (more than :data:`~irobotics.apps.robot.MAX_TEXT_CHARS` characters, a body over its limit), 415 (a body
+that is not ``application/json`` on the JSON routes or not ``audio/wav`` on ``/api/listen``), 503 (too many sessions;
+speech to text not installed). The page shows every text with ``textContent`` (never as HTML) under a
+Content-Security-Policy of ``default-src 'self'``, so HTML or script in what a person types is shown as typed.
 """
 
 from __future__ import annotations
@@ -32,21 +44,29 @@ import threading
 import time
 from collections import OrderedDict
 from pathlib import Path
-from typing import Any
+from typing import Any, Callable
 
 from fastapi import FastAPI, Request
+from fastapi.exceptions import RequestValidationError
 from fastapi.responses import FileResponse, JSONResponse, Response
 from fastapi.staticfiles import StaticFiles
+from starlette.exceptions import HTTPException as StarletteHTTPException
 
 from irobotics.apps.qa import FUNCTIONS, LABELS, QABot
-from irobotics.apps.robot import MAX_TEXT_CHARS, MODES, Models, Robot, RobotConfig
-from irobotics.apps.speech import STT_REASON, synthesize, tts_available
+from irobotics.apps.robot import MAX_TEXT_CHARS, MODES, Models, Robot, RobotConfig, check_mode, check_text
+from irobotics.apps.speech import synthesize, tts_available
 from irobotics.errors import ConfigError
 
 log = logging.getLogger(__name__)
 STATIC = Path(__file__).parent / "static"
 COOKIE = "irobotics_session"
 MAX_BODY_BYTES = 64 * 1024
+MAX_AUDIO_BODY_BYTES = 8 * 1024 * 1024  # 30 s of 48 kHz stereo 16-bit PCM fits
+SESSION_TTL = 30 * 60.0
+MAX_SESSIONS = 5000
+AUDIO_STORE_BYTES = 64 * 1024 * 1024
+PRESENCE_SECONDS = 60.0  # a person who spoke to the robot this recently counts as present (SHum)
+WAV_TYPES = ("audio/wav", "audio/x-wav", "audio/wave", "audio/vnd.wave")
 SECURITY_HEADERS = {
     "Content-Security-Policy": "default-src 'self'; img-src 'self' data:; media-src 'self' data: blob:; "
                                "object-src 'none'; base-uri 'none'; frame-ancestors 'none'",
@@ -56,83 +76,288 @@ SECURITY_HEADERS = {
 }
 
 
-class Session:
-    def __init__(self, robot: Robot):
-        self.robot = robot
-        self.last_tick = time.monotonic()
-        self.audio: OrderedDict[str, tuple[bytes | None, str | None]] = OrderedDict()  # id -> (wav, or text to speak)
+class HTTPError(Exception):
+    """A one-line error for the client: ``status`` and ``{"error": message}``."""
 
-    def add_audio(self, wav: bytes | None = None, text: str | None = None) -> str:
+    def __init__(self, status: int, message: str, **extra):
+        super().__init__(message)
+        self.status, self.message, self.extra = status, message, extra
+
+
+class AudioStore:
+    """The sounds of every session in one byte budget (least recently used dropped first)."""
+
+    def __init__(self, max_bytes: int = AUDIO_STORE_BYTES):
+        self.max_bytes = int(max_bytes)
+        self.items: OrderedDict[str, bytes] = OrderedDict()
+        self.bytes = 0
+        self.lock = threading.Lock()
+
+    def put(self, key: str, wav: bytes) -> None:
+        with self.lock:
+            if key in self.items:
+                self.bytes -= len(self.items.pop(key))
+            self.items[key] = wav
+            self.bytes += len(wav)
+            while self.bytes > self.max_bytes and len(self.items) > 1:
+                _, old = self.items.popitem(last=False)
+                self.bytes -= len(old)
+
+    def get(self, key: str) -> bytes | None:
+        with self.lock:
+            wav = self.items.get(key)
+            if wav is not None:
+                self.items.move_to_end(key)
+            return wav
+
+    def drop(self, keys) -> None:
+        with self.lock:
+            for k in keys:
+                if k in self.items:
+                    self.bytes -= len(self.items.pop(k))
+
+
+class Session:
+    """One person's robot, the sounds it made (ids; the bytes live in the :class:`AudioStore`) and its clock."""
+
+    MAX_SOUNDS = 16
+
+    def __init__(self, robot: Robot, sid: str, store: AudioStore, now: float):
+        self.robot, self.sid, self.store = robot, sid, store
+        self.last_tick = now
+        self.last_seen = now
+        self.last_turn: float | None = None
+        self.sounds: OrderedDict[str, str | None] = OrderedDict()  # id -> the text to speak (None: a stored tune)
+        self.asks_spoken = 0
+        self.question_speech: str | None = None
+        self.lock = threading.Lock()
+
+    def add_sound(self, wav: bytes | None = None, text: str | None = None) -> str:
         key = secrets.token_urlsafe(9)
-        self.audio[key] = (wav, text)
-        while len(self.audio) > 8:
-            self.audio.popitem(last=False)
+        self.sounds[key] = text
+        if wav is not None:
+            self.store.put(f"{self.sid}/{key}", wav)
+        while len(self.sounds) > self.MAX_SOUNDS:
+            old, _ = self.sounds.popitem(last=False)
+            self.store.drop([f"{self.sid}/{old}"])
         return key
 
-    def tick(self, seconds: float) -> list[str]:
-        """Let the policy act once per ``seconds`` of wall time since the last request (at most 30 steps)."""
-        now = time.monotonic()
+    def sound(self, key: str) -> bytes | None:
+        """The WAV of one of this session's sounds; a spoken one is synthesized (again) when not stored."""
+        if key not in self.sounds:
+            raise HTTPError(404, f"audio: no sound {key!r} in this session")
+        wav = self.store.get(f"{self.sid}/{key}")
+        text = self.sounds[key]
+        if wav is None and text is not None:
+            wav = synthesize(text)
+            if wav is None:
+                raise HTTPError(503, "audio: text to speech is not available (install espeak-ng)")
+            self.store.put(f"{self.sid}/{key}", wav)
+        if wav is None:
+            raise HTTPError(410, f"audio: sound {key!r} is no longer kept; ask again")
+        return wav
+
+    def close(self) -> None:
+        self.store.drop([f"{self.sid}/{k}" for k in self.sounds])
+        self.sounds.clear()
+
+    def present(self, now: float) -> bool:
+        return self.last_turn is not None and now - self.last_turn <= PRESENCE_SECONDS
+
+    def tick(self, seconds: float, now: float) -> list[str]:
+        """Let the policy act once per ``seconds`` of wall time since the last step (at most 30 steps at once)."""
         n = int((now - self.last_tick) / seconds)
         if n <= 0:
             return []
         self.last_tick += n * seconds
-        return self.robot.act(min(n, 30)) if self.robot.policy_on else []
+        if not self.robot.policy_on:
+            return []
+        self.robot.person_present = self.present(now)
+        return self.robot.act(min(n, 30))
+
+    def own_question(self) -> dict:
+        """The robot's latest own question, its count and (once per new question) its spoken WAV's URL."""
+        r = self.robot
+        if r.asks != self.asks_spoken and r.question:
+            self.asks_spoken = r.asks
+            self.question_speech = f"/api/audio/{self.add_sound(text=r.question)}.wav" if tts_available() else None
+        return {"asks": r.asks, "question_speech": self.question_speech if r.question else None}
 
 
-def _error(status: int, message: str) -> JSONResponse:
-    return JSONResponse({"error": message}, status_code=status)
+class Sessions:
+    """Live sessions by id (least recently seen first), expired by inactivity, bounded in number."""
+
+    def __init__(self, make_robot: Callable[[], Robot], store: AudioStore, ttl: float = SESSION_TTL,
+                 max_sessions: int = MAX_SESSIONS, clock: Callable[[], float] = time.monotonic, remember: int = 50_000):
+        self.make_robot, self.store, self.ttl, self.max_sessions, self.clock = make_robot, store, float(ttl), int(max_sessions), clock
+        self.live: OrderedDict[str, Session] = OrderedDict()
+        self.expired: OrderedDict[str, float] = OrderedDict()  # ids that expired (bounded), to say so
+        self.remember = remember
+        self.lock = threading.Lock()
+
+    def __len__(self) -> int:
+        return len(self.live)
+
+    def __getitem__(self, sid: str) -> Session:
+        return self.live[sid]
+
+    def __contains__(self, sid: str) -> bool:
+        return sid in self.live
+
+    def _expire(self, now: float) -> None:
+        while self.live:
+            sid, s = next(iter(self.live.items()))
+            if now - s.last_seen <= self.ttl:
+                break
+            self.live.popitem(last=False)
+            s.close()
+            self.expired[sid] = s.last_seen
+            while len(self.expired) > self.remember:
+                self.expired.popitem(last=False)
+
+    def get(self, sid: str | None) -> tuple[Session, bool]:
+        """The session of ``sid`` (refreshed) or, without an id, a new one; ``HTTPError`` 410 for an expired or
+        unknown id, 503 when ``max_sessions`` are live."""
+        now = self.clock()
+        with self.lock:
+            self._expire(now)
+            if sid:
+                s = self.live.get(sid)
+                if s is not None:
+                    s.last_seen = now
+                    self.live.move_to_end(sid)
+                    return s, False
+                minutes = f"{self.ttl / 60:g} minute{'s' if self.ttl != 60 else ''}"
+                if sid in self.expired:
+                    raise HTTPError(410, f"session: your session expired after {minutes} without a request; "
+                                         "a new one starts with your next request", expired=True)
+                raise HTTPError(410, "session: this server does not know your session (it restarted, or the session "
+                                     f"expired after {minutes} without a request); a new one starts with your next request",
+                                expired=True)
+            if len(self.live) >= self.max_sessions:
+                raise HTTPError(503, f"session: {self.max_sessions} people are talking to the robot; try again in a minute",
+                                retry_after=60)
+            new = secrets.token_urlsafe(18)
+            s = Session(self.make_robot(), new, self.store, now)
+            self.live[new] = s
+            return s, True
+
+
+def _content_type(request: Request) -> str:
+    return request.headers.get("content-type", "").split(";")[0].strip().lower()
+
+
+async def _read_body(request: Request, limit: int) -> bytes:
+    declared = request.headers.get("content-length")
+    if declared and declared.isdigit() and int(declared) > limit:
+        raise HTTPError(413, f"body: {int(declared)} bytes is over the limit of {limit}")
+    chunks, size = [], 0
+    async for chunk in request.stream():
+        size += len(chunk)
+        if size > limit:
+            raise HTTPError(413, f"body: {size} bytes is over the limit of {limit}" if declared is None else
+                            f"body: over the limit of {limit} bytes")
+        chunks.append(chunk)
+    return b"".join(chunks)
 
 
 async def _json_body(request: Request) -> dict:
-    """The request's JSON object; a ``ConfigError`` naming the body's problem."""
-    raw = await request.body()
-    if len(raw) > MAX_BODY_BYTES:
-        raise ConfigError(f"body: {len(raw)} bytes is over the limit of {MAX_BODY_BYTES}")
+    """The request's JSON object; an ``HTTPError`` naming the body's problem."""
+    ctype = _content_type(request)
+    if ctype != "application/json":
+        raise HTTPError(415, f"content-type: expected application/json, got {ctype or 'none'!r}")
+    raw = await _read_body(request, MAX_BODY_BYTES)
     try:
         text = raw.decode("utf-8")
     except UnicodeDecodeError as exc:
-        raise ConfigError(f"body: not UTF-8 (byte {exc.start}); send UTF-8 JSON") from exc
+        raise HTTPError(400, f"body: not UTF-8 (byte {exc.start}); send UTF-8 JSON") from exc
     try:
         data = json.loads(text) if text.strip() else {}
     except json.JSONDecodeError as exc:
-        raise ConfigError(f"body: not valid JSON ({exc.msg} at character {exc.pos})") from exc
+        raise HTTPError(400, f"body: not valid JSON ({exc.msg} at character {exc.pos})") from exc
     if not isinstance(data, dict):
-        raise ConfigError(f"body: expected a JSON object, got {type(data).__name__}")
+        raise HTTPError(400, f"body: expected a JSON object, got {type(data).__name__}")
     return data
 
 
-def create_app(config: RobotConfig | None = None, models: Models | None = None, max_sessions: int = 100,
-               seed: int | None = None) -> FastAPI:
-    """The web app; ``models`` (else loaded from ``config``) are shared by every session. ``seed`` fixes the
-    robots' seeds (session k gets ``seed + k``); by default each session draws its own."""
+def _status_of(exc: ConfigError) -> int:
+    return 413 if "over the limit" in str(exc) else 400
+
+
+def create_app(config: RobotConfig | None = None, models: Models | None = None, max_sessions: int = MAX_SESSIONS,
+               seed: int | None = None, session_ttl: float = SESSION_TTL, audio_bytes: int = AUDIO_STORE_BYTES,
+               transcriber: Any = None, stt: bool = True, clock: Callable[[], float] = time.monotonic) -> FastAPI:
+    """The web app; ``models`` (else loaded from ``config``) are shared by every session. ``seed`` fixes the robots'
+    seeds (session k gets ``seed + k``); by default each session draws its own. ``transcriber`` (an object with
+    ``transcribe(wav_bytes, mode)``; by default :func:`irobotics.apps.stt.shared_transcriber`, built on first use)
+    serves ``/api/listen``; ``stt=False`` turns speech in off. ``clock`` (seconds) is for tests."""
     config = config or RobotConfig()
     models = models or Models.load(config)
     app = FastAPI(title="irobotics: talk to the robot", docs_url=None, redoc_url=None, openapi_url=None)
-    sessions: OrderedDict[str, Session] = OrderedDict()
-    lock = threading.Lock()
     counter = [0]
-    providers = {f: type(p).__name__ for f, p in QABot(models.kb, models.classifier, config.providers).providers.items()}
+    counter_lock = threading.Lock()
 
-    def session_of(request: Request) -> tuple[str, Session, bool]:
-        sid = request.headers.get("x-session-id") or request.cookies.get(COOKIE)
-        with lock:
-            if sid and sid in sessions:
-                sessions.move_to_end(sid)
-                return sid, sessions[sid], False
-            sid = secrets.token_urlsafe(18)
+    def make_robot() -> Robot:
+        with counter_lock:
             s = seed + counter[0] if seed is not None else secrets.randbelow(2**31)
             counter[0] += 1
-            sessions[sid] = Session(Robot(models, config, seed=s))
-            while len(sessions) > max_sessions:
-                sessions.popitem(last=False)
-            return sid, sessions[sid], True
+        return Robot(models, config, seed=s)
 
-    def respond(payload: Any, sid: str, new: bool, status: int = 200) -> JSONResponse:
+    store = AudioStore(audio_bytes)
+    sessions = Sessions(make_robot, store, session_ttl, max_sessions, clock)
+    providers = {f: type(p).__name__ for f, p in QABot(models.kb, models.classifier, config.providers).providers.items()}
+    if stt and transcriber is None:
+        from irobotics.apps.stt import stt_available
+
+        stt_ok, stt_reason = stt_available()
+    else:
+        stt_ok, stt_reason = (True, None) if stt else (False, "speech to text is turned off on this server")
+    stt_box: dict[str, Any] = {"t": transcriber}
+    stt_lock = threading.Lock()
+
+    def get_transcriber():
+        with stt_lock:
+            if stt_box["t"] is None:
+                from irobotics.apps.stt import shared_transcriber
+
+                stt_box["t"] = shared_transcriber()
+            return stt_box["t"]
+
+    def session_of(request: Request) -> tuple[Session, bool]:
+        return sessions.get(request.headers.get("x-session-id") or request.cookies.get(COOKIE))
+
+    def respond(payload: Any, sess: Session, new: bool, status: int = 200) -> JSONResponse:
         resp = JSONResponse(payload, status_code=status)
         if new:
-            resp.set_cookie(COOKIE, sid, httponly=True, samesite="strict", max_age=12 * 3600)
-        resp.headers["X-Session-Id"] = sid
+            resp.set_cookie(COOKIE, sess.sid, httponly=True, samesite="strict", max_age=12 * 3600)
+        resp.headers["X-Session-Id"] = sess.sid
         return resp
+
+    @app.exception_handler(HTTPError)
+    async def http_error(request: Request, exc: HTTPError) -> JSONResponse:
+        resp = JSONResponse({"error": exc.message, **{k: v for k, v in exc.extra.items() if k != "retry_after"}},
+                            status_code=exc.status)
+        if exc.extra.get("expired"):
+            resp.delete_cookie(COOKIE, httponly=True, samesite="strict")
+        if "retry_after" in exc.extra:
+            resp.headers["Retry-After"] = str(exc.extra["retry_after"])
+        return resp
+
+    @app.exception_handler(StarletteHTTPException)
+    async def starlette_error(request: Request, exc: StarletteHTTPException) -> JSONResponse:
+        if exc.status_code == 404:
+            msg = f"path: no such page or route {request.url.path!r}"
+        elif exc.status_code == 405:
+            msg = f"method: {request.method} is not allowed on {request.url.path}"
+        else:
+            msg = f"request: {exc.detail}"
+        return JSONResponse({"error": msg}, status_code=exc.status_code, headers=getattr(exc, "headers", None))
+
+    @app.exception_handler(RequestValidationError)
+    async def validation_error(request: Request, exc: RequestValidationError) -> JSONResponse:
+        e = (exc.errors() or [{}])[0]
+        where = ".".join(str(x) for x in e.get("loc", ())[1:]) or "request"
+        return JSONResponse({"error": f"{where}: {e.get('msg', 'invalid')}"}, status_code=400)
 
     @app.middleware("http")
     async def headers(request: Request, call_next):
@@ -152,77 +377,116 @@ def create_app(config: RobotConfig | None = None, models: Models | None = None, 
         return {"modes": list(MODES), "functions": {f: LABELS[f] for f in FUNCTIONS},
                 "providers": providers,
                 "chitchat_model": models.chitchat_name, "style_transfer": models.styler is not None,
-                "policy_available": models.policy is not None, "tts": tts_available(), "stt": False,
-                "stt_reason": STT_REASON, "max_text_chars": MAX_TEXT_CHARS}
+                "policy_available": models.policy is not None, "tts": tts_available(), "stt": stt_ok,
+                "stt_reason": stt_reason, "max_text_chars": MAX_TEXT_CHARS, "session_minutes": session_ttl / 60,
+                "tick_seconds": config.tick_seconds}
 
     @app.get("/api/state")
     def state(request: Request) -> JSONResponse:
-        sid, sess, new = session_of(request)
-        acted = sess.tick(config.tick_seconds)
-        return respond({**sess.robot.state(), "acted": acted}, sid, new)
+        sess, new = session_of(request)
+        with sess.lock:
+            acted = sess.tick(config.tick_seconds, clock())
+            return respond({**sess.robot.state(), "acted": acted, **sess.own_question()}, sess, new)
+
+    def turn_reply(sess: Session, text: str, mode: str, extra: dict | None = None) -> dict:
+        """Run the turn (``Robot.say``) and its JSON; a ``ConfigError`` for bad input, ``HTTPError`` 500 on a failure."""
+        text, mode = check_text(text), check_mode(mode)
+        now = clock()
+        with sess.lock:
+            sess.last_turn = now
+            sess.robot.person_present = True
+            try:
+                turn = sess.robot.say(text, mode)
+            except ConfigError:
+                raise
+            except Exception as exc:  # noqa: BLE001 - a model failing must not take the page down
+                log.exception("turn failed: %r (%s)", text[:80] if isinstance(text, str) else text, mode)
+                raise HTTPError(500, f"internal: the robot could not answer ({type(exc).__name__}); see the server log") from exc
+            sess.last_tick = clock()
+            out = turn.to_dict()
+            if turn.wav is not None:
+                out["audio"] = f"/api/audio/{sess.add_sound(wav=turn.wav)}.wav"
+            out["speech"] = f"/api/audio/{sess.add_sound(text=turn.reply)}.wav" if tts_available() else None
+            if turn.question:  # asked by the policy's steps before this turn
+                sess.asks_spoken = sess.robot.asks
+                out["question_speech"] = f"/api/audio/{sess.add_sound(text=turn.question)}.wav" if tts_available() else None
+            # the history keeps the words, not the media (a photo's PNG, a tune's WAV): sessions stay small
+            turn.image, turn.wav = None, None
+            out["asks"] = sess.robot.asks
+            return {**out, **(extra or {})}
 
     @app.post("/api/say")
     async def say(request: Request) -> JSONResponse:
+        data = await _json_body(request)
+        if "text" not in data:
+            raise HTTPError(400, "text: missing; send {\"text\": ..., \"mode\": \"chitchat\" | \"qa\"}")
+        text, mode = data["text"], data.get("mode", "chitchat")
+        sess, new = session_of(request)
         try:
-            data = await _json_body(request)
-            if "text" not in data:
-                raise ConfigError("text: missing; send {\"text\": ..., \"mode\": \"chitchat\" | \"qa\"}")
-            text, mode = data["text"], data.get("mode", "chitchat")
+            out = await _run(turn_reply, sess, text, mode)
         except ConfigError as exc:
-            return _error(413 if "over the limit" in str(exc) else 400, str(exc))
-        sid, sess, new = session_of(request)
+            return respond({"error": str(exc)}, sess, new, _status_of(exc))
+        return respond(out, sess, new)
+
+    @app.post("/api/listen")
+    async def listen(request: Request, mode: str = "chitchat") -> JSONResponse:
+        ctype = _content_type(request)
+        if ctype not in WAV_TYPES:
+            raise HTTPError(415, f"content-type: expected audio/wav (a WAV file), got {ctype or 'none'!r}")
         try:
-            turn = await _run(sess.robot.say, text, mode)
+            mode = check_mode(mode)
         except ConfigError as exc:
-            return respond({"error": str(exc)}, sid, new, 413 if "over the limit" in str(exc) else 400)
-        except Exception as exc:  # noqa: BLE001 - a model failing must not take the page down
-            log.exception("turn failed: %r (%s)", text[:80] if isinstance(text, str) else text, mode)
-            return respond({"error": f"internal: the robot could not answer ({type(exc).__name__}); see the server log"},
-                           sid, new, 500)
-        sess.last_tick = time.monotonic()
-        out = turn.to_dict()
-        if turn.wav is not None:
-            out["audio"] = f"/api/audio/{sess.add_audio(wav=turn.wav)}.wav"
-        out["speech"] = f"/api/audio/{sess.add_audio(text=turn.reply)}.wav" if tts_available() else None
-        return respond(out, sid, new)
+            raise HTTPError(400, str(exc)) from exc
+        if not stt_ok:
+            raise HTTPError(503, f"stt: {stt_reason}")
+        wav = await _read_body(request, MAX_AUDIO_BODY_BYTES)
+        sess, new = session_of(request)
+        try:
+            heard = await _run(lambda: get_transcriber().transcribe(wav, mode))
+        except ConfigError as exc:
+            return respond({"error": str(exc)}, sess, new, _status_of(exc))
+        if not heard.text.strip():
+            return respond({"error": f"audio: no words recognized in {heard.seconds:.1f} s of sound; speak closer to the "
+                                     "microphone or type", "heard": ""}, sess, new, 400)
+        try:
+            out = await _run(turn_reply, sess, heard.text, mode,
+                             {"heard": heard.text, "audio_seconds": round(heard.seconds, 3),
+                              "stt_seconds": round(heard.decode_seconds, 3)})
+        except ConfigError as exc:
+            return respond({"error": str(exc), "heard": heard.text}, sess, new, _status_of(exc))
+        return respond(out, sess, new)
 
     @app.post("/api/policy")
     async def policy(request: Request) -> JSONResponse:
-        try:
-            data = await _json_body(request)
-            on = data.get("on")
-            if not isinstance(on, bool):
-                raise ConfigError(f"on: expected true or false, got {on!r}")
-        except ConfigError as exc:
-            return _error(400, str(exc))
-        sid, sess, new = session_of(request)
-        try:
-            sess.robot.set_policy(on)
-        except ConfigError as exc:
-            return respond({"error": str(exc)}, sid, new, 400)
-        sess.last_tick = time.monotonic()
-        return respond({"policy_on": sess.robot.policy_on}, sid, new)
+        data = await _json_body(request)
+        on = data.get("on")
+        if not isinstance(on, bool):
+            raise HTTPError(400, f"on: expected true or false, got {on!r}")
+        sess, new = session_of(request)
+        with sess.lock:
+            try:
+                sess.robot.set_policy(on)
+            except ConfigError as exc:
+                return respond({"error": str(exc)}, sess, new, 400)
+            sess.last_tick = clock()
+            return respond({"policy_on": sess.robot.policy_on}, sess, new)
 
     @app.post("/api/scene")
     def scene(request: Request) -> JSONResponse:
-        sid, sess, new = session_of(request)
-        sess.robot.look_elsewhere()
-        return respond(sess.robot.state(), sid, new)
+        sess, new = session_of(request)
+        with sess.lock:
+            sess.robot.look_elsewhere()
+            return respond({**sess.robot.state(), **sess.own_question()}, sess, new)
 
     @app.get("/api/audio/{key}.wav")
     def audio(key: str, request: Request) -> Response:
-        sid, sess, new = session_of(request)
-        if key not in sess.audio:
-            return _error(404, f"audio: no sound {key!r} in this session")
-        wav, text = sess.audio[key]
-        if wav is None and text is not None:
-            wav = synthesize(text)
-            if wav is None:
-                return _error(503, "audio: text to speech is not available (install espeak-ng)")
-            sess.audio[key] = (wav, None)
+        sess, new = session_of(request)
+        with sess.lock:
+            wav = sess.sound(key)
         return Response(wav, media_type="audio/wav")
 
     app.state.sessions = sessions
+    app.state.audio = store
     app.state.models = models
     return app
 

@@ -3,9 +3,9 @@ QA bot's "playing music" function.
 
 * :func:`tts_available` / :func:`synthesize`: ``espeak-ng --stdout`` (a Debian package; the text goes through
   stdin, never the command line) gives a WAV; without the program ``synthesize`` returns None and the robot
-  runs silent.
-* Speech to text needs an offline engine; none is installed with the project (:data:`STT_REASON`), so the
-  page says so and uses its text box.
+  runs silent. eSpeak NG streams its WAV and writes placeholder sizes into the header (0x7FFFF000 data bytes);
+  :func:`fix_wav_header` writes the true sizes, so a player reads the right duration.
+* Speech to text (the other direction) is :mod:`irobotics.apps.stt`.
 * :func:`tune`: an 8-note melody (16-bit mono WAV, 22.05 kHz) drawn from a seed on a major scale for a
   happy tune and a natural minor scale for a sad one, each note a sine with its octave and a decaying envelope.
 """
@@ -20,8 +20,6 @@ import wave
 import numpy as np
 
 MAX_SPEECH_CHARS = 600
-STT_REASON = ("no offline speech-to-text engine is installed (the browser's own recognizer sends the voice to an "
-              "online service); please use the text box")
 RATE = 22050
 
 
@@ -40,7 +38,28 @@ def synthesize(text: str, voice: str = "en-us", speed: int = 160, timeout: float
                              capture_output=True, timeout=timeout, check=False)
     except (OSError, subprocess.SubprocessError):
         return None
-    return out.stdout if out.returncode == 0 and out.stdout[:4] == b"RIFF" else None
+    return fix_wav_header(out.stdout) if out.returncode == 0 and out.stdout[:4] == b"RIFF" else None
+
+
+def fix_wav_header(data: bytes) -> bytes:
+    """``data`` with the RIFF size and the data chunk's size set to what the bytes hold (a streamed WAV, as eSpeak NG
+    writes to stdout, carries placeholders there); unchanged when it is not a RIFF/WAVE file."""
+    if len(data) < 12 or data[:4] != b"RIFF" or data[8:12] != b"WAVE":
+        return data
+    buf = bytearray(data)
+    pos = 12
+    while pos + 8 <= len(buf):
+        cid, size = bytes(buf[pos:pos + 4]), int.from_bytes(buf[pos + 4:pos + 8], "little")
+        if cid == b"data":
+            size = len(buf) - pos - 8
+            if size % 2 and len(buf) > pos + 8:  # whole 16-bit frames only
+                size -= 1
+                del buf[pos + 8 + size:]
+            buf[pos + 4:pos + 8] = size.to_bytes(4, "little")
+            break
+        pos += 8 + size + (size & 1)
+    buf[4:8] = (len(buf) - 8).to_bytes(4, "little")
+    return bytes(buf)
 
 
 def wav_bytes(samples: np.ndarray, rate: int = RATE) -> bytes:

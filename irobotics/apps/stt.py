@@ -1,0 +1,361 @@
+"""Speech to text of the robot (Wu et al. 2019, Section III-C, Fig. 2: "what the human says will be transferred into
+text by speech-to-text module"), offline: CMU PocketSphinx (the ``pocketsphinx`` wheel, which ships its US-English
+acoustic model and the CMU pronouncing dictionary) with the robot's own language model.
+
+* :func:`read_wav`: a WAV file (PCM 8/16/24/32-bit or 32-bit float, any rate, mono or more channels) as 16 kHz mono
+  int16; a :class:`~irobotics.errors.ConfigError` naming ``audio`` otherwise.
+* The language model is a Witten-Bell trigram (:mod:`irobotics.apps.ngram`) of the dialogue domain's sentences
+  (:mod:`irobotics.apps.stt_corpus`: the QA requests of the 8 functions and chit-chat); the wheel's generic model
+  transcribes short requests poorly ("what time is it" spoken by eSpeak NG came out as "well i").
+* Its vocabulary is what it can pronounce: the dictionary's pronunciations, and for a word the dictionary lacks
+  (city names such as "Hsinchu") the phonemes eSpeak NG gives it (``espeak-ng -x``), mapped to the acoustic model's
+  ARPAbet phones by :func:`espeak_to_arpabet`; a word neither knows is left out of the model.
+* :class:`Transcriber` builds the model once per process (about a second), writes it with the reduced dictionary
+  into a temporary folder and decodes with a small pool of decoders (one per core by default), so concurrent
+  requests do not wait on one another beyond the cores.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import io
+import logging
+import os
+import queue
+import re
+import shutil
+import subprocess
+import tempfile
+import threading
+import time
+import wave
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from irobotics.errors import ConfigError
+
+log = logging.getLogger(__name__)
+
+RATE = 16000
+MAX_AUDIO_SECONDS = 30.0
+
+# eSpeak NG's English phoneme mnemonics (``espeak-ng -x``) -> the acoustic model's ARPAbet phones
+ESPEAK_PHONES: dict[str, tuple[str, ...]] = {
+    "aI@": ("AY", "ER"), "aI3": ("AY", "ER"), "aU@": ("AW", "ER"), "i@3": ("IY", "R"), "eI@": ("EY", "ER"),
+    "A@": ("AA", "R"), "A:": ("AA",), "O@": ("AO", "R"), "o@": ("AO", "R"), "O:": ("AO",), "e@": ("EH", "R"),
+    "i@": ("IY", "R"), "U@": ("UH", "R"), "3:": ("ER",), "@L": ("AH", "L"), "@2": ("AH",), "@5": ("AH",), "a#": ("AH",),
+    "aI": ("AY",), "aU": ("AW",), "eI": ("EY",), "oU": ("OW",), "OI": ("OY",), "i:": ("IY",), "u:": ("UW",),
+    "I#": ("IH",), "I2": ("IH",), "tS": ("CH",), "dZ": ("JH",), "t#": ("T",), "d#": ("D",), "n-": ("N",),
+    "l-": ("L",), "r-": ("R",), "aa": ("AE",), "0": ("AA",), "3": ("ER",), "@": ("AH",), "a": ("AE",), "A": ("AA",),
+    "e": ("EH",), "E": ("EH",), "i": ("IY",), "I": ("IH",), "O": ("AO",), "o": ("OW",), "u": ("UW",), "U": ("UH",),
+    "V": ("AH",), "p": ("P",), "b": ("B",), "t": ("T",), "d": ("D",), "k": ("K",), "g": ("G",), "f": ("F",),
+    "v": ("V",), "T": ("TH",), "D": ("DH",), "s": ("S",), "z": ("Z",), "S": ("SH",), "Z": ("ZH",), "h": ("HH",),
+    "m": ("M",), "n": ("N",), "N": ("NG",), "l": ("L",), "r": ("R",), "j": ("Y",), "w": ("W",), "x": ("K",),
+    "L": ("AH", "L"), "C": ("HH",), "Q": ("AA",), "y": ("Y", "UW"), "W": ("W",),
+}
+_ESPEAK_KEYS = sorted(ESPEAK_PHONES, key=len, reverse=True)
+_IGNORED = set("',;%=_:!#?-|^") | {" "}
+
+
+def espeak_to_arpabet(phonemes: str) -> list[str]:
+    """ARPAbet phones of an ``espeak-ng -x`` transcription (stress, length and syllable marks dropped; longest
+    mnemonic first: ``"h'oUmi:;@st'A:siz"`` -> HH OW M IY AH S T AA S IY Z)."""
+    out: list[str] = []
+    i = 0
+    while i < len(phonemes):
+        for k in _ESPEAK_KEYS:
+            if phonemes.startswith(k, i):
+                out.extend(ESPEAK_PHONES[k])
+                i += len(k)
+                break
+        else:
+            if phonemes[i] not in _IGNORED:
+                log.debug("espeak phoneme %r not mapped", phonemes[i])
+            i += 1
+    return out
+
+
+def espeak_pronunciations(words: list[str], timeout: float = 60.0) -> dict[str, list[str]]:
+    """ARPAbet pronunciations of ``words`` from eSpeak NG (one process, a word per line); {} without it."""
+    exe = shutil.which("espeak-ng")
+    if exe is None or not words:
+        return {}
+    try:
+        res = subprocess.run([exe, "-q", "-v", "en-us", "-x"], input="\n".join(words).encode(), capture_output=True,
+                             timeout=timeout, check=False)
+    except (OSError, subprocess.SubprocessError):
+        return {}
+    lines = [ln.strip() for ln in res.stdout.decode(errors="replace").splitlines() if ln.strip()]
+    if res.returncode != 0 or len(lines) != len(words):
+        log.warning("espeak-ng gave %d pronunciations for %d words; leaving those words out", len(lines), len(words))
+        return {}
+    return {w: p for w, ln in zip(words, lines) if (p := espeak_to_arpabet(ln))}
+
+
+def model_dir() -> Path:
+    from pocketsphinx import get_model_path
+
+    return Path(get_model_path()) / "en-us"
+
+
+def read_dictionary(path: Path | None = None) -> dict[str, list[str]]:
+    """The CMU pronouncing dictionary of the wheel: word -> its pronunciation lines (``"R OW B AA T"``)."""
+    path = path or model_dir() / "cmudict-en-us.dict"
+    out: dict[str, list[str]] = {}
+    with open(path, encoding="utf-8") as f:
+        for line in f:
+            parts = line.split(maxsplit=1)
+            if len(parts) == 2:
+                out.setdefault(re.sub(r"\(\d+\)$", "", parts[0]), []).append(parts[1].split("#")[0].strip())
+    return out
+
+
+def read_wav(data: bytes, max_seconds: float = MAX_AUDIO_SECONDS) -> np.ndarray:
+    """16 kHz mono int16 samples of the WAV file ``data``; a ``ConfigError`` naming what is wrong with it."""
+    if len(data) < 44 or data[:4] != b"RIFF" or data[8:12] != b"WAVE":
+        raise ConfigError("audio: not a WAV file (no RIFF/WAVE header); send a WAV file as audio/wav")
+    try:
+        with wave.open(io.BytesIO(data)) as w:
+            ch, width, rate, n = w.getnchannels(), w.getsampwidth(), w.getframerate(), w.getnframes()
+            raw = w.readframes(n)
+    except wave.Error as exc:
+        if "unknown format: 3" in str(exc):  # IEEE float, which the wave module does not read
+            return _read_float_wav(data, max_seconds)
+        raise ConfigError(f"audio: unreadable WAV ({exc}); send 16-bit PCM") from exc
+    except EOFError as exc:
+        raise ConfigError("audio: the WAV file is cut short") from exc
+    if rate < 8000 or rate > 192000:
+        raise ConfigError(f"audio: sample rate {rate} Hz is outside 8000-192000 Hz")
+    if width == 1:
+        x = (np.frombuffer(raw, np.uint8).astype(np.float32) - 128) / 128
+    elif width == 2:
+        x = np.frombuffer(raw[: len(raw) // 2 * 2], "<i2").astype(np.float32) / 32768
+    elif width == 3:
+        b = np.frombuffer(raw[: len(raw) // 3 * 3], np.uint8).reshape(-1, 3).astype(np.int32)
+        x = ((b[:, 0] | (b[:, 1] << 8) | (b[:, 2] << 16)) << 8 >> 8).astype(np.float32) / 8388608
+    else:
+        x = np.frombuffer(raw[: len(raw) // 4 * 4], "<i4").astype(np.float32) / 2147483648
+    return _to_16k(x, ch, rate, max_seconds)
+
+
+def _read_float_wav(data: bytes, max_seconds: float) -> np.ndarray:
+    pos, fmt, payload = 12, None, None
+    while pos + 8 <= len(data):
+        cid, size = data[pos:pos + 4], int.from_bytes(data[pos + 4:pos + 8], "little")
+        body = data[pos + 8:pos + 8 + size]
+        if cid == b"fmt ":
+            fmt = body
+        elif cid == b"data":
+            payload = body
+        pos += 8 + size + (size & 1)
+    if fmt is None or payload is None or len(fmt) < 16:
+        raise ConfigError("audio: the WAV file has no fmt or data chunk")
+    ch, rate, bits = int.from_bytes(fmt[2:4], "little"), int.from_bytes(fmt[4:8], "little"), int.from_bytes(fmt[14:16], "little")
+    if bits not in (32, 64):
+        raise ConfigError(f"audio: {bits}-bit float WAV is not supported; send 16-bit PCM")
+    dt = "<f4" if bits == 32 else "<f8"
+    k = len(payload) // (bits // 8) * (bits // 8)
+    return _to_16k(np.frombuffer(payload[:k], dt).astype(np.float32), ch, rate, max_seconds)
+
+
+def _to_16k(x: np.ndarray, channels: int, rate: int, max_seconds: float) -> np.ndarray:
+    if channels < 1:
+        raise ConfigError("audio: the WAV file has no channels")
+    x = x[: len(x) // channels * channels].reshape(-1, channels).mean(axis=1)
+    seconds = len(x) / rate
+    if seconds > max_seconds:
+        raise ConfigError(f"audio: {seconds:.1f} s is over the limit of {max_seconds:g} s")
+    if len(x) < rate // 10:
+        raise ConfigError(f"audio: {seconds:.2f} s is too short to hold speech")
+    if not np.isfinite(x).all():
+        raise ConfigError("audio: the samples hold NaN or infinity")
+    if rate != RATE:
+        from math import gcd
+
+        from scipy.signal import resample_poly
+
+        g = gcd(RATE, rate)
+        x = resample_poly(x, RATE // g, rate // g)
+    return (np.clip(x, -1.0, 1.0) * 32767).astype(np.int16)
+
+
+def wav16(samples: np.ndarray, rate: int = RATE) -> bytes:
+    """16-bit mono WAV bytes of int16 (or [-1, 1] float) samples."""
+    s = np.asarray(samples)
+    if s.dtype != np.int16:
+        s = (np.clip(s, -1.0, 1.0) * 32767).astype(np.int16)
+    buf = io.BytesIO()
+    with wave.open(buf, "wb") as w:
+        w.setnchannels(1)
+        w.setsampwidth(2)
+        w.setframerate(rate)
+        w.writeframes(s.astype("<i2").tobytes())
+    return buf.getvalue()
+
+
+@dataclass
+class Transcript:
+    text: str
+    seconds: float  # length of the audio
+    decode_seconds: float  # wall time of the decoding
+
+
+MODES = ("qa", "chitchat")
+
+
+@dataclass
+class LanguageModel:
+    """The ARPA text of each dialogue mode's model, the pronunciation lines of their vocabulary, what was left out."""
+
+    arpa: dict[str, str]  # mode -> ARPA text
+    dictionary: list[str]
+    vocabulary: list[str]
+    from_espeak: list[str]
+    dropped: list[str]
+
+    @property
+    def digest(self) -> str:
+        return hashlib.sha256(("".join(self.arpa[m] for m in sorted(self.arpa)) + "\n".join(self.dictionary)).encode()).hexdigest()[:16]
+
+
+def build_language_model(order: int = 3, **corpus_kwargs) -> LanguageModel:
+    """The robot's language models (module docstring): domain sentences -> pronounceable vocabulary -> ARPA, one per
+    dialogue mode: ``"qa"`` the QA requests alone, ``"chitchat"`` chit-chat and QA requests (a person chatting may ask)."""
+    from irobotics.apps.ngram import build_arpa
+    from irobotics.apps.stt_corpus import domain_sentences
+
+    corpus_kwargs.pop("modes", None)
+    sents = {m: domain_sentences(modes=("qa",) if m == "qa" else ("qa", "chitchat"), **corpus_kwargs) for m in MODES}
+    cmu = read_dictionary()
+    words = sorted({w for ss in sents.values() for s, _ in ss for w in s})
+    missing = [w for w in words if w not in cmu]
+    extra = espeak_pronunciations(missing)
+    known = set(cmu) | set(extra)
+    dropped = sorted(set(missing) - set(extra))
+    arpa, vocab = {}, set()
+    for m, ss in sents.items():
+        # a sentence with a word nobody can pronounce is split around it (the rest still teaches the model)
+        kept, weights = [], []
+        for s, w in ss:
+            part: list[str] = []
+            for tok in s + [None]:
+                if tok is not None and tok in known:
+                    part.append(tok)
+                    continue
+                if part:
+                    kept.append(part)
+                    weights.append(w)
+                part = []
+        arpa[m] = build_arpa(kept, order, weights)
+        vocab |= {w for s in kept for w in s}
+    lines = []
+    for w in sorted(vocab):
+        prons = cmu.get(w) or [" ".join(extra[w])]
+        for k, p in enumerate(prons):
+            lines.append(f"{w} {p}" if k == 0 else f"{w}({k + 1}) {p}")
+    log.info("language models: %d words (%d pronounced by espeak-ng, %d left out)", len(vocab),
+             len([w for w in vocab if w in extra]), len(dropped))
+    return LanguageModel(arpa, lines, sorted(vocab), sorted(set(extra) & vocab), dropped)
+
+
+def stt_available() -> tuple[bool, str | None]:
+    """Whether speech to text can run here, and why not."""
+    try:
+        d = model_dir()
+    except ImportError:
+        return False, "pocketsphinx is not installed (pip install pocketsphinx)"
+    if not (d / "en-us" / "mdef").exists() or not (d / "cmudict-en-us.dict").exists():
+        return False, f"the pocketsphinx acoustic model is missing under {d}"
+    return True, None
+
+
+@dataclass
+class DecoderSettings:
+    """PocketSphinx settings (tuned on data/qa_eval/routing_dev.jsonl, benchmarks/stt_eval.py)."""
+
+    lw: float = 9.0  # language-model weight
+    wip: float = 2.0  # word insertion penalty
+    beam: float = 1e-80
+    wbeam: float = 1e-60
+    pbeam: float = 1e-80
+    topn: int = 8  # Gaussians scored per frame
+    dither: bool = True  # a digital silence of exact zeros is no microphone's: +-1 LSB of noise (seeded by the audio's length)
+    pad_seconds: float = 0.4  # silence put before and after the audio (the models expect a pause at both ends)
+
+
+class Transcriber:
+    """Speech to text with the robot's language models; ``transcribe(wav_bytes, mode)`` is thread-safe."""
+
+    def __init__(self, settings: DecoderSettings | None = None, decoders: int | None = None,
+                 model: LanguageModel | None = None):
+        from pocketsphinx import Config, Decoder
+
+        ok, why = stt_available()
+        if not ok:
+            raise ConfigError(f"stt: {why}")
+        t0 = time.perf_counter()
+        self.settings = settings or DecoderSettings()
+        self.model = model or build_language_model()
+        self._dir = tempfile.TemporaryDirectory(prefix="irobotics-stt-")
+        folder = Path(self._dir.name)
+        dict_path = folder / "robot.dict"
+        dict_path.write_text("\n".join(self.model.dictionary) + "\n", encoding="utf-8")
+        lm_paths = {}
+        for m, text in self.model.arpa.items():
+            lm_paths[m] = folder / f"{m}.lm"
+            lm_paths[m].write_text(text, encoding="utf-8")
+        s = self.settings
+        n = decoders or max(1, min(4, os.cpu_count() or 1))
+        self._pool: queue.Queue = queue.Queue()
+        for _ in range(n):
+            cfg = Config(hmm=str(model_dir() / "en-us"), lm=str(lm_paths["chitchat"]), dict=str(dict_path), loglevel="FATAL",
+                         lw=s.lw, wip=s.wip, beam=s.beam, wbeam=s.wbeam, pbeam=s.pbeam, topn=s.topn)
+            dec = Decoder(cfg)
+            for m, path in lm_paths.items():
+                dec.add_lm_file(m, str(path))
+            self._pool.put(dec)
+        self.decoders = n
+        self.load_seconds = time.perf_counter() - t0
+        log.info("speech to text ready in %.1f s (%d decoders, %d words)", self.load_seconds, n, len(self.model.vocabulary))
+
+    def transcribe_pcm(self, pcm: np.ndarray, mode: str = "qa") -> Transcript:
+        """The words heard in 16 kHz mono int16 samples under the language model of ``mode`` (lower case; "" when
+        nothing was recognized)."""
+        if mode not in MODES:
+            raise ConfigError(f"mode: unknown mode {mode!r}; expected one of {list(MODES)}")
+        pad = np.zeros(int(self.settings.pad_seconds * RATE), np.int16)
+        audio = np.concatenate([pad, np.asarray(pcm, np.int16), pad]).astype("<i2")
+        if self.settings.dither:  # deterministic: the same audio gives the same transcript
+            noise = np.random.default_rng(len(audio)).integers(-1, 2, len(audio))
+            audio = np.clip(audio.astype(np.int32) + noise, -32768, 32767).astype("<i2")
+        dec = self._pool.get()
+        t0 = time.perf_counter()
+        try:
+            dec.activate_search(mode)
+            dec.start_utt()
+            dec.process_raw(audio.tobytes(), full_utt=True)
+            dec.end_utt()
+            hyp = dec.hyp()
+        finally:
+            self._pool.put(dec)
+        words = [w for w in (hyp.hypstr.split() if hyp is not None else []) if not w.startswith(("<", "["))]
+        words = [re.sub(r"\(\d+\)$", "", w) for w in words]
+        return Transcript(" ".join(words), len(pcm) / RATE, time.perf_counter() - t0)
+
+    def transcribe(self, wav: bytes, mode: str = "qa") -> Transcript:
+        """The words heard in a WAV file (any rate or channel count, :func:`read_wav`)."""
+        return self.transcribe_pcm(read_wav(wav), mode)
+
+
+_SHARED: dict[str, Transcriber] = {}
+_SHARED_LOCK = threading.Lock()
+
+
+def shared_transcriber() -> Transcriber:
+    """One :class:`Transcriber` per process (the language model is built once)."""
+    with _SHARED_LOCK:
+        if "default" not in _SHARED:
+            _SHARED["default"] = Transcriber()
+        return _SHARED["default"]
