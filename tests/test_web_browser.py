@@ -1,6 +1,11 @@
 """End-to-end tests of the robot's touch-pad page in a real headless Chromium (Debian's chromium + chromedriver),
 against ``python -m irobotics.apps.serve`` with the published models, at the pad's 1024 x 600.
 
+Speech in: Chromium's fake microphone plays a WAV of a request spoken by eSpeak NG
+(``--use-fake-device-for-media-stream --use-file-for-fake-audio-capture=FILE``); the page records it through its
+AudioWorklet, sends the 16 kHz WAV to ``/api/listen`` and shows what it heard and the answer. The robot's own
+question: a server whose policy acts every 0.25 s; the page shows the question in the conversation and speaks it.
+
 The screenshot of the pad-sized page is kept at ``runs/web/pad_1024x600.png`` (and in the test's tmp dir).
 """
 
@@ -31,14 +36,13 @@ def free_port() -> int:
         return s.getsockname()[1]
 
 
-@pytest.fixture(scope="module")
-def server():
+def start_server(*args: str):
     port = free_port()
     env = dict(os.environ, PYTHONWARNINGS="ignore", OMP_NUM_THREADS="1")
     proc = subprocess.Popen([sys.executable, "-m", "irobotics.apps.serve", "--port", str(port), "--seed", "0",
-                             "--log-level", "warning"], cwd=ROOT, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT)
+                             "--log-level", "warning", *args], cwd=ROOT, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT)
     url = f"http://127.0.0.1:{port}"
-    deadline = time.monotonic() + 60
+    deadline = time.monotonic() + 90
     while True:
         try:
             urllib.request.urlopen(url + "/api/info", timeout=2).read()
@@ -48,7 +52,10 @@ def server():
                 proc.kill()
                 raise RuntimeError(f"the server did not start:\n{proc.stdout.read().decode(errors='replace')[-3000:]}")
             time.sleep(0.2)
-    yield url
+    return url, proc
+
+
+def stop_server(proc) -> None:
     proc.terminate()
     try:
         proc.wait(10)
@@ -57,17 +64,29 @@ def server():
 
 
 @pytest.fixture(scope="module")
-def browser():
+def server():
+    url, proc = start_server()
+    yield url
+    stop_server(proc)
+
+
+def make_browser(*extra: str):
     from selenium import webdriver
     from selenium.webdriver.chrome.service import Service
 
     opts = webdriver.ChromeOptions()
     opts.binary_location = CHROMIUM
     for a in ("--headless=new", "--no-sandbox", "--disable-gpu", "--disable-dev-shm-usage", "--window-size=1024,600",
-              "--autoplay-policy=no-user-gesture-required", "--mute-audio", "--hide-scrollbars"):
+              "--autoplay-policy=no-user-gesture-required", "--mute-audio", "--hide-scrollbars", *extra):
         opts.add_argument(a)
     drv = webdriver.Chrome(service=Service(DRIVER), options=opts)
     drv.set_window_size(1024, 600)
+    return drv
+
+
+@pytest.fixture(scope="module")
+def browser():
+    drv = make_browser()
     yield drv
     drv.quit()
 
@@ -215,12 +234,82 @@ def test_empty_and_long_input_and_speech_notice(server, browser):
     open_page(browser, server)
     browser.find_element(By.ID, "send").click()
     assert browser.find_element(By.ID, "notice").text == "Type something first."
-    assert not browser.find_element(By.ID, "mic").is_enabled()
+    assert browser.find_element(By.ID, "mic").is_enabled()  # speech to text is on
     browser.refresh()
     wait(browser, lambda d: d.execute_script("return document.body.dataset.ready === '1'"))
-    assert "no offline speech-to-text engine" in browser.find_element(By.ID, "notice").text
+    assert "Speech input is off" not in browser.find_element(By.ID, "notice").text
     # the text box caps what a person types at the server's limit
     assert browser.find_element(By.ID, "text").get_attribute("maxlength") == "1000"
+
+
+def _fake_microphone_file(path: Path, text: str, voice: str, speed: int) -> Path:
+    """A 16 kHz WAV of ``text`` spoken by eSpeak NG with 0.8 s of quiet before and 2 s after (the page stops
+    recording after 1 s of quiet; Chromium loops the file)."""
+    import numpy as np
+
+    from irobotics.apps.speech import synthesize
+    from irobotics.apps.stt import read_wav, wav16
+
+    pcm = read_wav(synthesize(text, voice=voice, speed=speed))
+    rng = np.random.default_rng(0)
+    quiet = lambda s: rng.integers(-20, 21, int(16000 * s)).astype(np.int16)  # noqa: E731 - a quiet room, not digital zero
+    path.write_bytes(wav16(np.concatenate([quiet(0.8), pcm, quiet(2.0)])))
+    return path
+
+
+@pytest.mark.skipif(shutil.which("espeak-ng") is None, reason="needs espeak-ng to speak the request")
+def test_speech_in_through_the_microphone(server, tmp_path):
+    from selenium.webdriver.common.by import By
+
+    wav = _fake_microphone_file(tmp_path / "request.wav", "play some music", "en-us+f3", 175)
+    drv = make_browser("--use-fake-ui-for-media-stream", "--use-fake-device-for-media-stream",
+                       f"--use-file-for-fake-audio-capture={wav}")
+    try:
+        open_page(drv, server)
+        drv.find_element(By.ID, "mode-qa").click()
+        mic = drv.find_element(By.ID, "mic")
+        assert mic.is_enabled()
+        n = len(robot_messages(drv))
+        mic.click()
+        wait(drv, lambda d: "listening" in d.find_element(By.ID, "mic").get_attribute("class"), 5)
+        # the page stops by itself after the request (1 s of quiet), sends it and shows what it heard
+        wait(drv, lambda d: len(robot_messages(d)) > n or d.find_elements(By.CSS_SELECTOR, "#log li.error"), 30)
+        assert not drv.find_elements(By.CSS_SELECTOR, "#log li.error"), drv.find_element(By.ID, "log").text
+        heard = drv.find_elements(By.CSS_SELECTOR, "#log li.you.heard")[-1].text.splitlines()[0]
+        li = robot_messages(drv)[n]
+        assert "music" in heard and li.get_attribute("data-category") == "music", (heard, li.text)
+        assert li.find_element(By.TAG_NAME, "audio").get_attribute("src").endswith(".wav")
+        assert "listening" not in drv.find_element(By.ID, "mic").get_attribute("class")
+    finally:
+        drv.quit()
+
+
+@pytest.fixture(scope="module")
+def lively_server(tmp_path_factory):
+    cfg = tmp_path_factory.mktemp("robot") / "robot.yaml"
+    cfg.write_text("tick_seconds: 0.25\n")
+    url, proc = start_server("--policy", "--no-stt", "--config", str(cfg))
+    yield url
+    stop_server(proc)
+
+
+@pytest.mark.skipif(shutil.which("espeak-ng") is None, reason="needs espeak-ng to speak the question")
+def test_the_robots_own_question_is_shown_and_spoken(lively_server, browser):
+    from selenium.webdriver.common.by import By
+
+    open_page(browser, lively_server)
+    assert browser.find_element(By.ID, "policy").is_selected()
+    send(browser, "hello robot")  # a person is present
+    t0 = time.monotonic()
+    # the published policy chooses by itself when to ask; every step is 0.25 s here
+    wait(browser, lambda d: d.find_elements(By.CSS_SELECTOR, "#log li.robot.asks"), 90)
+    li = browser.find_elements(By.CSS_SELECTOR, "#log li.robot.asks")[0]
+    state = browser.execute_script("return fetch('/api/state').then(r => r.json())")
+    assert state["asks"] >= 1 and li.text.splitlines()[0].strip() and li.text.splitlines()[0].endswith("?")
+    assert browser.find_element(By.ID, "question").text
+    wait(browser, lambda d: li.get_attribute("data-spoken") == "1", 10)  # its speech plays
+    assert time.monotonic() - t0 < 90
+
 
 
 def test_policy_toggle_lets_the_robot_act(server, browser):

@@ -4,7 +4,9 @@
 ``--config robot.yaml`` reads the fields of :class:`irobotics.apps.robot.RobotConfig` (checkpoint paths,
 ``providers: {weather: package.module:Class}``, ``policy_on``, ``steps_per_turn``, ...);
 ``--provider FUNCTION=package.module:Class`` replaces a QA function's provider (e.g. a real weather service),
-``--policy`` starts with the robot's policy acting between turns, ``--seed`` fixes the robots' seeds.
+``--policy`` starts with the robot's policy acting between turns, ``--seed`` fixes the robots' seeds,
+``--session-minutes`` is how long a session lives without a request (30), ``--max-sessions`` how many live at once
+(5,000). Speech to text (:mod:`irobotics.apps.stt`) is built at start (a few seconds) unless ``--no-stt``.
 """
 
 from __future__ import annotations
@@ -49,6 +51,9 @@ def main(argv: list[str] | None = None) -> None:
     ap.add_argument("--provider", action="append", default=[], metavar="FUNCTION=MODULE:CLASS")
     ap.add_argument("--policy", action="store_true", help="the policy acts between turns from the start")
     ap.add_argument("--seed", type=int, default=None)
+    ap.add_argument("--session-minutes", type=float, default=30.0, help="a session expires after this long without a request")
+    ap.add_argument("--max-sessions", type=int, default=5000)
+    ap.add_argument("--no-stt", action="store_true", help="no speech to text (the page's microphone is off)")
     ap.add_argument("--log-level", default="info")
     a = ap.parse_args(argv)
     logging.basicConfig(level=a.log_level.upper(), format="%(asctime)s %(name)s %(levelname)s %(message)s")
@@ -65,7 +70,19 @@ def main(argv: list[str] | None = None) -> None:
         if a.policy:
             values["policy_on"] = True
         config = robot_config(values)
-        app = create_app(config, seed=a.seed)
+        if a.session_minutes <= 0 or a.max_sessions < 1:
+            raise ConfigError("--session-minutes must be > 0 and --max-sessions >= 1")
+        transcriber = None
+        if not a.no_stt:
+            from irobotics.apps.stt import shared_transcriber, stt_available
+
+            ok, why = stt_available()
+            if ok:
+                transcriber = shared_transcriber()
+            else:
+                log.warning("speech to text is off: %s", why)
+        app = create_app(config, seed=a.seed, session_ttl=a.session_minutes * 60, max_sessions=a.max_sessions,
+                         transcriber=transcriber, stt=not a.no_stt)
     except ConfigError as exc:
         ap.error(str(exc))
     if a.host not in ("127.0.0.1", "localhost", "::1"):

@@ -59,16 +59,18 @@
   // sounds play one after the other (a reply, then the robot's own question)
   const sounds = [];
   let playing = false;
-  function play(url) {
+  function play(url, node) {
     if (!url) return;
-    sounds.push(url);
+    sounds.push([url, node]);
     if (!playing) next();
   }
   function next() {
-    const url = sounds.shift();
-    if (!url) { playing = false; return; }
+    const item = sounds.shift();
+    if (!item) { playing = false; return; }
     playing = true;
+    const [url, node] = item;
     const a = new Audio(url);
+    a.addEventListener("playing", () => { if (node) node.dataset.spoken = "1"; });
     a.addEventListener("ended", next);
     a.addEventListener("error", next);
     a.play().catch(next);
@@ -77,7 +79,8 @@
   function ownQuestion(question, url) {
     const li = addMessage("robot asks", question, "the robot asks about what it sees");
     li.dataset.own = "1";
-    if ($("speak").checked && url) play(url);
+    li.dataset.shownAt = String(Date.now());
+    if ($("speak").checked && url) play(url, li);
   }
 
   function showState(s) {
@@ -143,8 +146,8 @@
     if (t.style) li.dataset.style = t.style;
     const asks = lastAsks;
     showState(Object.assign({}, t, {mood_threshold: (info && info.mood_threshold) || 0.44, acted: t.actions, question: null}));
-    if (t.audio) play(t.audio);
-    else if ($("speak").checked && t.speech) play(t.speech);
+    if (t.audio) play(t.audio, li);
+    else if ($("speak").checked && t.speech) play(t.speech, li);
     if (t.question) ownQuestion(t.question, t.question_speech);
     lastAsks = typeof t.asks === "number" ? t.asks : asks;
   }
