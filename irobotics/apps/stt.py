@@ -10,9 +10,10 @@ acoustic model and the CMU pronouncing dictionary) with the robot's own language
 * Its vocabulary is what it can pronounce: the dictionary's pronunciations, and for a word the dictionary lacks
   (city names such as "Hsinchu") the phonemes eSpeak NG gives it (``espeak-ng -x``), mapped to the acoustic model's
   ARPAbet phones by :func:`espeak_to_arpabet`; a word neither knows is left out of the model.
-* :class:`Transcriber` builds the model once per process (about a second), writes it with the reduced dictionary
-  into a temporary folder and decodes with a small pool of decoders (one per core by default), so concurrent
-  requests do not wait on one another beyond the cores.
+* :class:`Transcriber` builds the models once per process (a few seconds), writes them with the reduced dictionary
+  into a temporary folder and decodes in a small pool of worker processes (one per core by default): PocketSphinx
+  holds Python's interpreter lock while it decodes, and in the server's own process a decoding would stall every
+  other request.
 """
 
 from __future__ import annotations
@@ -21,7 +22,6 @@ import hashlib
 import io
 import logging
 import os
-import queue
 import re
 import shutil
 import subprocess
@@ -29,8 +29,9 @@ import tempfile
 import threading
 import time
 import wave
-from dataclasses import dataclass
+from dataclasses import asdict, dataclass
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -285,12 +286,48 @@ class DecoderSettings:
     pad_seconds: float = 0.4  # silence put before and after the audio (the models expect a pause at both ends)
 
 
+_WORKER: dict[str, Any] = {}
+
+
+def _make_decoder(folder: str, settings: dict, modes: tuple[str, ...]):
+    from pocketsphinx import Config, Decoder
+
+    s = settings
+    cfg = Config(hmm=str(model_dir() / "en-us"), lm=str(Path(folder) / "chitchat.lm"), dict=str(Path(folder) / "robot.dict"),
+                 loglevel="FATAL", lw=s["lw"], wip=s["wip"], beam=s["beam"], wbeam=s["wbeam"], pbeam=s["pbeam"], topn=s["topn"])
+    dec = Decoder(cfg)
+    for m in modes:
+        dec.add_lm_file(m, str(Path(folder) / f"{m}.lm"))
+    return dec
+
+
+def _init_worker(folder: str, settings: dict, modes: tuple[str, ...]) -> None:
+    _WORKER["decoder"] = _make_decoder(folder, settings, modes)
+
+
+def _decode(audio: bytes, mode: str) -> tuple[str, float]:
+    """In a worker process: the decoder's hypothesis for raw 16 kHz int16 ``audio`` and the seconds it took."""
+    dec = _WORKER["decoder"]
+    t0 = time.perf_counter()
+    dec.activate_search(mode)
+    dec.start_utt()
+    dec.process_raw(audio, full_utt=True)
+    dec.end_utt()
+    hyp = dec.hyp()
+    return (hyp.hypstr if hyp is not None else ""), time.perf_counter() - t0
+
+
 class Transcriber:
-    """Speech to text with the robot's language models; ``transcribe(wav_bytes, mode)`` is thread-safe."""
+    """Speech to text with the robot's language models; ``transcribe(wav_bytes, mode)`` is thread-safe.
+
+    PocketSphinx holds Python's global interpreter lock while it decodes, which would stall every other request of the
+    server for the length of a decoding; so the decoders run in ``decoders`` worker processes (one per core by
+    default, started with ``spawn``), each with both language models loaded."""
 
     def __init__(self, settings: DecoderSettings | None = None, decoders: int | None = None,
                  model: LanguageModel | None = None):
-        from pocketsphinx import Config, Decoder
+        import multiprocessing
+        from concurrent.futures import ProcessPoolExecutor
 
         ok, why = stt_available()
         if not ok:
@@ -300,25 +337,19 @@ class Transcriber:
         self.model = model or build_language_model()
         self._dir = tempfile.TemporaryDirectory(prefix="irobotics-stt-")
         folder = Path(self._dir.name)
-        dict_path = folder / "robot.dict"
-        dict_path.write_text("\n".join(self.model.dictionary) + "\n", encoding="utf-8")
-        lm_paths = {}
+        (folder / "robot.dict").write_text("\n".join(self.model.dictionary) + "\n", encoding="utf-8")
         for m, text in self.model.arpa.items():
-            lm_paths[m] = folder / f"{m}.lm"
-            lm_paths[m].write_text(text, encoding="utf-8")
-        s = self.settings
+            (folder / f"{m}.lm").write_text(text, encoding="utf-8")
         n = decoders or max(1, min(4, os.cpu_count() or 1))
-        self._pool: queue.Queue = queue.Queue()
-        for _ in range(n):
-            cfg = Config(hmm=str(model_dir() / "en-us"), lm=str(lm_paths["chitchat"]), dict=str(dict_path), loglevel="FATAL",
-                         lw=s.lw, wip=s.wip, beam=s.beam, wbeam=s.wbeam, pbeam=s.pbeam, topn=s.topn)
-            dec = Decoder(cfg)
-            for m, path in lm_paths.items():
-                dec.add_lm_file(m, str(path))
-            self._pool.put(dec)
+        args = (str(folder), asdict(self.settings), tuple(self.model.arpa))
+        self._pool = ProcessPoolExecutor(n, mp_context=multiprocessing.get_context("spawn"), initializer=_init_worker,
+                                         initargs=args)
+        for f in [self._pool.submit(_decode, np.zeros(1600, "<i2").tobytes(), "qa") for _ in range(n)]:
+            f.result()  # every worker loaded and warm
         self.decoders = n
         self.load_seconds = time.perf_counter() - t0
-        log.info("speech to text ready in %.1f s (%d decoders, %d words)", self.load_seconds, n, len(self.model.vocabulary))
+        log.info("speech to text ready in %.1f s (%d decoder processes, %d words)", self.load_seconds, n,
+                 len(self.model.vocabulary))
 
     def transcribe_pcm(self, pcm: np.ndarray, mode: str = "qa") -> Transcript:
         """The words heard in 16 kHz mono int16 samples under the language model of ``mode`` (lower case; "" when
@@ -330,23 +361,17 @@ class Transcriber:
         if self.settings.dither:  # deterministic: the same audio gives the same transcript
             noise = np.random.default_rng(len(audio)).integers(-1, 2, len(audio))
             audio = np.clip(audio.astype(np.int32) + noise, -32768, 32767).astype("<i2")
-        dec = self._pool.get()
-        t0 = time.perf_counter()
-        try:
-            dec.activate_search(mode)
-            dec.start_utt()
-            dec.process_raw(audio.tobytes(), full_utt=True)
-            dec.end_utt()
-            hyp = dec.hyp()
-        finally:
-            self._pool.put(dec)
-        words = [w for w in (hyp.hypstr.split() if hyp is not None else []) if not w.startswith(("<", "["))]
-        words = [re.sub(r"\(\d+\)$", "", w) for w in words]
-        return Transcript(" ".join(words), len(pcm) / RATE, time.perf_counter() - t0)
+        text, seconds = self._pool.submit(_decode, audio.tobytes(), mode).result()
+        words = [re.sub(r"\(\d+\)$", "", w) for w in text.split() if not w.startswith(("<", "["))]
+        return Transcript(" ".join(words), len(pcm) / RATE, seconds)
 
     def transcribe(self, wav: bytes, mode: str = "qa") -> Transcript:
         """The words heard in a WAV file (any rate or channel count, :func:`read_wav`)."""
         return self.transcribe_pcm(read_wav(wav), mode)
+
+    def close(self) -> None:
+        self._pool.shutdown(wait=False, cancel_futures=True)
+        self._dir.cleanup()
 
 
 _SHARED: dict[str, Transcriber] = {}
