@@ -11,7 +11,8 @@ the transcript is scored against the text (both normalised by :func:`irobotics.a
   contractions written out: :func:`words_of`);
 * routed: the share of requests whose transcript the QA bot sends to the right function
   (``QABot.question(transcript).category == function``), next to the share for the typed text (the ceiling);
-* the peer in the same run: the same decoder with the wheel's generic US-English language model.
+* the peer in the same run: the same decoder with the wheel's generic US-English language model and full dictionary
+  (on every ``--peer-every``-th utterance: it decodes about 7 times slower), next to the robot's model on the same ones.
 
 ``--lw``, ``--wip`` (and ``--limit``) are for tuning on the dev split.
 """
@@ -131,6 +132,7 @@ def main() -> None:
     ap.add_argument("--lw", type=float, default=None)
     ap.add_argument("--wip", type=float, default=None)
     ap.add_argument("--no-peer", action="store_true", help="skip the generic language model")
+    ap.add_argument("--peer-every", type=int, default=8, help="the peer decodes every Nth utterance (it is slow: RTF ~1.5)")
     ap.add_argument("--out", default=None)
     a = ap.parse_args()
     logging.basicConfig(level=logging.INFO, format="%(asctime)s %(name)s %(message)s")
@@ -183,8 +185,12 @@ def main() -> None:
     res["robot_lm"]["real_time_factor_median"] = sorted(rtf)[len(rtf) // 2]
     res["typed_text_routed"] = score(rows, [r["text"] for r in rows], qa)["routed"]
     if not a.no_peer:
+        every = slice(None, None, a.peer_every)
+        full_pcms, pcms = pcms, pcms[every]
         ghyps, grtf = run(generic_transcriber(settings, tr.decoders), tr.decoders)
-        res["generic_lm"] = {"all": score(jobs_rows, ghyps, qa), "real_time_factor_median": sorted(grtf)[len(grtf) // 2]}
+        pcms = full_pcms
+        res["generic_lm"] = {"all": score(jobs_rows[every], ghyps, qa), "same_utterances_robot_lm": score(jobs_rows[every], hyps[every], qa),
+                             "every": a.peer_every, "real_time_factor_median": sorted(grtf)[len(grtf) // 2]}
     res["examples"] = [{"text": j[0]["text"], "voice": f"{j[1]}@{j[2]}", "heard": h, "function": j[0]["function"],
                         "routed_to": qa.question(h).category if h.strip() else None}
                        for j, h in zip(jobs, hyps) if j[0]["text"].lower().strip("?!. ") != h][:60]
@@ -200,8 +206,9 @@ def main() -> None:
     for k, v in res["robot_lm"]["per_voice"].items():
         log.info("  %s: WER %.3f, routed %.3f", k, v["wer"], v["routed"])
     if "generic_lm" in res:
-        g = res["generic_lm"]["all"]
-        log.info("generic LM: WER %.3f, routed %.3f", g["wer"], g["routed"])
+        g, same = res["generic_lm"]["all"], res["generic_lm"]["same_utterances_robot_lm"]
+        log.info("generic LM (every %d-th utterance): WER %.3f, routed %.3f; robot LM on the same: WER %.3f, routed %.3f",
+                 a.peer_every, g["wer"], g["routed"], same["wer"], same["routed"])
 
 
 if __name__ == "__main__":

@@ -394,3 +394,19 @@ def test_a_failing_model_gets_a_clear_500_and_the_server_goes_on():
     r = c.post("/api/say", json={"text": "hello", "mode": "chitchat"})
     assert r.status_code == 500 and r.json()["error"].startswith("internal: the robot could not answer (RuntimeError)")
     assert c.post("/api/say", json={"text": "what time is it", "mode": "qa"}).status_code == 200
+
+
+def test_terminal_chat_listens_to_a_wav_file(monkeypatch, capsys, tmp_path):
+    from irobotics.apps import chat
+
+    monkeypatch.setattr("irobotics.apps.robot.Models.load", classmethod(lambda cls, config=None: cls(
+        EchoChat(), tag_styler, None, None, None, None, KnowledgeBase.load(), None, "echo")))
+    fake = FakeTranscriber()
+    monkeypatch.setattr("irobotics.apps.stt.shared_transcriber", lambda: fake)
+    wav = tmp_path / "q.wav"
+    wav.write_bytes(spoken("what time is it", 1.5))
+    chat.main(["--mode", "qa", "--say", f"/listen {wav}", "--say", f"/listen {tmp_path / 'missing.wav'}", "--say", "/listen"])
+    out, err = capsys.readouterr()
+    assert "(heard: what time is it)" in out and "robot [time]: It is " in out and fake.calls == ["qa"]
+    assert f"error: /listen {tmp_path / 'missing.wav'}: cannot read it (No such file or directory)" in err
+    assert "error: /listen: name a WAV file" in err
