@@ -395,6 +395,15 @@ def test_a_failing_model_gets_a_clear_500_and_the_server_goes_on():
     assert r.status_code == 500 and r.json()["error"].startswith("internal: the robot could not answer (RuntimeError)")
     assert c.post("/api/say", json={"text": "what time is it", "mode": "qa"}).status_code == 200
 
+    class Deaf:
+        def transcribe(self, wav, mode):
+            raise OSError("the recognizer's worker died")
+
+    app = create_app(models=Models(EchoChat(), None, None, None, None, None, KnowledgeBase.load(), None, "echo"),
+                     transcriber=Deaf())
+    r = client(app).post("/api/listen", content=spoken("hello"), headers={"content-type": "audio/wav"})
+    assert r.status_code == 500 and r.json()["error"] == "stt: the recognizer failed (OSError); see the server log"
+
 
 def test_terminal_chat_listens_to_a_wav_file(monkeypatch, capsys, tmp_path):
     from irobotics.apps import chat

@@ -353,6 +353,11 @@ def create_app(config: RobotConfig | None = None, models: Models | None = None, 
             msg = f"request: {exc.detail}"
         return JSONResponse({"error": msg}, status_code=exc.status_code, headers=getattr(exc, "headers", None))
 
+    @app.exception_handler(Exception)
+    async def internal_error(request: Request, exc: Exception) -> JSONResponse:
+        log.exception("%s %s failed", request.method, request.url.path)
+        return JSONResponse({"error": f"internal: {type(exc).__name__}; see the server log"}, status_code=500)
+
     @app.exception_handler(RequestValidationError)
     async def validation_error(request: Request, exc: RequestValidationError) -> JSONResponse:
         e = (exc.errors() or [{}])[0]
@@ -445,6 +450,9 @@ def create_app(config: RobotConfig | None = None, models: Models | None = None, 
             heard = await _run(lambda: get_transcriber().transcribe(wav, mode))
         except ConfigError as exc:
             return respond({"error": str(exc)}, sess, new, _status_of(exc))
+        except Exception as exc:  # noqa: BLE001 - a recognizer failing must not take the page down
+            log.exception("speech to text failed on %d bytes", len(wav))
+            return respond({"error": f"stt: the recognizer failed ({type(exc).__name__}); see the server log"}, sess, new, 500)
         if not heard.text.strip():
             return respond({"error": f"audio: no words recognized in {heard.seconds:.1f} s of sound; speak closer to the "
                                      "microphone or type", "heard": ""}, sess, new, 400)

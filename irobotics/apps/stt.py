@@ -18,6 +18,7 @@ acoustic model and the CMU pronouncing dictionary) with the robot's own language
 
 from __future__ import annotations
 
+import atexit
 import hashlib
 import io
 import logging
@@ -303,6 +304,14 @@ def _make_decoder(folder: str, settings: dict, modes: tuple[str, ...]):
 
 def _init_worker(folder: str, settings: dict, modes: tuple[str, ...]) -> None:
     _WORKER["decoder"] = _make_decoder(folder, settings, modes)
+    parent = os.getppid()
+
+    def watch() -> None:  # a worker whose server is gone (killed, not shut down) ends too
+        while os.getppid() == parent:
+            time.sleep(1.0)
+        os._exit(0)
+
+    threading.Thread(target=watch, daemon=True).start()
 
 
 def _decode(audio: bytes, mode: str) -> tuple[str, float]:
@@ -346,6 +355,7 @@ class Transcriber:
                                          initargs=args)
         for f in [self._pool.submit(_decode, np.zeros(1600, "<i2").tobytes(), "qa") for _ in range(n)]:
             f.result()  # every worker loaded and warm
+        atexit.register(self.close)
         self.decoders = n
         self.load_seconds = time.perf_counter() - t0
         log.info("speech to text ready in %.1f s (%d decoder processes, %d words)", self.load_seconds, n,
