@@ -2,6 +2,7 @@
 
     python benchmarks/stt_eval.py --split test        # data/qa_eval/routing_test.jsonl -> benchmarks/results/stt_eval_test.json
     python benchmarks/stt_eval.py --split dev         # routing_dev.jsonl: the set the decoder settings were tuned on
+    python benchmarks/stt_eval.py --split test --tts flite --no-peer   # the same requests in flite's voices (comparison)
 
 Every request ``{"id", "text", "function"}`` is spoken by eSpeak NG in each of :data:`VOICES` (voice, words per
 minute), the WAV goes through :class:`irobotics.apps.stt.Transcriber` exactly as ``POST /api/listen`` passes it, and
@@ -35,6 +36,20 @@ sys.path.insert(0, str(ROOT))
 from _common import write_result  # noqa: E402  (benchmarks/ is on sys.path when a script runs)
 
 VOICES = (("en-us", 150), ("en-us+f3", 175), ("en-gb+m3", 130), ("en-us+m7", 195))
+FLITE_VOICES = (("slt", 0), ("rms", 0), ("awb", 0))  # flite's voices, built from recordings of people (--tts flite)
+
+
+def flite(text: str, voice: str) -> bytes | None:
+    """WAV bytes of ``text`` spoken by flite (Debian's ``flite``), or None."""
+    import subprocess
+    import tempfile
+
+    exe = shutil.which("flite")
+    if exe is None:
+        return None
+    with tempfile.NamedTemporaryFile(suffix=".wav") as f:
+        res = subprocess.run([exe, "-voice", voice, "-o", f.name], input=text.encode(), capture_output=True, timeout=30)
+        return Path(f.name).read_bytes() if res.returncode == 0 else None
 log = logging.getLogger("stt_eval")
 
 
@@ -133,11 +148,13 @@ def main() -> None:
     ap.add_argument("--wip", type=float, default=None)
     ap.add_argument("--no-peer", action="store_true", help="skip the generic language model")
     ap.add_argument("--peer-every", type=int, default=8, help="the peer decodes every Nth utterance (it is slow: RTF ~1.5)")
+    ap.add_argument("--tts", choices=["espeak-ng", "flite"], default="espeak-ng",
+                    help="the speaker: eSpeak NG (the measurement) or flite's voices from recordings (for comparison)")
     ap.add_argument("--out", default=None)
     a = ap.parse_args()
     logging.basicConfig(level=logging.INFO, format="%(asctime)s %(name)s %(message)s")
-    if shutil.which("espeak-ng") is None:
-        raise SystemExit("espeak-ng is not installed (make system-deps)")
+    if shutil.which(a.tts) is None:
+        raise SystemExit(f"{a.tts} is not installed (apt-get install {a.tts})")
     import torch
 
     torch.set_num_threads(1)
@@ -160,12 +177,14 @@ def main() -> None:
     tr = Transcriber(settings)
 
     t0 = time.perf_counter()
-    jobs = [(row, v, s) for v, s in VOICES for row in rows]
+    voices = VOICES if a.tts == "espeak-ng" else FLITE_VOICES
+    jobs = [(row, v, s) for v, s in voices for row in rows]
+    speak = (lambda j: synthesize(j[0]["text"], voice=j[1], speed=j[2])) if a.tts == "espeak-ng" else (lambda j: flite(j[0]["text"], j[1]))
     with ThreadPoolExecutor(os.cpu_count() or 2) as ex:
-        wavs = list(ex.map(lambda j: synthesize(j[0]["text"], voice=j[1], speed=j[2]), jobs))
+        wavs = list(ex.map(speak, jobs))
     synth_s = time.perf_counter() - t0
     if any(w is None for w in wavs):
-        raise SystemExit("espeak-ng failed on some requests")
+        raise SystemExit(f"{a.tts} failed on some requests")
     pcms = [read_wav(w) for w in wavs]
 
     def run(transcribe, workers: int) -> tuple[list[str], list[float]]:
@@ -175,11 +194,11 @@ def main() -> None:
 
     hyps, rtf = run(lambda pcm: tr.transcribe_pcm(pcm, "qa"), tr.decoders)
     res: dict = {"data": str(path.relative_to(ROOT)) if path.is_relative_to(ROOT) else str(path), "requests": len(rows),
-                 "voices": [f"{v} at {s} wpm" for v, s in VOICES], "settings": settings.__dict__,
+                 "tts": a.tts, "voices": [f"{v} at {s} wpm" if s else v for v, s in voices], "settings": settings.__dict__,
                  "language_model": {"words": len(tr.model.vocabulary), "from_espeak": len(tr.model.from_espeak),
                                     "digest": tr.model.digest, "load_seconds": tr.load_seconds}}
     res["robot_lm"] = {"all": score(jobs_rows := [j[0] for j in jobs], hyps, qa), "per_voice": {}}
-    for k, (v, s) in enumerate(VOICES):
+    for k, (v, s) in enumerate(voices):
         sl = slice(k * len(rows), (k + 1) * len(rows))
         res["robot_lm"]["per_voice"][f"{v}@{s}"] = score(rows, hyps[sl], qa)
     res["robot_lm"]["real_time_factor_median"] = sorted(rtf)[len(rtf) // 2]
@@ -198,7 +217,7 @@ def main() -> None:
     res["machine"] = {"cpus": os.cpu_count(), "platform": platform.platform(), "load_average_1min": os.getloadavg()[0]}
     res["synthesis_seconds"] = synth_s
     res["date"] = time.strftime("%Y-%m-%d")
-    out = a.out or f"benchmarks/results/stt_eval_{a.split}.json"
+    out = a.out or f"benchmarks/results/stt_eval_{a.split}{'' if a.tts == 'espeak-ng' else '_' + a.tts}.json"
     write_result(ROOT / out, res)
     r = res["robot_lm"]["all"]
     log.info("robot LM: WER %.3f, sentence accuracy %.3f, routed %.3f (typed text %.3f)", r["wer"], r["sentence_accuracy"],

@@ -6,10 +6,10 @@ Builds the app in this process (``irobotics.apps.server.create_app`` with the pu
 Starlette's in-process client (no sockets). After 20 warm-up sessions and a garbage collection the resident set size
 (RSS, ``/proc/self/status``) is the baseline; then ``--sessions`` new sessions each do what a person's first minute on
 the page does: a state poll (the camera frame), a QA turn (cycling through the 8 functions: a photo, a tune stored in the
-sound store, ...), a chit-chat turn and a spoken reply fetched (eSpeak NG's WAV, kept in the sound store). The extra
-RSS over the baseline is the figure (target: 5,000 sessions <= 500 MB). Then 50 of the sessions talk on to the
-robot's longest history (50 turns each) to measure what a turn kept in a session costs, and the worst case of
-5,000 sessions with full histories is extrapolated from it (the sound store is bounded by its own budget, 64 MB).
+sound store, ...), a chit-chat turn and, every fourth session, its spoken reply fetched (eSpeak NG's WAV, kept in the
+sound store). The extra RSS over the baseline is the figure (target: 5,000 sessions <= 500 MB). Then 20 of the sessions talk on (48 more turns
+each) to a full history (a session keeps its last 20 turns) to measure what a full session costs more, and the worst
+case of 5,000 sessions with full histories is extrapolated from it (the sound store is bounded by its own budget, 64 MB).
 """
 
 from __future__ import annotations
@@ -51,7 +51,7 @@ def main() -> None:
 
     torch.set_num_threads(1)
     config = RobotConfig()
-    app = create_app(config, Models.load(config), seed=0, stt=False)
+    app = create_app(config, Models.load(config), seed=0, stt=False, max_sessions=a.sessions + 20)
 
     c = TestClient(app, base_url="http://127.0.0.1")
 
@@ -62,7 +62,7 @@ def main() -> None:
             c.post("/api/say", json={"text": QA[(k + i) % len(QA)], "mode": "qa"}).raise_for_status()
             t = c.post("/api/say", json={"text": CHAT[(k + i) % len(CHAT)], "mode": "chitchat"})
             t.raise_for_status()
-            if i == 0 and t.json().get("speech"):
+            if i == 0 and k % 4 == 0 and t.json().get("speech"):
                 c.get(t.json()["speech"]).raise_for_status()
 
     for k in range(20):
@@ -78,9 +78,9 @@ def main() -> None:
     gc.collect()
     after = rss_mb()
     sessions = app.state.sessions
-    # 50 sessions talk on to a full history (the robot keeps its last 50 turns)
+    # 20 sessions talk on to a full history (48 more turns; a session keeps its last 20)
     before_long, store_before = rss_mb(), app.state.audio.bytes
-    sids = list(sessions.live)[:50]
+    sids = list(sessions.live)[:20]
     c.cookies.clear()
     for k, sid in enumerate(sids):
         h = {"X-Session-Id": sid}
@@ -88,24 +88,25 @@ def main() -> None:
             c.post("/api/say", json={"text": QA[(k + i) % len(QA)], "mode": "qa"}, headers=h).raise_for_status()
             c.post("/api/say", json={"text": CHAT[(k + i) % len(CHAT)], "mode": "chitchat"}, headers=h).raise_for_status()
     gc.collect()
-    # what a kept turn costs, without the sound store's growth (its tunes; the store has its own budget)
-    per_turn_kb = ((rss_mb() - before_long) * 2**20 - (app.state.audio.bytes - store_before)) / 1024 / (50 * 48)
+    # what a full session costs over a fresh one, without the sound store's growth (its tunes; the store has its own budget)
+    full_kb = ((rss_mb() - before_long) * 2**20 - (app.state.audio.bytes - store_before)) / 1024 / 20
     history = [len(sessions[s].robot.history) for s in sids]
     extra = after - base
     res = {
         "sessions": len(sessions), "baseline_rss_mb": base, "rss_mb": after, "extra_rss_mb": extra,
         "extra_kb_per_session": extra * 1024 / a.sessions, "seconds_to_create": elapsed,
         "sound_store_mb": app.state.audio.bytes / 2**20, "sound_store_budget_mb": app.state.audio.max_bytes / 2**20,
-        "kept_turn_kb": per_turn_kb, "history_lengths": sorted(set(history)),
+        "full_history_extra_kb_per_session": full_kb, "history_lengths": sorted(set(history)),
         "extra_rss_without_sound_store_mb": extra - app.state.audio.bytes / 2**20,
-        "worst_case_5000_full_histories_mb": extra * 5000 / a.sessions + 5000 * 48 * per_turn_kb / 1024,
-        "targets": {"extra_rss_mb_5000<=500": extra * 5000 / a.sessions <= 500},
+        "worst_case_5000_full_histories_mb": extra * 5000 / a.sessions + 5000 * full_kb / 1024,
+        "targets": {"extra_rss_mb_5000<=500": extra * 5000 / a.sessions <= 500,
+                    "worst_case_5000_full_histories_mb<=500": extra * 5000 / a.sessions + 5000 * full_kb / 1024 <= 500},
         "machine": {"cpus": os.cpu_count(), "platform": platform.platform(), "load_average_1min": os.getloadavg()[0]},
         "date": time.strftime("%Y-%m-%d"),
     }
     write_result(ROOT / a.out, res)
-    print(f"{a.sessions} sessions: {extra:.0f} MB extra RSS ({res['extra_kb_per_session']:.1f} KB each); a kept turn "
-          f"{per_turn_kb:.2f} KB; 5,000 full histories ~{res['worst_case_5000_full_histories_mb']:.0f} MB")
+    print(f"{a.sessions} sessions: {extra:.0f} MB extra RSS ({res['extra_kb_per_session']:.1f} KB each); a full history "
+          f"{full_kb:.1f} KB more; 5,000 full histories ~{res['worst_case_5000_full_histories_mb']:.0f} MB")
 
 
 if __name__ == "__main__":

@@ -419,3 +419,13 @@ def test_terminal_chat_listens_to_a_wav_file(monkeypatch, capsys, tmp_path):
     assert "(heard: what time is it)" in out and "robot [time]: It is " in out and fake.calls == ["qa"]
     assert f"error: /listen {tmp_path / 'missing.wav'}: cannot read it (No such file or directory)" in err
     assert "error: /listen: name a WAV file" in err
+
+
+def test_a_session_keeps_its_last_turns_without_their_media(models):
+    app = create_app(models=models, max_history=3)
+    c = client(app)
+    for text in ("one", "two", "three", "take a photo", "five"):
+        c.post("/api/say", json={"text": text, "mode": "qa" if "photo" in text else "chitchat"})
+    history = app.state.sessions[c.cookies[COOKIE]].robot.history
+    assert [h.text for h in history] == ["three", "take a photo", "five"]
+    assert history[1].category == "photo" and history[1].image is None

@@ -23,7 +23,8 @@ Sessions: a random ``irobotics_session`` cookie (HttpOnly, SameSite=Strict), or 
 clients. A session lives until ``session_ttl`` seconds pass without a request from it; then, and for an id the server
 does not hold (it restarted), a request gets **410** ``{"error": "session: your session expired ...", "expired":
 true}``, its cookie is cleared and the next request starts a new session. At most ``max_sessions`` live at once: a new
-person beyond that gets **503** (``Retry-After``), no live session is ever dropped for a newcomer. Sounds are kept in
+person beyond that gets **503** (``Retry-After``), no live session is ever dropped for a newcomer. A session keeps its
+robot's last ``max_history`` turns (without their photos and tunes). Sounds are kept in
 one store of ``audio_bytes`` for all sessions (the oldest dropped first: a spoken reply is synthesized again, a tune
 dropped answers 410).
 
@@ -65,6 +66,7 @@ MAX_AUDIO_BODY_BYTES = 8 * 1024 * 1024  # 30 s of 48 kHz stereo 16-bit PCM fits
 SESSION_TTL = 30 * 60.0
 MAX_SESSIONS = 5000
 AUDIO_STORE_BYTES = 64 * 1024 * 1024
+MAX_HISTORY = 20  # turns a session keeps (Robot.say keeps 50): 5,000 sessions stay within memory
 PRESENCE_SECONDS = 60.0  # a person who spoke to the robot this recently counts as present (SHum)
 WAV_TYPES = ("audio/wav", "audio/x-wav", "audio/wave", "audio/vnd.wave")
 SECURITY_HEADERS = {
@@ -286,11 +288,13 @@ def _status_of(exc: ConfigError) -> int:
 
 def create_app(config: RobotConfig | None = None, models: Models | None = None, max_sessions: int = MAX_SESSIONS,
                seed: int | None = None, session_ttl: float = SESSION_TTL, audio_bytes: int = AUDIO_STORE_BYTES,
-               transcriber: Any = None, stt: bool = True, clock: Callable[[], float] = time.monotonic) -> FastAPI:
+               transcriber: Any = None, stt: bool = True, clock: Callable[[], float] = time.monotonic,
+               max_history: int = MAX_HISTORY) -> FastAPI:
     """The web app; ``models`` (else loaded from ``config``) are shared by every session. ``seed`` fixes the robots'
     seeds (session k gets ``seed + k``); by default each session draws its own. ``transcriber`` (an object with
     ``transcribe(wav_bytes, mode)``; by default :func:`irobotics.apps.stt.shared_transcriber`, built on first use)
-    serves ``/api/listen``; ``stt=False`` turns speech in off. ``clock`` (seconds) is for tests."""
+    serves ``/api/listen``; ``stt=False`` turns speech in off; a session's robot keeps its last ``max_history`` turns.
+    ``clock`` (seconds) is for tests."""
     config = config or RobotConfig()
     models = models or Models.load(config)
     app = FastAPI(title="irobotics: talk to the robot", docs_url=None, redoc_url=None, openapi_url=None)
@@ -415,8 +419,9 @@ def create_app(config: RobotConfig | None = None, models: Models | None = None, 
             if turn.question:  # asked by the policy's steps before this turn
                 sess.asks_spoken = sess.robot.asks
                 out["question_speech"] = f"/api/audio/{sess.add_sound(text=turn.question)}.wav" if tts_available() else None
-            # the history keeps the words, not the media (a photo's PNG, a tune's WAV): sessions stay small
+            # the history keeps the words, not the media (a photo's PNG, a tune's WAV), and its last turns: sessions stay small
             turn.image, turn.wav = None, None
+            del sess.robot.history[:-max_history]
             out["asks"] = sess.robot.asks
             return {**out, **(extra or {})}
 
