@@ -8,7 +8,8 @@ Starlette's in-process client (no sockets). After 20 warm-up sessions and a garb
 the page does: a state poll (the camera frame), a QA turn (cycling through the 8 functions: a photo, a tune stored in the
 sound store, ...), a chit-chat turn and, every fourth session, its spoken reply fetched (eSpeak NG's WAV, kept in the
 sound store). The extra RSS over the baseline is the figure (target: 5,000 sessions <= 500 MB). Then 20 of the sessions talk on (48 more turns
-each) to a full history (a session keeps its last 20 turns) to measure what a full session costs more, and the worst
+each) to a full history (a session keeps its last 20 turns) to measure what a full session keeps more (``tracemalloc``:
+the objects still allocated after the turns; the RSS growth of so few turns is mostly the allocator's), and the worst
 case of 5,000 sessions with full histories is extrapolated from it (the sound store is bounded by its own budget, 64 MB).
 """
 
@@ -79,6 +80,10 @@ def main() -> None:
     after = rss_mb()
     sessions = app.state.sessions
     # 20 sessions talk on to a full history (48 more turns; a session keeps its last 20)
+    import tracemalloc
+
+    tracemalloc.start()
+    snap0 = tracemalloc.take_snapshot()
     before_long, store_before = rss_mb(), app.state.audio.bytes
     sids = list(sessions.live)[:20]
     c.cookies.clear()
@@ -90,23 +95,28 @@ def main() -> None:
     gc.collect()
     # what a full session costs over a fresh one, without the sound store's growth (its tunes; the store has its own budget)
     full_kb = ((rss_mb() - before_long) * 2**20 - (app.state.audio.bytes - store_before)) / 1024 / 20
+    # what stays allocated (Python and numpy objects still alive: the kept turns, ...), less the sound store's bytes
+    kept = sum(st.size_diff for st in tracemalloc.take_snapshot().compare_to(snap0, "filename"))
+    retained_kb = (kept - (app.state.audio.bytes - store_before)) / 1024 / 20
+    tracemalloc.stop()
     history = [len(sessions[s].robot.history) for s in sids]
     extra = after - base
     res = {
         "sessions": len(sessions), "baseline_rss_mb": base, "rss_mb": after, "extra_rss_mb": extra,
         "extra_kb_per_session": extra * 1024 / a.sessions, "seconds_to_create": elapsed,
         "sound_store_mb": app.state.audio.bytes / 2**20, "sound_store_budget_mb": app.state.audio.max_bytes / 2**20,
-        "full_history_extra_kb_per_session": full_kb, "history_lengths": sorted(set(history)),
+        "full_history_extra_kb_per_session": full_kb, "full_history_retained_kb_per_session": retained_kb,
+        "history_lengths": sorted(set(history)),
         "extra_rss_without_sound_store_mb": extra - app.state.audio.bytes / 2**20,
-        "worst_case_5000_full_histories_mb": extra * 5000 / a.sessions + 5000 * full_kb / 1024,
+        "worst_case_5000_full_histories_mb": extra * 5000 / a.sessions + 5000 * retained_kb / 1024,
         "targets": {"extra_rss_mb_5000<=500": extra * 5000 / a.sessions <= 500,
-                    "worst_case_5000_full_histories_mb<=500": extra * 5000 / a.sessions + 5000 * full_kb / 1024 <= 500},
+                    "worst_case_5000_full_histories_mb<=500": extra * 5000 / a.sessions + 5000 * retained_kb / 1024 <= 500},
         "machine": {"cpus": os.cpu_count(), "platform": platform.platform(), "load_average_1min": os.getloadavg()[0]},
         "date": time.strftime("%Y-%m-%d"),
     }
     write_result(ROOT / a.out, res)
     print(f"{a.sessions} sessions: {extra:.0f} MB extra RSS ({res['extra_kb_per_session']:.1f} KB each); a full history "
-          f"{full_kb:.1f} KB more; 5,000 full histories ~{res['worst_case_5000_full_histories_mb']:.0f} MB")
+          f"{retained_kb:.1f} KB more kept ({full_kb:.1f} KB of RSS); 5,000 full histories ~{res['worst_case_5000_full_histories_mb']:.0f} MB")
 
 
 if __name__ == "__main__":

@@ -343,7 +343,7 @@ def test_serve_binds_to_loopback_by_default(monkeypatch):
     monkeypatch.setattr(uvicorn, "run", lambda app, **kw: seen.update(kw))
     monkeypatch.setattr("irobotics.apps.server.Models.load", classmethod(lambda cls, config=None: cls(
         EchoChat(), None, None, None, None, None, KnowledgeBase.load(), None, "echo")))
-    serve.main(["--port", "8123"])
+    serve.main(["--port", "8123", "--no-stt"])
     assert seen["host"] == "127.0.0.1" and seen["port"] == 8123
     with pytest.raises(SystemExit):
         serve.main(["--provider", "weather"])
@@ -360,7 +360,7 @@ def test_serve_reads_a_robot_config(monkeypatch, tmp_path):
         EchoChat(), None, None, None, None, None, KnowledgeBase.load(), None, "echo")))
     cfg = tmp_path / "robot.yaml"
     cfg.write_text("providers:\n  weather: tests.test_apps:FixedWeather\nsteps_per_turn: 0\n")
-    serve.main(["--config", str(cfg), "--provider", "news=tests.test_apps:FixedWeather"])
+    serve.main(["--config", str(cfg), "--provider", "news=tests.test_apps:FixedWeather", "--no-stt"])
     info = client(seen["app"]).get("/api/info").json()
     assert info["providers"]["weather"] == info["providers"]["news"] == "FixedWeather"
     cfg.write_text("colour: red\n")
