@@ -518,13 +518,13 @@ def test_random_counterpart_falls_outside_the_band(case):
 
 @pytest.mark.slow
 def test_arm_policies_scored_together_score_as_alone():
-    """Side by side in one batch, each arm policy's figures are those of its own episode (one condition: the force
-    scenario's published policy next to a fresh actor and the zero residual, then alone)."""
+    """Side by side in one batch, each arm policy's figures are those of its own episode (the force scenario's slice:
+    its published policy next to a fresh actor and the zero residual, then alone)."""
     name = "arm_residual_force"
-    together = score_arm_together(name, {"published": published(name), "fresh": _fresh_arm(name), "zero": _ZeroArm}, 1)
-    alone = score_arm(name, published(name), 1)
+    together = score_arm_together(name, {"published": published(name), "fresh": _fresh_arm(name), "zero": _ZeroArm})
+    alone = score_arm(name, published(name))
     assert together["published"] == pytest.approx(alone, rel=1e-9)  # the same to the last digits (BLAS paths differ by batch size)
-    assert together["published"] != together["zero"]
+    assert together["published"] != together["zero"]  # the slice's second condition tells the policies apart
 
 
 # Checkpoints whose regression test lives with their system's tests (each fails for a random or untrained model).
