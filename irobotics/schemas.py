@@ -9,7 +9,7 @@ from typing import Optional
 from hydra.core.config_store import ConfigStore
 from omegaconf import OmegaConf
 
-from irobotics.agents.chitchat.config import ChitChatConfig
+from irobotics.agents.chitchat.config import ChitChatConfig, EmotionConfig, RankerConfig
 from irobotics.agents.dqn.config import DuelingDQNConfig, SB3DQNConfig
 from irobotics.agents.fss_cnn.config import FSSCNNConfig
 from irobotics.agents.residual.config import SACResidualConfig
@@ -17,6 +17,7 @@ from irobotics.agents.social.config import SocialDDQNConfig
 from irobotics.agents.style_transfer.config import CrossAlignedConfig, MaskInfillConfig, StyleEvaluatorsConfig
 from irobotics.agents.vqg.config import VQGConfig
 from irobotics.config import SCHEMAS, RunConfig, register_schema
+from irobotics.datasets.chitchat_corpus import ChitChatCorpusConfig
 from irobotics.datasets.config import DigitsDataConfig, TerrainDataConfig, VQGScenesConfig, YelpDataConfig
 from irobotics.datasets.dialogue import DialogueDataConfig
 from irobotics.envs.arm.config import ArmForceConfig, ArmSurfaceConfig, ArmTeachingConfig
@@ -46,12 +47,15 @@ for _group, _name, _node in [
     ("agent", "mask_infill", MaskInfillConfig),
     ("agent", "vqg", VQGConfig),
     ("agent", "chitchat", ChitChatConfig),
+    ("agent", "chitchat_ranker", RankerConfig),
+    ("agent", "person_emotion", EmotionConfig),
     ("agent", "social_ddqn", SocialDDQNConfig),
     ("dataset", "digits", DigitsDataConfig),
     ("dataset", "terrain", TerrainDataConfig),
     ("dataset", "yelp", YelpDataConfig),
     ("dataset", "vqg_scenes", VQGScenesConfig),
     ("dataset", "dialogue", DialogueDataConfig),
+    ("dataset", "chitchat_corpus", ChitChatCorpusConfig),
 ]:
     register_schema(_group, _name, _node)
 

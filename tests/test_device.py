@@ -33,7 +33,8 @@ COMMON = ["progress=false", "num_threads=1", "logger=none", "eval.baseline_check
 
 # the smallest runs of each trainer (one or two optimisation steps of tiny models)
 TINY = {
-    "chitchat": ["experiment=chitchat", "agent.embed=8", "agent.hidden=16", "agent.batch_size=8", "agent.steps=2",
+    "chitchat": ["experiment=chitchat", "agent.embed=8", "agent.hidden=16", "agent.batch_size=8", "agent.steps=2", "data.dev_pairs=4",
+                 "data.max_prompts=2", "data.topic_pairs=0", "data.selection_pairs=8",
                  "agent.dev_every=2", "agent.save_every=2", "agent.log_every=1", "agent.max_reply_tokens=4"],
     "style_evaluators": ["experiment=style_evaluators", "agent.judge.steps=2", "agent.judge.emb_dim=8", "agent.judge.filters=4",
                          "agent.lm.steps=2", "agent.lm.emb_dim=8", "agent.lm.hidden=8"],

@@ -26,6 +26,8 @@ LOADERS: dict[str, str] = {
     "style_transfer": "irobotics.agents.style_transfer.translator:StyleTranslator",
     "vqg": "irobotics.agents.vqg.generator:QuestionGenerator",
     "chitchat": "irobotics.agents.chitchat.bot:ChitChat",
+    "chitchat_ranker": "irobotics.agents.chitchat.ranker:ResponseRanker",
+    "person_emotion": "irobotics.agents.chitchat.emotion:EmotionReader",
     "social_robot_ddqn": "irobotics.agents.social.dqn:SocialDQNPolicy",
 }
 

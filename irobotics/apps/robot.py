@@ -39,6 +39,7 @@ from irobotics.apps.body import ASKING, FINDING, Body, Camera
 from irobotics.apps.knowledge import DEFAULT_DIR, KnowledgeBase
 from irobotics.apps.qa import FUNCTIONS, QABot, QAContext
 from irobotics.checkpoint import repo_path
+from irobotics.dialogue.text import pretty  # noqa: F401  (the robot's replies as a person writes them)
 from irobotics.envs.homeostatic.config import ACTIONS, HomeostaticConfig
 from irobotics.envs.social.speech import intended_style
 from irobotics.errors import ConfigError
@@ -65,17 +66,6 @@ def check_text(text: Any, limit: int = MAX_TEXT_CHARS) -> str:
     return text
 
 
-def pretty(sentence: str) -> str:
-    """A model's tokenized, lower-cased sentence as a person writes it: no space before punctuation or inside
-    clitics, "i" as "I", each sentence capitalised (``"i do n't know ."`` -> ``"I don't know."``)."""
-    s = " ".join(sentence.split())
-    s = re.sub(r" (n't|'s|'re|'m|'ve|'ll|'d)\b", r"\1", s)
-    s = re.sub(r" ([.,!?;:%)])", r"\1", s)
-    s = re.sub(r"\( ", "(", s)
-    s = re.sub(r"\bi\b", "I", s)
-    return re.sub(r"(^|[.!?] )([a-z])", lambda m: m.group(1) + m.group(2).upper(), s)
-
-
 def check_mode(mode: Any) -> str:
     if not isinstance(mode, str) or mode.strip().lower() not in MODES:
         raise ConfigError(f"mode: unknown mode {mode!r}; expected one of {list(MODES)}")
@@ -86,7 +76,9 @@ def check_mode(mode: Any) -> str:
 class RobotConfig:
     """Which models the robot uses (paths are repository-relative) and how it behaves."""
 
-    chitchat: str | None = "checkpoints/chitchat"  # None or missing: the corpus retrieval fallback
+    ranker: str | None = "checkpoints/chitchat_ranker"  # the served chit-chat (irobotics.dialogue.system.Talk) with emotion
+    emotion: str | None = "checkpoints/person_emotion"  # the person's emotion reader (eq. 4's beta); both needed for Talk
+    chitchat: str | None = "checkpoints/chitchat"  # without the two above: the paper's seq2seq; None or missing: retrieval
     style_transfer: str | None = "checkpoints/style_transfer"
     policy: str | None = "checkpoints/social_robot_ddqn"  # or checkpoints/homeostatic_ddqn (9 inputs)
     vqg: str | None = "checkpoints/vqg"
@@ -146,14 +138,20 @@ class Models:
     env_config: dict | None = None
     chitchat_name: str = "unknown"
     lock: threading.RLock = field(default_factory=threading.RLock)
+    talk: Any = None  # irobotics.dialogue.system.Talk: memory, persona, ranker, emotion and the style by edits
 
     @classmethod
     def load(cls, config: RobotConfig | None = None) -> "Models":
         """Load the published checkpoints named in ``config`` (a missing optional one is left out and logged)."""
         c = config or RobotConfig()
-        chit = _load(c.chitchat)
-        name = f"seq2seq chit-chat ({c.chitchat})"
-        if chit is None:
+        talk = None
+        if c.ranker and c.emotion and (repo_path(c.ranker) / "meta.json").exists() and (repo_path(c.emotion) / "meta.json").exists():
+            from irobotics.dialogue.system import Talk
+
+            talk = Talk.load(c.ranker, c.emotion)
+        chit = _load(c.chitchat) if talk is None else None
+        name = f"ranked chit-chat with memory and persona ({c.ranker})" if talk is not None else f"seq2seq chit-chat ({c.chitchat})"
+        if chit is None and talk is None:
             from irobotics.apps.fallback import NAME, fallback_chitchat
 
             chit, name = fallback_chitchat(), NAME
@@ -167,8 +165,10 @@ class Models:
             # the homeostatic part of the policy's env (SocialRobot-v0 adds scene, user and model fields)
             known = {f.name for f in fields(HomeostaticConfig)} - {"name"}
             env_config = {k: v for k, v in (policy.config.get("env") or {}).items() if k in known}
+        if talk is not None:
+            styler, sentiment = None, None
         return cls(chit, styler, sentiment, policy, _load(c.vqg), _load(c.intent), KnowledgeBase.load(c.knowledge_base),
-                   env_config, name)
+                   env_config, name, talk=talk)
 
 
 @dataclass
@@ -195,6 +195,7 @@ class Turn:
     encouraged: bool = False
     actions: list[str] = field(default_factory=list)  # the policy's actions between the turns
     question: str | None = None  # the robot's own question, when its policy chose to ask
+    source: str | None = None  # where the chit-chat reply came from: memory, persona, ranker, fallback or guard
 
     def to_dict(self) -> dict:
         d = asdict(self)
@@ -218,6 +219,9 @@ class Robot:
             self.context.now = clock
         self.question: str | None = None
         self.asks = 0
+        from irobotics.dialogue.chat import ChatSession
+
+        self.session = ChatSession(seed=self.seed)  # what the chit-chat remembers of this person
         self.history: list[Turn] = []
         self.lock = threading.RLock()
 
@@ -259,7 +263,10 @@ class Robot:
     def perceive_person(self, text: str) -> tuple[int, bool]:
         """The person's emotion in {-1, 0, +1} (the sentiment of ``text``) and whether they encourage the robot."""
         emotion = 0
-        if self.models.sentiment is not None:
+        if self.models.talk is not None:
+            with self.models.lock:
+                emotion = self.models.talk.emotion(text)
+        elif self.models.sentiment is not None:
             with self.models.lock:
                 p = float(self.models.sentiment([text])[0])
             if p >= 0.5 + self.config.emotion_margin:
@@ -267,6 +274,25 @@ class Robot:
             elif p <= 0.5 - self.config.emotion_margin:
                 emotion = -1
         return emotion, bool(PRAISE.search(text))
+
+    def phrases(self) -> dict[str, str]:
+        """The persona's placeholders from the body: ``{mood_phrase}``, ``{drive_phrase}`` (the most pressing drive)."""
+        snap = self.body.snapshot()
+        mood = "I'm in a good mood" if snap["mood"] == "positive" else "I feel a bit low"
+        drives = snap.get("drives") or {}
+        name, level = max(drives.items(), key=lambda kv: kv[1]) if drives else ("energy", 0.0)
+        drive = {"energy": "my battery is getting low", "rest": "I could do with a rest", "belonging": "I'd like some company",
+                 "esteem": "I'd love a little praise", "social interaction": "I'd love to chat", "curiosity": "I'm curious about everything"}
+        return {"mood_phrase": mood, "drive_phrase": drive.get(name, "I'm fine") if level > 0.5 else "all my drives are fine"}
+
+    def _seq2seq_turn(self, text: str, style: str) -> tuple[str, dict]:
+        """The chit-chat without the served system: the seq2seq (or retrieval) reply, rewritten by the style model."""
+        with self.models.lock:
+            raw = self.models.chitchat.reply([text])[0]
+            styled = self.models.styler([raw], style)[0] if self.models.styler is not None else raw
+        # a rewrite left without a single word (the translator can turn "hi" into "!") is not said
+        applied = bool(re.search(r"[A-Za-z]", styled))
+        return pretty(styled if applied else raw), {"style": style, "raw_reply": raw, "style_applied": applied}
 
     def say(self, text: str, mode: str = "chitchat") -> Turn:
         """The robot's answer to ``text`` in ``mode`` (``"chitchat"`` or ``"qa"``); bad input is a ``ConfigError``."""
@@ -280,13 +306,14 @@ class Robot:
             turn_kw: dict[str, Any] = {}
             if mode == "chitchat":
                 style = intended_style(self.body.mood_value(), emotion, self.body.config.mood_eta, self.config.cheer_up)
-                with self.models.lock:
-                    raw = self.models.chitchat.reply([text])[0]
-                    styled = self.models.styler([raw], style)[0] if self.models.styler is not None else raw
-                # a rewrite left without a single word (the translator can turn "hi" into "!") is not said
-                applied = bool(re.search(r"[A-Za-z]", styled))
-                reply = pretty(styled if applied else raw)
-                turn_kw = {"style": style, "raw_reply": raw, "style_applied": applied}
+                if self.models.talk is not None:
+                    with self.models.lock:
+                        t = self.models.talk.turn(self.session, text, style, self.phrases())
+                    turn_kw = {"style": style, "raw_reply": t.raw.text, "style_applied": bool(t.styled and t.styled.applied),
+                               "source": t.raw.source}
+                    reply = t.text
+                else:
+                    reply, turn_kw = self._seq2seq_turn(text, style)
             else:
                 self.context.mood = mood
                 with self.models.lock:

@@ -25,11 +25,42 @@ from importlib.util import find_spec
 from pathlib import Path
 
 from irobotics.checkpoint import sha256_file
-from irobotics.errors import DataError
+from irobotics.errors import DataError, check
 
 SHA256 = "d2a5d0bf6acf354fef51f3af39cbece2220d3b8f6086b658c3d335105798312a"
 SPLITS = ("train", "dev", "test")
 _SPACE = re.compile(r"\s+")
+
+
+@dataclass
+class ChitChatCorpusConfig:
+    """``configs/dataset/chitchat_corpus.yaml`` (placed at ``cfg.data``): the Chit-Chat Challenge conversations."""
+
+    name: str = "chitchat_corpus"
+    context: int = 2  # turns of context per example
+    max_words: int = 40  # longer turns are not used as replies
+    max_tokens: int = 30  # the seq2seq model's prompt and reply tokens
+    min_count: int = 3  # the seq2seq model's words seen fewer times map to <unk>
+    dev_pairs: int = 1000  # dev pairs scored during the seq2seq model's training (model selection)
+    emotion_dir: str = "data/emotion"  # the annotated utterances of the person-emotion reader
+    cache_dir: str = "runs/.cache"  # sentence embeddings of the corpus (a pure function of the texts), reused by later runs
+    eval_dir: str = "data/chat_eval"  # prompts written for the evaluation, and their ratings
+    eval_split: str = "test"  # test (held out) or dev (for tuning)
+    ratings: str = "data/chat_eval/ratings.jsonl"
+    max_prompts: int = 0  # evaluate the first N prompts only (0: all)
+    selection_pairs: int = 1000  # held-out pairs of the hits@1 figure
+    topic_pairs: int = 300  # held-out pairs that calibrate and check the on-topic judge (0: no on-topic figure)
+
+    def __post_init__(self) -> None:
+        check(1 <= self.context <= 10, "data.context", f"must be in 1..10, got {self.context}")
+        check(2 <= self.max_words <= 200, "data.max_words", f"must be in 2..200, got {self.max_words}")
+        check(2 <= self.max_tokens <= 200, "data.max_tokens", f"must be in 2..200, got {self.max_tokens}")
+        check(self.min_count >= 1, "data.min_count", f"must be >= 1, got {self.min_count}")
+        check(self.dev_pairs >= 1, "data.dev_pairs", f"must be >= 1, got {self.dev_pairs}")
+        check(self.eval_split in ("dev", "test"), "data.eval_split", f"must be dev or test, got {self.eval_split!r}")
+        check(self.max_prompts >= 0, "data.max_prompts", f"must be >= 0, got {self.max_prompts}")
+        check(self.selection_pairs >= 1, "data.selection_pairs", f"must be >= 1, got {self.selection_pairs}")
+        check(self.topic_pairs >= 0, "data.topic_pairs", f"must be >= 0, got {self.topic_pairs}")
 
 
 @dataclass(frozen=True)
@@ -40,6 +71,7 @@ class Example:
     index: int  # the reply's turn index in its conversation
     context: tuple[str, ...]
     reply: str
+    parts: int = 1  # messages the reply's turn joins (a single message is a cleaner reply to serve)
 
 
 def dataset_path() -> Path:
@@ -60,7 +92,7 @@ def clean(text: str) -> str:
 
 
 @lru_cache(maxsize=2)
-def _load(path: str) -> dict[str, tuple[str, ...]]:
+def _load(path: str) -> dict[str, tuple[tuple[str, int], ...]]:
     p = Path(path)
     if not p.is_file():
         raise DataError(f"{p} is missing: reinstall chitchat-dataset==0.9.0 (make setup)")
@@ -71,13 +103,14 @@ def _load(path: str) -> dict[str, tuple[str, ...]]:
         raw = json.loads(p.read_text(encoding="utf-8"))
     except (UnicodeDecodeError, json.JSONDecodeError) as exc:
         raise DataError(f"{p}: not readable JSON: {exc}") from exc
-    out: dict[str, tuple[str, ...]] = {}
+    out: dict[str, tuple[tuple[str, int], ...]] = {}
     for cid in sorted(raw):
         turns = []
         for message in raw[cid].get("messages", []):
-            text = clean(" ".join(u.get("text", "") for u in message))
+            lines = [clean(u.get("text", "")) for u in message]
+            text = clean(" ".join(lines))
             if text:
-                turns.append(text)
+                turns.append((text, sum(1 for x in lines if x)))
         if len(turns) >= 2:
             out[cid] = tuple(turns)
     return out
@@ -88,14 +121,19 @@ def load_conversations(split: str | None = None, path: str | Path | None = None)
     if split is not None and split not in SPLITS:
         raise DataError(f"split: unknown split {split!r}; expected one of {list(SPLITS)}")
     convs = _load(str(path or dataset_path()))
-    return {k: v for k, v in convs.items() if split is None or split_of(k) == split}
+    return {k: tuple(t for t, _ in v) for k, v in convs.items() if split is None or split_of(k) == split}
 
 
 def pairs(split: str, context: int = 2, max_words: int = 40, path: str | Path | None = None) -> list[Example]:
     """The ``(context, reply)`` examples of ``split`` (see the module docstring)."""
+    if split not in SPLITS:
+        raise DataError(f"split: unknown split {split!r}; expected one of {list(SPLITS)}")
     out = []
-    for cid, turns in load_conversations(split, path).items():
+    for cid, turns in _load(str(path or dataset_path())).items():
+        if split_of(cid) != split:
+            continue
+        texts = [t for t, _ in turns]
         for i in range(1, len(turns)):
-            if len(turns[i].split()) <= max_words:
-                out.append(Example(cid, i, tuple(turns[max(0, i - context):i]), turns[i]))
+            if len(texts[i].split()) <= max_words:
+                out.append(Example(cid, i, tuple(texts[max(0, i - context):i]), texts[i], turns[i][1]))
     return out

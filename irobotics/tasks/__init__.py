@@ -21,6 +21,8 @@ TASKS: dict[str, str] = {
     "vqg": "irobotics.tasks.vqg",
     "ekf": "irobotics.tasks.ekf",
     "chitchat": "irobotics.tasks.chitchat",
+    "chitchat_ranker": "irobotics.tasks.chitchat_ranker",
+    "person_emotion": "irobotics.tasks.person_emotion",
     "social": "irobotics.tasks.social",
 }
 

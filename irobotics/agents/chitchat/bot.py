@@ -62,6 +62,24 @@ class ChitChat:
         return out
 
     @torch.no_grad()
+    def log_likelihood(self, prompts: Sequence[str], replies: Sequence[str]) -> "torch.Tensor":
+        """Mean log-probability per token (``<eos>`` included) of each reply given its prompt, teacher-forced: the
+        seq2seq model as a scorer of candidate replies (response selection)."""
+        from torch.nn import functional as F
+
+        self.model.eval()
+        out = []
+        for i in range(0, len(prompts), self.batch_size):
+            src, lens = self.encode(prompts[i:i + self.batch_size])
+            tgt, _ = self.vocab.batch([tokenize(r, self.max_tokens) for r in replies[i:i + self.batch_size]], bos=True, eos=True)
+            tgt = tgt.to(src.device)
+            logits = self.model(src, lens, tgt[:, :-1])
+            lp = -F.cross_entropy(logits.transpose(1, 2), tgt[:, 1:], ignore_index=self.vocab.pad, reduction="none")
+            mask = (tgt[:, 1:] != self.vocab.pad).float()
+            out.append(((lp * mask).sum(1) / mask.sum(1).clamp(min=1)).cpu())
+        return torch.cat(out) if out else torch.zeros(0)
+
+    @torch.no_grad()
     def attention(self, utterance: str) -> tuple[list[str], list[str], torch.Tensor]:
         """(prompt tokens, reply tokens, attention weights ``(reply, prompt)``) of one utterance."""
         src, lens = self.encode([utterance])

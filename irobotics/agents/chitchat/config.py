@@ -1,4 +1,5 @@
-"""Hyper-parameters of the chit-chat seq2seq model (``configs/agent/chitchat.yaml``)."""
+"""Hyper-parameters of the chit-chat models: the seq2seq model (``configs/agent/chitchat.yaml``), the response
+ranker (``chitchat_ranker.yaml``) and the person-emotion reader (``person_emotion.yaml``)."""
 
 from __future__ import annotations
 
@@ -34,3 +35,47 @@ class ChitChatConfig:
         check(self.lr > 0, "agent.lr", f"must be > 0, got {self.lr}")
         check(self.grad_clip > 0, "agent.grad_clip", f"must be > 0, got {self.grad_clip}")
         check(0.0 <= self.label_smoothing < 1.0, "agent.label_smoothing", f"must be in [0, 1), got {self.label_smoothing}")
+
+
+@dataclass
+class RankerConfig:
+    """``configs/agent/chitchat_ranker.yaml``."""
+
+    name: str = "chitchat_ranker"
+    # chosen on dev hits@1: lr 1e-3 / weight decay 1e-4 peaked at 0.555 (step 400) then over-fitted; 3e-4 / 0.01 reached
+    # 0.561 after 4 epochs, still rising
+    lr: float = 3e-4
+    weight_decay: float = 0.01
+    batch_size: int = 512
+    epochs: int = 6
+    init_scale: float = 20.0
+    candidates: int = 20  # hits@1 among this many (the true reply and candidates - 1 others)
+    pool_size: int = 40000  # the most frequent filtered training replies first, then the rest by corpus order
+    dev_every: int = 200  # optimisation steps between dev evaluations
+
+    def __post_init__(self) -> None:
+        for k in ("batch_size", "epochs", "candidates", "pool_size", "dev_every"):
+            check(getattr(self, k) >= 1, f"agent.{k}", f"must be >= 1, got {getattr(self, k)}")
+        check(self.candidates >= 2, "agent.candidates", f"must be >= 2, got {self.candidates}")
+        check(self.lr > 0, "agent.lr", f"must be > 0, got {self.lr}")
+        check(self.weight_decay >= 0, "agent.weight_decay", f"must be >= 0, got {self.weight_decay}")
+        check(self.init_scale > 0, "agent.init_scale", f"must be > 0, got {self.init_scale}")
+
+
+@dataclass
+class EmotionConfig:
+    """``configs/agent/person_emotion.yaml``."""
+
+    name: str = "person_emotion"
+    # chosen by 5-fold cross-validation on the annotated training and dev utterances (never the test sets): the plain
+    # cross-entropy beat the class-balanced one (0.768 against 0.717), lr 0.003 over 300 epochs the others tried
+    lr: float = 0.003
+    weight_decay: float = 0.01
+    epochs: int = 300  # full-batch epochs
+    dev_every: int = 10
+
+    def __post_init__(self) -> None:
+        check(self.lr > 0, "agent.lr", f"must be > 0, got {self.lr}")
+        check(self.weight_decay >= 0, "agent.weight_decay", f"must be >= 0, got {self.weight_decay}")
+        check(self.epochs >= 1, "agent.epochs", f"must be >= 1, got {self.epochs}")
+        check(self.dev_every >= 1, "agent.dev_every", f"must be >= 1, got {self.dev_every}")

@@ -1,7 +1,8 @@
 """The retrieval baseline of the chit-chat (beside the paper's seq2seq, Section III-C): the reply of the training
-prompt nearest to the user's utterance, by cosine similarity of TF-IDF vectors (smoothed idf
-``log((1 + N) / (1 + df)) + 1``, l2-normalised, as scikit-learn's default). Ties go to the first prompt; an
-utterance sharing no word with any prompt gets the reply of the first prompt (the most common greeting)."""
+prompt nearest to the user's utterance, by cosine similarity of TF-IDF vectors (scikit-learn's
+``TfidfVectorizer`` over the data's own tokens: smoothed idf ``log((1 + N) / (1 + df)) + 1``, l2-normalised,
+sparse, so a corpus of 100,000 prompts fits in memory). Ties go to the first prompt; an utterance sharing no word
+with any prompt gets the reply of the first prompt."""
 
 from __future__ import annotations
 
@@ -14,31 +15,17 @@ from irobotics.datasets.dialogue import tokenize
 
 class RetrievalBot:
     def __init__(self, prompts: Sequence[str], replies: Sequence[str], max_tokens: int = 30):
+        from sklearn.feature_extraction.text import TfidfVectorizer
+
         if not prompts or len(prompts) != len(replies):
             raise ValueError("RetrievalBot: needs one reply per prompt and at least one prompt")
         self.replies, self.max_tokens = list(replies), max_tokens
-        docs = [tokenize(p, max_tokens) for p in prompts]
-        self.index = {w: i for i, w in enumerate(sorted({w for d in docs for w in d}))}
-        df = np.zeros(len(self.index))
-        for d in docs:
-            for w in set(d):
-                df[self.index[w]] += 1
-        self.idf = np.log((1 + len(docs)) / (1 + df)) + 1
-        self.matrix = np.stack([self._vector(d) for d in docs])
-
-    def _vector(self, toks: Sequence[str]) -> np.ndarray:
-        v = np.zeros(len(self.index))
-        for w in toks:
-            if w in self.index:
-                v[self.index[w]] += 1
-        v *= self.idf
-        n = np.linalg.norm(v)
-        return v / n if n > 0 else v
+        self.vectorizer = TfidfVectorizer(tokenizer=lambda s: tokenize(s, max_tokens), lowercase=False, token_pattern=None)
+        self.matrix = self.vectorizer.fit_transform(list(prompts)).tocsr()
 
     def nearest(self, utterances: Sequence[str]) -> tuple[np.ndarray, np.ndarray]:
         """Index of the nearest training prompt and its cosine similarity, per utterance."""
-        q = np.stack([self._vector(tokenize(u, self.max_tokens)) for u in utterances])
-        sim = q @ self.matrix.T
+        sim = (self.vectorizer.transform(list(utterances)) @ self.matrix.T).toarray()
         idx = sim.argmax(1)
         return idx, sim[np.arange(len(idx)), idx]
 
@@ -48,5 +35,8 @@ class RetrievalBot:
         utterances = list(utterances)
         if not utterances:
             return []
-        idx, _ = self.nearest(utterances)
-        return [" ".join(tokenize(self.replies[i])) for i in idx]
+        out = []
+        for i in range(0, len(utterances), 256):
+            idx, _ = self.nearest(utterances[i:i + 256])
+            out += [" ".join(tokenize(self.replies[j])) for j in idx]
+        return out

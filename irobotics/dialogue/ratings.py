@@ -1,0 +1,130 @@
+"""Blind ratings of the robot's replies: sensibleness and specificity (Adiwardana et al. 2020, "Towards a human-like
+open-domain chatbot", Section 2.1: SSA, the average of the two).
+
+Every rated item is a conversation so far and a reply. Its **key** (:func:`item_key`) is a hash of both, so a
+rating belongs to exactly that reply in exactly that context: replies of different systems that are the same text
+in the same context share one rating, and a changed reply is unrated until it is rated. Ratings live in a JSONL
+file (``data/chat_eval/ratings.jsonl``: ``{"key", "rater", "sensible": 0|1, "specific": 0|1}``) beside the items
+(``items.jsonl``: ``{"key", "context", "reply"}``), so anyone can recompute the figures or rate again.
+
+:func:`blind_batches` hands raters the unrated items shuffled across systems, with batch-local ids and no system
+names; :func:`read_batch_ratings` maps their answers back to keys. :func:`ssa` computes the figures of one system
+(an item a rater calls not sensible counts as not specific, as in the paper).
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+from pathlib import Path
+from typing import Iterable, Mapping, Sequence
+
+import numpy as np
+
+from irobotics.errors import DataError
+
+RUBRIC = """\
+You rate replies of a chatbot (a small social robot called Iris) in a conversation with a person. For each item you
+see the conversation so far (the person's and the robot's earlier turns, oldest first) and the robot's reply.
+
+1. Sensible (1 or 0): does the reply make sense in context? It must be a reasonable thing to say here: on topic,
+   logically and factually consistent with the conversation and with the speaker being a robot, not contradicting
+   what was said before, not confusing, not ignoring a question or a request. If you have to ask yourself "what?"
+   or it only makes sense by a stretch, it is 0. A generic reply ("I don't know", "tell me more") can be sensible.
+2. Specific (1 or 0): only if sensible. Is the reply specific to this context, rather than one that would fit
+   almost any context ("ok", "that's nice", "I don't know", "tell me more about that")? A sensible reply that takes
+   up what the person said, answers the actual question, or adds something relevant is specific. A reply that is
+   not sensible is not specific (0).
+
+Judge each item on its own. Extra cheerful or gloomy framing ("Oh, ...!", "Sigh. ... I'm a bit down today.") is the
+robot's mood: judge whether the reply as a whole still makes sense. Do not guess which system wrote a reply.
+"""
+
+
+def item_key(context: Sequence[str], reply: str) -> str:
+    blob = json.dumps({"context": list(context), "reply": reply}, ensure_ascii=False, sort_keys=True)
+    return hashlib.sha256(blob.encode("utf-8")).hexdigest()[:16]
+
+
+def read_jsonl(path: str | Path) -> list[dict]:
+    p = Path(path)
+    if not p.is_file():
+        return []
+    out = []
+    for n, line in enumerate(p.read_text(encoding="utf-8").splitlines(), 1):
+        if line.strip():
+            try:
+                out.append(json.loads(line))
+            except json.JSONDecodeError as exc:
+                raise DataError(f"{p}:{n}: not a JSON line: {exc}") from exc
+    return out
+
+
+def load_ratings(path: str | Path) -> dict[str, list[dict]]:
+    """``{key: [rating, ...]}`` of a ratings file (missing file: no ratings)."""
+    out: dict[str, list[dict]] = {}
+    for i, r in enumerate(read_jsonl(path)):
+        if not {"key", "rater", "sensible", "specific"} <= set(r) or r["sensible"] not in (0, 1) or r["specific"] not in (0, 1):
+            raise DataError(f"{path}: line {i + 1}: a rating needs key, rater, sensible 0|1 and specific 0|1")
+        out.setdefault(r["key"], []).append(r)
+    return out
+
+
+def ssa(keys: Sequence[str], ratings: Mapping[str, list[dict]]) -> dict[str, float]:
+    """Sensibleness, specificity and SSA over the rated items among ``keys`` (each item the mean of its raters),
+    with ``rated``: the share of ``keys`` that has at least one rating."""
+    sens, spec = [], []
+    for k in keys:
+        rs = ratings.get(k) or []
+        if rs:
+            sens.append(np.mean([r["sensible"] for r in rs]))
+            spec.append(np.mean([r["specific"] * r["sensible"] for r in rs]))
+    if not sens:
+        return {"sensible": float("nan"), "specific": float("nan"), "ssa": float("nan"), "rated": 0.0, "items": len(keys)}
+    s, p = float(np.mean(sens)), float(np.mean(spec))
+    return {"sensible": s, "specific": p, "ssa": (s + p) / 2, "rated": len(sens) / max(len(keys), 1), "items": len(keys)}
+
+
+def agreement(ratings: Mapping[str, list[dict]], field: str = "sensible") -> dict[str, float]:
+    """Raw agreement and Cohen's kappa of the first two raters on the items both rated."""
+    pairs = [(rs[0][field] * (rs[0]["sensible"] if field == "specific" else 1), rs[1][field] * (rs[1]["sensible"] if field == "specific" else 1))
+             for rs in ratings.values() if len(rs) >= 2]
+    if not pairs:
+        return {"items": 0, "agreement": float("nan"), "kappa": float("nan")}
+    a = np.array(pairs, float)
+    po = float((a[:, 0] == a[:, 1]).mean())
+    p1, p2 = a[:, 0].mean(), a[:, 1].mean()
+    pe = p1 * p2 + (1 - p1) * (1 - p2)
+    return {"items": len(a), "agreement": po, "kappa": float((po - pe) / (1 - pe)) if pe < 1 else 1.0}
+
+
+def blind_batches(items: Iterable[Mapping], batches: int, seed: int) -> list[list[dict]]:
+    """The items (``key``, ``context``, ``reply``) once each, shuffled with ``seed``, cut into ``batches`` lists of
+    ``{"id", "key", "context", "reply"}`` (ids ``b<batch>-<n>``; the key is for mapping back, not for raters)."""
+    uniq: dict[str, dict] = {}
+    for it in items:
+        uniq.setdefault(it["key"], {"key": it["key"], "context": list(it["context"]), "reply": it["reply"]})
+    order = list(uniq.values())
+    np.random.default_rng(seed).shuffle(order)
+    out: list[list[dict]] = [[] for _ in range(batches)]
+    for i, it in enumerate(order):
+        b = i % batches
+        out[b].append({"id": f"b{b + 1}-{len(out[b]) + 1:03d}", **it})
+    return out
+
+
+def read_batch_ratings(batch: Sequence[Mapping], path: str | Path, rater: str) -> list[dict]:
+    """A rater's ``id<TAB>sensible<TAB>specific`` answers to ``batch`` as ratings; every id once, values 0 or 1."""
+    ids = {it["id"]: it["key"] for it in batch}
+    got: dict[str, dict] = {}
+    for n, line in enumerate(Path(path).read_text(encoding="utf-8").splitlines(), 1):
+        if not line.strip():
+            continue
+        parts = line.strip().split("\t")
+        if len(parts) != 3 or parts[0] not in ids or parts[1] not in ("0", "1") or parts[2] not in ("0", "1"):
+            raise DataError(f"{path}:{n}: expected id<TAB>sensible<TAB>specific with a known id and 0/1 values, got {line!r}")
+        got[parts[0]] = {"key": ids[parts[0]], "rater": rater, "sensible": int(parts[1]), "specific": int(parts[2]) * int(parts[1])}
+    missing = sorted(set(ids) - set(got))
+    if missing:
+        raise DataError(f"{path}: {len(missing)} items unrated (first: {missing[0]})")
+    return [got[i] for i in ids]
