@@ -22,7 +22,8 @@ $(STAMP): pyproject.toml constraints.txt
 	@touch $(STAMP)
 
 # System packages, installed only when missing: libosmesa6 (offscreen MuJoCo rendering, MUJOCO_GL=osmesa),
-# libusb-1.0-0 (open3d), chromium + chromium-driver (the web page's browser tests), espeak-ng (speech).
+# libusb-1.0-0 (open3d), chromium + chromium-driver (the web page's browser tests), espeak-ng (speech), wordnet-base
+# (WordNet 3.0 under /usr/share/wordnet: the QA bot's word meanings), iso-codes (language and currency names).
 system-deps:
 	@missing=""; \
 	ldconfig -p 2>/dev/null | grep -q libOSMesa || missing="$$missing libosmesa6"; \
@@ -30,6 +31,8 @@ system-deps:
 	command -v chromium >/dev/null || missing="$$missing chromium"; \
 	command -v chromedriver >/dev/null || missing="$$missing chromium-driver"; \
 	command -v espeak-ng >/dev/null || missing="$$missing espeak-ng"; \
+	test -f /usr/share/wordnet/index.noun || missing="$$missing wordnet-base"; \
+	test -f /usr/share/iso-codes/json/iso_639-2.json || missing="$$missing iso-codes"; \
 	if [ -n "$$missing" ]; then \
 	  if command -v apt-get >/dev/null && [ "$$(id -u)" = 0 ]; then \
 	    (apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq $$missing >/dev/null) \

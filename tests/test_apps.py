@@ -195,26 +195,32 @@ def test_time_answer_and_time_zone(kb):
     q, a = qa_answer(kb, "what time is it?", now=lambda: FIXED)
     assert q.category == "time" and a.text == "It is 2:05 PM on Monday, 3 June 2019."
     _, a = qa_answer(kb, "what time is it in Tokyo?", now=lambda: FIXED)
-    assert a.text == "It is 11:05 PM in Tokyo on Monday, 3 June 2019."
+    assert a.text == "It is 11:05 PM in Tokyo (Asia/Tokyo, UTC+09:00) on Monday, 3 June 2019."
 
 
 def test_information_retrieval_and_related_topics_follow_the_last_topic(kb):
     bot, ctx = QABot(kb), QAContext()
     _, a = bot.answer("tell me about the battery", ctx)
-    assert a.data["topic"] == "battery" and a.text == kb.by_title["battery"].text
+    assert a.data["topic"] == "battery" and a.text == kb.by_title["battery"].text + " (the robot's knowledge base)"
     _, a = bot.answer("any related topics?", ctx)
     assert a.category == "related_topics" and a.data["topic"] == "battery" and a.data["topics"] == kb.related("battery")
     _, a = bot.answer("what is a flux capacitor", ctx)
-    assert a.text.startswith("I do not know anything about")
+    assert a.text.startswith("I don't know about flux capacitor yet.")
 
 
 @pytest.mark.parametrize("text,function", [("what's the weather in Taipei", "weather"), ("any news today?", "news"),
                                            ("directions to the museum", "map")])
-def test_web_functions_answer_offline(kb, text, function):
+def test_web_functions_answer_offline(kb, monkeypatch, text, function):
+    from irobotics.apps import services
+
+    def no_network(url, params=None, timeout=None):
+        raise services.ServiceError("no network in the tests")
+
+    monkeypatch.setattr(services, "fetch", no_network)
     q, a = qa_answer(kb, text)
-    assert q.category == function and a.offline and "offline" in a.text and f"--provider {function}=" in a.text
-    if function == "weather":
-        assert "for Taipei" in a.text
+    label = {"map": "map"}.get(function, function)
+    assert q.category == function and a.offline and a.text == f"I can't reach the {label} service right now."
+    assert "--provider" not in a.text
 
 
 def test_photo_and_music(kb):

@@ -150,7 +150,7 @@ def test_info_lists_the_functions_and_a_replaced_provider(models):
     app = create_app(RobotConfig(providers={"weather": "tests.test_apps:FixedWeather"}), models=models)
     info = client(app).get("/api/info").json()
     assert len(info["functions"]) == 8 and info["providers"]["weather"] == "FixedWeather"
-    assert info["providers"]["news"] == "OfflineProvider" and info["stt"] is False and info["stt_reason"]
+    assert info["providers"]["news"] == "NewsProvider" and info["stt"] is False and info["stt_reason"]
     assert client(app).post("/api/say", json={"text": "weather in paris", "mode": "qa"}).json()["reply"] == "sunny in paris"
 
 
@@ -199,7 +199,12 @@ def test_serve_reads_a_robot_config(monkeypatch, tmp_path):
 
 
 def test_terminal_chat(monkeypatch, capsys):
-    from irobotics.apps import chat
+    from irobotics.apps import chat, services
+
+    def no_network(url, params=None, timeout=None):
+        raise services.ServiceError("no network in the tests")
+
+    monkeypatch.setattr(services, "fetch", no_network)
 
     monkeypatch.setattr("irobotics.apps.robot.Models.load", classmethod(lambda cls, config=None: cls(
         EchoChat(), tag_styler, None, None, None, None, KnowledgeBase.load(), None, "echo")))
@@ -207,7 +212,7 @@ def test_terminal_chat(monkeypatch, capsys):
     out, err = capsys.readouterr()
     lines = out.splitlines()
     assert lines[0] in ("robot [positive]: Positive: you said hello", "robot [negative]: Negative: you said hello")
-    assert "(mode: qa)" in out and "robot [news, offline]: I am offline, so I cannot look up the news" in out
+    assert "(mode: qa)" in out and "robot [news, offline]: I can't reach the news service right now." in out
     assert "error: policy: no policy checkpoint" in out and "error: text: empty" in err
 
 

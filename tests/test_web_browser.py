@@ -7,6 +7,7 @@ The screenshot of the pad-sized page is kept at ``runs/web/pad_1024x600.png`` (a
 from __future__ import annotations
 
 import os
+import re
 import shutil
 import socket
 import subprocess
@@ -32,10 +33,15 @@ def free_port() -> int:
 
 
 @pytest.fixture(scope="module")
-def server():
+def server(tmp_path_factory):
     port = free_port()
     env = dict(os.environ, PYTHONWARNINGS="ignore", OMP_NUM_THREADS="1")
-    proc = subprocess.Popen([sys.executable, "-m", "irobotics.apps.serve", "--port", str(port), "--seed", "0",
+    # the web functions' services at a port nobody listens on: the page shows their offline answers, network or not
+    dead = f"http://127.0.0.1:{free_port()}"
+    cfg = tmp_path_factory.mktemp("web") / "robot.yaml"
+    cfg.write_text(f"providers:\n  weather: {{url: '{dead}/v1/forecast'}}\n  news: {{url: '{dead}/rss.xml', feeds: {{}}}}\n"
+                   f"  map: {{geocoder: '{dead}/search'}}\n")
+    proc = subprocess.Popen([sys.executable, "-m", "irobotics.apps.serve", "--port", str(port), "--seed", "0", "--config", str(cfg),
                              "--log-level", "warning"], cwd=ROOT, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT)
     url = f"http://127.0.0.1:{port}"
     deadline = time.monotonic() + 60
@@ -194,7 +200,7 @@ def test_qa_web_functions_say_offline(server, browser, question):
     browser.find_element(By.CSS_SELECTOR, f'.chip[data-text="{question}"]').click()
     wait(browser, lambda d: len(robot_messages(d)) > n)
     li = robot_messages(browser)[n]
-    assert "offline" in li.get_attribute("class") and li.text.startswith("I am offline, so I cannot look up")
+    assert "offline" in li.get_attribute("class") and re.match(r"I can't reach the (weather|news|map) service right now\.", li.text)
 
 
 def test_injection_is_shown_as_text(server, browser):

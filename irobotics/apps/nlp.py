@@ -23,7 +23,7 @@ from __future__ import annotations
 
 import re
 from dataclasses import dataclass, field
-from typing import Iterable, Sequence
+from typing import Callable, Iterable, Sequence
 
 MAX_TOKENS = 64
 _SENTENCE = re.compile(r"(?<=[.!?])\s+")
@@ -155,16 +155,32 @@ def _tag_word(w: str, prev: str | None, capitalised: bool, first: bool) -> str:
     return "NN"
 
 
-def pos_tag(text: str) -> list[tuple[str, str]]:
-    """``[(token, Penn tag), ...]`` of ``text`` (tokens lower-cased as by :func:`tokenize`); the first word of each
-    sentence gives no capitalisation cue."""
-    out: list[tuple[str, str]] = []
+def _sentences(text: str) -> list[tuple[list[str], list[bool]]]:
+    """Per sentence its tokens (as :func:`tokenize`) and whether each was written with a capital letter."""
+    out = []
     for sentence in _SENTENCE.split(text):
         caps = []
         for t in raw_tokens(sentence):  # align capitalisation with the split clitics of tokenize
             caps += [t[:1].isupper() and not t.isupper() or (t.isupper() and len(t) > 1)] * len(tokenize(t))
         toks = tokenize(sentence)
-        caps = (caps + [False] * len(toks))[:len(toks)]
+        out.append((toks, (caps + [False] * len(toks))[:len(toks)]))
+    return out
+
+
+def capitalised(text: str) -> list[bool]:
+    """Per token of ``tokenize(text)``: written with a capital letter inside its sentence (a sentence's first word
+    gives no cue)."""
+    out: list[bool] = []
+    for toks, caps in _sentences(text):
+        out += [c and i > 0 for i, c in enumerate(caps)]
+    return out[:MAX_TOKENS]
+
+
+def pos_tag(text: str) -> list[tuple[str, str]]:
+    """``[(token, Penn tag), ...]`` of ``text`` (tokens lower-cased as by :func:`tokenize`); the first word of each
+    sentence gives no capitalisation cue."""
+    out: list[tuple[str, str]] = []
+    for toks, caps in _sentences(text):
         prev = None
         for i, (w, cap) in enumerate(zip(toks, caps)):
             out.append((w, _tag_word(w, prev, cap, i == 0)))
@@ -187,13 +203,21 @@ def _gazetteer_matches(tokens: Sequence[str], entries: Iterable[str]) -> list[tu
     return sorted(found)
 
 
-def entities(text: str, topics: Iterable[str] = ()) -> list[tuple[str, str]]:
-    """Named entities ``(text, label)`` in order: GPE, DATE, TIME, TOPIC (one of ``topics``), GENRE, NAME."""
+PlaceMatcher = Callable[[Sequence[str], Sequence[bool]], "list[tuple[int, int, str]]"]
+
+
+def entities(text: str, topics: Iterable[str] = (), places: PlaceMatcher | None = None) -> list[tuple[str, str]]:
+    """Named entities ``(text, label)`` in order: GPE, DATE, TIME, TOPIC (one of ``topics``), GENRE, NAME.
+
+    ``places(tokens, capitalised)``: more GPE places (``(start, end, name)`` spans; e.g. the countries and cities of
+    :meth:`irobotics.apps.geo.Gazetteer.match`), found before the small built-in list :data:`PLACES`."""
     toks = tokenize(text)
     labelled: list[tuple[int, int, str, str]] = []
     used = [False] * len(toks)
-    for label, entries in (("GPE", PLACES), ("DATE", DATE_WORDS), ("GENRE", GENRES), ("TOPIC", [t.lower() for t in topics])):
-        for s, e, entry in _gazetteer_matches(toks, entries):
+    extra = places(toks, capitalised(text)) if places is not None else []
+    for label, entries in (("GPE", None), ("GPE", PLACES), ("DATE", DATE_WORDS), ("GENRE", GENRES),
+                           ("TOPIC", [t.lower() for t in topics])):
+        for s, e, entry in (extra if entries is None else _gazetteer_matches(toks, entries)):
             if not any(used[s:e]):
                 labelled.append((s, e, entry, label))
                 for j in range(s, e):
@@ -216,13 +240,13 @@ def entities(text: str, topics: Iterable[str] = ()) -> list[tuple[str, str]]:
     return [(t, lab) for _, _, t, lab in sorted(labelled)]
 
 
-def keyword_query(text: str, topics: Iterable[str] = (), stop: Iterable[str] = ()) -> Analysis:
+def keyword_query(text: str, topics: Iterable[str] = (), stop: Iterable[str] = (), places: PlaceMatcher | None = None) -> Analysis:
     """The paper's Fig. 4 keyword query: named entities first, then the words without an entity label whose POS
     tag is useful (:data:`USEFUL_POS`); ``stop`` words (e.g. the category cue words) are left out, and so is an
-    entity that is one of them."""
+    entity that is one of them. ``places``: more GPE places (see :func:`entities`)."""
     topics = list(topics)
     tagged = pos_tag(text)
-    ents = entities(text, topics)
+    ents = entities(text, topics, places)
     stop = set(stop)
     in_entity = set()
     for ent, _ in ents:

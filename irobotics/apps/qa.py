@@ -1,92 +1,61 @@
-"""The QA bot (Wu et al. 2019, Section III-C, Fig. 4): category detection, keyword-query extraction and the paper's
-8 QA functions behind one provider interface.
+"""The QA bot (Wu et al. 2019, Section III-C, Fig. 2 and Fig. 4): category detection, keyword-query extraction and the
+paper's 8 QA functions behind one provider interface.
 
 A question goes through three steps: the category (the cue words of
 :func:`irobotics.agents.dialogue_intent.keywords.keyword_category` first, as in the paper, and the trained
 classifier of :mod:`irobotics.agents.dialogue_intent.model` when no cue word matches), the keyword query
-(:func:`irobotics.apps.nlp.keyword_query`: named entities, then the words with a useful part-of-speech tag),
-then the category's :class:`Provider`.
+(:func:`irobotics.apps.nlp.keyword_query`: named entities, with the countries and cities of the gazetteer as
+places, then the words with a useful part-of-speech tag), then the category's :class:`Provider`.
 
-Providers (one per function; :data:`FUNCTIONS`):
+Providers (one per function; :data:`FUNCTIONS`), each answer naming its source:
 
-| function | provider | offline? |
+| function | provider | source |
 |---|---|---|
-| information retrieval | :class:`RetrievalProvider`: BM25 over the local knowledge base | yes |
-| related topics | :class:`RelatedTopicsProvider`: the knowledge base's related articles | yes |
-| time | :class:`TimeProvider`: the clock (a named city's time zone from the system's tz database) | yes |
-| taking a photo | :class:`PhotoProvider`: the robot's current camera frame, described from the VQG's perception | yes |
-| playing music | :class:`MusicProvider`: a short tune synthesized for the robot's mood | yes |
-| weather, news, maps | :class:`OfflineProvider`: a clear "offline" answer | needs a web service |
+| information retrieval | :class:`RetrievalProvider` | :class:`irobotics.apps.facts.Facts`: GeoNames, WordNet, the persona, the project's articles |
+| related topics | :class:`RelatedTopicsProvider` | the same: neighbours, capital and continent; broader and narrower words; related articles |
+| time | :class:`TimeProvider` | the clock; a place's IANA time zone from the gazetteer, with :mod:`zoneinfo` |
+| taking a photo | :class:`PhotoProvider` | the robot's current camera frame, described from the VQG's perception |
+| playing music | :class:`MusicProvider` | a short tune synthesized for the robot's mood |
+| weather | :class:`irobotics.apps.services.WeatherProvider` | Open-Meteo (web) |
+| news | :class:`irobotics.apps.services.NewsProvider` | an RSS feed (web) |
+| maps | :class:`irobotics.apps.services.MapProvider` | OpenStreetMap links and a locator map drawn offline; Nominatim (web) for other places |
 
 A provider is any object with ``answer(question: Question, context: QAContext) -> Answer``. Replace one in
 configuration with ``"package.module:Class"`` (built with no arguments; e.g. ``python -m irobotics.apps.serve
---provider weather=mypkg.weather:OpenMeteo``) or by passing an object (``Robot(providers={"weather": obj})``).
+--provider weather=mypkg.weather:Service``), set a built-in one's options with a mapping (``{"url": ...,
+"timeout": 2}``; ``{"class": "package.module:Class", **options}`` builds another class with them), or pass an
+object (``QABot(kb, providers={"weather": obj})``).
 """
 
 from __future__ import annotations
 
 import datetime as dt
 import importlib
-from dataclasses import dataclass, field
-from typing import Any, Callable, Mapping, Protocol
+import logging
+import re
+from typing import Any, Mapping
 
 from irobotics.agents.dialogue_intent.keywords import CATEGORIES, cue_words, keyword_category
+from irobotics.apps.facts import Facts, default_facts, utc_offset
+from irobotics.apps.geo import City, Country, Gazetteer
 from irobotics.apps.knowledge import KnowledgeBase
-from irobotics.apps.nlp import Analysis, keyword_query
+from irobotics.apps.nlp import keyword_query
+from irobotics.apps.qa_types import Answer, Provider, QAContext, Question
+from irobotics.apps.services import MapProvider, NewsProvider, WeatherProvider
 from irobotics.apps.speech import tune
 from irobotics.errors import ConfigError
 
+__all__ = ["FUNCTIONS", "WEB_FUNCTIONS", "LABELS", "Answer", "Provider", "QAContext", "Question", "QABot", "RetrievalProvider",
+           "RelatedTopicsProvider", "TimeProvider", "PhotoProvider", "MusicProvider", "WeatherProvider", "NewsProvider", "MapProvider",
+           "build_provider", "default_providers"]
+
+log = logging.getLogger(__name__)
+
 FUNCTIONS = CATEGORIES
-OFFLINE_FUNCTIONS = ("weather", "news", "map")
+WEB_FUNCTIONS = ("weather", "news", "map")
 LABELS = {"information_retrieval": "information retrieval", "weather": "weather", "time": "time", "news": "news",
           "related_topics": "related topics", "map": "maps", "music": "playing music", "photo": "taking a photo"}
-CITY_ZONES = {
-    "taipei": "Asia/Taipei", "taiwan": "Asia/Taipei", "tainan": "Asia/Taipei", "taichung": "Asia/Taipei",
-    "kaohsiung": "Asia/Taipei", "hsinchu": "Asia/Taipei", "tokyo": "Asia/Tokyo", "japan": "Asia/Tokyo",
-    "kyoto": "Asia/Tokyo", "osaka": "Asia/Tokyo", "seoul": "Asia/Seoul", "korea": "Asia/Seoul",
-    "beijing": "Asia/Shanghai", "shanghai": "Asia/Shanghai", "china": "Asia/Shanghai", "hong kong": "Asia/Hong_Kong",
-    "singapore": "Asia/Singapore", "bangkok": "Asia/Bangkok", "delhi": "Asia/Kolkata", "mumbai": "Asia/Kolkata",
-    "india": "Asia/Kolkata", "sydney": "Australia/Sydney", "melbourne": "Australia/Melbourne", "london": "Europe/London",
-    "england": "Europe/London", "dublin": "Europe/Dublin", "paris": "Europe/Paris", "france": "Europe/Paris",
-    "berlin": "Europe/Berlin", "munich": "Europe/Berlin", "germany": "Europe/Berlin", "madrid": "Europe/Madrid",
-    "rome": "Europe/Rome", "vienna": "Europe/Vienna", "zurich": "Europe/Zurich", "amsterdam": "Europe/Amsterdam",
-    "moscow": "Europe/Moscow", "cairo": "Africa/Cairo", "new york": "America/New_York", "boston": "America/New_York",
-    "washington": "America/New_York", "toronto": "America/Toronto", "chicago": "America/Chicago",
-    "seattle": "America/Los_Angeles", "san francisco": "America/Los_Angeles", "los angeles": "America/Los_Angeles",
-    "vancouver": "America/Vancouver", "sao paulo": "America/Sao_Paulo",
-}
-
-
-@dataclass
-class Question:
-    text: str
-    category: str
-    analysis: Analysis
-    detector: str  # "keywords" or "classifier"
-    confidence: float | None = None
-
-
-@dataclass
-class Answer:
-    text: str
-    category: str
-    offline: bool = False
-    data: dict[str, Any] = field(default_factory=dict)  # extra results: "image" (data URL), "wav" (bytes), "topics"...
-
-
-@dataclass
-class QAContext:
-    """What a provider may use of the robot asking: the clock, the camera, the mood and the last topic."""
-
-    now: Callable[[], dt.datetime] = lambda: dt.datetime.now().astimezone()
-    camera: Any = None  # irobotics.apps.body.Camera
-    mood: str = "positive"
-    last_topic: str | None = None
-    seed: int = 0
-
-
-class Provider(Protocol):
-    def answer(self, question: Question, context: QAContext) -> Answer: ...
+KNOWS = "I can tell you about countries and cities, what words mean, and about myself."
 
 
 def _join(items: list[str]) -> str:
@@ -94,58 +63,110 @@ def _join(items: list[str]) -> str:
 
 
 class RetrievalProvider:
-    """Information retrieval: the best BM25 article of the keyword query (entities and useful words)."""
+    """Information retrieval: the fact the question asks for (:meth:`irobotics.apps.facts.Facts.answer`)."""
 
-    def __init__(self, kb: KnowledgeBase):
-        self.kb = kb
+    def __init__(self, kb: KnowledgeBase | None = None, facts: Facts | None = None):
+        self.facts = facts or default_facts(kb)
 
     def answer(self, q: Question, ctx: QAContext) -> Answer:
-        query = q.analysis.keywords or q.analysis.tokens
-        hits = self.kb.search(query, k=3)
-        if not hits:
-            what = " ".join(q.analysis.keywords) or "that"
-            return Answer(f"I do not know anything about {what} yet.", q.category, data={"articles": []})
-        art = hits[0][0]
-        ctx.last_topic = art.title
-        return Answer(art.text, q.category, data={"topic": art.title, "articles": [a.title for a, _ in hits]})
+        fact = self.facts.answer(q.text, q.analysis.keywords)
+        if fact is None:
+            what = " ".join(q.analysis.keywords[:4]) or "that"
+            return Answer(f"I don't know about {what} yet. {KNOWS}", q.category, data={"source": None})
+        if fact.topic:
+            ctx.last_topic = fact.topic
+        return Answer(fact.text, q.category, data={"source": fact.source, "topic": fact.topic, "relation": fact.relation, **fact.data})
+
+
+RELATED_PATTERNS = [re.compile(p) for p in (
+    r"(?:related|similar|connected|linked|close) (?:to|with) (?P<x>.+)$", r"(?:topics|subjects|things|words) (?:like|about|around|on|of|for|near) (?P<x>.+)$",
+    r"^more (?:like|about|on) (?P<x>.+)$", r"^(?P<x>.+?) (?:related|similar) (?:topics|subjects|things|words)$",
+    r"^(?:related|similar) (?:topics|subjects|things|words)(?: of| for| on| about| to)? (?P<x>.+)$", r"^what goes with (?P<x>.+)$")]
+_FILLER = {"any", "some", "other", "more", "what", "which", "are there", "there", "interesting", "good", "new", "are", "is"}
+_THIS = {"this", "that", "it", "them", "these", "those", "this topic", "that topic", "the topic", "the last topic", "what you said", "the last one"}
 
 
 class RelatedTopicsProvider:
-    """Related topics: the listed and nearest articles of the question's topic (else of the last topic)."""
+    """Related topics of the question's subject, else of the last topic asked about
+    (:meth:`irobotics.apps.facts.Facts.related`)."""
 
-    def __init__(self, kb: KnowledgeBase):
-        self.kb = kb
+    def __init__(self, kb: KnowledgeBase | None = None, facts: Facts | None = None):
+        self.facts = facts or default_facts(kb)
+
+    def subject(self, q: Question) -> str | None:
+        from irobotics.apps.facts import normalise
+
+        text = normalise(q.text)
+        for pat in RELATED_PATTERNS:
+            m = pat.search(text)
+            if m:
+                x = re.sub(r"^(?:(?:are there|is there|any|some|other|more|the|a|an|what|which|give me|tell me|show me|list)\s+)+", "",
+                           m.group("x").strip()).strip()
+                return None if not x or x in _THIS or x in _FILLER else x
+        skip = {"topics", "topic", "subjects", "subject", "related", "similar", "other", "things", "more", "any", "interesting"}
+        words = [w for w in q.analysis.keywords if w not in skip]
+        return " ".join(words) or None
 
     def answer(self, q: Question, ctx: QAContext) -> Answer:
-        query = [w for w in q.analysis.keywords if w not in ("topics", "topic", "subjects", "related")]
-        hits = self.kb.search(query, k=1) if query else []
-        title = hits[0][0].title if hits else ctx.last_topic
-        if title is None:
-            return Answer("Related to what? Ask me about a topic first, for example: what is a robot?", q.category,
+        subject = self.subject(q)
+        fact = self.facts.related(subject) if subject else None
+        if fact is None and subject and len(subject.split()) > 1:  # "topics related to big robots": the words one by one
+            fact = next((f for w in reversed(subject.split()) if (f := self.facts.related(w)) is not None), None)
+        if fact is None and ctx.last_topic:
+            fact = self.facts.related(ctx.last_topic)
+        if fact is None:
+            if subject:
+                return Answer(f"I know no topics related to {subject}. {KNOWS}", q.category, data={"topics": []})
+            return Answer("Related to what? Ask me about a topic first, for example: what is the capital of Kenya?", q.category,
                           data={"topics": []})
-        topics = self.kb.related(title)
-        ctx.last_topic = title
-        return Answer(f"Topics related to {title}: {_join(topics)}.", q.category, data={"topic": title, "topics": topics})
+        ctx.last_topic = fact.topic
+        return Answer(fact.text, q.category, data={"source": fact.source, "topic": fact.topic, **fact.data})
 
 
 class TimeProvider:
-    """Time and date from the robot's clock; a city or country the question names picks its time zone."""
+    """The date and time from the robot's clock; a place the question names gives its time zone (the gazetteer's
+    IANA zone of a city; of a country, its capital's)."""
+
+    def __init__(self, geo: Gazetteer | None = None):
+        self._geo = geo
+
+    @property
+    def geo(self) -> Gazetteer | None:
+        from irobotics.apps.geo import default_gazetteer
+
+        return self._geo or default_gazetteer()
 
     def answer(self, q: Question, ctx: QAContext) -> Answer:
-        now = ctx.now()
-        place = q.analysis.entity("GPE")
-        where = ""
-        if place and place in CITY_ZONES:
-            try:
-                from zoneinfo import ZoneInfo
+        from zoneinfo import ZoneInfo, ZoneInfoNotFoundError
 
-                now = now.astimezone(ZoneInfo(CITY_ZONES[place]))
-                where = f" in {place.title()}"
-            except Exception:  # noqa: BLE001 - no tz database: answer in the robot's own zone
-                pass
-        clock = now.strftime("%I:%M %p").lstrip("0")
-        text = f"It is {clock}{where} on {now.strftime('%A')}, {now.day} {now.strftime('%B %Y')}."
-        return Answer(text, q.category, data={"iso": now.isoformat(timespec="seconds"), "place": place})
+        now = ctx.now()
+        names = [t for t, lab in q.analysis.entities if lab == "GPE"]
+        geo = self.geo if names else None
+        place = next((p for n in names if geo is not None and (p := geo.place(n)) is not None), None)
+        if place is None:
+            text = f"It is {_clock(now)}."
+            if names:
+                text = f"I don't know where {names[0].title()} is; here it is {_clock(now)}."
+            return Answer(text, q.category, data={"iso": now.isoformat(timespec="seconds"), "place": None})
+        tz = geo.timezone(place)
+        try:
+            there = now.astimezone(ZoneInfo(tz))
+        except (ZoneInfoNotFoundError, ValueError, TypeError):
+            return Answer(f"I don't know the time zone of {place.name}; here it is {_clock(now)}.", q.category,
+                          data={"iso": now.isoformat(timespec="seconds"), "place": place.name})
+        off = utc_offset(tz, now)
+        where = place.name if isinstance(place, City) else f"{place.name} (in {place.capital})" if isinstance(place, Country) and \
+            place.capital and len(place.timezones) > 1 else place.name
+        text = f"It is {_clock(there, f' in {where} ({tz}, {off})')}."
+        if re.search(r"\btime ?zones?\b", q.text.lower()):
+            text = f"{place.name} is in the {tz} time zone ({off}); it is {_clock(there, ' there')}."
+        return Answer(text, q.category, data={"iso": there.isoformat(timespec="seconds"), "place": place.name, "timezone": tz,
+                                              "utc_offset": off, "source": "GeoNames"})
+
+
+def _clock(t: dt.datetime, where: str = "") -> str:
+    """``"11:05 PM in Tokyo on Monday, 3 June 2019"``."""
+    return f"{t.strftime('%I:%M %p').lstrip('0')}{where} on {t.strftime('%A')}, {t.day} {t.strftime('%B %Y')}"
 
 
 class PhotoProvider:
@@ -169,57 +190,74 @@ class MusicProvider:
                       data={"wav": tune(seed, happy), "tune": kind})
 
 
-class OfflineProvider:
-    """A web-only function (weather, news, maps) without a configured service: says so clearly."""
-
-    def __init__(self, function: str):
-        self.function = function
-
-    def answer(self, q: Question, ctx: QAContext) -> Answer:
-        place = q.analysis.entity("GPE")
-        about = place.title() if place else " ".join(q.analysis.keywords[:3])
-        what = {"weather": "the weather", "news": "the news", "map": "maps and directions"}.get(self.function, self.function)
-        text = (f"I am offline, so I cannot look up {what}" + (f" for {about}" if about else "") +
-                f". A {LABELS.get(self.function, self.function)} service can be configured with "
-                f"--provider {self.function}=package.module:Class.")
-        return Answer(text, q.category, offline=True, data={"keywords": q.analysis.keywords})
+DEFAULT_CLASSES = {"weather": WeatherProvider, "news": NewsProvider, "map": MapProvider, "time": TimeProvider,
+                   "photo": PhotoProvider, "music": MusicProvider}
 
 
-def build_provider(spec: Any) -> Provider:
-    """A provider from an object with ``answer`` or a ``"package.module:Class"`` string (built without arguments)."""
-    if hasattr(spec, "answer"):
-        return spec
-    if not isinstance(spec, str) or ":" not in spec:
-        raise ConfigError(f"provider: expected 'package.module:Class' or an object with answer(), got {spec!r}")
+def _import(spec: str):
     module, attr = spec.split(":", 1)
     try:
-        obj = getattr(importlib.import_module(module), attr)()
-    except (ImportError, AttributeError, TypeError) as exc:
+        return getattr(importlib.import_module(module), attr)
+    except (ImportError, AttributeError, ValueError) as exc:
         raise ConfigError(f"provider: cannot build {spec!r}: {exc}") from exc
+
+
+def build_provider(spec: Any, function: str | None = None) -> Provider:
+    """A provider from an object with ``answer``, a ``"package.module:Class"`` string (built without arguments), or a
+    mapping of options: ``{"url": ..., "timeout": ...}`` for the built-in provider of ``function``, or
+    ``{"class": "package.module:Class", **options}``."""
+    if hasattr(spec, "answer"):
+        return spec
+    if isinstance(spec, Mapping):
+        opts = dict(spec)
+        cls_spec = opts.pop("class", None)
+        if cls_spec is not None and (not isinstance(cls_spec, str) or ":" not in cls_spec):
+            raise ConfigError(f"provider: 'class' must be 'package.module:Class', got {cls_spec!r}")
+        cls = _import(cls_spec) if cls_spec else DEFAULT_CLASSES.get(function or "")
+        if cls is None:
+            raise ConfigError(f"provider {function}: options {sorted(opts)} need a 'class' (no built-in provider takes them)")
+        try:
+            obj = cls(**opts)
+        except TypeError as exc:
+            raise ConfigError(f"provider {function}: bad options {sorted(opts)} for {cls.__name__}: {exc}") from exc
+    elif isinstance(spec, str) and ":" in spec:
+        cls = _import(spec)
+        try:
+            obj = cls()
+        except TypeError as exc:
+            raise ConfigError(f"provider: cannot build {spec!r}: {exc}") from exc
+    else:
+        raise ConfigError(f"provider: expected 'package.module:Class', a mapping of options or an object with answer(), got {spec!r}")
     if not hasattr(obj, "answer"):
         raise ConfigError(f"provider: {spec!r} has no answer(question, context) method")
     return obj
 
 
-def default_providers(kb: KnowledgeBase) -> dict[str, Provider]:
-    return {"information_retrieval": RetrievalProvider(kb), "related_topics": RelatedTopicsProvider(kb),
-            "time": TimeProvider(), "photo": PhotoProvider(), "music": MusicProvider(),
-            **{f: OfflineProvider(f) for f in OFFLINE_FUNCTIONS}}
+def default_providers(kb: KnowledgeBase | None = None, facts: Facts | None = None) -> dict[str, Provider]:
+    facts = facts or default_facts(kb)
+    return {"information_retrieval": RetrievalProvider(facts=facts), "related_topics": RelatedTopicsProvider(facts=facts),
+            "time": TimeProvider(facts.geo), "photo": PhotoProvider(), "music": MusicProvider(),
+            "weather": WeatherProvider(geo=facts.geo), "news": NewsProvider(), "map": MapProvider(geo=facts.geo)}
 
 
 class QABot:
     """Category detection, keyword query and the providers of the 8 functions."""
 
-    def __init__(self, kb: KnowledgeBase, classifier=None, providers: Mapping[str, Any] | None = None):
+    def __init__(self, kb: KnowledgeBase | None = None, classifier=None, providers: Mapping[str, Any] | None = None,
+                 facts: Facts | None = None):
         self.kb = kb
         self.classifier = classifier
-        self.providers = default_providers(kb)
+        self.facts = facts or default_facts(kb)
+        self.providers = default_providers(facts=self.facts)
         for name, spec in (providers or {}).items():
             if name not in FUNCTIONS:
                 raise ConfigError(f"provider: unknown QA function {name!r}; known: {list(FUNCTIONS)}")
-            self.providers[name] = build_provider(spec)
+            self.providers[name] = build_provider(spec, name)
         self._stop = cue_words()
-        self._topics = kb.titles
+        self._topics = kb.titles if kb is not None else []
+        geo, wn = self.facts.geo, self.facts.wordnet
+        common = wn.is_common_word if wn is not None else None
+        self._places = (lambda toks, caps: geo.match(toks, caps, common)) if geo is not None else None
 
     def question(self, text: str) -> Question:
         category, detector, conf = keyword_category(text), "keywords", None
@@ -228,11 +266,16 @@ class QABot:
             detector = "classifier"
         if category is None:
             category, detector = "information_retrieval", "default"
-        return Question(text, category, keyword_query(text, self._topics, self._stop), detector, conf)
+        return Question(text, category, keyword_query(text, self._topics, self._stop, self._places), detector, conf)
 
     def answer(self, text: str, context: QAContext | None = None) -> tuple[Question, Answer]:
+        """The question, analysed, and its answer; a provider that fails is logged and answered in one line."""
         q = self.question(text)
-        a = self.providers[q.category].answer(q, context or QAContext())
-        if not isinstance(a, Answer):
-            raise TypeError(f"provider of {q.category!r} returned {type(a).__name__}, expected irobotics.apps.qa.Answer")
+        try:
+            a = self.providers[q.category].answer(q, context or QAContext())
+            if not isinstance(a, Answer):
+                raise TypeError(f"provider of {q.category!r} returned {type(a).__name__}, expected irobotics.apps.qa.Answer")
+        except Exception:  # noqa: BLE001 - a person gets one line, the log gets the traceback
+            log.exception("QA provider %s failed on %r", type(self.providers[q.category]).__name__, text[:200])
+            a = Answer(f"Sorry, I could not answer that ({LABELS[q.category]} failed).", q.category, data={"error": True})
         return q, a

@@ -92,7 +92,8 @@ class RobotConfig:
     vqg: str | None = "checkpoints/vqg"
     intent: str | None = "checkpoints/dialogue_intent"
     knowledge_base: str = DEFAULT_DIR
-    providers: dict[str, str] = field(default_factory=dict)  # QA function -> "package.module:Class"
+    # QA function -> "package.module:Class", or its options: {"url": ..., "timeout": ...} ({"class": ..., **options})
+    providers: dict[str, Any] = field(default_factory=dict)
     policy_on: bool = False  # the page's toggle starts off: the robot keeps still between turns
     steps_per_turn: int = 3
     tick_seconds: float = 2.0
@@ -105,8 +106,10 @@ class RobotConfig:
         check(self.steps_per_turn >= 0, "robot.steps_per_turn", f"must be >= 0, got {self.steps_per_turn}")
         check(self.tick_seconds > 0, "robot.tick_seconds", f"must be > 0, got {self.tick_seconds}")
         check(0 <= self.emotion_margin < 0.5, "robot.emotion_margin", f"must be in [0, 0.5), got {self.emotion_margin}")
-        for k in self.providers:
+        for k, v in self.providers.items():
             check(k in FUNCTIONS, f"robot.providers.{k}", f"unknown QA function; known: {list(FUNCTIONS)}")
+            check(isinstance(v, (str, Mapping)) or hasattr(v, "answer"), f"robot.providers.{k}",
+                  f"expected 'package.module:Class' or a mapping of options, got {type(v).__name__}")
 
 
 def _load(path: str | None):

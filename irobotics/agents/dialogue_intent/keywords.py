@@ -2,6 +2,12 @@
 Section III-C). :data:`CUES` are the words and phrases of each category; :func:`keyword_category` returns the
 category whose cues match the question best (a phrase weighs its number of words, so "what time" beats "time"
 alone), or None when no cue matches (then the trained classifier decides).
+
+:data:`FACT_CUES` are the frames of a factual question (a capital, a population, a currency, a language, a
+continent, the country of a city, a time zone, what a word means, the robot's own facts): such a question is
+information retrieval whatever other cue it holds ("what time zone is london in", "how many people live in
+germany"), unless it names another function outright (:data:`FUNCTION_NOUNS`: "show me the capital of peru on a
+map"); what a word means is always information retrieval ("what does forecast mean").
 """
 
 from __future__ import annotations
@@ -26,6 +32,20 @@ CUES: dict[str, tuple[str, ...]] = {
     "information_retrieval": ("what is", "what are", "who is", "tell me about", "explain", "define", "meaning of",
                               "know about", "learn about", "describe", "information about", "look up"),
 }
+FACT_CUES: tuple[str, ...] = (
+    r"capital(?: city)? of", r"capital city", r"(?:'s|s) capital\b", r"\bis the capital\b", r"\bthe capital\b", r"population", r"how (?:populous|populated)",
+    r"how many (?:people|inhabitants|residents|citizens|persons)", r"currenc(?:y|ies)", r"what money", r"(?:which|what) money",
+    r"languages? (?:is |are )?(?:spoken|do they speak|do people speak|of)\b", r"official languages?", r"(?:which|what) languages? (?:do|does|is|are)",
+    r"continent", r"(?:which|what) country (?:is|are|does)\b", r"in (?:which|what) country\b", r"is (?:in|located in|part of) (?:which|what) country",
+    r"time ?zones?", r"utc offset", r"what is the word", r"(?:who|where) (?:made|built|created|designed) you",
+    r"where were you (?:made|built|born|created|designed)", r"your name", r"who are you", r"how (?:tall|old|big|heavy) are you",
+    r"what are you made of", r"which countries (?:border|neighbou?r)", r"neighbou?ring countries", r"(?:which|what) countries border",
+)
+DEFINITION_CUES: tuple[str, ...] = (r"what (?:does|do|did) (?:the word |the term )?[a-z' -]+ mean\b", r"meaning of", r"definition of",
+                                    r"^define\b", r"\bdefine (?:the word|the term)\b", r"what [a-z' -]+ means$")
+FUNCTION_NOUNS = frozenset("map maps weather forecast photo picture camera song music tune news headlines".split())
+_FACTS = [re.compile(r"(?:^|\b)" + p) for p in FACT_CUES]
+_DEFINITIONS = [re.compile(r"(?:^|\b)" + p) for p in DEFINITION_CUES]
 _PATTERNS = {c: [(re.compile(r"\b" + re.escape(p) + r"\b"), len(p.split())) for p in ps] for c, ps in CUES.items()}
 # information retrieval is the fallback category: its cues ("what is") also open most other questions
 _PRIORITY = {c: (0 if c == "information_retrieval" else 1) for c in CATEGORIES}
@@ -37,9 +57,20 @@ def keyword_scores(text: str) -> dict[str, int]:
     return {c: sum(n for pat, n in pats if pat.search(low)) for c, pats in _PATTERNS.items()}
 
 
+def is_factual(text: str) -> bool:
+    """Whether ``text`` has the frame of a factual question (:data:`FACT_CUES`)."""
+    low = " ".join(re.findall(r"[a-z0-9']+", text.lower()))
+    if any(p.search(low) for p in _DEFINITIONS):
+        return True
+    return any(p.search(low) for p in _FACTS) and not FUNCTION_NOUNS & set(low.split())
+
+
 def keyword_category(text: str) -> str | None:
-    """The best-matching category by cue words, or None when none matches. A specific category (any but
-    information retrieval) wins over information retrieval whenever one of its cues matches."""
+    """The best-matching category by cue words, or None when none matches. A factual question
+    (:func:`is_factual`) is information retrieval; otherwise a specific category (any but information retrieval)
+    wins over information retrieval whenever one of its cues matches."""
+    if is_factual(text):
+        return "information_retrieval"
     s = keyword_scores(text)
     hits = [c for c in CATEGORIES if s[c] > 0]
     if not hits:
