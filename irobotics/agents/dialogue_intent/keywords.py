@@ -39,7 +39,8 @@ FACT_CUES: tuple[str, ...] = (
     r"continent", r"(?:which|what) country (?:is|are|does)\b", r"in (?:which|what) country\b", r"is (?:in|located in|part of) (?:which|what) country",
     r"time ?zones?", r"utc offset", r"what is the word", r"(?:who|where) (?:made|built|created|designed) you",
     r"where were you (?:made|built|born|created|designed)", r"your name", r"who are you", r"how (?:tall|old|big|heavy) are you",
-    r"what are you made of", r"how (?:tall|high|deep|old|long|wide|heavy) (?:is|are|was)\b", r"which countries (?:border|neighbou?r)", r"neighbou?ring countries", r"(?:which|what) countries border",
+    r"what are you made of", r"how (?:tall|high|deep|old|long|wide|heavy) (?:is|are|was)\b", r"which countries (?:border|neighbou?r)",
+    r"neighbou?ring countries", r"(?:which|what) countries border",
 )
 DEFINITION_CUES: tuple[str, ...] = (r"what (?:does|do|did) (?:the word |the term )?[a-z' -]+ mean\b", r"meaning of", r"definition of",
                                     r"^define\b", r"\bdefine (?:the word|the term)\b", r"what [a-z' -]+ means$")
