@@ -193,6 +193,7 @@ def test_distance_is_the_haversine_great_circle():
     ("How tall are you?", "I am about 60 cm tall (persona)."),
     ("What's your name?", "I am Iris, a small social research robot (persona)."),
     ("Where were you made?", "I was made by a university robotics lab (persona)."),
+    ("Do you remember me?", "I remember what you say during one conversation (persona)."),
     ("tell me about reinforcement learning", "Reinforcement learning trains an agent by trial and error"),
 ])
 def test_facts_answer_from_their_source(facts, question, expect):
@@ -427,3 +428,15 @@ def test_eval_files_are_read_and_checked(tmp_path):
     f.write_text(json.dumps({"id": "a", "text": "hi", "function": "time"}) + "\n{\"id\": \"b\"}\n")
     with pytest.raises(DataError, match="bad.jsonl:2: missing field"):
         qa_eval.read_jsonl(f, ("id", "text", "function"))
+
+
+def test_persona_file_is_read_or_left_out_with_a_warning(tmp_path, caplog):
+    robot = load_persona(FIX / "persona.yaml")
+    assert robot["name"] == "Iris" and robot["facts"]["height"] == "about 60 cm"
+    assert load_persona(tmp_path / "missing.yaml") is None
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("robot: [1, 2\n")
+    assert load_persona(bad) is None
+    bad.write_text("robot:\n  facts: [a, b]\n")
+    assert load_persona(bad) is None and "no 'robot' mapping" in caplog.text
+    assert Facts(persona=None).answer("how tall are you") is None  # without a persona: no made-up facts

@@ -164,7 +164,8 @@ PERSONA_CUES: list[tuple[str, re.Pattern]] = [
     ("face", re.compile(r"\byour face\b|\byour (?:screen|display)\b|\bdo you have a face\b|\bshow your mood\b")),
     ("senses", re.compile(r"\byour senses\b|\bsensors?\b|\bwhat senses\b|\bhow do you (?:see|hear|sense|perceive)\b|\bcan you (?:see|hear)\b")),
     ("moves_with", re.compile(r"\bhow do you (?:move|get around|walk|travel|go)\b|\bcan you (?:move|walk)\b|\bwheels?\b|\blegs?\b|\bdo you (?:walk|move)\b")),
-    ("power", re.compile(r"\bpower(?:ed)?\b|\bbattery\b|\b(?:do|what do) you eat\b|\bcharg(?:e|ing)\b|\benergy source\b|\bwhat do you run on\b|\bfuel\b")),
+    ("power", re.compile(r"\bpow(?:er|ers|ered)\b|\bbattery\b|\b(?:do|what do) you eat\b|\bcharg(?:e|ing)\b|\benergy source\b|"
+                         r"\bwhat do you run on\b|\bfuel\b")),
     ("drives", re.compile(r"\byour (?:drives|needs|motivations)\b|\bwhat (?:drives|motivates) you\b|\bwhat do you need\b")),
     ("languages", re.compile(r"\blanguages?\b.*\byou\b|\byou speak\b|\bspeak (?:chinese|french|german|spanish|japanese|english)\b")),
     ("memory", re.compile(r"\bremember\b|\byour memory\b|\bforget\b")),
@@ -431,6 +432,10 @@ class Facts:
                      "drives": "My drives are {v}", "languages": "I speak {v}", "memory": "I {v}",
                      "online_only": "I need the internet for {v}", "cannot": "I cannot {v}"}
         tpl = templates.get(key, "My {k} is {v}")
+        if tpl.startswith("I {v}"):  # "remembers what you say" -> "I remember what you say"
+            head, _, rest = value.partition(" ")
+            head = {"is": "am", "has": "have", "does": "do"}.get(head, head[:-1] if head.endswith("s") and not head.endswith("ss") else head)
+            value = f"{head} {rest}".strip()
         return Fact(tpl.format(name=name, v=value, a_v=_a(value), k=key.replace("_", " ")) + f" ({PERSONA}).", PERSONA, name, "persona",
                     {"fact": key, "value": value})
 
