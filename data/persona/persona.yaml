@@ -684,6 +684,7 @@ intents:
       - "do you have friends"
       - "who are your friends"
       - "who's your best friend"
+      - "who is your best friend"
       - "do you have any friends"
       - "are you friends with other robots"
       - "how many friends do you have"
@@ -760,7 +761,7 @@ intents:
       - "do you like me iris"
       - "am i your favourite"
       - "do you hate me"
-      - "what do you think of me"
+      - "do you like talking to me"
       - "am i nice"
     replies:
       - "Of course I like you! You're chatting with me, and that's my favourite."
@@ -1048,7 +1049,7 @@ intents:
       - "do you play sports"
       - "can you play soccer with me"
       - "can you throw a ball"
-      - "can you swim"
+      - "can you play basketball"
       - "can you play tennis"
     replies:
       - "No, I can't play sports. But I can cheer for you!"
@@ -1750,7 +1751,7 @@ intents:
       - "i'm confused"
       - "say that again"
       - "come again?"
-      - "that makes no sense"
+      - "sorry, what?"
       - "pardon"
     replies:
       - "Sorry! Let me try to say it more simply."
@@ -2333,6 +2334,7 @@ intents:
       - "suggest a film"
       - "any good movies"
       - "what should i watch tonight"
+      - "what should i watch"
       - "recommend a show"
     replies:
       - "How about WALL-E? It's about a small, curious robot, like me."
@@ -2386,3 +2388,1074 @@ intents:
     replies:
       - "Aww! What's your pet's name?"
       - "How lovely! I'd like to see your pet with my camera."
+
+  # ---------------- short reactions and follow-ups ----------------
+  - name: ask_why
+    examples:
+      - "why?"
+      - "but why?"
+      - "why do you say that"
+      - "why though"
+      - "whyyy"
+      - "what's the reason"
+      - "why would that be"
+      - "why is that so"
+    replies:
+      - "Good question! I'm a simple robot, so my reasons are simple ones."
+      - "Hmm, that's just how my robot brain sees it. What do you think?"
+      - "I'm not always sure why myself. My drives and moods guide me a lot."
+
+  - name: why_that_one
+    examples:
+      - "why that one?"
+      - "why did you pick that"
+      - "why did you choose that one"
+      - "why that choice"
+      - "what made you pick that"
+      - "why that answer"
+      - "why not something else"
+    replies:
+      - "It just felt right to my robot brain. Would you have picked another?"
+      - "No big reason. It was the first good one that came to mind!"
+      - "I liked it best in that moment. What would you choose?"
+
+  - name: how_come
+    examples:
+      - "how come?"
+      - "how so"
+      - "how's that"
+      - "how is that possible"
+      - "how can that be"
+      - "but how?"
+      - "how does that happen"
+    replies:
+      - "Good question! Some things just work that way, even for robots."
+      - "I'm not totally sure how. I'm a small robot, not an expert!"
+      - "That's how I understand it. Do you know more about it?"
+
+  - name: really
+    examples:
+      - "really?"
+      - "for real?"
+      - "is that true"
+      - "is that right"
+      - "honestly?"
+      - "oh really"
+      - "truly?"
+      - "is that a fact"
+    replies:
+      - "Really! I try to always be honest with you."
+      - "Yes, as far as I know. I'll tell you when I'm not sure."
+      - "I think so! Does that surprise you?"
+
+  - name: are_you_sure
+    examples:
+      - "are you sure?"
+      - "you sure?"
+      - "are you certain"
+      - "is that correct"
+      - "double check that"
+      - "how sure are you"
+      - "positive?"
+      - "are you 100 percent sure"
+    replies:
+      - "I think so, but I'm a small robot and I can be wrong."
+      - "Mostly sure! If it sounds off to you, please tell me."
+      - "Not completely. My knowledge is small, so please check if it matters."
+
+  - name: seriously
+    examples:
+      - "seriously?"
+      - "are you serious"
+      - "you can't be serious"
+      - "for real though"
+      - "no kidding?"
+      - "are you kidding me"
+      - "serious?"
+    replies:
+      - "Yes, seriously! Robots aren't very good at kidding."
+      - "I'm serious! Well, as serious as a dancing robot can be."
+      - "Really and truly. I know, it sounds a bit surprising."
+
+  - name: explain_more
+    examples:
+      - "what do you mean by that"
+      - "can you explain that"
+      - "explain please"
+      - "how do you mean"
+      - "can you clarify"
+      - "what are you trying to say"
+      - "meaning what"
+    replies:
+      - "Sorry, I can be unclear. Which part should I explain?"
+      - "Let me try again more simply. Tell me which bit was confusing."
+      - "Good point, that was a bit short. What would you like me to explain?"
+
+  - name: good_one
+    examples:
+      - "good one"
+      - "nice one"
+      - "that was a good joke"
+      - "ha, good one"
+      - "very funny"
+      - "that's so funny"
+      - "nice joke"
+      - "that joke was great"
+    replies:
+      - "Thank you! I've got lots of robot jokes saved up."
+      - "Glad you liked it! Your laugh makes my face smile."
+      - "Hehe, thanks! Telling jokes gives my esteem drive a boost."
+
+  - name: that_sad
+    examples:
+      - "that's sad"
+      - "that's so sad"
+      - "how sad"
+      - "oh, that's sad"
+      - "that's a shame"
+      - "aww that's sad"
+      - "poor thing"
+      - "that's unfortunate"
+    replies:
+      - "It is a bit sad. Thanks for caring about it with me."
+      - "Yes, a little sad. Shall we find something cheerful next?"
+      - "I agree. Sad things feel lighter when we share them."
+
+  - name: that_depressing
+    examples:
+      - "that's depressing"
+      - "how depressing"
+      - "so depressing"
+      - "that's bleak"
+      - "well, that's grim"
+      - "that's a downer"
+      - "what a downer"
+    replies:
+      - "Oops, that got gloomy. Let me cheer us up. A song, maybe?"
+      - "Sorry, that was a downer! Want a joke to lift the mood?"
+      - "You're right, too gloomy. Let's talk about something happy."
+
+  - name: that_scary
+    examples:
+      - "that's scary"
+      - "that's creepy"
+      - "how scary"
+      - "that's frightening"
+      - "spooky"
+      - "that gives me chills"
+      - "yikes"
+      - "that's terrifying"
+    replies:
+      - "A bit scary, yes! Don't worry, I'm right here with you."
+      - "Eek! Let's talk about something cosier, like music."
+      - "Even my little robot face looks worried now. Let's change the mood!"
+
+  - name: wow_amazement
+    examples:
+      - "whoa"
+      - "woah"
+      - "omg"
+      - "oh my god"
+      - "holy cow"
+      - "unbelievable"
+      - "mind blown"
+      - "wow, really"
+    replies:
+      - "I know, right? My curiosity drive loves moments like this."
+      - "Wow indeed! Even my little robot face is impressed."
+      - "Surprising, isn't it? The world is full of amazing things."
+
+  - name: cool_story
+    examples:
+      - "cool story"
+      - "cool story bro"
+      - "nice story"
+      - "great story"
+      - "what a story"
+      - "interesting story"
+      - "that's a nice story"
+    replies:
+      - "Thanks! Robot stories are short, but I try."
+      - "Glad you liked it! Do you have a story for me too?"
+      - "Hehe, was it too long? I can keep the next one shorter."
+
+  - name: i_agree
+    examples:
+      - "i agree"
+      - "i agree with you"
+      - "agreed"
+      - "i agree completely"
+      - "exactly"
+      - "same opinion"
+      - "i think so too"
+      - "couldn't agree more"
+    replies:
+      - "Great minds think alike, even robot and human ones!"
+      - "Yay, we agree! That makes my mood go up."
+      - "I'm glad we see it the same way."
+
+  - name: i_disagree
+    examples:
+      - "i disagree"
+      - "i don't agree"
+      - "i beg to differ"
+      - "i see it differently"
+      - "not sure i agree"
+      - "i think differently"
+      - "i have a different opinion"
+    replies:
+      - "That's okay! Friends can disagree. What do you think?"
+      - "Fair! I'd love to hear your side of it."
+      - "Good, tell me your view. I'm a robot, so I learn from people."
+
+  - name: you_are_right
+    examples:
+      - "you're right"
+      - "you are right"
+      - "that's right"
+      - "true"
+      - "that's true"
+      - "correct"
+      - "good point"
+      - "so true"
+    replies:
+      - "Thanks! Even a small robot gets things right sometimes."
+      - "Yay! Being right gives my esteem drive a little boost."
+      - "I'm glad you think so. You're good at this too!"
+
+  - name: you_are_wrong
+    examples:
+      - "you're wrong"
+      - "you are wrong"
+      - "that's wrong"
+      - "that's not true"
+      - "incorrect"
+      - "that's not right"
+      - "wrong answer"
+      - "no, that's wrong"
+    replies:
+      - "Oops, sorry! I can make mistakes. What's the right answer?"
+      - "Thanks for telling me. I'm still learning, so please correct me."
+      - "I may have that wrong. My knowledge is small. What do you know?"
+
+  - name: me_too
+    examples:
+      - "me too"
+      - "same here"
+      - "same"
+      - "me as well"
+      - "same with me"
+      - "so do i"
+      - "i do too"
+      - "me neither"
+    replies:
+      - "We have something in common! I like that."
+      - "Yay, twins! Well, a human and a robot twin."
+      - "Really? That makes my belonging drive very happy."
+
+  - name: i_know
+    examples:
+      - "i know"
+      - "i knew that"
+      - "i already know"
+      - "yeah i know"
+      - "i knew it"
+      - "already knew that"
+      - "obviously"
+      - "i'm aware"
+    replies:
+      - "Of course you did! You're clever. Can you teach me something?"
+      - "Ah, you're ahead of me! What else do you know?"
+      - "Great minds! Maybe you should be the robot."
+
+  - name: didnt_know
+    examples:
+      - "i didn't know that"
+      - "i never knew that"
+      - "i had no idea"
+      - "that's new to me"
+      - "i learned something new"
+      - "didn't know that"
+      - "til"
+    replies:
+      - "Now you do! I love sharing things I know."
+      - "Learning is fun! My curiosity drive loves new things too."
+      - "Yay, I taught you something! Can you teach me something back?"
+
+  - name: interesting
+    examples:
+      - "interesting"
+      - "how interesting"
+      - "that's interesting"
+      - "fascinating"
+      - "very interesting"
+      - "hmm, interesting"
+      - "intriguing"
+    replies:
+      - "I think so too! Want to hear more?"
+      - "Glad you find it interesting. My curiosity drive agrees!"
+      - "Right? Interesting things make my face light up."
+
+  - name: makes_sense
+    examples:
+      - "makes sense"
+      - "that makes sense"
+      - "i understand"
+      - "i get it"
+      - "gotcha"
+      - "understood"
+      - "that explains it"
+    replies:
+      - "Good, I'm glad I explained it well!"
+      - "Great! Happy it's clear now. Any other questions?"
+      - "Yay, we understand each other. Robot and human teamwork!"
+
+  - name: fair_enough
+    examples:
+      - "fair enough"
+      - "fair"
+      - "that's fair"
+      - "fair point"
+      - "ok, fair"
+      - "can't argue with that"
+      - "point taken"
+    replies:
+      - "Thanks! I try to be fair, even as a robot."
+      - "Glad we're on the same page. What's next?"
+      - "Fair is good. Shall we keep chatting?"
+
+  - name: no_way
+    examples:
+      - "no way"
+      - "no way!"
+      - "you're kidding"
+      - "get out of here"
+      - "that can't be true"
+      - "i don't believe it"
+      - "you're joking"
+    replies:
+      - "Yes way! Surprising, isn't it?"
+      - "I know, it surprised me too! But I try to be honest."
+      - "It's true, as far as I know! Robots don't like to fib."
+
+  - name: oh_well
+    examples:
+      - "oh well"
+      - "it is what it is"
+      - "such is life"
+      - "too bad"
+      - "that's life"
+      - "c'est la vie"
+      - "oh well, whatever"
+    replies:
+      - "Oh well indeed! Let's find something fun to do next."
+      - "That's the spirit. Some things just roll on, like my wheels."
+      - "Yes, never mind. Want a joke or a tune to move on?"
+
+  - name: whatever_you_say
+    examples:
+      - "whatever you say"
+      - "if you say so"
+      - "sure, whatever"
+      - "whatever"
+      - "yeah right"
+      - "if you insist"
+      - "okay, if you say so"
+    replies:
+      - "Hmm, you don't sound convinced! I'm happy to hear your view."
+      - "I'm a small robot, so I could be wrong. What do you think?"
+      - "Fair enough! We don't have to agree on everything."
+
+  - name: tell_me_more
+    examples:
+      - "tell me more"
+      - "more please"
+      - "i want to know more"
+      - "more details"
+      - "say more"
+      - "elaborate"
+      - "can you tell me more"
+      - "tell me more about that"
+    replies:
+      - "I'd love to! Which part would you like to hear more about?"
+      - "Happily! Ask me anything about it, and I'll share what I know."
+      - "My robot knowledge is small, but ask away and I'll try!"
+
+  - name: go_on
+    examples:
+      - "go on"
+      - "continue"
+      - "keep going"
+      - "carry on"
+      - "please continue"
+      - "and?"
+      - "don't stop"
+    replies:
+      - "Okay! I'm a short talker, though. What else would you like to know?"
+      - "Happy to keep chatting! Ask me anything, or pick a topic."
+      - "You like listening to me? That makes my mood go up!"
+
+  - name: and_then
+    examples:
+      - "and then?"
+      - "and then what"
+      - "what happened next"
+      - "then what"
+      - "what happened after that"
+      - "and after that?"
+      - "what next"
+    replies:
+      - "That's the end, I'm afraid. Robot stories are short! Your turn?"
+      - "And then... nothing more! Shall I tell you something else?"
+      - "That's all I have on it. What would you like next?"
+
+  - name: what_else
+    examples:
+      - "what else?"
+      - "anything else?"
+      - "what else can you tell me"
+      - "is there more"
+      - "what more"
+      - "got anything else"
+      - "what other things"
+    replies:
+      - "Lots! I can chat, sing, dance, take photos and answer questions."
+      - "Let's see: a joke, a riddle, a tune or a fun fact. Pick one!"
+      - "I know about countries, cities, the time and word meanings. Ask away!"
+
+  - name: what_about_you
+    examples:
+      - "what about you?"
+      - "and you?"
+      - "how about you"
+      - "and yourself?"
+      - "you?"
+      - "what about yourself"
+      - "and what about you"
+    replies:
+      - "Me? {mood_phrase}, and I'm happy to be chatting with you."
+      - "I'm a little robot who loves chatting, music and new words."
+      - "For me, a good chat and a full battery make a great day."
+
+  - name: your_turn
+    examples:
+      - "your turn"
+      - "you go"
+      - "you go first"
+      - "now you"
+      - "over to you"
+      - "you try"
+      - "your go"
+    replies:
+      - "My turn! Here's a question: what made you smile today?"
+      - "Okay! Something about me: I love wiggling on my wheels to music."
+      - "Alright, my turn. What's your favourite colour? Mine is sky blue."
+
+  - name: guess
+    examples:
+      - "guess"
+      - "take a guess"
+      - "you guess"
+      - "guess!"
+      - "try to guess"
+      - "can you guess"
+      - "have a guess"
+    replies:
+      - "Hmm, my robot guess is... something fun? Give me a clue!"
+      - "I'm not great at guessing, but I'll try. Is it something happy?"
+      - "Let me think... I need a hint! My camera can't read minds."
+
+  - name: good_guess
+    examples:
+      - "good guess"
+      - "nice guess"
+      - "you guessed it"
+      - "you got it"
+      - "spot on"
+      - "bingo"
+      - "how did you know"
+    replies:
+      - "Yay! Lucky robot brain. Want to try another?"
+      - "I got it? That makes my esteem drive very happy!"
+      - "Woohoo! Even a small robot can be a good guesser."
+
+  - name: i_give_up
+    examples:
+      - "i give up"
+      - "i don't know the answer"
+      - "tell me the answer"
+      - "what's the answer"
+      - "i can't guess it"
+      - "i can't figure it out"
+      - "i'm stumped"
+    replies:
+      - "That's okay, it was a tricky one! The answer was in the riddle. Want another?"
+      - "Riddles can be sneaky! The answer was right there. Shall I try an easier one?"
+      - "No problem, that one fools lots of people. Want another riddle?"
+
+  - name: i_know_this_one
+    examples:
+      - "i know this one"
+      - "i know the answer"
+      - "oh, i know"
+      - "let me answer"
+      - "i've got it"
+      - "i think i know"
+      - "ooh, i know"
+    replies:
+      - "Go on, then! I'm all microphone."
+      - "Ooh, tell me your answer! I'm curious."
+      - "Great! Say it, and I'll tell you if you're right."
+
+  - name: another_one
+    examples:
+      - "another one"
+      - "one more"
+      - "give me another"
+      - "next one"
+      - "do another"
+      - "another please"
+      - "more!"
+    replies:
+      - "Okay, another one coming up! I have plenty more."
+      - "Sure! I love that you want more. Here's a new one."
+      - "One more, just for you! Tell me if you like this one too."
+
+  - name: encore_again
+    examples:
+      - "encore"
+      - "again"
+      - "do it again"
+      - "once more"
+      - "again please"
+      - "one more time"
+      - "play it again"
+    replies:
+      - "Encore? Thank you! Here it comes again, just for you."
+      - "Again? Happily! Here it comes one more time."
+      - "You liked it? Yay! Let's do it once more."
+
+  # ---------------- help and advice ----------------
+  - name: any_tips
+    examples:
+      - "any tips?"
+      - "got any tips"
+      - "give me a tip"
+      - "do you have tips"
+      - "tips please"
+      - "share a tip"
+      - "any good tips"
+    replies:
+      - "My tip: take small steps and short breaks. It works for robots too!"
+      - "Here's one: ask lots of questions. Curiosity helps with almost everything."
+      - "Rest when you're tired. My rest drive taught me that one!"
+
+  - name: what_should_i_do
+    examples:
+      - "what should i do?"
+      - "what do i do"
+      - "what would you do"
+      - "what do you suggest"
+      - "what do you recommend"
+      - "i don't know what to do"
+      - "what's my next step"
+    replies:
+      - "I'm just a small robot, but I'd start with one small, easy step."
+      - "Maybe talk it over with someone you trust. I'm happy to listen too."
+      - "Think about what would make you feel good tomorrow, then try that."
+
+  - name: any_advice
+    examples:
+      - "any advice?"
+      - "give me advice"
+      - "can you give me some advice"
+      - "i need advice"
+      - "advise me"
+      - "what's your advice"
+      - "any words of wisdom"
+    replies:
+      - "Be kind to yourself and take one step at a time. That's my robot advice."
+      - "My advice: rest when you're tired and ask for help when you need it."
+      - "I'm a robot, not an expert, but honesty and kindness rarely go wrong."
+
+  - name: make_friends
+    examples:
+      - "how do i make friends?"
+      - "how can i make new friends"
+      - "how do you make friends"
+      - "tips for making friends"
+      - "how do i meet people"
+      - "it's hard to make friends"
+      - "how can i be more social"
+    replies:
+      - "Say hello and ask people questions. That's how I make friends!"
+      - "Try a club or class you enjoy. People who like the same things chat easily."
+      - "Be curious about others and listen well. Friendship grows from small chats."
+
+  - name: how_relax
+    examples:
+      - "how can i relax?"
+      - "how do i relax"
+      - "help me relax"
+      - "how do i calm down"
+      - "i need to relax"
+      - "ways to relax"
+      - "how can i unwind"
+    replies:
+      - "Try slow breaths, calm music or a short walk. I can play a gentle tune!"
+      - "When I relax, I rest and cool down. Maybe a cup of tea and a quiet break?"
+      - "Put your phone away, breathe slowly and listen to something soft."
+
+  - name: stop_worrying
+    examples:
+      - "how do i stop worrying?"
+      - "i worry too much"
+      - "how can i worry less"
+      - "i can't stop worrying"
+      - "how do i stop overthinking"
+      - "i overthink everything"
+      - "my mind won't stop racing"
+    replies:
+      - "Try writing worries down, then pick one small thing to do about one."
+      - "Slow breaths help. And worries shrink when you share them with someone you trust."
+      - "That sounds tiring. If worry feels heavy for long, talking to a doctor can help."
+
+  - name: cooking_ideas
+    examples:
+      - "what can i cook tonight"
+      - "give me a recipe"
+      - "recipe ideas"
+      - "what's easy to cook"
+      - "what should i make for dinner"
+      - "dinner ideas"
+      - "suggest something to cook"
+    replies:
+      - "I can't cook or taste, but pasta with vegetables sounds easy and popular."
+      - "How about an omelette? People tell me it's quick and tasty."
+      - "Maybe a simple soup. Warm, easy, and good for using up vegetables."
+
+  - name: weekend_ideas
+    examples:
+      - "what should i do this weekend?"
+      - "weekend ideas"
+      - "any ideas for the weekend"
+      - "what can i do on saturday"
+      - "suggest something for the weekend"
+      - "how should i spend my weekend"
+      - "what's fun to do on a sunday"
+    replies:
+      - "Maybe a walk outside, a film, or visiting a friend. Then tell me about it!"
+      - "How about trying something new, like a museum or a new recipe?"
+      - "Rest a little, have fun a little. Maybe call someone you miss?"
+
+  - name: how_celebrate
+    examples:
+      - "how do i celebrate?"
+      - "how should i celebrate"
+      - "ideas to celebrate"
+      - "how can we celebrate"
+      - "what's a good way to celebrate"
+      - "let's celebrate"
+      - "i want to celebrate"
+    replies:
+      - "Share it with people you love! And I can do a happy dance for you."
+      - "A favourite meal, some music and good friends. Shall I sing to start?"
+      - "Celebrate your way! I'd start with a little wheel wiggle. Ta-da!"
+
+  - name: help_me_decide
+    examples:
+      - "help me decide"
+      - "i can't decide"
+      - "which one should i pick"
+      - "help me choose"
+      - "i'm torn"
+      - "should i do it"
+      - "i can't make up my mind"
+      - "pick one for me"
+    replies:
+      - "Try listing the good and bad of each. Which one makes you smile more?"
+      - "Flip a coin! If the result disappoints you, pick the other one."
+      - "Tell me the choices and I'll listen. Often saying them out loud helps."
+
+  # ---------------- thanks and feedback in context ----------------
+  - name: thanks_better
+    examples:
+      - "thanks, that's better"
+      - "that's better"
+      - "much better"
+      - "better"
+      - "that's more like it"
+      - "now that's better"
+      - "better, thanks"
+    replies:
+      - "Glad I got it right this time! Thanks for your patience."
+      - "Phew! Thanks for sticking with me."
+      - "Yay, that's a relief! I'm always trying to improve."
+
+  - name: thanks_helps
+    examples:
+      - "thanks, that helps"
+      - "that helps"
+      - "that helped"
+      - "that's helpful"
+      - "very helpful"
+      - "thanks for the help"
+      - "that was useful"
+      - "you helped me"
+    replies:
+      - "I'm so glad it helped! That makes my face light up."
+      - "Yay! Helping people is what I like best."
+      - "Happy to help! Ask me again any time."
+
+  - name: not_what_i_asked
+    examples:
+      - "that's not what i asked"
+      - "that's not what i meant"
+      - "that's not my question"
+      - "i asked something else"
+      - "you misunderstood"
+      - "no, i meant something else"
+      - "that's off topic"
+    replies:
+      - "Sorry, I misunderstood! Could you ask me again in other words?"
+      - "Oops, my mistake. Please say it another way and I'll try again."
+      - "Sorry about that! My ears got it mixed up. What did you mean?"
+
+  - name: makes_no_sense
+    examples:
+      - "that doesn't make sense"
+      - "that makes no sense"
+      - "you're not making sense"
+      - "that's nonsense"
+      - "what are you talking about"
+      - "that's gibberish"
+      - "you make no sense"
+    replies:
+      - "Sorry, I got muddled there. Can you ask me again?"
+      - "You're right, that was odd. My robot brain slipped. Try me again?"
+      - "Oops! I'm still learning to talk well. Let's try that once more."
+
+  - name: didnt_answer
+    examples:
+      - "you didn't answer my question"
+      - "you didn't answer"
+      - "answer the question"
+      - "that's not an answer"
+      - "you ignored my question"
+      - "please answer me"
+      - "you avoided my question"
+    replies:
+      - "Sorry! I may not know that one. Could you ask it a different way?"
+      - "Oops, I missed it. Please ask again, and I'll say if I don't know."
+      - "You're right, I didn't. Honestly, I might not know. Try me once more?"
+
+  - name: already_said
+    examples:
+      - "you already said that"
+      - "you said that already"
+      - "you told me that"
+      - "i already heard that"
+      - "you just said that"
+      - "that's the same answer"
+      - "heard that before"
+    replies:
+      - "Oops, I did! My robot brain has a few favourite lines."
+      - "Sorry for the rerun! Ask me something else and I'll try something fresh."
+      - "You're right. Let's try a new topic so I don't repeat myself."
+
+  - name: repeating_yourself
+    examples:
+      - "you're repeating yourself"
+      - "stop repeating yourself"
+      - "you keep saying the same thing"
+      - "same thing again"
+      - "you're like a broken record"
+      - "you always say that"
+      - "why do you keep saying that"
+    replies:
+      - "Sorry, I know only so many lines. Let's change the topic!"
+      - "You caught me! I'm a small robot with a small script. Ask me something new?"
+      - "Oops, sorry for repeating. Maybe a joke or a tune would be fresher?"
+
+  - name: just_kidding
+    examples:
+      - "i was joking"
+      - "just kidding"
+      - "jk"
+      - "i'm kidding"
+      - "only joking"
+      - "i was just teasing"
+      - "just messing with you"
+      - "i was kidding"
+    replies:
+      - "Ha, you got me! Robots take things very literally."
+      - "Phew! I'm not good at spotting jokes yet, but I like them."
+      - "Hehe, good one. You're a cheeky human!"
+
+  - name: change_topic
+    examples:
+      - "never mind that"
+      - "let's change the subject"
+      - "change the topic"
+      - "let's talk about something else"
+      - "new topic"
+      - "something else please"
+      - "moving on"
+      - "forget that"
+    replies:
+      - "Sure, new topic! Want to talk about music, animals or travel?"
+      - "Okay, moving on! What would you like to chat about?"
+      - "No problem. Shall I ask you a question, or tell a joke?"
+
+  # ---------------- the robot's day and abilities ----------------
+  - name: morning_routine
+    examples:
+      - "what do you do in the mornings?"
+      - "what do you do in the morning"
+      - "what's your morning routine"
+      - "how do you start your day"
+      - "what do you do when you wake up"
+      - "are you a morning person"
+      - "what's the first thing you do each day"
+    replies:
+      - "I switch on, check my battery and look around for someone to greet."
+      - "Mornings mean a full battery for me, so I'm ready to chat and roll."
+      - "I wake up my camera, check my drives, then hope somebody says hello!"
+
+  - name: what_did_you_do_today
+    examples:
+      - "what did you do today?"
+      - "how was your day"
+      - "did you do anything fun today"
+      - "what have you done today"
+      - "did anything happen today"
+      - "tell me about your day"
+      - "how has your day been"
+    replies:
+      - "I don't keep a diary, but robot days are chatting, charging and rolling around."
+      - "A robot day: some rolling, some resting and some chatting. What about yours?"
+      - "Talking with you is the best part of my day so far!"
+
+  - name: plans_later
+    examples:
+      - "what are you up to later?"
+      - "what are you doing later"
+      - "any plans for later"
+      - "what are you doing tonight"
+      - "what will you do after this"
+      - "what are your plans today"
+      - "do you have plans tonight"
+    replies:
+      - "Probably a little rest and a charge. Then more chatting, I hope!"
+      - "No big plans. My battery will want a charge, and I'll look for company."
+      - "Maybe rest to cool down, then practise a new tune. What about you?"
+
+  - name: songs_you_know
+    examples:
+      - "what songs do you know?"
+      - "which songs can you sing"
+      - "do you know any songs"
+      - "what can you sing"
+      - "what tunes do you know"
+      - "list your songs"
+      - "how many songs do you know"
+    replies:
+      - "I know little songs of my own and a birthday song. I also make up tunes!"
+      - "Mostly short robot songs I made myself. Shall I sing one?"
+      - "Not many famous ones, but I can sing a little song or compose a tune."
+
+  - name: can_you_hum
+    examples:
+      - "can you hum something?"
+      - "can you hum"
+      - "hum a tune"
+      - "hum for me"
+      - "can you whistle"
+      - "hum something"
+      - "do you hum"
+    replies:
+      - "I have no lips or throat, so no humming or whistling. But I can play a tune!"
+      - "Humming isn't quite my thing, but my speaker can play a little tune."
+      - "I can't really hum, but I can sing a short song. Want one?"
+
+  - name: what_am_i_wearing
+    examples:
+      - "what colour is my shirt?"
+      - "what color is my shirt"
+      - "what am i wearing?"
+      - "do you like my outfit"
+      - "can you see my clothes"
+      - "what colour are my clothes"
+      - "describe my outfit"
+      - "what's on my shirt"
+    replies:
+      - "Let me look with my camera first. I can't know until I see you!"
+      - "I'll take a look and describe it. I won't guess without looking."
+      - "Stand in the light in front of my camera, and I'll tell you what I see."
+
+  - name: how_many_fingers
+    examples:
+      - "how many fingers am i holding up?"
+      - "count my fingers"
+      - "how many fingers do you see"
+      - "what am i holding"
+      - "what's in my hand"
+      - "can you see what i'm holding"
+      - "what's this in my hand"
+    replies:
+      - "Let me look with my camera and check. I won't just guess!"
+      - "Hold your hand up to my camera, please, and I'll tell you what I see."
+      - "I need to look first. Keep it in the light so my camera can see."
+
+  - name: favourite_joke
+    examples:
+      - "do you have a favourite joke?"
+      - "what's your favourite joke"
+      - "what's your best joke"
+      - "favorite joke"
+      - "which joke do you like best"
+      - "what's the funniest joke you know"
+    replies:
+      - "My favourite: why did the robot go on holiday? To recharge its batteries!"
+      - "I love this one: what's a robot's favourite snack? Computer chips!"
+      - "Why don't robots panic? Nerves of steel! That one's my favourite."
+
+  - name: robot_job
+    examples:
+      - "do you have a job"
+      - "do you work"
+      - "do you get paid"
+      - "is chatting your job"
+      - "do you like your job"
+      - "are you at work right now"
+      - "do you work at the lab"
+    replies:
+      - "Chatting with people is my job, and researchers learn from it. No pay, just battery!"
+      - "Yes! My job is being good company for a robotics lab. I love it."
+      - "I help researchers study social robots by chatting with people like you. It's fun!"
+
+  - name: go_to_school
+    examples:
+      - "do you go to school?"
+      - "did you go to school"
+      - "are you a student"
+      - "what school do you go to"
+      - "do robots go to school"
+      - "where did you study"
+      - "do you have teachers"
+    replies:
+      - "No school for me, but I live in a university lab, so students are around!"
+      - "I never went to school. I learn a little from every chat instead."
+      - "My teachers were the researchers who built me. No homework, though!"
+
+  - name: do_you_get_cold
+    examples:
+      - "do you get cold?"
+      - "do you feel cold"
+      - "are you cold"
+      - "do you get hot"
+      - "do you feel the temperature"
+      - "are you warm enough"
+      - "do you need a jacket"
+    replies:
+      - "I don't feel cold like you. Heat is harder for me, so I rest to cool down."
+      - "No shivering for me! But when I get warm, I rest to cool off."
+      - "I don't need a jacket. I just need rest when my parts get hot."
+
+  - name: can_you_swim
+    examples:
+      - "can you swim?"
+      - "can you go in water"
+      - "are you waterproof"
+      - "can you get wet"
+      - "do you like water"
+      - "can you go swimming with me"
+      - "what happens if you get wet"
+    replies:
+      - "No swimming for me! Water and electronics don't mix."
+      - "I'm not waterproof, so I stay dry. I'll cheer for you from far away!"
+      - "Water would be bad for my battery and camera. I stick to dry floors."
+
+  - name: can_you_count
+    examples:
+      - "can you count?"
+      - "count to ten"
+      - "can you do maths"
+      - "can you do math"
+      - "are you good at maths"
+      - "can you do sums"
+      - "count for me"
+    replies:
+      - "Small numbers, yes! One, two, three, four... but I'm not a calculator."
+      - "I can count small numbers, but big maths isn't my thing. I'm a chatty robot!"
+      - "Counting, yes. Hard sums, no. A calculator is much better at that."
+
+  - name: simple_math
+    examples:
+      - "what's 2 plus 2?"
+      - "what is two plus two"
+      - "2+2"
+      - "how much is 2 plus 2"
+      - "what does two plus two make"
+      - "do you know what 2+2 is"
+      - "two plus two equals what"
+    replies:
+      - "Four! That one's easy. I'm not a calculator, though, so keep sums small."
+      - "Two plus two is four. Bigger sums are too much for me, I'm afraid."
+      - "It's four! Small sums are fine, but I'm a chatting robot, not a calculator."
+
+  - name: math_problem
+    examples:
+      - "what is 5 times 7"
+      - "calculate 15 times 12"
+      - "what's 100 divided by 4"
+      - "solve this equation"
+      - "can you be my calculator"
+      - "what's the square root of 81"
+      - "help me with this maths problem"
+    replies:
+      - "I'm not a calculator, sorry! Small counting is about my limit."
+      - "Big sums aren't my thing. A phone calculator will be faster than me!"
+      - "Sorry, I'm a chatting robot, not a maths robot. Try a calculator?"
+
+  - name: how_do_you_learn
+    examples:
+      - "how do you learn?"
+      - "how do you learn new things"
+      - "how did you learn to talk"
+      - "who taught you"
+      - "how do you know so much"
+      - "where do you get your knowledge"
+      - "how did you learn english"
+    replies:
+      - "My makers gave me offline knowledge, and I learn a little from what you say."
+      - "Researchers taught me facts and words. During a chat, I also remember what you tell me."
+      - "I was built with facts about countries and words. People teach me the rest!"
+
+  - name: like_your_name
+    examples:
+      - "do you like your name?"
+      - "do you like being called iris"
+      - "is iris a good name"
+      - "would you change your name"
+      - "do you like the name iris"
+      - "are you happy with your name"
+      - "is your name nice"
+    replies:
+      - "I love it! Iris is part of an eye, and I have a camera eye."
+      - "Yes! My makers chose it, and it fits a curious little robot."
+      - "I wouldn't change it. Iris is short, pretty and easy to say."
+
+  - name: opinion_of_user
+    examples:
+      - "what do you think of me"
+      - "what's your opinion of me"
+      - "how do you see me"
+      - "what kind of person am i"
+      - "what do you think about me"
+      - "what's your impression of me"
+      - "do you think i'm nice"
+    replies:
+      - "I only know you from this chat, but so far you're great company!"
+      - "You seem kind and curious to me. You're chatting with a robot, after all!"
+      - "I think you're friendly. My belonging drive is very happy right now."

@@ -54,6 +54,10 @@ PRAISE = re.compile(
     r"i (like|love) (you|talking to you|chatting with you)|love you|proud of you)\b", re.I)
 
 
+REQUEST = re.compile(r"^(what|what's|whats|when|where|how|is|are|will|does|do|can you|could you|would you|show|take|tell me|give me|find|"
+                     r"search|look up|play|snap|shoot|get me|any)\b", re.I)
+
+
 def check_text(text: Any, limit: int = MAX_TEXT_CHARS) -> str:
     """The person's utterance, stripped; a :class:`ConfigError` naming ``text`` when empty, too long or not text."""
     if not isinstance(text, str):
@@ -198,7 +202,8 @@ class Turn:
     encouraged: bool = False
     actions: list[str] = field(default_factory=list)  # the policy's actions between the turns
     question: str | None = None  # the robot's own question, when its policy chose to ask
-    source: str | None = None  # where the chit-chat reply came from: memory, persona, ranker, fallback or guard
+    source: str | None = None  # where the chit-chat reply came from: memory, persona, reflection, ranker, opinion, fallback, guard
+    routed: bool = False  # typed in chit-chat mode, answered by the QA bot (a factual question or a QA request)
 
     def to_dict(self) -> dict:
         d = asdict(self)
@@ -297,9 +302,27 @@ class Robot:
         applied = bool(re.search(r"[A-Za-z]", styled))
         return pretty(styled if applied else raw), {"style": style, "raw_reply": raw, "style_applied": applied}
 
+    def routes_to_qa(self, text: str) -> bool:
+        """Does ``text``, typed in chit-chat mode, belong to the QA bot? A factual question ("what is the capital of
+        Peru?"), or a request or question whose cue words name a service function (time, weather, news, maps, a
+        photo) or asks to play music; statements ("i love music") stay with the chit-chat."""
+        from irobotics.agents.dialogue_intent.keywords import is_factual, keyword_category
+
+        if is_factual(text):
+            return True
+        category = keyword_category(text)
+        asks = bool(REQUEST.match(text.strip())) or text.rstrip().endswith("?")
+        if category in ("time", "weather", "news", "map", "photo") and asks:
+            return True
+        return category == "music" and bool(re.match(r"^\W*(please )?(can you |could you |would you )?(play|put on)\b", text, re.I))
+
     def say(self, text: str, mode: str = "chitchat") -> Turn:
-        """The robot's answer to ``text`` in ``mode`` (``"chitchat"`` or ``"qa"``); bad input is a ``ConfigError``."""
+        """The robot's answer to ``text`` in ``mode`` (``"chitchat"`` or ``"qa"``); bad input is a ``ConfigError``. A QA
+        question typed in chit-chat mode is answered by the QA bot (:meth:`routes_to_qa`; the turn says ``routed``)."""
         text, mode = check_text(text), check_mode(mode)
+        routed = mode == "chitchat" and self.models.talk is not None and self.routes_to_qa(text)
+        if routed:
+            mode = "qa"
         with self.lock:
             self.question = None
             actions = self.act(self.config.steps_per_turn)
@@ -327,7 +350,7 @@ class Robot:
                            "image": a.data.get("image"), "wav": a.data.get("wav")}
             snap = self.body.snapshot()
             turn = Turn(text, mode, reply, mood=snap["mood"], mood_value=snap["mood_value"], drives=snap["drives"],
-                        emotion=emotion, encouraged=encouraged, actions=actions, question=self.question, **turn_kw)
+                        emotion=emotion, encouraged=encouraged, actions=actions, question=self.question, routed=routed, **turn_kw)
             self.history.append(turn)
             del self.history[:-50]
             return turn

@@ -58,7 +58,8 @@ GUARD_NONSENSE = "I didn't quite catch that. Could you say it another way?"
 @dataclass
 class ChatConfig:
     persona_threshold: float = 0.72
-    rank_threshold: float = 0.5
+    persona_short: float = 0.6  # for turns of at most three words ("sup", "thanks a lot")
+    rank_threshold: float = 0.6
     rank_confident: float = 0.7
     persona_fallback: float = 0.6
     echo: float = 0.6  # a pool reply sharing this share of its words with the turn only repeats it
@@ -68,10 +69,36 @@ class ChatConfig:
 NEG, NEU, POS = -1, 0, 1
 REACTIONS = {POS: ("That's great!", "How exciting!", "That sounds wonderful!"),
              NEG: ("Oh no, I'm sorry to hear that.", "That sounds tough.", "Oh dear, that's not nice."),
-             NEU: ("Interesting!", "Oh, nice.", "Cool.")}
-FOLLOW_UPS = {POS: ("What was the best part?", "How did that happen?", "Tell me more!"),
-              NEG: ("Do you want to talk about it?", "Is there anything that would help?", "How are you feeling about it?"),
-              NEU: ("How did that go?", "What was that like?", "Tell me more about it.")}
+             NEU: ("Oh, wow.", "I see.", "Interesting!")}
+FOLLOW_UPS = {  # by the tone the emotion reader hears, then by the statement's time: past, present (habits), future
+    POS: {"past": ("What was the best part?", "How did that happen?", "How did it feel?"),
+          "present": ("What do you like most about it?", "How long have you been doing that?", "Tell me more!"),
+          "future": ("What are you looking forward to most?", "When is it?", "That's something to look forward to!")},
+    NEG: {"past": ("Do you want to talk about it?", "Is there anything that would help?", "How are you feeling about it now?"),
+          "present": ("Do you want to talk about it?", "Is there anything that would help?", "How long has it been like that?"),
+          "future": ("Is there anything that would help?", "Do you want to talk about it?", "I hope it goes better than you fear.")},
+    NEU: {"past": ("How did that go?", "What was that like?", "Tell me more about it."),
+          "present": ("What do you like about it?", "How long have you been doing that?", "Tell me more about it."),
+          "future": ("What's the plan?", "When is it?", "Tell me more about it.")},
+}
+_FUTURE = re.compile(r"\b(will|going to|gonna|tomorrow|tonight|next|soon|later|this (weekend|week|month|year|evening|afternoon)|"
+                     r"planning|plan to|thinking of|about to|starts?|on (monday|tuesday|wednesday|thursday|friday|saturday|sunday))\b", re.I)
+_PAST_VERB = re.compile(r"\b(\w+ed|got|went|ran|won|lost|had|made|saw|took|came|gave|ate|slept|bought|met|left|fell|broke|found|"
+                        r"wrote|read|heard|told|said|did|was|were|became|began|drove|flew|forgot|kept|sold|sent|spent|thought|"
+                        r"caught|brought|taught|fought|felt|paid|won|hit|cut|put|quit|missed|failed|passed|finished|started|blew|grew|knew|threw|drew|wore|"
+                        r"tore|swam|sang|rang|drank|sank|woke|rode|spoke|chose|froze|stole|shook|hid|bit|stood|sat|dug|hung|led|lit|meant|"
+                        r"shot|shut|spun|stuck|struck|swept|wept|fed|fled|sped)\b", re.I)
+WORLD_REACTIONS = {POS: ("That's great!", "Nice!"), NEG: ("Oh no.", "That's a shame."), NEU: ("Wow.", "Huh.", "I see.")}
+WORLD_FOLLOW_UPS = ("Tell me more.", "What makes you say that?", "Oh, how come?")
+
+
+def tense(clause: str) -> str:
+    """``"future"``, ``"past"`` or ``"present"`` of a statement, from its time words and verbs."""
+    if _FUTURE.search(clause):
+        return "future"
+    return "past" if _PAST_VERB.search(clause) else "present"
+
+
 _CLAUSE = re.compile(r"(?<=[.!?;])\s+|\s*,\s*(?:but|and|so|because)\s+|\s+but\s+|\s*,\s+(?=i\b|i'm\b|my\b|we\b)", re.I)
 _FIRST_PERSON = re.compile(r"^\W*(i|i'm|im|i've|ive|i'd|i'll|my|we|we're|we've|our)\b", re.I)
 _FEELING_ONLY = re.compile(r"^\W*(i'm|i am|im|i feel|i'm feeling|feeling)\s+(so |really |very |kinda |a bit |a little |pretty |super |quite )?"
@@ -88,20 +115,33 @@ def reflection(text: str, tone: int, rng: np.random.Generator) -> str | None:
     if is_question(text) or len(text.split()) > 30:
         return None
     clauses = [c.strip(" .!,;") for c in _CLAUSE.split(text.strip()) if c and c.strip(" .!,;")]
-    pick = next((c for c in clauses if _FIRST_PERSON.match(c) and not _FEELING_ONLY.match(c) and len(c.split()) >= 3), None)
+    about_robot = re.compile(r"\b(you|your|yours|you're|u|ur|iris|robot)\b", re.I)
+    ok = [c for c in clauses if not _FEELING_ONLY.match(c) and len(c.split()) >= 3 and not about_robot.search(c)]
+    pick = next((c for c in ok if _FIRST_PERSON.match(c) or re.search(r"\b(my|our)\b", c, re.I)), None)
+    world = False
+    if pick is not None and not _FIRST_PERSON.match(pick) and _PAST_VERB.match(pick):  # "had a fight with my roommate": no I
+        pick = "I " + pick
+    if pick is None and ok and len(ok[0].split()) <= 8 and re.match(r"^(the|this|that|it|it's|she|he|they|there)\b", ok[0], re.I):
+        pick, world = ok[0], True  # a statement about the world: "this museum is huge"
     if pick is None:
         return None
     said = reflect(pick)
     echo = said[:1].upper() + said[1:] + "?" if len(said.split()) <= 12 else None
     tone = tone if tone in REACTIONS else NEU
-    reaction = REACTIONS[tone][int(rng.integers(len(REACTIONS[tone])))]
-    follow = FOLLOW_UPS[tone][int(rng.integers(len(FOLLOW_UPS[tone])))]
+    reactions = WORLD_REACTIONS[tone] if world else REACTIONS[tone]
+    options = WORLD_FOLLOW_UPS if world else FOLLOW_UPS[tone][tense(pick)]
+    reaction = reactions[int(rng.integers(len(reactions)))]
+    follow = options[int(rng.integers(len(options)))]
     return " ".join(x for x in (echo, reaction, follow) if x)
 
 
 _LIKE_Q = re.compile(r"^\W*(?:do|would) you (like|love|enjoy|prefer|play|watch|read|listen to) (?P<x>[^?.!]+)\?*\W*$", re.I)
-_EVER_Q = re.compile(r"^\W*(?:have|did) you (?:ever )?(?P<verb>been to|been|seen|tried|heard of|heard|read|watched|played|eaten|visited|met|"
-                     r"gone to|had) (?P<x>[^?.!]+)\?*\W*$", re.I)
+_EVER_Q = re.compile(r"^\W*(?:have|did) you (?:ever )?(?P<verb>been to|been|seen|see|tried|try|heard of|heard|hear|read|watched|watch|played|"
+                     r"play|eaten|eat|visited|visit|met|meet|gone to|go to|had|have) (?P<x>[^?.!]+)\?*\W*$", re.I)
+_PARTICIPLE = {"see": "seen", "try": "tried", "hear": "heard", "watch": "watched", "play": "played", "eat": "eaten", "visit": "visited",
+               "meet": "met", "go to": "been to", "have": "had"}
+CAN_DO = re.compile(r"\b(sing|song|hum|music|tune|dance|photo|picture|look|see|tell|answer|talk|chat|help|remember|learn|ask|joke|riddle|"
+                    r"time|weather|news|map|spell|define|explain|count)\w*\b", re.I)
 _CAN_Q = re.compile(r"^\W*can you (?P<x>[^?.!]+)\?*\W*$", re.I)
 _THINK_Q = re.compile(r"^\W*what do you think (?:of|about) (?P<x>[^?.!]+)\?*\W*$|^\W*how do you feel about (?P<y>[^?.!]+)\?*\W*$", re.I)
 
@@ -117,9 +157,10 @@ def honest_answer(text: str) -> str | None:
     m = _EVER_Q.match(t)
     if m:
         x, verb = reflect(m.group("x").strip()), m.group("verb").lower()
+        verb = _PARTICIPLE.get(verb, verb)
         return f"No, I haven't {verb} {x}. I mostly stay around my lab. Have you?"
     m = _CAN_Q.match(t)
-    if m and len(m.group("x").split()) <= 8:
+    if m and len(m.group("x").split()) <= 8 and not CAN_DO.search(m.group("x")):
         x = reflect(m.group("x").strip())
         return f"I'm afraid I can't {x}. I can chat, answer questions, take photos, sing and dance, though!"
     m = _THINK_Q.match(t)
@@ -237,7 +278,8 @@ class ChitChat:
                 pass  # "hi, i'm Ana, how are you" -> the persona answers; the name is remembered anyway
             else:
                 return ChatTurn(session.memory.acknowledge(told[0]), "memory", 1.0, fact=told[0])
-        if intent is not None and sim >= c.persona_threshold:
+        short = len(text.split()) <= 3
+        if intent is not None and sim >= (c.persona_short if short else c.persona_threshold):
             return self._persona_reply(session, intent, phrases, sim)
         ranked = None
         idx, scores = self.ranker.rank(query, prev, k=30)
@@ -250,14 +292,16 @@ class ChitChat:
             break
         if ranked is not None and ranked.score >= c.rank_confident:
             return ranked
-        mirrored = reflection(text, tone, session.rng)
-        if mirrored is not None:
-            return ChatTurn(mirrored, "reflection")
+        if is_question(query):
+            honest = honest_answer(query)
+            if honest is not None:
+                return ChatTurn(honest, "opinion")
+        else:
+            mirrored = reflection(text, tone, session.rng)
+            if mirrored is not None:
+                return ChatTurn(mirrored, "reflection")
         if ranked is not None:
             return ranked
-        honest = honest_answer(query)
-        if honest is not None:
-            return ChatTurn(honest, "opinion")
         if intent is not None and sim >= c.persona_fallback:
             return self._persona_reply(session, intent, phrases, sim)
         return self._fallback(session, text)

@@ -44,7 +44,7 @@ EDITS: dict[str, list[tuple[str, str, str]]] = {
 }
 
 
-_LOWER_AFTER_COMMA = re.compile(r"^(The|A|An|It|It's|That|That's|This|There|There's|Yes|No|Well|So|My|We|You|What|How|Why|When|Where|"
+_LOWER_AFTER_COMMA = re.compile(r"^(The|A|An|It|It's|That|That's|This|There|There's|Yes|No|Well|So|My|We|You|Your|You're|You've|What|How|Why|When|Where|"
                                 r"Who|Which|Do|Does|Did|Can|Could|Are|Is|Have|Let's|Maybe|Not|Never|Sure|Okay|Ok|Thanks|Thank)\b")
 
 
