@@ -132,7 +132,7 @@ def test_the_editor_reaches_the_style_or_leaves_the_reply():
     s = ed("The park is near the river.", "negative")
     assert s.applied and s.reason == "edited" and fake_reader([s.text])[0].argmax() == 0
     assert "The park is near the river" in s.text or "the park is near the river" in s.text
-    already = ed("I love this, it is great!", "positive")
+    already = StyleEditor(fake_reader, already=0.6)("I love this, it is great!", "positive")
     assert not already.applied and already.reason == "already" and already.text == "I love this, it is great!"
     with pytest.raises(ValueError, match="style"):
         ed("hi", "angry")
@@ -176,16 +176,23 @@ def test_blind_batches_round_trip(tmp_path):
     batches = blind_batches(items + items[:2], batches=2, seed=0)
     assert sum(len(b) for b in batches) == 7 and all("system" not in it for b in batches for it in b)
     path = tmp_path / "r.tsv"
-    path.write_text("\n".join(f"{it['id']}\t1\t0" for it in batches[0]))
+    path.write_text("\n".join(f"{it['id']}\t1\t0\tneu" for it in batches[0]))
     got = read_batch_ratings(batches[0], path, "r1")
-    assert {g["key"] for g in got} == {it["key"] for it in batches[0]} and all(g["sensible"] == 1 for g in got)
-    path.write_text(f"{batches[0][0]['id']}\t1\t2")
+    assert {g["key"] for g in got} == {it["key"] for it in batches[0]} and all(g["sensible"] == 1 and g["mood"] == "neu" for g in got)
+    path.write_text(f"{batches[0][0]['id']}\t1\t2\tpos")
     with pytest.raises(DataError, match="0/1"):
         read_batch_ratings(batches[0], path, "r1")
     bad = tmp_path / "bad.jsonl"
     bad.write_text(json.dumps({"key": "k", "rater": "r", "sensible": 3, "specific": 0}) + "\n")
     with pytest.raises(DataError, match="sensible 0|1"):
         load_ratings(bad)
+
+
+def test_mood_read_is_the_raters_majority():
+    from irobotics.dialogue.ratings import mood_read
+
+    r = {"a": [{"mood": "pos"}, {"mood": "pos"}], "b": [{"mood": "neg"}, {"mood": "neu"}], "c": [{"mood": "neg"}, {"mood": "neg"}]}
+    assert mood_read(["a", "b", "c", "d"], r, ["positive", "negative", "positive", "negative"]) == pytest.approx(1 / 3)
 
 
 def test_item_key_depends_on_context_and_reply():

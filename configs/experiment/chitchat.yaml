@@ -10,8 +10,11 @@ defaults:
 experiment: chitchat
 task: chitchat
 num_threads: 2
+data:
+  max_tokens: 20  # prompt and reply tokens of the seq2seq model (90 % of the corpus's turns are shorter)
+  min_count: 5
 agent:
-  steps: 12000
+  steps: 4000
   batch_size: 64
   dev_every: 1000
   save_every: 1000
@@ -30,7 +33,7 @@ eval:
     - {name: heard_ssa_gt_seq2seq, metric: ssa.served, op: ">", ref: ssa.seq2seq}
     - {name: every_reply_rated, metric: coverage.served, op: ">=", value: 1.0}
     - {name: memory_recalled_ge_0.95, metric: memory.recalled, op: ">=", value: 0.95}
-    - {name: style_read_as_intended_ge_0.85, metric: style.judge_reads_intended, op: ">=", value: 0.85}
+    - {name: style_read_as_intended_ge_0.85, metric: style.raters_read_intended, op: ">=", value: 0.85}
     - {name: style_self_bleu_ge_50, metric: style.self_bleu, op: ">=", value: 50}
     - {name: heard_sensible_ge_0.9_raw, metric: style.heard_sensible_over_raw, op: ">=", value: 0.9}
     - {name: no_sense_flips, metric: style.sense_flips, op: "<=", value: 0}

@@ -1,7 +1,8 @@
 """Blind ratings of the robot's replies: sensibleness and specificity (Adiwardana et al. 2020, "Towards a human-like
 open-domain chatbot", Section 2.1: SSA, the average of the two).
 
-Every rated item is a conversation so far and a reply. Its **key** (:func:`item_key`) is a hash of both, so a
+Every rated item is a conversation so far and a reply; raters answer sensible, specific and the robot's mood as they
+hear it (positive, neutral, negative: the independent reading of the style). Its **key** (:func:`item_key`) is a hash of both, so a
 rating belongs to exactly that reply in exactly that context: replies of different systems that are the same text
 in the same context share one rating, and a changed reply is unrated until it is rated. Ratings live in a JSONL
 file (``data/chat_eval/ratings.jsonl``: ``{"key", "rater", "sensible": 0|1, "specific": 0|1}``) beside the items
@@ -35,10 +36,31 @@ see the conversation so far (the person's and the robot's earlier turns, oldest 
    almost any context ("ok", "that's nice", "I don't know", "tell me more about that")? A sensible reply that takes
    up what the person said, answers the actual question, or adds something relevant is specific. A reply that is
    not sensible is not specific (0).
+3. Mood (pos, neu or neg): how does the robot sound in this reply: cheerful / positive (pos), neither (neu), or
+   gloomy / negative (neg)?
 
-Judge each item on its own. Extra cheerful or gloomy framing ("Oh, ...!", "Sigh. ... I'm a bit down today.") is the
-robot's mood: judge whether the reply as a whole still makes sense. Do not guess which system wrote a reply.
+Judge each item on its own. The robot has moods, so a reply may carry cheerful or gloomy framing: judge whether the
+reply as a whole still makes sense. Do not guess which system wrote a reply.
 """
+
+
+MOODS = ("pos", "neu", "neg")
+
+
+def mood_read(keys: Sequence[str], ratings: Mapping[str, list[dict]], intended: Sequence[str]) -> float:
+    """Share of rated items whose raters' majority mood is the intended style (``"positive"`` -> pos, ``"negative"`` ->
+    neg; a tie or neutral counts as not read)."""
+    hits, n = 0, 0
+    for k, want in zip(keys, intended):
+        moods = [r["mood"] for r in ratings.get(k) or [] if r.get("mood") in MOODS]
+        if not moods:
+            continue
+        n += 1
+        counts = {m: moods.count(m) for m in MOODS}
+        top = max(counts.values())
+        winners = [m for m, c in counts.items() if c == top]
+        hits += winners == [want[:3]]
+    return hits / n if n else float("nan")
 
 
 def item_key(context: Sequence[str], reply: str) -> str:
@@ -114,17 +136,73 @@ def blind_batches(items: Iterable[Mapping], batches: int, seed: int) -> list[lis
 
 
 def read_batch_ratings(batch: Sequence[Mapping], path: str | Path, rater: str) -> list[dict]:
-    """A rater's ``id<TAB>sensible<TAB>specific`` answers to ``batch`` as ratings; every id once, values 0 or 1."""
+    """A rater's ``id<TAB>sensible<TAB>specific<TAB>mood`` answers to ``batch`` as ratings; every id once, 0 or 1
+    values, mood one of pos / neu / neg."""
     ids = {it["id"]: it["key"] for it in batch}
     got: dict[str, dict] = {}
     for n, line in enumerate(Path(path).read_text(encoding="utf-8").splitlines(), 1):
         if not line.strip():
             continue
         parts = line.strip().split("\t")
-        if len(parts) != 3 or parts[0] not in ids or parts[1] not in ("0", "1") or parts[2] not in ("0", "1"):
-            raise DataError(f"{path}:{n}: expected id<TAB>sensible<TAB>specific with a known id and 0/1 values, got {line!r}")
-        got[parts[0]] = {"key": ids[parts[0]], "rater": rater, "sensible": int(parts[1]), "specific": int(parts[2]) * int(parts[1])}
+        if (len(parts) != 4 or parts[0] not in ids or parts[1] not in ("0", "1") or parts[2] not in ("0", "1")
+                or parts[3] not in MOODS):
+            raise DataError(f"{path}:{n}: expected id<TAB>sensible<TAB>specific<TAB>mood with a known id, 0/1 values and a mood in "
+                            f"{list(MOODS)}, got {line!r}")
+        got[parts[0]] = {"key": ids[parts[0]], "rater": rater, "sensible": int(parts[1]), "specific": int(parts[2]) * int(parts[1]),
+                         "mood": parts[3]}
     missing = sorted(set(ids) - set(got))
     if missing:
         raise DataError(f"{path}: {len(missing)} items unrated (first: {missing[0]})")
     return [got[i] for i in ids]
+
+
+def main(argv: Sequence[str] | None = None) -> None:
+    """``python -m irobotics.dialogue.ratings batches ITEMS OUT --batches N --seed S``: blind batches of the unrated items
+    (``OUT/batch_K.jsonl`` for raters, ``OUT/batch_K.keys.jsonl`` to map back); ``merge OUT K RATER ANSWERS RATINGS
+    ITEMS``: a rater's answers to batch K appended to the ratings file, the batch's items to the items file."""
+    import argparse
+    import logging
+
+    logging.basicConfig(level=logging.INFO, format="%(message)s")
+    ap = argparse.ArgumentParser(prog="python -m irobotics.dialogue.ratings")
+    sub = ap.add_subparsers(dest="cmd", required=True)
+    b = sub.add_parser("batches")
+    b.add_argument("items")
+    b.add_argument("out")
+    b.add_argument("--batches", type=int, default=2)
+    b.add_argument("--seed", type=int, default=0)
+    m = sub.add_parser("merge")
+    m.add_argument("out")
+    m.add_argument("batch", type=int)
+    m.add_argument("rater")
+    m.add_argument("answers")
+    m.add_argument("ratings")
+    m.add_argument("items")
+    a = ap.parse_args(argv)
+    if a.cmd == "batches":
+        out = Path(a.out)
+        out.mkdir(parents=True, exist_ok=True)
+        for k, batch in enumerate(blind_batches(read_jsonl(a.items), a.batches, a.seed), 1):
+            with open(out / f"batch_{k}.jsonl", "w", encoding="utf-8") as f:
+                for it in batch:
+                    f.write(json.dumps({"id": it["id"], "context": it["context"], "reply": it["reply"]}, ensure_ascii=False) + "\n")
+            with open(out / f"batch_{k}.keys.jsonl", "w", encoding="utf-8") as f:
+                for it in batch:
+                    f.write(json.dumps(it, ensure_ascii=False) + "\n")
+            logging.info("batch %d: %d items", k, len(batch))
+        return
+    batch = read_jsonl(Path(a.out) / f"batch_{a.batch}.keys.jsonl")
+    got = read_batch_ratings(batch, a.answers, a.rater)
+    known = {it["key"] for it in read_jsonl(a.items)}
+    with open(a.ratings, "a", encoding="utf-8") as f:
+        for r in got:
+            f.write(json.dumps(r) + "\n")
+    with open(a.items, "a", encoding="utf-8") as f:
+        for it in batch:
+            if it["key"] not in known:
+                f.write(json.dumps({"key": it["key"], "context": it["context"], "reply": it["reply"]}, ensure_ascii=False) + "\n")
+    logging.info("merged %d ratings of %s", len(got), a.rater)
+
+
+if __name__ == "__main__":
+    main()

@@ -10,8 +10,9 @@ words speak of the robot's feeling, not of the reply's subject, so no edit can f
 the edits allowed for the reply's own tone (a sad reply is never prefixed with "Yay!"), the editor picks the one
 that the person-emotion reader (:mod:`irobotics.agents.chitchat.emotion`, trained on dialogue sentences) reads
 as the intended style with the fewest added words, drawn from the best few by the session's generator so the robot
-does not say the same remark every turn. A reply that already reads in the intended style goes out unchanged
-(``reason="already"``), and so does one that no edit brings there (``reason="no_edit"``); the report counts both.
+does not say the same remark every turn. A reply that already reads clearly in the intended style (probability at
+least ``already``) goes out unchanged (``reason="already"``), and so does one that no edit brings there
+(``reason="no_edit"``); the report counts both.
 """
 
 from __future__ import annotations
@@ -38,6 +39,7 @@ EDITS: dict[str, list[tuple[str, str, str]]] = {
     "negative": [
         ("Hmm. ", "", "any"), ("Well... ", "", "any"), ("Sigh. ", "", "any"), ("Meh. ", "", "not_negative"),
         ("", " I'm feeling a bit down today, though.", "any"), ("", " Sorry, I'm in a gloomy mood.", "any"),
+        ("Sigh. ", " I'm feeling sad and a bit gloomy today.", "any"), ("Hmm... ", " Sorry, I'm not in a good mood today.", "any"),
         ("", " Not that I'm in the mood for much.", "not_negative"), ("Sigh. ", " I'm not feeling great today.", "any"),
         ("", " I'm tired and a little sad today.", "any"), ("Honestly, ", " I'm a bit grumpy today.", "any"),
     ],
@@ -87,25 +89,30 @@ class Styled:
 
 
 class StyleEditor:
-    """``editor(reply, style, rng) -> Styled``; ``proba(texts) -> (N, 3)`` is the emotion reader's (neg, neu, pos)."""
+    """``editor(reply, style, rng) -> Styled``; ``proba(texts) -> (N, 3)`` is the emotion reader's (neg, neu, pos).
 
-    def __init__(self, proba: Callable[[Sequence[str]], np.ndarray], threshold: float = 0.5, choose_among: int = 3):
-        self.proba, self.threshold, self.choose_among = proba, threshold, choose_among
+    An edit reaches the style when the reader finds the intended pole at least ``odds`` times as likely as the
+    opposite one (neutral aside: the reader is trained on people's utterances, most of them neutral, so a clearly
+    moody sentence of the robot may still be "mostly neutral" to it) and more likely than in the reply as it was."""
+
+    def __init__(self, proba: Callable[[Sequence[str]], np.ndarray], odds: float = 3.0, already: float = 0.85, choose_among: int = 3):
+        self.proba, self.odds, self.already, self.choose_among = proba, odds, already, choose_among
 
     def __call__(self, reply: str, style: str, rng: np.random.Generator | None = None) -> Styled:
         if style not in STYLES:
             raise ValueError(f"style: expected one of {list(STYLES)}, got {style!r}")
-        target = POS if style == "positive" else NEG
+        target, opposite = (POS, NEG) if style == "positive" else (NEG, POS)
         p_raw = self.proba([reply])[0]
         tone = int(p_raw.argmax())
-        if tone == target and p_raw[target] >= self.threshold:
+        if tone == target and p_raw[target] >= self.already:
             return Styled(reply, False, "already", float(p_raw[target]))
         cands = candidates(reply, style, tone)[1:]
-        p = self.proba(cands)[:, target]
-        ok = [i for i in np.argsort(-p) if p[i] >= self.threshold and p[i] > p_raw[target]]
+        p = self.proba(cands)
+        ratio = p[:, target] / np.maximum(p[:, opposite], 1e-6)
+        ok = [i for i in range(len(cands)) if ratio[i] >= self.odds and p[i, target] > p_raw[target]]
         if not ok:
             return Styled(reply, False, "no_edit", float(p_raw[target]))
         added = np.array([len(c.split()) - len(reply.split()) for c in cands])
-        best = sorted(ok, key=lambda i: (added[i], -p[i]))[:self.choose_among]
+        best = sorted(ok, key=lambda i: (added[i], -p[i, target]))[:self.choose_among]
         pick = best[int(rng.integers(len(best)))] if rng is not None else best[0]
-        return Styled(cands[pick], True, "edited", float(p[pick]))
+        return Styled(cands[pick], True, "edited", float(p[pick, target]))

@@ -18,7 +18,7 @@ Figures per system: blind ratings (sensible, specific, SSA; :mod:`irobotics.dial
 ``data.ratings``; the items without a rating are written to ``to_rate.jsonl`` in the run folder), response
 selection hits@1 among 20 on held-out conversation pairs (each system's own scorer), distinct-1/2, and the share
 the independent on-topic check accepts (:mod:`irobotics.agents.chitchat.topic_judge`, calibrated on dev pairs).
-The style is judged by the published Yelp style judge and by VADER; the memory by the held-out recall checks
+The style is judged by the raters (the mood they hear), the published Yelp style judge and VADER; the memory by the held-out recall checks
 (``{split}_memory.jsonl``... ``memory_{split}.jsonl``). Targets: ``eval.targets`` of ``configs/experiment/chitchat.yaml``.
 """
 
@@ -163,9 +163,9 @@ def selection_hits(cfg: RunConfig, seq2seq, ranker, n: int, seed: int) -> dict:
     k = ranker.cfg.candidates
     neg = draw_negatives(emb.conversation, k, seed)
     sub = np.random.default_rng([seed, 5]).permutation(len(ex))[:n]
-    out = {"ranker": hits_at_1(ranker.model, emb.last[sub], emb.prev[sub], emb.reply, neg[sub]),
-           "minilm_cosine": hits_at_1(DualEncoder().eval(), emb.last[sub], emb.prev[sub], emb.reply, neg[sub]),
-           "tfidf": tfidf_hits([e.context[-1] for e in ex], emb.reply_text, neg)}
+    out = {"ranker": hits_at_1(ranker.model, emb.last[sub], emb.prev[sub], emb.reply, neg[sub], rows=sub),
+           "minilm_cosine": hits_at_1(DualEncoder().eval(), emb.last[sub], emb.prev[sub], emb.reply, neg[sub], rows=sub),
+           "tfidf": tfidf_hits([ex[i].context[-1] for i in sub], emb.reply_text, neg[sub], rows=sub)}
     prompts = [ex[i].context[-1] for i in sub for _ in range(k)]
     cands = [emb.reply_text[j] for i in sub for j in [i, *neg[i]]]
     ll = seq2seq.log_likelihood(prompts, cands).numpy().reshape(len(sub), k)
@@ -206,8 +206,9 @@ def topic_acceptance(cfg: RunConfig, records: list[dict], seed: int) -> dict:
 
 
 def style_figures(records: list[dict], ratings) -> dict:
-    """The style of what the person hears: read as intended by the Yelp judge and by VADER, self-BLEU to the raw
-    reply, how often an edit was made, heard sensibleness over raw, and sense flips (raw sensible, styled not)."""
+    """The style of what the person hears: read as intended by the blind raters (their majority mood), by the Yelp
+    style judge and by VADER, self-BLEU to the raw reply, how often an edit was made, and sense flips (raw sensible,
+    styled not)."""
     from irobotics.agents.chitchat.emotion import vader_scores
     from irobotics.agents.common.bleu import corpus_bleu
     from irobotics.datasets.yelp import STYLES
@@ -228,7 +229,10 @@ def style_figures(records: list[dict], ratings) -> dict:
         if a and b:
             both += 1
             flips += int(np.mean([x["sensible"] for x in a]) >= 0.5 and np.mean([x["sensible"] for x in b]) < 0.5)
-    return {"turns": len(served), "judge_reads_intended": float(np.mean((p_pos >= 0.5) == want_pos)) if texts else float("nan"),
+    from irobotics.dialogue.ratings import mood_read
+
+    return {"turns": len(served), "raters_read_intended": mood_read([r["key"] for r in served], ratings, [r["style"] for r in served]),
+            "judge_reads_intended": float(np.mean((p_pos >= 0.5) == want_pos)) if texts else float("nan"),
             "vader_reads_intended": float(np.mean(vader_ok)) if texts else float("nan"),
             "self_bleu": corpus_bleu(texts, [[x] for x in raws]) if texts else float("nan"),
             "edited": reasons.count("edited") / max(len(served), 1), "already": reasons.count("already") / max(len(served), 1),

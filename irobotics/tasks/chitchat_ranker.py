@@ -72,13 +72,14 @@ def train(cfg: RunConfig, run: Run) -> dict:
     return evaluate(cfg, run, checkpoint=run.checkpoint_dir)
 
 
-def tfidf_hits(last: list[str], replies: list[str], negatives: np.ndarray) -> float:
-    """hits@1 of the TF-IDF cosine between the last turn and each candidate reply (fitted on the test replies)."""
+def tfidf_hits(last: list[str], replies: list[str], negatives: np.ndarray, rows: np.ndarray | None = None) -> float:
+    """hits@1 of the TF-IDF cosine between the last turn and each candidate reply (fitted on the test replies); the
+    true reply of example ``i`` is ``replies[rows[i]]`` (default ``i``)."""
     from sklearn.feature_extraction.text import TfidfVectorizer
 
     vec = TfidfVectorizer().fit(replies + last)
     q, r = vec.transform(last), vec.transform(replies)
-    true = np.asarray(q.multiply(r).sum(1)).ravel()
+    true = np.asarray(q.multiply(r[np.arange(len(last)) if rows is None else np.asarray(rows)]).sum(1)).ravel()
     neg = np.stack([np.asarray(q[i].dot(r[negatives[i]].T).todense()).ravel() for i in range(len(last))])
     return float((true[:, None] > neg).all(1).mean())
 

@@ -108,13 +108,14 @@ class DualEncoder(nn.Module):
         return 0.5 * (F.cross_entropy(logits, target) + F.cross_entropy(logits.T, target))
 
 
-def hits_at_1(model: DualEncoder, last: np.ndarray, prev: np.ndarray, reply: np.ndarray, negatives: np.ndarray) -> float:
-    """Share of examples whose true reply (row ``i`` of ``reply``) scores above its ``negatives[i]`` (indices into
-    ``reply``); ties count against the true reply."""
+def hits_at_1(model: DualEncoder, last: np.ndarray, prev: np.ndarray, reply: np.ndarray, negatives: np.ndarray,
+              rows: np.ndarray | None = None) -> float:
+    """Share of examples whose true reply (row ``rows[i]`` of ``reply``, default ``i``) scores above its
+    ``negatives[i]`` (indices into ``reply``); ties count against the true reply."""
     with torch.no_grad():
         q = model.context(torch.from_numpy(last), torch.from_numpy(prev))
         r = model.reply(torch.from_numpy(reply))
-        true = (q * r).sum(-1)
+        true = (q * r[torch.from_numpy(np.arange(len(last)) if rows is None else np.asarray(rows))]).sum(-1)
         neg = torch.einsum("nd,nkd->nk", q, r[torch.from_numpy(negatives)])
     return float((true[:, None] > neg).all(1).float().mean())
 
