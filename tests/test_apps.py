@@ -481,7 +481,7 @@ def test_fallback_chitchat_is_the_retrieval_baseline_over_the_corpus(tmp_path):
     bot = fallback_chitchat()
     p = next(p for p in read_pairs() if p.prompt.lower().startswith("what is thermodynamics"))
     assert bot.reply([p.prompt]) == [" ".join(tokenize(p.reply))]
-    m = Models.load(RobotConfig(chitchat=str(tmp_path / "none"), style_transfer=None, policy=None, vqg=None, intent=None))
+    m = Models.load(RobotConfig(chitchat=str(tmp_path / "none"), ranker=None, emotion=None, style_transfer=None, policy=None, vqg=None, intent=None))
     assert m.chitchat_name == NAME and m.styler is None and m.policy is None
     t = Robot(m, seed=0).say(p.prompt)
     assert t.raw_reply == bot.reply([p.prompt])[0] and t.style_applied is True

@@ -44,7 +44,7 @@ from irobotics.dialogue.persona import Persona, fill
 FOLLOW_UP_YOU = re.compile(r"^\W*(and |so |how |what )?(about )?(you|yourself|u)\W*$|^\W*(what|how) about (you|u|yourself)\b.*$|"
                            r"^\W*and (you|u|yours)\b\W*$|^\W*you\?\W*$|^\W*your turn\W*$", re.I)
 ANOTHER = re.compile(r"\b(another( one)?|one more|tell me more jokes?|more jokes?|again|next one|encore)\b", re.I)
-_YOU_TAIL = re.compile(r"[,.!]?\s*(what about you|how about you|and you|and yours|you)\s*\?*\s*$", re.I)
+_YOU_TAIL = re.compile(r"[,.!]?\s*(what about you|how about you|and you|and yours|and yourself|you\?)\s*\?*\s*$", re.I)
 FALLBACK_QUESTION = ("I'm not sure about that one, to be honest. What do you think?",
                      "Good question. I don't know, but I'd love to hear your view.",
                      "Hmm, I don't know. What made you wonder about that?")

@@ -280,16 +280,16 @@ class SessionMemory:
             if f:
                 want = "is from" if re.search(r"\bfrom\b", text, re.I) else "grew up in" if "grew up" in text.lower() else None
                 pick = [x for x in f if x.key == want] or f
-                return f"You told me {pick[-1].said}.", pick[-1]
+                return f"You told me {_said(pick[-1])}.", pick[-1]
         if slot == "likes" or slot is None:
             f = self.get("likes")
             best = max(f, key=lambda x: (len(q & (words(x.said) | {x.key})), f.index(x)), default=None)
             if best is not None and (slot == "likes" or q & words(best.said)):
-                return f"You told me {best.said}.", best
+                return f"You told me {_said(best)}.", best
         notes = [x for x in self.facts if x.slot in ("note", "likes", "job", "home")]
         best = max(notes, key=lambda x: (len(q & words(x.said)), notes.index(x)), default=None)
         if best is not None and (q & words(best.said) or (not q - {"again", "what's", "whats", "say", "said"} and slot is None)):
-            return f"You told me {best.said}.", best
+            return f"You told me {_said(best)}.", best
         what = {"name": "your name", "job": "what you do", "home": "where you live", "likes": "what you like",
                 "pet": "your pet"}.get(slot or "", "that")
         return f"I don't think you've told me {what} yet.", None
@@ -310,3 +310,9 @@ class SessionMemory:
         if fact.slot == "job":
             return f"Being {'an' if fact.value[0] in 'aeiou' else 'a'} {fact.value} sounds interesting. Do you enjoy it?"
         return None
+
+
+def _said(f: Fact) -> str:
+    """What the person said, in the second person, with the remembered value written as it was stored
+    ("you live in Durban", not "durban")."""
+    return re.sub(re.escape(f.value), lambda _: f.value, f.said, flags=re.I) if f.value else f.said

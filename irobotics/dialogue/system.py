@@ -11,7 +11,7 @@ the raw reply, the styled reply and where each came from.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Mapping
+from typing import Any, Mapping
 
 from irobotics.checkpoint import repo_path
 from irobotics.dialogue.chat import ChatConfig, ChatSession, ChatTurn, ChitChat
@@ -41,11 +41,12 @@ class Talk:
         self.editor = editor or StyleEditor(reader.proba)
 
     @classmethod
-    def load(cls, ranker: str = RANKER, emotion: str = EMOTION, persona: str = DEFAULT_PATH, config: ChatConfig | None = None) -> "Talk":
+    def load(cls, ranker: str = RANKER, emotion: str = EMOTION, persona: str = DEFAULT_PATH, config: ChatConfig | None = None,
+             device: Any = "cpu") -> "Talk":
         from irobotics.agents.loading import load_checkpoint
 
-        r = load_checkpoint(repo_path(ranker))
-        e = load_checkpoint(repo_path(emotion))
+        r = load_checkpoint(repo_path(ranker)).to(device)
+        e = load_checkpoint(repo_path(emotion)).to(device)
         e._encoder = r.encoder
         return cls(ChitChat(r, Persona.load(persona, r.encoder), config), e)
 

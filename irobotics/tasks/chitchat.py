@@ -246,11 +246,14 @@ def evaluate(cfg: RunConfig, run: Run, checkpoint: Path | str | None = None) -> 
     from irobotics.agents.chitchat.retrieval import RetrievalBot
     from irobotics.dialogue.system import Talk
 
+    from irobotics.agents.common.device import resolve_device
+
     _check(cfg)
+    device = resolve_device(cfg.device)
     path = checkpoint_path(cfg, checkpoint)
-    seq2seq = load_checkpoint(path)
+    seq2seq = load_checkpoint(path).to(device)
     talk = Talk.load(ranker=cfg.eval.baseline_checkpoints.get("chitchat_ranker", "checkpoints/chitchat_ranker"),
-                     emotion=cfg.eval.baseline_checkpoints.get("person_emotion", "checkpoints/person_emotion"))
+                     emotion=cfg.eval.baseline_checkpoints.get("person_emotion", "checkpoints/person_emotion"), device=device)
     train_pairs = corpus_pairs(cfg, "train")
     retrieval = RetrievalBot([p.prompt for p in train_pairs], [p.reply for p in train_pairs], cfg.data.max_tokens)
     prompts = load_prompts(cfg)
