@@ -244,9 +244,8 @@ def style_figures(records: list[dict], ratings) -> dict:
 # -- evaluate --------------------------------------------------------------------------------------
 def evaluate(cfg: RunConfig, run: Run, checkpoint: Path | str | None = None) -> dict:
     from irobotics.agents.chitchat.retrieval import RetrievalBot
-    from irobotics.dialogue.system import Talk
-
     from irobotics.agents.common.device import resolve_device
+    from irobotics.dialogue.system import Talk
 
     _check(cfg)
     device = resolve_device(cfg.device)
