@@ -518,13 +518,13 @@ def test_random_counterpart_falls_outside_the_band(case):
 
 @pytest.mark.slow
 def test_arm_policies_scored_together_score_as_alone():
-    """Side by side in one batch, each arm policy's figures are those of its own episode (one condition: the force
-    scenario's published policy next to a fresh actor and the zero residual, then alone)."""
+    """Side by side in one batch, each arm policy's figures are those of its own episode (the force scenario's slice:
+    its published policy next to a fresh actor and the zero residual, then alone)."""
     name = "arm_residual_force"
-    together = score_arm_together(name, {"published": published(name), "fresh": _fresh_arm(name), "zero": _ZeroArm}, 1)
-    alone = score_arm(name, published(name), 1)
+    together = score_arm_together(name, {"published": published(name), "fresh": _fresh_arm(name), "zero": _ZeroArm})
+    alone = score_arm(name, published(name))
     assert together["published"] == pytest.approx(alone, rel=1e-9)  # the same to the last digits (BLAS paths differ by batch size)
-    assert together["published"] != together["zero"]
+    assert together["published"] != together["zero"]  # the slice's second condition tells the policies apart
 
 
 # Checkpoints whose regression test lives with their system's tests (each fails for a random or untrained model).
@@ -532,6 +532,8 @@ GUARDED_ELSEWHERE = {
     "chitchat": "test_chitchat.py::test_published_checkpoint_beats_its_untrained_start",
     "social_robot_ddqn": "test_social_robot.py::test_published_social_policy_beats_random_and_greedy_on_held_out_users",
     "dialogue_intent": "test_apps.py::test_published_classifier_meets_its_figures_and_a_random_one_does_not",
+    "chitchat_ranker": "test_talk.py::test_published_ranker_beats_its_start_and_random_adapters_on_held_out_conversations",
+    "person_emotion": "test_talk.py::test_published_emotion_reader_beats_vader_and_a_random_reader_on_written_utterances",
 }
 
 

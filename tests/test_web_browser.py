@@ -12,6 +12,7 @@ The screenshot of the pad-sized page is kept at ``runs/web/pad_1024x600.png`` (a
 from __future__ import annotations
 
 import os
+import re
 import shutil
 import socket
 import subprocess
@@ -34,6 +35,13 @@ def free_port() -> int:
     with socket.socket() as s:
         s.bind(("127.0.0.1", 0))
         return s.getsockname()[1]
+
+
+def dead_providers() -> str:
+    """The web functions' services at a port nobody listens on: the page shows their offline answers, network or not."""
+    dead = f"http://127.0.0.1:{free_port()}"
+    return (f"providers:\n  weather: {{url: '{dead}/v1/forecast'}}\n  news: {{url: '{dead}/rss.xml', feeds: {{}}}}\n"
+            f"  map: {{geocoder: '{dead}/search'}}\n")
 
 
 def start_server(*args: str):
@@ -64,8 +72,10 @@ def stop_server(proc) -> None:
 
 
 @pytest.fixture(scope="module")
-def server():
-    url, proc = start_server()
+def server(tmp_path_factory):
+    cfg = tmp_path_factory.mktemp("web") / "robot.yaml"
+    cfg.write_text(dead_providers())
+    url, proc = start_server("--config", str(cfg))
     yield url
     stop_server(proc)
 
@@ -213,7 +223,7 @@ def test_qa_web_functions_say_offline(server, browser, question):
     browser.find_element(By.CSS_SELECTOR, f'.chip[data-text="{question}"]').click()
     wait(browser, lambda d: len(robot_messages(d)) > n)
     li = robot_messages(browser)[n]
-    assert "offline" in li.get_attribute("class") and li.text.startswith("I am offline, so I cannot look up")
+    assert "offline" in li.get_attribute("class") and re.match(r"I can't reach the (weather|news|map) service right now\.", li.text)
 
 
 def test_injection_is_shown_as_text(server, browser):
@@ -287,7 +297,7 @@ def test_speech_in_through_the_microphone(server, tmp_path):
 @pytest.fixture(scope="module")
 def lively_server(tmp_path_factory):
     cfg = tmp_path_factory.mktemp("robot") / "robot.yaml"
-    cfg.write_text("tick_seconds: 0.25\n")
+    cfg.write_text("tick_seconds: 0.25\n" + dead_providers())
     url, proc = start_server("--policy", "--no-stt", "--config", str(cfg))
     yield url
     stop_server(proc)

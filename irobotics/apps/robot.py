@@ -39,6 +39,7 @@ from irobotics.apps.body import ASKING, FINDING, Body, Camera
 from irobotics.apps.knowledge import DEFAULT_DIR, KnowledgeBase
 from irobotics.apps.qa import FUNCTIONS, QABot, QAContext
 from irobotics.checkpoint import repo_path
+from irobotics.dialogue.text import pretty  # noqa: F401  (the robot's replies as a person writes them)
 from irobotics.envs.homeostatic.config import ACTIONS, HomeostaticConfig
 from irobotics.envs.social.speech import intended_style
 from irobotics.errors import ConfigError
@@ -53,6 +54,10 @@ PRAISE = re.compile(
     r"i (like|love) (you|talking to you|chatting with you)|love you|proud of you)\b", re.I)
 
 
+REQUEST = re.compile(r"^(what|what's|whats|when|where|how|is|are|will|does|do|can you|could you|would you|show|take|tell me|give me|find|"
+                     r"search|look up|play|snap|shoot|get me|any)\b", re.I)
+
+
 def check_text(text: Any, limit: int = MAX_TEXT_CHARS) -> str:
     """The person's utterance, stripped; a :class:`ConfigError` naming ``text`` when empty, too long or not text."""
     if not isinstance(text, str):
@@ -65,17 +70,6 @@ def check_text(text: Any, limit: int = MAX_TEXT_CHARS) -> str:
     return text
 
 
-def pretty(sentence: str) -> str:
-    """A model's tokenized, lower-cased sentence as a person writes it: no space before punctuation or inside
-    clitics, "i" as "I", each sentence capitalised (``"i do n't know ."`` -> ``"I don't know."``)."""
-    s = " ".join(sentence.split())
-    s = re.sub(r" (n't|'s|'re|'m|'ve|'ll|'d)\b", r"\1", s)
-    s = re.sub(r" ([.,!?;:%)])", r"\1", s)
-    s = re.sub(r"\( ", "(", s)
-    s = re.sub(r"\bi\b", "I", s)
-    return re.sub(r"(^|[.!?] )([a-z])", lambda m: m.group(1) + m.group(2).upper(), s)
-
-
 def check_mode(mode: Any) -> str:
     if not isinstance(mode, str) or mode.strip().lower() not in MODES:
         raise ConfigError(f"mode: unknown mode {mode!r}; expected one of {list(MODES)}")
@@ -86,13 +80,16 @@ def check_mode(mode: Any) -> str:
 class RobotConfig:
     """Which models the robot uses (paths are repository-relative) and how it behaves."""
 
-    chitchat: str | None = "checkpoints/chitchat"  # None or missing: the corpus retrieval fallback
+    ranker: str | None = "checkpoints/chitchat_ranker"  # the served chit-chat (irobotics.dialogue.system.Talk) with emotion
+    emotion: str | None = "checkpoints/person_emotion"  # the person's emotion reader (eq. 4's beta); both needed for Talk
+    chitchat: str | None = "checkpoints/chitchat"  # without the two above: the paper's seq2seq; None or missing: retrieval
     style_transfer: str | None = "checkpoints/style_transfer"
     policy: str | None = "checkpoints/social_robot_ddqn"  # or checkpoints/homeostatic_ddqn (9 inputs)
     vqg: str | None = "checkpoints/vqg"
     intent: str | None = "checkpoints/dialogue_intent"
     knowledge_base: str = DEFAULT_DIR
-    providers: dict[str, str] = field(default_factory=dict)  # QA function -> "package.module:Class"
+    # QA function -> "package.module:Class", or its options: {"url": ..., "timeout": ...} ({"class": ..., **options})
+    providers: dict[str, Any] = field(default_factory=dict)
     policy_on: bool = False  # the page's toggle starts off: the robot keeps still between turns
     steps_per_turn: int = 3
     tick_seconds: float = 2.0
@@ -105,8 +102,10 @@ class RobotConfig:
         check(self.steps_per_turn >= 0, "robot.steps_per_turn", f"must be >= 0, got {self.steps_per_turn}")
         check(self.tick_seconds > 0, "robot.tick_seconds", f"must be > 0, got {self.tick_seconds}")
         check(0 <= self.emotion_margin < 0.5, "robot.emotion_margin", f"must be in [0, 0.5), got {self.emotion_margin}")
-        for k in self.providers:
+        for k, v in self.providers.items():
             check(k in FUNCTIONS, f"robot.providers.{k}", f"unknown QA function; known: {list(FUNCTIONS)}")
+            check(isinstance(v, (str, Mapping)) or hasattr(v, "answer"), f"robot.providers.{k}",
+                  f"expected 'package.module:Class' or a mapping of options, got {type(v).__name__}")
 
 
 def _load(path: str | None):
@@ -146,14 +145,20 @@ class Models:
     env_config: dict | None = None
     chitchat_name: str = "unknown"
     lock: threading.RLock = field(default_factory=threading.RLock)
+    talk: Any = None  # irobotics.dialogue.system.Talk: memory, persona, ranker, emotion and the style by edits
 
     @classmethod
     def load(cls, config: RobotConfig | None = None) -> "Models":
         """Load the published checkpoints named in ``config`` (a missing optional one is left out and logged)."""
         c = config or RobotConfig()
-        chit = _load(c.chitchat)
-        name = f"seq2seq chit-chat ({c.chitchat})"
-        if chit is None:
+        talk = None
+        if c.ranker and c.emotion and (repo_path(c.ranker) / "meta.json").exists() and (repo_path(c.emotion) / "meta.json").exists():
+            from irobotics.dialogue.system import Talk
+
+            talk = Talk.load(c.ranker, c.emotion)
+        chit = _load(c.chitchat) if talk is None else None
+        name = f"ranked chit-chat with memory and persona ({c.ranker})" if talk is not None else f"seq2seq chit-chat ({c.chitchat})"
+        if chit is None and talk is None:
             from irobotics.apps.fallback import NAME, fallback_chitchat
 
             chit, name = fallback_chitchat(), NAME
@@ -167,8 +172,10 @@ class Models:
             # the homeostatic part of the policy's env (SocialRobot-v0 adds scene, user and model fields)
             known = {f.name for f in fields(HomeostaticConfig)} - {"name"}
             env_config = {k: v for k, v in (policy.config.get("env") or {}).items() if k in known}
+        if talk is not None:
+            styler, sentiment = None, None
         return cls(chit, styler, sentiment, policy, _load(c.vqg), _load(c.intent), KnowledgeBase.load(c.knowledge_base),
-                   env_config, name)
+                   env_config, name, talk=talk)
 
 
 @dataclass
@@ -195,6 +202,8 @@ class Turn:
     encouraged: bool = False
     actions: list[str] = field(default_factory=list)  # the policy's actions between the turns
     question: str | None = None  # the robot's own question, when its policy chose to ask
+    source: str | None = None  # where the chit-chat reply came from: memory, persona, reflection, ranker, opinion, fallback, guard
+    routed: bool = False  # typed in chit-chat mode, answered by the QA bot (a factual question or a QA request)
 
     def to_dict(self) -> dict:
         d = asdict(self)
@@ -219,6 +228,9 @@ class Robot:
         self.question: str | None = None
         self.asks = 0  # the robot's own questions so far
         self.person_present = False  # set by the app while a person uses the pad: SHum is then observed, not simulated
+        from irobotics.dialogue.chat import ChatSession
+
+        self.session = ChatSession(seed=self.seed)  # what the chit-chat remembers of this person
         self.history: list[Turn] = []
         self.lock = threading.RLock()
 
@@ -266,7 +278,10 @@ class Robot:
     def perceive_person(self, text: str) -> tuple[int, bool]:
         """The person's emotion in {-1, 0, +1} (the sentiment of ``text``) and whether they encourage the robot."""
         emotion = 0
-        if self.models.sentiment is not None:
+        if self.models.talk is not None:
+            with self.models.lock:
+                emotion = self.models.talk.emotion(text)
+        elif self.models.sentiment is not None:
             with self.models.lock:
                 p = float(self.models.sentiment([text])[0])
             if p >= 0.5 + self.config.emotion_margin:
@@ -275,9 +290,46 @@ class Robot:
                 emotion = -1
         return emotion, bool(PRAISE.search(text))
 
+    def phrases(self) -> dict[str, str]:
+        """The persona's placeholders from the body: ``{mood_phrase}``, ``{drive_phrase}`` (the most pressing drive)."""
+        snap = self.body.snapshot()
+        mood = "I'm in a good mood" if snap["mood"] == "positive" else "I feel a bit low"
+        drives = snap.get("drives") or {}
+        name, level = max(drives.items(), key=lambda kv: kv[1]) if drives else ("energy", 0.0)
+        drive = {"energy": "my battery is getting low", "rest": "I could do with a rest", "belonging": "I'd like some company",
+                 "esteem": "I'd love a little praise", "social interaction": "I'd love to chat", "curiosity": "I'm curious about everything"}
+        return {"mood_phrase": mood, "drive_phrase": drive.get(name, "I'm fine") if level > 0.5 else "all my drives are fine"}
+
+    def _seq2seq_turn(self, text: str, style: str) -> tuple[str, dict]:
+        """The chit-chat without the served system: the seq2seq (or retrieval) reply, rewritten by the style model."""
+        with self.models.lock:
+            raw = self.models.chitchat.reply([text])[0]
+            styled = self.models.styler([raw], style)[0] if self.models.styler is not None else raw
+        # a rewrite left without a single word (the translator can turn "hi" into "!") is not said
+        applied = bool(re.search(r"[A-Za-z]", styled))
+        return pretty(styled if applied else raw), {"style": style, "raw_reply": raw, "style_applied": applied}
+
+    def routes_to_qa(self, text: str) -> bool:
+        """Does ``text``, typed in chit-chat mode, belong to the QA bot? A factual question ("what is the capital of
+        Peru?"), or a request or question whose cue words name a service function (time, weather, news, maps, a
+        photo) or asks to play music; statements ("i love music") stay with the chit-chat."""
+        from irobotics.agents.dialogue_intent.keywords import is_factual, keyword_category
+
+        if is_factual(text):
+            return True
+        category = keyword_category(text)
+        asks = bool(REQUEST.match(text.strip())) or text.rstrip().endswith("?")
+        if category in ("time", "weather", "news", "map", "photo") and asks:
+            return True
+        return category == "music" and bool(re.match(r"^\W*(please )?(can you |could you |would you )?(play|put on)\b", text, re.I))
+
     def say(self, text: str, mode: str = "chitchat") -> Turn:
-        """The robot's answer to ``text`` in ``mode`` (``"chitchat"`` or ``"qa"``); bad input is a ``ConfigError``."""
+        """The robot's answer to ``text`` in ``mode`` (``"chitchat"`` or ``"qa"``); bad input is a ``ConfigError``. A QA
+        question typed in chit-chat mode is answered by the QA bot (:meth:`routes_to_qa`; the turn says ``routed``)."""
         text, mode = check_text(text), check_mode(mode)
+        routed = mode == "chitchat" and self.models.talk is not None and self.routes_to_qa(text)
+        if routed:
+            mode = "qa"
         with self.lock:
             self.question = None
             actions = self.act(self.config.steps_per_turn)
@@ -287,13 +339,14 @@ class Robot:
             turn_kw: dict[str, Any] = {}
             if mode == "chitchat":
                 style = intended_style(self.body.mood_value(), emotion, self.body.config.mood_eta, self.config.cheer_up)
-                with self.models.lock:
-                    raw = self.models.chitchat.reply([text])[0]
-                    styled = self.models.styler([raw], style)[0] if self.models.styler is not None else raw
-                # a rewrite left without a single word (the translator can turn "hi" into "!") is not said
-                applied = bool(re.search(r"[A-Za-z]", styled))
-                reply = pretty(styled if applied else raw)
-                turn_kw = {"style": style, "raw_reply": raw, "style_applied": applied}
+                if self.models.talk is not None:
+                    with self.models.lock:
+                        t = self.models.talk.turn(self.session, text, style, self.phrases())
+                    turn_kw = {"style": style, "raw_reply": t.raw.text, "style_applied": bool(t.styled and t.styled.applied),
+                               "source": t.raw.source}
+                    reply = t.text
+                else:
+                    reply, turn_kw = self._seq2seq_turn(text, style)
             else:
                 self.context.mood = mood
                 with self.models.lock:
@@ -304,7 +357,7 @@ class Robot:
                            "image": a.data.get("image"), "wav": a.data.get("wav")}
             snap = self.body.snapshot()
             turn = Turn(text, mode, reply, mood=snap["mood"], mood_value=snap["mood_value"], drives=snap["drives"],
-                        emotion=emotion, encouraged=encouraged, actions=actions, question=self.question, **turn_kw)
+                        emotion=emotion, encouraged=encouraged, actions=actions, question=self.question, routed=routed, **turn_kw)
             self.history.append(turn)
             del self.history[:-50]
             return turn
