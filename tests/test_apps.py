@@ -438,20 +438,21 @@ def test_photo_description_comes_from_the_vqg_perception():
 
 @pytest.mark.slow
 def test_robot_with_the_published_models():
-    """Robot.create loads the published checkpoints; a chit-chat turn is the chit-chat reply styled by the
-    style-transfer model in the turn's style; the policy's actions are the DDQN's greedy actions."""
+    """Robot.create loads the published checkpoints; a chit-chat turn is the talk's reply (memory, persona, ranker)
+    with the mood's style added by edits that keep every word of it; the policy's actions are the DDQN's greedy
+    actions."""
     import torch
-
-    from irobotics.apps.robot import pretty
 
     torch.set_num_threads(1)
     r = Robot.create(RobotConfig(steps_per_turn=4), seed=3)
     m = r.models
-    assert m.styler is not None and m.policy is not None and m.vqg is not None and m.classifier is not None
+    assert m.talk is not None and m.policy is not None and m.vqg is not None and m.classifier is not None
     t = r.say("i love talking to you, you are a great robot", mode="chitchat")
-    assert t.encouraged and t.raw_reply == m.chitchat.reply([t.text])[0]
-    styled = m.styler([t.raw_reply], t.style)[0]
-    assert t.reply == pretty(styled if t.style_applied else t.raw_reply)
+    assert t.encouraged and t.emotion == 1 and t.source in {"persona", "ranker", "memory", "reflection", "opinion", "fallback"}
+    assert t.style in {"positive", "negative"} and t.raw_reply and t.reply
+    heard = iter(w.strip(".,!?:)(").lower() for w in t.reply.split())
+    assert all(any(w == h for h in heard) for w in (x.strip(".,!?").lower() for x in t.raw_reply.split()) if w)
+    assert r.say("my name is zanele", mode="chitchat").reply and "Zanele" in r.say("what is my name?", mode="chitchat").reply
     r.set_policy(True)
     twin = Body(m.env_config, seed=3)
     twin.chat_turn(t.emotion, True)

@@ -1,5 +1,5 @@
 """The robot's talk with its trained parts: the published response ranker and emotion reader scored on fixed
-held-out slices against random models of the same shapes, their trainers against their untrained starts, and the
+held-out slices against random models of the same shapes (their trainers: tests/test_chitchat_ranker.py), and the
 whole talk (memory, persona, follow-ups, style by edits) through :class:`irobotics.dialogue.system.Talk`."""
 
 from __future__ import annotations
@@ -8,10 +8,8 @@ import numpy as np
 import pytest
 import torch
 
-from irobotics.agents.chitchat.config import EmotionConfig, RankerConfig
-from irobotics.agents.chitchat.emotion import LABELS, EmotionReader, read_labelled, train_reader, vader_labels
-from irobotics.agents.chitchat.ranker import DIM, DualEncoder, Embedded, draw_negatives, embed_examples, hits_at_1
-from irobotics.agents.chitchat.ranker_train import RankerTrainer
+from irobotics.agents.chitchat.emotion import EmotionReader, read_labelled, vader_labels
+from irobotics.agents.chitchat.ranker import DualEncoder, draw_negatives, embed_examples, hits_at_1
 from irobotics.agents.loading import load_checkpoint
 from irobotics.checkpoint import read_meta, repo_path
 from irobotics.datasets.chitchat_corpus import pairs
@@ -88,45 +86,6 @@ def _values(y: np.ndarray) -> np.ndarray:
                                          ("i love this, it's wonderful!", 1), ("this is awful, i hate it", -1)])
 def test_neutral_small_talk_reads_neutral_and_clear_feelings_read_as_such(talk, text, value):
     assert talk.emotion(text) == value
-
-
-# -- trainers against their untrained starts -----------------------------------------------------------
-def _synthetic(n: int, seed: int, rot: np.ndarray) -> Embedded:
-    """Replies are a fixed rotation of the last turn plus noise: the identity start cannot match them, a trained
-    adapter can."""
-    rng = np.random.default_rng(seed)
-    last = rng.standard_normal((n, DIM)).astype(np.float32)
-    last /= np.linalg.norm(last, axis=1, keepdims=True)
-    reply = last @ rot + 0.3 * rng.standard_normal((n, DIM)).astype(np.float32) / np.sqrt(DIM)
-    reply = (reply / np.linalg.norm(reply, axis=1, keepdims=True)).astype(np.float32)
-    return Embedded(last, np.zeros_like(last), reply, [f"c{seed}-{i}" for i in range(n)], [str(i) for i in range(n)])
-
-
-def test_ranker_trainer_learns_what_its_untrained_start_cannot(tmp_path):
-    q, _ = np.linalg.qr(np.random.default_rng(0).standard_normal((DIM, DIM)))
-    rot = q.astype(np.float32)
-    train, dev = _synthetic(2048, 1, rot), _synthetic(256, 2, rot)
-    cfg = RankerConfig(epochs=3, batch_size=128, dev_every=16)
-    tr = RankerTrainer(train, dev, cfg, seed=0)
-    start = tr.history[0]["dev_hits_at_1"]
-    tr.run()
-    assert start < 0.2 and tr.best_hits > 0.9 and tr.best_hits > start + 0.5
-    again = RankerTrainer(train, dev, cfg, seed=0)
-    again.run()
-    assert again.best_hits == tr.best_hits  # a seed fixes the result
-
-
-def test_emotion_trainer_beats_its_untrained_start():
-    rng = np.random.default_rng(0)
-    centres = rng.standard_normal((3, 16)).astype(np.float32)
-    y = rng.integers(0, 3, 600)
-    x = (centres[y] + 0.8 * rng.standard_normal((600, 16))).astype(np.float32)
-    cfg = EmotionConfig(epochs=200, dev_every=10)
-    lin, history = train_reader(x[:400], y[:400], x[400:], y[400:], cfg, seed=0)
-    with torch.no_grad():
-        acc = float((lin(torch.from_numpy(x[400:])).argmax(1).numpy() == y[400:]).mean())
-    assert acc > 0.9 and acc >= history[0]["dev_accuracy"] and history[0]["dev_accuracy"] < acc
-    assert len(LABELS) == 3
 
 
 # -- the whole talk ------------------------------------------------------------------------------------
