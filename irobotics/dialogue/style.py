@@ -50,6 +50,9 @@ _LOWER_AFTER_COMMA = re.compile(r"^(The|A|An|It|It's|That|That's|This|There|Ther
                                 r"Who|Which|Do|Does|Did|Can|Could|Are|Is|Have|Let's|Maybe|Not|Never|Sure|Okay|Ok|Thanks|Thank)\b")
 
 
+_INTERJECTION = re.compile(r"^\W*\w+(\.\.\.|[,!.])\s")  # "Hmm, ...", "Yes! ...", "Well... ..."
+
+
 def _end(text: str, style: str) -> str:
     """The last sentence's end: ``!`` for the positive style, ``...`` for the negative one (questions are kept)."""
     t = text.rstrip()
@@ -67,8 +70,11 @@ def candidates(reply: str, style: str, tone: int) -> list[str]:
         if kind not in allowed:
             continue
         body = reply
-        if prefix.rstrip().endswith(",") and _LOWER_AFTER_COMMA.match(body):
-            body = body[0].lower() + body[1:]
+        if prefix.rstrip().endswith(","):
+            if _INTERJECTION.match(body):
+                continue  # "Great, hmm, ..." / "Oh, yes! ..." read as two interjections in a row
+            if _LOWER_AFTER_COMMA.match(body):
+                body = body[0].lower() + body[1:]
         out.append(prefix + body + suffix)
         if suffix and not reply.rstrip().endswith("?"):
             out.append(prefix + _end(body, style) + suffix)
