@@ -163,26 +163,42 @@ def test_reply_input_handling(one_torch_thread):
     assert att.shape == (len(reply), len(prompt)) and torch.allclose(att.sum(-1), torch.ones(len(reply)))
 
 
-# -- the published checkpoint -------------------------------------------------------------------
-@pytest.fixture(scope="module")
-def published():
-    path = ROOT / "checkpoints" / "chitchat"
+# -- the published checkpoints -----------------------------------------------------------------
+# checkpoints/chitchat: the paper's seq2seq on the Chit-Chat Challenge conversations (experiment=chitchat);
+# checkpoints/chitchat_chatterbot: the same model on chatterbot-corpus, which SocialRobot-v0's published model cache
+# and Dueling DQN were made with.
+@pytest.fixture(scope="module", params=["chitchat", "chitchat_chatterbot"])
+def published(request):
+    path = ROOT / "checkpoints" / request.param
     if not (path / "meta.json").exists():
-        pytest.skip("checkpoints/chitchat not published")
-    return irobotics.load_checkpoint(path)
+        pytest.skip(f"checkpoints/{request.param} not published")
+    return request.param, irobotics.load_checkpoint(path)
+
+
+def _held_out(name: str, pairs) -> tuple[list[str], list[list[str]]]:
+    """Prompts and their references that the checkpoint never trained on: the chatterbot dev pairs, or the first
+    200 examples of the Chit-Chat Challenge dev conversations (the last turn as the prompt)."""
+    if name == "chitchat_chatterbot":
+        return grouped(pairs["dev"])
+    from irobotics.datasets.chitchat_corpus import pairs as corpus_pairs
+
+    ex = corpus_pairs("dev")[:200]
+    return [e.context[-1] for e in ex], [[e.reply] for e in ex]
 
 
 def test_published_checkpoint_replies(published, one_torch_thread):
-    r = published.reply(["hello"])
+    _, bot = published
+    r = bot.reply(["hello"])
     assert len(r) == 1 and r[0].strip() and "<unk>" not in r[0]
-    assert published.reply(["hello", "how are you?"]) == published.reply(["hello", "how are you?"])  # deterministic
+    assert bot.reply(["hello", "how are you?"]) == bot.reply(["hello", "how are you?"])  # deterministic
 
 
 def test_published_checkpoint_beats_its_untrained_start(published, pairs, one_torch_thread):
-    prompts, refs = grouped(pairs["dev"])
-    trained = score_replies(published.reply(prompts), refs)
+    name, bot = published
+    prompts, refs = _held_out(name, pairs)
+    trained = score_replies(bot.reply(prompts), refs)
     torch.manual_seed(0)
-    rand = ChitChat(published.vocab, published.cfg, max_tokens=published.max_tokens)
+    rand = ChitChat(bot.vocab, bot.cfg, max_tokens=bot.max_tokens)
     untrained = score_replies(rand.reply(prompts), refs)
     assert trained["well_formed_share"] >= 0.9 > untrained["well_formed_share"]
-    assert trained["bleu"] > untrained["bleu"] + 1.0
+    assert trained["bleu"] > untrained["bleu"] + (1.0 if name == "chitchat_chatterbot" else 0.3)

@@ -530,6 +530,7 @@ def test_arm_policies_scored_together_score_as_alone():
 # Checkpoints whose regression test lives with their system's tests (each fails for a random or untrained model).
 GUARDED_ELSEWHERE = {
     "chitchat": "test_chitchat.py::test_published_checkpoint_beats_its_untrained_start",
+    "chitchat_chatterbot": "test_chitchat.py::test_published_checkpoint_beats_its_untrained_start",
     "social_robot_ddqn": "test_social_robot.py::test_published_social_policy_beats_random_and_greedy_on_held_out_users",
     "dialogue_intent": "test_apps.py::test_published_classifier_meets_its_figures_and_a_random_one_does_not",
     "chitchat_ranker": "test_talk.py::test_published_ranker_beats_its_start_and_random_adapters_on_held_out_conversations",

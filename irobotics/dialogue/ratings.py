@@ -5,7 +5,7 @@ Every rated item is a conversation so far and a reply; raters answer sensible, s
 hear it (positive, neutral, negative: the independent reading of the style). Its **key** (:func:`item_key`) is a hash of both, so a
 rating belongs to exactly that reply in exactly that context: replies of different systems that are the same text
 in the same context share one rating, and a changed reply is unrated until it is rated. Ratings live in a JSONL
-file (``data/chat_eval/ratings.jsonl``: ``{"key", "rater", "sensible": 0|1, "specific": 0|1}``) beside the items
+file (``data/chat_eval/ratings.jsonl``: ``{"key", "rater", "sensible": 0|1, "specific": 0|1, "mood": "pos"|"neu"|"neg"}``) beside the items
 (``items.jsonl``: ``{"key", "context", "reply"}``), so anyone can recompute the figures or rate again.
 
 :func:`blind_batches` hands raters the unrated items shuffled across systems, with batch-local ids and no system

@@ -299,8 +299,27 @@ def evaluate(cfg: RunConfig, run: Run, checkpoint: Path | str | None = None) -> 
     rows = score_targets(metrics, cfg.eval.targets)
     metrics["targets"] = targets_met(rows)
     run.write_metrics(metrics)
+    _plot(run.dir / "ratings.png", metrics)
     run.write_report(_report(cfg, metrics, rows, records, memory))
     return metrics
+
+
+def _plot(path: Path, m: dict) -> None:
+    """Sensibleness, specificity and SSA of each system as grouped bars (the blind ratings)."""
+    from irobotics.report import figure, save_figure
+
+    fig, ax = figure(figsize=(7, 3.2))
+    x = np.arange(len(SYSTEMS))
+    for k, key in enumerate(("sensible", "specific", "ssa")):
+        vals = [m[key][s] if np.isfinite(m[key][s]) else 0.0 for s in SYSTEMS]
+        ax.bar(x + (k - 1) * 0.27, vals, 0.27, label=key)
+    ax.set_xticks(x, SYSTEMS)
+    ax.set_ylim(0, 1)
+    ax.axhline(0.6, color="grey", lw=0.8, ls="--")
+    ax.set_ylabel("share of rated replies")
+    ax.set_title("blind ratings per system (dashed: SSA target 0.60)")
+    ax.legend(loc="upper left", fontsize=8)
+    save_figure(fig, path)
 
 
 def _f(v) -> str:
@@ -323,7 +342,7 @@ def _report(cfg, m, rows, records, memory) -> str:
                  f"{s} {_f(m['rated_single'][s]['ssa'])} / {_f(m['rated_conversations'][s]['ssa'])}" for s in SYSTEMS), "",
              f"Rater agreement (first two raters): sensible {_f(m['agreement']['sensible']['agreement'])} (kappa "
              f"{_f(m['agreement']['sensible']['kappa'])}), specific {_f(m['agreement']['specific']['agreement'])} (kappa "
-             f"{_f(m['agreement']['specific']['kappa'])}) on {m['agreement']['sensible']['items']} items.", ""]
+             f"{_f(m['agreement']['specific']['kappa'])}) on {m['agreement']['sensible']['items']} items.", "", "![blind ratings](ratings.png)", ""]
     if topic:
         lines += [f"On-topic check (SmolLM2-135M PMI, threshold {topic['threshold']:.3f} calibrated on dev pairs): held-out human "
                   f"replies accepted {topic['human_true_accepted']:.3f}, the same replies after another context "

@@ -36,7 +36,7 @@ class SocialRobotConfig(HomeostaticConfig):
     # --- the frozen models ------------------------------------------------------------------------
     cache: Optional[str] = DEFAULT_CACHE  # their outputs per scene / utterance (fast mode); null: call the models
     vqg_checkpoint: str = "checkpoints/vqg"
-    chitchat_checkpoint: str = "checkpoints/chitchat"
+    chitchat_checkpoint: str = "checkpoints/chitchat_chatterbot"  # the seq2seq the published model cache and DDQN were made with
     translator_checkpoint: str = "checkpoints/style_transfer"
     judge_checkpoint: str = "checkpoints/style_evaluators/judge"
 
