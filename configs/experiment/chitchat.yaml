@@ -14,7 +14,7 @@ data:
   max_tokens: 20  # prompt and reply tokens of the seq2seq model (90 % of the corpus's turns are shorter)
   min_count: 5
 agent:
-  steps: 4000
+  steps: 3000  # the best dev BLEU came at step 2,000 (dev every 1,000): 0.35, 0.78, 0.48
   batch_size: 64
   dev_every: 1000
   save_every: 1000
