@@ -51,7 +51,8 @@ TINY = {
     "fss_cnn_digits": ["experiment=fss_cnn_digits", "data.train_patterns=4", "data.budgets=[4]", "data.seeds=1", "data.cnn_steps=2"],
 }
 TASK_MODULES = ("chitchat", "style_transfer", "vqg", "fss_cnn", "homeostatic", "social", "omni", "arm")
-SLOW = {"style_evaluators", "style_transfer_paper"}  # their data and vocabulary take seconds to build
+# their data and vocabulary take seconds to build (chitchat: 109k pairs, 23 s on 2 cores)
+SLOW = {"style_evaluators", "style_transfer_paper", "chitchat"}
 
 
 def cases(names, slow=SLOW):

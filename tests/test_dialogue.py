@@ -4,6 +4,7 @@ guard and the rating arithmetic (worked examples and invariants)."""
 from __future__ import annotations
 
 import json
+import re
 
 import numpy as np
 import pytest
@@ -85,6 +86,9 @@ def test_the_persona_file_is_valid_and_consistent():
     for i in intents:
         for r in i.replies:
             assert fill(r, {p: "x" for p in PLACEHOLDERS}).count("{") == 0
+            # with no values given (Talk without a robot body) a placeholder gets a neutral phrase, not a hole
+            bare = fill(r, {})
+            assert not re.match(r"^\s*[,.;:!?]", bare) and not re.search(r"(?<!\.)\.\.(?!\.)|,\s*[.,]", bare), (i.name, bare)
 
 
 def test_a_bad_persona_file_is_one_clear_error(tmp_path):

@@ -498,9 +498,10 @@ COUNTERPARTS = {
 # -- the tests ------------------------------------------------------------------------------------
 def _grouped(values, experiment_of=lambda v: v):
     """Parameters; the arm experiments' in one pytest-xdist group each (their published policy and counterparts are
-    scored in one shared episode, :func:`arm_scores`, so they run in one worker)."""
-    return [pytest.param(v, marks=pytest.mark.xdist_group(experiment_of(v))) if experiment_of(v).startswith("arm_") else v
-            for v in values]
+    scored in one shared episode, :func:`arm_scores`, so they run in one worker), marked slow (that episode takes
+    25-30 s on 2 cores: over the fast set's 20 s budget)."""
+    return [pytest.param(v, marks=[pytest.mark.xdist_group(experiment_of(v)), pytest.mark.slow]) if experiment_of(v).startswith("arm_")
+            else v for v in values]
 
 
 @pytest.mark.parametrize("name", _grouped(HEADLINES))

@@ -180,6 +180,7 @@ def test_zero_residual_with_the_gate_reproduces_analytic_best_exactly():
     np.testing.assert_array_equal(a["force"], b["force"])
 
 
+@pytest.mark.slow  # 37 s on 2 cores
 def test_relative_reward_batch_equals_single_envs_and_doing_nothing_scores_zero():
     from irobotics.envs.arm.envs import ArmForceRegulationEnv
 

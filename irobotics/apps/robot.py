@@ -292,13 +292,10 @@ class Robot:
 
     def phrases(self) -> dict[str, str]:
         """The persona's placeholders from the body: ``{mood_phrase}``, ``{drive_phrase}`` (the most pressing drive)."""
+        from irobotics.dialogue.persona import body_phrases
+
         snap = self.body.snapshot()
-        mood = "I'm in a good mood" if snap["mood"] == "positive" else "I feel a bit low"
-        drives = snap.get("drives") or {}
-        name, level = max(drives.items(), key=lambda kv: kv[1]) if drives else ("energy", 0.0)
-        drive = {"energy": "my battery is getting low", "rest": "I could do with a rest", "belonging": "I'd like some company",
-                 "esteem": "I'd love a little praise", "social interaction": "I'd love to chat", "curiosity": "I'm curious about everything"}
-        return {"mood_phrase": mood, "drive_phrase": drive.get(name, "I'm fine") if level > 0.5 else "all my drives are fine"}
+        return body_phrases("positive" if snap["mood"] == "positive" else "negative", snap.get("drives") or {})
 
     def _seq2seq_turn(self, text: str, style: str) -> tuple[str, dict]:
         """The chit-chat without the served system: the seq2seq (or retrieval) reply, rewritten by the style model."""

@@ -65,9 +65,22 @@ def load_intents(path: str | Path = DEFAULT_PATH) -> tuple[dict, list[Intent]]:
     return dict(doc.get("robot") or {}), intents
 
 
+DRIVE_PHRASES = {"energy": "my battery is getting low", "rest": "I could do with a rest", "belonging": "I'd like some company",
+                 "esteem": "I'd love a little praise", "social interaction": "I'd love to chat", "curiosity": "I'm curious about everything"}
+
+
+def body_phrases(mood: str | None = None, drives: Mapping[str, float] | None = None) -> dict[str, str]:
+    """The placeholders' values from the robot's state: ``mood`` ``"positive"`` / ``"negative"`` (None: neither) and
+    the drives' levels (the most pressing one over 0.5 is named)."""
+    mood_phrase = {"positive": "I'm in a good mood", "negative": "I feel a bit low"}.get(mood or "", "I'm doing fine")
+    name, level = max(drives.items(), key=lambda kv: kv[1]) if drives else ("energy", 0.0)
+    return {"mood_phrase": mood_phrase, "drive_phrase": DRIVE_PHRASES.get(name, "I'm fine") if level > 0.5 else "all my drives are fine"}
+
+
 def fill(reply: str, values: Mapping[str, str]) -> str:
-    """``reply`` with its placeholders replaced (a missing value drops the clause's placeholder)."""
-    out = _FIELD.sub(lambda m: values.get(m.group(1), ""), reply)
+    """``reply`` with its placeholders replaced (a value not given: :func:`body_phrases`'s neutral one)."""
+    neutral = body_phrases()
+    out = _FIELD.sub(lambda m: values.get(m.group(1)) or neutral.get(m.group(1), ""), reply)
     return re.sub(r"\s+([,.!?])", r"\1", re.sub(r"\s{2,}", " ", out)).strip()
 
 

@@ -102,6 +102,7 @@ def _styles(cfg: RunConfig, n: int) -> np.ndarray:
 def run_systems(cfg: RunConfig, seq2seq, talk, retrieval, prompts: list[dict]) -> list[dict]:
     """One record per (system, prompt, turn): context (the conversation so far, the person's turn last), reply."""
     from irobotics.dialogue.chat import ChatSession
+    from irobotics.dialogue.persona import body_phrases
     from irobotics.dialogue.text import pretty
     from irobotics.envs.social.speech import intended_style
 
@@ -116,7 +117,7 @@ def run_systems(cfg: RunConfig, seq2seq, talk, retrieval, prompts: list[dict]) -
             ret = retrieval.replies[int(retrieval.nearest([text])[0][0])]
             emotion = talk.emotion(text)
             style = intended_style(float(moods[n]), emotion)
-            t = talk.turn(session, text, style)
+            t = talk.turn(session, text, style, body_phrases(intended_style(float(moods[n]), cheer_up=False)))
             for system, context, reply, extra in (
                     ("seq2seq", hist["seq2seq"], s2s, {}),
                     ("retrieval", hist["retrieval"], ret, {}),
