@@ -138,4 +138,9 @@ def test_every_published_checkpoint_verifies_and_builds():
     assert len(published) >= 5
     for path, experiment in published:
         obj = irobotics.load_checkpoint(path)
-        assert obj is not None and read_checkpoint(path).meta["experiment"] == experiment, path
+        assert obj is not None and read_checkpoint(path).meta["experiment"] == TRAINED_BY.get(experiment, experiment), path
+
+
+# Published folders whose model an experiment of another name trained: the seq2seq that experiment=chitchat trained on
+# chatterbot-corpus, kept as the chit-chat of SocialRobot-v0's published cache and Dueling DQN.
+TRAINED_BY = {"chitchat_chatterbot": "chitchat"}
