@@ -37,6 +37,7 @@ def _save(tmp_path, pol, cfg=CFG):
     return save_checkpoint(tmp_path / "ck", pol.state_dict("residual"), config, kind=KIND, experiment="t", step=1)
 
 
+@pytest.mark.slow  # 11 s each on 2 cores; the fast set keeps the same check with the gate (and the shield)
 @pytest.mark.parametrize("cfg", [CFG, CFG_F], ids=["x_d", "force_ref"])
 def test_zero_residual_reproduces_analytic_best_exactly(tmp_path, cfg):
     import irobotics

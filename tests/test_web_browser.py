@@ -27,8 +27,11 @@ ROOT = Path(__file__).resolve().parent.parent
 CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
 DRIVER = shutil.which("chromedriver")
 
-pytestmark = pytest.mark.skipif(CHROMIUM is None or DRIVER is None,
-                                reason="needs Debian's chromium and chromium-driver (make system-deps installs them)")
+# slow: the module starts the server with every published model and Chromium (about 90 CPU-s on 2 cores); the
+# server's own behaviour is in the fast set through its HTTP API (tests/test_apps_server.py)
+pytestmark = [pytest.mark.skipif(CHROMIUM is None or DRIVER is None,
+                                 reason="needs Debian's chromium and chromium-driver (make system-deps installs them)"),
+              pytest.mark.slow]
 
 
 def free_port() -> int:
