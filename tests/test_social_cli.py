@@ -13,7 +13,8 @@ TINY_SOCIAL = ["experiment=social_robot_ddqn", "agent.total_frames=3200", "agent
                "agent.batch_size=64", "agent.buffer_size=5000", "agent.dev_every=1600", "agent.checkpoint_every=1600",
                "agent.dev_episodes=4", "env.episode_steps=100", "env.n_scenes=4", "eval.episodes=4", "progress=false", "num_threads=1"]
 TINY_CHITCHAT = ["experiment=chitchat", "agent.steps=20", "agent.dev_every=10", "agent.save_every=10", "agent.embed=16",
-                 "agent.hidden=32", "progress=false", "num_threads=1"]
+                 "agent.hidden=32", "progress=false", "num_threads=1", "data.dev_pairs=50", "data.max_prompts=4",
+                 "data.topic_pairs=0", "data.selection_pairs=20", "agent.max_reply_tokens=8"]
 
 
 @pytest.mark.slow
@@ -41,7 +42,7 @@ def test_social_robot_train_eval_and_storyboard(cli, tmp_path):
 def test_chitchat_train_resume_eval(cli, tmp_path):
     d = run_dir_of(cli("train.py", *TINY_CHITCHAT, f"paths.run_root={tmp_path}"))
     m = json.loads((d / "metrics.json").read_text())
-    assert set(m["bleu"]) == {"seq2seq", "retrieval"} and m["test_prompts"] == 75
+    assert set(m["ssa"]) == {"seq2seq", "retrieval", "served_raw", "served"} and m["prompts"] == 4 and m["split"] == "test"
     assert json.loads((d / "checkpoint" / "meta.json").read_text())["kind"] == "chitchat"
     out = run_dir_of(cli("train.py", *[a for a in TINY_CHITCHAT if a != "agent.steps=20"], "agent.steps=30", f"paths.run_root={tmp_path}",
                          f"resume={d}"))
