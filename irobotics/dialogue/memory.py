@@ -4,14 +4,19 @@ worth talking to).
 
 :class:`SessionMemory` reads every utterance of the person:
 
-* **Facts.** Patterns for five slots -- ``name`` ("my name is Zanele", "call me Pip", "Lars here", "i'm Zainab"),
-  ``pet`` ("i have a dog called Rex", "my pug is called Potato", "our cat Simba"), ``home`` ("i live in Lisbon",
-  "i'm from Lima", "we moved to Auckland", "i grew up in Istanbul"), ``likes`` ("i love jazz", "my favourite dish
-  is paella", "i'm crazy about origami") and ``job`` ("i'm a paramedic", "i work as a hairdresser"). Every other
-  first-person statement is kept as a *note* (its words and the sentence with the pronouns turned round).
-* **Recall.** A question about the person ("what's my name?", "what do i do for a living?", "which band did i say
-  i love?") is answered from the slot its cue words name (:data:`RECALL_CUES`), else from the note or fact
-  whose words it shares most; an unknown slot gets an honest "you haven't told me".
+* **Facts.** Patterns for five slots -- ``name`` ("my name is Zanele", "call me Pip", "i go by Sam", "Lars here",
+  "i'm Zainab"), ``pet`` ("i have a dog called Rex", "my pug is called Potato", "our cat Simba", "meet Waffles, my
+  corgi", "we got a kitten and named her Pixel": the pet words of :data:`SPECIES`, breeds told to their species),
+  ``home`` ("i live in Lisbon", "i'm from Lima", "home for me is Chennai", "i'm a Melbourne girl", "i grew up in
+  Istanbul"), ``likes`` ("i love jazz", "my favourite dish is paella", "i can't get enough of chess", "nothing beats
+  mint tea") and ``job`` ("i'm a paramedic", "i work in a lab as a chemist"). Every other first-person statement is
+  kept as a *note* (its words and the sentence with the pronouns turned round). A weak cue ("it's Tan-dee-weh", "i'm
+  Eighty-two") never replaces a name the person gave plainly ("my name is Thandiwe").
+* **Recall.** A question about the person ("what's my name?", "can you say my name?", "what's the name of my parrot?",
+  "which band did i say i love?", "where am i based?") is answered from the slot its cue words name
+  (:data:`RECALL_CUES`), else from the note or fact whose words it shares most; an unknown slot gets an honest "you
+  haven't told me". (The sentence encoder's cosine was tried for the notes that share no word with the question: on
+  the development checks it ranked "i'm so tired today" above "i drive buses for the city" for "what's my job?".)
 
 Names are told from ordinary words by the word list of the sentence encoder's tokenizer (30,522 WordPiece
 entries): "i'm tired" is no name, "i'm Zainab" is, and "my name is john" is too (the pattern says so).
@@ -33,74 +38,117 @@ NOT_NAMES = frozenset(
     "bored busy home done new old glad excited hungry thirsty sick ill cold hot scared afraid lonely stressed nervous "
     "great alright right married single still also only always never doing feeling looking trying working living staying "
     "visiting studying thinking talking asking curious interested into crazy learning about in at on with i i'm im me we you "
-    "it it's its this that he she they".split())
+    "it it's its this that he she they based originally currently now retired unemployed himself herself itself "
+    "monday tuesday wednesday thursday friday saturday sunday january february march april june july august september "
+    "october november december".split())
+NUMBER_WORDS = frozenset(
+    "zero one two three four five six seven eight nine ten eleven twelve thirteen fourteen fifteen sixteen seventeen "
+    "eighteen nineteen twenty thirty forty fifty sixty seventy eighty ninety hundred".split())
 PLACE_STOP = frozenset("the a an my our this that here there home work school town city country".split())
-RECALL_CUES = {
-    "name": re.compile(r"\b(name|called|call me|call you|who am i)\b", re.I),
-    "pet": re.compile(r"\b(pet|dog|cat|puppy|kitten|hamster|parrot|bird|rabbit|bunny|fish|turtle|tortoise|snake|lizard|horse|"
-                      r"pony|ferret|budgie|gecko|iguana|pug|cockatoo|goldfish|guinea pig|mouse|rat|hedgehog)'?s?\b", re.I),
-    "job": re.compile(r"\b(job|work|for a living|profession|trade|career|occupation|what do i do)\b", re.I),
-    "home": re.compile(r"\b(where|city|town|country|live|living|from|moved|grew up|home)\b", re.I),
-    "likes": re.compile(r"\b(like|love|favou?rite|enjoy|into|crazy about|best|prefer|fan)\b", re.I),
+SPECIES = {
+    "dog": "dog puppy pup pug labrador lab poodle terrier beagle corgi husky dachshund spaniel collie retriever greyhound "
+           "shepherd dalmatian bulldog chihuahua pomeranian schnauzer rottweiler doberman pitbull mutt whippet sheepdog "
+           "labradoodle cockapoo staffie",
+    "cat": "cat kitten kitty tabby tomcat siamese",
+    "bird": "bird parrot budgie cockatoo cockatiel canary parakeet macaw lovebird finch chicken hen rooster duck goose",
+    "fish": "fish goldfish koi betta guppy",
+    "rabbit": "rabbit bunny",
+    "rodent": "hamster mouse rat gerbil chinchilla ferret hedgehog degu",
+    "reptile": "turtle tortoise snake lizard gecko iguana chameleon python axolotl frog newt salamander",
+    "horse": "horse pony donkey",
+    "farm": "pig goat sheep lamb cow alpaca llama",
+    "other": "tarantula spider crab snail pet",
 }
+KIND_SPECIES = {k: sp for sp, kinds in SPECIES.items() for k in kinds.split()} | {"guinea pig": "rodent"}
+_KINDS = "|".join(sorted(KIND_SPECIES, key=len, reverse=True))
+_PET = r"(?P<kind>" + _KINDS + r")(?:s|es)?"
+RECALL_CUES = {
+    "name": re.compile(r"\b(name|called|call me|call you|who am i|go by)\b", re.I),
+    "pet": re.compile(r"\b(" + _KINDS + r")(?:'s|s'|s|es)?\b", re.I),
+    "job": re.compile(r"\b(job|work|for a living|profession|trade|career|occupation|what do i do)\b", re.I),
+    "home": re.compile(r"\b(where|city|town|country|live|living|from|moved|grew up|home|based|born)\b", re.I),
+    "likes": re.compile(r"\b(like|love|favou?rite|enjoy|into|crazy about|best|prefer|fan|hobby|hobbies|pastime|obsessed)\b", re.I),
+}
+_FIRST = re.compile(r"\b(my|i|me|mine|we|our|i'm|im)\b", re.I)
 _RECALL = re.compile(
-    r"\b(do you (still )?(remember|recall)|can you (remember|recall)|do you (still )?know (my|what my|what i|where i|who i|what (do|did) i)|"
-    r"did i (say|tell|mention)|have i told you|i (told|said)|remind me|again\b)|"
-    r"^(so |and |ok |okay )?(what|whats|what's|which|who|how)('s| is| was| are| were)? (my|our|mine)\b|"
+    r"\b(do you (still )?(remember|recall)|can you (remember|recall)|can you (say|tell me) (my|what my|what i|where i|who i|what (do|did) i)|"
+    r"do you (still )?know (my|what my|what i|where i|who i|what (do|did) i)|"
+    r"did i (say|tell|mention)|have i told you|i (told|said|mentioned)|remind me|again\b)|"
+    r"^(so |and |ok |okay )?(what|whats|what's|which|who|how)('s| is| was| are| were)? (the \w+ of |the \w+ for )?(my|our|mine)\b|"
     r"^(so |and |ok |okay )?(what|whats|what's|which|where|who)\b.{0,30}\b(do|did|am|was|were) (i|we)\b.{0,20}"
     r"\b(live|living|from|called|call|do|work|working|grow|grew|moved|move|like|love|enjoy|prefer|name|visiting|say|mention|crazy|into|"
-    r"fan|keen|obsessed|passionate)\b|"
+    r"fan|keen|obsessed|passionate|based|go by|adore|born|raised|hooked)\b|"
+    r"^(so |and |ok |okay )?(what|which|where)\b.{0,30}\b(is|are) (my|our)\b|"
+    r"^(so |and |ok |okay )?where (is|was) home\b|^(so |and |ok |okay )?(which|what|who) of (my|our)\b|"
     r"^(so |and |ok |okay )?who am i\b|^(so |and |ok |okay )?what am i( called)?\b|what (do|does) (people|they|friends|everyone|everybody|my \w+) call me|"
     r"what (can|should|do) you call me",
     re.I)
+_PRONOUN_NAME = re.compile(r"\b(what('s| is| was)|do you (remember|know)|remind me( of)?)\b.{0,12}\b(his|her|its|their) names?\b", re.I)
 _ADVICE = re.compile(r"\b(should i|shall i|can i|could i|do i need|would i|will i|am i going|could learn|can learn|do you think|"
                      r"recommend|suggest|any tips|ideas?|how (do|can|should|could) i)\b", re.I)
-_PETS = ("dog", "cat", "puppy", "kitten", "hamster", "parrot", "bird", "rabbit", "bunny", "fish", "turtle", "tortoise", "snake",
-         "lizard", "horse", "pony", "ferret", "budgie", "gecko", "iguana", "pug", "cockatoo", "goldfish", "guinea pig", "mouse",
-         "rat", "hedgehog", "chameleon", "canary", "labrador", "poodle", "terrier", "beagle", "corgi", "husky", "tabby", "pig",
-         "goat", "chicken", "duck", "frog", "axolotl", "chinchilla", "cockatiel", "dachshund", "spaniel", "collie", "retriever")
-_PET = "(?P<kind>" + "|".join(sorted(_PETS, key=len, reverse=True)) + ")s?"
 _NAME_TOKEN = r"(?P<name>[A-Za-z][A-Za-z'\-]*(?: [A-Z][A-Za-z'\-]*)?)"
 _PLACE = r"(?P<place>[A-Za-z][A-Za-z.'\-]*(?: [A-Za-z][A-Za-z.'\-]*){0,2})"
+_GREETING = r"^(?:(?:hi|hello|hey|hiya|oh|well|ok|okay)(?: there)?[,!]? )?"
+# (pattern, strength): 2 the person names themselves plainly, 1 a cue a later plain name may correct, 0 a weak cue
 NAME_PATTERNS = [
-    (re.compile(r"\bmy name(?:'s| is) " + _NAME_TOKEN, re.I), True),
-    (re.compile(r"\b(?:you can |please )?call me " + _NAME_TOKEN, re.I), True),
-    (re.compile(r"\b(?:people|everyone|everybody|my friends|they) calls? me " + _NAME_TOKEN, re.I), True),
-    (re.compile(r"\bname'?s " + _NAME_TOKEN, re.I), True),
-    (re.compile(r"^(?:hi|hello|hey)?,? ?" + _NAME_TOKEN + r" here\b", re.I), False),
-    (re.compile(r"\b(?:i'm|i am|im|this is|it's) " + _NAME_TOKEN, re.I), False),
+    (re.compile(r"\bmy name(?:'s| is) " + _NAME_TOKEN, re.I), 2),
+    (re.compile(r"\b(?:you can |please |just )?call me " + _NAME_TOKEN, re.I), 2),
+    (re.compile(r"\b(?:people|everyone|everybody|my friends|they|most people) (?:usually |just )?calls? me " + _NAME_TOKEN, re.I), 2),
+    (re.compile(r"\bi (?:usually |mostly |just )?go by " + _NAME_TOKEN, re.I), 1),
+    (re.compile(r"\b(?:i'm|i am|im) called " + _NAME_TOKEN, re.I), 2),
+    (re.compile(r"\bname'?s " + _NAME_TOKEN, re.I), 2),
+    (re.compile(_GREETING + _NAME_TOKEN + r" here\b", re.I), 1),
+    (re.compile(r"\b(?:i'm|i am|im) " + _NAME_TOKEN, re.I), 1),
+    (re.compile(_GREETING + r"(?:this is|it's|it is) " + _NAME_TOKEN, re.I), 0),
 ]
-_HAVE = r"\b(?:i|we)(?: have|'ve got| have got| got| own) (?:a|an|two|three|\w+) (?:\w+ )?"
+_HAVE = r"\b(?:i|we)(?: have| 've got|'ve got| have got| got| own| adopted| rescued| just got| bought)(?: a| an| two| three| \w+)(?: \w+)?? "
+_PET_NAME = r"(?P<name>[A-Z][a-z'\-]+(?:(?:,| and|, and) [A-Z][a-z'\-]+)*)"
+_PET_NAME_ANY = r"(?P<name>[A-Za-z][a-z'\-]+(?: and [A-Za-z][a-z'\-]+)?)"
+_NAMED = r"(?:named (?:him|her|it|them)|called (?:him|her|it|them)|is called|is named|'s called|'s named|name is|name's|names are|called|named)"
 PET_PATTERNS = [
-    re.compile(_HAVE + _PET + r"(?: called| named|,)? (?P<name>[A-Z][a-z'\-]+(?: and [A-Z][a-z'\-]+)?)"),
-    re.compile(_HAVE + _PET + r" (?:called|named) (?P<name>[A-Za-z][a-z'\-]+)", re.I),
-    re.compile(r"\b(?:my|our) (?:\w+ )?" + _PET + r"(?:'s name is| is called| is named|, | called | named | ) ?(?P<name>[A-Z][a-z'\-]+)"),
-    re.compile(r"\b(?:my|our) (?:\w+ )?" + _PET + r"(?:'s name is| is called| is named| called| named) (?P<name>[A-Za-z][a-z'\-]+)", re.I),
+    re.compile(_HAVE + _PET + r"(?: called| named|,)? " + _PET_NAME),
+    re.compile(r"\b(?i:my|our|the|a|an) (?:\w+ )?" + _PET + r"(?:'s name is| is called| is named|, | called | named | ) ?" + _PET_NAME),
+    re.compile(r"\b" + _PET + r"\b[^.!?;]{0,40}?\b" + _NAMED + r" " + _PET_NAME_ANY, re.I),
+    re.compile(r"\b(?i:meet|this is|that's|say hi to|say hello to) " + _PET_NAME + r",? (?i:my|our|the) (?:\w+ )?" + _PET + r"\b"),
+    re.compile(r"\b" + _PET_NAME + r" (?:is|'s) (?i:my|our) (?:\w+ )?" + _PET + r"\b"),
 ]
 HOME_PATTERNS = [
-    (re.compile(r"\b(?:i|we) (?:now |currently )?live (?:now )?in " + _PLACE, re.I), "lives in"),
-    (re.compile(r"\b(?:i'm|i am|im|we're|we are) (?:now |currently )?(?:living|based|staying) in " + _PLACE, re.I), "lives in"),
-    (re.compile(r"\b(?:i|we) (?:just |recently )?moved to " + _PLACE, re.I), "moved to"),
-    (re.compile(r"\b(?:i'm|i am|im) (?:visiting )?from " + _PLACE, re.I), "is from"),
-    (re.compile(r"\b(?:i|we) (?:come|came) from " + _PLACE, re.I), "is from"),
+    (re.compile(r"\b(?:i|we) (?:now |currently |still )?live (?:now )?in " + _PLACE, re.I), "lives in"),
+    (re.compile(r"\b(?:i'm|i am|im|we're|we are) (?:now |currently )?(?:living|based|staying|settled) (?:in|out of) " + _PLACE, re.I), "lives in"),
+    (re.compile(r"\bmy (?:apartment|flat|house|home|place|family) is (?:in|near) " + _PLACE, re.I), "lives in"),
+    (re.compile(r"\bhome (?:for me |for us )?is " + _PLACE, re.I), "lives in"),
+    (re.compile(r"\b(?:i|we) (?:just |recently )?(?:moved|relocated) (?:to|over to) " + _PLACE, re.I), "moved to"),
+    (re.compile(r"\b(?:i'm|i am|im) (?:visiting |originally |actually )?from " + _PLACE, re.I), "is from"),
+    (re.compile(r"\b(?:i|we) (?:originally )?(?:come|came) from " + _PLACE, re.I), "is from"),
+    (re.compile(r"\b(?:i|we) (?:was|were) born (?:and raised )?in " + _PLACE, re.I), "is from"),
     (re.compile(r"\b(?:i|we) grew up in " + _PLACE, re.I), "grew up in"),
     (re.compile(r"\bmy home ?town is " + _PLACE, re.I), "is from"),
+    (re.compile(r"\b(?i:i'm|i am|im) (?i:an?) (?P<place>[A-Z][a-z]+(?: [A-Z][a-z]+)?) (?:girl|boy|guy|man|woman|lad|lass|native|local|kid)\b"),
+     "is from"),
 ]
 LIKE_PATTERNS = [
-    re.compile(r"\bmy (?:very )?favou?rite (?P<what>[a-z]+(?: [a-z]+)?) (?:is|are) (?P<value>[^.,!?;]+)", re.I),
-    re.compile(r"\b(?:i|we) (?:really |just |absolutely |totally )?(?:love|like|enjoy|adore|prefer) (?P<value>[^.,!?;]+)", re.I),
-    re.compile(r"\b(?:i'm|i am|im) (?:really |so |totally )?(?:into|crazy about|obsessed with|a big fan of|a fan of|passionate about) "
-               r"(?P<value>[^.,!?;]+)", re.I),
+    re.compile(r"\bmy (?:very |absolute |all-time )?favou?rite (?P<what>[a-z]+(?: [a-z]+)?) (?:is|are|has to be|would be) (?P<value>[^.,!?;]+)", re.I),
+    re.compile(r"\b(?:i|we) (?:really |just |absolutely |totally |do |still )?(?:love|like|enjoy|adore|prefer|dig|fancy) (?P<value>[^.,!?;]+)", re.I),
+    re.compile(r"\b(?:i'm|i am|im) (?:really |so |totally |completely )?(?:into|crazy about|mad about|obsessed with|hooked on|"
+               r"(?:a |an )?(?:big |huge |massive |total |great )?(?:fan|lover) of|passionate about|addicted to) (?P<value>[^.,!?;]+)", re.I),
+    re.compile(r"\bi (?:can't|cannot|cant) get enough of (?P<value>[^.,!?;]+)", re.I),
+    re.compile(r"\bnothing beats (?P<value>[^.,!?;]+?)(?: for me)?\s*$", re.I),
     re.compile(r"\b(?P<value>[A-Za-z][^.,!?;]*?) (?:is|are) my (?:very )?favou?rite(?: (?P<what>[a-z]+))?\b", re.I),
 ]
 JOB_PATTERNS = [
-    re.compile(r"\bi work as (?:a |an )?(?P<job>[a-z]+(?: [a-z]+)?)", re.I),
+    re.compile(r"\bi work (?:(?:in|at|for) [^.,!?;]{1,30}? )?as (?:a |an )?(?P<job>[a-z]+(?: [a-z]+)?)", re.I),
     re.compile(r"\bmy (?:job|profession|occupation|trade) is (?:a |an |being a |being an )?(?P<job>[a-z]+(?: [a-z]+)?)", re.I),
     re.compile(r"\b(?:i'm|i am|im) (?:a|an) (?P<job>[a-z]+(?: [a-z]+)?)\b", re.I),
 ]
+JOB_MODIFIERS = frozenset("retired former ex freelance senior junior trainee qualified certified professional full-time "
+                          "part-time self-employed head chief assistant volunteer".split())
+WORK_VERB = re.compile(
+    r"\bi (?P<job>(?:teach|drive|fix|repair|build|design|sell|deliver|program|code|manage|run|clean|cut|translate|coach|"
+    r"train|treat|install|paint|nurse|farm|write|edit|develop|test|inspect|guard|fly) [a-z]+(?: [a-z]+)?)"
+    r"(?= for a living| for work| for the (?!first|last|next)| for an?\b(?! while| bit| change)| at an?\b| at the\b| in an?\b| professionally)", re.I)
 NOT_JOBS = frozenset("big fan bit little lot huge real good bad new old very total person human girl boy guy man woman kid "
                      "robot friend fan mom dad mother father parent grandma grandpa beginner natural night morning early "
-                     "regular".split())
+                     "regular hard much long well fast often usual".split())
 
 
 @lru_cache(maxsize=1)
@@ -128,13 +176,24 @@ def words(text: str) -> set[str]:
 
 _STOP = frozenset("i me my mine we our you your a an the is are am was were do does did what which where who how "
                   "remember recall know tell say said told again still can could please of to in at for on and or "
-                  "that this it s m re ve".split())
+                  "that this it s m re ve i'm im it's what's whats about mention mentioned so ok okay just".split())
 
 
 def _clean_value(v: str) -> str:
     v = re.sub(r"\s+", " ", v).strip(" .,!?;'\"")
-    v = re.split(r"\b(?:because|but|and i|since|so|when|although|though|if|these days|nowadays|right now|last|next|this)\b", v)[0]
+    v = re.split(r"\b(?:because|but|and i|since|so|when|although|though|if|these days|nowadays|right now|last|next|this|lol|haha|tbh)\b", v)[0]
     return v.strip()
+
+
+def _ordinary(token: str) -> bool:
+    """An ordinary word or number ("tired", "eighty-two"), not a name."""
+    parts = [p for p in token.lower().split("-") if p]
+    return bool(parts) and all(p in NUMBER_WORDS or p in NOT_NAMES or p.isdigit() for p in parts) or (
+        "-" in token and token.islower() and all(p in word_list() for p in parts))
+
+
+def _species(kind: str) -> str:
+    return KIND_SPECIES.get(kind.lower().rstrip("s"), KIND_SPECIES.get(kind.lower(), kind.lower()))
 
 
 @dataclass
@@ -143,6 +202,7 @@ class Fact:
     value: str
     said: str  # the person's sentence, reflected ("you love blues music")
     key: str = ""  # pet kind, favourite category, home relation
+    strength: int = 2  # names: how plainly it was given (NAME_PATTERNS)
 
 
 @dataclass
@@ -161,8 +221,11 @@ class SessionMemory:
         return names[-1].value if names else None
 
     def _add(self, fact: Fact) -> None:
-        self.facts = [f for f in self.facts if not (f.slot == fact.slot and f.key == fact.key and f.slot != "note"
-                                                   and f.slot not in ("likes",))] + [fact]
+        if fact.slot == "name" and any(f.strength > fact.strength for f in self.get("name")):
+            return  # "it's tan-dee-weh" does not replace "my name is Thandiwe"
+        same = {"pet": lambda f: f.value.lower() == fact.value.lower(), "likes": lambda f: f.value.lower() == fact.value.lower(),
+                "note": lambda f: False}.get(fact.slot, lambda f: f.key == fact.key)
+        self.facts = [f for f in self.facts if not (f.slot == fact.slot and same(f))] + [fact]
         del self.facts[:-self.limit]
 
     # -- reading what the person says ------------------------------------------------------------
@@ -173,61 +236,87 @@ class SessionMemory:
             s = sentence.strip()
             if s.endswith("?") or re.match(r"^(what|which|where|who|how|why|when|do|does|did|can|could|are|is|will|would)\b", s, re.I):
                 continue
-            found += self._facts_of(s)
+            facts = self._facts_of(s)
+            if not facts and words(s) & {p.value.lower() for p in self.get("pet")}:
+                facts = [Fact("note", s, reflect(s))]  # "Pepper is the naughty one"
+            found += facts
         for f in found:
             self._add(f)
         return found
 
+    def _name_of(self, s: str, said: str) -> Fact | None:
+        for pattern, strength in NAME_PATTERNS:
+            m = pattern.search(s)
+            if not m:
+                continue
+            name = m.group("name").strip()
+            first = name.split()[0]
+            if first.lower() in NOT_NAMES or _ordinary(first):
+                continue
+            if strength < 2 and not (first[0].isupper() or first.lower() not in word_list()):
+                continue
+            if strength < 2 and first.lower() in word_list() and first.lower().endswith(("ish", "ese", "ian")):
+                continue  # "i'm Spanish"
+            if strength < 2 and " " in name and name.split()[1].lower() in word_list():
+                name = first
+            if re.match(r"^(?:mr|mrs|ms|dr|miss)\b", name, re.I):
+                name = " ".join(w.capitalize() if w.islower() else w for w in name.split())
+            else:
+                name = " ".join(w[:1].upper() + w[1:] for w in name.split())
+            return Fact("name", name, said, strength=strength)
+        return None
+
+    def _pets_of(self, s: str, said: str) -> list[Fact]:
+        for pattern in PET_PATTERNS:
+            m = pattern.search(s)
+            if not m:
+                continue
+            kind, name = m.group("kind").lower(), m.group("name")
+            names = [n for n in re.split(r",? and |, ", name) if n]
+            if not names or names[0].lower() in ("is", "was", "who", "that", "and", "but", "called", "named", "him", "her", "it", "them",
+                                                  "my", "our", "the", "a", "an", "this", "he", "she", "they", "i",
+                                                  "himself", "herself", "itself", "themselves"):
+                continue
+            if kind in names[0].lower():
+                continue
+            return [Fact("pet", n[:1].upper() + n[1:], said, key=kind) for n in names]
+        return []
+
     def _facts_of(self, s: str) -> list[Fact]:
         out: list[Fact] = []
         said = reflect(s)
-        for pattern, explicit in NAME_PATTERNS:
-            m = pattern.search(s)
-            if m:
-                name = m.group("name").strip()
-                first = name.split()[0]
-                if first.lower() in NOT_NAMES:
-                    continue
-                if not explicit and not (first[0].isupper() or first.lower() not in word_list()):
-                    continue
-                if not explicit and " " in name and name.split()[1].lower() in word_list():
-                    name = first
-                if name.lower().startswith(("mr ", "mrs ", "ms ", "dr ", "miss ")) or first.lower() in ("mr", "mrs", "ms", "dr"):
-                    name = " ".join(w.capitalize() if w.islower() else w for w in name.split())
-                else:
-                    name = " ".join(w[:1].upper() + w[1:] for w in name.split())
-                out.append(Fact("name", name, said))
-                break
-        for pattern in PET_PATTERNS:
-            m = pattern.search(s)
-            if m:
-                kind, name = m.group("kind").lower(), m.group("name")
-                if name.lower() in ("is", "was", "who", "that", "and", "but", "called", "named"):
-                    continue
-                names = [n[:1].upper() + n[1:] for n in re.split(r" and ", name)]
-                for n in names:
-                    out.append(Fact("pet", n, said, key=kind))
-                break
+        name = self._name_of(s, said)
+        pets = self._pets_of(s, said)
+        if name is not None and not any(p.value == name.value for p in pets):
+            out.append(name)
+        out += pets
+        homes = []
         for pattern, relation in HOME_PATTERNS:
             m = pattern.search(s)
             if m:
                 place = _clean_value(m.group("place"))
-                place = " ".join(w for w in place.split() if w.lower() not in PLACE_STOP) if place.lower().split()[0] in PLACE_STOP else place
-                if place and place.lower() not in ("here", "there", "home", "the city", "town"):
+                place = " ".join(w for w in place.split() if w.lower() not in PLACE_STOP) if place and place.lower().split()[0] in PLACE_STOP else place
+                if place and place.lower() not in ("here", "there", "home", "the city", "town") and not _ordinary(place.split()[0]):
                     place = " ".join(w[:1].upper() + w[1:] for w in place.split())
-                    out.append(Fact("home", place, said, key=relation))
+                    homes.append(Fact("home", place, said, key=relation))
+        out += homes
         for pattern in LIKE_PATTERNS:
             m = pattern.search(s)
             if m:
                 value = _clean_value(m.group("value"))
                 what = (m.groupdict().get("what") or "").lower()
-                if value and not re.match(r"^(you|it|that|this|to (be|do|go)|being|them|him|her)\b", value, re.I) and len(value.split()) <= 6:
+                if value and not re.match(r"^(you|yours|it|that|this|to (be|do|go)|being|them|him|her|living)\b", value, re.I) and len(value.split()) <= 6:
                     out.append(Fact("likes", value, said, key=what))
                 break
         for pattern in JOB_PATTERNS:
             m = pattern.search(s)
             if m:
+                if m.group("job")[:1].isupper() or any(h.value.lower() in m.group("job").lower() for h in homes):
+                    continue  # "i'm a Melbourne girl" is a home
                 job = m.group("job").lower().split()
+                if job and job[0] in JOB_MODIFIERS:  # "a retired firefighter"
+                    rest = s[m.end("job"):].split()
+                    job = job[1:] + rest[:1] if rest and re.fullmatch(r"[a-z]+", rest[0]) and rest[0] in word_list() else job[1:]
                 if job and job[0] not in NOT_JOBS and not (len(job) > 1 and job[1] in ("of", "fan", "bit")):
                     agent_noun = len(job) > 1 and job[1].endswith(("er", "or", "ist", "ian", "ant", "ent", "eer", "man", "woman"))
                     job = job if len(job) == 1 or job[1] not in word_list() or agent_noun else job[:1]
@@ -235,6 +324,10 @@ class SessionMemory:
                         continue
                     out.append(Fact("job", " ".join(job), said))
                     break
+        if not any(f.slot == "job" for f in out):
+            m = WORK_VERB.search(s)
+            if m:
+                out.append(Fact("job", m.group("job").lower(), said, key="does"))  # "i drive buses for the city"
         if not out and re.search(r"\b(i|i'm|im|my|mine|we|our)\b", s, re.I) and len(words(s) - _STOP) >= 1:
             out.append(Fact("note", s, said))
         return out
@@ -244,26 +337,37 @@ class SessionMemory:
         """Is ``text`` (its last sentence) a question about what the person said of themselves?"""
         parts = [x for x in re.split(r"(?<=[.!])\s+", text.strip()) if x]
         t = parts[-1] if parts else text.strip()
-        if not (t.endswith("?") or re.match(r"^(what|which|where|who|do you|can you|remind)\b", t, re.I)):
+        if not (t.endswith("?") or re.match(r"^(so |and |ok |okay )?(what|which|where|who|do you|can you|remind)\b", t, re.I)):
             return False
         if _ADVICE.search(t):
             return False
-        return bool(_RECALL.search(t)) and bool(re.search(r"\b(my|i|me|mine|we|our)\b", t, re.I))
+        if self.get("pet") and (_PRONOUN_NAME.search(t) or re.search(r"\bthe (" + _KINDS + r")\b", t, re.I)):
+            return True  # "what's his name?" / "what's the tortoise called?" after a pet was named
+        return bool(_RECALL.search(t)) and bool(_FIRST.search(t))
 
     def recall(self, text: str) -> tuple[str, Fact | None] | None:
         """``(answer, fact)`` for a question about the person (``fact`` None: they have not said), None otherwise."""
         if not self.is_recall(text):
             return None
+        pet_cue = RECALL_CUES["pet"].search(text)
         slot = next((s for s, cue in RECALL_CUES.items() if cue.search(text)), None)
         q = words(text) - _STOP
-        if slot == "pet" or (slot == "name" and RECALL_CUES["pet"].search(text)):
-            pets = self.get("pet")
-            kind = RECALL_CUES["pet"].search(text).group(1).lower().rstrip("'s") if RECALL_CUES["pet"].search(text) else ""
-            match = [f for f in pets if f.key.startswith(kind) or kind.startswith(f.key)] or ([pets[-1]] if pets and kind == "pet" else [])
+        pets = self.get("pet")
+        if pet_cue or (pets and _PRONOUN_NAME.search(text)):
+            kind = pet_cue.group(1).lower() if pet_cue else "pet"
+            match = [f for f in pets if kind == "pet" or _species(f.key) == _species(kind) or kind in f.key or f.key in kind]
+            match = match or ([pets[-1]] if pets and (kind == "pet" or not pet_cue) else [])
             if match:
-                f = match[-1]
-                return (f"Your {f.key} is called {f.value}." if len(match) == 1 else
-                        f"Your {f.key}s are called {', '.join(x.value for x in match[:-1])} and {match[-1].value}."), f
+                last = match[-1]
+                named = [f for f in match if f.key == last.key]
+                if len(named) > 1:
+                    kinds = {k + e for k in (kind, last.key) for e in ("", "s", "es", "'s")}
+                    said = [f for f in named if (q - kinds) & words(f.said)]
+                    noted = [x for x in self.get("note") if (q - kinds) & words(x.said)]
+                    if noted and not said:
+                        return f"You told me {_said(noted[-1])}.", noted[-1]
+                    return f"Your {last.key}s are called {', '.join(x.value for x in named[:-1])} and {last.value}.", last
+                return f"Your {last.key} is called {last.value}.", last
             if not pets:
                 return "I don't think you've told me about a pet yet. What's its name?", None
         if slot == "name":
@@ -274,11 +378,13 @@ class SessionMemory:
         if slot == "job":
             f = self.get("job")
             if f:
+                if f[-1].key == "does":
+                    return f"You told me {_said(f[-1])}.", f[-1]
                 return f"You told me you're {'an' if f[-1].value[0] in 'aeiou' else 'a'} {f[-1].value}.", f[-1]
         if slot == "home":
             f = self.get("home")
             if f:
-                want = "is from" if re.search(r"\bfrom\b", text, re.I) else "grew up in" if "grew up" in text.lower() else None
+                want = "is from" if re.search(r"\b(from|born)\b", text, re.I) else "grew up in" if "grew up" in text.lower() else None
                 pick = [x for x in f if x.key == want] or f
                 return f"You told me {_said(pick[-1])}.", pick[-1]
         if slot == "likes" or slot is None:
@@ -288,7 +394,7 @@ class SessionMemory:
                 return f"You told me {_said(best)}.", best
         notes = [x for x in self.facts if x.slot in ("note", "likes", "job", "home")]
         best = max(notes, key=lambda x: (len(q & words(x.said)), notes.index(x)), default=None)
-        if best is not None and (q & words(best.said) or (not q - {"again", "what's", "whats", "say", "said"} and slot is None)):
+        if best is not None and (q & words(best.said) or (not q - {"again", "say", "said"} and slot is None)):
             return f"You told me {_said(best)}.", best
         what = {"name": "your name", "job": "what you do", "home": "where you live", "likes": "what you like",
                 "pet": "your pet"}.get(slot or "", "that")
@@ -307,6 +413,8 @@ class SessionMemory:
                     "moved to": f"{fact.value}! How are you settling in?"}.get(fact.key, f"{fact.value}! What do you like most about it?")
         if fact.slot == "likes":
             return f"{fact.value[:1].upper() + fact.value[1:]}, nice choice! What do you like most about it?"
+        if fact.slot == "job" and fact.key == "does":
+            return "That sounds like interesting work. Do you enjoy it?"
         if fact.slot == "job":
             return f"Being {'an' if fact.value[0] in 'aeiou' else 'a'} {fact.value} sounds interesting. Do you enjoy it?"
         return None
