@@ -40,7 +40,8 @@ NOT_NAMES = frozenset(
     "visiting studying thinking talking asking curious interested into crazy learning about in at on with i i'm im me we you "
     "it it's its this that he she they based originally currently now retired unemployed himself herself itself "
     "monday tuesday wednesday thursday friday saturday sunday january february march april june july august september "
-    "october november december".split())
+    "october november december lol haha hahaha hehe hmm hm um umm uh yeah yep yup nope omg ugh aww wow lmao rofl idk btw brb "
+    "thx ty kk bye cya yay meh nah ".split())
 NUMBER_WORDS = frozenset(
     "zero one two three four five six seven eight nine ten eleven twelve thirteen fourteen fifteen sixteen seventeen "
     "eighteen nineteen twenty thirty forty fifty sixty seventy eighty ninety hundred".split())
@@ -54,7 +55,7 @@ SPECIES = {
     "fish": "fish goldfish koi betta guppy",
     "rabbit": "rabbit bunny",
     "rodent": "hamster mouse rat gerbil chinchilla ferret hedgehog degu",
-    "reptile": "turtle tortoise snake lizard gecko iguana chameleon python axolotl frog newt salamander",
+    "reptile": "dragon turtle tortoise snake lizard gecko iguana chameleon python axolotl frog newt salamander",
     "horse": "horse pony donkey",
     "farm": "pig goat sheep lamb cow alpaca llama",
     "other": "tarantula spider crab snail pet",
@@ -63,18 +64,25 @@ KIND_SPECIES = {k: sp for sp, kinds in SPECIES.items() for k in kinds.split()} |
 _KINDS = "|".join(sorted(KIND_SPECIES, key=len, reverse=True))
 _PET = r"(?P<kind>" + _KINDS + r")(?:s|es)?"
 RECALL_CUES = {
-    "name": re.compile(r"\b(name|called|call me|call you|who am i|go by)\b", re.I),
+    "name": re.compile(r"\b(names?|called|call me|call you|who am i|who i am|go by|who('s| is|s) talking|who you're talking to|"
+                       r"who you are talking to)\b", re.I),
     "pet": re.compile(r"\b(" + _KINDS + r")(?:'s|s'|s|es)?\b", re.I),
-    "job": re.compile(r"\b(job|work|for a living|profession|trade|career|occupation|what do i do)\b", re.I),
-    "home": re.compile(r"\b(where|city|town|country|live|living|from|moved|grew up|home|based|born)\b", re.I),
-    "likes": re.compile(r"\b(like|love|favou?rite|enjoy|into|crazy about|best|prefer|fan|hobby|hobbies|pastime|obsessed)\b", re.I),
+    "job": re.compile(r"\b(job|work|for a living|profession|trade|career|occupation|what do i do|what i do)\b", re.I),
+    "home": re.compile(r"\b(where|where's|wheres|city|town|country|live|living|from|moved|grew up|home|based|born)\b", re.I),
+    "likes": re.compile(r"\b(like|love|favou?rite|enjoy|into|crazy about|mad about|best|prefer|fan|hobby|hobbies|pastime|obsessed|"
+                        r"obsession|passion|can't live without|drink|food|dish|music|band|song|sport|film|movie|book|game|show|team|"
+                        r"colou?r|unwind|relax)\b", re.I),
 }
-_FIRST = re.compile(r"\b(my|i|me|mine|we|our|i'm|im)\b", re.I)
+_FIRST = re.compile(r"\b(my|i|me|mine|we|our|i'm|im)\b|\bwho(?:'s| is|s) talking\b|\bwho you(?:'re| are) talking to\b", re.I)
+_ASKS = re.compile(r"^((so|and|ok|okay|hey|um|quick test:?|now|alright|right|well),? )*(what|whats|what's|which|where|where's|wheres|who|who's|whos|"
+                   r"how|do you|can you|could you|remind|tell me|please (tell|say|remind)|say|you remember|if )\b", re.I)
+_NOT_RECALL = re.compile(r"\b(do you (like|love|hate)|what do you think|what would you (do|recommend)|is it (ok|okay|safe|normal))\b", re.I)
 _RECALL = re.compile(
     r"\b(do you (still )?(remember|recall)|can you (remember|recall)|can you (say|tell me) (my|what my|what i|where i|who i|what (do|did) i)|"
     r"do you (still )?know (my|what my|what i|where i|who i|what (do|did) i)|"
     r"did i (say|tell|mention)|have i told you|i (told|said|mentioned)|remind me|again\b)|"
     r"^(so |and |ok |okay )?(what|whats|what's|which|who|how)('s| is| was| are| were)? (the \w+ of |the \w+ for )?(my|our|mine)\b|"
+    r"^(and |so )?(the |and the )?names? of (my|our)\b|"
     r"^(so |and |ok |okay )?(what|whats|what's|which|where|who)\b.{0,30}\b(do|did|am|was|were) (i|we)\b.{0,20}"
     r"\b(live|living|from|called|call|do|work|working|grow|grew|moved|move|like|love|enjoy|prefer|name|visiting|say|mention|crazy|into|"
     r"fan|keen|obsessed|passionate|based|go by|adore|born|raised|hooked)\b|"
@@ -83,12 +91,13 @@ _RECALL = re.compile(
     r"^(so |and |ok |okay )?who am i\b|^(so |and |ok |okay )?what am i( called)?\b|what (do|does) (people|they|friends|everyone|everybody|my \w+) call me|"
     r"what (can|should|do) you call me",
     re.I)
-_PRONOUN_NAME = re.compile(r"\b(what('s| is| was)|do you (remember|know)|remind me( of)?)\b.{0,12}\b(his|her|its|their) names?\b", re.I)
+_PRONOUN_NAME = re.compile(r"\b(what('s| is| was)|whats|do you (remember|know)|remind me( of)?)\b.{0,12}\b(his|her|its|their) names?\b", re.I)
 _ADVICE = re.compile(r"\b(should i|shall i|can i|could i|do i need|would i|will i|am i going|could learn|can learn|do you think|"
-                     r"recommend|suggest|any tips|ideas?|how (do|can|should|could) i)\b", re.I)
+                     r"recommend|suggest|any tips|ideas?|how (do|can|should|could) i(?! (like|love|enjoy|prefer)))\b", re.I)
 _NAME_TOKEN = r"(?P<name>[A-Za-z][A-Za-z'\-]*(?: [A-Z][A-Za-z'\-]*)?)"
 _PLACE = r"(?P<place>[A-Za-z][A-Za-z.'\-]*(?: [A-Za-z][A-Za-z.'\-]*){0,2})"
-_GREETING = r"^(?:(?:hi|hello|hey|hiya|oh|well|ok|okay)(?: there)?[,!]? )?"
+_GREETING = (r"^(?:(?:hi|hello|hey|hiya|heya|yo|oh|well|ok|okay|evening|morning|good (?:morning|evening|afternoon)|hola|bonjour)"
+             r"(?: there| robot| iris| again| everyone)?[,!.]? )?")
 # (pattern, strength): 2 the person names themselves plainly, 1 a cue a later plain name may correct, 0 a weak cue
 NAME_PATTERNS = [
     (re.compile(r"\bmy name(?:'s| is) " + _NAME_TOKEN, re.I), 2),
@@ -99,23 +108,33 @@ NAME_PATTERNS = [
     (re.compile(r"\bname'?s " + _NAME_TOKEN, re.I), 2),
     (re.compile(_GREETING + _NAME_TOKEN + r" here\b", re.I), 1),
     (re.compile(r"\b(?:i'm|i am|im) " + _NAME_TOKEN, re.I), 1),
-    (re.compile(_GREETING + r"(?:this is|it's|it is) " + _NAME_TOKEN, re.I), 0),
+    (re.compile(r"\b(?:me llamo|mi nombre es|je m'appelle|ich heisse|mi chiamo|meu nome e) " + _NAME_TOKEN, re.I), 2),
+    (re.compile(r"\b(?:soy|je suis|ich bin|sono|eu sou) " + _NAME_TOKEN, re.I), 1),
+    (re.compile(_GREETING + r"(?:this is|it's|its|it is) " + _NAME_TOKEN, re.I), 0),
 ]
 _HAVE = r"\b(?:i|we)(?: have| 've got|'ve got| have got| got| own| adopted| rescued| just got| bought)(?: a| an| two| three| \w+)(?: \w+)?? "
-_PET_NAME = r"(?P<name>[A-Z][a-z'\-]+(?:(?:,| and|, and) [A-Z][a-z'\-]+)*)"
-_PET_NAME_ANY = r"(?P<name>[A-Za-z][a-z'\-]+(?: and [A-Za-z][a-z'\-]+)?)"
+_TITLE = r"(?:(?:Mr|Mrs|Miss|Ms|Dr|Sir|Lady|Lord|Captain|Professor|Princess|Prince|King|Queen|Little|Big|Baby)\.? )?"
+_PET_NAME = r"(?P<name>" + _TITLE + r"[A-Z][a-z'\-]+(?:(?:,| and|, and) [A-Z][a-z'\-]+)*)"
+_PET_NAME_ANY = r"(?P<name>" + _TITLE + r"[A-Za-z][a-z'\-]+(?: and [A-Za-z][a-z'\-]+)?)"
 _NAMED = r"(?:named (?:him|her|it|them)|called (?:him|her|it|them)|is called|is named|'s called|'s named|name is|name's|names are|called|named)"
 PET_PATTERNS = [
     re.compile(_HAVE + _PET + r"(?: called| named|,)? " + _PET_NAME),
-    re.compile(r"\b(?i:my|our|the|a|an) (?:\w+ )?" + _PET + r"(?:'s name is| is called| is named|, | called | named | ) ?" + _PET_NAME),
+    re.compile(r"\b(?i:my|our|the|a|an) (?:[\w']+ ){0,2}?" + _PET + r"(?:'s name is| is called| is named|, | called | named | is | ) ?" + _PET_NAME),
     re.compile(r"\b" + _PET + r"\b[^.!?;]{0,40}?\b" + _NAMED + r" " + _PET_NAME_ANY, re.I),
     re.compile(r"\b(?i:meet|this is|that's|say hi to|say hello to) " + _PET_NAME + r",? (?i:my|our|the) (?:\w+ )?" + _PET + r"\b"),
-    re.compile(r"\b" + _PET_NAME + r" (?:is|'s) (?i:my|our) (?:\w+ )?" + _PET + r"\b"),
+    re.compile(r"\b" + _PET_NAME + r" (?:is|'s) (?i:my|our) (?:[\w']+ )?" + _PET + r"\b"),
+    re.compile(r"\b" + _PET_NAME + r" the (?:\w+ )?" + _PET + r"\b"),
 ]
 HOME_PATTERNS = [
     (re.compile(r"\b(?:i|we) (?:now |currently |still )?live (?:now )?in " + _PLACE, re.I), "lives in"),
     (re.compile(r"\b(?:i'm|i am|im|we're|we are) (?:now |currently )?(?:living|based|staying|settled) (?:in|out of) " + _PLACE, re.I), "lives in"),
-    (re.compile(r"\bmy (?:apartment|flat|house|home|place|family) is (?:in|near) " + _PLACE, re.I), "lives in"),
+    (re.compile(r"\bmy (?:apartment|flat|house|home|place|family|farm) is (?:in|near|outside) " + _PLACE, re.I), "lives in"),
+    (re.compile(r"\b(?:i|we) (?:have|own|rent) an? (?:\w+ )?(?:farm|house|cabin|flat|apartment|place|cottage|ranch|home) "
+                r"(?:in|near|outside) " + _PLACE, re.I), "lives in"),
+    (re.compile(r"\bmy (?:family|parents|folks|mum|mom|dad|kids|grandparents) (?:lives?|are|is) (?:in|back in|over in) " + _PLACE, re.I),
+     "family lives in"),
+    (re.compile(r"(?:^|\b(?:i|we) (?:was|were) )born (?:and raised |and bred )?in " + _PLACE, re.I), "is from"),
+    (re.compile(r"^(?:just |recently )?(?:moved|relocated) (?:to|over to) " + _PLACE, re.I), "moved to"),
     (re.compile(r"\bhome (?:for me |for us )?is " + _PLACE, re.I), "lives in"),
     (re.compile(r"\b(?:i|we) (?:just |recently )?(?:moved|relocated) (?:to|over to) " + _PLACE, re.I), "moved to"),
     (re.compile(r"\b(?:i'm|i am|im) (?:visiting |originally |actually )?from " + _PLACE, re.I), "is from"),
@@ -146,6 +165,8 @@ WORK_VERB = re.compile(
     r"\bi (?P<job>(?:teach|drive|fix|repair|build|design|sell|deliver|program|code|manage|run|clean|cut|translate|coach|"
     r"train|treat|install|paint|nurse|farm|write|edit|develop|test|inspect|guard|fly) [a-z]+(?: [a-z]+)?)"
     r"(?= for a living| for work| for the (?!first|last|next)| for an?\b(?! while| bit| change)| at an?\b| at the\b| in an?\b| professionally)", re.I)
+JOB_HEADS = frozenset("chef cook nurse pilot clerk guard judge coach vet model agent officer tech aide surgeon medic "
+                      "carer chemist dentist barista architect mechanic electrician plumber pharmacist".split())
 NOT_JOBS = frozenset("big fan bit little lot huge real good bad new old very total person human girl boy guy man woman kid "
                      "robot friend fan mom dad mother father parent grandma grandpa beginner natural night morning early "
                      "regular hard much long well fast often usual".split())
@@ -159,10 +180,26 @@ def word_list() -> frozenset[str]:
     return known_words()
 
 
+@lru_cache(maxsize=1)
+def dictionary_words() -> frozenset[str]:
+    """The one-word lemmas of WordNet 3.0 (Debian ``wordnet-base``: /usr/share/wordnet/index.*, 80,000-odd words):
+    "thanks" and "evening" are in it, "Sven" and "Ngozi" are not. The word list of :func:`word_list` when WordNet is
+    missing."""
+    from pathlib import Path
+
+    root, out = Path("/usr/share/wordnet"), set()
+    for pos in ("noun", "verb", "adj", "adv"):
+        f = root / f"index.{pos}"
+        if f.is_file():
+            out.update(w for w in (line.split(" ", 1)[0] for line in f.read_text(encoding="utf-8").splitlines()
+                                   if line and not line.startswith(" ")) if "_" not in w)
+    return frozenset(out) if out else word_list()
+
+
 def reflect(text: str) -> str:
     """The person's words said back to them: "i love my dog" -> "you love your dog"."""
     out = []
-    for tok in re.findall(r"[A-Za-z']+|[^A-Za-z'\s]+", text):
+    for tok in re.findall(r"[A-Za-z'][A-Za-z'\-]*|[^A-Za-z'\s]+", text):
         low = tok.lower()
         out.append(REFLECT.get(low, tok) if low in REFLECT else tok)
     s = " ".join(out)
@@ -181,7 +218,8 @@ _STOP = frozenset("i me my mine we our you your a an the is are am was were do d
 
 def _clean_value(v: str) -> str:
     v = re.sub(r"\s+", " ", v).strip(" .,!?;'\"")
-    v = re.split(r"\b(?:because|but|and i|since|so|when|although|though|if|these days|nowadays|right now|last|next|this|lol|haha|tbh)\b", v)[0]
+    v = re.split(r"\b(?:because|but|and i|since|so|when|although|though|if|these days|nowadays|right now|last|next|this|lol|haha|tbh|lately|"
+                 r"recently|at the moment)\b", v)[0]
     return v.strip()
 
 
@@ -211,6 +249,7 @@ class SessionMemory:
 
     facts: list[Fact] = field(default_factory=list)
     limit: int = 64
+    heard: int = 0  # utterances observed
 
     def get(self, slot: str) -> list[Fact]:
         return [f for f in self.facts if f.slot == slot]
@@ -237,12 +276,28 @@ class SessionMemory:
             if s.endswith("?") or re.match(r"^(what|which|where|who|how|why|when|do|does|did|can|could|are|is|will|would)\b", s, re.I):
                 continue
             facts = self._facts_of(s)
+            bare = s.strip(" .!,")
+            if not facts and self.heard < 2 and not self.get("name") and re.fullmatch(r"[A-Z][a-z'\-]+", bare) and \
+                    bare.lower() not in dictionary_words() and bare.lower() not in NOT_NAMES:
+                facts = [Fact("name", bare, reflect(s), strength=0)]  # "Evening. Sven. Just got back from a walk."
             if not facts and words(s) & {p.value.lower() for p in self.get("pet")}:
                 facts = [Fact("note", s, reflect(s))]  # "Pepper is the naughty one"
             found += facts
+        if not any(f.slot == "pet" for f in found):
+            found += self._introduced_pet(text)
+        self.heard += 1
         for f in found:
             self._add(f)
         return found
+
+    @staticmethod
+    def _introduced_pet(text: str) -> list[Fact]:
+        """A pet introduced in one sentence and named in another: "say hi to Biscuit! he's my golden retriever"."""
+        kind = re.search(r"\b(?:he's|she's|it's|he is|she is|it is|is) (?:my|our) (?:[\w']+ ){0,2}?" + _PET + r"\b", text, re.I)
+        named = re.search(r"\b(?:say hi to|say hello to|meet|this is|here's|here is) " + _PET_NAME + r"\b", text)
+        if kind and named and named.group("name").split()[0] not in ("I", "My", "Our"):
+            return [Fact("pet", named.group("name"), reflect(text), key=kind.group("kind").lower())]
+        return []
 
     def _name_of(self, s: str, said: str) -> Fact | None:
         for pattern, strength in NAME_PATTERNS:
@@ -277,8 +332,9 @@ class SessionMemory:
                                                   "my", "our", "the", "a", "an", "this", "he", "she", "they", "i",
                                                   "himself", "herself", "itself", "themselves"):
                 continue
-            if kind in names[0].lower():
-                continue
+            if kind in names[0].lower() or m.start("name") == 0 and m.start("kind") > m.start("name") and " is " not in m.group(0) \
+                    and " 's " not in m.group(0) and names[0].lower() in dictionary_words():
+                continue  # "Yesterday the dog barked"
             return [Fact("pet", n[:1].upper() + n[1:], said, key=kind) for n in names]
         return []
 
@@ -305,7 +361,8 @@ class SessionMemory:
             if m:
                 value = _clean_value(m.group("value"))
                 what = (m.groupdict().get("what") or "").lower()
-                if value and not re.match(r"^(you|yours|it|that|this|to (be|do|go)|being|them|him|her|living)\b", value, re.I) and len(value.split()) <= 6:
+                if value and not re.match(r"^(you|yours|it|that|this|to (be|do|go)|being|them|him|her|living)\b", value, re.I) and len(value.split()) <= 8 \
+                        and not words(value) & {"it", "them", "that", "this", "those", "these"}:
                     out.append(Fact("likes", value, said, key=what))
                 break
         for pattern in JOB_PATTERNS:
@@ -318,7 +375,8 @@ class SessionMemory:
                     rest = s[m.end("job"):].split()
                     job = job[1:] + rest[:1] if rest and re.fullmatch(r"[a-z]+", rest[0]) and rest[0] in word_list() else job[1:]
                 if job and job[0] not in NOT_JOBS and not (len(job) > 1 and job[1] in ("of", "fan", "bit")):
-                    agent_noun = len(job) > 1 and job[1].endswith(("er", "or", "ist", "ian", "ant", "ent", "eer", "man", "woman"))
+                    agent_noun = len(job) > 1 and (job[1].endswith(("er", "or", "ist", "ian", "ant", "ent", "eer", "man", "woman"))
+                                                   or job[1] in JOB_HEADS)
                     job = job if len(job) == 1 or job[1] not in word_list() or agent_noun else job[:1]
                     if job[0].endswith(("ed", "ing", "ly")) or job[0] in word_list() and job[0] in NOT_NAMES:
                         continue
@@ -334,23 +392,26 @@ class SessionMemory:
 
     # -- answering a question about the person ---------------------------------------------------
     def is_recall(self, text: str) -> bool:
-        """Is ``text`` (its last sentence) a question about what the person said of themselves?"""
+        """Is ``text`` (its last sentence) a question about what the person said of themselves? Either a recall
+        question (:data:`_RECALL`), or a question about the person that names a slot they have told about
+        ("where's our farm?" after "we have a farm in Saskatchewan")."""
         parts = [x for x in re.split(r"(?<=[.!])\s+", text.strip()) if x]
         t = parts[-1] if parts else text.strip()
-        if not (t.endswith("?") or re.match(r"^(so |and |ok |okay )?(what|which|where|who|do you|can you|remind)\b", t, re.I)):
+        if not (t.endswith("?") or _ASKS.match(t)) or _ADVICE.search(t) or _NOT_RECALL.search(t):
             return False
-        if _ADVICE.search(t):
-            return False
-        if self.get("pet") and (_PRONOUN_NAME.search(t) or re.search(r"\bthe (" + _KINDS + r")\b", t, re.I)):
+        if self.get("pet") and (_PRONOUN_NAME.search(t) or re.search(r"\bthe (?:\w+ )?(" + _KINDS + r")\b", t, re.I)):
             return True  # "what's his name?" / "what's the tortoise called?" after a pet was named
-        return bool(_RECALL.search(t)) and bool(_FIRST.search(t))
+        if not _FIRST.search(t):
+            return False
+        return bool(_RECALL.search(t)) or bool(_ASKS.match(t)) and any(cue.search(t) and self.get(slot) for slot, cue in RECALL_CUES.items())
 
     def recall(self, text: str) -> tuple[str, Fact | None] | None:
         """``(answer, fact)`` for a question about the person (``fact`` None: they have not said), None otherwise."""
         if not self.is_recall(text):
             return None
         pet_cue = RECALL_CUES["pet"].search(text)
-        slot = next((s for s, cue in RECALL_CUES.items() if cue.search(text)), None)
+        cued = [s for s, cue in RECALL_CUES.items() if cue.search(text)]
+        slot = next((s for s in cued if self.get(s)), cued[0] if cued else None)  # the slot the person has told about
         q = words(text) - _STOP
         pets = self.get("pet")
         if pet_cue or (pets and _PRONOUN_NAME.search(text)):
