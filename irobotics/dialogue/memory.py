@@ -40,7 +40,7 @@ NOT_NAMES = frozenset(
     "visiting studying thinking talking asking curious interested into crazy learning about in at on with i i'm im me we you "
     "it it's its this that he she they based originally currently now retired unemployed himself herself itself "
     "monday tuesday wednesday thursday friday saturday sunday january february march april june july august september "
-    "october november december lol haha hahaha hehe hmm hm um umm uh yeah yep yup nope omg ugh aww wow lmao rofl idk btw brb "
+    "october november december my our your his their lol haha hahaha hehe hmm hm um umm uh yeah yep yup nope omg ugh aww wow lmao rofl idk btw brb "
     "thx ty kk bye cya yay meh nah ".split())
 NUMBER_WORDS = frozenset(
     "zero one two three four five six seven eight nine ten eleven twelve thirteen fourteen fifteen sixteen seventeen "
@@ -67,16 +67,20 @@ RECALL_CUES = {
     "name": re.compile(r"\b(names?|called|call me|call you|who am i|who i am|go by|who('s| is|s) talking|who you're talking to|"
                        r"who you are talking to)\b", re.I),
     "pet": re.compile(r"\b(" + _KINDS + r")(?:'s|s'|s|es)?\b", re.I),
-    "job": re.compile(r"\b(job|work|for a living|profession|trade|career|occupation|what do i do|what i do)\b", re.I),
-    "home": re.compile(r"\b(where|where's|wheres|city|town|country|live|living|from|moved|grew up|home|based|born)\b", re.I),
+    "job": re.compile(r"\b(job|work|for a living|make (my|a) living|profession|trade|career|occupation|what do i do|what i do)\b", re.I),
+    "home": re.compile(r"\b(where|where's|wheres|whered|where'd|city|town|country|live|living|from|moved|grew up|home|based|born|"
+                       r"raised)\b", re.I),
     "likes": re.compile(r"\b(like|love|favou?rite|enjoy|into|crazy about|mad about|best|prefer|fan|hobby|hobbies|pastime|obsessed|"
                         r"obsession|passion|can't live without|drink|food|dish|music|band|song|sport|film|movie|book|game|show|team|"
                         r"colou?r|unwind|relax)\b", re.I),
 }
 _FIRST = re.compile(r"\b(my|i|me|mine|we|our|i'm|im)\b|\bwho(?:'s| is|s) talking\b|\bwho you(?:'re| are) talking to\b", re.I)
-_ASKS = re.compile(r"^((so|and|ok|okay|hey|um|quick test:?|now|alright|right|well),? )*(what|whats|what's|which|where|where's|wheres|who|who's|whos|"
-                   r"how|do you|can you|could you|remind|tell me|please (tell|say|remind)|say|you remember|if )\b", re.I)
-_NOT_RECALL = re.compile(r"\b(do you (like|love|hate)|what do you think|what would you (do|recommend)|is it (ok|okay|safe|normal))\b", re.I)
+_ASKS = re.compile(r"^((so|and|ok|okay|hey|um|quick test:?|now|then|alright|right|well),? )*(what|whats|what's|which|where|where's|wheres|who|who's|whos|"
+                   r"how|do you|can you|could you|remind|tell me|please (tell|say|remind)|say|you remember|if |whered|where'd|wheres)\b", re.I)
+_CHALLENGE = re.compile(r"\b((i )?bet (you|u) (can't|cannot|cant|don't|dont|won't|forgot|have forgotten)|say my name|"
+                        r"(you|u) (probably |prob |already )?(forgot|don't remember|dont remember)|test(ing)? your memory)\b", re.I)
+_NOT_RECALL = re.compile(r"\b(who am i (talking|speaking|chatting) (to|with)|who is this|"
+                         r"do you (like|love|hate)|what do you think|what would you (do|recommend)|is it (ok|okay|safe|normal))\b", re.I)
 _RECALL = re.compile(
     r"\b(do you (still )?(remember|recall)|can you (remember|recall)|can you (say|tell me) (my|what my|what i|where i|who i|what (do|did) i)|"
     r"do you (still )?know (my|what my|what i|where i|who i|what (do|did) i)|"
@@ -85,22 +89,22 @@ _RECALL = re.compile(
     r"^(and |so )?(the |and the )?names? of (my|our)\b|"
     r"^(so |and |ok |okay )?(what|whats|what's|which|where|who)\b.{0,30}\b(do|did|am|was|were) (i|we)\b.{0,20}"
     r"\b(live|living|from|called|call|do|work|working|grow|grew|moved|move|like|love|enjoy|prefer|name|visiting|say|mention|crazy|into|"
-    r"fan|keen|obsessed|passionate|based|go by|adore|born|raised|hooked)\b|"
+    r"fan|keen|obsessed|passionate|based|go by|adore|born|raised|hooked|ask|tell|want)\b|"
     r"^(so |and |ok |okay )?(what|which|where)\b.{0,30}\b(is|are) (my|our)\b|"
     r"^(so |and |ok |okay )?where (is|was) home\b|^(so |and |ok |okay )?(which|what|who) of (my|our)\b|"
     r"^(so |and |ok |okay )?who am i\b|^(so |and |ok |okay )?what am i( called)?\b|what (do|does) (people|they|friends|everyone|everybody|my \w+) call me|"
     r"what (can|should|do) you call me",
     re.I)
 _PRONOUN_NAME = re.compile(r"\b(what('s| is| was)|whats|do you (remember|know)|remind me( of)?)\b.{0,12}\b(his|her|its|their) names?\b", re.I)
-_ADVICE = re.compile(r"\b(should i|shall i|can i|could i|do i need|would i|will i|am i going|could learn|can learn|do you think|"
-                     r"recommend|suggest|any tips|ideas?|how (do|can|should|could) i(?! (like|love|enjoy|prefer)))\b", re.I)
+_ADVICE = re.compile(r"\b(should (i|we)|shall (i|we)|can we|could we|can i|could i|do i need|would i|will i|am i going|could learn|can learn|do you think|"
+                     r"recommend|suggest|any tips|ideas?|how (do|can|should|could) i(?! (like|love|enjoy|prefer|make (my|a) living)))\b", re.I)
 _NAME_TOKEN = r"(?P<name>[A-Za-z][A-Za-z'\-]*(?: [A-Z][A-Za-z'\-]*)?)"
 _PLACE = r"(?P<place>[A-Za-z][A-Za-z.'\-]*(?: [A-Za-z][A-Za-z.'\-]*){0,2})"
 _GREETING = (r"^(?:(?:hi|hello|hey|hiya|heya|yo|oh|well|ok|okay|evening|morning|good (?:morning|evening|afternoon)|hola|bonjour)"
              r"(?: there| robot| iris| again| everyone)?[,!.]? )?")
 # (pattern, strength): 2 the person names themselves plainly, 1 a cue a later plain name may correct, 0 a weak cue
 NAME_PATTERNS = [
-    (re.compile(r"\bmy name(?:'s| is) " + _NAME_TOKEN, re.I), 2),
+    (re.compile(r"\bmy (?:real |actual |full |first |proper |given )?name(?:'s| is) " + _NAME_TOKEN, re.I), 2),
     (re.compile(r"\b(?:you can |please |just )?call me " + _NAME_TOKEN, re.I), 2),
     (re.compile(r"\b(?:people|everyone|everybody|my friends|they|most people) (?:usually |just )?calls? me " + _NAME_TOKEN, re.I), 2),
     (re.compile(r"\bi (?:usually |mostly |just )?go by " + _NAME_TOKEN, re.I), 1),
@@ -110,7 +114,7 @@ NAME_PATTERNS = [
     (re.compile(r"\b(?:i'm|i am|im) " + _NAME_TOKEN, re.I), 1),
     (re.compile(r"\b(?:me llamo|mi nombre es|je m'appelle|ich heisse|mi chiamo|meu nome e) " + _NAME_TOKEN, re.I), 2),
     (re.compile(r"\b(?:soy|je suis|ich bin|sono|eu sou) " + _NAME_TOKEN, re.I), 1),
-    (re.compile(_GREETING + r"(?:this is|it's|its|it is) " + _NAME_TOKEN, re.I), 0),
+    (re.compile(_GREETING + r"(?:this is|it's|its|it is)(?: me,?| just me,?)? " + _NAME_TOKEN, re.I), 0),
 ]
 _HAVE = r"\b(?:i|we)(?: have| 've got|'ve got| have got| got| own| adopted| rescued| just got| bought)(?: a| an| two| three| \w+)(?: \w+)?? "
 _TITLE = r"(?:(?:Mr|Mrs|Miss|Ms|Dr|Sir|Lady|Lord|Captain|Professor|Princess|Prince|King|Queen|Little|Big|Baby)\.? )?"
@@ -124,40 +128,45 @@ PET_PATTERNS = [
     re.compile(r"\b(?i:meet|this is|that's|say hi to|say hello to) " + _PET_NAME + r",? (?i:my|our|the) (?:\w+ )?" + _PET + r"\b"),
     re.compile(r"\b" + _PET_NAME + r" (?:is|'s) (?i:my|our) (?:[\w']+ )?" + _PET + r"\b"),
     re.compile(r"\b" + _PET_NAME + r" the (?:\w+ )?" + _PET + r"\b"),
+    re.compile(r"\b" + _PET_NAME + r", (?i:my|our) (?:[\w']+ )?" + _PET + r"\b"),
+    re.compile(r"\b(?i:my|our) (?:[\w']+ ){0,2}?" + _PET + r",? (?P<lower>[a-z][a-z'\-]+)\b", re.I),
 ]
+_SUBJ = r"(?:^|\b(?:i|we)(?:'ve| have)? )"  # "i live in", "we've lived in", or a sentence that starts with the verb ("live in Seoul rn")
+_ON_THE_WAY = r"(?:[^.,!?;]{0,25}? )?"  # "grew up on a farm in Iowa", "moved into a new place in Brooklyn"
 HOME_PATTERNS = [
-    (re.compile(r"\b(?:i|we) (?:now |currently |still )?live (?:now )?in " + _PLACE, re.I), "lives in"),
+    (re.compile(_SUBJ + r"(?:now |currently |still |always |just )?(?:live|lived|living) (?:now |here )?in " + _PLACE, re.I), "lives in"),
     (re.compile(r"\b(?:i'm|i am|im|we're|we are) (?:now |currently )?(?:living|based|staying|settled) (?:in|out of) " + _PLACE, re.I), "lives in"),
-    (re.compile(r"\bmy (?:apartment|flat|house|home|place|family|farm) is (?:in|near|outside) " + _PLACE, re.I), "lives in"),
+    (re.compile(r"\bmy (?:apartment|flat|house|home|place|farm) is (?:in|near|outside) " + _PLACE, re.I), "lives in"),
     (re.compile(r"\b(?:i|we) (?:have|own|rent) an? (?:\w+ )?(?:farm|house|cabin|flat|apartment|place|cottage|ranch|home) "
                 r"(?:in|near|outside) " + _PLACE, re.I), "lives in"),
     (re.compile(r"\bmy (?:family|parents|folks|mum|mom|dad|kids|grandparents) (?:lives?|are|is) (?:in|back in|over in) " + _PLACE, re.I),
      "family lives in"),
-    (re.compile(r"(?:^|\b(?:i|we) (?:was|were) )born (?:and raised |and bred )?in " + _PLACE, re.I), "is from"),
-    (re.compile(r"^(?:just |recently )?(?:moved|relocated) (?:to|over to) " + _PLACE, re.I), "moved to"),
     (re.compile(r"\bhome (?:for me |for us )?is " + _PLACE, re.I), "lives in"),
-    (re.compile(r"\b(?:i|we) (?:just |recently )?(?:moved|relocated) (?:to|over to) " + _PLACE, re.I), "moved to"),
+    (re.compile(_SUBJ + r"(?:just |recently |finally )?(?:moved|relocated) (?:to|over to) " + _PLACE, re.I), "moved to"),
+    (re.compile(_SUBJ + r"(?:just |recently |finally )?moved (?:into|in) " + _ON_THE_WAY + r"in " + _PLACE, re.I), "moved to"),
     (re.compile(r"\b(?:i'm|i am|im) (?:visiting |originally |actually )?from " + _PLACE, re.I), "is from"),
-    (re.compile(r"\b(?:i|we) (?:originally )?(?:come|came) from " + _PLACE, re.I), "is from"),
-    (re.compile(r"\b(?:i|we) (?:was|were) born (?:and raised )?in " + _PLACE, re.I), "is from"),
-    (re.compile(r"\b(?:i|we) grew up in " + _PLACE, re.I), "grew up in"),
+    (re.compile(_SUBJ + r"(?:originally )?(?:come|came) from " + _PLACE, re.I), "is from"),
+    (re.compile(r"(?:^|\b(?:i|we) (?:was|were) )born (?:and (?:raised|bred) )?" + r"in " + _PLACE, re.I), "is from"),
+    (re.compile(_SUBJ + r"(?:was |were )?(?:grew up|raised)\b" + _ON_THE_WAY + r"in " + _PLACE, re.I), "grew up in"),
     (re.compile(r"\bmy home ?town is " + _PLACE, re.I), "is from"),
     (re.compile(r"\b(?i:i'm|i am|im) (?i:an?) (?P<place>[A-Z][a-z]+(?: [A-Z][a-z]+)?) (?:girl|boy|guy|man|woman|lad|lass|native|local|kid)\b"),
      "is from"),
 ]
+_FAV = r"(?:favou?rite|fav|fave|go-to|all-time favou?rite)"
 LIKE_PATTERNS = [
-    re.compile(r"\bmy (?:very |absolute |all-time )?favou?rite (?P<what>[a-z]+(?: [a-z]+)?) (?:is|are|has to be|would be) (?P<value>[^.,!?;]+)", re.I),
+    re.compile(r"\b(?:my |^)(?:very |absolute )?" + _FAV + r" (?P<what>[a-z]+(?: [a-z]+)?) (?:is|are|has to be|would be|=) (?P<value>[^.,!?;]+)", re.I),
     re.compile(r"\b(?:i|we) (?:really |just |absolutely |totally |do |still )?(?:love|like|enjoy|adore|prefer|dig|fancy) (?P<value>[^.,!?;]+)", re.I),
-    re.compile(r"\b(?:i'm|i am|im) (?:really |so |totally |completely )?(?:into|crazy about|mad about|obsessed with|hooked on|"
+    re.compile(r"\b(?:i'm|i am|im|i've been|ive been|i have been) (?:really |so |totally |completely )?(?:into|crazy about|mad about|obsessed with|hooked on|"
                r"(?:a |an )?(?:big |huge |massive |total |great )?(?:fan|lover) of|passionate about|addicted to) (?P<value>[^.,!?;]+)", re.I),
     re.compile(r"\bi (?:can't|cannot|cant) get enough of (?P<value>[^.,!?;]+)", re.I),
     re.compile(r"\bnothing beats (?P<value>[^.,!?;]+?)(?: for me)?\s*$", re.I),
-    re.compile(r"\b(?P<value>[A-Za-z][^.,!?;]*?) (?:is|are) my (?:very )?favou?rite(?: (?P<what>[a-z]+))?\b", re.I),
+    re.compile(r"\b(?P<value>[A-Za-z][^.,!?;]*?) (?:is|are) my (?:very )?" + _FAV + r"(?: (?P<what>[a-z]+))?\b", re.I),
 ]
 JOB_PATTERNS = [
-    re.compile(r"\bi work (?:(?:in|at|for) [^.,!?;]{1,30}? )?as (?:a |an )?(?P<job>[a-z]+(?: [a-z]+)?)", re.I),
+    re.compile(r"\bi work (?:\w+ )?(?:(?:in|at|for) [^.,!?;]{1,30}? )?as (?:a |an )?(?P<job>[a-z]+(?: [a-z]+)?)", re.I),
     re.compile(r"\bmy (?:job|profession|occupation|trade) is (?:a |an |being a |being an )?(?P<job>[a-z]+(?: [a-z]+)?)", re.I),
     re.compile(r"\b(?:i'm|i am|im) (?:a|an) (?P<job>[a-z]+(?: [a-z]+)?)\b", re.I),
+    re.compile(r"(?:^|\bi(?:'ve| have) )been (?:a|an) (?P<job>[a-z]+(?: [a-z]+)?) for\b", re.I),
 ]
 JOB_MODIFIERS = frozenset("retired former ex freelance senior junior trainee qualified certified professional full-time "
                           "part-time self-employed head chief assistant volunteer".split())
@@ -167,6 +176,8 @@ WORK_VERB = re.compile(
     r"(?= for a living| for work| for the (?!first|last|next)| for an?\b(?! while| bit| change)| at an?\b| at the\b| in an?\b| professionally)", re.I)
 JOB_HEADS = frozenset("chef cook nurse pilot clerk guard judge coach vet model agent officer tech aide surgeon medic "
                       "carer chemist dentist barista architect mechanic electrician plumber pharmacist".split())
+NOT_PET_NAMES = frozenset("is was who that and but called named him her it them my our the a an this he she they i himself herself "
+                          "itself themselves".split())
 NOT_JOBS = frozenset("big fan bit little lot huge real good bad new old very total person human girl boy guy man woman kid "
                      "robot friend fan mom dad mother father parent grandma grandpa beginner natural night morning early "
                      "regular hard much long well fast often usual".split())
@@ -196,6 +207,16 @@ def dictionary_words() -> frozenset[str]:
     return frozenset(out) if out else word_list()
 
 
+def _common(word: str) -> bool:
+    """An ordinary English word (a WordNet lemma, or an inflected word of the tokenizer's list), not a name."""
+    w = word.lower()
+    stems = {w}  # and the stem of an inflected word: barks, barked, loving, tries
+    for suffix, ends in (("ies", ("y",)), ("es", ("", "e")), ("s", ("",)), ("ed", ("", "e")), ("ing", ("", "e"))):
+        if w.endswith(suffix) and len(w) - len(suffix) >= 3:
+            stems |= {w[: -len(suffix)] + e for e in ends}
+    return w in NOT_NAMES or bool(stems & dictionary_words()) or w in word_list() and w.endswith(("ing", "ed", "s", "ly", "er", "est"))
+
+
 def reflect(text: str) -> str:
     """The person's words said back to them: "i love my dog" -> "you love your dog"."""
     out = []
@@ -219,7 +240,7 @@ _STOP = frozenset("i me my mine we our you your a an the is are am was were do d
 def _clean_value(v: str) -> str:
     v = re.sub(r"\s+", " ", v).strip(" .,!?;'\"")
     v = re.split(r"\b(?:because|but|and i|since|so|when|although|though|if|these days|nowadays|right now|last|next|this|lol|haha|tbh|lately|"
-                 r"recently|at the moment)\b", v)[0]
+                 r"recently|at the moment|rn|atm|now|for now)\b", v)[0]
     return v.strip()
 
 
@@ -260,7 +281,7 @@ class SessionMemory:
         return names[-1].value if names else None
 
     def _add(self, fact: Fact) -> None:
-        if fact.slot == "name" and any(f.strength > fact.strength for f in self.get("name")):
+        if fact.slot == "name" and any(f.strength > fact.strength and f.key == fact.key for f in self.get("name")):
             return  # "it's tan-dee-weh" does not replace "my name is Thandiwe"
         same = {"pet": lambda f: f.value.lower() == fact.value.lower(), "likes": lambda f: f.value.lower() == fact.value.lower(),
                 "note": lambda f: False}.get(fact.slot, lambda f: f.key == fact.key)
@@ -295,6 +316,10 @@ class SessionMemory:
         """A pet introduced in one sentence and named in another: "say hi to Biscuit! he's my golden retriever"."""
         kind = re.search(r"\b(?:he's|she's|it's|he is|she is|it is|is) (?:my|our) (?:[\w']+ ){0,2}?" + _PET + r"\b", text, re.I)
         named = re.search(r"\b(?:say hi to|say hello to|meet|this is|here's|here is) " + _PET_NAME + r"\b", text)
+        if not (kind and named):
+            kind = re.search(r"\b(?:i|we)(?: have|'ve got| have got| got| own| adopted| rescued| keep)(?: a| an| two| three| some)? "
+                             r"(?:[\w']+ ){0,2}?" + _PET + r"\b", text, re.I)
+            named = re.search(r"\b(?i:his|her|its|their|the) names? (?:is|are|'s) " + _PET_NAME + r"\b", text)
         if kind and named and named.group("name").split()[0] not in ("I", "My", "Our"):
             return [Fact("pet", named.group("name"), reflect(text), key=kind.group("kind").lower())]
         return []
@@ -308,7 +333,7 @@ class SessionMemory:
             first = name.split()[0]
             if first.lower() in NOT_NAMES or _ordinary(first):
                 continue
-            if strength < 2 and not (first[0].isupper() or first.lower() not in word_list()):
+            if strength < 2 and not (first[0].isupper() or not _common(first)):
                 continue
             if strength < 2 and first.lower() in word_list() and first.lower().endswith(("ish", "ese", "ian")):
                 continue  # "i'm Spanish"
@@ -318,25 +343,29 @@ class SessionMemory:
                 name = " ".join(w.capitalize() if w.islower() else w for w in name.split())
             else:
                 name = " ".join(w[:1].upper() + w[1:] for w in name.split())
-            return Fact("name", name, said, strength=strength)
+            called = bool(re.search(r"\bcalls? me\b|\bgo by\b", m.group(0), re.I))
+            return Fact("name", name, said, key="called" if called else "", strength=strength)
         return None
 
     def _pets_of(self, s: str, said: str) -> list[Fact]:
+        """Every pet the sentence names ("our dog's name is Rocco and the cat is Miso")."""
+        out: list[Fact] = []
         for pattern in PET_PATTERNS:
-            m = pattern.search(s)
-            if not m:
-                continue
-            kind, name = m.group("kind").lower(), m.group("name")
-            names = [n for n in re.split(r",? and |, ", name) if n]
-            if not names or names[0].lower() in ("is", "was", "who", "that", "and", "but", "called", "named", "him", "her", "it", "them",
-                                                  "my", "our", "the", "a", "an", "this", "he", "she", "they", "i",
-                                                  "himself", "herself", "itself", "themselves"):
-                continue
-            if kind in names[0].lower() or m.start("name") == 0 and m.start("kind") > m.start("name") and " is " not in m.group(0) \
-                    and " 's " not in m.group(0) and names[0].lower() in dictionary_words():
-                continue  # "Yesterday the dog barked"
-            return [Fact("pet", n[:1].upper() + n[1:], said, key=kind) for n in names]
-        return []
+            for m in pattern.finditer(s):
+                if "lower" in m.groupdict():
+                    if _common(m.group("lower")):
+                        continue  # "my dog barks", "my cat is"
+                    kind, name, start = m.group("kind").lower(), m.group("lower"), m.start("lower")
+                else:
+                    kind, name, start = m.group("kind").lower(), m.group("name"), m.start("name")
+                names = [n for n in re.split(r",? and |, ", name) if n]
+                if not names or names[0].lower() in NOT_PET_NAMES or kind in names[0].lower():
+                    continue
+                if start == 0 and m.start("kind") > start and not re.search(r" (?:is|'s) ", m.group(0)) and _common(names[0]):
+                    continue  # "Yesterday the dog barked"
+                out += [Fact("pet", n[:1].upper() + n[1:], said, key=kind) for n in names
+                        if n.lower() not in {f.value.lower() for f in out}]
+        return out
 
     def _facts_of(self, s: str) -> list[Fact]:
         out: list[Fact] = []
@@ -397,13 +426,22 @@ class SessionMemory:
         ("where's our farm?" after "we have a farm in Saskatchewan")."""
         parts = [x for x in re.split(r"(?<=[.!])\s+", text.strip()) if x]
         t = parts[-1] if parts else text.strip()
+        if _CHALLENGE.search(t):
+            return True
         if not (t.endswith("?") or _ASKS.match(t)) or _ADVICE.search(t) or _NOT_RECALL.search(t):
             return False
-        if self.get("pet") and (_PRONOUN_NAME.search(t) or re.search(r"\bthe (?:\w+ )?(" + _KINDS + r")\b", t, re.I)):
+        if self.get("pet") and (_PRONOUN_NAME.search(t) or re.search(r"\bthe (?:\w+ )?(" + _KINDS + r")(?:s|es|'s|s')?\b", t, re.I)):
             return True  # "what's his name?" / "what's the tortoise called?" after a pet was named
+        told = [f for f in self.facts if f.slot != "note"]
+        asked = words(t) - _STOP
+        if re.match(r"^(who|what|which|where|whose)\b", t, re.I) and any(len(asked & (words(f.said) - _STOP)) >= 2 for f in told):
+            return True  # "who's sleeping on the couch?" after "my old cat, Whiskers, is sleeping on the couch"
         if not _FIRST.search(t):
             return False
-        return bool(_RECALL.search(t)) or bool(_ASKS.match(t)) and any(cue.search(t) and self.get(slot) for slot, cue in RECALL_CUES.items())
+        if not _ASKS.match(t):
+            return bool(_RECALL.search(t))
+        return bool(_RECALL.search(t)) or any(cue.search(t) and self.get(slot) for slot, cue in RECALL_CUES.items()) or \
+            any(f.key and f.key in asked for f in told)  # "what snack do i go for?" after "my go-to snack is popcorn"
 
     def recall(self, text: str) -> tuple[str, Fact | None] | None:
         """``(answer, fact)`` for a question about the person (``fact`` None: they have not said), None otherwise."""
@@ -434,6 +472,10 @@ class SessionMemory:
         if slot == "name":
             f = self.get("name")
             if f:
+                if re.search(r"\bcall(ed)?\b|\bgo by\b", text, re.I) and not re.search(r"\b(real|full|actual) name\b", text, re.I):
+                    f = [x for x in f if x.key == "called"] or f
+                elif re.search(r"\b(real|full|actual) name\b", text, re.I):
+                    f = [x for x in f if x.key != "called"] or f
                 return f"Your name is {f[-1].value}.", f[-1]
             return "I don't think you've told me your name yet. What is it?", None
         if slot == "job":
@@ -453,7 +495,7 @@ class SessionMemory:
             best = max(f, key=lambda x: (len(q & (words(x.said) | {x.key})), f.index(x)), default=None)
             if best is not None and (slot == "likes" or q & words(best.said)):
                 return f"You told me {_said(best)}.", best
-        notes = [x for x in self.facts if x.slot in ("note", "likes", "job", "home")]
+        notes = [x for x in self.facts if x.slot in ("note", "likes", "job", "home", "pet")]
         best = max(notes, key=lambda x: (len(q & words(x.said)), notes.index(x)), default=None)
         if best is not None and (q & words(best.said) or (not q - {"again", "say", "said"} and slot is None)):
             return f"You told me {_said(best)}.", best
