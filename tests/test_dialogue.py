@@ -40,6 +40,21 @@ def told(*turns: str) -> SessionMemory:
     (["my favourite food is ramen"], "what's my favourite food?", "ramen"),
     (["i work as a nurse", "it's tiring"], "what do i do for work?", "nurse"),
     (["i'm a teacher"], "what's my job?", "teacher"),
+    (["you can call me Rosa", "i'm eighty-two years old!"], "do you remember my name?", "Rosa"),
+    (["i go by Sam", "ok"], "what name do i go by?", "Sam"),
+    (["Evening. Sven. Just got back from a walk."], "you remember my name, right?", "Sven"),
+    (["people call me Jo", "my full name is Johanna"], "what do people call me?", "Jo"),
+    (["people call me Jo", "my full name is Johanna"], "what's my full name?", "Johanna"),
+    (["meet Waffles, my corgi", "he's asleep"], "what's his name?", "Waffles"),
+    (["i have two cats, Salt and Pepper", "Pepper is the naughty one"], "which of my cats is the naughty one?", "Pepper is"),
+    (["say hi to Biscuit! he's my golden retriever"], "what's the name of my dog?", "Biscuit"),
+    (["Our dog's name is Rocco and the cat is Miso"], "what is the cat called?", "Miso"),
+    (["my goldfish is named Sushi lol"], "what's my fish called?", "Sushi"),
+    (["born and raised in Nairobi!"], "what city am i from?", "Nairobi"),
+    (["we have a farm in Saskatchewan"], "where's our farm?", "Saskatchewan"),
+    (["nothing beats a cup of mint tea for me"], "what's my favourite drink?", "mint tea"),
+    (["i drive buses for the city"], "what's my job again?", "buses"),
+    (["i'm a retired firefighter"], "what was my job?", "firefighter"),
 ])
 def test_memory_recalls_what_it_was_told(turns, question, expected):
     answer, fact = told(*turns).recall(question)
@@ -47,9 +62,16 @@ def test_memory_recalls_what_it_was_told(turns, question, expected):
 
 
 @pytest.mark.parametrize("text", ["i'm tired", "i'm fine thanks", "i'm from the future", "i'm going home", "i'm not sure",
-                                  "i'm so happy today", "i am here"])
+                                  "i'm so happy today", "i am here", "it's Monday", "i'm Spanish", "i go by bus", "this is my dog",
+                                  "i'm vegan", "Thanks!", "Lol.", "i'm practicing english"])
 def test_ordinary_words_are_no_names(text):
     assert SessionMemory().observe(text) == [] or all(f.slot != "name" for f in SessionMemory().observe(text))
+
+
+@pytest.mark.parametrize("text", ["my dog barks a lot", "Yesterday the dog barked", "Honestly, my cat is weird", "we have a dog and a cat",
+                                  "my cat named herself queen"])
+def test_ordinary_words_are_no_pet_names(text):
+    assert [f for f in SessionMemory().observe(text) if f.slot == "pet"] == []
 
 
 def test_a_question_stores_nothing_and_an_unknown_slot_is_admitted():
@@ -61,7 +83,11 @@ def test_a_question_stores_nothing_and_an_unknown_slot_is_admitted():
 
 def test_questions_that_are_not_about_the_person_are_not_recall():
     m = told("my name is Ana")
-    for q in ("what should i do today?", "what is the capital of peru?", "how are you?", "can i ask you something?"):
+    m.observe("i have a dog called Rex")
+    m.observe("i love jazz music")
+    for q in ("what should i do today?", "what is the capital of peru?", "how are you?", "can i ask you something?",
+              "can you tell me a story?", "where should we go?", "who am i talking to?", "what's a good name for a dog?",
+              "do you know any jazz music?", "is my dog cute?", "do you like my name?"):
         assert m.recall(q) is None, q
 
 

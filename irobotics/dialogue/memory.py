@@ -62,29 +62,33 @@ SPECIES = {
 }
 KIND_SPECIES = {k: sp for sp, kinds in SPECIES.items() for k in kinds.split()} | {"guinea pig": "rodent"}
 _KINDS = "|".join(sorted(KIND_SPECIES, key=len, reverse=True))
-_PET = r"(?P<kind>" + _KINDS + r")(?:s|es)?"
+_PET = r"(?P<kind>(?i:" + _KINDS + r"))(?:s|es)?"
 RECALL_CUES = {
     "name": re.compile(r"\b(names?|called|call me|call you|who am i|who i am|go by|who('s| is|s) talking|who you're talking to|"
                        r"who you are talking to)\b", re.I),
     "pet": re.compile(r"\b(" + _KINDS + r")(?:'s|s'|s|es)?\b", re.I),
     "job": re.compile(r"\b(job|work|for a living|make (my|a) living|profession|trade|career|occupation|what do i do|what i do)\b", re.I),
-    "home": re.compile(r"\b(where|where's|wheres|whered|where'd|city|town|country|live|living|from|moved|grew up|home|based|born|"
+    "home": re.compile(r"\b(where|where's|wheres|whered|where'd|city|town|country|live|living|from|moved|grew up|home|hometown|based|born|"
                        r"raised)\b", re.I),
-    "likes": re.compile(r"\b(like|love|favou?rite|enjoy|into|crazy about|mad about|best|prefer|fan|hobby|hobbies|pastime|obsessed|"
+    "likes": re.compile(r"\b(support|team|like|love|favou?rite|enjoy|into|crazy about|mad about|best|prefer|fan|hobby|hobbies|pastime|obsessed|"
                         r"obsession|passion|can't live without|drink|food|dish|music|band|song|sport|film|movie|book|game|show|team|"
                         r"colou?r|unwind|relax)\b", re.I),
 }
 _FIRST = re.compile(r"\b(my|i|me|mine|we|our|i'm|im)\b|\bwho(?:'s| is|s) talking\b|\bwho you(?:'re| are) talking to\b", re.I)
 _ASKS = re.compile(r"^((so|and|ok|okay|hey|um|quick test:?|now|then|alright|right|well),? )*(what|whats|what's|which|where|where's|wheres|who|who's|whos|"
-                   r"how|do you|can you|could you|remind|tell me|please (tell|say|remind)|say|you remember|if |whered|where'd|wheres)\b", re.I)
+                   r"how|do you|can you|could you|remind|tell me|please (tell|say|remind)|say|you remember|you know|you still know|if |whered|"
+                   r"where'd|wheres)\b",
+                   re.I)
 _CHALLENGE = re.compile(r"\b((i )?bet (you|u) (can't|cannot|cant|don't|dont|won't|forgot|have forgotten)|say my name|"
                         r"(you|u) (probably |prob |already )?(forgot|don't remember|dont remember)|test(ing)? your memory)\b", re.I)
-_NOT_RECALL = re.compile(r"\b(who am i (talking|speaking|chatting) (to|with)|who is this|"
+_NOT_RECALL = re.compile(r"\b(who am i (talking|speaking|chatting) (to|with)|who is this|what i mean|what i'm saying|"
+                         r"what's (up|wrong) with|what happened to|how is|how's|how are|"
                          r"do you (like|love|hate)|what do you think|what would you (do|recommend)|is it (ok|okay|safe|normal))\b", re.I)
 _RECALL = re.compile(
     r"\b(do you (still )?(remember|recall)|can you (remember|recall)|can you (say|tell me) (my|what my|what i|where i|who i|what (do|did) i)|"
     r"do you (still )?know (my|what my|what i|where i|who i|what (do|did) i)|"
-    r"did i (say|tell|mention)|have i told you|i (told|said|mentioned)|remind me|again\b)|"
+    r"did i (say|tell|mention)|have i told you|i (told|said|mentioned)|remind me|again\b|you (still )?(remember|recall)\b|"
+    r"you (still )?know (my|what my|where i|who i|what (do|did) i))|"
     r"^(so |and |ok |okay )?(what|whats|what's|which|who|how)('s| is| was| are| were)? (the \w+ of |the \w+ for )?(my|our|mine)\b|"
     r"^(and |so )?(the |and the )?names? of (my|our)\b|"
     r"^(so |and |ok |okay )?(what|whats|what's|which|where|who)\b.{0,30}\b(do|did|am|was|were) (i|we)\b.{0,20}"
@@ -100,7 +104,7 @@ _ADVICE = re.compile(r"\b(should (i|we)|shall (i|we)|can we|could we|can i|could
                      r"recommend|suggest|any tips|ideas?|how (do|can|should|could) i(?! (like|love|enjoy|prefer|make (my|a) living)))\b", re.I)
 _NAME_TOKEN = r"(?P<name>[A-Za-z][A-Za-z'\-]*(?: [A-Z][A-Za-z'\-]*)?)"
 _PLACE = r"(?P<place>[A-Za-z][A-Za-z.'\-]*(?: [A-Za-z][A-Za-z.'\-]*){0,2})"
-_GREETING = (r"^(?:(?:hi|hello|hey|hiya|heya|yo|oh|well|ok|okay|evening|morning|good (?:morning|evening|afternoon)|hola|bonjour)"
+_GREETING = (r"^(?:(?:hi|hello|hey|hiya|heya|yo|oh|well|ok|okay|sorry|evening|morning|good (?:morning|evening|afternoon)|hola|bonjour)"
              r"(?: there| robot| iris| again| everyone)?[,!.]? )?")
 # (pattern, strength): 2 the person names themselves plainly, 1 a cue a later plain name may correct, 0 a weak cue
 NAME_PATTERNS = [
@@ -110,7 +114,7 @@ NAME_PATTERNS = [
     (re.compile(r"\bi (?:usually |mostly |just )?go by " + _NAME_TOKEN, re.I), 1),
     (re.compile(r"\b(?:i'm|i am|im) called " + _NAME_TOKEN, re.I), 2),
     (re.compile(r"\bname'?s " + _NAME_TOKEN, re.I), 2),
-    (re.compile(_GREETING + _NAME_TOKEN + r" here\b", re.I), 1),
+    (re.compile(_GREETING + _NAME_TOKEN + r" (?:here|speaking)\b", re.I), 1),
     (re.compile(r"\b(?:i'm|i am|im) " + _NAME_TOKEN, re.I), 1),
     (re.compile(r"\b(?:me llamo|mi nombre es|je m'appelle|ich heisse|mi chiamo|meu nome e) " + _NAME_TOKEN, re.I), 2),
     (re.compile(r"\b(?:soy|je suis|ich bin|sono|eu sou) " + _NAME_TOKEN, re.I), 1),
@@ -144,29 +148,35 @@ HOME_PATTERNS = [
     (re.compile(r"\bhome (?:for me |for us )?is " + _PLACE, re.I), "lives in"),
     (re.compile(_SUBJ + r"(?:just |recently |finally )?(?:moved|relocated) (?:to|over to) " + _PLACE, re.I), "moved to"),
     (re.compile(_SUBJ + r"(?:just |recently |finally )?moved (?:into|in) " + _ON_THE_WAY + r"in " + _PLACE, re.I), "moved to"),
-    (re.compile(r"\b(?:i'm|i am|im) (?:visiting |originally |actually )?from " + _PLACE, re.I), "is from"),
+    (re.compile(r"\b(?:i'm|i am|im) (?:visiting |originally |actually |coming )?from " + _PLACE, re.I), "is from"),
     (re.compile(_SUBJ + r"(?:originally )?(?:come|came) from " + _PLACE, re.I), "is from"),
     (re.compile(r"(?:^|\b(?:i|we) (?:was|were) )born (?:and (?:raised|bred) )?" + r"in " + _PLACE, re.I), "is from"),
     (re.compile(_SUBJ + r"(?:was |were )?(?:grew up|raised)\b" + _ON_THE_WAY + r"in " + _PLACE, re.I), "grew up in"),
-    (re.compile(r"\bmy home ?town is " + _PLACE, re.I), "is from"),
+    (re.compile(r"\b(?:my )?home ?town(?:'s| is) " + _PLACE, re.I), "is from"),
+    (re.compile(_SUBJ + r"(?:just |recently )?retired (?:to|in) " + _PLACE, re.I), "moved to"),
     (re.compile(r"\b(?i:i'm|i am|im) (?i:an?) (?P<place>[A-Z][a-z]+(?: [A-Z][a-z]+)?) (?:girl|boy|guy|man|woman|lad|lass|native|local|kid)\b"),
      "is from"),
 ]
 _FAV = r"(?:favou?rite|fav|fave|go-to|all-time favou?rite)"
 LIKE_PATTERNS = [
     re.compile(r"\b(?:my |^)(?:very |absolute )?" + _FAV + r" (?P<what>[a-z]+(?: [a-z]+)?) (?:is|are|has to be|would be|=) (?P<value>[^.,!?;]+)", re.I),
+    re.compile(r"\b(?:my |^)(?:very |absolute )?" + _FAV + r" (?P<what>[a-z]+(?: [a-z]+)?) ?[:=\-]+ ?(?P<value>[^.,!?;]+)", re.I),
+    re.compile(r"\b(?i:i|we) (?i:support|follow|cheer for|root for) (?P<value>[A-Z][^.,!?;]*)"),
     re.compile(r"\b(?:i|we) (?:really |just |absolutely |totally |do |still )?(?:love|like|enjoy|adore|prefer|dig|fancy) (?P<value>[^.,!?;]+)", re.I),
     re.compile(r"\b(?:i'm|i am|im|i've been|ive been|i have been) (?:really |so |totally |completely )?(?:into|crazy about|mad about|obsessed with|hooked on|"
                r"(?:a |an )?(?:big |huge |massive |total |great )?(?:fan|lover) of|passionate about|addicted to) (?P<value>[^.,!?;]+)", re.I),
     re.compile(r"\bi (?:can't|cannot|cant) get enough of (?P<value>[^.,!?;]+)", re.I),
     re.compile(r"\bnothing beats (?P<value>[^.,!?;]+?)(?: for me)?\s*$", re.I),
-    re.compile(r"\b(?P<value>[A-Za-z][^.,!?;]*?) (?:is|are) my (?:very )?" + _FAV + r"(?: (?P<what>[a-z]+))?\b", re.I),
+    re.compile(r"\b(?P<value>[A-Za-z][^.,!?;]*?) (?:is|are) my (?:very |absolute |all-time )?" + _FAV + r"(?: (?P<what>[a-z]+))?\b", re.I),
 ]
 JOB_PATTERNS = [
     re.compile(r"\bi work (?:\w+ )?(?:(?:in|at|for) [^.,!?;]{1,30}? )?as (?:a |an )?(?P<job>[a-z]+(?: [a-z]+)?)", re.I),
     re.compile(r"\bmy (?:job|profession|occupation|trade) is (?:a |an |being a |being an )?(?P<job>[a-z]+(?: [a-z]+)?)", re.I),
     re.compile(r"\b(?:i'm|i am|im) (?:a|an) (?P<job>[a-z]+(?: [a-z]+)?)\b", re.I),
     re.compile(r"(?:^|\bi(?:'ve| have) )been (?:a|an) (?P<job>[a-z]+(?: [a-z]+)?) for\b", re.I),
+    re.compile(r"\bi (?:was|used to be|worked as) (?:a|an) (?P<job>[a-z]+(?: [a-z]+)?)", re.I),
+    re.compile(r"^(?:an? )?(?P<job>[a-z]+(?: [a-z]+)?) here\b", re.I),
+    re.compile(r"\b(?:i'm|i am|im) (?P<job>[a-z]+)\b(?! (?:to|of|from|in|at|with|for|about|that|than|you|it)\b)", re.I),
 ]
 JOB_MODIFIERS = frozenset("retired former ex freelance senior junior trainee qualified certified professional full-time "
                           "part-time self-employed head chief assistant volunteer".split())
@@ -191,20 +201,45 @@ def word_list() -> frozenset[str]:
     return known_words()
 
 
-@lru_cache(maxsize=1)
-def dictionary_words() -> frozenset[str]:
-    """The one-word lemmas of WordNet 3.0 (Debian ``wordnet-base``: /usr/share/wordnet/index.*, 80,000-odd words):
-    "thanks" and "evening" are in it, "Sven" and "Ngozi" are not. The word list of :func:`word_list` when WordNet is
-    missing."""
+@lru_cache(maxsize=4)
+def lemmas(pos: str) -> frozenset[str]:
+    """The one-word lemmas of one part of speech (noun, verb, adj, adv) of WordNet 3.0 (Debian ``wordnet-base``:
+    /usr/share/wordnet/index.POS); empty when WordNet is missing."""
     from pathlib import Path
 
-    root, out = Path("/usr/share/wordnet"), set()
-    for pos in ("noun", "verb", "adj", "adv"):
-        f = root / f"index.{pos}"
-        if f.is_file():
-            out.update(w for w in (line.split(" ", 1)[0] for line in f.read_text(encoding="utf-8").splitlines()
-                                   if line and not line.startswith(" ")) if "_" not in w)
-    return frozenset(out) if out else word_list()
+    f = Path("/usr/share/wordnet") / f"index.{pos}"
+    if not f.is_file():
+        return frozenset()
+    first = (line.split(" ", 1)[0] for line in f.read_text(encoding="utf-8").splitlines() if line and not line.startswith(" "))
+    return frozenset(w for w in first if "_" not in w)
+
+
+@lru_cache(maxsize=1)
+def dictionary_words() -> frozenset[str]:
+    """The one-word lemmas of WordNet 3.0 (80,000-odd words): "thanks" and "evening" are in it, "Sven" and "Ngozi"
+    are not. The word list of :func:`word_list` when WordNet is missing."""
+    out = frozenset().union(*(lemmas(pos) for pos in ("noun", "verb", "adj", "adv")))
+    return out or word_list()
+
+
+def _job_noun(word: str) -> bool:
+    """A word that names a job: "electrician", "farmer", "chef" (a WordNet noun that is no adjective or verb, with an
+    agent ending, or one of :data:`JOB_HEADS`)."""
+    w = word.lower()
+    return w in JOB_HEADS or (w.endswith(("er", "or", "ist", "ian", "ant", "ent", "eer", "man", "woman")) and w in lemmas("noun")
+                              and w not in lemmas("adj") and w not in lemmas("verb") and w not in NOT_JOBS)
+
+
+TEXTING = {"u": "you", "ur": "your", "r": "are", "ya": "you", "whats": "what's", "wheres": "where's", "whos": "who's",
+           "whered": "where'd", "dont": "don't", "cant": "can't", "ive": "i've", "thats": "that's", "hows": "how's",
+           "didnt": "didn't", "doesnt": "doesn't", "isnt": "isn't", "wats": "what's", "wat": "what", "plz": "please", "pls": "please"}
+_LEAD = re.compile(r"^(?:(?:anyway|anyways|so|and|ok|okay|well|alright|now|then|oh|um|hey|right|quiz time|quick test|last question|"
+                   r"one more thing|by the way|btw)\b[,:!.]?\s+)+", re.I)
+
+
+def normalize(text: str) -> str:
+    """Texting spellings written out ("do u remember" -> "do you remember", "whats" -> "what's"); case is kept."""
+    return re.sub(r"\b[a-z]+\b", lambda m: TEXTING.get(m.group(0), m.group(0)), text)
 
 
 def _common(word: str) -> bool:
@@ -292,6 +327,7 @@ class SessionMemory:
     def observe(self, text: str) -> list[Fact]:
         """Store the facts ``text`` gives (a question gives none); return them."""
         found: list[Fact] = []
+        text = normalize(text)
         for sentence in [s for s in _SENT.split(text) if s and s.strip()]:
             s = sentence.strip()
             if s.endswith("?") or re.match(r"^(what|which|where|who|how|why|when|do|does|did|can|could|are|is|will|would)\b", s, re.I):
@@ -317,7 +353,7 @@ class SessionMemory:
         kind = re.search(r"\b(?:he's|she's|it's|he is|she is|it is|is) (?:my|our) (?:[\w']+ ){0,2}?" + _PET + r"\b", text, re.I)
         named = re.search(r"\b(?:say hi to|say hello to|meet|this is|here's|here is) " + _PET_NAME + r"\b", text)
         if not (kind and named):
-            kind = re.search(r"\b(?:i|we)(?: have|'ve got| have got| got| own| adopted| rescued| keep)(?: a| an| two| three| some)? "
+            kind = re.search(r"\b(?:i|we)(?: have|'ve got| have got| got| own| adopted| rescued| keep| am having|'m having)(?: a| an| two| three| some)? "
                              r"(?:[\w']+ ){0,2}?" + _PET + r"\b", text, re.I)
             named = re.search(r"\b(?i:his|her|its|their|the) names? (?:is|are|'s) " + _PET_NAME + r"\b", text)
         if kind and named and named.group("name").split()[0] not in ("I", "My", "Our"):
@@ -337,7 +373,9 @@ class SessionMemory:
                 continue
             if strength < 2 and first.lower() in word_list() and first.lower().endswith(("ish", "ese", "ian")):
                 continue  # "i'm Spanish"
-            if strength < 2 and " " in name and name.split()[1].lower() in word_list():
+            if strength < 2 and m.start("name") == 0 and (_job_noun(first) or first.lower() in lemmas("adj") | lemmas("verb") | lemmas("adv")):
+                continue  # "Architect here": a sentence's first word, capitalised as every first word is
+            if strength < 2 and " " in name and (name.split()[1].lower() in NOT_NAMES | {"and", "but", "or", "too", "by"} or name.split()[1] == "I"):
                 name = first
             if re.match(r"^(?:mr|mrs|ms|dr|miss)\b", name, re.I):
                 name = " ".join(w.capitalize() if w.islower() else w for w in name.split())
@@ -397,9 +435,11 @@ class SessionMemory:
         for pattern in JOB_PATTERNS:
             m = pattern.search(s)
             if m:
-                if m.group("job")[:1].isupper() or any(h.value.lower() in m.group("job").lower() for h in homes):
+                if m.group("job")[:1].isupper() and m.start("job") > 0 or any(h.value.lower() in m.group("job").lower() for h in homes):
                     continue  # "i'm a Melbourne girl" is a home
                 job = m.group("job").lower().split()
+                if pattern in JOB_PATTERNS[-2:] and not all(_job_noun(w) for w in job[-1:]):
+                    continue  # "i'm electrician" is a job, "i'm hungry" and "Tired here" are not
                 if job and job[0] in JOB_MODIFIERS:  # "a retired firefighter"
                     rest = s[m.end("job"):].split()
                     job = job[1:] + rest[:1] if rest and re.fullmatch(r"[a-z]+", rest[0]) and rest[0] in word_list() else job[1:]
@@ -424,8 +464,11 @@ class SessionMemory:
         """Is ``text`` (its last sentence) a question about what the person said of themselves? Either a recall
         question (:data:`_RECALL`), or a question about the person that names a slot they have told about
         ("where's our farm?" after "we have a farm in Saskatchewan")."""
+        text = normalize(text)
         parts = [x for x in re.split(r"(?<=[.!])\s+", text.strip()) if x]
-        t = parts[-1] if parts else text.strip()
+        t = _LEAD.sub("", parts[-1] if parts else text.strip()) or text.strip()
+        if len(t.split()) <= 5 and not _FIRST.search(t) and len(parts) > 1 and _FIRST.search(text) and re.search(r"\bagain\b", t, re.I):
+            t = text  # "You would if you lived where I'm from. Where's that again?"
         if _CHALLENGE.search(t):
             return True
         if not (t.endswith("?") or _ASKS.match(t)) or _ADVICE.search(t) or _NOT_RECALL.search(t):
@@ -447,6 +490,7 @@ class SessionMemory:
         """``(answer, fact)`` for a question about the person (``fact`` None: they have not said), None otherwise."""
         if not self.is_recall(text):
             return None
+        text = normalize(text)
         pet_cue = RECALL_CUES["pet"].search(text)
         cued = [s for s, cue in RECALL_CUES.items() if cue.search(text)]
         slot = next((s for s in cued if self.get(s)), cued[0] if cued else None)  # the slot the person has told about
