@@ -12,7 +12,7 @@ import pytest
 from irobotics.dialogue.chat import GUARD_NO_LETTERS, GUARD_NONSENSE, GUARD_NOT_ENGLISH, guard
 from irobotics.dialogue.memory import SessionMemory, reflect
 from irobotics.dialogue.persona import PLACEHOLDERS, fill, load_intents
-from irobotics.dialogue.ratings import agreement, blind_batches, item_key, load_ratings, read_batch_ratings, ssa
+from irobotics.dialogue.ratings import agreement, blind_batches, group_table, item_key, load_ratings, read_batch_ratings, ssa
 from irobotics.dialogue.style import EDITS, StyleEditor, candidates
 from irobotics.errors import DataError
 
@@ -168,6 +168,14 @@ def test_the_editor_reaches_the_style_or_leaves_the_reply():
         ed("hi", "angry")
 
 
+def test_the_editor_says_the_edit_read_most_strongly_in_the_style():
+    ed = StyleEditor(fake_reader, choose_among=1)
+    reply = "The park is near the river."
+    s = ed(reply, "negative", np.random.default_rng(0))
+    cands = candidates(reply, "negative", tone=1)[1:]
+    assert s.text == cands[int(fake_reader(cands)[:, 0].argmax())]
+
+
 def test_no_edit_reaches_an_impossible_style():
     ed = StyleEditor(lambda texts: np.tile([0.0, 1.0, 0.0], (len(texts), 1)))
     s = ed("Hello there.", "positive")
@@ -227,3 +235,15 @@ def test_mood_read_is_the_raters_majority():
 
 def test_item_key_depends_on_context_and_reply():
     assert item_key(["a"], "b") == item_key(["a"], "b") != item_key(["a", "x"], "b") != item_key(["a"], "c")
+
+
+def test_group_table_per_rule():
+    r = {"a": [{"sensible": 1, "specific": 1, "mood": "pos"}] * 2, "b": [{"sensible": 0, "specific": 0, "mood": "neu"}] * 2,
+         "c": [{"sensible": 1, "specific": 0, "mood": "neg"}] * 2}
+    recs = [{"policy": "x", "key": "a", "style": "positive", "reply": "Yay, hi there", "raw": "hi there"},
+            {"policy": "x", "key": "b", "style": "negative", "reply": "hi there", "raw": "hi there"},
+            {"policy": "y", "key": "c", "style": "negative", "reply": "Sigh. hi there", "raw": "hi there"}]
+    rows = {row["policy"]: row for row in group_table(recs, r, "policy")}
+    assert rows["x"]["turns"] == 2 and rows["x"]["sensible"] == pytest.approx(0.5) and rows["x"]["read_as_intended"] == pytest.approx(0.5)
+    assert rows["y"]["ssa"] == pytest.approx(0.5) and rows["y"]["read_as_intended"] == pytest.approx(1.0)
+    assert 0 < rows["y"]["self_bleu"] < 100

@@ -156,10 +156,29 @@ def read_batch_ratings(batch: Sequence[Mapping], path: str | Path, rater: str) -
     return [got[i] for i in ids]
 
 
+def group_table(records: Sequence[Mapping], ratings: Mapping[str, list[dict]], by: str) -> list[dict]:
+    """Per value of ``records[i][by]``: turns, sensibleness, SSA, the share whose raters' majority mood is the record's
+    ``style`` (positive -> pos, negative -> neg) and, where records carry ``raw`` (the reply before the style),
+    self-BLEU of the replies to it."""
+    from irobotics.agents.common.bleu import corpus_bleu
+
+    out = []
+    for value in dict.fromkeys(r[by] for r in records):
+        rs = [r for r in records if r[by] == value]
+        row = {by: value, "turns": len(rs), **ssa([r["key"] for r in rs], ratings)}
+        if all("style" in r for r in rs):
+            row["read_as_intended"] = mood_read([r["key"] for r in rs], ratings, [r["style"] for r in rs])
+        if all("raw" in r for r in rs):
+            row["self_bleu"] = corpus_bleu([r["reply"] for r in rs], [[r["raw"]] for r in rs])
+        out.append(row)
+    return out
+
+
 def main(argv: Sequence[str] | None = None) -> None:
     """``python -m irobotics.dialogue.ratings batches ITEMS OUT --batches N --seed S``: blind batches of the unrated items
     (``OUT/batch_K.jsonl`` for raters, ``OUT/batch_K.keys.jsonl`` to map back); ``merge OUT K RATER ANSWERS RATINGS
-    ITEMS``: a rater's answers to batch K appended to the ratings file, the batch's items to the items file."""
+    ITEMS``: a rater's answers to batch K appended to the ratings file, the batch's items to the items file;
+    ``table RECORDS RATINGS --by FIELD``: the rated figures of the records per value of FIELD (:func:`group_table`)."""
     import argparse
     import logging
 
@@ -178,7 +197,18 @@ def main(argv: Sequence[str] | None = None) -> None:
     m.add_argument("answers")
     m.add_argument("ratings")
     m.add_argument("items")
+    t = sub.add_parser("table")
+    t.add_argument("records")
+    t.add_argument("ratings")
+    t.add_argument("--by", required=True)
     a = ap.parse_args(argv)
+    if a.cmd == "table":
+        rows = group_table(read_jsonl(a.records), load_ratings(a.ratings), a.by)
+        cols = list(dict.fromkeys(k for r in rows for k in r))
+        print("| " + " | ".join(cols) + " |\n|" + "---|" * len(cols))
+        for r in rows:
+            print("| " + " | ".join(f"{r[c]:.3f}" if isinstance(r.get(c), float) else str(r.get(c, "")) for c in cols) + " |")
+        return
     if a.cmd == "batches":
         out = Path(a.out)
         out.mkdir(parents=True, exist_ok=True)

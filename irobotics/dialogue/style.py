@@ -7,12 +7,17 @@ model swaps content words ("what's your name?" -> "Great feeling like"). :class:
 the mood around the reply: an interjection before it, a remark of the robot about its own mood after it, or a
 livelier / flatter end of the sentence (:data:`EDITS`). Every word of the reply is kept in order, and the added
 words speak of the robot's feeling, not of the reply's subject, so no edit can flip what the reply means. Among
-the edits allowed for the reply's own tone (a sad reply is never prefixed with "Yay!"), the editor picks the one
-that the person-emotion reader (:mod:`irobotics.agents.chitchat.emotion`, trained on dialogue sentences) reads
-as the intended style with the fewest added words, drawn from the best few by the session's generator so the robot
-does not say the same remark every turn. A reply that already reads clearly in the intended style (probability at
-least ``already``) goes out unchanged (``reason="already"``), and so does one that no edit brings there
+the edits allowed for the reply's own tone (a sad reply is never prefixed with "Yay!"), the editor picks one that
+the person-emotion reader (:mod:`irobotics.agents.chitchat.emotion`, trained on dialogue sentences) reads as the
+intended style most strongly, drawn from the best few by the session's generator so the robot does not say the
+same remark every turn. A reply that already reads clearly in the intended style (probability at least
+``already``) goes out unchanged (``reason="already"``), and so does one that no edit makes more so
 (``reason="no_edit"``); the report counts both.
+
+The choice was made on the dev prompts by blind ratings (``data/chat_eval/style_dev/``): the fewest added words
+that the reader accepts (an earlier rule) left 29 % of the replies unedited and a short "Oh, " or ":)" that raters
+mostly heard as neutral (read as intended 0.62); the strongest edit was read as intended 1.00 with the same
+sensibleness (0.81) and self-BLEU 58.6 to the raw reply.
 """
 
 from __future__ import annotations
@@ -97,28 +102,25 @@ class Styled:
 class StyleEditor:
     """``editor(reply, style, rng) -> Styled``; ``proba(texts) -> (N, 3)`` is the emotion reader's (neg, neu, pos).
 
-    An edit reaches the style when the reader finds the intended pole at least ``odds`` times as likely as the
-    opposite one (neutral aside: the reader is trained on people's utterances, most of them neutral, so a clearly
-    moody sentence of the robot may still be "mostly neutral" to it) and more likely than in the reply as it was."""
+    The edits that make the intended style more likely than in the reply as it was are ranked by that probability;
+    one of the best ``choose_among`` is said."""
 
-    def __init__(self, proba: Callable[[Sequence[str]], np.ndarray], odds: float = 3.0, already: float = 0.85, choose_among: int = 3):
-        self.proba, self.odds, self.already, self.choose_among = proba, odds, already, choose_among
+    def __init__(self, proba: Callable[[Sequence[str]], np.ndarray], already: float = 0.85, choose_among: int = 3):
+        self.proba, self.already, self.choose_among = proba, already, choose_among
 
     def __call__(self, reply: str, style: str, rng: np.random.Generator | None = None) -> Styled:
         if style not in STYLES:
             raise ValueError(f"style: expected one of {list(STYLES)}, got {style!r}")
-        target, opposite = (POS, NEG) if style == "positive" else (NEG, POS)
+        target = POS if style == "positive" else NEG
         p_raw = self.proba([reply])[0]
         tone = int(p_raw.argmax())
         if tone == target and p_raw[target] >= self.already:
             return Styled(reply, False, "already", float(p_raw[target]))
         cands = candidates(reply, style, tone)[1:]
-        p = self.proba(cands)
-        ratio = p[:, target] / np.maximum(p[:, opposite], 1e-6)
-        ok = [i for i in range(len(cands)) if ratio[i] >= self.odds and p[i, target] > p_raw[target]]
+        p = self.proba(cands)[:, target]
+        ok = [i for i in range(len(cands)) if p[i] > p_raw[target]]
         if not ok:
             return Styled(reply, False, "no_edit", float(p_raw[target]))
-        added = np.array([len(c.split()) - len(reply.split()) for c in cands])
-        best = sorted(ok, key=lambda i: (added[i], -p[i, target]))[:self.choose_among]
+        best = sorted(ok, key=lambda i: -p[i])[:self.choose_among]
         pick = best[int(rng.integers(len(best)))] if rng is not None else best[0]
-        return Styled(cands[pick], True, "edited", float(p[pick, target]))
+        return Styled(cands[pick], True, "edited", float(p[pick]))
