@@ -9,7 +9,7 @@ import re
 import numpy as np
 import pytest
 
-from irobotics.dialogue.chat import GUARD_NO_LETTERS, GUARD_NONSENSE, GUARD_NOT_ENGLISH, guard
+from irobotics.dialogue.chat import GUARD_NO_LETTERS, GUARD_NONSENSE, GUARD_NOT_ENGLISH, guard, reflection, tense
 from irobotics.dialogue.memory import SessionMemory, reflect
 from irobotics.dialogue.persona import PLACEHOLDERS, fill, load_intents
 from irobotics.dialogue.ratings import agreement, blind_batches, group_table, item_key, load_ratings, read_batch_ratings, ssa
@@ -94,6 +94,20 @@ def test_questions_that_are_not_about_the_person_are_not_recall():
 def test_a_newer_fact_replaces_the_older_one():
     m = told("my name is Ana", "actually, call me Annie")
     assert m.name == "Annie"
+
+
+@pytest.mark.parametrize("text, expected", [("i played football yesterday", "past"), ("i'm seeing them live tomorrow", "future"),
+                                            ("i play guitar", "present"), ("i'm learning piano", "present"),
+                                            ("my soup is too salty", "state"), ("i don't know anybody yet", "state"),
+                                            ("it's a bit cold", "state")])
+def test_tense_of_a_statement(text, expected):
+    assert tense(text) == expected
+
+
+def test_a_state_is_never_asked_how_long_it_has_been_done():
+    for seed in range(30):
+        r = reflection("my soup is too salty", 0, np.random.default_rng(seed))
+        assert r.startswith("Your soup is too salty?") and "doing that" not in r
 
 
 def test_reflect_turns_the_pronouns_round():

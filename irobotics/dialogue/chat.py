@@ -69,7 +69,7 @@ class ChatConfig:
 NEG, NEU, POS = -1, 0, 1
 REACTIONS = {POS: ("That's great!", "How exciting!", "That sounds wonderful!"),
              NEG: ("Oh no, I'm sorry to hear that.", "That sounds tough.", "Oh dear, that's not nice."),
-             NEU: ("Oh, wow.", "I see.", "Interesting!")}
+             NEU: ("I see.", "Oh, I see.", "Right.")}
 FOLLOW_UPS = {  # by the tone the emotion reader hears, then by the statement's time: past, present (habits), future
     POS: {"past": ("What was the best part?", "How did that happen?", "How did it feel?"),
           "present": ("What do you like most about it?", "How long have you been doing that?", "Tell me more!"),
@@ -77,26 +77,36 @@ FOLLOW_UPS = {  # by the tone the emotion reader hears, then by the statement's 
     NEG: {"past": ("Do you want to talk about it?", "Is there anything that would help?", "How are you feeling about it now?"),
           "present": ("Do you want to talk about it?", "Is there anything that would help?", "How long has it been like that?"),
           "future": ("Is there anything that would help?", "Do you want to talk about it?", "I hope it goes better than you fear.")},
-    NEU: {"past": ("How did that go?", "What was that like?", "Tell me more about it."),
+    NEU: {"past": ("How did you feel about it?", "What happened?", "Tell me more about it."),
           "present": ("What do you like about it?", "How long have you been doing that?", "Tell me more about it."),
-          "future": ("What's the plan?", "When is it?", "Tell me more about it.")},
+          "state": ("How come?", "How do you feel about it?", "Tell me more about it."),
+          "future": ("How do you feel about it?", "When is it?", "Tell me more about it.")},
 }
+FOLLOW_UPS[POS]["state"] = ("That's lovely to hear!", "What do you like most about it?", "Tell me more!")
+FOLLOW_UPS[NEG]["state"] = FOLLOW_UPS[NEG]["present"]
+# "present" is a habit or an activity ("i play guitar", "i'm learning piano"); "state" how things are ("my soup is
+# too salty", "i don't know anybody yet"), where "how long have you been doing that?" makes no sense
+_STATE = re.compile(r"\b(is|are|am|isn't|aren't|don't|doesn't|can't|cannot|haven't|hasn't|won't|feel|feels|seems?|looks?|"
+                    r"have|has|need|needs|want|wants|miss|hate|know|think)\b|'s\b|'m (?!\w+ing\b)|\bi'm (?!\w+ing\b)", re.I)
 _FUTURE = re.compile(r"\b(will|going to|gonna|tomorrow|tonight|next|soon|later|this (weekend|week|month|year|evening|afternoon)|"
                      r"planning|plan to|thinking of|about to|starts?|on (monday|tuesday|wednesday|thursday|friday|saturday|sunday))\b", re.I)
 _PAST_VERB = re.compile(r"\b(\w+ed|got|went|ran|won|lost|had|made|saw|took|came|gave|ate|slept|bought|met|left|fell|broke|found|"
                         r"wrote|read|heard|told|said|did|was|were|became|began|drove|flew|forgot|kept|sold|sent|spent|thought|"
                         r"caught|brought|taught|fought|felt|paid|won|hit|cut|put|quit|missed|failed|passed|finished|started|blew|grew|knew|threw|drew|wore|"
-                        r"tore|swam|sang|rang|drank|sank|woke|rode|spoke|chose|froze|stole|shook|hid|bit|stood|sat|dug|hung|led|lit|meant|"
+                        r"tore|swam|sang|rang|drank|sank|woke|rode|spoke|chose|froze|stole|shook|hid|stood|sat|dug|hung|led|lit|meant|"
                         r"shot|shut|spun|stuck|struck|swept|wept|fed|fled|sped)\b", re.I)
 WORLD_REACTIONS = {POS: ("That's great!", "Nice!"), NEG: ("Oh no.", "That's a shame."), NEU: ("Wow.", "Huh.", "I see.")}
 WORLD_FOLLOW_UPS = ("Tell me more.", "What makes you say that?", "Oh, how come?")
 
 
 def tense(clause: str) -> str:
-    """``"future"``, ``"past"`` or ``"present"`` of a statement, from its time words and verbs."""
+    """``"future"``, ``"past"``, ``"present"`` (a habit or an activity) or ``"state"`` (how things are) of a statement,
+    from its time words and verbs."""
     if _FUTURE.search(clause):
         return "future"
-    return "past" if _PAST_VERB.search(clause) else "present"
+    if _PAST_VERB.search(clause):
+        return "past"
+    return "state" if _STATE.search(clause) else "present"
 
 
 _CLAUSE = re.compile(r"(?<=[.!?;])\s+|\s*,\s*(?:but|and|so|because)\s+|\s+but\s+|\s*,\s+(?=i\b|i'm\b|my\b|we\b)", re.I)
