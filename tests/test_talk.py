@@ -19,7 +19,7 @@ from irobotics.dialogue.system import Talk
 SLICE = 300  # the first examples of the test conversations
 SEED = 1000000  # eval.seed of configs/experiment/chitchat_ranker.yaml
 RANKER_HITS = 0.50  # published: 0.5433 on this slice (0.546 on all 5,152 test examples); MiniLM cosine 0.44
-EMOTION_WRITTEN = 0.66  # published: 0.705 on data/emotion/written_test.tsv (VADER 0.62)
+EMOTION_WRITTEN = 0.87  # published: 0.905 on data/emotion/written_test.tsv (VADER 0.865)
 
 
 @pytest.fixture(scope="module")
@@ -71,7 +71,7 @@ def test_published_emotion_reader_beats_vader_and_a_random_reader_on_written_utt
     truth = _values(y)
     acc = float((np.asarray(talk.reader.read(texts)) == truth).mean())
     assert acc >= EMOTION_WRITTEN, f"published reader accuracy {acc:.3f} < {EMOTION_WRITTEN}"
-    assert acc > float((np.asarray(vader_labels(texts)) == truth).mean())
+    assert acc > float((_values(vader_labels(texts)) == truth).mean())
     torch.manual_seed(0)
     rand = EmotionReader(torch.nn.Linear(talk.reader.linear.in_features, 3), talk.reader.cfg, talk.reader.encoder)
     assert float((np.asarray(rand.read(texts)) == truth).mean()) < EMOTION_WRITTEN - 0.1

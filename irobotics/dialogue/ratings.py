@@ -178,7 +178,8 @@ def main(argv: Sequence[str] | None = None) -> None:
     """``python -m irobotics.dialogue.ratings batches ITEMS OUT --batches N --seed S``: blind batches of the unrated items
     (``OUT/batch_K.jsonl`` for raters, ``OUT/batch_K.keys.jsonl`` to map back); ``merge OUT K RATER ANSWERS RATINGS
     ITEMS``: a rater's answers to batch K appended to the ratings file, the batch's items to the items file;
-    ``table RECORDS RATINGS --by FIELD``: the rated figures of the records per value of FIELD (:func:`group_table`)."""
+    ``table RECORDS RATINGS --by FIELD [--raters A,B]``: the rated figures of the records per value of FIELD
+    (:func:`group_table`), with ``--raters`` only those raters' ratings and the records they rated."""
     import argparse
     import logging
 
@@ -201,9 +202,16 @@ def main(argv: Sequence[str] | None = None) -> None:
     t.add_argument("records")
     t.add_argument("ratings")
     t.add_argument("--by", required=True)
+    t.add_argument("--raters", default="", help="comma-separated: only these raters' ratings, and only the records they rated")
     a = ap.parse_args(argv)
     if a.cmd == "table":
-        rows = group_table(read_jsonl(a.records), load_ratings(a.ratings), a.by)
+        ratings, records = load_ratings(a.ratings), read_jsonl(a.records)
+        if a.raters:
+            keep = set(a.raters.split(","))
+            ratings = {k: [r for r in v if r["rater"] in keep] for k, v in ratings.items()}
+            ratings = {k: v for k, v in ratings.items() if v}
+            records = [r for r in records if r["key"] in ratings]
+        rows = group_table(records, ratings, a.by)
         cols = list(dict.fromkeys(k for r in rows for k in r))
         print("| " + " | ".join(cols) + " |\n|" + "---|" * len(cols))
         for r in rows:

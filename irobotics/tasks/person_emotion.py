@@ -1,6 +1,7 @@
 """The person's emotion for eq. 4 of Wu et al. 2019 (``beta_emotion``): train the reader of
-:mod:`irobotics.agents.chitchat.emotion` on the annotated Chit-Chat Challenge utterances (``data/emotion/``,
-``corpus_train.tsv``; model selection on ``corpus_dev.tsv``) and score it against VADER on the held-out sets:
+:mod:`irobotics.agents.chitchat.emotion` on the annotated Chit-Chat Challenge utterances and on annotated turns people
+say to the robot (``data/emotion/``, ``corpus_train.tsv`` and ``robot_train.tsv``; model selection on
+``corpus_dev.tsv`` and ``robot_dev.tsv``) and score it against VADER on the held-out sets:
 ``corpus_test.tsv`` (utterances of the test conversations) and ``written_test.tsv`` (utterances a person says to
 the robot, written for this evaluation, neutral small talk among them). Targets: ``eval.targets`` of
 ``configs/experiment/person_emotion.yaml``."""
@@ -23,6 +24,12 @@ from irobotics.run import Run
 
 log = logging.getLogger(__name__)
 TEST_SETS = ("corpus_test", "written_test")
+TRAIN_SETS, DEV_SETS = ("corpus_train", "robot_train"), ("corpus_dev", "robot_dev")
+
+
+def _read(d: Path, names) -> tuple[list[str], np.ndarray]:
+    parts = [read_labelled(d / f"{n}.tsv") for n in names]
+    return [t for p in parts for t in p[0]], np.concatenate([p[1] for p in parts])
 
 
 def _check(cfg: RunConfig) -> None:
@@ -40,8 +47,8 @@ def train(cfg: RunConfig, run: Run) -> dict:
     resolve_device(cfg.device)
     encoder = SentenceEncoder.shared()
     d = Path(cfg.data.emotion_dir)
-    tx, ty = read_labelled(d / "corpus_train.tsv")
-    dx, dy = read_labelled(d / "corpus_dev.tsv")
+    tx, ty = _read(d, TRAIN_SETS)
+    dx, dy = _read(d, DEV_SETS)
     log.info("training on %d annotated utterances (%s), %d dev", len(tx), dict(zip(LABELS, np.bincount(ty, minlength=3).tolist())), len(dx))
     linear, history = train_reader(features(tx, encoder), ty, features(dx, encoder), dy, cfg.agent, cfg.seed, scalar=run.scalar)
     best = max(history, key=lambda h: h["dev_accuracy"])

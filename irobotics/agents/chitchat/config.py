@@ -67,15 +67,18 @@ class EmotionConfig:
     """``configs/agent/person_emotion.yaml``."""
 
     name: str = "person_emotion"
-    # chosen by 5-fold cross-validation on the annotated training and dev utterances (never the test sets): the plain
-    # cross-entropy beat the class-balanced one (0.768 against 0.717), lr 0.003 over 300 epochs the others tried
-    lr: float = 0.003
+    # chosen on the dev utterances (corpus_dev + robot_dev; never the test sets) over lr {0.003, 0.01, 0.03, 0.05} and
+    # class weights {none, inverse frequency ** 0.5}, 600 epochs: lr 0.03 with the square-root weights, best dev 0.832
+    # (the plain cross-entropy 0.816) at epoch 40
+    lr: float = 0.03
     weight_decay: float = 0.01
     epochs: int = 300  # full-batch epochs
     dev_every: int = 10
+    balance: float = 0.5  # class weights (1 / class frequency) ** balance, mean 1: 0 the plain cross-entropy, 1 balanced
 
     def __post_init__(self) -> None:
         check(self.lr > 0, "agent.lr", f"must be > 0, got {self.lr}")
         check(self.weight_decay >= 0, "agent.weight_decay", f"must be >= 0, got {self.weight_decay}")
         check(self.epochs >= 1, "agent.epochs", f"must be >= 1, got {self.epochs}")
+        check(0 <= self.balance <= 1, "agent.balance", f"must be in [0, 1], got {self.balance}")
         check(self.dev_every >= 1, "agent.dev_every", f"must be >= 1, got {self.dev_every}")

@@ -120,14 +120,17 @@ class EmotionReader:
 
 def train_reader(x: np.ndarray, y: np.ndarray, dev_x: np.ndarray, dev_y: np.ndarray, cfg: EmotionConfig, seed: int,
                  scalar=None) -> tuple[nn.Linear, list[dict]]:
-    """Full-batch AdamW on the cross-entropy; the best dev accuracy's weights (first one on ties)."""
+    """Full-batch AdamW on the cross-entropy, classes weighted by (1 / frequency) ** ``cfg.balance``; the best dev
+    accuracy's weights (first one on ties)."""
     from irobotics.agents.common.guard import check_finite_values
 
     torch.manual_seed(seed)
     lin = nn.Linear(x.shape[1], len(LABELS))
     opt = torch.optim.AdamW(lin.parameters(), lr=cfg.lr, weight_decay=cfg.weight_decay)
     tx, ty, dx = torch.from_numpy(x), torch.from_numpy(y), torch.from_numpy(dev_x)
-    loss_fn = nn.CrossEntropyLoss()
+    freq = np.maximum(np.bincount(y, minlength=len(LABELS)), 1).astype(np.float64)
+    w = (freq.sum() / freq) ** cfg.balance
+    loss_fn = nn.CrossEntropyLoss(weight=torch.tensor(w / w.mean(), dtype=torch.float32))
     best, best_state, history = -1.0, copy.deepcopy(lin.state_dict()), []
     for epoch in range(1, cfg.epochs + 1):
         loss = loss_fn(lin(tx), ty)
