@@ -55,6 +55,8 @@ def told(*turns: str) -> SessionMemory:
     (["nothing beats a cup of mint tea for me"], "what's my favourite drink?", "mint tea"),
     (["i drive buses for the city"], "what's my job again?", "buses"),
     (["i'm a retired firefighter"], "what was my job?", "firefighter"),
+    (["hi, my name's Aiko and i love hiking"], "what's my name?", "Your name is Aiko."),
+    (["i'm from Lagos originally"], "where am i from?", "from Lagos originally"),
 ])
 def test_memory_recalls_what_it_was_told(turns, question, expected):
     answer, fact = told(*turns).recall(question)
@@ -113,6 +115,7 @@ def test_a_state_is_never_asked_how_long_it_has_been_done():
 def test_reflect_turns_the_pronouns_round():
     assert reflect("i love my dog") == "you love your dog"
     assert reflect("I'm a nurse and i work nights") == "you're a nurse and you work nights"
+    assert reflect("i was tired but the view was incredible") == "you were tired but the view was incredible"
 
 
 # -- persona ---------------------------------------------------------------------------------------

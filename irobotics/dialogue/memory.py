@@ -255,9 +255,14 @@ def _common(word: str) -> bool:
 def reflect(text: str) -> str:
     """The person's words said back to them: "i love my dog" -> "you love your dog"."""
     out = []
+    prev = ""
     for tok in re.findall(r"[A-Za-z'][A-Za-z'\-]*|[^A-Za-z'\s]+", text):
         low = tok.lower()
-        out.append(REFLECT.get(low, tok) if low in REFLECT else tok)
+        if low == "was" and prev not in ("i", "we"):
+            out.append(tok)  # "the view was incredible" stays; "i was tired" -> "you were tired"
+        else:
+            out.append(REFLECT.get(low, tok) if low in REFLECT else tok)
+        prev = low
     s = " ".join(out)
     s = re.sub(r" ([,.!?;:])", r"\1", s)
     return re.sub(r"\byou is\b", "you are", s)
@@ -275,7 +280,7 @@ _STOP = frozenset("i me my mine we our you your a an the is are am was were do d
 def _clean_value(v: str) -> str:
     v = re.sub(r"\s+", " ", v).strip(" .,!?;'\"")
     v = re.split(r"\b(?:because|but|and i|since|so|when|although|though|if|these days|nowadays|right now|last|next|this|lol|haha|tbh|lately|"
-                 r"recently|at the moment|rn|atm|now|for now)\b", v)[0]
+                 r"recently|at the moment|rn|atm|now|for now|originally|actually|though|too)\b", v)[0]
     return v.strip()
 
 
@@ -375,7 +380,8 @@ class SessionMemory:
                 continue  # "i'm Spanish"
             if strength < 2 and m.start("name") == 0 and (_job_noun(first) or first.lower() in lemmas("adj") | lemmas("verb") | lemmas("adv")):
                 continue  # "Architect here": a sentence's first word, capitalised as every first word is
-            if strength < 2 and " " in name and (name.split()[1].lower() in NOT_NAMES | {"and", "but", "or", "too", "by"} or name.split()[1] == "I"):
+            second = name.split()[1] if " " in name else ""
+            if second and (second.lower() in NOT_NAMES | {"and", "but", "or", "too", "by", "from"} or second == "I"):
                 name = first
             if re.match(r"^(?:mr|mrs|ms|dr|miss)\b", name, re.I):
                 name = " ".join(w.capitalize() if w.islower() else w for w in name.split())
