@@ -47,7 +47,7 @@ class ChitChatCorpusConfig:
     eval_dir: str = "data/chat_eval"  # prompts written for the evaluation, and their ratings
     eval_split: str = "test"  # test (held out) or dev (for tuning)
     ratings: str = "data/chat_eval/ratings.jsonl"
-    max_prompts: int = 0  # evaluate the first N prompts only (0: all)
+    max_prompts: int = 0  # evaluate the first N prompts and the first N recall checks only (0: all)
     selection_pairs: int = 1000  # held-out pairs of the hits@1 figure
     topic_pairs: int = 300  # held-out pairs that calibrate and check the on-topic judge (0: no on-topic figure)
 

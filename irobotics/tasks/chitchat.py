@@ -137,6 +137,7 @@ def memory_checks(cfg: RunConfig, talk) -> dict:
     from irobotics.dialogue.chat import ChatSession
 
     items = read_jsonl(repo_path(cfg.data.eval_dir) / f"memory_{cfg.data.eval_split}.jsonl")
+    items = items[:cfg.data.max_prompts] if cfg.data.max_prompts else items
     ok, failures, by_slot = 0, [], {}
     for n, it in enumerate(items):
         s = ChatSession(seed=n)
