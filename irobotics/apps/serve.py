@@ -5,7 +5,7 @@
 ``providers: {weather: package.module:Class}``, ``policy_on``, ``steps_per_turn``, ...);
 ``--provider FUNCTION=package.module:Class`` replaces a QA function's provider (e.g. a real weather service),
 ``--policy`` starts with the robot's policy acting between turns, ``--seed`` fixes the robots' seeds,
-``--session-minutes`` is how long a session lives without a request (30), ``--max-sessions`` how many live at once
+``--conversation-minutes`` is how long a conversation lives without a request (30), ``--max-conversations`` how many live at once
 (5,000). Speech to text (:mod:`irobotics.apps.stt`) is built at start (a few seconds) unless ``--no-stt``.
 """
 
@@ -51,8 +51,9 @@ def main(argv: list[str] | None = None) -> None:
     ap.add_argument("--provider", action="append", default=[], metavar="FUNCTION=MODULE:CLASS")
     ap.add_argument("--policy", action="store_true", help="the policy acts between turns from the start")
     ap.add_argument("--seed", type=int, default=None)
-    ap.add_argument("--session-minutes", type=float, default=30.0, help="a session expires after this long without a request")
-    ap.add_argument("--max-sessions", type=int, default=5000)
+    ap.add_argument("--conversation-minutes", dest="session_minutes", metavar="MINUTES", type=float, default=30.0,
+                    help="a conversation expires after this long without a request")
+    ap.add_argument("--max-conversations", dest="max_sessions", metavar="N", type=int, default=5000)
     ap.add_argument("--no-stt", action="store_true", help="no speech to text (the page's microphone is off)")
     ap.add_argument("--log-level", default="info")
     a = ap.parse_args(argv)
@@ -71,7 +72,7 @@ def main(argv: list[str] | None = None) -> None:
             values["policy_on"] = True
         config = robot_config(values)
         if a.session_minutes <= 0 or a.max_sessions < 1:
-            raise ConfigError("--session-minutes must be > 0 and --max-sessions >= 1")
+            raise ConfigError("--conversation-minutes must be > 0 and --max-conversations >= 1")
         transcriber = None
         if not a.no_stt:
             from irobotics.apps.stt import shared_transcriber, stt_available

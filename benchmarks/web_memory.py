@@ -1,10 +1,10 @@
 """Memory of the robot's web app with many sessions (docs/web.md; BENCHMARKS.md).
 
-    python benchmarks/web_sessions.py [--sessions 5000] [--out benchmarks/results/web_sessions.json]
+    python benchmarks/web_memory.py [--conversations 5000] [--out benchmarks/results/web_memory.json]
 
 Builds the app in this process (``irobotics.apps.server.create_app`` with the published models) and talks to it through
 Starlette's in-process client (no sockets). After 20 warm-up sessions and a garbage collection the resident set size
-(RSS, ``/proc/self/status``) is the baseline; then ``--sessions`` new sessions each do what a person's first minute on
+(RSS, ``/proc/self/status``) is the baseline; then ``--conversations`` new conversations each do what a person's first minute on
 the page does: a state poll (the camera frame), a QA turn (cycling through the 8 functions: a photo, a tune stored in the
 sound store, ...), a chit-chat turn and, every fourth session, its spoken reply fetched (eSpeak NG's WAV, kept in the
 sound store). The extra RSS over the baseline is the figure (target: 5,000 sessions <= 500 MB). Then 20 of the sessions talk on (48 more turns
@@ -41,8 +41,8 @@ def rss_mb() -> float:
 
 def main() -> None:
     ap = argparse.ArgumentParser()
-    ap.add_argument("--sessions", type=int, default=5000)
-    ap.add_argument("--out", default="benchmarks/results/web_sessions.json")
+    ap.add_argument("--conversations", dest="sessions", metavar="N", type=int, default=5000)
+    ap.add_argument("--out", default="benchmarks/results/web_memory.json")
     a = ap.parse_args()
     import torch
     from fastapi.testclient import TestClient
