@@ -2,20 +2,23 @@
 
     python benchmarks/stt_eval.py --split test        # data/qa_eval/routing_test.jsonl -> benchmarks/results/stt_eval_test.json
     python benchmarks/stt_eval.py --split dev         # routing_dev.jsonl: the set the decoder settings were tuned on
+    python benchmarks/stt_eval.py --split test --engine pocketsphinx --out benchmarks/results/stt_eval_test_pocketsphinx.json
     python benchmarks/stt_eval.py --split test --tts flite --no-peer   # the same requests in flite's voices (comparison)
 
 Every request ``{"id", "text", "function"}`` is spoken by eSpeak NG in each of :data:`VOICES` (voice, words per
-minute), the WAV goes through :class:`irobotics.apps.stt.Transcriber` exactly as ``POST /api/listen`` passes it, and
+minute), the WAV goes through the recognizer of ``--engine`` (default: the server's, :func:`irobotics.apps.stt.make_transcriber`:
+Whisper where installed) exactly as ``POST /api/listen`` passes it, and
 the transcript is scored against the text (both normalised by :func:`irobotics.apps.stt_corpus.normalise`):
 
 * word error rate: (substitutions + deletions + insertions) / reference words, summed over the set (words normalised,
   contractions written out: :func:`words_of`);
 * routed: the share of requests whose transcript the QA bot sends to the right function
   (``QABot.question(transcript).category == function``), next to the share for the typed text (the ceiling);
-* the peer in the same run: the same decoder with the wheel's generic US-English language model and full dictionary
-  (on every ``--peer-every``-th utterance: it decodes about 7 times slower), next to the robot's model on the same ones.
+* the peer in the same run, on every ``--peer-every``-th utterance, next to the measured recognizer on the same ones:
+  for Whisper, PocketSphinx with the robot's language models; for PocketSphinx, the same decoder with the wheel's
+  generic US-English language model and full dictionary (it decodes about 7 times slower).
 
-``--lw``, ``--wip`` (and ``--limit``) are for tuning on the dev split.
+``--lw``, ``--wip`` (PocketSphinx) and ``--limit`` are for tuning on the dev split.
 """
 
 from __future__ import annotations
@@ -150,6 +153,7 @@ def main() -> None:
     ap.add_argument("--peer-every", type=int, default=8, help="the peer decodes every Nth utterance (it is slow: RTF ~1.5)")
     ap.add_argument("--tts", choices=["espeak-ng", "flite"], default="espeak-ng",
                     help="the speaker: eSpeak NG (the measurement) or flite's voices from recordings (for comparison)")
+    ap.add_argument("--engine", choices=["whisper", "pocketsphinx"], default=None, help="default: the server's")
     ap.add_argument("--out", default=None)
     a = ap.parse_args()
     logging.basicConfig(level=logging.INFO, format="%(asctime)s %(name)s %(message)s")
@@ -162,7 +166,7 @@ def main() -> None:
     from irobotics.apps.knowledge import KnowledgeBase
     from irobotics.apps.qa import QABot
     from irobotics.apps.speech import synthesize
-    from irobotics.apps.stt import DecoderSettings, Transcriber, read_wav
+    from irobotics.apps.stt import DecoderSettings, Transcriber, default_engine, make_transcriber, read_wav
 
     path = Path(a.data) if a.data else ROOT / "data" / "qa_eval" / f"routing_{a.split}.jsonl"
     if not path.exists():
@@ -174,7 +178,8 @@ def main() -> None:
         settings.lw = a.lw
     if a.wip is not None:
         settings.wip = a.wip
-    tr = Transcriber(settings)
+    engine = a.engine or default_engine()
+    tr = Transcriber(settings) if engine == "pocketsphinx" else make_transcriber(engine)
 
     t0 = time.perf_counter()
     voices = VOICES if a.tts == "espeak-ng" else FLITE_VOICES
@@ -194,40 +199,55 @@ def main() -> None:
 
     hyps, rtf = run(lambda pcm: tr.transcribe_pcm(pcm, "qa"), tr.decoders)
     res: dict = {"data": str(path.relative_to(ROOT)) if path.is_relative_to(ROOT) else str(path), "requests": len(rows),
-                 "tts": a.tts, "voices": [f"{v} at {s} wpm" if s else v for v, s in voices], "settings": settings.__dict__,
-                 "language_model": {"words": len(tr.model.vocabulary), "from_espeak": len(tr.model.from_espeak),
-                                    "digest": tr.model.digest, "load_seconds": tr.load_seconds}}
-    res["robot_lm"] = {"all": score(jobs_rows := [j[0] for j in jobs], hyps, qa), "per_voice": {}}
+                 "tts": a.tts, "voices": [f"{v} at {s} wpm" if s else v for v, s in voices], "engine": engine,
+                 "load_seconds": tr.load_seconds}
+    if engine == "pocketsphinx":
+        res["settings"] = settings.__dict__
+        res["language_model"] = {"words": len(tr.model.vocabulary), "from_espeak": len(tr.model.from_espeak),
+                                 "digest": tr.model.digest}
+    else:
+        from irobotics.apps.whisper_stt import PROMPTS, WEIGHTS_SHA256
+
+        res["settings"] = {"model": "whisper-base (CTranslate2 int8)", "weights_sha256": WEIGHTS_SHA256,
+                           "beam_size": tr.beam_size, "threads": tr.threads, "prompts": PROMPTS}
+    res["measured"] = {"all": score(jobs_rows := [j[0] for j in jobs], hyps, qa), "per_voice": {}}
     for k, (v, s) in enumerate(voices):
         sl = slice(k * len(rows), (k + 1) * len(rows))
-        res["robot_lm"]["per_voice"][f"{v}@{s}"] = score(rows, hyps[sl], qa)
-    res["robot_lm"]["real_time_factor_median"] = sorted(rtf)[len(rtf) // 2]
+        res["measured"]["per_voice"][f"{v}@{s}"] = score(rows, hyps[sl], qa)
+    res["measured"]["real_time_factor_median"] = sorted(rtf)[len(rtf) // 2]
     res["typed_text_routed"] = score(rows, [r["text"] for r in rows], qa)["routed"]
     if not a.no_peer:
         every = slice(None, None, a.peer_every)
         full_pcms, pcms = pcms, pcms[every]
-        ghyps, grtf = run(generic_transcriber(settings, tr.decoders), tr.decoders)
+        if engine == "pocketsphinx":
+            peer_name, peer = "pocketsphinx, the wheel's generic language model", generic_transcriber(settings, tr.decoders)
+            workers = tr.decoders
+        else:
+            peer_name, ps = "pocketsphinx, the robot's language models", Transcriber(settings)
+            peer, workers = (lambda pcm: ps.transcribe_pcm(pcm, "qa")), ps.decoders
+        ghyps, grtf = run(peer, workers)
         pcms = full_pcms
-        res["generic_lm"] = {"all": score(jobs_rows[every], ghyps, qa), "same_utterances_robot_lm": score(jobs_rows[every], hyps[every], qa),
-                             "every": a.peer_every, "real_time_factor_median": sorted(grtf)[len(grtf) // 2]}
+        res["peer"] = {"name": peer_name, "all": score(jobs_rows[every], ghyps, qa),
+                       "same_utterances_measured": score(jobs_rows[every], hyps[every], qa),
+                       "every": a.peer_every, "real_time_factor_median": sorted(grtf)[len(grtf) // 2]}
     res["examples"] = [{"text": j[0]["text"], "voice": f"{j[1]}@{j[2]}", "heard": h, "function": j[0]["function"],
                         "routed_to": qa.question(h).category if h.strip() else None}
                        for j, h in zip(jobs, hyps) if j[0]["text"].lower().strip("?!. ") != h][:60]
-    res["targets"] = {"routed>=0.90": res["robot_lm"]["all"]["routed"] >= 0.90, "wer<=0.20": res["robot_lm"]["all"]["wer"] <= 0.20}
+    res["targets"] = {"routed>=0.90": res["measured"]["all"]["routed"] >= 0.90, "wer<=0.20": res["measured"]["all"]["wer"] <= 0.20}
     res["machine"] = {"cpus": os.cpu_count(), "platform": platform.platform(), "load_average_1min": os.getloadavg()[0]}
     res["synthesis_seconds"] = synth_s
     res["date"] = time.strftime("%Y-%m-%d")
     out = a.out or f"benchmarks/results/stt_eval_{a.split}{'' if a.tts == 'espeak-ng' else '_' + a.tts}.json"
     write_result(ROOT / out, res)
-    r = res["robot_lm"]["all"]
-    log.info("robot LM: WER %.3f, sentence accuracy %.3f, routed %.3f (typed text %.3f)", r["wer"], r["sentence_accuracy"],
+    r = res["measured"]["all"]
+    log.info(engine + ": WER %.3f, sentence accuracy %.3f, routed %.3f (typed text %.3f)", r["wer"], r["sentence_accuracy"],
              r["routed"], res["typed_text_routed"])
-    for k, v in res["robot_lm"]["per_voice"].items():
+    for k, v in res["measured"]["per_voice"].items():
         log.info("  %s: WER %.3f, routed %.3f", k, v["wer"], v["routed"])
-    if "generic_lm" in res:
-        g, same = res["generic_lm"]["all"], res["generic_lm"]["same_utterances_robot_lm"]
-        log.info("generic LM (every %d-th utterance): WER %.3f, routed %.3f; robot LM on the same: WER %.3f, routed %.3f",
-                 a.peer_every, g["wer"], g["routed"], same["wer"], same["routed"])
+    if "peer" in res:
+        g, same = res["peer"]["all"], res["peer"]["same_utterances_measured"]
+        log.info("peer %s (every %d-th utterance): WER %.3f, routed %.3f; %s on the same: WER %.3f, routed %.3f",
+                 res["peer"]["name"], a.peer_every, g["wer"], g["routed"], engine, same["wer"], same["routed"])
 
 
 if __name__ == "__main__":

@@ -138,7 +138,7 @@ EXACT = [("is it going to rain later", "en-us", 150), ("how windy is it outside"
 def transcriber():
     from irobotics.apps.stt import shared_transcriber
 
-    return shared_transcriber()
+    return shared_transcriber("pocketsphinx")
 
 
 @pytest.mark.skipif(not ESPEAK, reason="needs espeak-ng to speak the requests")

@@ -1,6 +1,8 @@
 """Speech to text of the robot (Wu et al. 2019, Section III-C, Fig. 2: "what the human says will be transferred into
-text by speech-to-text module"), offline: CMU PocketSphinx (the ``pocketsphinx`` wheel, which ships its US-English
-acoustic model and the CMU pronouncing dictionary) with the robot's own language model.
+text by speech-to-text module"), offline. Two engines (:func:`make_transcriber`): Whisper base
+(:mod:`irobotics.apps.whisper_stt`, the default where its weights are installed) and, described here, CMU
+PocketSphinx (the ``pocketsphinx`` wheel, which ships its US-English acoustic model and the CMU pronouncing
+dictionary) with the robot's own language model.
 
 * :func:`read_wav`: a WAV file (PCM 8/16/24/32-bit or 32-bit float, any rate, mono or more channels) as 16 kHz mono
   int16; a :class:`~irobotics.errors.ConfigError` naming ``audio`` otherwise.
@@ -262,8 +264,25 @@ def build_language_model(order: int = 3, **corpus_kwargs) -> LanguageModel:
     return LanguageModel(arpa, lines, sorted(vocab), sorted(set(extra) & vocab), dropped)
 
 
-def stt_available() -> tuple[bool, str | None]:
-    """Whether speech to text can run here, and why not."""
+ENGINES = ("whisper", "pocketsphinx")
+
+
+def default_engine() -> str:
+    """Whisper (:mod:`irobotics.apps.whisper_stt`) where its weights are installed, else PocketSphinx."""
+    from irobotics.apps.whisper_stt import whisper_available
+
+    return "whisper" if whisper_available()[0] else "pocketsphinx"
+
+
+def stt_available(engine: str | None = None) -> tuple[bool, str | None]:
+    """Whether speech to text with ``engine`` (default: :func:`default_engine`) can run here, and why not."""
+    engine = engine or default_engine()
+    if engine not in ENGINES:
+        return False, f"stt.engine: unknown engine {engine!r}; expected one of {list(ENGINES)}"
+    if engine == "whisper":
+        from irobotics.apps.whisper_stt import whisper_available
+
+        return whisper_available()
     try:
         d = model_dir()
     except ImportError:
@@ -333,12 +352,14 @@ class Transcriber:
     server for the length of a decoding; so the decoders run in ``decoders`` worker processes (one per core by
     default, started with ``spawn``), each with both language models loaded."""
 
+    engine = "pocketsphinx"
+
     def __init__(self, settings: DecoderSettings | None = None, decoders: int | None = None,
                  model: LanguageModel | None = None):
         import multiprocessing
         from concurrent.futures import ProcessPoolExecutor
 
-        ok, why = stt_available()
+        ok, why = stt_available("pocketsphinx")
         if not ok:
             raise ConfigError(f"stt: {why}")
         t0 = time.perf_counter()
@@ -384,13 +405,28 @@ class Transcriber:
         self._dir.cleanup()
 
 
-_SHARED: dict[str, Transcriber] = {}
+_SHARED: dict[str, Any] = {}
 _SHARED_LOCK = threading.Lock()
 
 
-def shared_transcriber() -> Transcriber:
-    """One :class:`Transcriber` per process (the language model is built once)."""
+def make_transcriber(engine: str | None = None):
+    """A new recognizer: ``"whisper"`` (:class:`irobotics.apps.whisper_stt.WhisperTranscriber`) or ``"pocketsphinx"``
+    (:class:`Transcriber`); default :func:`default_engine`."""
+    engine = engine or default_engine()
+    ok, why = stt_available(engine)
+    if not ok:
+        raise ConfigError(f"stt: {why}")
+    if engine == "whisper":
+        from irobotics.apps.whisper_stt import WhisperTranscriber
+
+        return WhisperTranscriber()
+    return Transcriber()
+
+
+def shared_transcriber(engine: str | None = None):
+    """One recognizer per engine and process (its models are loaded once), :func:`make_transcriber`."""
+    engine = engine or default_engine()
     with _SHARED_LOCK:
-        if "default" not in _SHARED:
-            _SHARED["default"] = Transcriber()
-        return _SHARED["default"]
+        if engine not in _SHARED:
+            _SHARED[engine] = make_transcriber(engine)
+        return _SHARED[engine]
