@@ -174,6 +174,16 @@ def test_a_sad_reply_never_gets_a_cheerful_interjection():
     assert any("hope things get better" in c for c in sad)
 
 
+def test_a_neutral_reply_to_a_sad_person_is_comforted_not_cheered():
+    ed = StyleEditor(fake_reader, choose_among=20)
+    reply = "What happened?"
+    heard = {ed(reply, "positive", np.random.default_rng(k)).text for k in range(40)}
+    assert any(t.startswith(("Yay", "Oh,", "Ooh", "Great")) or t.endswith(("makes me happy!", "great mood today!")) for t in heard)
+    sad = {ed(reply, "positive", np.random.default_rng(k), person=-1).text for k in range(40)}
+    assert sad and all("what happened?" in t.lower() for t in sad)
+    assert not any(t.startswith(("Yay", "Oh,", "Ooh", "Great")) or "happy" in t or "great mood" in t for t in sad), sad
+
+
 def test_the_editor_reaches_the_style_or_leaves_the_reply():
     ed = StyleEditor(fake_reader)
     s = ed("The park is near the river.", "negative")

@@ -108,7 +108,10 @@ class StyleEditor:
     def __init__(self, proba: Callable[[Sequence[str]], np.ndarray], already: float = 0.85, choose_among: int = 3):
         self.proba, self.already, self.choose_among = proba, already, choose_among
 
-    def __call__(self, reply: str, style: str, rng: np.random.Generator | None = None) -> Styled:
+    def __call__(self, reply: str, style: str, rng: np.random.Generator | None = None, person: int = 0) -> Styled:
+        """``person``: the emotion read from what the person just told (-1, 0, +1); after a negative statement only the
+        edits allowed for a negative reply are said ("Aw, ...", "I hope things get better soon!"), never "Yay, ...",
+        so a neutral reply to bad news ("What happened?") is not made cheerful."""
         if style not in STYLES:
             raise ValueError(f"style: expected one of {list(STYLES)}, got {style!r}")
         target = POS if style == "positive" else NEG
@@ -116,7 +119,7 @@ class StyleEditor:
         tone = int(p_raw.argmax())
         if tone == target and p_raw[target] >= self.already:
             return Styled(reply, False, "already", float(p_raw[target]))
-        cands = candidates(reply, style, tone)[1:]
+        cands = candidates(reply, style, NEG if person < 0 else tone)[1:]
         p = self.proba(cands)[:, target]
         ok = [i for i in range(len(cands)) if p[i] > p_raw[target]]
         if not ok:

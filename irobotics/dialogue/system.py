@@ -14,7 +14,7 @@ from dataclasses import dataclass
 from typing import Any, Mapping
 
 from irobotics.checkpoint import repo_path
-from irobotics.dialogue.chat import ChatConfig, ChatSession, ChatTurn, ChitChat
+from irobotics.dialogue.chat import ChatConfig, ChatSession, ChatTurn, ChitChat, is_question
 from irobotics.dialogue.persona import DEFAULT_PATH, Persona
 from irobotics.dialogue.style import Styled, StyleEditor
 
@@ -58,7 +58,9 @@ class Talk:
         raw = self.chitchat.reply(session, text, phrases, tone=emotion)
         styled = None
         if style is not None and raw.source != "guard":
-            styled = self.editor(raw.text, style, session.rng)
+            # after bad news the cheerful style comforts ("I hope things get better soon!"), it does not cheer ("Yay, ...");
+            # a question read as negative ("do you ever get bored?") is no news to comfort
+            styled = self.editor(raw.text, style, session.rng, person=0 if is_question(text) else emotion)
             if styled.applied:  # the conversation goes on with what the person heard
                 session.turns[-1] = ("robot", styled.text)
         return TalkTurn(raw, styled, emotion)
