@@ -10,7 +10,7 @@ into text by speech-to-text module"), offline.
   sampled fallback: the same audio gives the same words), no timestamps, no voice-activity filter (the page sends one
   utterance); in the QA mode a prompt (:data:`PROMPTS`) tells the decoder what the robot is asked about.
   These settings were chosen on ``data/qa_eval/routing_dev.jsonl`` (``benchmarks/stt_eval.py --split dev``).
-* Output as :class:`irobotics.apps.stt.Transcript` with the words normalised as the robot's other recognizer writes
+* Output as :class:`irobotics.apps.wav.Transcript` with the words normalised as the robot's other recognizer writes
   them (:func:`irobotics.apps.stt_corpus.normalise`: lower case, numbers as words, no punctuation).
 
 :class:`WhisperTranscriber` has the interface of :class:`irobotics.apps.stt.Transcriber` (``transcribe(wav, mode)``,
@@ -30,8 +30,8 @@ from pathlib import Path
 
 import numpy as np
 
-from irobotics.apps.stt import MODES, Transcript, read_wav
 from irobotics.apps.stt_corpus import normalise
+from irobotics.apps.wav import MODES, Transcript, read_wav
 from irobotics.errors import ConfigError
 
 log = logging.getLogger(__name__)
@@ -121,7 +121,7 @@ class WhisperTranscriber:
         return Transcript(" ".join(normalise(text)), len(pcm) / RATE, time.perf_counter() - t0)
 
     def transcribe(self, wav: bytes, mode: str = "qa") -> Transcript:
-        """The words heard in a WAV file (any rate or channel count, :func:`irobotics.apps.stt.read_wav`)."""
+        """The words heard in a WAV file (any rate or channel count, :func:`irobotics.apps.wav.read_wav`)."""
         return self.transcribe_pcm(read_wav(wav), mode)
 
     def close(self) -> None:
