@@ -26,12 +26,14 @@ positive``, ``policy.act(obs) -> int``, ``classifier.classify(text) -> (category
 
 from __future__ import annotations
 
+import copy
 import datetime as dt
 import logging
 import re
 import threading
+from contextlib import contextmanager
 from dataclasses import asdict, dataclass, field, fields
-from typing import Any, Callable, Mapping, Sequence
+from typing import Any, Callable, Iterator, Mapping, Sequence
 
 import numpy as np
 
@@ -62,6 +64,11 @@ def check_text(text: Any, limit: int = MAX_TEXT_CHARS) -> str:
     """The person's utterance, stripped; a :class:`ConfigError` naming ``text`` when empty, too long or not text."""
     if not isinstance(text, str):
         raise ConfigError(f"text: expected a string, got {type(text).__name__}")
+    try:
+        text.encode("utf-8")
+    except UnicodeEncodeError as exc:  # a lone surrogate ("\ud800" in JSON) is no character: nothing could say it
+        raise ConfigError(f"text: character {exc.start + 1} is a lone surrogate U+{ord(text[exc.start]):04X}, "
+                          "not text; send Unicode characters") from None
     text = text.replace("\x00", "").strip()
     if not text:
         raise ConfigError("text: empty; say something")
@@ -233,6 +240,7 @@ class Robot:
         self.session = ChatSession(seed=self.seed)  # what the chit-chat remembers of this person
         self.history: list[Turn] = []
         self.lock = threading.RLock()
+        self._atomic = False  # inside an atomic() block
 
     @classmethod
     def create(cls, config: RobotConfig | None = None, seed: int = 0, **kwargs) -> "Robot":
@@ -275,6 +283,39 @@ class Robot:
             self.question = None
 
     # -- a turn ----------------------------------------------------------------------------------------
+    def _saved(self) -> dict:
+        """Everything a turn changes (see :meth:`atomic`); the shared models are not the session's."""
+        b, c = self.body, self.camera
+        return {"body": (copy.deepcopy(b.state), b.steps, b.last_action), "camera": (c.count, c.asked, c.frame),
+                "context": (self.context.mood, self.context.last_topic), "session": copy.deepcopy(self.session),
+                "history": list(self.history), "robot": (self.question, self.asks, self.person_present, self.policy_on)}
+
+    def _restore(self, saved: dict) -> None:
+        self.body.state, self.body.steps, self.body.last_action = saved["body"]
+        self.camera.count, self.camera.asked, self.camera.frame = saved["camera"]
+        self.context.mood, self.context.last_topic = saved["context"]
+        self.session = saved["session"]
+        self.history[:] = saved["history"]
+        self.question, self.asks, self.person_present, self.policy_on = saved["robot"]
+
+    @contextmanager
+    def atomic(self) -> Iterator[None]:
+        """A turn is applied whole or not at all: when the block raises, the robot is put back as it was before it
+        (drives, stimuli and the body's random stream, the camera, the chit-chat's memory and history, the QA
+        context, its own question), and the exception goes on. Held under the robot's lock; blocks nest."""
+        with self.lock:
+            if self._atomic:  # inside an outer block, which puts everything back
+                yield
+                return
+            saved, self._atomic = self._saved(), True
+            try:
+                yield
+            except BaseException:
+                self._restore(saved)
+                raise
+            finally:
+                self._atomic = False
+
     def perceive_person(self, text: str) -> tuple[int, bool]:
         """The person's emotion in {-1, 0, +1} (the sentiment of ``text``) and whether they encourage the robot."""
         emotion = 0
@@ -322,12 +363,13 @@ class Robot:
 
     def say(self, text: str, mode: str = "chitchat") -> Turn:
         """The robot's answer to ``text`` in ``mode`` (``"chitchat"`` or ``"qa"``); bad input is a ``ConfigError``. A QA
-        question typed in chit-chat mode is answered by the QA bot (:meth:`routes_to_qa`; the turn says ``routed``)."""
+        question typed in chit-chat mode is answered by the QA bot (:meth:`routes_to_qa`; the turn says ``routed``).
+        The turn is atomic (:meth:`atomic`): when it fails, the robot is as it was before it."""
         text, mode = check_text(text), check_mode(mode)
         routed = mode == "chitchat" and self.models.talk is not None and self.routes_to_qa(text)
         if routed:
             mode = "qa"
-        with self.lock:
+        with self.atomic():  # a model failing half-way leaves the robot as it was
             self.question = None
             actions = self.act(self.config.steps_per_turn)
             emotion, encouraged = self.perceive_person(text)

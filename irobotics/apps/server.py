@@ -28,25 +28,32 @@ robot's last ``max_history`` turns (without their photos and tunes). Sounds are 
 one store of ``audio_bytes`` for all sessions (the oldest dropped first: a spoken reply is synthesized again, a tune
 dropped answers 410).
 
-Errors are ``{"error": "<field>: <what is wrong>"}`` and never touch the session: 400 (bad JSON, missing or empty
-``text``, an unknown ``mode``, a WAV without speech), 404 / 405 (no such route or method), 410 (expired session or
-sound), 413 (more than :data:`~irobotics.apps.robot.MAX_TEXT_CHARS` characters, a body over its limit), 415 (a body
-that is not ``application/json`` on the JSON routes or not ``audio/wav`` on ``/api/listen``), 503 (too many sessions;
-speech to text not installed). The page shows every text with ``textContent`` (never as HTML) under a
-Content-Security-Policy of ``default-src 'self'``, so HTML or script in what a person types is shown as typed.
+Errors are ``{"error": "<field>: <what is wrong>"}`` and never touch the session: a turn is applied whole or not at
+all (:meth:`irobotics.apps.robot.Robot.atomic`, the reply rendered before the turn is kept). 400 (bad JSON, JSON nested
+deeper than :data:`MAX_JSON_DEPTH` or a number longer than :data:`MAX_JSON_NUMBER_CHARS`, missing or empty ``text``,
+text that is no Unicode (a lone surrogate), an unknown ``mode``, a WAV without speech), 404 / 405 (no such route or
+method), 408 (a body not received within ``body_timeout``), 410 (expired session or sound), 413 (more than
+:data:`~irobotics.apps.robot.MAX_TEXT_CHARS` characters; a body over its limit: refused from its ``Content-Length``
+before a byte of it is read, a chunked one cut while it is read, :class:`BodyLimit`), 415 (a body that is not
+``application/json`` on the JSON routes or not ``audio/wav`` on ``/api/listen``), 503 (too many sessions; speech to
+text not installed). A response sent before its request's body was read whole closes the connection. The page shows
+every text with ``textContent`` (never as HTML) under a Content-Security-Policy of ``default-src 'self'``, so HTML or
+script in what a person types is shown as typed.
 """
 
 from __future__ import annotations
 
 import json
 import logging
+import re
 import secrets
 import threading
 import time
 from collections import OrderedDict
 from pathlib import Path
-from typing import Any, Callable
+from typing import Any, Callable, Mapping
 
+import anyio
 from fastapi import FastAPI, Request
 from fastapi.exceptions import RequestValidationError
 from fastapi.responses import FileResponse, JSONResponse, Response
@@ -63,6 +70,9 @@ STATIC = Path(__file__).parent / "static"
 COOKIE = "irobotics_session"
 MAX_BODY_BYTES = 64 * 1024
 MAX_AUDIO_BODY_BYTES = 8 * 1024 * 1024  # 30 s of 48 kHz stereo 16-bit PCM fits
+MAX_JSON_DEPTH = 20  # the API's bodies are one object deep
+MAX_JSON_NUMBER_CHARS = 40  # a JSON number's characters (a float's 17 digits with sign and exponent fit)
+BODY_TIMEOUT = 30.0  # seconds a request has for its whole body once its headers are in (8 MB at 280 KB/s)
 SESSION_TTL = 30 * 60.0
 MAX_SESSIONS = 5000
 AUDIO_STORE_BYTES = 64 * 1024 * 1024
@@ -134,8 +144,8 @@ class Session:
         self.question_speech: str | None = None
         self.lock = threading.Lock()
 
-    def add_sound(self, wav: bytes | None = None, text: str | None = None) -> str:
-        key = secrets.token_urlsafe(9)
+    def add_sound(self, wav: bytes | None = None, text: str | None = None, key: str | None = None) -> str:
+        key = key or secrets.token_urlsafe(9)
         self.sounds[key] = text
         if wav is not None:
             self.store.put(f"{self.sid}/{key}", wav)
@@ -245,6 +255,100 @@ class Sessions:
             return s, True
 
 
+class BodyLimit:
+    """ASGI middleware that bounds every request body before the app holds it: a ``Content-Length`` over the route's
+    limit (``limits`` by path, else ``default``) is answered 413 before a byte of the body is read; a body without one
+    (chunked) is counted as it arrives and cut at the limit (413, raised from ``receive``); a body not in whole within
+    ``timeout`` seconds of its headers gets 408. A response that starts before the request's body was read whole
+    (refused, or a route that reads none) carries ``Connection: close``, so the server never reads the rest."""
+
+    def __init__(self, app, limits: Mapping[str, int], default: int = MAX_BODY_BYTES, timeout: float = BODY_TIMEOUT):
+        self.app, self.limits, self.default, self.timeout = app, dict(limits), int(default), float(timeout)
+
+    async def __call__(self, scope, receive, send) -> None:
+        if scope["type"] != "http":
+            await self.app(scope, receive, send)
+            return
+        limit = self.limits.get(scope["path"], self.default)
+        headers = {k.lower(): v for k, v in scope.get("headers", [])}
+        declared = headers.get(b"content-length")
+        if declared is not None:
+            if not declared.strip().isdigit():
+                await _send_error(send, 400, f"content-length: not a byte count: {declared[:40].decode('latin-1')!r}")
+                return
+            if int(declared) > limit:
+                await _send_error(send, 413, f"body: {int(declared)} bytes is over the limit of {limit}")
+                return
+        chunked = b"chunked" in headers.get(b"transfer-encoding", b"").lower()
+        state = {"done": not (chunked or (declared is not None and int(declared) > 0)), "size": 0}
+        deadline = anyio.current_time() + self.timeout
+
+        async def limited() -> dict:
+            if state["done"]:
+                return await receive()
+            msg = None
+            with anyio.move_on_after(max(deadline - anyio.current_time(), 0.0)):
+                msg = await receive()
+            if msg is None:
+                raise HTTPError(408, f"body: not received within {self.timeout:g} s ({state['size']} bytes arrived); "
+                                     "send it faster")
+            if msg["type"] == "http.request":
+                state["size"] += len(msg.get("body", b""))
+                if state["size"] > limit:
+                    raise HTTPError(413, f"body: over the limit of {limit} bytes (cut after {state['size']} bytes)")
+                state["done"] = not msg.get("more_body", False)
+            else:
+                state["done"] = True
+            return msg
+
+        async def closing(message: dict) -> None:
+            if message["type"] == "http.response.start" and not state["done"]:
+                message = {**message, "headers": [*message.get("headers", []), (b"connection", b"close")]}
+            await send(message)
+
+        await self.app(scope, limited, closing)
+
+
+async def _send_error(send, status: int, message: str) -> None:
+    """A one-line JSON error sent straight through ASGI (the body unread: the connection closes after it)."""
+    body = json.dumps({"error": message}, ensure_ascii=False, separators=(",", ":")).encode()
+    await send({"type": "http.response.start", "status": status,
+                "headers": [(b"content-type", b"application/json"), (b"content-length", str(len(body)).encode()),
+                            (b"connection", b"close")]})
+    await send({"type": "http.response.body", "body": body})
+
+
+# a string (its closing quote optional, so an unclosed one ends the text and the match never backtracks: linear time)
+# or a bracket
+_JSON_TOKEN = re.compile(r'"[^"\\]*(?:\\.[^"\\]*)*"?|[\[{\]}]', re.S)
+
+
+def _json_too_deep(text: str, limit: int = MAX_JSON_DEPTH) -> bool:
+    """Do the arrays and objects of ``text`` (its strings left out) nest deeper than ``limit``? One pass, no recursion."""
+    depth = 0
+    for m in _JSON_TOKEN.finditer(text):
+        c = m.group()[0]
+        if c in "[{":
+            depth += 1
+            if depth > limit:
+                return True
+        elif c in "]}":
+            depth -= 1
+    return False
+
+
+def _json_number(kind: Callable[[str], Any]) -> Callable[[str], Any]:
+    def parse(s: str) -> Any:
+        if len(s) > MAX_JSON_NUMBER_CHARS:
+            raise HTTPError(400, f"body: a JSON number of {len(s)} characters is over the limit of {MAX_JSON_NUMBER_CHARS}")
+        return kind(s)
+    return parse
+
+
+def _json_constant(name: str) -> Any:
+    raise HTTPError(400, f"body: {name} is not a JSON value")
+
+
 def _content_type(request: Request) -> str:
     return request.headers.get("content-type", "").split(";")[0].strip().lower()
 
@@ -273,10 +377,15 @@ async def _json_body(request: Request) -> dict:
         text = raw.decode("utf-8")
     except UnicodeDecodeError as exc:
         raise HTTPError(400, f"body: not UTF-8 (byte {exc.start}); send UTF-8 JSON") from exc
+    if _json_too_deep(text):
+        raise HTTPError(400, f"body: JSON nested deeper than {MAX_JSON_DEPTH} levels")
     try:
-        data = json.loads(text) if text.strip() else {}
+        data = json.loads(text, parse_int=_json_number(int), parse_float=_json_number(float),
+                          parse_constant=_json_constant) if text.strip() else {}
     except json.JSONDecodeError as exc:
         raise HTTPError(400, f"body: not valid JSON ({exc.msg} at character {exc.pos})") from exc
+    except RecursionError as exc:  # not reached after _json_too_deep; kept so no depth ever answers 500
+        raise HTTPError(400, f"body: JSON nested deeper than {MAX_JSON_DEPTH} levels") from exc
     if not isinstance(data, dict):
         raise HTTPError(400, f"body: expected a JSON object, got {type(data).__name__}")
     return data
@@ -289,11 +398,12 @@ def _status_of(exc: ConfigError) -> int:
 def create_app(config: RobotConfig | None = None, models: Models | None = None, max_sessions: int = MAX_SESSIONS,
                seed: int | None = None, session_ttl: float = SESSION_TTL, audio_bytes: int = AUDIO_STORE_BYTES,
                transcriber: Any = None, stt: bool = True, clock: Callable[[], float] = time.monotonic,
-               max_history: int = MAX_HISTORY) -> FastAPI:
+               max_history: int = MAX_HISTORY, body_timeout: float = BODY_TIMEOUT) -> FastAPI:
     """The web app; ``models`` (else loaded from ``config``) are shared by every session. ``seed`` fixes the robots'
     seeds (session k gets ``seed + k``); by default each session draws its own. ``transcriber`` (an object with
     ``transcribe(wav_bytes, mode)``; by default :func:`irobotics.apps.stt.shared_transcriber`, built on first use)
-    serves ``/api/listen``; ``stt=False`` turns speech in off; a session's robot keeps its last ``max_history`` turns.
+    serves ``/api/listen``; ``stt=False`` turns speech in off; a session's robot keeps its last ``max_history`` turns;
+    a request's body must be in within ``body_timeout`` seconds of its headers (:class:`BodyLimit`).
     ``clock`` (seconds) is for tests."""
     config = config or RobotConfig()
     models = models or Models.load(config)
@@ -331,7 +441,7 @@ def create_app(config: RobotConfig | None = None, models: Models | None = None, 
         return sessions.get(request.headers.get("x-session-id") or request.cookies.get(COOKIE))
 
     def respond(payload: Any, sess: Session, new: bool, status: int = 200) -> JSONResponse:
-        resp = JSONResponse(payload, status_code=status)
+        resp = payload if isinstance(payload, Response) else JSONResponse(payload, status_code=status)
         if new:
             resp.set_cookie(COOKIE, sess.sid, httponly=True, samesite="strict", max_age=12 * 3600)
         resp.headers["X-Session-Id"] = sess.sid
@@ -368,6 +478,10 @@ def create_app(config: RobotConfig | None = None, models: Models | None = None, 
         where = ".".join(str(x) for x in e.get("loc", ())[1:]) or "request"
         return JSONResponse({"error": f"{where}: {e.get('msg', 'invalid')}"}, status_code=400)
 
+    # inside the middleware below, so its refusals get the security headers too
+    app.add_middleware(BodyLimit, limits={"/api/listen": MAX_AUDIO_BODY_BYTES}, default=MAX_BODY_BYTES,
+                       timeout=body_timeout)
+
     @app.middleware("http")
     async def headers(request: Request, call_next):
         response = await call_next(request)
@@ -397,33 +511,51 @@ def create_app(config: RobotConfig | None = None, models: Models | None = None, 
             acted = sess.tick(config.tick_seconds, clock())
             return respond({**sess.robot.state(), "acted": acted, **sess.own_question()}, sess, new)
 
-    def turn_reply(sess: Session, text: str, mode: str, extra: dict | None = None) -> dict:
-        """Run the turn (``Robot.say``) and its JSON; a ``ConfigError`` for bad input, ``HTTPError`` 500 on a failure."""
+    def turn_reply(sess: Session, text: str, mode: str, extra: dict | None = None) -> JSONResponse:
+        """Run the turn (``Robot.say``) and render its JSON; a ``ConfigError`` for bad input, ``HTTPError`` 500 on a
+        failure. Atomic: the reply is rendered before anything of the turn is kept, and a failure anywhere leaves the
+        robot and the session as they were (:meth:`Robot.atomic`)."""
         text, mode = check_text(text), check_mode(mode)
         now = clock()
         with sess.lock:
-            sess.last_turn = now
-            sess.robot.person_present = True
+            last_turn = sess.last_turn
             try:
-                turn = sess.robot.say(text, mode)
+                with sess.robot.atomic():
+                    sess.last_turn = now
+                    sess.robot.person_present = True
+                    turn = sess.robot.say(text, mode)
+                    out = turn.to_dict()
+                    sounds = {}  # url key -> (wav, text), stored once the reply is rendered
+                    if turn.wav is not None:
+                        sounds["audio"] = (secrets.token_urlsafe(9), turn.wav, None)
+                    if tts_available():
+                        sounds["speech"] = (secrets.token_urlsafe(9), None, turn.reply)
+                        if turn.question:  # asked by the policy's steps before this turn
+                            sounds["question_speech"] = (secrets.token_urlsafe(9), None, turn.question)
+                    elif turn.question:
+                        out["question_speech"] = None
+                    out["speech"] = None
+                    out.update({k: f"/api/audio/{key}.wav" for k, (key, _, _) in sounds.items()})
+                    out["asks"] = sess.robot.asks
+                    resp = JSONResponse({**out, **(extra or {})})  # rendered here: a reply that cannot be sent fails the turn
             except ConfigError:
+                sess.last_turn = last_turn
                 raise
             except Exception as exc:  # noqa: BLE001 - a model failing must not take the page down
-                log.exception("turn failed: %r (%s)", text[:80] if isinstance(text, str) else text, mode)
-                raise HTTPError(500, f"internal: the robot could not answer ({type(exc).__name__}); see the server log") from exc
+                sess.last_turn = last_turn
+                log.exception("turn failed: %r (%s)", text[:80], mode)
+                raise HTTPError(500, f"internal: the robot could not answer ({type(exc).__name__}); see the server log;"
+                                     " nothing of the turn was kept") from exc
+            # the turn is kept: nothing below can fail
             sess.last_tick = clock()
-            out = turn.to_dict()
-            if turn.wav is not None:
-                out["audio"] = f"/api/audio/{sess.add_sound(wav=turn.wav)}.wav"
-            out["speech"] = f"/api/audio/{sess.add_sound(text=turn.reply)}.wav" if tts_available() else None
-            if turn.question:  # asked by the policy's steps before this turn
+            for key, wav, said in sounds.values():
+                sess.add_sound(wav=wav, text=said, key=key)
+            if turn.question:
                 sess.asks_spoken = sess.robot.asks
-                out["question_speech"] = f"/api/audio/{sess.add_sound(text=turn.question)}.wav" if tts_available() else None
             # the history keeps the words, not the media (a photo's PNG, a tune's WAV), and its last turns: sessions stay small
             turn.image, turn.wav = None, None
             del sess.robot.history[:-max_history]
-            out["asks"] = sess.robot.asks
-            return {**out, **(extra or {})}
+            return resp
 
     @app.post("/api/say")
     async def say(request: Request) -> JSONResponse:

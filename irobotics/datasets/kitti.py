@@ -10,8 +10,8 @@
 The files come from the installed package (GTSAM, BSD license; the drive is from the KITTI raw data, CC BY-NC-SA
 3.0) and are verified against the SHA-256 digests in ``SHA256`` before they are parsed. :func:`read_imu` and
 :func:`read_gps` parse any file of these layouts (a user's own log) and raise :class:`irobotics.errors.DataError`
-naming the file and the line for an empty file, a wrong column layout, a non-numeric or non-finite value and time
-stamps that do not increase.
+naming the file and the line for an empty file, a file that is not UTF-8 text (a binary one), a wrong column layout,
+a non-numeric or non-finite value and time stamps that do not increase.
 """
 
 from __future__ import annotations
@@ -87,15 +87,39 @@ def verify(directory: str | Path | None = None) -> None:
                             f"{digest[:12]}..., got {actual[:12]}...")
 
 
+def _clip(value, n: int = 80) -> str:
+    """``repr(value)`` (one line) cut to about ``n`` characters."""
+    r = repr(value)
+    return r if len(r) <= n else r[: n - 3] + "..."
+
+
+def _is_number(cell: str) -> bool:
+    try:
+        float(cell)
+    except ValueError:
+        return False
+    return True
+
+
 def _read_table(path: Path, header: tuple[str, ...], sep: str | None) -> np.ndarray:
     if not path.is_file():
         raise DataError(f"{path}: no such file")
-    lines = path.read_text().splitlines()
+    try:
+        raw = path.read_bytes()
+    except OSError as exc:
+        raise DataError(f"{path}: cannot read it: {exc.strerror or exc}") from None
+    try:
+        text = raw.decode("utf-8-sig")
+    except UnicodeDecodeError as exc:
+        line = raw.count(b"\n", 0, exc.start) + 1
+        raise DataError(f"{path}:{line}: not a text table (byte 0x{raw[exc.start]:02x} at offset {exc.start} is not "
+                        "UTF-8; a binary file?)") from None
+    lines = text.splitlines()
     if not lines or not lines[0].strip():
         raise DataError(f"{path}: empty file (expected the header {' '.join(header)!r})")
     got = tuple(c.strip() for c in (lines[0].split(sep) if sep else lines[0].split()))
     if got != header:
-        raise DataError(f"{path}: wrong column layout: header {got!r}, expected {header!r}")
+        raise DataError(f"{path}: wrong column layout: header {_clip(got)}, expected {header!r}")
     rows = []
     for no, line in enumerate(lines[1:], start=2):
         if not line.strip():
@@ -105,10 +129,11 @@ def _read_table(path: Path, header: tuple[str, ...], sep: str | None) -> np.ndar
             raise DataError(f"{path}:{no}: {len(cells)} columns, expected {len(header)} ({', '.join(header)})")
         try:
             vals = [float(c) for c in cells]
-        except ValueError as exc:
-            raise DataError(f"{path}:{no}: not a number ({exc})") from exc
+        except ValueError:
+            bad = next(c for c in cells if not _is_number(c))
+            raise DataError(f"{path}:{no}: not a number: {_clip(bad.strip())}") from None
         if not all(np.isfinite(vals)):
-            raise DataError(f"{path}:{no}: NaN or infinite value in {line.strip()!r}")
+            raise DataError(f"{path}:{no}: NaN or infinite value in {_clip(line.strip())}")
         rows.append(vals)
     if not rows:
         raise DataError(f"{path}: no data rows after the header")

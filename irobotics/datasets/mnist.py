@@ -2,7 +2,9 @@
 
 * :func:`read_idx` reads any IDX file (gzip-compressed or plain), checking the magic number, the
   declared shape against the file size, and raising :class:`irobotics.errors.DataError` (naming the
-  file) on anything missing, truncated or malformed.
+  file) on anything missing, truncated or malformed. A gzip file is inflated as a stream into an array of
+  the size its IDX header declares and refused as soon as it holds more (a "gzip bomb" costs the bytes its
+  header declares, no more), or when the header declares more than a gzip of its size can inflate to.
 * :func:`load_vendored` reads the vendored ``data/mnist/`` copy after verifying both files against
   ``data/mnist/SHA256SUMS``, and returns the fixed split: images 0..5999 are the training pool,
   6000..7999 the held-out test set (``TRAIN_POOL``, ``HELD_OUT``).
@@ -17,6 +19,8 @@
 from __future__ import annotations
 
 import gzip
+import math
+import zlib
 from pathlib import Path
 
 import numpy as np
@@ -39,29 +43,71 @@ def verify_checksums(directory: str | Path = DATA_DIR) -> None:
     verify_sha256sums(directory, what="MNIST")
 
 
+MAX_DEFLATE_RATIO = 1032  # the most deflate inflates one byte to (258-byte matches in 2 bits, about 1032:1)
+_CHUNK = 1 << 20
+
+
+def _idx_header(path: Path, f) -> tuple[np.dtype, tuple[int, ...], int]:
+    """The dtype, shape and header size of the IDX stream ``f`` (read up to the end of its header)."""
+    magic = f.read(4)
+    if len(magic) < 4 or magic[0] != 0 or magic[1] != 0 or magic[2] not in _DTYPES or magic[3] == 0:
+        raise DataError(f"{path} is not an IDX file (bad magic number {magic.hex()!r})")
+    ndim, dtype = magic[3], np.dtype(_DTYPES[magic[2]])
+    dims = f.read(4 * ndim)
+    if len(dims) < 4 * ndim:
+        raise DataError(f"{path}: truncated IDX header ({ndim} dimensions need {4 + 4 * ndim} bytes, the file holds "
+                        f"{4 + len(dims)})")
+    shape = tuple(int.from_bytes(dims[4 * i: 4 * i + 4], "big") for i in range(ndim))
+    return dtype, shape, 4 + 4 * ndim
+
+
 def read_idx(path: str | Path) -> np.ndarray:
-    """Read one IDX file (``.gz`` or plain) into an array of its declared shape and type."""
+    """Read one IDX file (``.gz`` or plain) into an array of its declared shape and type; a :class:`DataError` naming
+    the file for anything that is not one whole IDX file. A gzip is inflated as a stream and never beyond the size
+    its header declares (see the module docstring)."""
     path = Path(path)
     if not path.is_file():
         raise DataError(f"IDX file not found: {path}")
-    raw = path.read_bytes()
-    if raw[:2] == b"\x1f\x8b":
-        try:
-            raw = gzip.decompress(raw)
-        except (OSError, EOFError) as exc:
-            raise DataError(f"{path} is not a valid gzip file (truncated?): {exc}") from exc
-    if len(raw) < 4 or raw[0] != 0 or raw[1] != 0 or raw[2] not in _DTYPES or raw[3] == 0:
-        raise DataError(f"{path} is not an IDX file (bad magic number {raw[:4].hex()!r})")
-    ndim, dtype = raw[3], np.dtype(_DTYPES[raw[2]])
-    header = 4 + 4 * ndim
-    if len(raw) < header:
-        raise DataError(f"{path}: truncated IDX header")
-    shape = tuple(int.from_bytes(raw[4 + 4 * i: 8 + 4 * i], "big") for i in range(ndim))
-    expected = int(np.prod(shape)) * dtype.itemsize
-    if len(raw) - header != expected:
-        raise DataError(f"{path}: IDX header declares shape {shape} ({expected} bytes) but the file holds "
-                        f"{len(raw) - header} bytes of data (truncated or altered)")
-    return np.frombuffer(raw, dtype=dtype, offset=header).reshape(shape)
+    size, packed = path.stat().st_size, False
+    try:
+        with open(path, "rb") as raw:
+            packed = raw.read(2) == b"\x1f\x8b"
+            raw.seek(0)
+            f = gzip.GzipFile(fileobj=raw, mode="rb") if packed else raw
+            try:
+                return _read_idx_stream(path, f, size, packed)
+            finally:
+                if packed:
+                    f.close()
+    except (OSError, EOFError, zlib.error) as exc:
+        if packed:
+            raise DataError(f"{path} is not a valid gzip file (truncated or corrupt): "
+                            f"{type(exc).__name__}: {exc}") from None
+        raise DataError(f"{path}: cannot read it: {exc}") from None
+
+
+def _read_idx_stream(path: Path, f, size: int, packed: bool) -> np.ndarray:
+    dtype, shape, header = _idx_header(path, f)
+    expected = math.prod(shape) * dtype.itemsize  # Python integers: a product of 4-byte dims never overflows
+    what = f"IDX header declares shape {shape} ({expected} bytes)"
+    if not packed and size - header != expected:
+        raise DataError(f"{path}: {what} but the file holds {size - header} bytes of data (truncated or altered)")
+    if packed and expected + header > MAX_DEFLATE_RATIO * size + 1024:
+        raise DataError(f"{path}: {what}, more than a gzip of {size} bytes can hold (at most about "
+                        f"{MAX_DEFLATE_RATIO} times its size): truncated or altered")
+    try:
+        out = np.empty(expected, np.uint8)  # its pages are only taken as the data arrives
+    except MemoryError:
+        raise DataError(f"{path}: {what}, more than this machine can hold") from None
+    view, got = memoryview(out), 0
+    while got < expected:
+        n = f.readinto(view[got: got + _CHUNK])
+        if not n:
+            raise DataError(f"{path}: {what} but the file holds {got} bytes of data (truncated or altered)")
+        got += n
+    if f.read(1):
+        raise DataError(f"{path}: {what} but the file holds more data than that (altered, or not one IDX file)")
+    return out.view(dtype).reshape(shape)
 
 
 def load_pair(images: str | Path, labels: str | Path) -> tuple[np.ndarray, np.ndarray]:
