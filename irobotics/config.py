@@ -11,18 +11,27 @@ Systems add their schemas with :func:`register_schema` (in :mod:`irobotics.schem
 
 from __future__ import annotations
 
+import json
+import os
 from dataclasses import dataclass, field
+from pathlib import Path
 from typing import Any, Optional
 
 from omegaconf import MISSING, DictConfig, OmegaConf
 
-from irobotics.errors import ConfigError, check
+from irobotics.errors import CheckpointError, ConfigError, check, check_memory
 
 
 @dataclass
 class PathsConfig:
     run_root: str = "runs"  # runs go to <run_root>/<experiment>/<date_time>/
     checkpoints: str = "checkpoints"  # published checkpoints, <checkpoints>/<experiment>/
+
+    def __post_init__(self) -> None:
+        for key in ("run_root", "checkpoints"):
+            value = getattr(self, key)
+            check(isinstance(value, str) and value.strip() != "", f"paths.{key}",
+                  f"must name a folder, got {value!r} (an empty one would put the runs at the file system's root)")
 
 
 @dataclass
@@ -37,6 +46,7 @@ class LoggerConfig:
 
 
 TARGET_OPS = (">=", ">", "<=", "<")
+EPISODE_BYTES = 1024  # what an evaluation keeps per episode at the least (its seed, its results): eval.episodes' bound
 SEED_LIMIT = 2**63  # every seed, of a run, an evaluation or an env: 0 <= seed < 2**63
 
 
@@ -82,6 +92,8 @@ class EvalConfig:
 
     def __post_init__(self) -> None:
         check(self.episodes >= 1, "eval.episodes", f"must be >= 1, got {self.episodes}")
+        check_memory({"eval.episodes": (self.episodes * EPISODE_BYTES, f"{self.episodes} episodes' seeds and results, "
+                                                                          f"about {EPISODE_BYTES} B each")})
         check(not self.seeds or len(self.seeds) == self.episodes, "eval.seeds",
               f"needs one seed per episode ({self.episodes}), got {len(self.seeds)}")
         check(0 <= self.plot_episode < self.episodes, "eval.plot_episode", f"must be in [0, {self.episodes}), got {self.plot_episode}")
@@ -124,6 +136,239 @@ class RunConfig:
         check_seed(self.seed, "seed")
         check(self.device in ("cpu", "cuda", "auto") or self.device.startswith("cuda:"), "device",
               f"must be cpu, cuda, cuda:N or auto, got {self.device!r}")
+
+
+# -- the run folder of ``resume=``: read-only checks, and the lock of the process that writes it -------------------
+# (here, below irobotics.run, because :func:`validate` checks ``resume`` before anything is written; irobotics.run
+# and irobotics.schemas use the same functions)
+TRAIN_STATE, STATE_JSON, STATE_TENSORS = "train_state", "state.json", "state.safetensors"
+RUN_LOCK = ".lock"  # in the run folder: flock'ed by the one process that writes the run, which records itself in it
+STATE_JSON_LIMIT = 256 * 2**20  # bytes of a train state's state.json / a run's config.yaml that are read at most
+HEADER_LIMIT = 100 * 2**20  # a safetensors header (the format's own limit)
+STATE_COUNTERS = ("frames", "step", "steps", "pre_step", "epoch", "timesteps", "num_timesteps", "next_checkpoint", "next_dev")
+
+
+def no_resume(resume: Any) -> bool:
+    return resume in (None, "", "None", "null")
+
+
+@dataclass
+class _Held:
+    fd: int
+    count: int  # the claims of this process (Run objects), released one by one
+    pending: bool  # claimed while Hydra resolved hydra.run.dir: handed to the first Run of the folder
+
+
+_HELD: dict[str, _Held] = {}
+
+
+def _lock_key(run_dir: str | Path) -> str:
+    return os.path.realpath(run_dir)
+
+
+def holds_run(run_dir: str | Path) -> bool:
+    """Whether this process holds the lock of ``run_dir`` (it may then repair what an interrupted save left)."""
+    return _lock_key(run_dir) in _HELD
+
+
+def _holder(fd: int) -> str:
+    try:
+        info = json.loads(os.pread(fd, 4096, 0) or b"{}")
+        return f"pid {int(info['pid'])} on host {info['host']} (since {info['since']})"
+    except (OSError, ValueError, KeyError, TypeError):
+        return "another process (which has not recorded itself yet)"
+
+
+def run_lock_holder(run_dir: str | Path) -> str | None:
+    """``"pid N on host H (since T)"`` when another process holds the lock of ``run_dir``, else None. Read-only: a
+    folder without a lock file, or one whose holder ended, is free."""
+    import fcntl
+
+    if holds_run(run_dir):
+        return None
+    try:
+        fd = os.open(Path(run_dir) / RUN_LOCK, os.O_RDONLY | os.O_NOFOLLOW | os.O_CLOEXEC)
+    except FileNotFoundError:
+        return None
+    except OSError as exc:
+        return f"an unreadable lock file ({Path(run_dir) / RUN_LOCK}: {exc.strerror})"
+    try:
+        fcntl.flock(fd, fcntl.LOCK_SH | fcntl.LOCK_NB)
+    except BlockingIOError:
+        return _holder(fd)
+    finally:
+        os.close(fd)  # (closing drops the shared lock taken to test it)
+    return None
+
+
+def claim_run(run_dir: str | Path, *, pending: bool = False) -> None:
+    """Take the lock of ``run_dir`` for this process (``fcntl.flock`` on ``RUN_LOCK``, which records pid, host and
+    start time), or raise a one-line :class:`CheckpointError` naming the process that holds it. Claims of one process
+    are counted (:func:`release_run`); ``pending``: a claim made while the run folder is resolved, which the first
+    claim of a :class:`irobotics.run.Run` takes over."""
+    import datetime as dt
+    import errno
+    import fcntl
+    import socket
+    import time
+
+    key = _lock_key(run_dir)
+    held = _HELD.get(key)
+    if held is not None:
+        if held.pending and not pending:
+            held.pending = False
+        elif not pending:
+            held.count += 1
+        return
+    path = Path(run_dir) / RUN_LOCK
+    try:
+        fd = os.open(path, os.O_RDWR | os.O_CREAT | os.O_NOFOLLOW | os.O_CLOEXEC, 0o644)
+    except OSError as exc:
+        if exc.errno == errno.ELOOP:
+            raise CheckpointError(f"{path} is a symbolic link: a run folder's lock must be its own file") from exc
+        raise
+    for attempt in range(5):  # another process testing the lock (run_lock_holder) holds it for microseconds
+        try:
+            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+            break
+        except BlockingIOError:
+            if attempt == 4:
+                holder = _holder(fd)
+                os.close(fd)
+                raise CheckpointError(f"{Path(run_dir)} is in use by {holder}: a run folder has one writer at a time; "
+                                      "wait for it to finish (or stop it), then resume") from None
+            time.sleep(0.02)
+    info = {"pid": os.getpid(), "host": socket.gethostname(), "since": dt.datetime.now().isoformat(timespec="seconds")}
+    os.ftruncate(fd, 0)
+    os.pwrite(fd, json.dumps(info).encode(), 0)
+    _HELD[key] = _Held(fd, 1, pending)
+
+
+def release_run(run_dir: str | Path) -> None:
+    """Give back one claim of ``run_dir``; the last one unlocks it (the lock file stays: deleting it would race)."""
+    key = _lock_key(run_dir)
+    held = _HELD.get(key)
+    if held is None:
+        return
+    held.count -= 1
+    if held.count <= 0:
+        del _HELD[key]
+        os.close(held.fd)
+
+
+def _state_copies(state: Path) -> list[Path]:
+    """``train_state/`` and, newest first, the complete copies an interrupted save left next to it."""
+    def mtime(p: Path) -> float:
+        try:
+            return p.stat().st_mtime
+        except OSError:  # gone meanwhile (its writer finished)
+            return 0.0
+
+    return [state, *sorted(state.parent.glob(f".{state.name}.old-*"), key=mtime, reverse=True)]
+
+
+def find_run_dir(path: str | Path) -> Path:
+    """A run folder from itself or from its ``checkpoint/`` / ``train_state/`` subfolder, checked to hold a train
+    state to resume from; read-only (what an interrupted save left is repaired by the process that then holds the
+    run, :class:`irobotics.run.Run`)."""
+    p = Path(path).expanduser()
+    if p.name in ("checkpoint", TRAIN_STATE):
+        p = p.parent
+    if not p.is_dir():
+        raise CheckpointError(f"resume: run directory not found: {p}")
+    for state in _state_copies(p / TRAIN_STATE):
+        # the run's own state (state.json), or SB3 snapshots of its parts (train_state/PART/progress.json)
+        if (state / STATE_JSON).exists() or any(state.glob("*/progress.json")) or any(state.glob(".*.old-*/progress.json")):
+            return p
+    raise CheckpointError(f"resume: {p} has no train_state/ to resume from (was it started with this version?)")
+
+
+def _read_limited(path: Path, limit: int) -> bytes:
+    with open(path, "rb") as f:
+        data = f.read(limit + 1)
+    if len(data) > limit:
+        raise CheckpointError(f"{path} is larger than {limit >> 20} MiB, more than such a file ever holds")
+    return data
+
+
+def safetensors_names(path: Path) -> set[str]:
+    """The tensor names of a safetensors file, from its header alone (nothing is loaded)."""
+    try:
+        with open(path, "rb") as f:
+            size = os.fstat(f.fileno()).st_size
+            n = int.from_bytes(f.read(8), "little")
+            if size < 8 or n > min(size - 8, HEADER_LIMIT):
+                raise ValueError(f"its header length {n} does not fit a file of {size} bytes")
+            header = json.loads(f.read(n))
+        if not isinstance(header, dict):
+            raise ValueError("its header is not a mapping")
+    except (OSError, ValueError, RecursionError, UnicodeDecodeError) as exc:
+        raise CheckpointError(f"{path} cannot be read as safetensors: {' '.join(str(exc).split())}") from None
+    return {k for k in header if k != "__metadata__"}
+
+
+def check_train_state(state: Path) -> None:
+    """Check a train state folder as :meth:`irobotics.run.Run.save_train_state` writes it, without loading any tensor:
+    ``state.json`` a mapping within the size and depth limits, each tensor it refers to in ``state.safetensors``, the
+    counters (``frames``, ``step``...) non-negative integers. A one-line :class:`CheckpointError` naming the file."""
+    where = state / STATE_JSON
+    try:
+        skeleton = json.loads(_read_limited(where, STATE_JSON_LIMIT))
+    except (ValueError, UnicodeDecodeError, RecursionError) as exc:
+        raise CheckpointError(f"resume: {where} is not valid JSON (truncated, corrupt or nested too deep): "
+                              f"{type(exc).__name__} {' '.join(str(exc).split())[:120]}") from None
+    if not (isinstance(skeleton, dict) and isinstance(skeleton.get("__dict__"), list)):
+        raise CheckpointError(f"resume: {where} must hold a saved mapping (as Run.save_train_state writes it), "
+                              f"got {type(skeleton).__name__} {json.dumps(skeleton)[:60]}")
+    refs, stack = [], [skeleton]
+    while stack:  # (iterative: a crafted file may nest deeper than Python recurses)
+        node = stack.pop()
+        if isinstance(node, dict):
+            if "__tensor__" in node:
+                refs.append(node["__tensor__"])
+            stack.extend(node.values())
+        elif isinstance(node, list):
+            stack.extend(node)
+    names = safetensors_names(state / STATE_TENSORS) if refs or (state / STATE_TENSORS).exists() else set()
+    for ref in refs:
+        if not isinstance(ref, str) or ref not in names:
+            raise CheckpointError(f"resume: {where} refers to tensor {ref!r:.60}, which {state / STATE_TENSORS} does not hold")
+    for item in skeleton["__dict__"]:
+        if not (isinstance(item, list) and len(item) == 2):
+            raise CheckpointError(f"resume: {where}: an entry of the saved mapping must be a [key, value] pair, got {json.dumps(item)[:60]}")
+        key, value = item
+        if key in STATE_COUNTERS and not (isinstance(value, int) and not isinstance(value, bool) and value >= 0):
+            raise CheckpointError(f"resume: {where}: {key} must be a non-negative integer, got {json.dumps(value)[:60]}")
+
+
+def check_resume(resume: str | Path) -> Path:
+    """What ``resume=PATH`` needs, checked before anything is written (read-only): the run folder, its train state
+    (:func:`check_train_state`), a readable ``config.yaml`` and no other process writing the run. The run folder;
+    a one-line :class:`ConfigError` otherwise."""
+    import yaml
+
+    try:
+        d = find_run_dir(resume)
+        holder = run_lock_holder(d)
+        if holder is not None:
+            raise CheckpointError(f"resume: {d} is in use by {holder}: a run folder has one writer at a time; "
+                                  "wait for it to finish (or stop it), then resume")
+        if (d / "config.yaml").exists():
+            try:
+                saved = yaml.safe_load(_read_limited(d / "config.yaml", STATE_JSON_LIMIT))
+            except (yaml.YAMLError, RecursionError, UnicodeDecodeError, ValueError) as exc:
+                raise CheckpointError(f"resume={resume}: {d / 'config.yaml'} is malformed: {type(exc).__name__} "
+                                      f"{' '.join(str(exc).split())[:160]}") from None
+            if not isinstance(saved, dict):
+                raise CheckpointError(f"resume={resume}: {d / 'config.yaml'} is malformed: a mapping expected, got {type(saved).__name__}")
+        state = next((s for s in _state_copies(d / TRAIN_STATE) if (s / STATE_JSON).exists()), None)
+        if state is not None:
+            check_train_state(state)
+    except CheckpointError as exc:
+        raise ConfigError(str(exc)) from None
+    except OSError as exc:
+        raise ConfigError(f"resume: cannot read {exc.filename or resume}: {exc.strerror}") from None
+    return d
 
 
 def _swept_keys(sweep_dir: str) -> set[str] | None:
@@ -231,4 +476,6 @@ def validate(cfg: DictConfig) -> RunConfig:
         node = getattr(obj, group)
         if isinstance(node, dict):
             raise ConfigError(f"{group}: the YAML for this group must extend a schema (defaults: [<name>_schema])")
+    if not no_resume(obj.resume):
+        check_resume(obj.resume)
     return obj

@@ -22,7 +22,7 @@ from typing import Any, Mapping, Optional
 
 from irobotics.checkpoint import read_meta, resolve_checkpoint_dir
 from irobotics.config import RunConfig, TargetConfig
-from irobotics.errors import CheckpointError
+from irobotics.errors import CheckpointError, one_line
 
 log = logging.getLogger(__name__)
 
@@ -49,7 +49,7 @@ def checkpoint_path(cfg: RunConfig, checkpoint: str | Path | None = None) -> Opt
     meta = read_meta(d)  # the weights are verified when the task loads them
     found_kind, found_exp = meta.get("kind"), meta.get("experiment")
     if found_kind != kind or found_exp != cfg.experiment:
-        raise CheckpointError(f"checkpoint: {d} holds a {found_kind} checkpoint of experiment {found_exp}, but experiment "
+        raise CheckpointError(f"checkpoint: {d} holds a {one_line(found_kind, 80)} checkpoint of experiment {one_line(found_exp, 80)}, but experiment "
                               f"{cfg.experiment} evaluates a {kind} checkpoint of experiment {cfg.experiment}")
     return d
 

@@ -3,43 +3,36 @@
 ``runs/<experiment>/<date_time>/`` holds ``config.yaml`` (resolved), ``tb/`` (TensorBoard),
 ``checkpoint/`` (see :mod:`irobotics.checkpoint`), ``train_state/`` (what ``resume=`` needs besides
 the weights: optimiser, replay buffer, RNG, counters), ``metrics.json``, ``report.md`` and PNG plots.
+
+One process writes a run folder: a :class:`Run` takes the folder's lock (``.lock``, :func:`irobotics.config.claim_run`)
+with its first write and keeps it until :meth:`Run.close`; a second writer, or a second ``resume=`` of the same run,
+is refused in one line naming the holder (pid, host). The holder alone repairs what an interrupted save left
+(:func:`irobotics.checkpoint.recover_dir`); everyone else reads read-only.
 """
 
 from __future__ import annotations
 
 import json
+import os
+import weakref
 from collections import OrderedDict
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, Mapping
 
 import yaml
 
-from irobotics.checkpoint import _plain, recover_dir, write_dir_atomically
-from irobotics.errors import CheckpointError
+from irobotics.checkpoint import _plain, read_files, readable_version, recover_dir, write_dir_atomically
+from irobotics.config import STATE_JSON, STATE_JSON_LIMIT, STATE_TENSORS, claim_run, find_run_dir, holds_run, release_run
+from irobotics.errors import CheckpointError, machine_memory, one_line
 
 if TYPE_CHECKING:  # imported where states are split and joined: configuring a run does not load torch
     import torch
 
-STATE_TENSORS, STATE_JSON = "state.safetensors", "state.json"
-
 
 def resolve_run_dir(path: str | Path) -> Path:
-    """A run folder from itself or from its ``checkpoint/`` / ``train_state/`` subfolder."""
-    p = Path(path).expanduser()
-    if p.name in ("checkpoint", "train_state"):
-        p = p.parent
-    if not p.is_dir():
-        raise CheckpointError(f"resume: run directory not found: {p}")
-    state = p / "train_state"
-    for folder in (state, p / "checkpoint"):  # what a kill in the middle of a save left behind
-        recover_dir(folder)
-    if state.is_dir():  # the SB3 parts' snapshot folders inside train_state/
-        for name in {q.name[1:].split(".old-")[0].split(".tmp-")[0] for q in state.glob(".*.*-*")}:
-            recover_dir(state / name)
-    # the run's own state (state.json), or SB3 snapshots of its parts (train_state/PART/progress.json, irobotics.agents.common.sb3)
-    if not ((state / STATE_JSON).exists() or any(state.glob("*/progress.json"))):
-        raise CheckpointError(f"resume: {p} has no train_state/ to resume from (was it started with this version?)")
-    return p
+    """A run folder from itself or from its ``checkpoint/`` / ``train_state/`` subfolder, checked to hold a train
+    state; read-only (:func:`irobotics.config.find_run_dir`)."""
+    return find_run_dir(path)
 
 
 # what a resumed run may change: how it reports and where it writes, the evaluation after training, and its
@@ -101,13 +94,17 @@ def split_state(obj: Any, prefix: str = "") -> tuple[dict[str, torch.Tensor], An
 
 
 def join_state(tensors: Mapping[str, torch.Tensor], skeleton: Any) -> Any:
-    """Inverse of :func:`split_state`."""
+    """Inverse of :func:`split_state`. A skeleton that refers to a tensor ``tensors`` lacks, or that is malformed,
+    is a one-line :class:`CheckpointError`."""
     import torch
 
     def walk(o: Any) -> Any:
         if isinstance(o, dict):
             if "__tensor__" in o:
-                return tensors[o["__tensor__"]]
+                key = o["__tensor__"]
+                if not isinstance(key, str) or key not in tensors:
+                    raise CheckpointError(f"the saved state refers to tensor {key!r:.60}, which its tensors file does not hold")
+                return tensors[key]
             if "__size__" in o:
                 return torch.Size(o["__size__"])
             if "__device__" in o:
@@ -124,7 +121,14 @@ def join_state(tensors: Mapping[str, torch.Tensor], skeleton: Any) -> Any:
             return {k: walk(v) for k, v in o.items()}
         return o
 
-    return walk(skeleton)
+    try:
+        return walk(skeleton)
+    except CheckpointError:
+        raise
+    except RecursionError:
+        raise CheckpointError("the saved state is nested deeper than Python can read") from None
+    except (TypeError, ValueError, AttributeError, RuntimeError) as exc:
+        raise CheckpointError(f"the saved state is malformed: {one_line(exc, 200)}") from None
 
 
 class Run:
@@ -140,8 +144,24 @@ class Run:
         self.config = _plain(config or {})
         self._tensorboard = tensorboard
         self._writer = None
+        self._release = None  # set while this Run holds the folder's lock
         if config is not None:
+            self.claim()
             (self.dir / "config.yaml").write_text(yaml.safe_dump(self.config, sort_keys=False))
+
+    # -- the one writer of the folder ----------------------------------------------------------
+    def claim(self) -> None:
+        """Take the run folder's lock (done by the first write): a one-line :class:`CheckpointError` naming the
+        process that holds it otherwise. Then repair what an interrupted save of the run left (this process alone
+        writes here now)."""
+        if self._release is not None:
+            return
+        claim_run(self.dir)
+        self._release = weakref.finalize(self, release_run, str(self.dir))
+        state = self.state_dir
+        parts = {q.name[1:].split(".old-")[0].split(".tmp-")[0] for q in state.glob(".*.*-*")} if state.is_dir() else set()
+        for folder in (state, self.checkpoint_dir, *(state / name for name in sorted(parts))):
+            recover_dir(folder, owner=True)
 
     # -- logging -------------------------------------------------------------------------------
     def scalar(self, tag: str, value: float, step: int) -> None:
@@ -150,6 +170,7 @@ class Run:
         if self._writer is None:
             from torch.utils.tensorboard import SummaryWriter
 
+            self.claim()
             self._writer = SummaryWriter(log_dir=str(self.dir / "tb"))
         self._writer.add_scalar(tag, float(value), int(step))
 
@@ -158,12 +179,17 @@ class Run:
         return self.dir / "tb" / name if self._tensorboard else None
 
     def close(self) -> None:
+        """Close the TensorBoard writer and give the folder's lock back."""
         if self._writer is not None:
             self._writer.close()
             self._writer = None
+        if self._release is not None:
+            self._release()
+            self._release = None
 
     # -- metrics and report --------------------------------------------------------------------
     def write_metrics(self, metrics: Mapping[str, Any], name: str = "metrics.json") -> Path:
+        self.claim()
         path = self.dir / name
         tmp = path.with_suffix(".json.tmp")
         tmp.write_text(json.dumps(_plain(metrics), indent=2, default=float) + "\n")
@@ -171,6 +197,7 @@ class Run:
         return path
 
     def write_report(self, markdown: str, name: str = "report.md") -> Path:
+        self.claim()
         path = self.dir / name
         path.write_text(markdown)
         return path
@@ -179,11 +206,12 @@ class Run:
     def save_train_state(self, state: Mapping[str, Any]) -> None:
         from safetensors.torch import save_file
 
+        self.claim()
         tensors, skeleton = split_state(dict(state))
         write_dir_atomically(self.state_dir, {
             STATE_TENSORS: lambda p: save_file(tensors, str(p)),
             STATE_JSON: json.dumps(skeleton).encode(),
-        })
+        }, owner=True)
 
     def resume_state(self) -> dict[str, Any]:
         """The saved training state to resume from (``resume=true``); a one-line error when there is none."""
@@ -200,14 +228,34 @@ class Run:
             raise CheckpointError(f"resume: nothing to resume in {self.dir} (no {path.relative_to(self.dir)}/)")
 
     def load_train_state(self) -> dict[str, Any] | None:
-        from safetensors.torch import load_file
+        """The saved training state, None when there is none. Read-only unless this process holds the run (then
+        what an interrupted save left is repaired first); read as one version even while a writer replaces it. A
+        damaged or crafted state is a one-line :class:`CheckpointError` naming the file."""
+        from safetensors.torch import load
 
-        recover_dir(self.state_dir)
-        if not (self.state_dir / STATE_JSON).exists():
+        if holds_run(self.dir):
+            recover_dir(self.state_dir, owner=True)
+        version = readable_version(self.state_dir)
+        if version is None or not os.path.lexists(version / STATE_JSON):
             return None
+        got = read_files(version, (STATE_JSON, STATE_TENSORS), {STATE_JSON: STATE_JSON_LIMIT, STATE_TENSORS: max(machine_memory() // 2, 1 << 20)},
+                         missing="resume: {folder} is incomplete: {name} is missing")
+        if got is None:
+            return None
+        folder, data = got
+        where = folder / STATE_JSON
         try:
-            skeleton = json.loads((self.state_dir / STATE_JSON).read_text())
-            tensors = load_file(str(self.state_dir / STATE_TENSORS))
-        except Exception as exc:
-            raise CheckpointError(f"resume: {self.state_dir} is corrupt: {exc}") from exc
-        return join_state(tensors, skeleton)
+            skeleton = json.loads(data[STATE_JSON])
+        except (ValueError, UnicodeDecodeError, RecursionError) as exc:
+            raise CheckpointError(f"resume: {where} is corrupt: {type(exc).__name__} {one_line(exc, 160)}") from None
+        if not (isinstance(skeleton, dict) and isinstance(skeleton.get("__dict__"), list)):
+            raise CheckpointError(f"resume: {where} must hold a saved mapping (as Run.save_train_state writes it), "
+                                  f"got {type(skeleton).__name__} {json.dumps(skeleton)[:60]}")
+        try:
+            tensors = load(data[STATE_TENSORS])
+        except Exception as exc:  # safetensors' own error types
+            raise CheckpointError(f"resume: {folder / STATE_TENSORS} is corrupt: {one_line(exc, 200)}") from None
+        try:
+            return join_state(tensors, skeleton)
+        except CheckpointError as exc:
+            raise CheckpointError(f"resume: {where}: {exc}") from None

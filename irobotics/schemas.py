@@ -16,7 +16,7 @@ from irobotics.agents.residual.config import SACResidualConfig
 from irobotics.agents.social.config import SocialDDQNConfig
 from irobotics.agents.style_transfer.config import CrossAlignedConfig, MaskInfillConfig, StyleEvaluatorsConfig
 from irobotics.agents.vqg.config import VQGConfig
-from irobotics.config import SCHEMAS, RunConfig, register_schema
+from irobotics.config import SCHEMAS, RunConfig, check_resume, claim_run, no_resume, register_schema
 from irobotics.datasets.chitchat_corpus import ChitChatCorpusConfig
 from irobotics.datasets.config import DigitsDataConfig, TerrainDataConfig, VQGScenesConfig, YelpDataConfig
 from irobotics.datasets.dialogue import DialogueDataConfig
@@ -25,8 +25,8 @@ from irobotics.envs.homeostatic.config import HomeostaticConfig
 from irobotics.envs.house.config import HouseConfig
 from irobotics.envs.omni.config import OmniConfig
 from irobotics.envs.social.config import SocialRobotConfig
+from irobotics.errors import CheckpointError, ConfigError
 from irobotics.estimation.config import EkfKittiConfig, EkfRouteConfig
-from irobotics.run import resolve_run_dir
 
 for _group, _name, _node in [
     ("env", "homeostatic", HomeostaticConfig),
@@ -73,8 +73,28 @@ def register_all() -> None:
         OmegaConf.register_new_resolver("run_tag", lambda: secrets.token_hex(3), use_cache=True)
 
 
-def _run_dir(resume: Optional[str], default: str) -> str:
-    """Hydra's run dir: the resumed run's own folder when ``resume`` is given, else ``default``."""
-    if resume in (None, "", "None", "null"):
+def _run_dir(resume: Optional[str], default: str, *, _root_=None) -> str:
+    """Hydra's run dir: the resumed run's own folder when ``resume`` is given, else ``default``.
+
+    The resumed folder is checked (:func:`irobotics.config.check_resume`, read-only) and claimed for this process here
+    (:func:`irobotics.config.claim_run`), before Hydra writes its ``.hydra/`` files into it. A ``resume`` that cannot
+    be resumed (no such folder, no train state or a damaged one, another process writing it) gives ``default``, a
+    fresh folder, so that nothing is written into the one named; :func:`irobotics.config.validate` then stops the
+    run with the one-line reason. An empty ``paths.run_root`` would put the run at the file system's root, where
+    Hydra creates it before any validation: refused here in one line (exit code 2)."""
+    import sys
+
+    paths = getattr(_root_, "paths", None) if _root_ is not None else None
+    run_root = getattr(paths, "run_root", None) if paths is not None else None
+    if run_root is not None and not str(run_root).strip():
+        sys.stderr.write(f"config error: paths.run_root: must name a folder, got {str(run_root)!r} (an empty one would put the runs "
+                         "at the file system's root)\n")
+        sys.exit(2)
+    if no_resume(resume):
         return default
-    return str(resolve_run_dir(resume))
+    try:
+        d = check_resume(resume)  # read-only: a resume that will be refused leaves the folder untouched, its lock too
+        claim_run(d, pending=True)
+    except (ConfigError, CheckpointError):
+        return default
+    return str(d)

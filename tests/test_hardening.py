@@ -12,7 +12,7 @@ import pytest
 import torch
 from hydra import compose, initialize_config_dir
 
-from irobotics.checkpoint import META, WEIGHTS, read_checkpoint, save_checkpoint
+from irobotics.checkpoint import META, WEIGHTS, read_checkpoint, recover_dir, save_checkpoint
 from irobotics.config import validate
 from irobotics.errors import CheckpointError, ConfigError
 from irobotics.run import Run
@@ -53,7 +53,9 @@ def test_a_kill_between_the_two_renames_is_recovered_and_leftovers_cleaned(tmp_p
     os.replace(path, tmp_path / ".ckpt.old-4242")  # the first rename happened, the second did not
     (tmp_path / ".ckpt.tmp-abc").mkdir()  # and a half-written new copy
     assert not path.exists()
-    assert read_checkpoint(path).meta["step"] == 1  # the old copy is put back
+    assert read_checkpoint(path).meta["step"] == 1  # read from the old copy: a reader changes nothing
+    assert sorted(p.name for p in tmp_path.iterdir()) == [".ckpt.old-4242", ".ckpt.tmp-abc"]
+    recover_dir(path, owner=True)  # the process that holds the run repairs
     assert sorted(p.name for p in tmp_path.iterdir()) == ["ckpt"]
     # the same for a run's train state, found by resume
     run = Run(tmp_path / "run", {"seed": 0}, tensorboard=False)

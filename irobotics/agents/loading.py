@@ -7,11 +7,14 @@ checkpoint of its kind is loaded, so loading a policy does not import the text m
 from __future__ import annotations
 
 import importlib
+import re
 from pathlib import Path
-from typing import Any
+from typing import Any, Callable, Mapping
 
-from irobotics.checkpoint import read_checkpoint
-from irobotics.errors import CheckpointError
+from irobotics.checkpoint import WEIGHTS, Checkpoint, read_checkpoint
+from irobotics.errors import CheckpointError, one_line
+
+MAX_WIDTH = 1 << 20  # the widest layer a checkpoint's config may ask for (the published ones: <= 2048)
 
 # kind -> "module:attribute" of a class with ``from_checkpoint(Checkpoint)``; imported lazily.
 LOADERS: dict[str, str] = {
@@ -44,5 +47,55 @@ def load_checkpoint(path: str | Path) -> Any:
         return cls.from_checkpoint(ckpt)
     except CheckpointError:
         raise
-    except (KeyError, RuntimeError, ValueError, TypeError) as exc:
-        raise CheckpointError(f"{ckpt.path}: weights or config do not fit a {kind} model: {exc}") from exc
+    except (KeyError, RuntimeError, ValueError, TypeError, IndexError, AttributeError) as exc:
+        raise CheckpointError(f"{ckpt.path}: weights or config do not fit a {kind} model: {_torch_summary(exc)}") from exc
+
+
+def _torch_summary(exc: BaseException) -> str:
+    """One line of a loader's error: torch's ``load_state_dict`` lists every mismatch on lines of its own."""
+    text = str(exc)
+    if "Error(s) in loading state_dict" in text:
+        problems = [" ".join(p.split()) for p in re.split(r"\n\s*", text)[1:] if p.strip()]
+        return one_line(f"{problems[0]}" + (f" (and {len(problems) - 1} more)" if len(problems) > 1 else ""), 300)
+    return one_line(f"{type(exc).__name__}: {text}", 300)
+
+
+def config_widths(ckpt: Checkpoint, key: str, *, many: bool) -> Any:
+    """``agent.<key>`` of a checkpoint's ``config.yaml``: a layer width (``many``: a non-empty list of them), each a
+    whole number in [1, MAX_WIDTH]; a one-line :class:`CheckpointError` naming the field otherwise."""
+    agent = ckpt.config.get("agent")
+    where = f"{ckpt.path}/config.yaml: agent.{key}"
+    if not isinstance(agent, Mapping) or key not in agent:
+        raise CheckpointError(f"{where} is missing")
+    value = agent[key]
+    items = value if many else [value]
+    if many and (not isinstance(value, list) or not value or len(value) > 64):
+        raise CheckpointError(f"{where} must be a list of 1 to 64 layer widths, got {value!r:.60}")
+    for w in items:
+        if not (isinstance(w, int) and not isinstance(w, bool) and 1 <= w <= MAX_WIDTH):
+            raise CheckpointError(f"{where} must hold whole numbers in [1, {MAX_WIDTH}], got {value!r:.60}")
+    return list(value) if many else value
+
+
+def check_shapes(ckpt: Checkpoint, expected: Mapping[str, tuple[int, ...]] | Callable[[], Any], needs: str) -> None:
+    """Compare the tensors of ``ckpt`` with what its config asks for, before the model is built (a crafted config
+    must not allocate a huge network first): ``expected`` maps names to shapes, or builds the model, which is then
+    done on torch's ``meta`` device (no memory). A one-line :class:`CheckpointError` naming the first difference."""
+    if callable(expected):
+        import torch
+
+        with torch.device("meta"):
+            model = expected()
+        expected = {k: tuple(v.shape) for k, v in model.state_dict().items()}
+    got = {k: tuple(v.shape) for k, v in ckpt.tensors.items()}
+    where = ckpt.path / WEIGHTS
+    missing, extra = sorted(set(expected) - set(got)), sorted(set(got) - set(expected))
+    if missing:
+        raise CheckpointError(f"{where}: weights and config do not fit: it lacks tensor {missing[0]!r}"
+                              + (f" (and {len(missing) - 1} more)" if len(missing) > 1 else "") + f" of the model that {needs} describes")
+    if extra:
+        raise CheckpointError(f"{where}: weights and config do not fit: it holds tensor {extra[0]!r:.80}, which the model that {needs} "
+                              "describes does not have")
+    for k, shape in expected.items():
+        if got[k] != tuple(shape):
+            raise CheckpointError(f"{where}: weights and config do not fit: tensor {k!r} has shape {list(got[k])}, but {needs} needs {list(shape)}")

@@ -72,12 +72,24 @@ class SB3DQNPolicy:
             a = self.q_net(x).argmax(-1).numpy().astype(np.int64)
         return int(a[0]) if single else a
 
+    @staticmethod
+    def q_net_shapes(net_arch: list[int]) -> dict[str, tuple[int, ...]]:
+        """The state dict shapes of :meth:`build_q_net` (``q_net.0``, ``q_net.2``...: Linear layers between ReLUs)."""
+        from irobotics.agents.dqn.policy import N_ACTIONS, OBS_DIM
+
+        dims = [OBS_DIM, *net_arch, N_ACTIONS]
+        out: dict[str, tuple[int, ...]] = {}
+        for i, (a, b) in enumerate(zip(dims, dims[1:])):
+            out[f"q_net.{2 * i}.weight"], out[f"q_net.{2 * i}.bias"] = (b, a), (b,)
+        return out
+
     @classmethod
     def from_checkpoint(cls, ckpt: Checkpoint) -> "SB3DQNPolicy":
-        net_arch = (ckpt.config.get("agent") or {}).get("net_arch")
-        if net_arch is None:
-            raise ValueError("config.yaml lacks agent.net_arch")
-        q_net = cls.build_q_net(list(net_arch))
+        from irobotics.agents.loading import check_shapes, config_widths
+
+        net_arch = config_widths(ckpt, "net_arch", many=True)
+        check_shapes(ckpt, cls.q_net_shapes(net_arch), f"config.yaml (agent.net_arch={net_arch})")
+        q_net = cls.build_q_net(net_arch)
         q_net.load_state_dict(ckpt.tensors, strict=True)
         return cls(q_net, ckpt.config, ckpt.meta)
 

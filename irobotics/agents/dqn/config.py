@@ -4,7 +4,27 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-from irobotics.errors import check
+from irobotics.errors import check, check_memory
+
+# What a run of these agents holds in memory, estimated before anything is built (the bounds that follow from the
+# machine, irobotics.errors.check_memory). For the homeostatic robot's 9 observations and 7 actions; a lower bound
+# for other robots (larger observations).
+OBS_DIM, N_ACTIONS = 9, 7
+DDQN_TRANSITION_BYTES = 8 * OBS_DIM + 23  # torchrl storage: 2 float32 observations, int64 action and index, reward, 3 flags (95 B, measured)
+SB3_TRANSITION_BYTES = 8 * OBS_DIM + 20  # SB3's ReplayBuffer: 2 float32 observations, int64 action, 3 float32 (92 B)
+ENV_BYTES = 512  # one robot of the batched env: its state, its share of each step's tensordicts (260 B measured after reset)
+TRAINED_COPIES = 5  # each weight: the network, the target network, its gradient, Adam's two moments
+ACTIVATION_COPIES = 6  # each unit per sample of a batch: online forward (now, next), target forward, backward
+
+
+def mlp_params(widths: list[int]) -> int:
+    """Weights and biases of the fully connected layers ``widths[0] -> widths[1] -> ...``."""
+    return sum((a + 1) * b for a, b in zip(widths, widths[1:]))
+
+
+def dueling_params(hidden: list[int], head_hidden: int, obs_dim: int = OBS_DIM, n_actions: int = N_ACTIONS) -> int:
+    """Parameters of :func:`irobotics.agents.dqn.policy.build_network`: the feature MLP, the value and advantage streams."""
+    return mlp_params([obs_dim, *hidden]) + mlp_params([hidden[-1], head_hidden, 1]) + mlp_params([hidden[-1], head_hidden, n_actions])
 
 
 @dataclass
@@ -50,6 +70,25 @@ class DuelingDQNConfig:
         check(self.loss_function in ("l2", "smooth_l1", "l1"), "agent.loss_function",
               f"must be l2, smooth_l1 or l1, got {self.loss_function!r}")
         check(self.grad_clip > 0, "agent.grad_clip", f"must be > 0, got {self.grad_clip}")
+        # settings under which the loop never makes a single update (and would exit 0 with an untrained network)
+        check(self.batch_size <= self.buffer_size, "agent.batch_size",
+              f"must be <= agent.buffer_size ({self.buffer_size}), got {self.batch_size}: a batch is drawn from the buffer, so no update would ever happen")
+        check(self.learning_starts <= self.buffer_size, "agent.learning_starts",
+              f"must be <= agent.buffer_size ({self.buffer_size}), got {self.learning_starts}: the buffer never holds that many "
+              "transitions, so no update would ever happen")
+        first = max(self.learning_starts, self.batch_size)
+        check(self.updates_per_iter == 0 or self.total_frames >= first, "agent.total_frames",
+              f"must reach the first update at {first} frames (the larger of learning_starts and batch_size), got {self.total_frames}: "
+              "the run would end without a single update")
+        widths = [*self.hidden, self.head_hidden]
+        units = sum(widths) + self.head_hidden
+        check_memory({
+            "agent.buffer_size": (self.buffer_size * DDQN_TRANSITION_BYTES, f"the replay buffer, {DDQN_TRANSITION_BYTES} B a transition"),
+            "agent.num_envs": (self.num_envs * ENV_BYTES, f"{self.num_envs} robots, about {ENV_BYTES} B each"),
+            "agent.hidden": (dueling_params(self.hidden, self.head_hidden) * 4 * TRAINED_COPIES,
+                             f"the network of {dueling_params(self.hidden, self.head_hidden)} weights, {TRAINED_COPIES} copies"),
+            "agent.batch_size": (self.batch_size * (DDQN_TRANSITION_BYTES + 4 * ACTIVATION_COPIES * units), "each batch's samples and activations"),
+        })
 
 
 @dataclass
@@ -78,3 +117,14 @@ class SB3DQNConfig:
         check(self.lr > 0, "agent.lr", f"must be > 0, got {self.lr}")
         check(0 < self.gamma < 1, "agent.gamma", f"must be in (0, 1), got {self.gamma}")
         check(0 < self.exploration_fraction <= 1, "agent.exploration_fraction", f"must be in (0, 1], got {self.exploration_fraction}")
+        check(self.learning_starts >= 0, "agent.learning_starts", f"must be >= 0, got {self.learning_starts}")
+        check(len(self.net_arch) >= 1 and all(h >= 1 for h in self.net_arch), "agent.net_arch", f"needs positive widths, got {self.net_arch}")
+        check(self.total_timesteps > self.learning_starts, "agent.total_timesteps",
+              f"must exceed agent.learning_starts ({self.learning_starts}), got {self.total_timesteps}: the run would end without a single update")
+        params = mlp_params([OBS_DIM, *self.net_arch, N_ACTIONS])
+        check_memory({
+            "agent.buffer_size": (self.buffer_size * SB3_TRANSITION_BYTES, f"the replay buffer, {SB3_TRANSITION_BYTES} B a transition"),
+            "agent.net_arch": (params * 4 * TRAINED_COPIES, f"the Q-network of {params} weights, {TRAINED_COPIES} copies"),
+            "agent.batch_size": (self.batch_size * (SB3_TRANSITION_BYTES + 4 * ACTIVATION_COPIES * sum(self.net_arch)),
+                                 "each batch's samples and activations"),
+        })

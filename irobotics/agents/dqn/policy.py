@@ -12,7 +12,6 @@ import torch
 from torch import nn
 
 from irobotics.checkpoint import Checkpoint
-from irobotics.errors import CheckpointError
 
 OBS_DIM, N_ACTIONS = 9, 7
 
@@ -62,9 +61,14 @@ class DuelingDQNPolicy:
 
     @classmethod
     def from_checkpoint(cls, ckpt: Checkpoint) -> "DuelingDQNPolicy":
-        agent = ckpt.config.get("agent") or {}
-        if "hidden" not in agent or "head_hidden" not in agent:
-            raise CheckpointError(f"{ckpt.path}/config.yaml lacks agent.hidden / agent.head_hidden")
-        net = build_network(list(agent["hidden"]), int(agent["head_hidden"]))
+        from torchrl.modules.models.models import DuelingMlpDQNet  # noqa: F401 (imported before the meta device is on)
+
+        from irobotics.agents.loading import check_shapes, config_widths
+
+        hidden = config_widths(ckpt, "hidden", many=True)
+        head_hidden = config_widths(ckpt, "head_hidden", many=False)
+        # the shapes the config asks for against the file's, before anything of that size is allocated
+        check_shapes(ckpt, lambda: build_network(hidden, head_hidden), f"config.yaml (agent.hidden={hidden}, agent.head_hidden={head_hidden})")
+        net = build_network(hidden, head_hidden)
         net.load_state_dict(ckpt.tensors, strict=True)
         return cls(net, ckpt.config, ckpt.meta)

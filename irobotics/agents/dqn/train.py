@@ -201,7 +201,46 @@ class DuelingDQNTrainer:
             "next_dev": self.next_dev,
         }
 
+    STATE_KEYS = ("frames", "loss_module", "optim", "buffer", "explore", "torch_rng", "env", "td", "ep", "episode_rewards",
+                  "episode_rsr", "dev_history", "best_dev", "best_state", "next_checkpoint", "next_dev")
+
     def load_state_dict(self, st: dict) -> None:
+        """Continue from :meth:`state_dict`'s output. A state that does not fit this trainer (missing or malformed
+        entries, negative or misaligned counters, tensors of other shapes) is a one-line :class:`CheckpointError`."""
+        from collections.abc import Mapping
+
+        from irobotics.errors import CheckpointError, one_line
+
+        where = "resume: the ddqn training state (train_state/state.json)"
+        if not isinstance(st, Mapping):
+            raise CheckpointError(f"{where} must be a mapping, got {type(st).__name__}")
+        missing = [k for k in self.STATE_KEYS if k not in st]
+        if missing:
+            raise CheckpointError(f"{where} lacks {', '.join(missing)}")
+        for key in ("frames", "next_checkpoint", "next_dev"):
+            v = st[key]
+            if not (isinstance(v, int) and not isinstance(v, bool) and v >= 0):
+                raise CheckpointError(f"{where}: {key} must be a non-negative integer, got {v!r:.60}")
+        if st["frames"] % self.cfg.num_envs:
+            raise CheckpointError(f"{where}: frames ({st['frames']}) must be a multiple of agent.num_envs ({self.cfg.num_envs}): "
+                                  "each step adds one frame per robot")
+        # (torchrl's loss module would broadcast a tensor of another shape into its weights without a word)
+        own, saved = self.loss.state_dict(), st["loss_module"]
+        if not isinstance(saved, Mapping) or set(saved) != set(own):
+            raise CheckpointError(f"{where}: loss_module does not hold the weights of this network (agent.hidden, agent.head_hidden)")
+        for k, v in own.items():
+            if not isinstance(saved[k], torch.Tensor) or tuple(saved[k].shape) != tuple(v.shape):
+                raise CheckpointError(f"{where}: loss_module tensor {k!r} has shape {list(getattr(saved[k], 'shape', []))}, but "
+                                      f"agent.hidden={self.cfg.hidden}, agent.head_hidden={self.cfg.head_hidden} need {list(v.shape)}")
+        try:
+            self._load_state(st)
+        except CheckpointError:
+            raise
+        except (KeyError, TypeError, ValueError, RuntimeError, AttributeError, IndexError) as exc:
+            raise CheckpointError(f"{where} does not fit this trainer (agent.num_envs, agent.hidden, agent.buffer_size...): "
+                                  f"{type(exc).__name__}: {one_line(exc, 240)}") from None
+
+    def _load_state(self, st: dict) -> None:
         from tensordict import TensorDict
 
         self.frames = int(st["frames"])
