@@ -180,9 +180,12 @@ def test_info_lists_the_functions_and_a_replaced_provider(models):
     info = client(app).get("/api/info").json()
     assert len(info["functions"]) == 8 and info["providers"]["weather"] == "FixedWeather"
     assert info["providers"]["news"] == "NewsProvider" and info["stt"] is True and info["stt_reason"] is None
+    from irobotics.apps.stt import default_engine
+
+    assert info["stt_engine"] == default_engine() and info["stt_engine"] in ("whisper", "pocketsphinx")
     assert client(app).post("/api/say", json={"text": "weather in paris", "mode": "qa"}).json()["reply"] == "sunny in paris"
     off = client(create_app(models=models, stt=False))
-    assert off.get("/api/info").json()["stt"] is False
+    assert off.get("/api/info").json()["stt"] is False and off.get("/api/info").json()["stt_engine"] is None
     r = off.post("/api/listen", content=spoken("hello"), headers={"content-type": "audio/wav"})
     assert r.status_code == 503 and r.json()["error"].startswith("stt: speech to text is turned off")
 

@@ -8,7 +8,7 @@ HTTP API (the page itself uses it):
 | route | does |
 |---|---|
 | ``GET /`` | the page (``static/index.html``; its CSS and JS under ``/static``, nothing from the network) |
-| ``GET /api/info`` | modes, QA functions and their providers, the chit-chat model, speech in (``stt``) and out (``tts``) |
+| ``GET /api/info`` | modes, QA functions and their providers, the chit-chat model, speech in (``stt``, ``stt_engine``) and out (``tts``) |
 | ``GET /api/state`` | drives, mood, policy toggle, the camera frame (PNG data URL), the robot's own question (``question``, |
 | | ``asks``: how many it has asked, ``question_speech``: its spoken WAV) |
 | ``POST /api/say`` | ``application/json`` ``{"text": str, "mode": "chitchat" or "qa"}`` -> the turn |
@@ -420,10 +420,12 @@ def create_app(config: RobotConfig | None = None, models: Models | None = None, 
     store = AudioStore(audio_bytes)
     sessions = Sessions(make_robot, store, session_ttl, max_sessions, clock)
     providers = {f: type(p).__name__ for f, p in QABot(models.kb, models.classifier, config.providers).providers.items()}
+    stt_engine = getattr(transcriber, "engine", None)
     if stt and transcriber is None:
-        from irobotics.apps.stt import stt_available
+        from irobotics.apps.stt import default_engine, stt_available
 
-        stt_ok, stt_reason = stt_available()
+        stt_engine = default_engine()
+        stt_ok, stt_reason = stt_available(stt_engine)
     else:
         stt_ok, stt_reason = (True, None) if stt else (False, "speech to text is turned off on this server")
     stt_box: dict[str, Any] = {"t": transcriber}
@@ -501,7 +503,7 @@ def create_app(config: RobotConfig | None = None, models: Models | None = None, 
                 "providers": providers,
                 "chitchat_model": models.chitchat_name, "style_transfer": models.styler is not None,
                 "policy_available": models.policy is not None, "tts": tts_available(), "stt": stt_ok,
-                "stt_reason": stt_reason, "max_text_chars": MAX_TEXT_CHARS, "session_minutes": session_ttl / 60,
+                "stt_engine": stt_engine if stt_ok else None, "stt_reason": stt_reason, "max_text_chars": MAX_TEXT_CHARS, "session_minutes": session_ttl / 60,
                 "tick_seconds": config.tick_seconds}
 
     @app.get("/api/state")
