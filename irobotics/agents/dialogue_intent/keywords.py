@@ -12,6 +12,7 @@ map"); what a word means is always information retrieval ("what does forecast me
 
 from __future__ import annotations
 
+import functools
 import re
 
 # the paper's 8 QA functions
@@ -79,6 +80,7 @@ def keyword_category(text: str) -> str | None:
     return max(hits, key=lambda c: (_PRIORITY[c], s[c], -CATEGORIES.index(c)))
 
 
-def cue_words() -> set[str]:
-    """Every word of every cue (left out of the keyword query)."""
-    return {w for ps in CUES.values() for p in ps for w in p.split()}
+@functools.cache
+def cue_words() -> frozenset[str]:
+    """Every word of every cue (left out of the keyword query); one set shared by every QA bot."""
+    return frozenset(w for ps in CUES.values() for p in ps for w in p.split())
