@@ -65,9 +65,7 @@ def digits_data(cfg: RunConfig) -> dict[str, np.ndarray]:
 
     d: DigitsDataConfig = cfg.data
     data = load_vendored(threshold=d.threshold)
-    extra = getattr(cfg, "data", None)  # an optional root ``data`` node (data.test_images / data.test_labels)
-    images = d.test_images or (getattr(extra, "test_images", None) if extra is not None else None)
-    labels = d.test_labels or (getattr(extra, "test_labels", None) if extra is not None else None)
+    images, labels = d.test_images, d.test_labels
     if images:
         data["test_x"], data["test_y"] = load_test_pair(images, labels, d.threshold)
         data["test_source"] = f"{images} + {labels}"

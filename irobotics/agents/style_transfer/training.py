@@ -85,7 +85,7 @@ def run_stage(name: str, run, modules: Mapping[str, nn.Module], optimizers: Mapp
     seconds = train_loop(name, start, total_steps, step_fn, save=save if run is not None else None, save_every=save_every,
                          log_every=log_every, on_log=on_log, on_step=on_step, seconds=seconds, progress=progress,
                          modules=modules, scalar=run.scalar if run is not None else None,
-                         scalar_every=getattr(run, "log_every", 1000))
+                         scalar_every=run.log_every if run is not None else 1000)
     for m in modules.values():
         m.eval()
     return {"steps": total_steps, "seconds": seconds, "last": dict(last)}

@@ -103,12 +103,6 @@ class _ArmEnv(gymnasium.Env):
         return self.data.sensordata[self._ft_force:self._ft_force + 3].copy(), \
             self.data.sensordata[self._ft_torque:self._ft_torque + 3].copy()
 
-    def _force_on_env(self, R_flange) -> np.ndarray:
-        """Force the probe exerts on the environment (base frame), from the F/T sensor less the tool weight."""
-        f, n = self._ft()
-        wrench = TeachingController(self.params).hand_wrench(f, n, R_flange)  # environment on the tool
-        return -(R_flange @ wrench[:3])
-
     def _reset_arm(self, q0) -> None:
         mujoco.mj_resetData(self.model, self.data)
         self.data.qpos[:6] = q0

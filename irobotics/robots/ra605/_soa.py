@@ -91,10 +91,6 @@ def vadd(*vs):
     return tuple(add(*c) for c in zip(*vs))
 
 
-def vsub(u, v):
-    return tuple(sub(a, b) for a, b in zip(u, v))
-
-
 def vscale(s, v):
     return tuple(mul(s, c) for c in v)
 

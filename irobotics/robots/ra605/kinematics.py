@@ -276,11 +276,6 @@ def _pose_ok_soa(c):
     return finite & (err <= TOL_ORTHO) & (det > 0) & (bottom <= 1e-9)
 
 
-def _pose_ok(T: np.ndarray) -> np.ndarray:
-    """(N,) bool for poses (N, 4, 4); see :func:`_pose_ok_soa`."""
-    return _pose_ok_soa(np.ascontiguousarray(T.reshape(T.shape[0], 16).T))
-
-
 _IDENTITY16 = np.eye(4).reshape(16)
 
 
