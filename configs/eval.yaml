@@ -10,10 +10,10 @@ defaults:
   - _self_
 
 hydra:
-  run:
-    dir: ${paths.run_root}/${experiment}/eval_${now:%Y-%m-%d_%H-%M-%S.%f}_${run_tag:}
+  run:  # run_dir (irobotics.schemas): an empty paths.run_root is refused before Hydra creates anything
+    dir: ${run_dir:null,${paths.run_root}/${experiment}/eval_${now:%Y-%m-%d_%H-%M-%S.%f}_${run_tag:}}
   sweep:
-    dir: ${paths.run_root}/${experiment}/multirun_eval_${now:%Y-%m-%d_%H-%M-%S.%f}_${run_tag:}
+    dir: ${run_dir:null,${paths.run_root}/${experiment}/multirun_eval_${now:%Y-%m-%d_%H-%M-%S.%f}_${run_tag:}}
     subdir: ${sweep_subdir:${hydra.job.num},${hydra.overrides.task},${hydra.sweep.dir},${hydra.job.override_dirname}}
   job:
     chdir: false

@@ -13,7 +13,7 @@ hydra:
   run:
     dir: ${run_dir:${resume},${paths.run_root}/${experiment}/${now:%Y-%m-%d_%H-%M-%S.%f}_${run_tag:}}
   sweep:
-    dir: ${paths.run_root}/${experiment}/multirun_${now:%Y-%m-%d_%H-%M-%S.%f}_${run_tag:}
+    dir: ${run_dir:null,${paths.run_root}/${experiment}/multirun_${now:%Y-%m-%d_%H-%M-%S.%f}_${run_tag:}}
     subdir: ${sweep_subdir:${hydra.job.num},${hydra.overrides.task},${hydra.sweep.dir},${hydra.job.override_dirname}}
   job:
     chdir: false

@@ -13,7 +13,7 @@ import yaml
 from hydra.experimental.callback import Callback
 from omegaconf import DictConfig, OmegaConf
 
-from irobotics.config import RunConfig, validate
+from irobotics.config import RunConfig, run_lock_holder, validate
 from irobotics.errors import CheckpointError, ConfigError, DataError, DivergenceError
 from irobotics.run import Run, resume_changes
 
@@ -128,6 +128,8 @@ def _main(cfg: DictConfig, mode: str) -> dict:
             log.info("resume with another budget: %s", change)
     try:
         run = Run(out, resolved, tensorboard=typed.logger.enabled and typed.logger.name == "tensorboard", log_every=typed.logger.log_every)
+    except CheckpointError as exc:  # the folder's lock: another process writes this run (nothing of it was touched)
+        raise Failure(f"config error: {'resume' if typed.resume else 'hydra.run.dir'}: {exc}") from exc
     except OSError as exc:
         raise _os_error(exc, out) from exc
     try:
@@ -159,15 +161,27 @@ def _check_writable(folder: Path) -> None:
         sys.exit(failure.code)
 
 
+def _check_free(folder: Path) -> None:
+    """A run folder that another process writes (it holds the folder's lock, :func:`irobotics.config.claim_run`):
+    one line naming the holder, before Hydra writes its ``.hydra/`` files and log into that process's folder."""
+    holder = run_lock_holder(folder)
+    if holder is not None:
+        sys.stderr.write(f"config error: hydra.run.dir: {folder} is in use by {holder}: a run folder has one writer at a time; "
+                         "wait for it to finish (or stop it), then resume\n")
+        sys.exit(2)
+
+
 class OutputCheck(Callback):
-    """Hydra callback: the run folder (or the sweep folder) must be writable; one line naming it otherwise, before
-    Hydra's own traceback would."""
+    """Hydra callback: the run folder (or the sweep folder) must be writable and no other process's run; one line
+    naming it otherwise, before Hydra's own traceback would."""
 
     def __init__(self, **_):
         pass
 
     def on_run_start(self, config: DictConfig, **kwargs) -> None:
-        _check_writable(Path(str(config.hydra.run.dir)))
+        folder = Path(str(config.hydra.run.dir))
+        _check_free(folder)
+        _check_writable(folder)
 
     def on_multirun_start(self, config: DictConfig, **kwargs) -> None:
         _check_writable(Path(str(config.hydra.sweep.dir)))

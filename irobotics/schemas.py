@@ -81,7 +81,9 @@ def _run_dir(resume: Optional[str], default: str, *, _root_=None) -> str:
     be resumed (no such folder, no train state or a damaged one, another process writing it) gives ``default``, a
     fresh folder, so that nothing is written into the one named; :func:`irobotics.config.validate` then stops the
     run with the one-line reason. An empty ``paths.run_root`` would put the run at the file system's root, where
-    Hydra creates it before any validation: refused here in one line (exit code 2)."""
+    Hydra creates it before any validation: refused here in one line (exit code 2). Every run and sweep folder of
+    ``configs/train.yaml`` and ``configs/eval.yaml`` goes through here (``${run_dir:null,...}`` where nothing is
+    resumed: eval, sweeps)."""
     import sys
 
     paths = getattr(_root_, "paths", None) if _root_ is not None else None

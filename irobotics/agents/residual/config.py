@@ -4,7 +4,15 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-from irobotics.errors import check
+from irobotics.agents.dqn.config import ACTIVATION_COPIES, TRAINED_COPIES, mlp_params
+from irobotics.errors import check, check_memory
+
+# What a run of this agent holds in memory, estimated before anything is built (the bounds that follow from the
+# machine, irobotics.errors.check_memory, as for the DQN agents). For the smallest of the robots it drives: the arm's
+# 20 observations (the omni robot has 22 or 25) and 3 actions; a lower bound for the others.
+OBS_DIM, ACT_DIM = 20, 3
+SAC_TRANSITION_BYTES = 8 * OBS_DIM + 4 * ACT_DIM + 12  # SB3's ReplayBuffer: 2 float32 observations, float32 actions, reward, done, timeout (184 B)
+ENV_BYTES = 1024  # one robot of the batched env (about 1.3 kB measured for the omni robot after a step; an arm, with its own MjModel / MjData, more)
 
 
 @dataclass
@@ -50,6 +58,17 @@ class SACResidualConfig:
         check(all(t >= 1 for t in self.ensemble_timesteps), "agent.ensemble_timesteps", f"must be >= 1, got {self.ensemble_timesteps}")
         check(all(r >= 0 for r in self.ensemble_reward_relative), "agent.ensemble_reward_relative",
               f"must be >= 0 (0: the absolute reward), got {self.ensemble_reward_relative}")
+        # one policy trains at a time (ensemble members and rl_only one after another): one buffer, one set of networks
+        actor = mlp_params([OBS_DIM, *self.net_arch]) + 2 * (self.net_arch[-1] + 1) * ACT_DIM  # mean and log std heads
+        critic = 2 * mlp_params([OBS_DIM + ACT_DIM, *self.net_arch, 1])  # the twin Q-networks
+        units = 3 * sum(self.net_arch)  # the actor's and both critics' hidden units per sample
+        check_memory({
+            "agent.buffer_size": (self.buffer_size * SAC_TRANSITION_BYTES, f"the replay buffer, {SAC_TRANSITION_BYTES} B a transition"),
+            "agent.num_envs": (self.num_envs * ENV_BYTES, f"{self.num_envs} robots, about {ENV_BYTES} B each"),
+            "agent.net_arch": ((actor + critic) * 4 * TRAINED_COPIES,
+                               f"the actor and twin critics of {actor + critic} weights, {TRAINED_COPIES} copies"),
+            "agent.batch_size": (self.batch_size * (SAC_TRANSITION_BYTES + 4 * ACTIVATION_COPIES * units), "each batch's samples and activations"),
+        })
 
 
 def _is_float(s: str) -> bool:
