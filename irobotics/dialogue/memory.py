@@ -32,7 +32,7 @@ REFLECT = {"i": "you", "me": "you", "my": "your", "mine": "yours", "myself": "yo
            "im": "you're", "i've": "you've", "i'll": "you'll", "i'd": "you'd", "we": "you", "us": "you", "our": "your",
            "ours": "yours", "we're": "you're", "we've": "you've", "was": "were"}
 _WORD = re.compile(r"[A-Za-z][A-Za-z'\-]*")
-_SENT = re.compile(r"(?<=[.!?;])\s+|\s*,\s*(?:but|and|so)\s+|\s+but\s+")
+_SENT = re.compile(r"(?<!\bMr\.)(?<!\bMrs\.)(?<!\bMs\.)(?<!\bDr\.)(?<!\bSt\.)(?<=[.!?;])\s+|\s*,\s*(?:but|and|so)\s+|\s+but\s+")
 NOT_NAMES = frozenset(
     "a an the here there so very just really not from going gonna back fine good ok okay well sorry sure tired happy sad "
     "bored busy home done new old glad excited hungry thirsty sick ill cold hot scared afraid lonely stressed nervous "
@@ -67,15 +67,17 @@ RECALL_CUES = {
     "name": re.compile(r"\b(names?|called|call me|call you|who am i|who i am|go by|who('s| is|s) talking|who you're talking to|"
                        r"who you are talking to)\b", re.I),
     "pet": re.compile(r"\b(" + _KINDS + r")(?:'s|s'|s|es)?\b", re.I),
-    "job": re.compile(r"\b(job|work|for a living|make (my|a) living|profession|trade|career|occupation|what do i do|what i do)\b", re.I),
-    "home": re.compile(r"\b(where|where's|wheres|whered|where'd|city|town|country|live|living|from|moved|grew up|home|hometown|based|born|"
+    "job": re.compile(r"\b(job|work|for a living|make (my|a) living|make (my|the) money|earn (my|a) living|line of work|pays the bills|"
+                      r"profession|trade|career|occupation|what do i do|what i do)\b", re.I),
+    "home": re.compile(r"\b(where|where's|wheres|whered|where'd|city|town|country|live|living|from|moved|moving|grew up|home|hometown|based|born|"
                        r"raised)\b", re.I),
     "likes": re.compile(r"\b(support|team|like|love|favou?rite|enjoy|into|crazy about|mad about|best|prefer|fan|hobby|hobbies|pastime|obsessed|"
                         r"obsession|passion|can't live without|drink|food|dish|music|band|song|sport|film|movie|book|game|show|team|"
                         r"colou?r|unwind|relax)\b", re.I),
 }
 _FIRST = re.compile(r"\b(my|i|me|mine|we|our|i'm|im)\b|\bwho(?:'s| is|s) talking\b|\bwho you(?:'re| are) talking to\b", re.I)
-_ASKS = re.compile(r"^((so|and|ok|okay|hey|um|quick test:?|now|then|alright|right|well),? )*(what|whats|what's|which|where|where's|wheres|who|who's|whos|"
+_ASKS = re.compile(r"^((so|and|ok|okay|hey|um|quick test:?|pop quiz:?|quiz:?|quick one|now|then|alright|right|well),? )*(what|whats|what's|which|where|"
+                   r"where's|wheres|who|who's|whos|guess|name|i wonder|wonder|"
                    r"how|do you|can you|could you|remind|tell me|please (tell|say|remind)|say|you remember|you know|you still know|if |whered|"
                    r"where'd|wheres)\b",
                    re.I)
@@ -88,12 +90,12 @@ _RECALL = re.compile(
     r"\b(do you (still )?(remember|recall)|can you (remember|recall)|can you (say|tell me) (my|what my|what i|where i|who i|what (do|did) i)|"
     r"do you (still )?know (my|what my|what i|where i|who i|what (do|did) i)|"
     r"did i (say|tell|mention)|have i told you|i (told|said|mentioned)|remind me|again\b|you (still )?(remember|recall)\b|"
-    r"you (still )?know (my|what my|where i|who i|what (do|did) i))|"
+    r"you (still )?know (my|what my|what i|where i|who i|what (do|did) i))|"
     r"^(so |and |ok |okay )?(what|whats|what's|which|who|how)('s| is| was| are| were)? (the \w+ of |the \w+ for )?(my|our|mine)\b|"
     r"^(and |so )?(the |and the )?names? of (my|our)\b|"
     r"^(so |and |ok |okay )?(what|whats|what's|which|where|who)\b.{0,30}\b(do|did|am|was|were) (i|we)\b.{0,20}"
     r"\b(live|living|from|called|call|do|work|working|grow|grew|moved|move|like|love|enjoy|prefer|name|visiting|say|mention|crazy|into|"
-    r"fan|keen|obsessed|passionate|based|go by|adore|born|raised|hooked|ask|tell|want)\b|"
+    r"fan|keen|obsessed|passionate|based|go by|adore|born|raised|hooked|ask|tell|told|want|give|gave|use|share|shared)\b|"
     r"^(so |and |ok |okay )?(what|which|where)\b.{0,30}\b(is|are) (my|our)\b|"
     r"^(so |and |ok |okay )?where (is|was) home\b|^(so |and |ok |okay )?(which|what|who) of (my|our)\b|"
     r"^(so |and |ok |okay )?who am i\b|^(so |and |ok |okay )?what am i( called)?\b|what (do|does) (people|they|friends|everyone|everybody|my \w+) call me|"
@@ -101,7 +103,8 @@ _RECALL = re.compile(
     re.I)
 _PRONOUN_NAME = re.compile(r"\b(what('s| is| was)|whats|do you (remember|know)|remind me( of)?)\b.{0,12}\b(his|her|its|their) names?\b", re.I)
 _ADVICE = re.compile(r"\b(should (i|we)|shall (i|we)|can we|could we|can i|could i|do i need|would i|will i|am i going|could learn|can learn|do you think|"
-                     r"recommend|suggest|any tips|ideas?|how (do|can|should|could) i(?! (like|love|enjoy|prefer|make (my|a) living)))\b", re.I)
+                     r"recommend|suggest|any tips|ideas?|"
+                     r"how (do|can|should|could) i(?! (like|love|enjoy|prefer|make (my|a) living|make (my|the) money|earn)))\b", re.I)
 _NAME_TOKEN = r"(?P<name>[A-Za-z][A-Za-z'\-]*(?: [A-Z][A-Za-z'\-]*)?)"
 _PLACE = r"(?P<place>[A-Za-z][A-Za-z.'\-]*(?: [A-Za-z][A-Za-z.'\-]*){0,2})"
 _GREETING = (r"^(?:(?:hi|hello|hey|hiya|heya|yo|oh|well|ok|okay|sorry|evening|morning|good (?:morning|evening|afternoon)|hola|bonjour)"
@@ -120,7 +123,7 @@ NAME_PATTERNS = [
     (re.compile(r"\b(?:soy|je suis|ich bin|sono|eu sou) " + _NAME_TOKEN, re.I), 1),
     (re.compile(_GREETING + r"(?:this is|it's|its|it is)(?: me,?| just me,?)? " + _NAME_TOKEN, re.I), 0),
 ]
-_HAVE = r"\b(?:i|we)(?: have| 've got|'ve got| have got| got| own| adopted| rescued| just got| bought)(?: a| an| two| three| \w+)(?: \w+)?? "
+_HAVE = r"\b(?i:i|we)(?: have| 've got|'ve got| have got| got| own| adopted| rescued| just got| bought)(?: a| an| two| three| \w+)(?: \w+)?? "
 _TITLE = r"(?:(?:Mr|Mrs|Miss|Ms|Dr|Sir|Lady|Lord|Captain|Professor|Princess|Prince|King|Queen|Little|Big|Baby)\.? )?"
 _PET_NAME = r"(?P<name>" + _TITLE + r"[A-Z][a-z'\-]+(?:(?:,| and|, and) [A-Z][a-z'\-]+)*)"
 _PET_NAME_ANY = r"(?P<name>" + _TITLE + r"[A-Za-z][a-z'\-]+(?: and [A-Za-z][a-z'\-]+)?)"
@@ -147,6 +150,9 @@ HOME_PATTERNS = [
      "family lives in"),
     (re.compile(r"\bhome (?:for me |for us )?is " + _PLACE, re.I), "lives in"),
     (re.compile(_SUBJ + r"(?:just |recently |finally )?(?:moved|relocated) (?:to|over to) " + _PLACE, re.I), "moved to"),
+    (re.compile(r"\b(?:i'm|i am|im|we're|we are) (?:finally |soon )?(?:moving|relocating) (?:to|over to) " + _PLACE, re.I), "is moving to"),
+    (re.compile(_SUBJ + r"(?:now |currently |still )?(?:live|lived|living) (?:on|in|at) [^.,!?;]{0,25}?(?:just )?(?:outside(?: of)?|near|close to) "
+                + _PLACE, re.I), "lives near"),
     (re.compile(_SUBJ + r"(?:just |recently |finally )?moved (?:into|in) " + _ON_THE_WAY + r"in " + _PLACE, re.I), "moved to"),
     (re.compile(r"\b(?:i'm|i am|im) (?:visiting |originally |actually |coming )?from " + _PLACE, re.I), "is from"),
     (re.compile(_SUBJ + r"(?:originally )?(?:come|came) from " + _PLACE, re.I), "is from"),
@@ -360,7 +366,8 @@ class SessionMemory:
         if not (kind and named):
             kind = re.search(r"\b(?:i|we)(?: have|'ve got| have got| got| own| adopted| rescued| keep| am having|'m having)(?: a| an| two| three| some)? "
                              r"(?:[\w']+ ){0,2}?" + _PET + r"\b", text, re.I)
-            named = re.search(r"\b(?i:his|her|its|their|the) names? (?:is|are|'s) " + _PET_NAME + r"\b", text)
+            named = re.search(r"\b(?i:his|her|its|their|the) names? (?:is|are|'s) " + _PET_NAME + r"\b", text) or \
+                re.search(r"\b(?i:the) (?:\w+ )?(?:one|girl|boy)(?:'s| is) " + _PET_NAME + r"\b", text)  # "the bossy one is Henrietta"
         if kind and named and named.group("name").split()[0] not in ("I", "My", "Our"):
             return [Fact("pet", named.group("name"), reflect(text), key=kind.group("kind").lower())]
         return []
@@ -397,8 +404,10 @@ class SessionMemory:
         for pattern in PET_PATTERNS:
             for m in pattern.finditer(s):
                 if "lower" in m.groupdict():
-                    if _common(m.group("lower")):
-                        continue  # "my dog barks", "my cat is"
+                    low = m.group("lower")
+                    if _common(low) and not (re.match(r" (?:is|was|has|keeps|just|won|loves)\b", s[m.end():], re.I)
+                                             and low.lower() not in lemmas("verb") | lemmas("adv") | NOT_PET_NAMES):
+                        continue  # "my dog barks", "my cat is" (but "my dog rocky is barking")
                     kind, name, start = m.group("kind").lower(), m.group("lower"), m.start("lower")
                 else:
                     kind, name, start = m.group("kind").lower(), m.group("name"), m.start("name")
@@ -473,12 +482,21 @@ class SessionMemory:
         text = normalize(text)
         parts = [x for x in re.split(r"(?<=[.!])\s+", text.strip()) if x]
         t = _LEAD.sub("", parts[-1] if parts else text.strip()) or text.strip()
+        clause = t.rsplit(", ", 1)[-1]
+        if clause != t and not _ASKS.match(t) and _ASKS.match(clause) and _FIRST.search(clause):
+            t = clause  # "I want to tell my grandma, remind me of my horse's name"
         if len(t.split()) <= 5 and not _FIRST.search(t) and len(parts) > 1 and _FIRST.search(text) and re.search(r"\bagain\b", t, re.I):
             t = text  # "You would if you lived where I'm from. Where's that again?"
         if _CHALLENGE.search(t):
             return True
         if not (t.endswith("?") or _ASKS.match(t)) or _ADVICE.search(t) or _NOT_RECALL.search(t):
             return False
+        if t.endswith("?") and len(t.split()) <= 6 and re.match(r"^(?:my|our)\b", t, re.I) and \
+                any(cue.search(t) and self.get(slot) for slot, cue in RECALL_CUES.items()):
+            return True  # "Quiz: my line of work?"
+        if t.endswith("?") and _FIRST.search(t) and re.search(r"\bnames?\b", t, re.I) and \
+                (self.get("name") or (self.get("pet") and RECALL_CUES["pet"].search(t))):
+            return True  # "quick one, my cat's name, what is it?"
         if self.get("pet") and (_PRONOUN_NAME.search(t) or re.search(r"\bthe (?:\w+ )?(" + _KINDS + r")(?:s|es|'s|s')?\b", t, re.I)):
             return True  # "what's his name?" / "what's the tortoise called?" after a pet was named
         told = [f for f in self.facts if f.slot != "note"]
