@@ -1,6 +1,7 @@
 """Latency of a turn of the robot's web app, measured through its HTTP API (docs/web.md; BENCHMARKS.md).
 
     python benchmarks/web_latency.py [--turns 60] [--clients 8] [--out benchmarks/results/web_latency.json]
+    python benchmarks/web_latency.py --stt-engine pocketsphinx --out benchmarks/results/web_latency_pocketsphinx.json
 
 Starts ``python -m irobotics.apps.serve`` (the published models, one torch thread, speech to text built at start) on a
 free loopback port, then measures on the client, wall time per request:
@@ -83,13 +84,15 @@ def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--turns", type=int, default=60)
     ap.add_argument("--clients", type=int, default=8)
+    ap.add_argument("--stt-engine", choices=["whisper", "pocketsphinx"], default=None, help="the server's (default: Whisper where installed)")
     ap.add_argument("--out", default="benchmarks/results/web_latency.json")
     a = ap.parse_args()
     wavs = utterances()
     port = free_port()
     env = dict(os.environ, PYTHONWARNINGS="ignore", OMP_NUM_THREADS="1")
+    engine = ["--stt-engine", a.stt_engine] if a.stt_engine else []
     proc = subprocess.Popen([sys.executable, "-m", "irobotics.apps.serve", "--port", str(port), "--seed", "0",
-                             "--log-level", "warning"], cwd=ROOT, env=env)
+                             "--log-level", "warning", *engine], cwd=ROOT, env=env)
     url = f"http://127.0.0.1:{port}"
     try:
         with httpx.Client(base_url=url, timeout=60) as c:
@@ -174,7 +177,7 @@ def main() -> None:
                            "heard": sorted({h["heard"] for h in heard}), "spoken": SPOKEN},
         "http_floor_get_info": stats(floor),
         f"{a.clients}_clients_text": crowd_text, f"{a.clients}_clients_with_speech": crowd_speech,
-        "chitchat_model": info["chitchat_model"], "style_transfer": info["style_transfer"], "stt": info["stt"],
+        "chitchat_model": info["chitchat_model"], "style_transfer": info["style_transfer"], "stt": info["stt"], "stt_engine": info.get("stt_engine"),
         "targets": {"qa_median_ms<=100": stats(qa)["median_ms"] <= 100, "chitchat_p95_ms<=200": stats(chit)["p95_ms"] <= 200,
                     "spoken_3s_median_ms<=1500": stats(spoken)["median_ms"] <= 1500,
                     f"{a.clients}_clients_text_p95_ms<=1000": crowd_text["p95_ms"] <= 1000,

@@ -6,7 +6,8 @@
 ``--provider FUNCTION=package.module:Class`` replaces a QA function's provider (e.g. a real weather service),
 ``--policy`` starts with the robot's policy acting between turns, ``--seed`` fixes the robots' seeds,
 ``--conversation-minutes`` is how long a conversation lives without a request (30), ``--max-conversations`` how many live at once
-(5,000). Speech to text (:mod:`irobotics.apps.stt`) is built at start (a few seconds) unless ``--no-stt``.
+(5,000). Speech to text (:mod:`irobotics.apps.stt`) is built at start (a few seconds) unless ``--no-stt``;
+``--stt-engine`` picks Whisper (the default where installed) or PocketSphinx.
 
 Stalled connections are closed: ``--keep-alive-timeout`` (5 s) is how long an idle kept-alive connection waits for its
 next request (uvicorn's ``timeout_keep_alive``); ``--header-timeout`` (10 s) is the time a connection has, from its
@@ -127,6 +128,9 @@ def main(argv: list[str] | None = None) -> None:
                     help="a conversation expires after this long without a request")
     ap.add_argument("--max-conversations", dest="max_sessions", metavar="N", type=int, default=5000)
     ap.add_argument("--no-stt", action="store_true", help="no speech to text (the page's microphone is off)")
+    ap.add_argument("--stt-engine", choices=["whisper", "pocketsphinx"], default=None,
+                    help="speech to text: Whisper (default where installed: fewer errors) or PocketSphinx (about 4 times less CPU "
+                         "per utterance: more speakers at once)")
     ap.add_argument("--keep-alive-timeout", metavar="SECONDS", type=float, default=KEEP_ALIVE_TIMEOUT,
                     help="an idle kept-alive connection is closed after this long")
     ap.add_argument("--header-timeout", metavar="SECONDS", type=float, default=HEADER_TIMEOUT,
@@ -159,9 +163,11 @@ def main(argv: list[str] | None = None) -> None:
         if not a.no_stt:
             from irobotics.apps.stt import shared_transcriber, stt_available
 
-            ok, why = stt_available()
+            ok, why = stt_available(a.stt_engine)
             if ok:
-                transcriber = shared_transcriber()
+                transcriber = shared_transcriber(a.stt_engine)
+            elif a.stt_engine is not None:
+                raise ConfigError(f"--stt-engine {a.stt_engine}: {why}")
             else:
                 log.warning("speech to text is off: %s", why)
         app = create_app(config, seed=a.seed, session_ttl=a.session_minutes * 60, max_sessions=a.max_sessions,
