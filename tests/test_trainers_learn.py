@@ -54,8 +54,9 @@ def test_sb3_dqn_learns_a_secure_policy():
     env = HomeostaticConfig(episode_steps=200)
     agent = SB3DQNConfig(total_timesteps=10_000, learning_starts=1000, buffer_size=10_000, batch_size=64, train_freq=4,
                          target_update_interval=500, exploration_fraction=0.5, net_arch=[64, 64], lr=1e-3, save_every=10**9)
-    # the same model before any gradient step (fewer steps than learning_starts): its untrained start
-    start, _ = train_sb3_dqn(env, replace(agent, total_timesteps=1), 0, progress=False)
+    # the same model at its untrained start: one rollout past learning_starts, so at most one gradient step (a run
+    # that would never update is refused by the config)
+    start, _ = train_sb3_dqn(env, replace(agent, total_timesteps=agent.learning_starts + 1), 0, progress=False)
     policy, rewards = train_sb3_dqn(env, agent, 0, progress=False)
     untrained, trained = _homeostatic_eval(start.act, env), _homeostatic_eval(policy.act, env)
     random = _homeostatic_eval(RandomPolicy(seed=0).act, env)
