@@ -84,9 +84,10 @@ def test_dev_requests_are_heard_word_for_word(whisper):
     dev = {json.loads(line)["text"] for line in (ROOT / "data" / "qa_eval" / "routing_dev.jsonl").read_text().splitlines()}
     for text, voice, speed in EXACT:
         assert text in dev
-        heard = whisper.transcribe(synthesize(text, voice=voice, speed=speed), "qa")
+        wav = synthesize(text, voice=voice, speed=speed)
+        heard = whisper.transcribe(wav, "qa")
         assert heard.text == " ".join(normalise(text)), (text, voice)
-        assert heard.seconds == pytest.approx(len(read_wav(synthesize(text, voice=voice, speed=speed))) / 16000)
+        assert heard.seconds == pytest.approx(len(read_wav(wav)) / 16000)
 
 
 @pytest.mark.skipif(not ESPEAK, reason="needs espeak-ng to speak the requests")
