@@ -120,8 +120,7 @@ def test_published_classifier_meets_its_figures_and_a_random_one_does_not(classi
     import torch
 
     g = torch.Generator().manual_seed(0)
-    rand = IntentClassifier(classifier.vocab, torch.randn(len(CATEGORIES), len(classifier.vocab), generator=g),
-                            torch.zeros(len(CATEGORIES)))
+    rand = IntentClassifier(torch.randn(len(CATEGORIES), classifier.weight.shape[1], generator=g), torch.zeros(len(CATEGORIES)))
     assert evaluate(rand, texts, labels)["classifier"] < 0.5
 
 

@@ -128,6 +128,7 @@ TINY = [Pair("hello", "hi there", "t"), Pair("how are you ?", "i am fine , thank
         Pair("do you like music ?", "yes , i love jazz", "t"), Pair("goodbye", "see you later", "t")]
 
 
+@pytest.mark.slow
 def test_trainer_learns_and_resumes_exactly(one_torch_thread, tmp_path):
     cfg = ChitChatConfig(embed=32, hidden=64, dropout=0.0, steps=120, batch_size=5, dev_every=60, save_every=60, label_smoothing=0.0, lr=5e-3)
     untrained = ChitChatTrainer(TINY, TINY, cfg, seed=3)
@@ -196,6 +197,7 @@ def test_published_checkpoint_replies(published, one_torch_thread):
     assert bot.reply(["hello", "how are you?"]) == bot.reply(["hello", "how are you?"])  # deterministic
 
 
+@pytest.mark.slow
 def test_published_checkpoint_beats_its_untrained_start(published, pairs, one_torch_thread):
     name, bot = published
     prompts, refs = _held_out(name, pairs)

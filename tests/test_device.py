@@ -52,7 +52,7 @@ TINY = {
 }
 TASK_MODULES = ("chitchat", "style_transfer", "vqg", "fss_cnn", "homeostatic", "social", "omni", "arm")
 # their data and vocabulary take seconds to build (chitchat: 109k pairs, 23 s on 2 cores)
-SLOW = {"style_evaluators", "style_transfer_paper", "chitchat"}
+SLOW = {"style_evaluators", "style_transfer_paper", "chitchat", "style_transfer"}
 
 
 def cases(names, slow=SLOW):
@@ -160,7 +160,7 @@ def test_every_trainer_trains_on_the_resolved_device(name, tmp_path, on_meta):
 
 
 @pytest.mark.parametrize("name", cases(["chitchat", "style_transfer", "style_transfer_paper", "vqg", "fss_cnn_terrain", "fss_cnn_digits"],
-                                      slow={"style_transfer", "style_transfer_paper", "fss_cnn_digits"}))
+                                      slow={"chitchat", "style_transfer", "style_transfer_paper", "fss_cnn_digits"}))
 def test_every_evaluation_runs_its_models_on_the_resolved_device(name, tmp_path, on_meta):
     cfg = compose_run(name)  # the published checkpoint of the experiment
     w = run_on_meta(lambda: get_task(cfg.task).evaluate(cfg, Run(tmp_path / "run", {}, tensorboard=False)))

@@ -52,6 +52,7 @@ ANALYTIC_TASKS = {"ekf", "ogm"}  # localization filters and mapping: nothing is 
 ANALYTIC_EXPERIMENTS = {"omni_analytic", "arm_force_regulation", "arm_surface_tracking", "arm_compliant_teaching"}
 
 
+@pytest.mark.slow
 def test_every_experiment_resolves_its_published_checkpoint_or_declares_none():
     for path in sorted((ROOT / "configs" / "experiment").glob("*.yaml")):
         cfg = config(path.stem)

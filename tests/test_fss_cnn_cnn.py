@@ -42,6 +42,7 @@ def test_s_and_c_cells_match_conv2d_and_max_pool2d():
         assert float(c[0].abs().max()) == 0.0 and float(c.max()) > 0
 
 
+@pytest.mark.slow
 def test_recall_over_active_planes_equals_the_full_pearson_match():
     x, y = generate(40, seed=11)
     clf = FSSCNNClassifier(CLASSES, {"global_weight": 0.3, "c2_weight": 0.5}, seed=1)

@@ -417,7 +417,7 @@ def test_dev_files_factual_and_routing(bot):
     fact = qa_eval.factual_eval(bot, qa_eval.load_split("factual", "dev"), ctx)
     assert fact["n"] == 40 and fact["accuracy"] >= 0.9, [r for r in fact["items"] if not r["right"]]
     route = qa_eval.routing_eval(bot, qa_eval.load_split("routing", "dev"))
-    assert route["n"] == 40 and route["accuracy"] >= 0.95, [r for r in route["items"] if not r["right"]]
+    assert route["n"] == 197 and route["accuracy"] >= 0.95, [r for r in route["items"] if not r["right"]]
     # without the sources the same bot fails them: the figure comes from the data, not from the scoring
     bare = QABot(bot.kb, bot.classifier, facts=Facts(articles=bot.kb))
     assert qa_eval.factual_eval(bare, qa_eval.load_split("factual", "dev"), ctx)["accuracy"] < 0.3

@@ -130,6 +130,7 @@ READER = textwrap.dedent("""
 """)
 
 
+@pytest.mark.slow
 def test_a_reader_in_a_loop_gets_the_last_complete_checkpoint_and_never_breaks_the_writer(tmp_path):
     """A process loads a run's checkpoint in a loop while the run saves new ones: every load gets a complete one
     (weights and meta of the same save), the steps never go back, and every save succeeds."""
@@ -255,6 +256,7 @@ def test_sizes_beyond_the_machine_are_refused_with_the_estimate(override, field)
         compose_train(*sb3)
 
 
+@pytest.mark.slow
 def test_a_huge_config_is_refused_in_seconds_within_200_mb_of_a_normal_start(tmp_path):
     base = [sys.executable, str(ROOT / "train.py"), f"paths.run_root={tmp_path}"]
     code, normal_rss, _, err = measured(*base, "agent.lr=-1")  # a normal start, stopped at the same point (validation)
@@ -265,6 +267,7 @@ def test_a_huge_config_is_refused_in_seconds_within_200_mb_of_a_normal_start(tmp
         assert seconds < 10 and rss - normal_rss < 200, (override, seconds, rss, normal_rss)
 
 
+@pytest.mark.slow
 def test_a_crafted_network_size_is_refused_from_the_file_s_shapes_before_the_network_is_built(tmp_path):
     path = ddqn_checkpoint(tmp_path / "ckpt")
     (path / CONFIG).write_text("agent: {hidden: [40000, 40000], head_hidden: 16}\n")

@@ -63,6 +63,7 @@ def test_residual_moves_x_d_by_exactly_its_bound():
     np.testing.assert_allclose(outs[1] - outs[0], CFG.action_scale, atol=1e-15)
 
 
+@pytest.mark.slow
 def test_force_residual_is_bounded_low_passed_and_reaches_its_bound():
     b = ArmBatch(CFG_F, 1)
     b.reset(mismatch.conditions_from_seeds(CFG_F, [0]))
@@ -174,6 +175,7 @@ def test_residual_experiments_compose(config, experiment):
 CFG_R = replace(CFG_F, reward_relative=True, reward_effort=0.01, residual_gate_K=[2000.0, 8000.0])
 
 
+@pytest.mark.slow
 def test_zero_residual_with_the_gate_reproduces_analytic_best_exactly():
     conds = mismatch.conditions_from_seeds(CFG_R, range(2))
     a = rollout(replace(CFG, residual_on="x_d"), conds, policy=None, record=True)
@@ -292,6 +294,7 @@ def test_shield_scales_only_a_residual_that_pushes_away_from_the_reference():
     np.testing.assert_array_equal(b.layer.res, a)  # the observed low-passed action is the policy's
 
 
+@pytest.mark.slow
 def test_zero_residual_with_gate_and_shield_reproduces_analytic_best_exactly():
     conds = mismatch.conditions_from_seeds(CFG_S, range(2))
     a = rollout(replace(CFG, residual_on="x_d"), conds, policy=None, record=True)
@@ -321,6 +324,7 @@ def test_shield_keeps_a_policy_that_pulls_away_from_the_force_in_the_hold_close_
     assert np.all(shielded < base + 0.05), (shielded, base)  # here the deficit alone keeps it shut
 
 
+@pytest.mark.slow
 def test_gate_window_reads_its_own_rls_on_window_means_and_leaves_the_loop_alone():
     # env.residual_gate_window = w: a second RLS, updated every w ticks with the w-tick means of force and height
     cfg = replace(CFG_F, residual_gate_K=[2000.0, 8000.0], residual_gate_window=10)

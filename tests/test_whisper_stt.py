@@ -90,6 +90,7 @@ def test_dev_requests_are_heard_word_for_word(whisper):
         assert heard.seconds == pytest.approx(len(read_wav(wav)) / 16000)
 
 
+@pytest.mark.slow
 @pytest.mark.skipif(not ESPEAK, reason="needs espeak-ng to speak the requests")
 def test_same_audio_same_words_and_nothing_from_silence_or_noise(whisper):
     wav = synthesize("hello there, how are you today", voice="en-us", speed=150)

@@ -91,6 +91,16 @@ def kitti_setup(env: EkfKittiConfig, seeds):
     return drive, sensors, eskf, paper, isam
 
 
+def compile_kernels() -> None:
+    """Runs a 40 s slice of the drive through both compiled filters once, so that numba writes its cache
+    (``cache=True``, next to the sources) at install time (``make setup``) instead of in the first run or test."""
+    from irobotics.estimation import kitti_fusion as kf
+
+    drive, sensors, eskf, paper, _ = kitti_setup(EkfKittiConfig(drive_slice_s=40, gps_outages=0), [0])
+    kf.run_eskf(drive, sensors, eskf)
+    kf.run_paper_ekf(drive, sensors, paper)
+
+
 def _kitti(cfg: RunConfig, run: Run) -> dict:
     from irobotics.estimation import kitti_fusion as kf
     from irobotics.estimation import metrics as M

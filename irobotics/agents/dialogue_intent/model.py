@@ -1,67 +1,66 @@
 """A small trained category classifier of QA-bot questions (Wu et al. 2019, Section III-C, Fig. 4; the paper names
-the categories, not the classifier): multinomial logistic regression over sparse text features.
+the categories, not the classifier): multinomial logistic regression on the sentence vector of the question.
 
-Features (:func:`features`): lower-cased word unigrams and bigrams and the character 4-grams of every word
-padded with ``<`` and ``>`` (so "raining" shares "<rai" with "rain"), each counted once, the vector scaled to
-unit L2 norm. ``irobotics.load_checkpoint("checkpoints/dialogue_intent")`` returns an :class:`IntentClassifier`
-with ``proba(texts)`` (N, 8), ``predict(texts)`` and ``classify(text) -> (category, probability)``; the
-vocabulary and the category names are in the checkpoint's config, the weights in ``model.safetensors``.
-Features outside the vocabulary are ignored; an empty question gives the bias-only (prior) probabilities.
+The features are the all-MiniLM-L6-v2 sentence vector (384 floats, unit length;
+:class:`irobotics.agents.chitchat.encoder.SentenceEncoder`, the encoder the chit-chat already holds), so "what am i
+holding" lands near "what do you see" although they share no word. ``irobotics.load_checkpoint("checkpoints/dialogue_intent")``
+returns an :class:`IntentClassifier` with ``proba(texts)`` (N, 8), ``predict(texts)`` and
+``classify(text) -> (category, probability)``; the category names and the encoder's name are in the checkpoint's
+config, the weights (8 x 384) and the bias in ``model.safetensors``. An empty question gives the bias-only (prior)
+probabilities.
 """
 
 from __future__ import annotations
 
-import re
 from pathlib import Path
 from typing import Sequence
 
 import numpy as np
 import torch
 
+from irobotics.agents.chitchat.encoder import DIM, MODEL_NAME, SentenceEncoder
 from irobotics.agents.dialogue_intent.keywords import CATEGORIES
 from irobotics.errors import CheckpointError
 
 KIND = "dialogue_intent"
-_WORD = re.compile(r"[a-z0-9']+")
-
-
-def features(text: str) -> list[str]:
-    """The distinct feature names of ``text`` (see the module docstring)."""
-    toks = _WORD.findall(text.lower())[:64]
-    out = [f"w:{t}" for t in toks] + [f"b:{a}_{b}" for a, b in zip(toks, toks[1:])]
-    for t in toks:
-        p = f"<{t}>"
-        out += [f"c:{p[i:i + 4]}" for i in range(max(1, len(p) - 3))]
-    return list(dict.fromkeys(out))
 
 
 class IntentClassifier:
     kind = KIND
 
-    def __init__(self, vocab: Sequence[str], weight: torch.Tensor, bias: torch.Tensor, labels: Sequence[str] = CATEGORIES,
-                 config: dict | None = None):
-        self.vocab = list(vocab)
-        self.index = {f: i for i, f in enumerate(self.vocab)}
+    def __init__(self, weight: torch.Tensor, bias: torch.Tensor, labels: Sequence[str] = CATEGORIES, config: dict | None = None,
+                 encoder: SentenceEncoder | None = None):
         self.labels = tuple(labels)
-        if weight.shape != (len(self.labels), len(self.vocab)) or bias.shape != (len(self.labels),):
+        if tuple(weight.shape) != (len(self.labels), DIM) or tuple(bias.shape) != (len(self.labels),):
             raise CheckpointError(f"dialogue_intent: weight {tuple(weight.shape)} / bias {tuple(bias.shape)} do not fit "
-                                  f"{len(self.labels)} labels x {len(self.vocab)} features")
+                                  f"{len(self.labels)} labels x {DIM} sentence-vector dimensions")
         self.weight = weight.detach().float().numpy()
         self.bias = bias.detach().float().numpy()
         self.config = dict(config or {})
+        self._encoder = encoder
+
+    @property
+    def encoder(self) -> SentenceEncoder:
+        if self._encoder is None:
+            self._encoder = SentenceEncoder.shared()
+        return self._encoder
 
     def matrix(self, texts: Sequence[str]) -> np.ndarray:
-        x = np.zeros((len(texts), len(self.vocab)), np.float32)
-        for r, t in enumerate(texts):
-            idx = [self.index[f] for f in features(t) if f in self.index]
-            if idx:
-                x[r, idx] = 1.0 / np.sqrt(len(idx))
+        """``(N, 384)`` sentence vectors; an empty question is the zero vector (the prior)."""
+        texts = [str(t) for t in texts]
+        x = np.zeros((len(texts), DIM), np.float32)
+        rows = [i for i, t in enumerate(texts) if t.strip()]
+        if rows:
+            x[rows] = self.encoder.encode([texts[i] for i in rows])
         return x
+
+    def logits(self, x: np.ndarray) -> np.ndarray:
+        return x @ self.weight.T + self.bias
 
     def proba(self, texts: Sequence[str]) -> np.ndarray:
         if isinstance(texts, str):
             raise TypeError("proba: pass a list of questions, not a single string")
-        logits = self.matrix(list(texts)) @ self.weight.T + self.bias
+        logits = self.logits(self.matrix(list(texts)))
         logits -= logits.max(-1, keepdims=True)
         p = np.exp(logits)
         return p / p.sum(-1, keepdims=True)
@@ -80,14 +79,17 @@ class IntentClassifier:
         from irobotics.checkpoint import save_checkpoint
 
         tensors = {"weight": torch.from_numpy(self.weight), "bias": torch.from_numpy(self.bias)}
-        config = {**self.config, "labels": list(self.labels), "vocab": self.vocab}
+        config = {**self.config, "labels": list(self.labels), "encoder": MODEL_NAME}
         return save_checkpoint(directory, tensors, config, kind=KIND, experiment=experiment, step=0, metrics=metrics,
                                extra_meta=extra_meta)
 
     @classmethod
     def from_checkpoint(cls, ckpt) -> "IntentClassifier":
         cfg = ckpt.config
-        if "vocab" not in cfg or "labels" not in cfg:
-            raise CheckpointError(f"{ckpt.path}/config.yaml lacks 'vocab' / 'labels'")
-        rest = {k: v for k, v in cfg.items() if k not in ("vocab", "labels")}
-        return cls(cfg["vocab"], ckpt.tensors["weight"], ckpt.tensors["bias"], cfg["labels"], rest)
+        if "labels" not in cfg:
+            raise CheckpointError(f"{ckpt.path}/config.yaml lacks 'labels'")
+        if cfg.get("encoder") != MODEL_NAME:
+            raise CheckpointError(f"{ckpt.path}/config.yaml: encoder {cfg.get('encoder')!r} is not {MODEL_NAME!r}, the "
+                                  "sentence encoder this classifier reads")
+        rest = {k: v for k, v in cfg.items() if k not in ("labels", "encoder")}
+        return cls(ckpt.tensors["weight"], ckpt.tensors["bias"], cfg["labels"], rest)

@@ -2,8 +2,9 @@
 
     python -m irobotics.agents.dialogue_intent.train --out checkpoints/dialogue_intent
 
-reads ``data/dialogue_intent/train.tsv`` (``category<TAB>question``; 165 hand-written questions), fits the
-logistic regression with full-batch L-BFGS (L2 penalty ``--l2``, fixed, not tuned on the test split), and
+reads ``data/dialogue_intent/train.tsv`` (``category<TAB>question``; 312 hand-written questions and requests), fits
+the logistic regression on their sentence vectors with full-batch L-BFGS (L2 penalty ``--l2``; the routing dev split
+``data/qa_eval/routing_dev.jsonl`` scores the same from 3e-5 to 3e-3), and
 scores on ``data/dialogue_intent/test.tsv`` (80 further hand-written questions, 10 per category, none in the
 training file) three detectors: the cue words alone (:func:`~irobotics.agents.dialogue_intent.keywords.keyword_category`,
 no match counted wrong), the classifier alone, and the QA bot's combination (cue words first, the
@@ -21,8 +22,9 @@ from pathlib import Path
 import numpy as np
 import torch
 
+from irobotics.agents.chitchat.encoder import DIM
 from irobotics.agents.dialogue_intent.keywords import CATEGORIES, keyword_category
-from irobotics.agents.dialogue_intent.model import IntentClassifier, features
+from irobotics.agents.dialogue_intent.model import IntentClassifier
 from irobotics.checkpoint import repo_path
 from irobotics.datasets.checksums import verify_sha256sums
 from irobotics.errors import DataError
@@ -46,15 +48,15 @@ def read_tsv(path: str | Path) -> tuple[list[str], list[str]]:
     return texts, labels
 
 
-def fit(texts: list[str], labels: list[str], l2: float = 1e-3, steps: int = 200, seed: int = 0) -> IntentClassifier:
-    """Multinomial logistic regression by full-batch L-BFGS on the training questions."""
+def fit(texts: list[str], labels: list[str], l2: float = 1e-3, steps: int = 200, seed: int = 0,
+        encoder=None) -> IntentClassifier:
+    """Multinomial logistic regression on the sentence vectors by full-batch L-BFGS on the training questions."""
     torch.manual_seed(seed)
-    vocab = sorted({f for t in texts for f in features(t)})
-    clf = IntentClassifier(vocab, torch.zeros(len(CATEGORIES), len(vocab)), torch.zeros(len(CATEGORIES)),
-                           config={"l2": l2, "steps": steps, "seed": seed, "train_questions": len(texts)})
+    clf = IntentClassifier(torch.zeros(len(CATEGORIES), DIM), torch.zeros(len(CATEGORIES)),
+                           config={"l2": l2, "steps": steps, "seed": seed, "train_questions": len(texts)}, encoder=encoder)
     x = torch.from_numpy(clf.matrix(texts))
     y = torch.tensor([CATEGORIES.index(c) for c in labels])
-    w = torch.zeros(len(CATEGORIES), len(vocab), requires_grad=True)
+    w = torch.zeros(len(CATEGORIES), DIM, requires_grad=True)
     b = torch.zeros(len(CATEGORIES), requires_grad=True)
     opt = torch.optim.LBFGS([w, b], lr=1.0, max_iter=steps, line_search_fn="strong_wolfe")
 
