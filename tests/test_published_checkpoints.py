@@ -536,6 +536,7 @@ GUARDED_ELSEWHERE = {
     "dialogue_intent": "test_apps.py::test_published_classifier_meets_its_figures_and_a_random_one_does_not",
     "chitchat_ranker": "test_talk.py::test_published_ranker_beats_its_start_and_random_adapters_on_held_out_conversations",
     "person_emotion": "test_talk.py::test_published_emotion_reader_beats_vader_and_a_random_reader_on_written_utterances",
+    "memory_reader": "test_memory_reader.py::test_published_reader_recalls_held_out_checks_and_a_random_one_does_not",
 }
 
 

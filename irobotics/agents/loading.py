@@ -22,6 +22,7 @@ LOADERS: dict[str, str] = {
     "homeostatic_sb3_dqn": "irobotics.agents.dqn.baselines:SB3DQNPolicy",
     "fss_cnn": "irobotics.agents.fss_cnn.online:FSSCNNClassifier",
     "dialogue_intent": "irobotics.agents.dialogue_intent.model:IntentClassifier",
+    "memory_reader": "irobotics.agents.memory_reader.model:MemoryReader",
     "omni_residual": "irobotics.agents.residual.policy:ResidualPolicy",
     "arm_residual": "irobotics.agents.residual.arm:ArmResidualPolicy",
     "style_judge": "irobotics.agents.style_transfer.textcnn:StyleJudge",

@@ -243,8 +243,9 @@ def guard(text: str) -> str | None:
 class ChitChat:
     """The shared chit-chat: ``reply(session, text, phrases) -> ChatTurn`` (``phrases``: the persona's placeholders)."""
 
-    def __init__(self, ranker, persona: Persona, config: ChatConfig | None = None):
+    def __init__(self, ranker, persona: Persona, config: ChatConfig | None = None, memory_reader=None):
         self.ranker, self.persona, self.config = ranker, persona, config or ChatConfig()
+        self.memory_reader = memory_reader  # the trained reader the memory asks where its rules find nothing
         self.encoder = ranker.encoder
         if persona._encoder is None:
             persona._encoder = self.encoder
@@ -268,7 +269,7 @@ class ChitChat:
         if g is not None:
             return ChatTurn(g, "guard")
         facts = session.memory.observe(text)
-        recalled = session.memory.recall(text)
+        recalled = session.memory.recall(text, self.memory_reader)
         if recalled is not None:
             return ChatTurn(recalled[0], "memory", 1.0, fact=recalled[1])
         prev = session.robot_last()

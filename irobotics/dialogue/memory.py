@@ -41,7 +41,7 @@ NOT_NAMES = frozenset(
     "it it's its this that he she they based originally currently now retired unemployed himself herself itself "
     "monday tuesday wednesday thursday friday saturday sunday january february march april june july august september "
     "october november december my our your his their lol haha hahaha hehe hmm hm um umm uh yeah yep yup nope omg ugh aww wow lmao rofl idk btw brb "
-    "thx ty kk bye cya yay meh nah ".split())
+    "thx ty kk bye cya yay meh nah i'll i'd i've we'll we'd we've you'll you'd he'll she'll they'll it'll ".split())
 NUMBER_WORDS = frozenset(
     "zero one two three four five six seven eight nine ten eleven twelve thirteen fourteen fifteen sixteen seventeen "
     "eighteen nineteen twenty thirty forty fifty sixty seventy eighty ninety hundred".split())
@@ -105,6 +105,8 @@ _PRONOUN_NAME = re.compile(r"\b(what('s| is| was)|whats|do you (remember|know)|r
 _ADVICE = re.compile(r"\b(should (i|we)|shall (i|we)|can we|could we|can i|could i|do i need|would i|will i|am i going|could learn|can learn|do you think|"
                      r"recommend|suggest|any tips|ideas?|"
                      r"how (do|can|should|could) i(?! (like|love|enjoy|prefer|make (my|a) living|make (my|the) money|earn)))\b", re.I)
+_WH = re.compile(r"\b(what|whats|what's|wht|wat|where|wheres|where's|which|who|whos|who's|remember|(do|did|am|was) i)\b", re.I)
+READER_SURE = 0.25  # the reader's value is taken when at least this probable (twice that for a doubtful question)
 _NAME_TOKEN = r"(?P<name>[A-Za-z][A-Za-z'\-]*(?: [A-Z][A-Za-z'\-]*)?)"
 _PLACE = r"(?P<place>[A-Za-z][A-Za-z.'\-]*(?: [A-Za-z][A-Za-z.'\-]*){0,2})"
 _GREETING = (r"^(?:(?:hi|hello|hey|hiya|heya|yo|oh|well|ok|okay|sorry|evening|morning|good (?:morning|evening|afternoon)|hola|bonjour)"
@@ -132,7 +134,7 @@ PET_PATTERNS = [
     re.compile(_HAVE + _PET + r"(?: called| named|,)? " + _PET_NAME),
     re.compile(r"\b(?i:my|our|the|a|an) (?:[\w']+ ){0,2}?" + _PET + r"(?:'s name is| is called| is named|, | called | named | is | ) ?" + _PET_NAME),
     re.compile(r"\b" + _PET + r"\b[^.!?;]{0,40}?\b" + _NAMED + r" " + _PET_NAME_ANY, re.I),
-    re.compile(r"\b(?i:meet|this is|that's|say hi to|say hello to) " + _PET_NAME + r",? (?i:my|our|the) (?:\w+ )?" + _PET + r"\b"),
+    re.compile(r"\b(?i:meet|this is|that's|say hi to|say hello to) " + _PET_NAME + r",? (?i:my|our|the) (?:\w+ ){0,2}" + _PET + r"\b"),
     re.compile(r"\b" + _PET_NAME + r" (?:is|'s) (?i:my|our) (?:[\w']+ )?" + _PET + r"\b"),
     re.compile(r"\b" + _PET_NAME + r" the (?:\w+ )?" + _PET + r"\b"),
     re.compile(r"\b" + _PET_NAME + r", (?i:my|our) (?:[\w']+ )?" + _PET + r"\b"),
@@ -317,6 +319,7 @@ class SessionMemory:
     facts: list[Fact] = field(default_factory=list)
     limit: int = 64
     heard: int = 0  # utterances observed
+    utterances: list[str] = field(default_factory=list)  # the last ``limit`` of them, as heard (the reader's input)
 
     def get(self, slot: str) -> list[Fact]:
         return [f for f in self.facts if f.slot == slot]
@@ -339,6 +342,7 @@ class SessionMemory:
         """Store the facts ``text`` gives (a question gives none); return them."""
         found: list[Fact] = []
         text = normalize(text)
+        self.utterances = [*self.utterances, text][-self.limit:]
         for sentence in [s for s in _SENT.split(text) if s and s.strip()]:
             s = sentence.strip()
             if s.endswith("?") or re.match(r"^(what|which|where|who|how|why|when|do|does|did|can|could|are|is|will|would)\b", s, re.I):
@@ -372,7 +376,10 @@ class SessionMemory:
             return [Fact("pet", named.group("name"), reflect(text), key=kind.group("kind").lower())]
         return []
 
-    def _name_of(self, s: str, said: str) -> Fact | None:
+    def _names_of(self, s: str, said: str) -> list[Fact]:
+        """The names ``s`` gives: the first pattern's, and a name the person is called by where it differs from it
+        ("i go by Lulu, my real name is Lourdes")."""
+        out: list[Fact] = []
         for pattern, strength in NAME_PATTERNS:
             m = pattern.search(s)
             if not m:
@@ -395,8 +402,12 @@ class SessionMemory:
             else:
                 name = " ".join(w[:1].upper() + w[1:] for w in name.split())
             called = bool(re.search(r"\bcalls? me\b|\bgo by\b", m.group(0), re.I))
-            return Fact("name", name, said, key="called" if called else "", strength=strength)
-        return None
+            fact = Fact("name", name, said, key="called" if called else "", strength=strength)
+            if not out:
+                out.append(fact)
+            elif called and out[0].key != "called" and fact.value.lower() != out[0].value.lower():
+                return [fact, out[0]]  # the given name last: "what's my name?" gets it, "what do i go by?" the other
+        return out
 
     def _pets_of(self, s: str, said: str) -> list[Fact]:
         """Every pet the sentence names ("our dog's name is Rocco and the cat is Miso")."""
@@ -423,10 +434,8 @@ class SessionMemory:
     def _facts_of(self, s: str) -> list[Fact]:
         out: list[Fact] = []
         said = reflect(s)
-        name = self._name_of(s, said)
         pets = self._pets_of(s, said)
-        if name is not None and not any(p.value == name.value for p in pets):
-            out.append(name)
+        out += [n for n in self._names_of(s, said) if not any(p.value == n.value for p in pets)]
         out += pets
         homes = []
         for pattern, relation in HOME_PATTERNS:
@@ -510,8 +519,42 @@ class SessionMemory:
         return bool(_RECALL.search(t)) or any(cue.search(t) and self.get(slot) for slot, cue in RECALL_CUES.items()) or \
             any(f.key and f.key in asked for f in told)  # "what snack do i go for?" after "my go-to snack is popcorn"
 
-    def recall(self, text: str) -> tuple[str, Fact | None] | None:
-        """``(answer, fact)`` for a question about the person (``fact`` None: they have not said), None otherwise."""
+    def recall(self, text: str, reader=None, sure: float = READER_SURE) -> tuple[str, Fact | None] | None:
+        """``(answer, fact)`` for a question about the person (``fact`` None: they have not said), None otherwise.
+
+        The rules answer first. Where they find no fact -- they do not hear a question about the person, or have no
+        fact for it -- a ``reader`` (:class:`irobotics.agents.memory_reader.model.MemoryReader`) decides: its asker
+        whether ``text`` asks for a fact and which (among the slots the cue words name, if any), its tagger the value
+        in the earlier utterances, taken when at least ``sure`` probable. A question the rules do not hear counts
+        when it has a first-person word (or names an animal of the kind the person spoke of: "what's the kitten's
+        name?"), is not one the rules rule out (advice, "do you like...") and the asker
+        says so; for a first-person question the asker doubts (``none`` under 0.9) the value must be at least
+        ``2 * sure`` probable."""
+        ruled = self._recall_by_rules(text)
+        if reader is None or (ruled is not None and ruled[1] is not None):
+            return ruled
+        p = reader.ask([text])[0]
+        t = normalize(text).strip()
+        first_question = bool(_FIRST.search(t)) and (t.endswith("?") or bool(_ASKS.match(t)) or bool(_WH.search(t)))
+        kind = RECALL_CUES["pet"].search(t)
+        pet_told = kind is not None and any(RECALL_CUES["pet"].search(u) and _species(RECALL_CUES["pet"].search(u).group(1))
+                                            == _species(kind.group(1)) for u in self.utterances[:-1])
+        ruled_out = _ADVICE.search(t) or _NOT_RECALL.search(t) or not (_FIRST.search(t) or pet_told)
+        if ruled is None and (ruled_out or not (p[0] < 0.5 or first_question and p[0] < 0.9)):
+            return None
+        need = sure if ruled is not None or p[0] < 0.5 else 2 * sure  # a doubtful question needs a plainer fact
+        cued = [s for s, cue in RECALL_CUES.items() if cue.search(normalize(text))]
+        order = list(reader_slots())
+        slot = max(cued or order, key=lambda s: p[1 + order.index(s)])
+        earlier = self.utterances[:-1] if self.utterances and self.utterances[-1] == normalize(text) else self.utterances
+        found = reader.find(earlier, slot) if earlier else None
+        if found is None or found[1] < need:
+            return ruled
+        value, _, j = found
+        fact = Fact(slot, value[:1].upper() + value[1:] if slot in ("name", "pet", "home") else value, reflect(earlier[j]))
+        return _answer(fact, normalize(text)), fact
+
+    def _recall_by_rules(self, text: str) -> tuple[str, Fact | None] | None:
         if not self.is_recall(text):
             return None
         text = normalize(text)
@@ -589,6 +632,29 @@ class SessionMemory:
         if fact.slot == "job":
             return f"Being {'an' if fact.value[0] in 'aeiou' else 'a'} {fact.value} sounds interesting. Do you enjoy it?"
         return None
+
+
+def reader_slots() -> tuple[str, ...]:
+    from irobotics.agents.memory_reader.model import SLOTS
+
+    return SLOTS
+
+
+def _answer(fact: Fact, question: str) -> str:
+    """The reply that gives back a fact the reader found."""
+    v = fact.value
+    if fact.slot == "name":
+        return f"Your name is {v}."
+    if fact.slot == "pet":
+        m = RECALL_CUES["pet"].search(question)
+        return f"Your {m.group(1).lower() if m else 'pet'} is called {v}."
+    if fact.slot == "home":
+        if re.search(r"\b(from|born)\b", question, re.I):
+            return f"You told me you're from {v}."
+        return f"You told me you grew up in {v}." if "grew up" in question.lower() else f"You told me you live in {v}."
+    if fact.slot == "likes":
+        return f"You told me you like {v}."
+    return f"You told me you're {'an' if v[:1].lower() in 'aeiou' else 'a'} {v}."
 
 
 def _said(f: Fact) -> str:

@@ -20,6 +20,7 @@ from irobotics.dialogue.style import Styled, StyleEditor
 
 RANKER = "checkpoints/chitchat_ranker"
 EMOTION = "checkpoints/person_emotion"
+MEMORY_READER = "checkpoints/memory_reader"
 
 
 @dataclass
@@ -42,13 +43,17 @@ class Talk:
 
     @classmethod
     def load(cls, ranker: str = RANKER, emotion: str = EMOTION, persona: str = DEFAULT_PATH, config: ChatConfig | None = None,
-             device: Any = "cpu") -> "Talk":
+             device: Any = "cpu", memory: str | None = MEMORY_READER) -> "Talk":
         from irobotics.agents.loading import load_checkpoint
 
         r = load_checkpoint(repo_path(ranker)).to(device)
         e = load_checkpoint(repo_path(emotion)).to(device)
         e._encoder = r.encoder
-        return cls(ChitChat(r, Persona.load(persona, r.encoder), config), e)
+        m = None
+        if memory is not None:
+            m = load_checkpoint(repo_path(memory))
+            m._encoder = r.encoder
+        return cls(ChitChat(r, Persona.load(persona, r.encoder), config, memory_reader=m), e)
 
     def emotion(self, text: str) -> int:
         return int(self.reader.read([text])[0])

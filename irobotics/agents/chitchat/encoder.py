@@ -62,6 +62,26 @@ class SentenceEncoder:
                 cls._shared[device] = cls(device)
             return cls._shared[device]
 
+    def token_states(self, texts: Sequence[str], max_length: int = 128, batch_size: int = 64) -> list[tuple[np.ndarray, np.ndarray]]:
+        """Per text ``(offsets (T, 2), states (T, 384))``: each WordPiece token's character span in the text
+        (``(0, 0)`` for the special tokens) and its last-layer state, before the pooling; batched, padding dropped."""
+        import torch
+
+        if isinstance(texts, str):
+            raise TypeError("token_states: pass a list of texts, not a single string")
+        model, tok = self.model[0].auto_model, self.model.tokenizer
+        out = []
+        for i in range(0, len(texts), batch_size):
+            chunk = [str(t) for t in texts[i:i + batch_size]]
+            batch = tok(chunk, return_offsets_mapping=True, return_tensors="pt", truncation=True, max_length=max_length,
+                        padding=True)
+            offsets = batch.pop("offset_mapping").numpy()
+            with self._lock, torch.no_grad():
+                h = model(**{k: v.to(model.device) for k, v in batch.items()}).last_hidden_state.float().cpu().numpy()
+            mask = batch["attention_mask"].numpy().astype(bool)
+            out += [(offsets[j][mask[j]], h[j][mask[j]]) for j in range(len(chunk))]
+        return out
+
     def encode(self, texts: Sequence[str], progress: bool = False) -> np.ndarray:
         if isinstance(texts, str):
             raise TypeError("encode: pass a list of texts, not a single string")
