@@ -533,13 +533,15 @@ class SessionMemory:
         ruled = self._recall_by_rules(text)
         if reader is None or (ruled is not None and ruled[1] is not None):
             return ruled
-        p = reader.ask([text])[0]
         t = normalize(text).strip()
         first_question = bool(_FIRST.search(t)) and (t.endswith("?") or bool(_ASKS.match(t)) or bool(_WH.search(t)))
         kind = RECALL_CUES["pet"].search(t)
         pet_told = kind is not None and any(RECALL_CUES["pet"].search(u) and _species(RECALL_CUES["pet"].search(u).group(1))
                                             == _species(kind.group(1)) for u in self.utterances[:-1])
         ruled_out = _ADVICE.search(t) or _NOT_RECALL.search(t) or not (_FIRST.search(t) or pet_told)
+        if ruled is None and ruled_out:
+            return None
+        p = reader.ask([text])[0]
         if ruled is None and (ruled_out or not (p[0] < 0.5 or first_question and p[0] < 0.9)):
             return None
         need = sure if ruled is not None or p[0] < 0.5 else 2 * sure  # a doubtful question needs a plainer fact
