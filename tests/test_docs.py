@@ -9,7 +9,7 @@ from pathlib import Path
 import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
-REF = re.compile(r"`((?:irobotics|benchmarks|tests)/[\w/]+\.py):([\w.]+)`")
+REF = re.compile(r"`((?:irobotics|benchmarks|studies|tests)/[\w/]+\.py):([\w.]+)`")
 
 
 @lru_cache(maxsize=None)

@@ -1,7 +1,7 @@
 # @package _global_
 # RA605 force regulation on a load cell (Section VIII-A) under contact the controller does not know (irobotics/envs/arm/mismatch.py): the
 # paper's PI kinematic impedance controller, analytic_best (tare + stiffness RLS for the goal depth + PID force loop on the set-point,
-# gains from benchmarks/arm_analytic_grid.py on dev seeds) and an SB3 SAC residual on the impedance force reference on top
+# gains from studies/arm_analytic_grid.py on dev seeds) and an SB3 SAC residual on the impedance force reference on top
 # of analytic_best.
 defaults:
   - override /env: arm_force
@@ -33,15 +33,15 @@ env:
   residual_gate_hold: true
   # and it reads its own RLS estimate, updated on 10-tick means of the tared force and the probe height: the per-tick
   # F/T reading rings with the stiff probe-platen contact, which biases the loop's estimate low by payload, friction and
-  # tilt (benchmarks/arm_rls_bias.py); added to the published residual without retraining (its training gate read the
-  # per-tick estimate), chosen on dev seeds 500,016-500,047 and 500,100-500,195 (benchmarks/arm_gate_probe.py --windows)
+  # tilt (studies/arm_rls_bias.py); added to the published residual without retraining (its training gate read the
+  # per-tick estimate), chosen on dev seeds 500,016-500,047 and 500,100-500,195 (studies/arm_gate_probe.py --windows)
   residual_gate_window: 10
   # sign shield from the observed force error e (low-passed over 0.1 s): a residual pushing the force away from the
   # reference keeps full authority while |e| <= 0.1 N and none from 0.3 N on (chosen on dev seeds 500,100-500,195);
   # on soft contacts whose RLS estimates are off the unshielded policy pulled away from a deficit
   residual_shield_N: [0.1, 0.3]
   # analytic_best: stiffness adaptation and k_d from 60 candidates on dev seeds 500,000-500,007
-  # (benchmarks/arm_analytic_grid.py --scenario force; results/arm_analytic_grid_force.json: 0.703 N); k_p, k_i from 15
+  # (studies/arm_analytic_grid.py --scenario force; results/arm_analytic_grid_force.json: 0.703 N); k_p, k_i from 15
   # candidates with the held goal depth, the integrator from the press end and the deficit feed-forward below, on dev
   # seeds 500,000-500,015 and 500,100-500,115 (--dev 16 [--dev-seed 500100] --goal-hold --after-press --deficit-ff;
   # results/arm_analytic_grid_force_goal_after_press_deficit_ff*.json): the lowest mean over both, ties within 1 % to the
@@ -51,11 +51,11 @@ env:
   fl_kd: 0.0
   fl_adapt: false
   # the press's goal depth from the RLS estimates of K_e and x_e, held from the end of the press (through the hold they
-  # drift: the probe barely moves); without it the soft contacts keep a steady offset (benchmarks/arm_error_budget.py)
+  # drift: the probe barely moves); without it the soft contacts keep a steady offset (studies/arm_error_budget.py)
   fl_goal_hold: true
   # the force loop integrates from the end of the press on (conditional integration): integrated through the press,
   # the nominal force profile's transient winds the integrator up by tens of N s, and it unwinds only slowly through
-  # the compliant impedance, a steady offset of about -0.2 N even on the nominal contact (benchmarks/arm_error_budget.py)
+  # the compliant impedance, a steady offset of about -0.2 N even on the nominal contact (studies/arm_error_budget.py)
   fl_integrate_press: false
   # and the steady-state force deficit of the nominal press under the RLS estimates fed forward on the impedance's force
   # input, through the gate and shield above, which it makes part of analytic_best (on dev seeds 500,000-500,015:

@@ -1,7 +1,7 @@
 # @package _global_
 # RA605 circle on a compliant surface (Section VII-B) under contact the controller does not know (irobotics/envs/arm/mismatch.py): the
 # paper's PI kinematic impedance controller, analytic_best (tare + stiffness RLS for the goal depth + PID force loop on
-# the set-point + the surface's tilt fed forward, gains from benchmarks/arm_analytic_grid.py on dev seeds) and an SB3 SAC residual on
+# the set-point + the surface's tilt fed forward, gains from studies/arm_analytic_grid.py on dev seeds) and an SB3 SAC residual on
 # the impedance force reference on top of analytic_best.
 defaults:
   - override /env: arm_surface
@@ -33,7 +33,7 @@ env:
   residual_gate_hold: true
   residual_gate_window: 10
   residual_shield_N: [0.1, 0.3]
-  # analytic_best: the in-plane factor from 12 candidates on dev seeds 500,000-500,005 (benchmarks/arm_analytic_grid.py
+  # analytic_best: the in-plane factor from 12 candidates on dev seeds 500,000-500,005 (studies/arm_analytic_grid.py
   # --scenario surface --dev 6); k_p, k_i the best of 25 with the plane fit, the held goal depth and the integrator
   # from the press end on dev seeds 500,000-500,015 (--dev 16 --plane --goal-hold --after-press;
   # results/arm_analytic_grid_surface_plane_goal_after_press.json): force RMSE 0.146 N + position RMSE 1.911 mm
@@ -43,13 +43,13 @@ env:
   fl_adapt: false
   fl_tangential: 0.3
   # the surface's tilt fed forward from an online plane fit (irobotics/control/arm/force_loop.py:PlaneRLS); forgetting
-  # time from {10, 30} s on dev seeds 500,000-500,015 (benchmarks/arm_plane_feedforward.py)
+  # time from {10, 30} s on dev seeds 500,000-500,015 (studies/arm_plane_feedforward.py)
   fl_plane: true
   fl_plane_forget: 10.0
   fl_plane_window: 20
   # the press's goal depth from the RLS estimates of K_e and x_e, held from the end of the press (over the circle
   # they drift); the gain stays nominal. Without it the soft contacts keep an offset of -0.45 to -0.76 N
-  # (benchmarks/arm_error_budget.py --scenario surface)
+  # (studies/arm_error_budget.py --scenario surface)
   fl_goal_hold: true
   # the force loop integrates from the end of the press on (conditional integration): integrated through the press,
   # its transient winds the integrator up and the slow unwinding leaves an offset over the circle

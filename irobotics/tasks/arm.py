@@ -407,7 +407,7 @@ def _residual_report(cfg, m, runs, conds, hardest, rows, source, training, surfa
          + (", the loop integrating from the end of the press" if not e.fl_integrate_press else "")
          + (", the press's steady-state force deficit under the RLS estimates fed forward on the impedance's force input "
             f"(gate {list(e.residual_gate_K)} N/m, shield {list(e.residual_shield_N)} N)" if e.fl_deficit_ff else "")
-         + "; gains from the dev-seed grid of `benchmarks/arm_analytic_grid.py`.",
+         + "; gains from the dev-seed grid of `studies/arm_analytic_grid.py`.",
          (f"* residual: analytic_best plus the SAC residual on the force the impedance filter sees (<= {e.residual_force_N:.2g} N "
           f"normal, {e.residual_force_xy_N:.2g} N in-plane, low-passed over {e.residual_tau:.2g} s)." if e.residual_on == "force_ref" else
           f"* residual: analytic_best plus the SAC residual on x_d (|offset| <= {e.action_scale * 1e3:.2g} mm per axis)."), ""]

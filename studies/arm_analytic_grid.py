@@ -6,15 +6,15 @@ newton weighed as one millimetre), an IK failure scores infinity. The held-out e
 Writes ``benchmarks/results/arm_analytic_grid_{force,surface}.json`` (every candidate and its score, the best first);
 the chosen gains are those of ``configs/experiment/arm_residual_*.yaml``.
 
-    python benchmarks/arm_analytic_grid.py --scenario force    # ~10 min on 2 cores
-    python benchmarks/arm_analytic_grid.py --scenario surface
-    python benchmarks/arm_analytic_grid.py --scenario surface --dev 6 --plane   # with the online plane fit (env.fl_plane)
-    python benchmarks/arm_analytic_grid.py --scenario surface --dev 16 --plane --goal-hold   # and env.fl_goal_hold (~2 min)
-    python benchmarks/arm_analytic_grid.py --scenario force --dev 16 --goal-hold
-    python benchmarks/arm_analytic_grid.py --scenario force --dev 16 --goal-hold --after-press   # env.fl_integrate_press=false
-    python benchmarks/arm_analytic_grid.py --scenario surface --dev 16 --plane --goal-hold --after-press
-    python benchmarks/arm_analytic_grid.py --scenario force --dev 16 --goal-hold --after-press --deficit-ff   # env.fl_deficit_ff
-    python benchmarks/arm_analytic_grid.py --scenario force --dev 16 --dev-seed 500100 --goal-hold --after-press --deficit-ff
+    python studies/arm_analytic_grid.py --scenario force    # ~10 min on 2 cores
+    python studies/arm_analytic_grid.py --scenario surface
+    python studies/arm_analytic_grid.py --scenario surface --dev 6 --plane   # with the online plane fit (env.fl_plane)
+    python studies/arm_analytic_grid.py --scenario surface --dev 16 --plane --goal-hold   # and env.fl_goal_hold (~2 min)
+    python studies/arm_analytic_grid.py --scenario force --dev 16 --goal-hold
+    python studies/arm_analytic_grid.py --scenario force --dev 16 --goal-hold --after-press   # env.fl_integrate_press=false
+    python studies/arm_analytic_grid.py --scenario surface --dev 16 --plane --goal-hold --after-press
+    python studies/arm_analytic_grid.py --scenario force --dev 16 --goal-hold --after-press --deficit-ff   # env.fl_deficit_ff
+    python studies/arm_analytic_grid.py --scenario force --dev 16 --dev-seed 500100 --goal-hold --after-press --deficit-ff
 """
 
 from __future__ import annotations

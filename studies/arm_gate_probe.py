@@ -3,11 +3,11 @@
 force-reference residual without retraining, on dev conditions: force RMSE of analytic_best and of the gated /
 shielded residual, worst per-condition ratio, conditions more than 5 % worse, peak force.
 
-    python benchmarks/arm_gate_probe.py --checkpoint checkpoints/arm_residual_force --first 500016 --last 500047 \
+    python studies/arm_gate_probe.py --checkpoint checkpoints/arm_residual_force --first 500016 --last 500047 \
         --gates none 2000,4000 1500,3000 2000,3000 1800,2500
-    python benchmarks/arm_gate_probe.py --first 500100 --last 500195 --gates 2000,3000 --shields none 0.25,0.5 0.1,0.3 0.5,1.0
-    python benchmarks/arm_gate_probe.py --first 500100 --last 500195 --gates 2000,3000 --shields 0.1,0.3 --opens 0 0.1 0.25 0.5 1 2
-    python benchmarks/arm_gate_probe.py --first 500100 --last 500195 --gates 2000,3000 2200,3300 --shields 0.1,0.3 --opens 0.25 \
+    python studies/arm_gate_probe.py --first 500100 --last 500195 --gates 2000,3000 --shields none 0.25,0.5 0.1,0.3 0.5,1.0
+    python studies/arm_gate_probe.py --first 500100 --last 500195 --gates 2000,3000 --shields 0.1,0.3 --opens 0 0.1 0.25 0.5 1 2
+    python studies/arm_gate_probe.py --first 500100 --last 500195 --gates 2000,3000 2200,3300 --shields 0.1,0.3 --opens 0.25 \
         --windows 10 1
 
 (docs/arm.md quotes it for the gate's corners, on the ungated residual published before the gate, for the shield's

@@ -1,6 +1,6 @@
 """The members of the omni robot's ensemble residual, alone and averaged, against the analytic priors alone.
 
-    python benchmarks/omni_residual_members.py [--checkpoint checkpoints/omni_residual_unmodelled]
+    python studies/omni_residual_members.py [--checkpoint checkpoints/omni_residual_unmodelled]
         [--seed 500000] [--conditions 200] [--family unmodelled] [--out benchmarks/results/omni_residual_members.json]
 
 For each member of the checkpoint's residual (``residual.*``, ``residual_1.*``, ...; the training reward of each in
@@ -19,7 +19,7 @@ import logging
 import time
 
 import numpy as np
-from _common import write_result  # benchmarks/ is on sys.path when a script runs
+from _common import write_result  # studies/ is on sys.path when a script runs
 
 from irobotics.agents.loading import load_checkpoint
 from irobotics.agents.residual.policy import ResidualPolicy

@@ -16,17 +16,17 @@ offset that the RLS stiffness and surface-height estimates predict at steady sta
 reference for what the channel and the estimates alone give (not with ``env.fl_deficit_ff``, where analytic_best
 feeds the same deficit forward, through the same gate and shield). Writes ``benchmarks/results/arm_error_budget_SCENARIO.json``.
 
-    python benchmarks/arm_error_budget.py --scenario force      # ~2 min on 2 cores
-    python benchmarks/arm_error_budget.py --scenario surface
-    python benchmarks/arm_error_budget.py --scenario force --set fl_deficit_ff=false fl_kp=0.6 fl_ki=160 --tag no_deficit_ff
-    python benchmarks/arm_error_budget.py --scenario force --set fl_deficit_ff=false fl_integrate_press=true fl_kp=0.3 fl_ki=0.6 \
+    python studies/arm_error_budget.py --scenario force      # ~2 min on 2 cores
+    python studies/arm_error_budget.py --scenario surface
+    python studies/arm_error_budget.py --scenario force --set fl_deficit_ff=false fl_kp=0.6 fl_ki=160 --tag no_deficit_ff
+    python studies/arm_error_budget.py --scenario force --set fl_deficit_ff=false fl_integrate_press=true fl_kp=0.3 fl_ki=0.6 \
         --tag integrate_press
-    python benchmarks/arm_error_budget.py --scenario surface --set fl_integrate_press=true fl_kp=0.3 fl_ki=0.6 --tag integrate_press
-    python benchmarks/arm_error_budget.py --scenario force --set fl_deficit_ff=false fl_goal_hold=false fl_integrate_press=true \
+    python studies/arm_error_budget.py --scenario surface --set fl_integrate_press=true fl_kp=0.3 fl_ki=0.6 --tag integrate_press
+    python studies/arm_error_budget.py --scenario force --set fl_deficit_ff=false fl_goal_hold=false fl_integrate_press=true \
         fl_kp=1.0 fl_ki=0.6 --tag no_goal_hold
-    python benchmarks/arm_error_budget.py --scenario surface --set fl_goal_hold=false fl_integrate_press=true fl_kp=0.3 fl_ki=1.0 \
+    python studies/arm_error_budget.py --scenario surface --set fl_goal_hold=false fl_integrate_press=true fl_kp=0.3 fl_ki=1.0 \
         --tag no_goal_hold
-    python benchmarks/arm_error_budget.py --scenario surface --set fl_plane=false fl_goal_hold=false fl_integrate_press=true \
+    python studies/arm_error_budget.py --scenario surface --set fl_plane=false fl_goal_hold=false fl_integrate_press=true \
         fl_kp=0.3 fl_ki=1.0 --tag no_plane
 """
 

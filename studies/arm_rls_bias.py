@@ -4,7 +4,7 @@ regulation under analytic_best: the loop's estimate (irobotics/control/arm/force
 (env.residual_gate_window): the ratio per condition, and the correlation of its log with each drawn mismatch
 (stiffness, damping, surface offset, payload, friction, tilt, F/T noise and bias, joint friction).
 
-    python benchmarks/arm_rls_bias.py --first 500100 --last 500195 --window 10
+    python studies/arm_rls_bias.py --first 500100 --last 500195 --window 10
 
 The residual's stiffness gate reads one of these estimates, so a ratio that varies from one contact to the next at the
 same K_e moves contacts into or out of the gate's ramp. The per-tick F/T reading carries the stiff probe-platen

@@ -1,6 +1,6 @@
 """How low can the chattering of an ISE-reducing residual go? An oracle residual on the omni robot.
 
-    python benchmarks/omni_oracle_residual.py [--out benchmarks/results/omni_oracle_residual.json]
+    python studies/omni_oracle_residual.py [--out benchmarks/results/omni_oracle_residual.json]
 
 The oracle knows the true disturbance d(t, v) of every condition (step + sine + Coulomb friction,
 :class:`irobotics.robots.omni.plant.Disturbance`) and the true input gains b, and adds
@@ -34,7 +34,7 @@ import argparse
 import time
 
 import numpy as np
-from _common import write_result  # benchmarks/ is on sys.path when a script runs
+from _common import write_result  # studies/ is on sys.path when a script runs
 
 from irobotics.envs.omni import metrics as M
 from irobotics.envs.omni.config import OmniConfig

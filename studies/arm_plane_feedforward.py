@@ -7,9 +7,9 @@ per-condition ratio to the run without the plane, the peak force and the in-plan
 the fitted slope at the end of the episode against the true gradient of the drawn tilt. Writes
 ``benchmarks/results/arm_plane_feedforward.json``.
 
-    python benchmarks/arm_plane_feedforward.py --first 500000 --last 500015 --forgets 10,30   # ~4 min on 2 cores
-    python benchmarks/arm_plane_feedforward.py --first 500000 --last 500015 --windows 20,1    # per-tick samples
-    python benchmarks/arm_plane_feedforward.py --first 500000 --last 500015 --forgets 10,30 --set fl_kp=0.3 fl_ki=1.0 fl_goal_hold=false \
+    python studies/arm_plane_feedforward.py --first 500000 --last 500015 --forgets 10,30   # ~4 min on 2 cores
+    python studies/arm_plane_feedforward.py --first 500000 --last 500015 --windows 20,1    # per-tick samples
+    python studies/arm_plane_feedforward.py --first 500000 --last 500015 --forgets 10,30 --set fl_kp=0.3 fl_ki=1.0 fl_goal_hold=false \
         fl_integrate_press=true
 """
 
