@@ -110,3 +110,20 @@ def path_picture(paths: list[np.ndarray], colours: list[tuple[int, int, int]], s
             cv2.polylines(img, [q.reshape(-1, 1, 2)], False, c, 2, lineType=cv2.LINE_AA)
         cv2.circle(img, tuple(int(v) for v in q[-1]), 5, c, -1, lineType=cv2.LINE_AA)
     return img
+
+
+def config_of(cls: type, config: Any, overrides: dict, what: str) -> Any:
+    """A validated ``cls`` config from an instance, a mapping (e.g. a Hydra node) or None (the defaults), with
+    keyword ``overrides`` applied; an unknown key raises a ``TypeError`` naming it and ``what`` the config is of."""
+    from dataclasses import fields, replace
+
+    if config is None:
+        config = cls()
+    elif not isinstance(config, cls):
+        config = dict(config)
+        known = {f.name for f in fields(cls)}
+        unknown = sorted(set(config) - known)
+        if unknown:
+            raise TypeError(f"unknown {what} option(s) {unknown}; known: {sorted(known)}")
+        config = cls(**config)
+    return replace(config, **overrides) if overrides else config

@@ -17,7 +17,7 @@ line at 0.9 (red above it) and the mood value. Seeds, ``step()`` after the end: 
 
 from __future__ import annotations
 
-from dataclasses import fields, replace
+from dataclasses import replace
 from typing import Any
 
 import gymnasium as gym
@@ -26,7 +26,7 @@ from gymnasium import spaces
 from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 
-from irobotics.envs.conventions import bar_chart, check_render_mode, check_seed, check_step, with_masks
+from irobotics.envs.conventions import bar_chart, check_render_mode, check_seed, check_step, config_of, with_masks
 from irobotics.envs.homeostatic.config import ACTIONS, HomeostaticConfig
 from irobotics.envs.homeostatic.drives import Params, RobotState, observation, reset_robots, step_robots
 from irobotics.envs.homeostatic.metrics import is_secure
@@ -40,16 +40,7 @@ ACTION_SPACE = spaces.Discrete(len(ACTIONS))
 
 def make_config(config: HomeostaticConfig | dict | None = None, **overrides: Any) -> HomeostaticConfig:
     """A validated config from a dataclass, a mapping (e.g. a Hydra node) or keyword overrides."""
-    if config is None:
-        config = HomeostaticConfig()
-    elif not isinstance(config, HomeostaticConfig):
-        config = dict(config)
-        known = {f.name for f in fields(HomeostaticConfig)}
-        unknown = sorted(set(config) - known)
-        if unknown:
-            raise TypeError(f"unknown homeostatic env option(s) {unknown}; known: {sorted(known)}")
-        config = HomeostaticConfig(**config)
-    return replace(config, **overrides) if overrides else config
+    return config_of(HomeostaticConfig, config, overrides, "homeostatic env")
 
 
 def validate_actions(action: Any, n: int) -> np.ndarray:

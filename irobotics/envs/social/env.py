@@ -33,7 +33,7 @@ emotion ``(e + 1) / 2`` (0 negative, 0.5 neutral or nobody there, 1 positive) an
 from __future__ import annotations
 
 import logging
-from dataclasses import fields, replace
+from dataclasses import replace
 from typing import Any
 
 import gymnasium as gym
@@ -43,7 +43,7 @@ from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 
 from irobotics.datasets.scenes import SceneGraph, generate_graph, render
-from irobotics.envs.conventions import check_render_mode, check_seed, check_step, with_masks
+from irobotics.envs.conventions import check_render_mode, check_seed, check_step, config_of, with_masks
 from irobotics.envs.homeostatic.drives import (
     _FEEDBACK,
     _GROWTH,
@@ -79,16 +79,8 @@ MAX_ASKED = 64  # questions remembered per scene visit
 
 
 def make_config(config: SocialRobotConfig | dict | None = None, **overrides: Any) -> SocialRobotConfig:
-    if config is None:
-        config = SocialRobotConfig()
-    elif not isinstance(config, SocialRobotConfig):
-        config = dict(config)
-        known = {f.name for f in fields(SocialRobotConfig)}
-        unknown = sorted(set(config) - known)
-        if unknown:
-            raise TypeError(f"unknown social robot env option(s) {unknown}; known: {sorted(known)}")
-        config = SocialRobotConfig(**config)
-    return replace(config, **overrides) if overrides else config
+    """A validated config from a dataclass, a mapping (e.g. a Hydra node) or keyword overrides."""
+    return config_of(SocialRobotConfig, config, overrides, "social robot env")
 
 
 def scene_graph(seed: int) -> SceneGraph:
