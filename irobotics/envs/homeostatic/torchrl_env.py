@@ -19,6 +19,15 @@ from irobotics.envs.homeostatic.env import make_config, robot_info, validate_act
 from irobotics.rng import seed_to_key
 
 
+def robot_specs(n: torch.Size, obs_dim: int, n_actions: int) -> tuple[Composite, Categorical, Unbounded, Composite]:
+    """The specs the robot environments share (batch ``n``): observation (``obs_dim`` in [0, 1]), the secure flag
+    and the mood value; a discrete action of ``n_actions``; the reward; done, terminated, truncated."""
+    flag = {"shape": (*n, 1), "dtype": torch.bool}
+    observation = Composite(observation=Bounded(0.0, 1.0, shape=(*n, obs_dim), dtype=torch.float32), secure=Categorical(2, **flag),
+                            mood_value=Unbounded(shape=(*n, 1), dtype=torch.float32), shape=n)
+    done = Composite(done=Categorical(2, **flag), terminated=Categorical(2, **flag), truncated=Categorical(2, **flag), shape=n)
+    return observation, Categorical(n_actions, shape=n, dtype=torch.int64), Unbounded(shape=(*n, 1), dtype=torch.float32), done
+
 class HomeostaticTorchEnv(EnvBase):
     """N homeostatic robots for torchrl; numerically the same robots as :class:`HomeostaticVectorEnv`."""
 
@@ -29,20 +38,7 @@ class HomeostaticTorchEnv(EnvBase):
         self.num_envs = int(num_envs)
         self.state = RobotState.empty(self.num_envs)
         n = self.batch_size
-        self.observation_spec = Composite(
-            observation=Bounded(0.0, 1.0, shape=(*n, 9), dtype=torch.float32),
-            secure=Categorical(2, shape=(*n, 1), dtype=torch.bool),
-            mood_value=Unbounded(shape=(*n, 1), dtype=torch.float32),
-            shape=n,
-        )
-        self.action_spec = Categorical(len(ACTIONS), shape=n, dtype=torch.int64)
-        self.reward_spec = Unbounded(shape=(*n, 1), dtype=torch.float32)
-        self.done_spec = Composite(
-            done=Categorical(2, shape=(*n, 1), dtype=torch.bool),
-            terminated=Categorical(2, shape=(*n, 1), dtype=torch.bool),
-            truncated=Categorical(2, shape=(*n, 1), dtype=torch.bool),
-            shape=n,
-        )
+        self.observation_spec, self.action_spec, self.reward_spec, self.done_spec = robot_specs(n, 9, len(ACTIONS))
         self._set_seed(int(np.random.SeedSequence().entropy % (1 << 62)))
 
     def _set_seed(self, seed: int | None):

@@ -7,12 +7,12 @@ from __future__ import annotations
 import numpy as np
 import torch
 from tensordict import TensorDict, TensorDictBase
-from torchrl.data import Bounded, Categorical, Composite, Unbounded
 from torchrl.envs import EnvBase
 
 from irobotics.envs.homeostatic.env import validate_actions
+from irobotics.envs.homeostatic.torchrl_env import robot_specs
 from irobotics.envs.social.config import SocialRobotConfig
-from irobotics.envs.social.env import OBS_DIM, SocialCore, make_config
+from irobotics.envs.social.env import ACTION_SPACE, OBS_DIM, SocialCore, make_config
 from irobotics.envs.social.models import ModelCache, SocialModels
 
 
@@ -24,20 +24,7 @@ class SocialTorchEnv(EnvBase):
         self.num_envs = int(num_envs)
         self.core = SocialCore(self.num_envs, self.config, models, cache, utterances)
         n = self.batch_size
-        self.observation_spec = Composite(
-            observation=Bounded(0.0, 1.0, shape=(*n, OBS_DIM), dtype=torch.float32),
-            secure=Categorical(2, shape=(*n, 1), dtype=torch.bool),
-            mood_value=Unbounded(shape=(*n, 1), dtype=torch.float32),
-            shape=n,
-        )
-        self.action_spec = Categorical(7, shape=n, dtype=torch.int64)
-        self.reward_spec = Unbounded(shape=(*n, 1), dtype=torch.float32)
-        self.done_spec = Composite(
-            done=Categorical(2, shape=(*n, 1), dtype=torch.bool),
-            terminated=Categorical(2, shape=(*n, 1), dtype=torch.bool),
-            truncated=Categorical(2, shape=(*n, 1), dtype=torch.bool),
-            shape=n,
-        )
+        self.observation_spec, self.action_spec, self.reward_spec, self.done_spec = robot_specs(n, OBS_DIM, ACTION_SPACE.n)
 
     @property
     def state(self):
