@@ -18,11 +18,11 @@ import logging
 import math
 import operator
 from pathlib import Path
-from typing import Any, Mapping, Optional
+from typing import Any, Callable, Mapping, Optional
 
 from irobotics.checkpoint import read_meta, resolve_checkpoint_dir
 from irobotics.config import RunConfig, TargetConfig
-from irobotics.errors import CheckpointError, one_line
+from irobotics.errors import CheckpointError, ConfigError, one_line
 
 log = logging.getLogger(__name__)
 
@@ -98,3 +98,19 @@ def score_targets(metrics: Mapping[str, Any], targets: list[TargetConfig]) -> li
 def targets_met(rows: list[dict]) -> dict[str, bool]:
     """``metrics["targets"]``: target name -> met."""
     return {r["name"]: r["met"] for r in rows}
+
+
+def baseline_policies(names, builders: Mapping[str, Callable[[], Any]]) -> tuple[dict, list[str]]:
+    """The baselines of ``eval.baselines`` (``names``, in order), each built by its builder: a builder returns the
+    policy (its ``act``), or a string, the note that says why it is skipped here. An unknown name is a
+    ``ConfigError`` that lists the known ones."""
+    policies, notes = {}, []
+    for name in names:
+        if name not in builders:
+            raise ConfigError(f"eval.baselines: unknown baseline {name!r}; known: {', '.join(builders)}")
+        built = builders[name]()
+        if isinstance(built, str):
+            notes.append(built)
+        else:
+            policies[name] = built
+    return policies, notes

@@ -19,7 +19,7 @@ from irobotics.config import RunConfig
 from irobotics.envs.homeostatic.config import ACTIONS, DRIVES, HomeostaticConfig
 from irobotics.envs.homeostatic.rollout import rollout
 from irobotics.errors import ConfigError
-from irobotics.evaluation import checkpoint_path, score_targets, targets_met
+from irobotics.evaluation import baseline_policies, checkpoint_path, score_targets, targets_met
 from irobotics.report import line_plot, markdown_table, targets_table
 from irobotics.run import Run
 
@@ -89,23 +89,16 @@ def _policies(cfg: RunConfig, path: Path) -> tuple[dict, list[str]]:
     """The evaluated policy first, then the baselines of ``eval.baselines``; plus notes on skipped ones."""
     main = load_checkpoint(path)
     name = "ddqn" if main.__class__.__name__ == "DuelingDQNPolicy" else "sb3_dqn"
-    policies, notes = {name: main.act}, []
-    for base in cfg.eval.baselines:
-        if base == name:
-            continue
-        if base == "greedy":
-            policies["greedy"] = GreedyPolicy(cfg.env).act
-        elif base == "random":
-            policies["random"] = RandomPolicy(cfg.seed).act
-        elif base == "sb3_dqn":
-            p = cfg.eval.baseline_checkpoints.get("sb3_dqn")
-            if p and Path(p).exists():
-                policies["sb3_dqn"] = load_checkpoint(p).act
-            else:
-                notes.append(f"sb3_dqn skipped: no checkpoint at {p!r} (train it: python train.py experiment=homeostatic_sb3_dqn)")
-        else:
-            raise ConfigError(f"eval.baselines: unknown baseline {base!r}; known: greedy, random, sb3_dqn")
-    return policies, notes
+
+    def sb3_dqn():
+        p = cfg.eval.baseline_checkpoints.get("sb3_dqn")
+        if p and Path(p).exists():
+            return load_checkpoint(p).act
+        return f"sb3_dqn skipped: no checkpoint at {p!r} (train it: python train.py experiment=homeostatic_sb3_dqn)"
+
+    builders = {"greedy": lambda: GreedyPolicy(cfg.env).act, "random": lambda: RandomPolicy(cfg.seed).act, "sb3_dqn": sb3_dqn}
+    baselines, notes = baseline_policies([b for b in cfg.eval.baselines if b != name], builders)
+    return {name: main.act, **baselines}, notes
 
 
 def evaluate(cfg: RunConfig, run: Run, checkpoint: Path | str | None = None) -> dict:

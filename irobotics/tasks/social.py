@@ -29,7 +29,7 @@ from irobotics.envs.social.models import ModelCache
 from irobotics.envs.social.rollout import social_rollout
 from irobotics.envs.social.storyboard import write_storyboard
 from irobotics.errors import CheckpointError, ConfigError
-from irobotics.evaluation import checkpoint_path, score_targets, targets_met
+from irobotics.evaluation import baseline_policies, checkpoint_path, score_targets, targets_met
 from irobotics.report import line_plot, markdown_table, targets_table
 from irobotics.run import Run
 
@@ -103,21 +103,18 @@ def train(cfg: RunConfig, run: Run) -> dict:
 
 # -- evaluate ----------------------------------------------------------------------------------
 def _policies(cfg: RunConfig, path: Path) -> tuple[dict, list[str]]:
-    policies, notes = {"ddqn": load_checkpoint(path).act}, []
-    for base in cfg.eval.baselines:
-        if base == "greedy":
-            policies["greedy"] = GreedyPolicy(cfg.env).act
-        elif base == "random":
-            policies["random"] = RandomPolicy(cfg.seed).act
-        elif base == "transferred":
-            p = cfg.eval.baseline_checkpoints.get("transferred")
-            if p and repo_path(p).exists():
-                policies["transferred"] = TransferredPolicy(load_checkpoint(repo_path(p))).act
-            else:
-                notes.append(f"transferred skipped: no Homeostatic-v0 checkpoint at {p!r}")
-        else:
-            raise ConfigError(f"eval.baselines: unknown baseline {base!r}; known: greedy, random, transferred")
-    return policies, notes
+    """The evaluated policy first, then the baselines of ``eval.baselines``; plus notes on skipped ones."""
+    def transferred():
+        p = cfg.eval.baseline_checkpoints.get("transferred")
+        if p and repo_path(p).exists():
+            return TransferredPolicy(load_checkpoint(repo_path(p))).act
+        return f"transferred skipped: no Homeostatic-v0 checkpoint at {p!r}"
+
+    builders = {"greedy": lambda: GreedyPolicy(cfg.env).act, "random": lambda: RandomPolicy(cfg.seed).act,
+                "transferred": transferred}
+    main = load_checkpoint(path).act
+    baselines, notes = baseline_policies(cfg.eval.baselines, builders)
+    return {"ddqn": main, **baselines}, notes
 
 
 def question_diversity(cache: ModelCache, env_cfg: SocialRobotConfig, seed: int, asks: int = ASKS_PER_SCENE) -> dict:
