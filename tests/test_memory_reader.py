@@ -99,4 +99,7 @@ def test_checks_file_errors_name_the_line(tmp_path):
     bad.write_text('{"turns": ["hi", "what is my name"], "expected": "Bo", "slot": "name"}\n{"turns": ["x"], "slot": "age"}\n')
     with pytest.raises(DataError, match="m.jsonl:2"):
         read_checks(bad)
+    bad.write_text('{"id": "q1", "turns": ["i am 30", "how old am i"], "expected": "30", "slot": "age"}\n')
+    with pytest.raises(DataError, match=r"check 1 \(q1\)"):
+        read_checks(bad)
     assert is_value("sunflowers", "sunflower") and is_value("Rocky's", "Rocky") and not is_value("sun", "sunflower")

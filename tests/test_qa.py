@@ -440,3 +440,18 @@ def test_persona_file_is_read_or_left_out_with_a_warning(tmp_path, caplog):
     bad.write_text("robot:\n  facts: [a, b]\n")
     assert load_persona(bad) is None and "no 'robot' mapping" in caplog.text
     assert Facts(persona=None).answer("how tall are you") is None  # without a persona: no made-up facts
+
+
+def test_service_urls_come_from_the_config_file(tmp_path):
+    import yaml
+
+    from irobotics.apps import services
+    from irobotics.errors import ConfigError
+
+    doc = yaml.safe_load((ROOT / "configs/qa_services.yaml").read_text())
+    assert services.OPEN_METEO == doc["weather"]["url"] and services.NOMINATIM == doc["map"]["geocoder"]
+    assert services.WeatherProvider().url == doc["weather"]["url"] and services.NewsProvider().feeds == doc["news"]
+    bad = tmp_path / "s.yaml"
+    bad.write_text("weather: {url: http://x}\n")
+    with pytest.raises(ConfigError, match="s.yaml: cannot read the QA services' URLs"):
+        services._services(str(bad))

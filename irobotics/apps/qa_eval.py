@@ -14,41 +14,18 @@ routing accuracy of its category detection, on the files of ``data/qa_eval/`` (s
 
 from __future__ import annotations
 
-import json
 import re
 from collections import Counter, defaultdict
 from pathlib import Path
-from typing import Any, Iterable
+from typing import Any
 
-from irobotics.checkpoint import repo_path
+from irobotics.datasets.jsonl import read_jsonl
 from irobotics.errors import DataError
 
 DATA = "data/qa_eval"
 POPULATION_TOLERANCE = 0.35
 _NUMBER = re.compile(r"(\d[\d,]*(?:\.\d+)?)(?:\s*(thousand|million|billion))?", re.I)
 _SCALE = {None: 1, "thousand": 1e3, "million": 1e6, "billion": 1e9}
-
-
-def read_jsonl(path: str | Path, required: Iterable[str]) -> list[dict]:
-    """The records of a JSON-lines file; a ``DataError`` names the line that is not a record with ``required``."""
-    p = repo_path(path)
-    try:
-        lines = p.read_text(encoding="utf-8").splitlines()
-    except OSError as exc:
-        raise DataError(f"{p}: cannot read it: {exc}") from exc
-    out = []
-    for n, line in enumerate(lines, 1):
-        if not line.strip():
-            continue
-        try:
-            rec = json.loads(line)
-        except json.JSONDecodeError as exc:
-            raise DataError(f"{p}:{n}: not JSON: {exc}") from exc
-        missing = [k for k in required if k not in rec] if isinstance(rec, dict) else list(required)
-        if missing:
-            raise DataError(f"{p}:{n}: missing field(s) {missing}")
-        out.append(rec)
-    return out
 
 
 def numbers(text: str) -> list[float]:

@@ -1,17 +1,18 @@
 """The QA bot's web functions (Wu et al. 2019, Section III-C: weather, news, "google map"), on public services a
 user would pick, and the locator map the robot draws offline.
 
-* **Weather**: Open-Meteo's forecast API (no key; ``https://api.open-meteo.com/v1/forecast``), the place geocoded
+* **Weather**: Open-Meteo's forecast API (no key), the place geocoded
   from the offline city data (:mod:`irobotics.apps.geo`), the robot's home city when the question names none.
 * **News**: the headlines of an RSS 2.0 (or Atom) feed (BBC News by default, a feed per topic: world, technology,
   science, business, health, entertainment, sport), those naming the question's place or topic first.
-* **Maps**: an OpenStreetMap link (``https://www.openstreetmap.org/?mlat=..&mlon=..#map=12/../..``) for a place
+* **Maps**: an OpenStreetMap link (``?mlat=..&mlon=..#map=12/../..``) for a place
   of the city data, a directions link and the great-circle distance for two places, and a locator map (PNG): the
   world's country borders (``countryinfo``'s polygons, equirectangular) with the place's country highlighted and
   a dot on the place, drawn offline with OpenCV. A place the city data lacks ("the train station") is looked up
   with OpenStreetMap's Nominatim geocoder, near the robot's home city.
 
-Each provider's base URL, timeout (3 s) and home city are settings (keyword arguments, e.g.
+The base URLs are in ``configs/qa_services.yaml``; each provider's base URL, timeout (3 s) and home city are also
+settings (keyword arguments, e.g.
 ``RobotConfig(providers={"weather": {"url": "...", "timeout": 2}})``). Without the network the answer says so in
 plain words ("I can't reach the weather service right now.", ``offline: true``). Responses are read up to 2 MB,
 JSON or XML only.
@@ -38,28 +39,40 @@ from irobotics.apps.qa_types import Answer, QAContext, Question
 
 log = logging.getLogger(__name__)
 
-USER_AGENT = "irobotics-social-robot/0.1 (QA bot; https://www.openstreetmap.org/copyright)"
+SERVICES_CONFIG = "configs/qa_services.yaml"
+
+
+def _services(path: str = SERVICES_CONFIG) -> dict[str, Any]:
+    """The services' default base URLs (``configs/qa_services.yaml``); a ``ConfigError`` names a missing entry."""
+    import yaml
+
+    from irobotics.checkpoint import repo_path
+    from irobotics.errors import ConfigError
+
+    try:
+        doc = yaml.safe_load(repo_path(path).read_text(encoding="utf-8"))
+        return {"user_agent": str(doc["user_agent"]), "weather": str(doc["weather"]["url"]),
+                "news": {str(k): str(v) for k, v in doc["news"].items()}, "map": str(doc["map"]["url"]),
+                "geocoder": str(doc["map"]["geocoder"])}
+    except (OSError, yaml.YAMLError, KeyError, TypeError, AttributeError) as exc:
+        raise ConfigError(f"{path}: cannot read the QA services' URLs ({type(exc).__name__}: {exc})") from None
+
+
+_SERVICES = _services()
+USER_AGENT = _SERVICES["user_agent"]
 MAX_BYTES = 2_000_000
 DEFAULT_TIMEOUT = 3.0
 DEFAULT_HOME = "Taipei"  # the paper's robot (National Taiwan University)
-OPEN_METEO = "https://api.open-meteo.com/v1/forecast"
-NEWS_FEEDS = {
-    "world": "https://feeds.bbci.co.uk/news/world/rss.xml",
-    "technology": "https://feeds.bbci.co.uk/news/technology/rss.xml",
-    "science": "https://feeds.bbci.co.uk/news/science_and_environment/rss.xml",
-    "business": "https://feeds.bbci.co.uk/news/business/rss.xml",
-    "health": "https://feeds.bbci.co.uk/news/health/rss.xml",
-    "entertainment": "https://feeds.bbci.co.uk/news/entertainment_and_arts/rss.xml",
-    "sport": "https://feeds.bbci.co.uk/sport/rss.xml",
-}
+OPEN_METEO = _SERVICES["weather"]
+NEWS_FEEDS = _SERVICES["news"]
 TOPIC_WORDS = {"tech": "technology", "technology": "technology", "computer": "technology", "computers": "technology", "ai": "technology",
                "science": "science", "environment": "science", "climate": "science", "space": "science", "business": "business",
                "economy": "business", "market": "business", "markets": "business", "money": "business", "finance": "business",
                "health": "health", "medicine": "health", "medical": "health", "entertainment": "entertainment", "arts": "entertainment",
                "art": "entertainment", "movies": "entertainment", "film": "entertainment", "music": "entertainment",
                "sport": "sport", "sports": "sport", "football": "sport", "soccer": "sport", "tennis": "sport", "world": "world"}
-OSM = "https://www.openstreetmap.org"
-NOMINATIM = "https://nominatim.openstreetmap.org/search"
+OSM = _SERVICES["map"]
+NOMINATIM = _SERVICES["geocoder"]
 # WMO weather interpretation codes (Open-Meteo's "weather_code")
 WMO = {0: "clear sky", 1: "mainly clear", 2: "partly cloudy", 3: "overcast", 45: "fog", 48: "freezing fog", 51: "light drizzle",
        53: "drizzle", 55: "heavy drizzle", 56: "freezing drizzle", 57: "heavy freezing drizzle", 61: "light rain", 63: "rain",

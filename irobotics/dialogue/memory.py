@@ -533,28 +533,28 @@ class SessionMemory:
         ruled = self._recall_by_rules(text)
         if reader is None or (ruled is not None and ruled[1] is not None):
             return ruled
-        t = normalize(text).strip()
+        heard = normalize(text)
+        t = heard.strip()
         first_question = bool(_FIRST.search(t)) and (t.endswith("?") or bool(_ASKS.match(t)) or bool(_WH.search(t)))
+        earlier = self.utterances[:-1] if self.utterances and self.utterances[-1] == heard else self.utterances
         kind = RECALL_CUES["pet"].search(t)
-        pet_told = kind is not None and any(RECALL_CUES["pet"].search(u) and _species(RECALL_CUES["pet"].search(u).group(1))
-                                            == _species(kind.group(1)) for u in self.utterances[:-1])
+        pet_told = kind is not None and any((m := RECALL_CUES["pet"].search(u)) and _species(m.group(1)) == _species(kind.group(1))
+                                            for u in earlier)
         ruled_out = _ADVICE.search(t) or _NOT_RECALL.search(t) or not (_FIRST.search(t) or pet_told)
         if ruled is None and ruled_out:
             return None
         p = reader.ask([text])[0]
-        if ruled is None and (ruled_out or not (p[0] < 0.5 or first_question and p[0] < 0.9)):
+        if ruled is None and not (p[0] < 0.5 or first_question and p[0] < 0.9):
             return None
         need = sure if ruled is not None or p[0] < 0.5 else 2 * sure  # a doubtful question needs a plainer fact
-        cued = [s for s, cue in RECALL_CUES.items() if cue.search(normalize(text))]
-        order = list(reader_slots())
-        slot = max(cued or order, key=lambda s: p[1 + order.index(s)])
-        earlier = self.utterances[:-1] if self.utterances and self.utterances[-1] == normalize(text) else self.utterances
+        slots = [s for s, cue in RECALL_CUES.items() if cue.search(heard)] or [s for s in reader.labels if s != "none"]
+        slot = max(slots, key=lambda s: p[reader.labels.index(s)])
         found = reader.find(earlier, slot) if earlier else None
         if found is None or found[1] < need:
             return ruled
         value, _, j = found
         fact = Fact(slot, value[:1].upper() + value[1:] if slot in ("name", "pet", "home") else value, reflect(earlier[j]))
-        return _answer(fact, normalize(text)), fact
+        return _answer(fact, heard), fact
 
     def _recall_by_rules(self, text: str) -> tuple[str, Fact | None] | None:
         if not self.is_recall(text):
@@ -634,12 +634,6 @@ class SessionMemory:
         if fact.slot == "job":
             return f"Being {'an' if fact.value[0] in 'aeiou' else 'a'} {fact.value} sounds interesting. Do you enjoy it?"
         return None
-
-
-def reader_slots() -> tuple[str, ...]:
-    from irobotics.agents.memory_reader.model import SLOTS
-
-    return SLOTS
 
 
 def _answer(fact: Fact, question: str) -> str:

@@ -21,7 +21,7 @@ import torch
 from torch import nn
 
 from irobotics.agents.chitchat.config import EmotionConfig
-from irobotics.agents.chitchat.encoder import DIM, SentenceEncoder
+from irobotics.agents.chitchat.encoder import DIM, ReadsSentences, SentenceEncoder
 from irobotics.checkpoint import repo_path
 from irobotics.errors import DataError
 
@@ -75,19 +75,13 @@ def features(texts: Sequence[str], encoder: SentenceEncoder) -> np.ndarray:
     return np.concatenate([encoder.encode(list(texts)), vader_scores(texts)], 1).astype(np.float32)
 
 
-class EmotionReader:
+class EmotionReader(ReadsSentences):
     """``proba(texts) -> (N, 3)`` and ``read(texts) -> [-1 | 0 | 1]``; what ``irobotics.load_checkpoint`` returns."""
 
     kind = KIND
 
     def __init__(self, linear: nn.Linear, cfg: EmotionConfig, encoder: SentenceEncoder | None = None):
         self.linear, self.cfg, self._encoder = linear.eval(), cfg, encoder
-
-    @property
-    def encoder(self) -> SentenceEncoder:
-        if self._encoder is None:
-            self._encoder = SentenceEncoder.shared()
-        return self._encoder
 
     def to(self, device) -> "EmotionReader":
         return self  # a 388 x 3 matrix: the CPU whatever the device

@@ -128,3 +128,26 @@ def encode_cached(encoder: SentenceEncoder, texts: Sequence[str], cache_dir: str
     np.save(tmp, arr, allow_pickle=False)
     os.replace(tmp, path)
     return arr
+
+
+class ReadsSentences:
+    """Mixin of the models that read sentence vectors: ``encoder`` is the one given (``self._encoder``), else the
+    process's shared one (:meth:`SentenceEncoder.shared`), loaded on first use."""
+
+    _encoder: SentenceEncoder | None = None
+
+    @property
+    def encoder(self) -> SentenceEncoder:
+        if self._encoder is None:
+            self._encoder = SentenceEncoder.shared()
+        return self._encoder
+
+
+def sentence_matrix(encoder: SentenceEncoder, texts: Sequence[str]) -> np.ndarray:
+    """``(N, 384)`` sentence vectors of ``texts``; a blank text is the zero vector (a model's bias alone reads it)."""
+    texts = [str(t) for t in texts]
+    x = np.zeros((len(texts), DIM), np.float32)
+    rows = [i for i, t in enumerate(texts) if t.strip()]
+    if rows:
+        x[rows] = encoder.encode([texts[i] for i in rows])
+    return x

@@ -33,7 +33,7 @@ from torch import nn
 from torch.nn import functional as F
 
 from irobotics.agents.chitchat.config import RankerConfig
-from irobotics.agents.chitchat.encoder import DIM, SentenceEncoder, encode_cached
+from irobotics.agents.chitchat.encoder import DIM, ReadsSentences, SentenceEncoder, encode_cached
 
 log = logging.getLogger(__name__)
 KIND = "chitchat_ranker"
@@ -155,7 +155,7 @@ def embed_examples(examples, encoder: SentenceEncoder, cache_dir: str | Path | N
     return Embedded(last, prev, reply, [e.conversation for e in examples], [e.reply for e in examples])
 
 
-class ResponseRanker:
+class ResponseRanker(ReadsSentences):
     """``irobotics.load_checkpoint("checkpoints/chitchat_ranker")``: ``rank(last, prev) -> (indices, scores)`` of the
     pool's best replies for a conversation; ``texts[i]`` is reply ``i``."""
 
@@ -167,12 +167,6 @@ class ResponseRanker:
         self.vectors = torch.from_numpy(np.asarray(vectors, np.float32))
         self.counts = np.asarray(counts, np.int64)
         self._encoder = encoder
-
-    @property
-    def encoder(self) -> SentenceEncoder:
-        if self._encoder is None:
-            self._encoder = SentenceEncoder.shared()
-        return self._encoder
 
     def to(self, device) -> "ResponseRanker":
         return self  # the matrices are small: the ranker runs on the CPU whatever the device

@@ -44,8 +44,8 @@ class TopicJudge:
         hf_logging.set_verbosity_error()
         hf_logging.disable_progress_bar()
         d = str(model_dir())
-        self.tok = AutoTokenizer.from_pretrained(d, gguf_file=GGUF)
-        self.model = AutoModelForCausalLM.from_pretrained(d, gguf_file=GGUF, dtype=torch.float32).eval()
+        self.tok = AutoTokenizer.from_pretrained(d, gguf_file=GGUF, local_files_only=True)  # the wheel's file, never the hub
+        self.model = AutoModelForCausalLM.from_pretrained(d, gguf_file=GGUF, dtype=torch.float32, local_files_only=True).eval()
         self.torch = torch
         if threads:
             torch.set_num_threads(threads)

@@ -18,14 +18,14 @@ from typing import Sequence
 import numpy as np
 import torch
 
-from irobotics.agents.chitchat.encoder import DIM, MODEL_NAME, SentenceEncoder
+from irobotics.agents.chitchat.encoder import DIM, MODEL_NAME, ReadsSentences, SentenceEncoder, sentence_matrix
 from irobotics.agents.dialogue_intent.keywords import CATEGORIES
 from irobotics.errors import CheckpointError
 
 KIND = "dialogue_intent"
 
 
-class IntentClassifier:
+class IntentClassifier(ReadsSentences):
     kind = KIND
 
     def __init__(self, weight: torch.Tensor, bias: torch.Tensor, labels: Sequence[str] = CATEGORIES, config: dict | None = None,
@@ -39,20 +39,9 @@ class IntentClassifier:
         self.config = dict(config or {})
         self._encoder = encoder
 
-    @property
-    def encoder(self) -> SentenceEncoder:
-        if self._encoder is None:
-            self._encoder = SentenceEncoder.shared()
-        return self._encoder
-
     def matrix(self, texts: Sequence[str]) -> np.ndarray:
         """``(N, 384)`` sentence vectors; an empty question is the zero vector (the prior)."""
-        texts = [str(t) for t in texts]
-        x = np.zeros((len(texts), DIM), np.float32)
-        rows = [i for i, t in enumerate(texts) if t.strip()]
-        if rows:
-            x[rows] = self.encoder.encode([texts[i] for i in rows])
-        return x
+        return sentence_matrix(self.encoder, texts)
 
     def logits(self, x: np.ndarray) -> np.ndarray:
         return x @ self.weight.T + self.bias

@@ -22,13 +22,14 @@ the utterance it came from).
 from __future__ import annotations
 
 import re
+import threading
 from pathlib import Path
 from typing import Sequence
 
 import numpy as np
 import torch
 
-from irobotics.agents.chitchat.encoder import DIM, MODEL_NAME, SentenceEncoder, known_words
+from irobotics.agents.chitchat.encoder import DIM, MODEL_NAME, ReadsSentences, SentenceEncoder, known_words, sentence_matrix
 from irobotics.errors import CheckpointError
 
 KIND = "memory_reader"
@@ -48,8 +49,9 @@ def _softmax(z: np.ndarray) -> np.ndarray:
     return p / p.sum(-1, keepdims=True)
 
 
-class MemoryReader:
+class MemoryReader(ReadsSentences):
     kind = KIND
+    labels = LABELS
 
     def __init__(self, ask_weight: torch.Tensor, ask_bias: torch.Tensor, tag_weight: torch.Tensor, tag_bias: torch.Tensor,
                  config: dict | None = None, encoder: SentenceEncoder | None = None):
@@ -63,20 +65,13 @@ class MemoryReader:
         self.config = dict(config or {})
         self._encoder = encoder
         self._tagged: dict[str, tuple[list[str], np.ndarray]] = {}
-
-    @property
-    def encoder(self) -> SentenceEncoder:
-        if self._encoder is None:
-            self._encoder = SentenceEncoder.shared()
-        return self._encoder
+        self._tagged_lock = threading.Lock()  # the server answers sessions from several threads
 
     # -- features ---------------------------------------------------------------------------------
     def ask_features(self, texts: Sequence[str]) -> np.ndarray:
         texts = [str(t) for t in texts]
         x = np.zeros((len(texts), ASK_DIM), np.float32)
-        rows = [i for i, t in enumerate(texts) if t.strip()]
-        if rows:
-            x[rows, :DIM] = self.encoder.encode([texts[i] for i in rows])
+        x[:, :DIM] = sentence_matrix(self.encoder, texts)
         for i, t in enumerate(texts):
             x[i, DIM:] = [len(_FIRST.findall(t)), len(_SECOND.findall(t)), t.strip().endswith("?"), len(t.split()) / 10]
         return x
@@ -115,12 +110,17 @@ class MemoryReader:
         a conversation's utterances are read again at every recall)."""
         if isinstance(texts, str):
             raise TypeError("tag: pass a list of texts, not a single string")
-        todo = [t for t in dict.fromkeys(str(t) for t in texts) if t not in self._tagged]
+        texts = [str(t) for t in texts]
+        with self._tagged_lock:
+            known = {t: self._tagged[t] for t in texts if t in self._tagged}
+        todo = [t for t in dict.fromkeys(texts) if t not in known]
         for t, (words, x) in zip(todo, self.word_features(todo)):
-            self._tagged[t] = (words, _softmax(x @ self.tag_w.T + self.tag_b) if len(words) else np.zeros((0, len(LABELS)), np.float32))
-            while len(self._tagged) > 256:
-                self._tagged.pop(next(iter(self._tagged)))
-        return [self._tagged[str(t)] for t in texts]
+            known[t] = (words, _softmax(x @ self.tag_w.T + self.tag_b) if len(words) else np.zeros((0, len(LABELS)), np.float32))
+        with self._tagged_lock:
+            self._tagged.update((t, known[t]) for t in todo)
+            for t in list(self._tagged)[:max(0, len(self._tagged) - 256)]:
+                del self._tagged[t]
+        return [known[t] for t in texts]
 
     def find(self, utterances: Sequence[str], slot: str) -> tuple[str, float, int] | None:
         """The value of ``slot`` in ``utterances`` (oldest first): the most probable word (of two within 0.05, the

@@ -26,6 +26,7 @@ import yaml
 
 from irobotics.agents.memory_reader.model import ASK_DIM, LABELS, TAG_DIM, MemoryReader
 from irobotics.checkpoint import repo_path
+from irobotics.datasets.jsonl import read_jsonl
 from irobotics.errors import DataError
 
 log = logging.getLogger(__name__)
@@ -33,19 +34,13 @@ DATA_SLOT = {"name": "name", "pet_name": "pet", "home": "home", "likes": "likes"
 
 
 def read_checks(path: str | Path) -> list[dict]:
-    """The recall checks of a jsonl file; a ``DataError`` names a bad line."""
-    path = repo_path(path)
+    """The recall checks of a jsonl file; a ``DataError`` names a bad line or check."""
     out = []
-    for n, line in enumerate(path.read_text(encoding="utf-8").splitlines(), 1):
-        if not line.strip():
-            continue
-        try:
-            it = json.loads(line)
-        except json.JSONDecodeError as exc:
-            raise DataError(f"{path}:{n}: not JSON ({exc.msg})") from None
-        if not isinstance(it, dict) or it.get("slot") not in DATA_SLOT or not isinstance(it.get("turns"), list) \
-                or len(it["turns"]) < 2 or not str(it.get("expected", "")).strip():
-            raise DataError(f"{path}:{n}: expected {{'turns': [>= 2 texts], 'expected': text, 'slot': one of {list(DATA_SLOT)}}}")
+    for n, it in enumerate(read_jsonl(path, ("turns", "expected", "slot")), 1):
+        if it["slot"] not in DATA_SLOT or not isinstance(it["turns"], list) or len(it["turns"]) < 2 \
+                or not str(it["expected"]).strip():
+            raise DataError(f"{path}: check {n} ({it.get('id', '?')}): expected {{'turns': [>= 2 texts], 'expected': text, "
+                            f"'slot': one of {list(DATA_SLOT)}}}")
         out.append({**it, "slot": DATA_SLOT[it["slot"]]})
     return out
 
