@@ -4,6 +4,8 @@
     python benchmarks/stt_eval.py --split dev         # routing_dev.jsonl: the set the decoder settings were tuned on
     python benchmarks/stt_eval.py --split test --engine pocketsphinx --out benchmarks/results/stt_eval_test_pocketsphinx.json
     python benchmarks/stt_eval.py --split test --tts flite --no-peer   # the same requests in flite's voices (comparison)
+    python benchmarks/stt_eval.py --data data/dialogue_intent/train.tsv --no-peer --out /tmp/stt_train.json \
+        --transcripts benchmarks/results/stt_transcripts_intent_train.jsonl   # the classifier's training questions, heard
 
 Every request ``{"id", "text", "function"}`` is spoken by eSpeak NG in each of :data:`VOICES` (voice, words per
 minute), the WAV goes through the recognizer of ``--engine`` (default: the server's, :func:`irobotics.apps.stt.make_transcriber`:
@@ -67,6 +69,17 @@ def edit_distance(ref: list[str], hyp: list[str]) -> int:
 
 
 def load_requests(path: Path) -> list[dict]:
+    """``{id, text, function}`` rows of a JSON-lines file, or of a ``function<TAB>text`` file (``.tsv``: the
+    classifier's training questions, ``data/dialogue_intent/train.tsv``)."""
+    if path.suffix == ".tsv":
+        out = []
+        for k, line in enumerate(path.read_text(encoding="utf-8").splitlines(), 1):
+            if line.strip():
+                function, _, text = line.partition("\t")
+                if not text.strip():
+                    raise SystemExit(f"{path}:{k}: expected 'function<TAB>text'")
+                out.append({"id": f"{path.stem}:{k}", "text": text.strip(), "function": function})
+        return out
     rows = []
     for k, line in enumerate(path.read_text(encoding="utf-8").splitlines(), 1):
         if not line.strip():
@@ -155,6 +168,8 @@ def main() -> None:
                     help="the speaker: eSpeak NG (the measurement) or flite's voices from recordings (for comparison)")
     ap.add_argument("--engine", choices=["whisper", "pocketsphinx"], default=None, help="default: the server's")
     ap.add_argument("--out", default=None)
+    ap.add_argument("--transcripts", default=None,
+                    help="also write every utterance's transcript here, JSON lines {id, text, function, voice, heard}")
     a = ap.parse_args()
     logging.basicConfig(level=logging.INFO, format="%(asctime)s %(name)s %(message)s")
     if shutil.which(a.tts) is None:
@@ -233,6 +248,11 @@ def main() -> None:
     res["examples"] = [{"text": j[0]["text"], "voice": f"{j[1]}@{j[2]}", "heard": h, "function": j[0]["function"],
                         "routed_to": qa.question(h).category if h.strip() else None}
                        for j, h in zip(jobs, hyps) if j[0]["text"].lower().strip("?!. ") != h][:60]
+    if a.transcripts:
+        with open(a.transcripts, "w") as f:
+            for j, h in zip(jobs, hyps):
+                f.write(json.dumps({"id": j[0].get("id"), "text": j[0]["text"], "function": j[0]["function"],
+                                    "voice": f"{j[1]}@{j[2]}", "heard": h}) + "\n")
     res["targets"] = {"routed>=0.90": res["measured"]["all"]["routed"] >= 0.90, "wer<=0.20": res["measured"]["all"]["wer"] <= 0.20}
     res["machine"] = {"cpus": os.cpu_count(), "platform": platform.platform(), "load_average_1min": os.getloadavg()[0]}
     res["synthesis_seconds"] = synth_s

@@ -18,7 +18,7 @@ from irobotics.agents.style_transfer.config import CrossAlignedConfig, MaskInfil
 from irobotics.agents.vqg.config import VQGConfig
 from irobotics.config import SCHEMAS, RunConfig, check_resume, claim_run, no_resume, register_schema
 from irobotics.datasets.chitchat_corpus import ChitChatCorpusConfig
-from irobotics.datasets.config import DigitsDataConfig, TerrainDataConfig, VQGScenesConfig, YelpDataConfig
+from irobotics.datasets.config import DigitsDataConfig, EasyVQAConfig, TerrainDataConfig, VQGScenesConfig, YelpDataConfig
 from irobotics.datasets.dialogue import DialogueDataConfig
 from irobotics.envs.arm.config import ArmForceConfig, ArmSurfaceConfig, ArmTeachingConfig
 from irobotics.envs.homeostatic.config import HomeostaticConfig
@@ -54,6 +54,7 @@ for _group, _name, _node in [
     ("dataset", "terrain", TerrainDataConfig),
     ("dataset", "yelp", YelpDataConfig),
     ("dataset", "vqg_scenes", VQGScenesConfig),
+    ("dataset", "easy_vqa", EasyVQAConfig),
     ("dataset", "dialogue", DialogueDataConfig),
     ("dataset", "chitchat_corpus", ChitChatCorpusConfig),
 ]:

@@ -537,13 +537,16 @@ GUARDED_ELSEWHERE = {
     "chitchat_ranker": "test_talk.py::test_published_ranker_beats_its_start_and_random_adapters_on_held_out_conversations",
     "person_emotion": "test_talk.py::test_published_emotion_reader_beats_vader_and_a_random_reader_on_written_utterances",
     "memory_reader": "test_memory_reader.py::test_published_reader_recalls_held_out_checks_and_a_random_one_does_not",
+    "vqa_answerer_easyvqa": "test_vqa_answerer.py::test_published_answerer_meets_its_figures_and_a_random_one_does_not",
+    "vqg_easyvqa": "test_vqg_easyvqa.py::test_published_generator_asks_answerable_questions_and_an_untrained_one_does_not",
 }
 
 
 def test_every_published_checkpoint_is_covered():
     """Every model checkpoint of a headline system is tested, here or by the test named in GUARDED_ELSEWHERE (the
     ablations and evaluators are scored by their parents' evaluations, not here)."""
-    ablations = {"style_transfer_no_style_ae", "style_transfer_shen", "vqg_no_d2", "vqg_no_latent", "style_evaluators"}
+    ablations = {"style_transfer_no_style_ae", "style_transfer_shen", "vqg_no_d2", "vqg_no_latent", "style_evaluators",
+                 "vqg_easyvqa_no_d2", "vqg_easyvqa_no_latent"}
     present = {p.name for p in CHECKPOINTS.iterdir() if p.is_dir()}
     assert present - ablations == set(HEADLINES) | set(GUARDED_ELSEWHERE)
     for name, where in GUARDED_ELSEWHERE.items():

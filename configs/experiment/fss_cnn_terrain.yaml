@@ -23,4 +23,5 @@ eval:
   paper: {acc_after_20: 0.95, acc_after_30: 0.99}  # Hwang and Hwang, abstract and Section IV: > 95 % after 20, > 99 % after 30 patterns
   targets:  # the best held-out accuracy at a budget of at most 30 presented patterns
     - {name: terrain_ge_0.99_within_30, metric: best_within_30.terrain, op: ">=", value: 0.99}
+    - {name: terrain_ge_0.95_after_20, metric: terrain.acc_at_20, op: ">=", value: 0.95}
     - {name: terrain_active_ge_0.99_within_30, metric: best_within_30.terrain_active, op: ">=", value: 0.99, required: false}

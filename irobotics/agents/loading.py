@@ -33,6 +33,7 @@ LOADERS: dict[str, str] = {
     "chitchat_ranker": "irobotics.agents.chitchat.ranker:ResponseRanker",
     "person_emotion": "irobotics.agents.chitchat.emotion:EmotionReader",
     "social_robot_ddqn": "irobotics.agents.social.dqn:SocialDQNPolicy",
+    "vqa_answerer": "irobotics.agents.vqa_answerer.model:VQAAnswerer",
 }
 
 

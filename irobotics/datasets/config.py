@@ -50,6 +50,7 @@ class TerrainDataConfig:
     seeds: int = 5
     train_patterns: int = 50  # the published checkpoint: the 12 paper patterns, then randomized ones
     active_pool: int = 500  # unlabelled patterns per seed for the active-presentation curve (0: no such curve)
+    cnn_steps: int = 300  # Adam steps of the small-CNN baseline per budget
     max_shift: int = 1
     scale_min: float = 0.92
     scale_max: float = 1.08
@@ -64,6 +65,7 @@ class TerrainDataConfig:
         check(self.train_patterns >= 12, "data.train_patterns", f"must be >= 12 (the paper set), got {self.train_patterns}")
         check(self.active_pool == 0 or self.active_pool >= max(self.budgets), "data.active_pool",
               f"must be 0 (off) or at least the largest budget ({max(self.budgets)}), got {self.active_pool}")
+        check(self.cnn_steps >= 1, "data.cnn_steps", f"must be >= 1, got {self.cnn_steps}")
         check(0 <= self.max_shift <= 4, "data.max_shift", f"must be in 0..4, got {self.max_shift}")
         check(0 < self.scale_min <= self.scale_max, "data.scale_min", f"need 0 < scale_min <= scale_max, got {self.scale_min}, {self.scale_max}")
         check(0.0 <= self.drop < 1.0, "data.drop", f"must be in [0, 1), got {self.drop}")
@@ -91,6 +93,23 @@ class YelpDataConfig:
         _positive(self, "data", "max_len", "min_count", "max_tokens", "batch_size")
         check(len(self.test_files) in (0, 2), "data.test_files", f"needs [negative_file, positive_file], got {list(self.test_files)}")
         check(self.max_test >= 0, "data.max_test", f"must be >= 0, got {self.max_test}")
+        check(self.examples >= 0, "data.examples", f"must be >= 0, got {self.examples}")
+
+
+@dataclass
+class EasyVQAConfig:
+    """easy-VQA 1.0 (``easy-vqa`` on PyPI, MIT; :mod:`irobotics.datasets.easy_vqa`): 4,000 train / 1,000 test images."""
+
+    name: str = "easy_vqa"
+    val_images: int = 400  # the last train images, held apart for choosing the decoding (never trained on)
+    answerer: str = "checkpoints/vqa_answerer_easyvqa"  # the independent VQA answerer that judges answerability
+    test_limit: Optional[int] = None  # score the first N test images only (None: all 1,000)
+    examples: int = 8  # test images drawn with their generated questions in the report
+
+    def __post_init__(self) -> None:
+        check(self.name == "easy_vqa", "data.name", f"must be 'easy_vqa', got {self.name!r}")
+        check(1 <= self.val_images < 4000, "data.val_images", f"must be in [1, 3999], got {self.val_images}")
+        check(self.test_limit is None or self.test_limit >= 1, "data.test_limit", f"must be >= 1 or null, got {self.test_limit}")
         check(self.examples >= 0, "data.examples", f"must be >= 0, got {self.examples}")
 
 

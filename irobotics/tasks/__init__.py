@@ -19,6 +19,7 @@ TASKS: dict[str, str] = {
     "ogm": "irobotics.tasks.ogm",
     "style_transfer": "irobotics.tasks.style_transfer",
     "vqg": "irobotics.tasks.vqg",
+    "vqg_easyvqa": "irobotics.tasks.vqg_easyvqa",
     "ekf": "irobotics.tasks.ekf",
     "chitchat": "irobotics.tasks.chitchat",
     "chitchat_ranker": "irobotics.tasks.chitchat_ranker",

@@ -24,7 +24,7 @@ from tqdm import tqdm
 
 from irobotics.agents.common.device import resolve_device
 from irobotics.agents.fss_cnn.active import present_actively
-from irobotics.agents.fss_cnn.baselines import HammingClusterer, NearestNeighbour, predict_small_cnn, train_small_cnn
+from irobotics.agents.fss_cnn.baselines import HammingClusterer, NearestNeighbour, ScatteringLogReg, predict_small_cnn, train_small_cnn
 from irobotics.agents.fss_cnn.config import FSSCNNConfig
 from irobotics.agents.fss_cnn.online import FSSCNNClassifier
 from irobotics.agents.loading import load_checkpoint
@@ -37,7 +37,8 @@ from irobotics.run import Run
 
 log = logging.getLogger(__name__)
 DIGITS = [str(i) for i in range(10)]
-BASELINES = ("nearest_neighbour", "hamming_maxnet", "small_cnn")
+BASELINES = ("nearest_neighbour", "hamming_maxnet", "small_cnn", "scattering_logreg")
+TERRAIN_BASELINES = ("nearest_neighbour", "small_cnn", "scattering_logreg")
 
 
 def _check(cfg: RunConfig):
@@ -174,6 +175,7 @@ def _evaluate_digits(cfg: RunConfig, run: Run, clf, path: Path, device) -> dict:
             curves["nearest_neighbour"][b].append(float((NearestNeighbour(x[:b], y[:b]).predict(tx, device=device) == ty).mean()))
             net = train_small_cnn(x[:b], y[:b], 10, seed=cfg.seed + s, steps=d.cnn_steps, device=device)
             curves["small_cnn"][b].append(float((predict_small_cnn(net, tx) == ty).mean()))
+            curves["scattering_logreg"][b].append(float((ScatteringLogReg().fit(x[:b], y[:b]).predict(tx) == ty).mean()))
             clusters[b].append(list(fss.n_clusters))
         log.info("seed %d: %s", s, ", ".join(f"{m} {curves[m][d.budgets[-1]][-1]:.3f}" for m in models))
     summary = {m: _summ(curves[m]) for m in models}
@@ -235,7 +237,7 @@ def _evaluate_terrain(cfg: RunConfig, run: Run, clf, path: Path, device) -> dict
     d: TerrainDataConfig = cfg.data
     hx, hy = terrain_held_out(cfg)
     curves = {b: [] for b in d.budgets}
-    nn_curves = {b: [] for b in d.budgets}
+    base_curves = {m: {b: [] for b in d.budgets} for m in TERRAIN_BASELINES}
     active_curves = {b: [] for b in d.budgets}
     for s in tqdm(range(d.seeds), desc="terrain learning curves", unit="seed", mininterval=5):
         x, y = terrain_train_patterns(cfg, cfg.seed + s, d.budgets[-1])
@@ -246,14 +248,18 @@ def _evaluate_terrain(cfg: RunConfig, run: Run, clf, path: Path, device) -> dict
                 fss.learn(x[i], int(y[i]))
             done = b
             curves[b].append(float((fss.predict(hx) == hy).mean()))
-            nn_curves[b].append(float((NearestNeighbour(x[:b], y[:b]).predict(hx, device=device) == hy).mean()))
+            base_curves["nearest_neighbour"][b].append(float((NearestNeighbour(x[:b], y[:b]).predict(hx, device=device) == hy).mean()))
+            net = train_small_cnn(x[:b], y[:b], len(CLASSES), seed=cfg.seed + s, steps=d.cnn_steps, device=device)
+            base_curves["small_cnn"][b].append(float((predict_small_cnn(net, hx) == hy).mean()))
+            base_curves["scattering_logreg"][b].append(float((ScatteringLogReg().fit(x[:b], y[:b]).predict(hx) == hy).mean()))
         if d.active_pool:
             pool_x, pool_y = terrain_train_patterns(cfg, cfg.seed + s, d.active_pool)
             act = FSSCNNClassifier(CLASSES, cfg.agent, seed=cfg.seed + s).to(device)
             for n, _, _ in present_actively(act, pool_x, pool_y, d.budgets[-1]):
                 if n in active_curves:
                     active_curves[n].append(float((act.predict(hx) == hy).mean()))
-    summary, nn_summary = _summ(curves), _summ(nn_curves)
+    summary = _summ(curves)
+    base_summary = {m: _summ(c) for m, c in base_curves.items()}
     active_summary = _summ(active_curves) if d.active_pool else None
     # Simulation 1 on the paper set
     px, py = paper_set()
@@ -274,7 +280,8 @@ def _evaluate_terrain(cfg: RunConfig, run: Run, clf, path: Path, device) -> dict
 
     metrics = {
         "experiment": cfg.experiment, "held_out": d.held_out, "held_out_seed": _eval_seed(cfg), "seeds": d.seeds,
-        "budgets": list(d.budgets), "terrain": summary, "terrain_nearest_neighbour": nn_summary,
+        "budgets": list(d.budgets), "terrain": summary,
+        **{f"terrain_{m}": v for m, v in base_summary.items()},
         **({"terrain_active": active_summary, "active_pool": d.active_pool} if active_summary is not None else {}),
         "simulation1": {"clusters_after": {str(n): list(c) for n, _, c, _ in snaps},
                         "test_responses": {CLASSES[int(k)]: responses[i].tolist() for i, k in enumerate(ty)},
@@ -285,7 +292,7 @@ def _evaluate_terrain(cfg: RunConfig, run: Run, clf, path: Path, device) -> dict
     }
     target_rows = score_targets(metrics, cfg.eval.targets)
     metrics["targets"] = targets_met(target_rows)
-    series = {"fss_cnn": summary, "nearest_neighbour": nn_summary}
+    series = {"fss_cnn": summary, **base_summary}
     if active_summary is not None:
         series["fss_cnn, active presentation"] = active_summary
     _curve_plot(run.dir / "terrain_learning_curve.png", d.budgets,
@@ -330,6 +337,8 @@ def _sim1_figures(out: Path, px, py, snaps, tx, ty, responses, classes, k) -> No
 def _terrain_report(cfg: RunConfig, m: dict, target_rows: list[dict]) -> str:
     d = cfg.data
     names = {"terrain": "FSS-CNN (random presentation)", "terrain_nearest_neighbour": "1-NN on pixels (same patterns)",
+             "terrain_small_cnn": "small CNN from scratch (same patterns)",
+             "terrain_scattering_logreg": "wavelet scattering + logistic regression (same patterns)",
              "terrain_active": f"FSS-CNN (active presentation, pool of {m.get('active_pool')})"}
     rows = [[label] + [f"{m[key][f'acc_at_{b}']:.4f} +- {m[key][f'std_at_{b}']:.4f}" for b in d.budgets]
             for key, label in names.items() if key in m]

@@ -7,6 +7,10 @@
   (2)-(3) scores and MAXNET.
 * :func:`train_small_cnn`: a small CNN trained from scratch (conv 16 - pool - conv 32 - pool - linear),
   Adam, ``steps`` mini-batches of the presented patterns.
+* :class:`ScatteringLogReg`: a fixed wavelet scattering transform (Bruna and Mallat 2013; kymatio's NumPy
+  frontend, J = 2, L = 8: 81 channels of 4x4 for a 19x19 pattern) and multinomial logistic regression on the
+  standardised coefficients (scikit-learn, C = 1): nothing is learned below the classifier, as in the FSS-CNN's
+  frozen lower stages, but the features are designed, not clustered.
 """
 
 from __future__ import annotations
@@ -70,6 +74,44 @@ class HammingClusterer:
             if pred == y and len(same) and match_score(v, self.stage.weights[same]).max() >= self.stage.vigilance:
                 return
         self.stage.present(v, label=y)
+
+
+class ScatteringLogReg:
+    """Wavelet scattering (``J`` scales, ``L`` orientations) + logistic regression, fitted on the presented patterns."""
+
+    def __init__(self, J: int = 2, L: int = 8, C: float = 1.0, size: int = 19):
+        from kymatio.scattering2d.frontend.numpy_frontend import ScatteringNumPy2D
+
+        self.scattering = ScatteringNumPy2D(J=J, shape=(size, size), L=L)
+        self.C = C
+        self.model = None
+        self.single = None
+
+    def transform(self, x: np.ndarray, batch: int = 512) -> np.ndarray:
+        x = np.asarray(x, np.float32)
+        out = [self.scattering(x[i: i + batch]).reshape(len(x[i: i + batch]), -1) for i in range(0, len(x), batch)]
+        return np.concatenate(out) if out else np.zeros((0, 0), np.float32)
+
+    def fit(self, x: np.ndarray, y: np.ndarray) -> "ScatteringLogReg":
+        from sklearn.linear_model import LogisticRegression
+        from sklearn.pipeline import make_pipeline
+        from sklearn.preprocessing import StandardScaler
+
+        y = np.asarray(y, np.int64)
+        if len(np.unique(y)) < 2:  # one class seen so far: it is the answer
+            self.model, self.single = None, int(y[0])
+            return self
+        self.model = make_pipeline(StandardScaler(), LogisticRegression(C=self.C, max_iter=2000))
+        self.model.fit(self.transform(x), y)
+        self.single = None
+        return self
+
+    def predict(self, x: np.ndarray) -> np.ndarray:
+        if self.model is None:
+            if self.single is None:
+                raise ValueError("ScatteringLogReg: fit() first")
+            return np.full(len(x), self.single, np.int64)
+        return self.model.predict(self.transform(x)).astype(np.int64)
 
 
 class SmallCNN(nn.Module):

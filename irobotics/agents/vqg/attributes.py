@@ -35,6 +35,27 @@ def attribute_targets(graphs: Sequence[SceneGraph]) -> dict[str, torch.Tensor]:
     return {"scene": scene, "present": present, "colour": colour, "count": count, "slot": slot}
 
 
+def single_object_targets(categories: Sequence[str], colours: Sequence[str], category_names: Sequence[str],
+                          colour_names: Sequence[str]) -> dict[str, torch.Tensor]:
+    """:func:`attribute_targets`' layout for images that hold one object each (easy-VQA: one shape of one colour): one
+    scene type, the object's category present, its colour, count 1, slot 0."""
+    B, C = len(categories), len(category_names)
+    present = torch.zeros(B, C)
+    colour, count, slot = (torch.full((B, C), -1, dtype=torch.long) for _ in range(3))
+    for b, (cat, col) in enumerate(zip(categories, colours, strict=True)):
+        i = list(category_names).index(cat)
+        present[b, i] = 1
+        colour[b, i] = list(colour_names).index(col)
+        count[b, i] = 0
+        slot[b, i] = 0
+    return {"scene": torch.zeros(B, dtype=torch.long), "present": present, "colour": colour, "count": count, "slot": slot}
+
+
+def single_object_head(cfg, n_categories: int, n_colours: int) -> AttributeHead:
+    """The pretraining head of :func:`single_object_targets`."""
+    return AttributeHead(cfg.fc1, 1, n_categories, n_colours, 1, 1)
+
+
 def attribute_head(cfg) -> AttributeHead:
     return AttributeHead(cfg.fc1, len(SCENES), len(ALL_CATEGORIES), len(COLOUR_NAMES), MAX_COUNT, MAX_GROUPS)
 

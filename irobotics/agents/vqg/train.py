@@ -86,13 +86,14 @@ class Trainer:
     """Owns the generator, the discriminators, the optimisers and the counters of both phases. Every module is
     initialised on the CPU, then moved to ``device`` with ``model`` (batches are cut on the CPU and moved)."""
 
-    def __init__(self, model: QuestionGenerator, seed: int, device: "torch.device | str" = "cpu"):
+    def __init__(self, model: QuestionGenerator, seed: int, device: "torch.device | str" = "cpu", head=None):
         self.model = model
         c = model.cfg
         self.cfg, self.seed = c, int(seed)
         self.device = torch.device(device)
         V = len(model.vocab)
-        self.head = attribute_head(c).to(self.device)
+        # E_I's pretraining head: the generated scenes' attributes, or another dataset's (``head``, e.g. easy-VQA's shape and colour)
+        self.head = (attribute_head(c) if head is None else head).to(self.device)
         self.d1 = sequence_discriminator(c.hidden, c.d_filters).to(self.device) if c.use_d1 else None
         self.d2 = RelatednessD(V, c.embed, c.d_filters, c.d_hidden, c.fc1).to(self.device) if c.use_d2 else None
         model.to(self.device)
@@ -145,13 +146,14 @@ class Trainer:
     def pretrain_steps(self, n_images: int) -> int:
         return int(math.ceil(self.cfg.pretrain_epochs * n_images / self.cfg.pretrain_batch))
 
-    def pretrain(self, images: np.ndarray, graphs, save: Callable[[], None], progress: bool = True) -> None:
-        """Phase 1 up to :meth:`pretrain_steps`; ``save()`` writes :meth:`state` (every ``save_every`` steps and at the end)."""
+    def pretrain(self, images: np.ndarray, graphs, save: Callable[[], None], progress: bool = True, targets=None) -> None:
+        """Phase 1 up to :meth:`pretrain_steps`; ``save()`` writes :meth:`state` (every ``save_every`` steps and at the end).
+        ``targets`` (the :func:`attribute_targets` layout) replaces the scene graphs' own for another dataset."""
         c = self.cfg
         total = self.pretrain_steps(len(images))
         if self.pre_step >= total:
             return
-        targets = attribute_targets(graphs)
+        targets = attribute_targets(graphs) if targets is None else targets
         enc, head = self.model.encoder, self.head
         enc.train()
         head.train()

@@ -1,0 +1,61 @@
+train:
+  seed: 0
+  epochs: 15
+  patience: 4
+  batch_images: 8
+  lr: 0.001
+  weight_decay: 0.0
+  train_images: 3600
+  train_questions: 34687
+  dev_images: 400
+  dev_questions: 3888
+agent:
+  channels:
+  - 16
+  - 32
+  - 64
+  dim: 128
+  hidden: 128
+vocab:
+- <unk>
+- what
+- is
+- the
+- blue
+- shape
+- color
+- does
+- image
+- contain
+- a
+- rectangle
+- there
+- triangle
+- in
+- black
+- not
+- gray
+- red
+- yellow
+- teal
+- present
+- green
+- of
+- circle
+- 'no'
+- brown
+answers:
+- circle
+- green
+- red
+- gray
+- 'yes'
+- teal
+- black
+- rectangle
+- yellow
+- triangle
+- brown
+- blue
+- 'no'
+image_size: 64

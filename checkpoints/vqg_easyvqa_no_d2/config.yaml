@@ -1,0 +1,82 @@
+agent:
+  name: vqg
+  enc_blocks:
+  - - 16
+  - - 32
+  - - 64
+    - 64
+  - - 128
+    - 128
+  fc1: 512
+  feature: 512
+  pretrain_epochs: 0.0
+  pretrain_batch: 64
+  pretrain_lr: 0.003
+  embed: 64
+  hidden: 256
+  latent: true
+  latent_vars: 4
+  latent_classes: 10
+  tau_start: 1.0
+  tau_end: 0.5
+  kl_weight: 1.0
+  free_bits: 1.0
+  hard_z: false
+  ez_canonical: false
+  word_dropout: 0.3
+  kl_warmup: 0.2
+  use_d1: true
+  use_d2: false
+  lambda_d1: 0.02
+  lambda_d2: 0.02
+  adv_start: 0.7
+  soft_tau: 0.5
+  straight_through: true
+  d_filters: 64
+  d_hidden: 128
+  steps: 2500
+  batch: 64
+  lr: 0.001
+  d_lr: 0.0005
+  grad_clip: 5.0
+  max_len: 12
+  encoder_init: checkpoints/vqg_easyvqa
+  decode: sample
+  temperature: 0.8
+  min_logprob: -0.3
+  verify: false
+  verify_threshold: 0.5
+  gen_seed: 0
+  n_samples: 100
+  save_every: 500
+  log_every: 100
+  monitor_images: 100
+words:
+- '?'
+- a
+- black
+- blue
+- brown
+- circle
+- color
+- contain
+- does
+- gray
+- green
+- image
+- in
+- is
+- 'no'
+- not
+- of
+- present
+- rectangle
+- red
+- shape
+- teal
+- the
+- there
+- triangle
+- what
+- yellow
+image_size: 64
