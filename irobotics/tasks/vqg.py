@@ -67,7 +67,7 @@ def quality_targets(targets) -> dict[str, float]:
 
 
 # -- train -----------------------------------------------------------------------------------------
-def _init_encoder(model: QuestionGenerator, trainer, path: str) -> None:
+def init_encoder(model: QuestionGenerator, trainer, path: str) -> None:
     """Load E_I's conv blocks and fc1 (and, from a run's train state, the attribute head and its
     validation accuracy) from another run, instead of pretraining."""
     p = Path(path)
@@ -91,7 +91,7 @@ def _init_encoder(model: QuestionGenerator, trainer, path: str) -> None:
 
 
 @torch.no_grad()
-def _fc1(model: QuestionGenerator, images: np.ndarray, batch: int = 500) -> torch.Tensor:
+def fc1_of(model: QuestionGenerator, images: np.ndarray, batch: int = 500) -> torch.Tensor:
     return torch.cat([model.encoder.fc1_features(torch.from_numpy(images[i:i + batch])) for i in range(0, len(images), batch)])
 
 
@@ -132,18 +132,14 @@ def _fit_attribute_head(model: QuestionGenerator, head, fc1: torch.Tensor, graph
     return attribute_accuracy(model.encoder, head, val["images"], val["graphs"])
 
 
-def train(cfg: RunConfig, run: Run) -> dict:
-    from irobotics.agents.common.device import resolve_device
-    from irobotics.agents.vqg.train import Trainer, attribute_accuracy, encode_questions
-    from irobotics.datasets.questions import vocabulary
+def start_trainer(model: QuestionGenerator, cfg: RunConfig, run: Run, device, head=None):
+    """The :class:`~irobotics.agents.vqg.train.Trainer` of ``model`` (``head``: another dataset's pretraining head),
+    resumed from the run's train state when there is one, and the ``save()`` that writes that state; then, with
+    ``agent.encoder_init``, E_I taken from another run (once per run)."""
+    from irobotics.agents.vqg.train import Trainer
 
-    a, d = _check(cfg)
-    device = resolve_device(cfg.device)
-    t_start = time.time()
-    tr_data, val = split(d, "train"), split(d, "val")
-    log.info("data: %d train / %d val scenes generated in %.1f s", len(tr_data["images"]), len(val["images"]), time.time() - t_start)
-    model = QuestionGenerator(a, vocabulary(), d.image_size)
-    trainer = Trainer(model, cfg.seed, device=device)
+    a = cfg.agent
+    trainer = Trainer(model, cfg.seed, device=device, head=head)
     trainer.scalar, trainer.scalar_every = run.scalar, cfg.logger.log_every
     if a.verify:
         model.head = trainer.head  # the perception check reads E_I's attribute head (trained with E_I)
@@ -156,19 +152,34 @@ def train(cfg: RunConfig, run: Run) -> dict:
         run.save_train_state(trainer.state())
 
     if a.encoder_init and "encoder_init" not in trainer.info:
-        _init_encoder(model, trainer, a.encoder_init)  # then agent.pretrain_epochs more epochs (0: none)
+        init_encoder(model, trainer, a.encoder_init)  # then agent.pretrain_epochs more epochs (0: none)
         trainer.info["encoder_init"] = a.encoder_init
         if a.pretrain_epochs > 0:
             trainer.info.pop("attribute_accuracy", None)  # measured again after the extra epochs
         elif "attribute_accuracy" not in trainer.info:
             trainer.info["attribute_accuracy"] = {}  # from a checkpoint: no attribute head to measure with
+    return trainer, save
+
+
+def train(cfg: RunConfig, run: Run) -> dict:
+    from irobotics.agents.common.device import resolve_device
+    from irobotics.agents.vqg.train import attribute_accuracy, encode_questions
+    from irobotics.datasets.questions import vocabulary
+
+    a, d = _check(cfg)
+    device = resolve_device(cfg.device)
+    t_start = time.time()
+    tr_data, val = split(d, "train"), split(d, "val")
+    log.info("data: %d train / %d val scenes generated in %.1f s", len(tr_data["images"]), len(val["images"]), time.time() - t_start)
+    model = QuestionGenerator(a, vocabulary(), d.image_size)
+    trainer, save = start_trainer(model, cfg, run, device)
     trainer.pretrain(tr_data["images"], tr_data["graphs"], save, progress=cfg.progress)
     if "attribute_accuracy" not in trainer.info:
         trainer.info["attribute_accuracy"] = attribute_accuracy(model.encoder, trainer.head, val["images"], val["graphs"])
         log.info("E_I attribute accuracy on val: %s", {k: round(v, 4) for k, v in trainer.info["attribute_accuracy"].items()})
     for p in list(model.encoder.features.parameters()) + list(model.encoder.fc1.parameters()):
         p.requires_grad_(False)
-    fc1 = _fc1(model, tr_data["images"])
+    fc1 = fc1_of(model, tr_data["images"])
     img, toks, lens, ez_toks, ez_lens = encode_questions(model.vocab, tr_data["questions"], a.max_len,
                                                          tr_data["frames"] if a.ez_canonical else None)
     monitor = (lambda: {k: v for k, v in _score(model, val, a.n_samples, 12345, a.monitor_images).items()
@@ -370,7 +381,7 @@ def republish_with_perception_check(checkpoint: str, out: str, seed: int = 0, tr
     if model.head is None:
         train = make_split(train_size, split_seed("train", seed), model.image_size, questions=False)
         model.head = attribute_head(model.cfg)
-        info["attribute_accuracy"] = _fit_attribute_head(model, model.head, _fc1(model, train["images"]), train["graphs"], val, seed, head_steps)
+        info["attribute_accuracy"] = _fit_attribute_head(model, model.head, fc1_of(model, train["images"]), train["graphs"], val, seed, head_steps)
         info["attribute_head_refit"] = {"steps": head_steps, "train_scenes": train_size}
     else:
         info["attribute_accuracy"] = attribute_accuracy(model.encoder, model.head, val["images"], val["graphs"])

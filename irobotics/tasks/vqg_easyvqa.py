@@ -180,9 +180,9 @@ def _attribute_accuracy(model: QuestionGenerator, head, val: dict) -> dict[str, 
 def train(cfg: RunConfig, run: Run) -> dict:
     from irobotics.agents.common.device import resolve_device
     from irobotics.agents.vqg.attributes import single_object_head, single_object_targets
-    from irobotics.agents.vqg.train import Trainer, encode_questions
+    from irobotics.agents.vqg.train import encode_questions
     from irobotics.datasets.easy_vqa import COLOURS, SHAPES
-    from irobotics.tasks.vqg import _fc1, _init_encoder
+    from irobotics.tasks.vqg import fc1_of, start_trainer
 
     a, d = _check(cfg)
     device = resolve_device(cfg.device)
@@ -191,27 +191,15 @@ def train(cfg: RunConfig, run: Run) -> dict:
     log.info("easy-VQA: %d train / %d val images, %d train questions", len(tr["images"]), len(val["images"]),
              sum(len(q) for q in tr["questions"]))
     model = QuestionGenerator(a, vocabulary_of(tr["questions"]), int(tr["images"].shape[1]))
-    trainer = Trainer(model, cfg.seed, device=device, head=single_object_head(a, len(SHAPES), len(COLOURS)))
-    trainer.scalar, trainer.scalar_every = run.scalar, cfg.logger.log_every
-    state = run.load_train_state()
-    if state is not None:
-        trainer.load(state)
-        log.info("resumed: pretraining step %d, VQG step %d", trainer.pre_step, trainer.step)
-
-    def save() -> None:
-        run.save_train_state(trainer.state())
-
-    if a.encoder_init and "encoder_init" not in trainer.info:
-        _init_encoder(model, trainer, a.encoder_init)
-        trainer.info["encoder_init"] = a.encoder_init
+    trainer, save = start_trainer(model, cfg, run, device, head=single_object_head(a, len(SHAPES), len(COLOURS)))
     targets = single_object_targets(tr["shape"], tr["colour"], SHAPES, COLOURS)
     trainer.pretrain(tr["images"], None, save, progress=cfg.progress, targets=targets)
-    if "attribute_accuracy" not in trainer.info and (a.pretrain_epochs > 0 or not a.encoder_init):
+    if not trainer.info.get("attribute_accuracy") and (a.pretrain_epochs > 0 or not a.encoder_init):
         trainer.info["attribute_accuracy"] = _attribute_accuracy(model, trainer.head, val)
         log.info("E_I on the val images: %s", trainer.info["attribute_accuracy"])
     for p in list(model.encoder.features.parameters()) + list(model.encoder.fc1.parameters()):
         p.requires_grad_(False)
-    fc1 = _fc1(model, tr["images"])
+    fc1 = fc1_of(model, tr["images"])
     img, toks, lens, _, _ = encode_questions(model.vocab, tr["questions"], a.max_len, None)
     trainer.train_vqg(fc1, img, toks, lens, save, None, progress=cfg.progress)
     model.eval()
